@@ -1,4 +1,4 @@
-//! Command-line interface: `metrodyn run|modes|validate|serve|worker`, and `--version`.
+//! Command-line interface: `metrodyn run|modes|validate|serve|worker|keys`, and `--version`.
 
 use std::io::{Read, Write};
 use std::path::PathBuf;
@@ -68,6 +68,8 @@ pub enum Command {
     /// Run workers only, on a database that HTTP nodes share (no API; `/healthz` and
     /// `/metrics` on `--bind`).
     Worker(crate::server::WorkerArgs),
+    /// Create, list and revoke the service's API keys.
+    Keys(crate::auth::command::KeysArgs),
 }
 
 pub fn main(cli: Cli) -> ExitCode {
@@ -99,6 +101,7 @@ pub fn main(cli: Cli) -> ExitCode {
             crate::logging::init(cli.log_format);
             crate::server::worker_main(args)
         }
+        Command::Keys(args) => crate::auth::command::main(args),
     }
 }
 

@@ -5,8 +5,9 @@
 //! - [`cli`]: the `metrodyn` command line; [`validate`] its validation report; [`logging`]
 //!   where and how the service logs; [`readable_json`] JSON laid out for people.
 //! - [`server`]: the REST service, built from [`api`] (HTTP), [`store`] (SQLite) and
-//!   [`worker`] (the simulation thread pool).
+//!   [`worker`] (the simulation thread pool), behind [`auth`] (API keys, scopes, tenants).
 pub mod api;
+pub mod auth;
 pub mod cli;
 pub mod logging;
 pub mod readable_json;

@@ -25,7 +25,7 @@ use tokio::sync::watch;
 use tokio::task::JoinHandle;
 
 use crate::api::{self, ApiSettings, AppState, meta};
-use crate::store::{self, Location, Store, StoreError};
+use crate::store::{self, Location, Store, StoreError, TenantQuota};
 use crate::worker::{
     self, Doorbell, NodeId, Pool, Runner, WorkerConfig, ring_on_notifications,
     take_over_dead_leases,
@@ -61,6 +61,22 @@ pub struct ServeArgs {
     /// Timeout of ordinary requests (not the event stream), seconds.
     #[arg(long, env = "METRODYN_REQUEST_TIMEOUT", default_value_t = 30)]
     pub request_timeout: u64,
+    /// Serve a non-loopback address with no API key, open to anyone who can reach it.
+    #[arg(long, env = "METRODYN_INSECURE_OPEN")]
+    pub insecure_open: bool,
+    /// Also serve `/metrics`, without a key, on this address (for a scraper on a private
+    /// network; on the main address it needs an admin key unless that is loopback).
+    #[arg(long, env = "METRODYN_METRICS_BIND")]
+    pub metrics_bind: Option<String>,
+    /// Default per-tenant bound on queued or running pieces (a key can set its own).
+    #[arg(long, env = "METRODYN_QUOTA_QUEUED_PIECES", default_value_t = 1000)]
+    pub quota_queued_pieces: u64,
+    /// Default per-tenant submissions per minute (a key can set its own).
+    #[arg(long, env = "METRODYN_QUOTA_PER_MINUTE", default_value_t = 60)]
+    pub quota_per_minute: u32,
+    /// Default per-tenant burst of submissions (a key can set its own).
+    #[arg(long, env = "METRODYN_QUOTA_BURST", default_value_t = 20)]
+    pub quota_burst: u32,
 }
 
 #[derive(Debug, clap::Args)]
@@ -76,7 +92,7 @@ pub struct WorkerArgs {
     pub bind: Option<String>,
 }
 
-fn parse_location(s: &str) -> Result<Location, String> {
+pub(crate) fn parse_location(s: &str) -> Result<Location, String> {
     s.parse().map_err(|e: store::LocationError| e.to_string())
 }
 
@@ -86,6 +102,10 @@ pub struct ServerConfig {
     pub database: Location,
     pub api: ApiSettings,
     pub worker: WorkerConfig,
+    /// Serve a non-loopback address while no key exists.
+    pub insecure_open: bool,
+    /// A second address serving only `/metrics`, open.
+    pub metrics_bind: Option<String>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -94,6 +114,12 @@ pub enum ServerError {
     Io(#[from] std::io::Error),
     #[error("{0}")]
     Store(#[from] StoreError),
+    #[error(
+        "refusing to serve {0} with no API key: anyone who can reach it could read and \
+         cancel every study. Create a key first (`metrodyn keys create --database <db> --name \
+         <name> --scopes submit,read,admin`), bind a loopback address, or pass --insecure-open"
+    )]
+    OpenToTheNetwork(SocketAddr),
 }
 
 impl ServeArgs {
@@ -108,8 +134,15 @@ impl ServeArgs {
                 request_timeout: Duration::from_secs(self.request_timeout),
                 cors_origins: self.cors_origins.clone(),
                 workers,
+                tenant_quota: TenantQuota {
+                    max_queued_pieces: self.quota_queued_pieces,
+                    per_minute: self.quota_per_minute,
+                    burst: self.quota_burst,
+                },
                 ..ApiSettings::default()
             },
+            insecure_open: self.insecure_open,
+            metrics_bind: self.metrics_bind.clone(),
             ..node_config(&self.database, workers)
         }
     }
@@ -135,6 +168,8 @@ fn node_config(database: &Location, workers: usize) -> ServerConfig {
             workers,
             ..WorkerConfig::default()
         },
+        insecure_open: false,
+        metrics_bind: None,
     }
 }
 
@@ -167,7 +202,7 @@ fn block_on_main(role: &str, main: impl Future<Output = Result<(), ServerError>>
 
 async fn serve(args: ServeArgs) -> Result<(), ServerError> {
     let shutdown = shutdown_signal()?;
-    let listener = bind(&args.bind).await?;
+    let listener = TcpListener::bind(&args.bind).await?;
     run(args.config(), worker::sim_runner(), listener, shutdown).await
 }
 
@@ -180,6 +215,7 @@ async fn work(args: WorkerArgs) -> Result<(), ServerError> {
     run_worker(args.config(), worker::sim_runner(), listener, shutdown).await
 }
 
+/// Bind a worker node's operations address and say where it listens.
 async fn bind(addr: &str) -> std::io::Result<TcpListener> {
     let listener = TcpListener::bind(addr).await?;
     // Scripts and tests read the port from this line (the bind address may say port 0).
@@ -198,10 +234,19 @@ struct Node {
 
 impl Node {
     async fn start(config: &ServerConfig, runner: Runner) -> Result<Node, ServerError> {
+        let store = store::open(&config.database).await?;
+        Node::start_on(config, store, runner).await
+    }
+
+    /// Start on an opened store: take over dead leases, subscribe, start the workers.
+    async fn start_on(
+        config: &ServerConfig,
+        store: Arc<dyn Store>,
+        runner: Runner,
+    ) -> Result<Node, ServerError> {
         let id = NodeId::new();
         tracing::info!(node = %id, database = %config.database, workers = config.worker.workers,
             "starting");
-        let store = store::open(&config.database).await?;
         take_over_dead_leases(&*store, &id).await?;
         let bell = Arc::new(Doorbell::default());
         // An HTTP-only node has nobody to wake.
@@ -261,14 +306,37 @@ pub async fn run(
     listener: TcpListener,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> Result<(), ServerError> {
-    let node = Node::start(&config, runner).await?;
+    let addr = listener.local_addr()?;
+    let store = store::open(&config.database).await?;
+    // Checked before any worker starts, so that a refused start changes nothing.
+    if !addr.ip().is_loopback() && !config.insecure_open && !store.has_keys().await? {
+        store.close().await;
+        return Err(ServerError::OpenToTheNetwork(addr));
+    }
+    let node = Node::start_on(&config, store, runner).await?;
+    let metrics_listener = match &config.metrics_bind {
+        Some(bind) => Some(TcpListener::bind(bind).await?),
+        None => None,
+    };
     let (stopping, shutdown_rx) = watch::channel(false);
-    let state = node.state(&config.api, shutdown_rx);
-    tracing::info!(node = %node.id, addr = %local(&listener), workers = config.worker.workers,
-        "serving");
+    let settings = ApiSettings {
+        metrics_open: addr.ip().is_loopback(),
+        ..config.api.clone()
+    };
+    let state = node.state(&settings, shutdown_rx);
+    // Scripts and tests read the port from this line (the bind address may say port 0);
+    // it comes once the service is sure to start.
+    println!("listening on http://{addr}");
+    if let Some(listener) = metrics_listener {
+        serve_metrics(listener, state.clone())?;
+    }
+    tracing::info!(node = %node.id, addr = %addr, workers = config.worker.workers, "serving");
     // Wrapped so that hyper's own error answers (a 100 kB path) are problem details too.
     let listener = api::connection::ProblemListener(listener);
-    let served = axum::serve(listener, api::router(state))
+    // The peer address reaches the audit log.
+    let app =
+        api::router(state).into_make_service_with_connect_info::<crate::auth::layer::PeerAddr>();
+    let served = axum::serve(listener, app)
         .with_graceful_shutdown(async move {
             shutdown.await;
             tracing::info!("shutting down: finishing running pieces");
@@ -324,10 +392,24 @@ fn operations_router(state: AppState) -> Router {
         .with_state(state)
 }
 
-fn local(listener: &TcpListener) -> String {
-    listener
-        .local_addr()
-        .map_or_else(|e| e.to_string(), |a: SocketAddr| a.to_string())
+/// `/metrics` alone on its own listener, until the server shuts down.
+fn serve_metrics(listener: TcpListener, state: AppState) -> std::io::Result<()> {
+    let addr = listener.local_addr()?;
+    // Beside the `listening on` line, for scripts that scrape it.
+    println!("metrics on http://{addr}/metrics");
+    let mut stopping = state.shutdown.clone();
+    let app = api::metrics_router(state);
+    tokio::spawn(async move {
+        let served = axum::serve(listener, app)
+            .with_graceful_shutdown(async move {
+                let _ = stopping.wait_for(|stop| *stop).await;
+            })
+            .await;
+        if let Err(e) = served {
+            tracing::error!(error = %e, "the metrics listener failed");
+        }
+    });
+    Ok(())
 }
 
 /// Completes on ctrl-c or SIGTERM (what `docker stop` and orchestrators send). The handlers

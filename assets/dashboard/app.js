@@ -1,6 +1,12 @@
 // The dashboard: lists studies, follows the unfinished ones over SSE, submits new ones.
 // Plain DOM code, no framework. Server data only ever reaches the page through
 // textContent and attributes, never as HTML, so a study cannot inject markup.
+//
+// API keys: when the API answers 401 the page asks for a key, keeps it for this tab only
+// (sessionStorage: gone when the tab closes, never shared with other tabs or sent to
+// another origin) and sends it as `Authorization: Bearer`. The event stream is read with
+// fetch, since EventSource cannot send that header; links a browser opens by navigation
+// (report, CSV, JSON) carry a short-lived ticket for their one study instead.
 'use strict';
 
 const FINAL = new Set(['succeeded', 'failed', 'cancelled']);
@@ -13,9 +19,12 @@ const MAX_STREAMS = 3;
 const $ = (selector, root = document) => root.querySelector(selector);
 
 const rows = new Map(); // study id → <tr>
-const streams = new Map(); // study id → EventSource
+const streams = new Map(); // study id → AbortController of its event stream
 const waiting = []; // ids of unfinished studies not yet followed
 let nextCursor = null;
+const KEY_ITEM = 'metrodyn.api-key';
+// Retry a dropped event stream after this long; the next stream starts with the current state.
+const RECONNECT_MS = 1000;
 
 document.addEventListener('DOMContentLoaded', () => {
   const form = $('#study-form');
@@ -26,10 +35,108 @@ document.addEventListener('DOMContentLoaded', () => {
   $('#track-kind').addEventListener('change', showTrackKind);
   $('#refresh').addEventListener('click', () => loadStudies(false));
   $('#more').addEventListener('click', () => loadStudies(true));
+  $('#key-form').addEventListener('submit', (event) => {
+    event.preventDefault();
+    useKey($('#api-key').value.trim());
+  });
+  $('#forget-key').addEventListener('click', forgetKey);
+  $('#find-form').addEventListener('submit', (event) => {
+    event.preventDefault();
+    findStudy($('#find-id').value.trim());
+  });
+  $('#study-rows').addEventListener('click', openWithTicket);
   showTrackKind();
+  showKeyState();
+  start();
+});
+
+function start() {
   loadPresets();
   loadStudies(false);
-});
+}
+
+// ---- the API key ------------------------------------------------------------------------
+
+function storedKey() {
+  return sessionStorage.getItem(KEY_ITEM);
+}
+
+function useKey(key) {
+  if (key === '') return;
+  sessionStorage.setItem(KEY_ITEM, key);
+  $('#api-key').value = '';
+  $('#key-prompt').hidden = true;
+  showKeyState();
+  start();
+}
+
+function forgetKey() {
+  sessionStorage.removeItem(KEY_ITEM);
+  for (const id of [...streams.keys()]) stopFollowing(id);
+  showKeyState();
+  askForKey('');
+}
+
+function showKeyState() {
+  $('#key-state').hidden = storedKey() === null;
+}
+
+// Shown whenever the API says 401; `why` is its reason (a revoked or unknown key).
+function askForKey(why) {
+  const prompt = $('#key-prompt');
+  $('#key-reason').textContent = why;
+  $('#key-reason').hidden = why === '';
+  prompt.hidden = false;
+  $('#api-key').focus();
+}
+
+// Every API call goes through here: it adds the key, and turns a 401 into the prompt.
+async function api(url, options = {}) {
+  const headers = { Accept: 'application/json', ...(options.headers ?? {}) };
+  const key = storedKey();
+  if (key !== null) headers.Authorization = `Bearer ${key}`;
+  const response = await fetch(url, { ...options, headers });
+  if (response.status === 401) {
+    const problem = await response.clone().json().catch(() => null);
+    if (key !== null) sessionStorage.removeItem(KEY_ITEM);
+    showKeyState();
+    askForKey(key === null ? '' : `The key was not accepted: ${problem?.detail ?? '401'}.`);
+  }
+  return response;
+}
+
+// A link of a study row: with a key, fetch a ticket for its study and open it with that.
+async function openWithTicket(event) {
+  const link = event.target.closest('a[data-ticket-for]');
+  if (!link || storedKey() === null) return;
+  event.preventDefault();
+  const id = link.dataset.ticketFor;
+  const answer = await getJson(`/v1/studies/${encodeURIComponent(id)}/ticket`).catch(() => null);
+  if (!answer) return;
+  const url = new URL(link.href);
+  url.searchParams.set('ticket', answer.ticket);
+  window.location.assign(url.toString());
+}
+
+// Show one study by id (another team's answers 404, as a study that does not exist).
+async function findStudy(id) {
+  const result = $('#find-result');
+  result.hidden = true;
+  if (id === '') return;
+  const response = await api(`/v1/studies/${encodeURIComponent(id)}`);
+  if (response.ok) {
+    const study = await response.json();
+    addRow(study, true);
+    follow(study);
+    result.textContent = `Study ${shortId(study.id)} is in the list.`;
+  } else if (response.status !== 401) {
+    const problem = await response.json().catch(() => null);
+    result.textContent = response.status === 404
+      ? `Study ${id} was not found.`
+      : `${response.status}: ${problem?.detail ?? response.statusText}`;
+  }
+  result.hidden = response.status === 401;
+}
 
 // ---- the form ---------------------------------------------------------------------------
 
@@ -37,6 +144,7 @@ async function loadPresets() {
   const select = $('#preset');
   try {
     const presets = await getJson('/v1/presets');
+    select.replaceChildren();
     for (const preset of presets) {
       const option = document.createElement('option');
       option.value = preset.name;
@@ -46,6 +154,7 @@ async function loadPresets() {
       select.append(option);
     }
   } catch (error) {
+    if (error.status === 401) return;
     showFieldError('vehicle', `the presets could not be loaded: ${error.message}`);
   }
 }
@@ -72,9 +181,9 @@ async function submit(form) {
   button.disabled = true;
   status.textContent = 'Submitting…';
   try {
-    const response = await fetch('/v1/studies', {
+    const response = await api('/v1/studies', {
       method: 'POST',
-      headers: { 'Content-Type': 'application/json', Accept: 'application/json' },
+      headers: { 'Content-Type': 'application/json' },
       body: built.body,
     });
     const answer = await response.json().catch(() => null);
@@ -219,6 +328,7 @@ async function loadStudies(more) {
     if (more || nextCursor === null) nextCursor = page.next_cursor ?? null;
     $('#more').hidden = !nextCursor;
   } catch (error) {
+    if (error.status === 401) return; // the key prompt says what to do
     listError.textContent = `The studies could not be loaded: ${error.message}`;
     listError.hidden = false;
   }
@@ -238,6 +348,7 @@ function addRow(study, onTop) {
     $('a.report', row).href = `${study.links.self}/report`;
     $('a.csv', row).href = `${results}?format=csv`;
     $('a.json', row).href = results;
+    for (const link of row.querySelectorAll('a')) link.dataset.ticketFor = study.id;
     const body = $('#study-rows');
     if (onTop) body.prepend(row); else body.append(row);
     rows.set(study.id, row);
@@ -272,25 +383,67 @@ function follow(study) {
     waiting.push(study.id);
     return;
   }
-  const source = new EventSource(study.links.events);
-  streams.set(study.id, source);
-  const update = (event) => {
+  const controller = new AbortController();
+  streams.set(study.id, controller);
+  readEvents(study, controller.signal);
+}
+
+// The event stream over fetch (so that it carries the key), parsed as text/event-stream:
+// events are blocks of `field: value` lines ended by a blank line. A dropped stream is
+// opened again; each stream starts with the current state, so nothing is missed.
+async function readEvents(study, signal) {
+  const update = (data) => {
     const row = rows.get(study.id);
     row.dataset.updates = String(Number(row.dataset.updates) + 1);
-    render(row, JSON.parse(event.data));
+    render(row, JSON.parse(data));
   };
-  source.addEventListener('progress', update);
-  // Closed here, not by the server's end of stream: EventSource would reconnect.
-  source.addEventListener('end', (event) => {
-    update(event);
-    stopFollowing(study.id);
-  });
-  // EventSource retries by itself after a dropped connection; the next stream starts with
-  // the current state, so nothing is missed.
+  while (!signal.aborted) {
+    let ended = false;
+    try {
+      const response = await api(study.links.events, {
+        headers: { Accept: 'text/event-stream' }, signal,
+      });
+      if (!response.ok) break;
+      const reader = response.body.pipeThrough(new TextDecoderStream()).getReader();
+      let buffer = '';
+      for (;;) {
+        const { value, done } = await reader.read();
+        if (done) break;
+        buffer += value.replace(/\r\n?/g, '\n');
+        let cut;
+        while ((cut = buffer.indexOf('\n\n')) >= 0) {
+          const event = parseEvent(buffer.slice(0, cut));
+          buffer = buffer.slice(cut + 2);
+          if (event.name === 'progress' || event.name === 'end') update(event.data);
+          if (event.name === 'end') ended = true;
+        }
+      }
+    } catch (error) {
+      if (signal.aborted) return;
+    }
+    if (ended) break;
+    await new Promise((resolve) => { setTimeout(resolve, RECONNECT_MS); });
+  }
+  if (!signal.aborted) stopFollowing(study.id);
+}
+
+function parseEvent(block) {
+  const event = { name: 'message', data: '' };
+  const data = [];
+  for (const line of block.split('\n')) {
+    if (line.startsWith(':')) continue; // a keep-alive comment
+    const colon = line.indexOf(':');
+    const field = colon < 0 ? line : line.slice(0, colon);
+    const value = colon < 0 ? '' : line.slice(colon + 1).replace(/^ /, '');
+    if (field === 'event') event.name = value;
+    if (field === 'data') data.push(value);
+  }
+  event.data = data.join('\n');
+  return event;
 }
 
 function stopFollowing(id) {
-  streams.get(id)?.close();
+  streams.get(id)?.abort();
   streams.delete(id);
   const next = waiting.shift();
   if (next !== undefined) {
@@ -303,10 +456,12 @@ function stopFollowing(id) {
 // ---- helpers ----------------------------------------------------------------------------
 
 async function getJson(url) {
-  const response = await fetch(url, { headers: { Accept: 'application/json' } });
+  const response = await api(url);
   if (!response.ok) {
     const problem = await response.json().catch(() => null);
-    throw new Error(problem?.detail || `${response.status} ${response.statusText}`);
+    const error = new Error(problem?.detail || `${response.status} ${response.statusText}`);
+    error.status = response.status;
+    throw error;
   }
   return response.json();
 }

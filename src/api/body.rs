@@ -58,6 +58,26 @@ pub fn strict_json(body: &[u8]) -> Result<Value, ApiError> {
     }
 }
 
+/// A JSON object body read into `T` by the same rules as a study (`application/json`, no
+/// duplicate keys, an object and nothing else); a bad field is 400 naming its path.
+pub fn object<T: serde::de::DeserializeOwned>(
+    headers: &HeaderMap,
+    body: &[u8],
+) -> Result<T, ApiError> {
+    require_json(headers)?;
+    let value = strict_json(body)?;
+    if !value.is_object() {
+        return Err(ApiError::MalformedBody(InputError::new(
+            "",
+            "the body must be a JSON object",
+        )));
+    }
+    serde_path_to_error::deserialize(value).map_err(|e| ApiError::BadParameter {
+        field: e.path().to_string(),
+        reason: e.inner().to_string(),
+    })
+}
+
 /// A JSON value read with its path, so that a duplicate key can be named in full.
 struct Strict<'a> {
     path: String,

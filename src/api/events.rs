@@ -8,6 +8,7 @@
 
 use std::convert::Infallible;
 
+use axum::Extension;
 use axum::extract::{Path, State};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use futures::Stream;
@@ -15,7 +16,8 @@ use futures::Stream;
 use super::AppState;
 use super::problem::{ApiError, StudyErrors};
 use super::resource::StudyResource;
-use super::studies::{StudyPath, not_found, parse_study_id};
+use super::studies::{StudyPath, find_study, parse_study_id};
+use crate::auth::Caller;
 use crate::store::StudyRecord;
 
 /// One event of the stream, as the fields of its `text/event-stream` frame.
@@ -47,10 +49,11 @@ pub struct StudyEvent {
 )]
 pub async fn events(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
     let id = parse_study_id(&id)?;
-    let first = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
+    let first = find_study(&state, &caller, id).await?;
     Ok(Sse::new(progress(state, first)).keep_alive(KeepAlive::default()))
 }
 

@@ -5,10 +5,12 @@
 //! the handlers' annotations ([`openapi`]) and served with a vendored Swagger UI at `/docs`;
 //! the dashboard for people is at `/` ([`dashboard`]).
 
+pub mod audit;
 pub mod body;
 pub mod connection;
 pub mod dashboard;
 pub mod events;
+pub mod keys;
 pub mod meta;
 pub mod openapi;
 pub mod plots;
@@ -33,8 +35,10 @@ use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 use utoipa_swagger_ui::SwaggerUi;
 
-use crate::store::Store;
+use crate::auth::{Authenticator, authenticate};
+use crate::store::{Store, TenantQuota};
 use crate::worker::Doorbell;
+use keys::BearerSecurity;
 use problem::ApiError;
 
 /// What every handler can reach.
@@ -59,6 +63,10 @@ pub struct ApiSettings {
     pub cors_origins: Vec<String>,
     pub events_poll: Duration,
     pub workers: usize,
+    /// `/metrics` answers without a key (the service listens on loopback).
+    pub metrics_open: bool,
+    /// A tenant's quotas where its key sets none.
+    pub tenant_quota: TenantQuota,
 }
 
 impl Default for ApiSettings {
@@ -72,6 +80,12 @@ impl Default for ApiSettings {
             cors_origins: Vec::new(),
             events_poll: Duration::from_millis(250),
             workers: 1,
+            metrics_open: true,
+            tenant_quota: TenantQuota {
+                max_queued_pieces: 1000,
+                per_minute: 60,
+                burst: 20,
+            },
         }
     }
 }
@@ -90,7 +104,10 @@ impl Default for ApiSettings {
         (name = "results", description = "Indicators and power curve of a study"),
         (name = "reference", description = "Built-in vehicles and default limits"),
         (name = "operations", description = "Health, readiness and metrics"),
+        (name = "access", description = "API keys and the audit log (admin keys only)"),
     ),
+    modifiers(&BearerSecurity),
+    security(("bearer" = [])),
     components(schemas(problem::FieldError, crate::store::StudyStatus))
 )]
 struct ApiDoc;
@@ -102,6 +119,7 @@ fn routes() -> (OpenApiRouter<AppState>, OpenApiRouter<AppState>) {
         .routes(routes!(studies::submit, studies::list_studies))
         .routes(routes!(studies::get_study))
         .routes(routes!(studies::cancel_study))
+        .routes(routes!(keys::ticket))
         .routes(routes!(reports::results))
         .routes(routes!(reports::power))
         .routes(routes!(plots::plot))
@@ -111,7 +129,10 @@ fn routes() -> (OpenApiRouter<AppState>, OpenApiRouter<AppState>) {
         .routes(routes!(meta::limits))
         .routes(routes!(meta::healthz))
         .routes(routes!(meta::readyz))
-        .routes(routes!(meta::metrics));
+        .routes(routes!(meta::metrics))
+        .routes(routes!(keys::create_key, keys::list_keys))
+        .routes(routes!(keys::revoke_key))
+        .routes(routes!(audit::list_audit));
     let streaming = OpenApiRouter::new().routes(routes!(events::events));
     (timed, streaming)
 }
@@ -131,21 +152,39 @@ pub fn router(state: AppState) -> Router {
         timeout,
     ));
     let (router, api) = timed.merge(streaming).split_for_parts();
-    let mut app = router
+    let auth = Arc::new(Authenticator::new(
+        Arc::clone(&state.store),
+        settings.metrics_open,
+    ));
+    let app = router
         .merge(dashboard::routes())
         .merge(SwaggerUi::new("/docs").url("/openapi.json", openapi::with_limits(api)))
         .fallback(unknown_route)
         .layer(DefaultBodyLimit::max(settings.max_body_bytes))
         .with_state(state);
-    if let Some(cors) = cors(&settings.cors_origins) {
-        app = app.layer(cors);
-    }
     // `Router::layer` wraps each route, inside the router's own response handling (which
     // adds `Allow` to a 405, for one); as the fallback of an outer router, the problem
-    // middleware sees the finished responses.
-    Router::new()
+    // middleware sees the finished responses. Authentication wraps every route (unknown
+    // `/v1` paths answer 401, not 404, to a stranger); CORS wraps it, so that a browser
+    // can read a 401 and a preflight never needs a key.
+    let mut outer = Router::new()
         .fallback_service(app)
+        .layer(middleware::from_fn_with_state(auth, authenticate));
+    if let Some(cors) = cors(&settings.cors_origins) {
+        outer = outer.layer(cors);
+    }
+    outer
         .layer(middleware::from_fn(security::secure))
+        .layer(middleware::from_fn(problem::finish_problems))
+}
+
+/// `/metrics` alone, for `--metrics-bind`: open, since that address is the operator's
+/// private one.
+pub fn metrics_router(state: AppState) -> Router {
+    Router::new()
+        .route("/metrics", axum::routing::get(meta::metrics))
+        .fallback(unknown_route)
+        .with_state(state)
         .layer(middleware::from_fn(problem::finish_problems))
 }
 
@@ -183,11 +222,13 @@ fn cors(origins: &[String]) -> Option<CorsLayer> {
             .allow_headers([
                 header::CONTENT_TYPE,
                 header::ACCEPT,
+                header::AUTHORIZATION,
                 HeaderName::from_static(studies::IDEMPOTENCY_KEY),
             ])
             .expose_headers([
                 header::LOCATION,
                 header::RETRY_AFTER,
+                header::WWW_AUTHENTICATE,
                 HeaderName::from_static(studies::IDEMPOTENT_REPLAYED),
             ]),
     )

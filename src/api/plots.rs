@@ -4,6 +4,7 @@
 //! The handlers only load the study and hand it to [`crate::report`]; drawing a few charts
 //! takes milliseconds, so it stays on the request's task.
 
+use axum::Extension;
 use axum::extract::rejection::QueryRejection;
 use axum::extract::{Path, Query, State};
 use axum::http::{HeaderValue, header};
@@ -17,6 +18,7 @@ use super::AppState;
 use super::problem::{ApiError, Problem, StudyErrors};
 use super::reports::loaded;
 use super::studies::{StudyPath, parse_study_id, query_error};
+use crate::auth::Caller;
 use crate::report::{self, PLOT_NAMES, PlotError, ReportInput};
 use crate::sim::study::SPEED_RANGE_KMH;
 
@@ -93,13 +95,14 @@ pub enum PlotErrors {
 )]
 pub async fn plot(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(PlotPath { id, plot }): Path<PlotPath>,
     params: Result<Query<PlotParams>, QueryRejection>,
 ) -> Result<Response, ApiError> {
     let Query(params) = params.map_err(query_error)?;
     check_speed(params.speed_kmh)?;
     let id = parse_study_id(&id)?;
-    let (_, _, result) = loaded(&state, id).await?;
+    let (_, _, result) = loaded(&state, &caller, id).await?;
     let name = plot.strip_suffix(".svg").unwrap_or("");
     let data = report::plot_data(&result, name, params.speed_kmh).map_err(|e| match e {
         PlotError::UnknownPlot(_) => unknown_plot(&plot),
@@ -152,10 +155,11 @@ fn unknown_plot(file: &str) -> ApiError {
 )]
 pub async fn report_page(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Response, ApiError> {
     let id = parse_study_id(&id)?;
-    let (record, study, result) = loaded(&state, id).await?;
+    let (record, study, result) = loaded(&state, &caller, id).await?;
     let id = id.to_string();
     let page = report::render(&ReportInput {
         id: &id,

@@ -18,7 +18,7 @@ use utoipa::ToSchema;
 use uuid::Uuid;
 
 use crate::sim::InputError;
-use crate::store::{Failure, FailureKind, StoreError};
+use crate::store::{Failure, FailureKind, Scope, StoreError};
 
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
@@ -82,6 +82,43 @@ pub enum ReportErrors {
     Stale(Problem),
 }
 
+/// Why a request is not authenticated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unauthorized {
+    /// No `Authorization` header, and keys exist.
+    Missing,
+    /// An `Authorization` header that is not `Bearer <token>`.
+    Malformed,
+    /// The token names no key, or not this one's secret.
+    Unknown,
+    Revoked,
+    /// A ticket that is forged, expired, or for another study.
+    BadTicket,
+    /// The open mode (no key yet) reaching an admin route.
+    AdminNeeded,
+}
+
+impl Unauthorized {
+    pub fn detail(self) -> &'static str {
+        match self {
+            Unauthorized::Missing => {
+                "this service needs an API key: send it as `Authorization: Bearer <token>`"
+            }
+            Unauthorized::Malformed => "the Authorization header must be `Bearer <token>`",
+            Unauthorized::Unknown => "the token is not a key of this service",
+            Unauthorized::Revoked => "the key was revoked",
+            Unauthorized::BadTicket => {
+                "the ticket is expired or not for this study; get a new one from \
+                 /v1/studies/{id}/ticket"
+            }
+            Unauthorized::AdminNeeded => {
+                "this route needs an admin key; create the first one with `metrodyn keys \
+                 create --scopes submit,read,admin`"
+            }
+        }
+    }
+}
+
 /// Every way a request can fail.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
@@ -116,6 +153,17 @@ pub enum ApiError {
     Timeout { seconds: u64 },
     #[error("service unavailable: {0}")]
     Unavailable(String),
+    #[error("not authenticated: {0:?}")]
+    Unauthorized(Unauthorized),
+    #[error("the key lacks the {needed:?} scope")]
+    Forbidden { needed: Scope },
+    /// A tenant's quota; `quota` names it (`submission_rate`, `queued_pieces`).
+    #[error("quota {quota} exceeded: {detail}")]
+    QuotaExceeded {
+        quota: &'static str,
+        detail: String,
+        retry_after_s: u64,
+    },
     /// A bug or a broken database: logged in full, answered opaquely.
     #[error("internal error: {0}")]
     Internal(String),
@@ -139,6 +187,9 @@ impl ApiError {
             ApiError::QueueFull { .. } | ApiError::Timeout { .. } | ApiError::Unavailable(_) => {
                 StatusCode::SERVICE_UNAVAILABLE
             }
+            ApiError::Unauthorized(_) => StatusCode::UNAUTHORIZED,
+            ApiError::Forbidden { .. } => StatusCode::FORBIDDEN,
+            ApiError::QuotaExceeded { .. } => StatusCode::TOO_MANY_REQUESTS,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
@@ -221,7 +272,58 @@ impl ApiError {
                 ),
                 field_named("Idempotency-Key", "already used with another request body"),
             ),
-            other => other.service_parts(),
+            ApiError::QuotaExceeded { quota, detail, .. } => (
+                "quota-exceeded",
+                "A quota of your tenant is exhausted",
+                format!("quota {quota}: {detail}"),
+                field_named(quota, detail),
+            ),
+            other => other
+                .access_parts()
+                .unwrap_or_else(|| other.service_parts()),
+        }
+    }
+
+    /// The problems of authentication and authorization.
+    fn access_parts(&self) -> Option<(&'static str, &'static str, String, Vec<FieldError>)> {
+        let (slug, title, detail, field) = match self {
+            ApiError::Unauthorized(why) => (
+                "unauthorized",
+                "Authentication required",
+                why.detail().to_string(),
+                "Authorization",
+            ),
+            ApiError::Forbidden { needed } => (
+                "forbidden",
+                "The key lacks a scope",
+                format!(
+                    "this route needs a key with the {} scope (or admin)",
+                    needed.as_str()
+                ),
+                "Authorization",
+            ),
+            _ => return None,
+        };
+        let errors = field_named(field, &detail);
+        Some((slug, title, detail, errors))
+    }
+
+    /// `WWW-Authenticate` of a 401 or 403 (RFC 6750 §3).
+    fn challenge(&self) -> Option<String> {
+        const REALM: &str = "Bearer realm=\"metrodyn\"";
+        match self {
+            ApiError::Unauthorized(Unauthorized::Missing | Unauthorized::AdminNeeded) => {
+                Some(REALM.to_string())
+            }
+            ApiError::Unauthorized(why) => Some(format!(
+                "{REALM}, error=\"invalid_token\", error_description=\"{}\"",
+                why.detail()
+            )),
+            ApiError::Forbidden { needed } => Some(format!(
+                "{REALM}, error=\"insufficient_scope\", scope=\"{}\"",
+                needed.as_str()
+            )),
+            _ => None,
         }
     }
 
@@ -307,10 +409,17 @@ impl IntoResponse for ApiError {
             tracing::error!(%detail, "internal error");
         }
         let mut response = self.status().into_response();
-        if let ApiError::QueueFull { retry_after_s, .. } = self {
+        if let ApiError::QueueFull { retry_after_s, .. }
+        | ApiError::QuotaExceeded { retry_after_s, .. } = self
+        {
             response
                 .headers_mut()
                 .insert(header::RETRY_AFTER, HeaderValue::from(retry_after_s));
+        }
+        if let Some(challenge) = self.challenge().and_then(|c| HeaderValue::try_from(c).ok()) {
+            response
+                .headers_mut()
+                .insert(header::WWW_AUTHENTICATE, challenge);
         }
         response.extensions_mut().insert(self.problem());
         response

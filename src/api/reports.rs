@@ -3,11 +3,11 @@
 //! Results are assembled on read from the pieces saved so far, so a running study shows
 //! its partial results (marked `partial`), and the stored rows stay the single source.
 
-use axum::Json;
 use axum::extract::rejection::QueryRejection;
 use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, HeaderValue, header};
 use axum::response::{IntoResponse, Response};
+use axum::{Extension, Json};
 use serde::Deserialize;
 use utoipa::IntoParams;
 use uuid::Uuid;
@@ -15,7 +15,8 @@ use uuid::Uuid;
 use super::AppState;
 use super::problem::{ApiError, ReportErrors};
 use super::resource::PowerReport;
-use super::studies::{StudyPath, not_found, parse_study_id, query_error};
+use super::studies::{StudyPath, find_study, parse_study_id, query_error};
+use crate::auth::Caller;
 use crate::sim::{self, PieceResult, Study, StudyResult};
 use crate::store::StudyRecord;
 
@@ -64,11 +65,12 @@ enum ReportFormat {
 )]
 pub async fn results(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(StudyPath { id }): Path<StudyPath>,
     params: Result<Query<ReportParams>, QueryRejection>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let (id, format, result) = report(&state, &id, params, &headers).await?;
+    let (id, format, result) = report(&state, &caller, &id, params, &headers).await?;
     Ok(match format {
         Format::Json => Json(result).into_response(),
         Format::Csv => csv(sim::results_csv(&result), id, "results"),
@@ -89,11 +91,12 @@ pub async fn results(
 )]
 pub async fn power(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(StudyPath { id }): Path<StudyPath>,
     params: Result<Query<ReportParams>, QueryRejection>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let (id, format, result) = report(&state, &id, params, &headers).await?;
+    let (id, format, result) = report(&state, &caller, &id, params, &headers).await?;
     Ok(match format {
         Format::Json => Json(PowerReport {
             partial: result.partial,
@@ -109,26 +112,23 @@ pub async fn power(
 /// What both report routes start from: the study, the format asked for, the result.
 async fn report(
     state: &AppState,
+    caller: &Caller,
     id: &str,
     params: Result<Query<ReportParams>, QueryRejection>,
     headers: &HeaderMap,
 ) -> Result<(Uuid, Format, StudyResult), ApiError> {
     let format = negotiate(params, headers)?;
     let id = parse_study_id(id)?;
-    Ok((id, format, assembled(state, id).await?))
-}
-
-/// The study result from the pieces saved so far.
-async fn assembled(state: &AppState, id: Uuid) -> Result<StudyResult, ApiError> {
-    Ok(loaded(state, id).await?.2)
+    Ok((id, format, loaded(state, caller, id).await?.2))
 }
 
 /// The stored study, its parsed request and its result from the pieces saved so far.
 pub(super) async fn loaded(
     state: &AppState,
+    caller: &Caller,
     id: Uuid,
 ) -> Result<(StudyRecord, Study, StudyResult), ApiError> {
-    let record = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
+    let record = find_study(state, caller, id).await?;
     let request = record.request_json.clone().unwrap_or_default();
     // Accepted by an earlier version whose validation was looser: the study stays readable
     // as a resource, but its results cannot be assembled by this one.

@@ -1,11 +1,11 @@
 //! `/v1/studies`: submit, read, list and cancel studies.
 
-use axum::Json;
 use axum::body::Bytes;
 use axum::extract::rejection::{BytesRejection, QueryRejection};
 use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
+use axum::{Extension, Json};
 use serde::Deserialize;
 use utoipa::IntoParams;
 use uuid::Uuid;
@@ -13,8 +13,9 @@ use uuid::Uuid;
 use super::problem::{ApiError, Problem, StudyErrors};
 use super::resource::{StudyPage, StudyResource, study_path};
 use super::{AppState, body};
+use crate::auth::Caller;
 use crate::sim::{self, StudyRequest};
-use crate::store::{CancelOutcome, ListQuery, NewStudy, StudyStatus, SubmitOutcome};
+use crate::store::{CancelOutcome, ListQuery, NewStudy, StudyRecord, StudyStatus, SubmitOutcome};
 
 pub const IDEMPOTENCY_KEY: &str = "idempotency-key";
 pub const IDEMPOTENT_REPLAYED: &str = "idempotent-replayed";
@@ -51,6 +52,10 @@ const MAX_PAGE: u32 = 100;
         (status = 422, description = "Not a study object, or a value cannot be used \
             (the problem names the field)", body = Problem,
             content_type = "application/problem+json"),
+        (status = 429, description = "A quota of the tenant (`submission_rate` or \
+            `queued_pieces`, named in the problem) is exhausted: retry after `Retry-After` \
+            seconds", body = Problem, content_type = "application/problem+json",
+            headers(("Retry-After" = u64, description = "Seconds to wait"))),
         (status = 503, description = "Queue full: retry after `Retry-After` seconds",
             body = Problem, content_type = "application/problem+json",
             headers(("Retry-After" = u64, description = "Seconds to wait"))),
@@ -58,6 +63,7 @@ const MAX_PAGE: u32 = 100;
 )]
 pub async fn submit(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     headers: HeaderMap,
     body: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
@@ -75,19 +81,80 @@ pub async fn submit(
         pieces_total,
         idempotency_key,
         max_active_pieces: state.settings.max_active_pieces,
+        tenant: caller.tenant().to_string(),
+        quota: caller.quota(&state.settings.tenant_quota),
     };
     match state.store.submit(new).await? {
         SubmitOutcome::Created(record) => {
             state.bell.ring();
+            let detail = format!("{} pieces", record.pieces_total);
+            audit(&state, &caller, "study.submit", &record, detail).await;
             accepted(StudyResource::from_record(&record)?, false)
         }
-        SubmitOutcome::Replayed(record) => accepted(StudyResource::from_record(&record)?, true),
+        SubmitOutcome::Replayed(record) => {
+            audit(&state, &caller, "study.submit", &record, "replayed".into()).await;
+            accepted(StudyResource::from_record(&record)?, true)
+        }
         SubmitOutcome::KeyConflict { existing } => Err(ApiError::IdempotencyConflict { existing }),
         SubmitOutcome::QueueFull { active_pieces } => Err(ApiError::QueueFull {
             active_pieces,
             retry_after_s: state.settings.retry_after_s,
         }),
+        SubmitOutcome::TenantQueueFull {
+            active_pieces,
+            limit,
+        } => Err(ApiError::QuotaExceeded {
+            quota: "queued_pieces",
+            detail: format!(
+                "your tenant has {active_pieces} pieces queued or running; this study's {} \
+                 would pass its limit of {limit}",
+                pieces_total
+            ),
+            retry_after_s: state.settings.retry_after_s,
+        }),
+        SubmitOutcome::RateLimited {
+            retry_after_ms,
+            per_minute,
+        } => Err(ApiError::QuotaExceeded {
+            quota: "submission_rate",
+            detail: format!(
+                "your tenant may submit {per_minute} studies a minute; retry in \
+                 {} s",
+                retry_after_ms.div_ceil(1000)
+            ),
+            retry_after_s: retry_after_ms.div_ceil(1000).max(1),
+        }),
     }
+}
+
+/// Record `action` on a study; a failure to record is logged, not answered (the action
+/// already happened).
+async fn audit(
+    state: &AppState,
+    caller: &Caller,
+    action: &str,
+    record: &StudyRecord,
+    detail: String,
+) {
+    let entry = caller.audit(action, Some(record.id.to_string()), Some(detail));
+    if let Err(e) = state.store.record_audit(entry).await {
+        tracing::error!(error = %e, action, study = %record.id, "writing the audit log failed");
+    }
+}
+
+/// The study `id` if the caller may see it; another tenant's study is as unknown as one
+/// that does not exist.
+pub async fn find_study(
+    state: &AppState,
+    caller: &Caller,
+    id: Uuid,
+) -> Result<StudyRecord, ApiError> {
+    state
+        .store
+        .study(id)
+        .await?
+        .filter(|record| caller.can_see(&record.tenant))
+        .ok_or_else(|| not_found(id))
 }
 
 fn accepted(study: StudyResource, replayed: bool) -> Result<Response, ApiError> {
@@ -134,10 +201,11 @@ fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
 )]
 pub async fn get_study(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Json<StudyResource>, ApiError> {
     let id = parse_study_id(&id)?;
-    let record = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
+    let record = find_study(&state, &caller, id).await?;
     Ok(Json(StudyResource::from_record(&record)?))
 }
 
@@ -169,17 +237,21 @@ pub struct ListParams {
 )]
 pub async fn list_studies(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     params: Result<Query<ListParams>, QueryRejection>,
 ) -> Result<Json<StudyPage>, ApiError> {
     let Query(params) = params.map_err(query_error)?;
-    let query = list_query(&params)?;
+    let query = ListQuery {
+        tenant: caller.tenant_filter(),
+        ..list_query(&params)?
+    };
     let limit = query.limit as usize;
     // One more than asked tells whether another page follows.
     let mut records = state
         .store
         .list(ListQuery {
             limit: query.limit + 1,
-            ..query
+            ..query.clone()
         })
         .await?;
     let more = records.len() > limit;
@@ -241,6 +313,7 @@ fn list_query(params: &ListParams) -> Result<ListQuery, ApiError> {
         })
         .transpose()?;
     Ok(ListQuery {
+        tenant: None,
         status,
         before,
         limit,
@@ -261,11 +334,22 @@ fn list_query(params: &ListParams) -> Result<ListQuery, ApiError> {
 )]
 pub async fn cancel_study(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Response, ApiError> {
     let id = parse_study_id(&id)?;
+    // A study's tenant never changes, so the check holds for the cancel that follows.
+    find_study(&state, &caller, id).await?;
     match state.store.cancel(id).await? {
         CancelOutcome::Cancelled(record) => {
+            audit(
+                &state,
+                &caller,
+                "study.cancel",
+                &record,
+                record.status.as_str().into(),
+            )
+            .await;
             let study = StudyResource::from_record(&record)?;
             Ok((StatusCode::ACCEPTED, Json(study)).into_response())
         }

@@ -16,14 +16,23 @@ use futures::stream::BoxStream;
 use serde::{Deserialize, Serialize};
 use uuid::Uuid;
 
+pub mod bucket;
+pub mod keys;
 mod location;
 pub mod postgres;
 mod rows;
 pub mod sqlite;
 
+pub use keys::{
+    AuditEntry, AuditQuery, AuditRecord, CreateKeyOutcome, KeyCredential, KeyQuotas, KeyRecord,
+    KeyStore, NewKey, RevokeOutcome, Scope,
+};
 pub use location::{Location, LocationError};
 pub use postgres::PostgresStore;
 pub use sqlite::SqliteStore;
+
+/// The tenant of studies submitted while the service is open (no key exists).
+pub const DEFAULT_TENANT: &str = "default";
 
 pub type StoreResult<T> = Result<T, StoreError>;
 pub type StoreFuture<'a, T> = BoxFuture<'a, StoreResult<T>>;
@@ -111,9 +120,24 @@ pub struct NewStudy {
     /// The normalized request (canonical JSON: equal requests give equal text).
     pub request_json: String,
     pub pieces_total: u32,
+    /// Unique per tenant.
     pub idempotency_key: Option<String>,
     /// Refuse the study when the pieces queued or running would exceed this.
     pub max_active_pieces: u64,
+    /// The tenant the study belongs to.
+    pub tenant: String,
+    /// The tenant's quotas; `None` (the open mode) checks only the global queue bound.
+    pub quota: Option<TenantQuota>,
+}
+
+/// The limits on one tenant's submissions, resolved from its key and the server defaults.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TenantQuota {
+    /// Pieces of the tenant's live studies (queued or running) allowed at once.
+    pub max_queued_pieces: u64,
+    /// Token bucket: `burst` submissions at once, refilled at `per_minute`.
+    pub per_minute: u32,
+    pub burst: u32,
 }
 
 #[derive(Clone, Debug)]
@@ -128,12 +152,23 @@ pub enum SubmitOutcome {
     QueueFull {
         active_pieces: u64,
     },
+    /// The tenant's own bound on queued pieces.
+    TenantQueueFull {
+        active_pieces: u64,
+        limit: u64,
+    },
+    /// The tenant's token bucket is empty; a token is back after `retry_after_ms`.
+    RateLimited {
+        retry_after_ms: u64,
+        per_minute: u32,
+    },
 }
 
 /// A study as stored, with its progress.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyRecord {
     pub id: Uuid,
+    pub tenant: String,
     pub status: StudyStatus,
     /// The normalized request; `None` in listings, which leave it out.
     pub request_json: Option<String>,
@@ -150,6 +185,8 @@ pub struct StudyRecord {
 /// A page of studies, newest first, strictly older than `before`.
 #[derive(Clone, Debug, Default)]
 pub struct ListQuery {
+    /// Only this tenant's studies; `None`: every tenant's (an admin).
+    pub tenant: Option<String>,
     pub status: Option<StudyStatus>,
     pub before: Option<Uuid>,
     pub limit: u32,
@@ -227,7 +264,7 @@ pub async fn open(location: &Location) -> StoreResult<Arc<dyn Store>> {
 }
 
 /// The operations of the service on its database; every query lives in an implementation.
-pub trait Store: Send + Sync + 'static {
+pub trait Store: KeyStore + Send + Sync + 'static {
     /// Enqueue a study and its pieces atomically, or explain why not.
     fn submit(&self, new: NewStudy) -> StoreFuture<'_, SubmitOutcome>;
     fn study(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>>;
@@ -239,7 +276,8 @@ pub trait Store: Send + Sync + 'static {
     /// refused.
     fn cancel(&self, id: Uuid) -> StoreFuture<'_, CancelOutcome>;
 
-    /// Claim the next piece (least recently served study first) for `lease`.
+    /// Claim the next piece for `lease`: of the tenant served least recently, its study
+    /// served least recently (so tenants, then their studies, take turns).
     fn claim<'a>(&'a self, owner: &'a str, lease: Duration) -> StoreFuture<'a, Option<Claim>>;
     /// Extend a lease; `false` when the claim was lost.
     fn heartbeat(&self, key: ClaimKey, lease: Duration) -> StoreFuture<'_, bool>;

@@ -7,14 +7,15 @@ use sha2::{Digest, Sha256};
 use uuid::Uuid;
 
 use super::{
-    ClaimKey, Failure, FailureKind, NewStudy, StoreError, StoreResult, StudyRecord, StudyStatus,
-    SubmitOutcome,
+    AuditEntry, AuditRecord, ClaimKey, Failure, FailureKind, KeyCredential, KeyQuotas, KeyRecord,
+    NewStudy, Scope, StoreError, StoreResult, StudyRecord, StudyStatus, SubmitOutcome,
 };
 
 /// A study with its running-piece count. Timestamps are RFC 3339 text on both backends.
 #[derive(sqlx::FromRow)]
 pub(super) struct StudyRow {
     pub id: String,
+    pub tenant: String,
     pub status: String,
     pub request: Option<String>,
     pub pieces_total: i64,
@@ -45,6 +46,7 @@ impl StudyRow {
             .map_err(|e| StoreError::Corrupt(format!("error of study {}: {e}", self.id)))?;
         Ok(StudyRecord {
             id: parse_id(&self.id)?,
+            tenant: self.tenant,
             status: parse_status(&self.status)?,
             request_json: self.request,
             pieces_total: to_u32(self.pieces_total)?,
@@ -149,4 +151,81 @@ pub(super) fn over_bound((queued, running): (u64, u64), new: &NewStudy) -> Optio
     let active_pieces = queued + running;
     (active_pieces + u64::from(new.pieces_total) > new.max_active_pieces)
         .then_some(SubmitOutcome::QueueFull { active_pieces })
+}
+
+/// An API key as both backends read it (timestamps as RFC 3339 text).
+#[derive(sqlx::FromRow)]
+pub(super) struct KeyRow {
+    pub id: String,
+    pub name: String,
+    pub tenant: String,
+    pub token_hash: String,
+    pub scopes: String,
+    pub max_queued_pieces: Option<i64>,
+    pub submissions_per_minute: Option<i64>,
+    pub submission_burst: Option<i64>,
+    pub created_at: String,
+    pub last_used_at: Option<String>,
+    pub revoked_at: Option<String>,
+}
+
+/// An audit log entry as both backends read it.
+#[derive(sqlx::FromRow)]
+pub(super) struct AuditRow {
+    pub seq: i64,
+    pub at: String,
+    pub key_id: Option<String>,
+    pub key_name: Option<String>,
+    pub tenant: Option<String>,
+    pub action: String,
+    pub target: Option<String>,
+    pub client: String,
+    pub detail: Option<String>,
+}
+
+impl KeyRow {
+    pub fn into_credential(self) -> StoreResult<KeyCredential> {
+        let scopes = Scope::parse_list(&self.scopes)
+            .map_err(|e| StoreError::Corrupt(format!("scopes of key {}: {e}", self.name)))?;
+        let count = |v: Option<i64>| v.map(|n| u32::try_from(n).unwrap_or(u32::MAX));
+        Ok(KeyCredential {
+            token_hash: self.token_hash,
+            record: KeyRecord {
+                id: self.id,
+                name: self.name,
+                tenant: self.tenant,
+                scopes,
+                quotas: KeyQuotas {
+                    max_queued_pieces: self.max_queued_pieces.map(|n| n.max(0) as u64),
+                    submissions_per_minute: count(self.submissions_per_minute),
+                    submission_burst: count(self.submission_burst),
+                },
+                created_at: self.created_at,
+                last_used_at: self.last_used_at,
+                revoked_at: self.revoked_at,
+            },
+        })
+    }
+}
+
+impl AuditRow {
+    pub fn into_record(self) -> AuditRecord {
+        AuditRecord {
+            seq: self.seq,
+            at: self.at,
+            entry: AuditEntry {
+                key_id: self.key_id,
+                key_name: self.key_name,
+                tenant: self.tenant,
+                action: self.action,
+                target: self.target,
+                client: self.client,
+                detail: self.detail,
+            },
+        }
+    }
+}
+
+pub(super) fn clamp_i64(n: u64) -> i64 {
+    i64::try_from(n).unwrap_or(i64::MAX)
 }

@@ -45,7 +45,7 @@ macro_rules! now_sql {
 macro_rules! select_study {
     ($request:literal, $rest:literal) => {
         concat!(
-            "SELECT s.id, s.status, ",
+            "SELECT s.id, s.tenant, s.status, ",
             $request,
             " AS request, s.pieces_total, s.pieces_done, \
              (SELECT COUNT(*) FROM pieces p WHERE p.study_id = s.id AND p.status = 'running') \
@@ -55,6 +55,10 @@ macro_rules! select_study {
         )
     };
 }
+
+// After the macros, which they use.
+mod keys;
+mod quota;
 
 const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
 const READERS: u32 = 4;
@@ -124,21 +128,34 @@ impl SqliteStore {
         let hash = sha256_hex(&new.request_json);
         let mut tx = self.writer.begin_with("BEGIN IMMEDIATE").await?;
         if let Some(key) = &new.idempotency_key {
-            let found: Option<(String, String)> =
-                sqlx::query_as("SELECT id, request_hash FROM studies WHERE idempotency_key = ?")
-                    .bind(key)
-                    .fetch_optional(&mut *tx)
-                    .await?;
+            let found: Option<(String, String)> = sqlx::query_as(
+                "SELECT id, request_hash FROM studies \
+                 WHERE tenant = ? AND tenant_idempotency_key = ?",
+            )
+            .bind(&new.tenant)
+            .bind(key)
+            .fetch_optional(&mut *tx)
+            .await?;
             if let Some((id, stored_hash)) = found {
                 let id = parse_id(&id)?;
                 return replay(id, &stored_hash, &hash, fetch_study(&mut tx, id).await?);
             }
         }
+        let bucket = match &new.quota {
+            Some(quota) => match quota::check(&mut tx, &new, quota).await? {
+                Ok(bucket) => Some(bucket),
+                Err(refused) => return Ok(refused),
+            },
+            None => None,
+        };
         if let Some(full) = over_bound(active_pieces(&mut tx).await?, &new) {
             return Ok(full);
         }
         let id = Uuid::now_v7();
         insert_study(&mut tx, id, &new, &hash).await?;
+        if let Some(bucket) = bucket {
+            quota::save_bucket(&mut tx, &new.tenant, bucket).await?;
+        }
         let record = fetch_study(&mut tx, id).await?;
         tx.commit().await?;
         record
@@ -155,11 +172,12 @@ impl SqliteStore {
         let rows: Vec<StudyRow> = sqlx::query_as(select_study!(
             "NULL",
             "WHERE (?1 IS NULL OR s.status = ?1) AND (?2 IS NULL OR s.id < ?2) \
-             ORDER BY s.id DESC LIMIT ?3"
+             AND (?4 IS NULL OR s.tenant = ?4) ORDER BY s.id DESC LIMIT ?3"
         ))
         .bind(q.status.map(StudyStatus::as_str))
         .bind(q.before.map(|id| id.to_string()))
         .bind(i64::from(q.limit))
+        .bind(q.tenant)
         .fetch_all(&self.reader)
         .await?;
         rows.into_iter().map(StudyRow::into_record).collect()
@@ -441,12 +459,13 @@ async fn insert_study(
     hash: &str,
 ) -> StoreResult<()> {
     sqlx::query(concat!(
-        "INSERT INTO studies (id, status, request, request_hash, idempotency_key, pieces_total, \
-         created_at) VALUES (?, 'queued', ?, ?, ?, ?, ",
+        "INSERT INTO studies (id, tenant, status, request, request_hash, \
+         tenant_idempotency_key, pieces_total, created_at) VALUES (?, ?, 'queued', ?, ?, ?, ?, ",
         now_sql!(),
         ")"
     ))
     .bind(id.to_string())
+    .bind(&new.tenant)
     .bind(&new.request_json)
     .bind(hash)
     .bind(&new.idempotency_key)
@@ -484,15 +503,18 @@ async fn active_pieces(conn: &mut SqliteConnection) -> StoreResult<(u64, u64)> {
     Ok((queued as u64, running as u64))
 }
 
-/// The next piece to run: a queued piece, or one whose worker's lease ran out, of the live
-/// study that was served least recently (so studies share the workers in turn).
+/// The next piece to run: a queued piece, or one whose worker's lease ran out, of the
+/// tenant served least recently, and of its live studies the one served least recently (so
+/// tenants share the workers in turn, whatever the size of their studies, and so do the
+/// studies of one tenant).
 async fn next_candidate(conn: &mut SqliteConnection) -> StoreResult<Option<CandidateRow>> {
     let row = sqlx::query_as(
         "SELECT p.study_id, p.idx, p.attempt, s.request \
          FROM pieces p JOIN studies s ON s.id = p.study_id \
+         LEFT JOIN tenant_turns t ON t.tenant = s.tenant \
          WHERE s.status IN ('queued', 'running') \
            AND (p.status = 'queued' OR (p.status = 'running' AND p.lease_expires < ?)) \
-         ORDER BY s.last_served, s.id, p.idx LIMIT 1",
+         ORDER BY COALESCE(t.last_served, 0), s.last_served, s.id, p.idx LIMIT 1",
     )
     .bind(now_ms())
     .fetch_optional(&mut *conn)
@@ -523,6 +545,15 @@ async fn take_lease(
         now_sql!(),
         "), last_served = (SELECT MAX(last_served) + 1 FROM studies) WHERE id = ?"
     ))
+    .bind(key.study_id.to_string())
+    .execute(&mut *conn)
+    .await?;
+    // Turns are numbered from the studies' counter, which only grows.
+    sqlx::query(
+        "INSERT INTO tenant_turns (tenant, last_served) \
+         SELECT tenant, last_served FROM studies WHERE id = ?1 \
+         ON CONFLICT (tenant) DO UPDATE SET last_served = excluded.last_served",
+    )
     .bind(key.study_id.to_string())
     .execute(&mut *conn)
     .await?;

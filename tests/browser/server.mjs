@@ -1,16 +1,31 @@
 // Starts the real `metrodyn serve` binary on a free port with a fresh database, as a user
 // would run it, so the browser test covers the embedded assets and the real API.
-import { spawn } from 'node:child_process';
+import { execFileSync, spawn } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 
 const STARTUP_MS = 30_000;
 
-export async function startServer({ root, databaseDir }) {
+function binaryOf(root) {
   const binary = process.env.METRODYN_BIN ?? join(root, 'target/debug/metrodyn');
   if (!existsSync(binary)) {
     throw new Error(`${binary} does not exist: run \`cargo build\` first (or set METRODYN_BIN)`);
   }
+  return binary;
+}
+
+// `metrodyn keys create` on the test's database, as an operator runs it: the token is the
+// last line of its standard output.
+export function createKey({ root, databaseDir, name, scopes }) {
+  const out = execFileSync(binaryOf(root), [
+    'keys', 'create', '--database', join(databaseDir, 'metrodyn.db'), '--name', name,
+    '--scopes', scopes,
+  ], { encoding: 'utf8' });
+  return out.trim().split('\n').at(-1);
+}
+
+export async function startServer({ root, databaseDir }) {
+  const binary = binaryOf(root);
   const child = spawn(
     binary,
     ['serve', '--database', join(databaseDir, 'metrodyn.db'), '--bind', '127.0.0.1:0',

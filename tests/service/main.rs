@@ -16,10 +16,15 @@
 //! - `load`: many simultaneous clients, the bounded queue.
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
 //! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics.
+//! - `auth`: API keys, bearer authentication, scopes, `/v1/keys`, the start-up modes.
+//! - `tenants`: isolation between tenants, per-tenant idempotency, quotas, fairness.
+//! - `audit`: the audit log of submits, cancels and key changes.
 //!
 //! Shared helpers (`spawn_app`, polling with deadlines, direct simulator runs, a gate that
 //! holds pieces in place) live in `support`. Every wait is bounded.
 
+mod audit;
+mod auth;
 mod backends;
 mod cluster;
 mod designs;
@@ -34,3 +39,4 @@ mod results;
 mod store;
 mod studies;
 mod support;
+mod tenants;

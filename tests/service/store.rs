@@ -26,6 +26,8 @@ fn new_study(pieces: u32) -> NewStudy {
         pieces_total: pieces,
         idempotency_key: None,
         max_active_pieces: 100,
+        tenant: metrodyn::store::DEFAULT_TENANT.into(),
+        quota: None,
     }
 }
 
@@ -216,4 +218,100 @@ async fn simultaneous_claims_hand_out_every_piece_once() {
     let distinct: HashSet<_> = all.iter().map(|(s, i, _)| (*s, *i)).collect();
     assert_eq!((all.len(), distinct.len()), (40, 40), "{all:?}");
     assert!(all.iter().all(|(_, _, attempt)| *attempt == 1));
+}
+
+fn new_key(name: &str) -> metrodyn::store::NewKey {
+    metrodyn::store::NewKey {
+        id: format!("{:0>16}", name.len()),
+        name: name.into(),
+        tenant: "team".into(),
+        token_hash: "ab".repeat(32),
+        scopes: vec![metrodyn::store::Scope::Read],
+        quotas: Default::default(),
+    }
+}
+
+#[tokio::test]
+async fn keys_are_stored_by_hash_unique_by_name_and_revoked_not_deleted() {
+    use metrodyn::store::{CreateKeyOutcome, RevokeOutcome};
+    let (_db, store) = open().await;
+    assert!(!store.has_keys().await.unwrap());
+    let CreateKeyOutcome::Created(key) = store.create_key(new_key("ci")).await.unwrap() else {
+        panic!("not created")
+    };
+    assert!(matches!(
+        store.create_key(new_key("ci")).await.unwrap(),
+        CreateKeyOutcome::NameTaken
+    ));
+    let found = store.key_credential(&key.id).await.unwrap().expect("by id");
+    assert_eq!(found.token_hash, "ab".repeat(32));
+    assert_eq!(found.record, key);
+    assert!(matches!(
+        store.revoke_key("ci").await.unwrap(),
+        RevokeOutcome::Revoked(_)
+    ));
+    assert!(matches!(
+        store.revoke_key("ci").await.unwrap(),
+        RevokeOutcome::AlreadyRevoked(_)
+    ));
+    assert!(matches!(
+        store.revoke_key("x").await.unwrap(),
+        RevokeOutcome::NotFound
+    ));
+    store.touch_key(&key.id).await.unwrap();
+    let listed = store.keys().await.unwrap();
+    assert!(listed[0].revoked_at.is_some() && listed[0].last_used_at.is_some());
+    assert!(
+        store.has_keys().await.unwrap(),
+        "a revoked key still counts"
+    );
+}
+
+#[tokio::test]
+async fn a_tenant_quota_refuses_without_storing_and_the_bucket_refills() {
+    use metrodyn::store::TenantQuota;
+    let (_db, store) = open().await;
+    let quota = TenantQuota {
+        max_queued_pieces: 3,
+        per_minute: 60_000,
+        burst: 1,
+    };
+    let with_quota = |pieces| NewStudy {
+        tenant: "team".into(),
+        quota: Some(quota),
+        ..new_study(pieces)
+    };
+    assert!(matches!(
+        store.submit(with_quota(2)).await.unwrap(),
+        SubmitOutcome::Created(_)
+    ));
+    // The bucket of one refills in a millisecond; the first answer may still be empty.
+    let refused = store.submit(with_quota(2)).await.unwrap();
+    assert!(
+        matches!(
+            refused,
+            SubmitOutcome::TenantQueueFull {
+                active_pieces: 2,
+                limit: 3
+            } | SubmitOutcome::RateLimited { .. }
+        ),
+        "{refused:?}"
+    );
+    tokio::time::sleep(Duration::from_millis(5)).await;
+    assert!(matches!(
+        store.submit(with_quota(2)).await.unwrap(),
+        SubmitOutcome::TenantQueueFull {
+            active_pieces: 2,
+            limit: 3
+        }
+    ));
+    assert!(matches!(
+        store.submit(with_quota(1)).await.unwrap(),
+        SubmitOutcome::Created(_)
+    ));
+    // Another tenant, and the open mode, are not bound by this tenant's quota.
+    assert!(matches!(
+        store.submit(new_study(2)).await.unwrap(),
+        SubmitOutcome::Created(_)
+    ));
 }

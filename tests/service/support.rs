@@ -7,13 +7,14 @@
 //! whole suite again that way when the server is set.
 
 use std::net::SocketAddr;
+use std::process::Command;
 use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use metrodyn::server::{ServerConfig, run};
 use metrodyn::sim::{self, PieceResult, SimError, Study};
-use metrodyn::store::Location;
+use metrodyn::store::{Location, TenantQuota};
 use metrodyn::worker::{Runner, WorkerConfig, sim_runner};
 use reqwest::StatusCode;
 use reqwest::header::HeaderMap;
@@ -33,6 +34,8 @@ pub struct AppOptions {
     pub runner: Runner,
     pub max_queue: u64,
     pub cors_origins: Vec<String>,
+    /// Per-tenant quotas of keys that set none.
+    pub tenant_quota: Option<TenantQuota>,
 }
 
 impl Default for AppOptions {
@@ -42,6 +45,7 @@ impl Default for AppOptions {
             runner: sim_runner(),
             max_queue: 2000,
             cors_origins: Vec::new(),
+            tenant_quota: None,
         }
     }
 }
@@ -53,7 +57,7 @@ pub struct TestApp {
     pub client: reqwest::Client,
     stop: Option<oneshot::Sender<()>>,
     thread: Option<JoinHandle<()>>,
-    _database: TestDatabase,
+    test_db: TestDatabase,
 }
 
 pub fn spawn_app() -> TestApp {
@@ -70,7 +74,12 @@ pub fn spawn_app_with(options: AppOptions) -> TestApp {
             idle_poll: Duration::from_millis(200),
             ..WorkerConfig::default()
         },
+        insecure_open: false,
+        metrics_bind: None,
     };
+    if let Some(quota) = options.tenant_quota {
+        config.api.tenant_quota = quota;
+    }
     config.api.max_active_pieces = options.max_queue;
     config.api.cors_origins = options.cors_origins;
     config.api.workers = options.workers;
@@ -93,12 +102,32 @@ pub fn spawn_app_with(options: AppOptions) -> TestApp {
     let addr = addr_rx
         .recv_timeout(Duration::from_secs(30))
         .expect("server address");
+    wait_ready(addr);
     TestApp {
         addr,
         client: client(),
         stop: Some(stop),
         thread: Some(thread),
-        _database: database,
+        test_db: database,
+    }
+}
+
+/// Wait until the database is open and migrated, so that a `metrodyn keys` run by the test
+/// never migrates beside the server.
+fn wait_ready(addr: SocketAddr) {
+    let start = Instant::now();
+    while std::net::TcpStream::connect(addr).is_ok_and(|stream| {
+        use std::io::{Read, Write};
+        let mut stream = stream;
+        let _ = stream.write_all(b"GET /readyz HTTP/1.0\r\n\r\n");
+        let mut head = [0u8; 12];
+        stream.read_exact(&mut head).is_err() || &head[9..12] != b"200"
+    }) {
+        assert!(
+            start.elapsed() < Duration::from_secs(30),
+            "the server never got ready"
+        );
+        std::thread::sleep(Duration::from_millis(10));
     }
 }
 
@@ -195,14 +224,65 @@ impl TestApp {
     /// The SQLite file of this app (tests that plant rows an earlier version could have
     /// written open it directly); `None` on PostgreSQL.
     pub fn database(&self) -> Option<std::path::PathBuf> {
-        match &self._database.kind {
-            DatabaseKind::Sqlite { .. } => Some(self._database.url.clone().into()),
+        match &self.test_db.kind {
+            DatabaseKind::Sqlite { .. } => Some(self.test_db.url.clone().into()),
             DatabaseKind::Postgres { .. } => None,
         }
     }
 
     pub fn url(&self, path: &str) -> String {
         format!("http://{}{path}", self.addr)
+    }
+
+    /// `metrodyn keys create` on this app's database, as an operator runs it; the token.
+    pub fn create_key(&self, name: &str, scopes: &str, extra: &[&str]) -> String {
+        let out = self.keys(&[&["create", "--name", name, "--scopes", scopes], extra].concat());
+        let token = out.lines().last().expect("a token line").to_string();
+        assert!(token.starts_with("mdk_"), "{out}");
+        token
+    }
+
+    /// `metrodyn keys ARGS --database <this app's>`; its standard output (asserting success).
+    pub fn keys(&self, args: &[&str]) -> String {
+        let out = Command::new(env!("CARGO_BIN_EXE_metrodyn"))
+            .arg("keys")
+            .args(args)
+            .arg("--database")
+            .arg(self.test_db.url())
+            .output()
+            .expect("metrodyn keys runs");
+        assert!(
+            out.status.success(),
+            "metrodyn keys {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).expect("UTF-8")
+    }
+
+    /// A request with `Authorization: Bearer <token>`.
+    pub async fn send_as(&self, token: &str, request: reqwest::RequestBuilder) -> Reply {
+        let request = request.header("authorization", format!("Bearer {token}"));
+        reply(request.send().await.expect("request")).await
+    }
+
+    pub async fn get_as(&self, token: &str, path: &str) -> Reply {
+        self.send_as(token, self.client.get(self.url(path))).await
+    }
+
+    pub async fn post_as(&self, token: &str, path: &str, body: &Value) -> Reply {
+        let request = self
+            .client
+            .post(self.url(path))
+            .header("content-type", "application/json")
+            .body(body.to_string());
+        self.send_as(token, request).await
+    }
+
+    /// Submit as `token` and return the id, asserting 202.
+    pub async fn submit_ok_as(&self, token: &str, study: &Value) -> String {
+        let reply = self.post_as(token, "/v1/studies", study).await;
+        assert_eq!(reply.status, StatusCode::ACCEPTED, "{}", reply.text);
+        reply.json()["id"].as_str().expect("id").to_string()
     }
 
     pub async fn get(&self, path: &str) -> Reply {

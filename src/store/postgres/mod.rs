@@ -12,8 +12,22 @@
 //! - Migrations (migrations/postgres/) run on start; sqlx's migrator holds an advisory lock
 //!   while it runs, so nodes starting together apply them once.
 
+/// A timestamp column as stored by the SQLite backend: RFC 3339, UTC, milliseconds.
+macro_rules! rfc3339 {
+    ($column:literal) => {
+        concat!(
+            "to_char(",
+            $column,
+            " AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')"
+        )
+    };
+}
+
+// After the macro, which they use.
+mod keys;
 mod notify;
 mod queue;
+mod quota;
 mod studies;
 
 use futures::future::BoxFuture;

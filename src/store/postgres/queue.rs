@@ -51,18 +51,20 @@ pub(super) async fn claim(
     Ok(None)
 }
 
-/// The next piece to run: a queued piece, or one whose worker's lease ran out, of the live
-/// study served least recently. `SKIP LOCKED` passes over the pieces that claims on other
+/// The next piece to run: a queued piece, or one whose worker's lease ran out, of the
+/// tenant served least recently, and of its live studies the one served least recently (so
+/// tenants share the workers in turn, whatever the size of their studies). `SKIP LOCKED` passes over the pieces that claims on other
 /// nodes are taking at this moment, so concurrent claims neither wait nor collide.
 async fn next_candidate(conn: &mut PgConnection) -> StoreResult<Option<CandidateRow>> {
     let row = sqlx::query_as(
         "SELECT p.study_id::text AS study_id, p.idx::int8 AS idx, p.attempt::int8 AS attempt, \
                 s.request \
          FROM pieces p JOIN studies s ON s.id = p.study_id \
+         LEFT JOIN tenant_turns t ON t.tenant = s.tenant \
          WHERE s.status IN ('queued', 'running') \
            AND (p.status = 'queued' \
                 OR (p.status = 'running' AND p.lease_expires < clock_timestamp())) \
-         ORDER BY s.last_served, s.id, p.idx LIMIT 1 \
+         ORDER BY COALESCE(t.last_served, 0), s.last_served, s.id, p.idx LIMIT 1 \
          FOR UPDATE OF p SKIP LOCKED",
     )
     .fetch_optional(&mut *conn)
@@ -94,6 +96,17 @@ async fn take_lease(
         "UPDATE studies SET status = CASE WHEN status = 'queued' THEN 'running' ELSE status END, \
          started_at = COALESCE(started_at, now()), last_served = nextval('served_order') \
          WHERE id = $1::uuid",
+    )
+    .bind(key.study_id.to_string())
+    .execute(&mut *conn)
+    .await?;
+    // The tenant's turn is its study's; GREATEST, since claims on other nodes of the same
+    // tenant commit in any order.
+    sqlx::query(
+        "INSERT INTO tenant_turns (tenant, last_served) \
+         SELECT tenant, last_served FROM studies WHERE id = $1::uuid \
+         ON CONFLICT (tenant) DO UPDATE \
+         SET last_served = GREATEST(tenant_turns.last_served, excluded.last_served)",
     )
     .bind(key.study_id.to_string())
     .execute(&mut *conn)

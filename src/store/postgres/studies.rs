@@ -3,30 +3,19 @@
 use sqlx::postgres::{PgConnection, PgPool};
 use uuid::Uuid;
 
-use super::WORK_CHANNEL;
+use super::{WORK_CHANNEL, quota};
 use crate::store::rows::{StudyRow, over_bound, parse_id, replay, sha256_hex, to_u64};
 use crate::store::{
     CancelOutcome, ListQuery, NewStudy, StoreError, StoreResult, StudyRecord, StudyStatus,
     SubmitOutcome,
 };
 
-/// A timestamp column as stored by the SQLite backend: RFC 3339, UTC, milliseconds.
-macro_rules! rfc3339 {
-    ($column:literal) => {
-        concat!(
-            "to_char(",
-            $column,
-            " AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')"
-        )
-    };
-}
-
 /// `SELECT` of a study with its running-piece count; `$request` is `s.request` or
 /// `NULL::text` (listings leave out the request, which can hold megabytes of measured track).
 macro_rules! select_study {
     ($request:literal, $rest:literal) => {
         concat!(
-            "SELECT s.id::text AS id, s.status, ",
+            "SELECT s.id::text AS id, s.tenant, s.status, ",
             $request,
             " AS request, s.pieces_total::int8 AS pieces_total, \
              s.pieces_done::int8 AS pieces_done, \
@@ -55,21 +44,34 @@ pub(super) async fn submit(pool: &PgPool, new: NewStudy) -> StoreResult<SubmitOu
         .execute(&mut *tx)
         .await?;
     if let Some(key) = &new.idempotency_key {
-        let found: Option<(String, String)> =
-            sqlx::query_as("SELECT id::text, request_hash FROM studies WHERE idempotency_key = $1")
-                .bind(key)
-                .fetch_optional(&mut *tx)
-                .await?;
+        let found: Option<(String, String)> = sqlx::query_as(
+            "SELECT id::text, request_hash FROM studies \
+             WHERE tenant = $1 AND idempotency_key = $2",
+        )
+        .bind(&new.tenant)
+        .bind(key)
+        .fetch_optional(&mut *tx)
+        .await?;
         if let Some((id, stored_hash)) = found {
             let id = parse_id(&id)?;
             return replay(id, &stored_hash, &hash, fetch_study(&mut tx, id).await?);
         }
     }
+    let bucket = match &new.quota {
+        Some(quota) => match quota::check(&mut tx, &new, quota).await? {
+            Ok(bucket) => Some(bucket),
+            Err(refused) => return Ok(refused),
+        },
+        None => None,
+    };
     if let Some(full) = over_bound(active_pieces(&mut tx).await?, &new) {
         return Ok(full);
     }
     let id = Uuid::now_v7();
     insert_study(&mut tx, id, &new, &hash).await?;
+    if let Some(bucket) = bucket {
+        quota::save_bucket(&mut tx, &new.tenant, bucket).await?;
+    }
     // Delivered when the transaction commits, to every listening node.
     sqlx::query("SELECT pg_notify($1, '')")
         .bind(WORK_CHANNEL)
@@ -89,10 +91,11 @@ async fn insert_study(
     hash: &str,
 ) -> StoreResult<()> {
     sqlx::query(
-        "INSERT INTO studies (id, status, request, request_hash, idempotency_key, pieces_total, \
-         created_at) VALUES ($1::uuid, 'queued', $2, $3, $4, $5, now())",
+        "INSERT INTO studies (id, tenant, status, request, request_hash, idempotency_key, \
+         pieces_total, created_at) VALUES ($1::uuid, $2, 'queued', $3, $4, $5, $6, now())",
     )
     .bind(id.to_string())
+    .bind(&new.tenant)
     .bind(&new.request_json)
     .bind(hash)
     .bind(&new.idempotency_key)
@@ -119,11 +122,12 @@ pub(super) async fn list(pool: &PgPool, q: ListQuery) -> StoreResult<Vec<StudyRe
     let rows: Vec<StudyRow> = sqlx::query_as(select_study!(
         "NULL::text",
         "WHERE ($1::text IS NULL OR s.status = $1) AND ($2::uuid IS NULL OR s.id < $2::uuid) \
-         ORDER BY s.id DESC LIMIT $3"
+         AND ($4::text IS NULL OR s.tenant = $4) ORDER BY s.id DESC LIMIT $3"
     ))
     .bind(q.status.map(StudyStatus::as_str))
     .bind(q.before.map(|id| id.to_string()))
     .bind(i64::from(q.limit))
+    .bind(q.tenant)
     .fetch_all(pool)
     .await?;
     rows.into_iter().map(StudyRow::into_record).collect()

@@ -1,0 +1,194 @@
+//! `metrodyn keys create|list|revoke`: key management on the database, for the operator
+//! (the first key of a service can only come from here).
+
+use std::process::ExitCode;
+
+use clap::{Args, Subcommand};
+
+use super::keys::{self, KeyRequest};
+use crate::store::{self, AuditEntry, KeyQuotas, KeyRecord, Location, RevokeOutcome, Scope, Store};
+
+#[derive(Debug, Args)]
+pub struct KeysArgs {
+    #[command(subcommand)]
+    pub command: KeysCommand,
+}
+
+#[derive(Debug, Args)]
+pub struct Database {
+    /// The service's database (the same as `serve --database`: a SQLite path or `sqlite:`
+    /// URL, or a `postgres://` URL).
+    #[arg(long, env = "METRODYN_DATABASE", default_value = "metrodyn.db",
+        value_parser = crate::server::parse_location)]
+    pub database: Location,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum KeysCommand {
+    /// Create a key and print its token, alone on the last line (it is shown only once).
+    Create {
+        #[command(flatten)]
+        db: Database,
+        /// Unique name of the key (letters, digits, `.`, `_`, `-`).
+        #[arg(long)]
+        name: String,
+        /// Comma-separated: submit, read, admin (admin implies the others, and sees every
+        /// tenant).
+        #[arg(long, value_parser = parse_scopes)]
+        scopes: ScopeList,
+        /// The team whose studies the key submits and sees (default: the name).
+        #[arg(long)]
+        tenant: Option<String>,
+        /// The tenant's bound on queued or running pieces with this key.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        max_queued_pieces: Option<u64>,
+        /// The tenant's submissions per minute with this key.
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        submissions_per_minute: Option<u32>,
+        /// The tenant's burst of submissions with this key.
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        submission_burst: Option<u32>,
+    },
+    /// List the keys (never their tokens).
+    List {
+        #[command(flatten)]
+        db: Database,
+    },
+    /// Revoke a key: it stops working at once.
+    Revoke {
+        #[command(flatten)]
+        db: Database,
+        #[arg(long)]
+        name: String,
+    },
+}
+
+/// Scopes arrive as one comma-separated value.
+#[derive(Clone, Debug)]
+pub struct ScopeList(Vec<Scope>);
+
+fn parse_scopes(text: &str) -> Result<ScopeList, String> {
+    Scope::parse_list(text).map(ScopeList)
+}
+
+pub fn main(args: KeysArgs) -> ExitCode {
+    let runtime = match tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+    {
+        Ok(runtime) => runtime,
+        Err(e) => return fail(&format!("cannot start the async runtime: {e}")),
+    };
+    match runtime.block_on(run(args.command)) {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(message) => fail(&message),
+    }
+}
+
+fn fail(message: &str) -> ExitCode {
+    eprintln!("metrodyn keys: {message}");
+    ExitCode::from(2)
+}
+
+async fn run(command: KeysCommand) -> Result<String, String> {
+    let location = match &command {
+        KeysCommand::Create { db, .. }
+        | KeysCommand::List { db }
+        | KeysCommand::Revoke { db, .. } => db.database.clone(),
+    };
+    let store = store::open(&location)
+        .await
+        .map_err(|e| format!("opening {location}: {e}"))?;
+    let out = execute(&*store, command).await;
+    store.close().await;
+    out
+}
+
+async fn execute(store: &dyn Store, command: KeysCommand) -> Result<String, String> {
+    match command {
+        KeysCommand::Create {
+            name,
+            scopes,
+            tenant,
+            max_queued_pieces,
+            submissions_per_minute,
+            submission_burst,
+            ..
+        } => {
+            let request = KeyRequest {
+                name,
+                tenant,
+                scopes: scopes.0,
+                quotas: KeyQuotas {
+                    max_queued_pieces,
+                    submissions_per_minute,
+                    submission_burst,
+                },
+            };
+            let (key, token) = keys::issue(store, request)
+                .await
+                .map_err(|e| e.to_string())?;
+            audit(store, "key.create", &key).await?;
+            Ok(format!(
+                "created key {} (tenant {}, scopes {}); the token below is shown only \
+                 this once:\n{}\n",
+                key.name,
+                key.tenant,
+                Scope::join(&key.scopes),
+                token.expose()
+            ))
+        }
+        KeysCommand::List { .. } => {
+            let keys = store.keys().await.map_err(|e| e.to_string())?;
+            Ok(table(&keys))
+        }
+        KeysCommand::Revoke { name, .. } => match store.revoke_key(&name).await {
+            Ok(RevokeOutcome::Revoked(key)) => {
+                audit(store, "key.revoke", &key).await?;
+                Ok(format!("revoked key {}\n", key.name))
+            }
+            Ok(RevokeOutcome::AlreadyRevoked(key)) => Ok(format!(
+                "key {} was already revoked at {}\n",
+                key.name,
+                key.revoked_at.unwrap_or_default()
+            )),
+            Ok(RevokeOutcome::NotFound) => Err(format!("no key named {name:?}")),
+            Err(e) => Err(e.to_string()),
+        },
+    }
+}
+
+async fn audit(store: &dyn Store, action: &str, key: &KeyRecord) -> Result<(), String> {
+    let entry = AuditEntry {
+        key_id: None,
+        key_name: None,
+        tenant: Some(key.tenant.clone()),
+        action: action.to_string(),
+        target: Some(key.name.clone()),
+        client: "cli".to_string(),
+        detail: Some(format!("scopes {}", Scope::join(&key.scopes))),
+    };
+    store.record_audit(entry).await.map_err(|e| e.to_string())
+}
+
+fn table(keys: &[KeyRecord]) -> String {
+    let mut out = format!(
+        "{:<24} {:<16} {:<18} {:<24} {:<24} {:<24}\n",
+        "name", "tenant", "scopes", "created", "last used", "revoked"
+    );
+    for k in keys {
+        out += &format!(
+            "{:<24} {:<16} {:<18} {:<24} {:<24} {:<24}\n",
+            k.name,
+            k.tenant,
+            Scope::join(&k.scopes),
+            k.created_at,
+            k.last_used_at.as_deref().unwrap_or("-"),
+            k.revoked_at.as_deref().unwrap_or("-"),
+        );
+    }
+    out
+}

@@ -1,0 +1,156 @@
+// The dashboard against a keyed service (issue 8): with no key it asks for one; with a key
+// it submits, follows the progress (the event stream read with fetch, carrying the key)
+// and opens the report (with a ticket); another team's study is not found.
+//
+// Run: `cargo build && node --test tests/browser/`. The tests run in order on one page.
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdtemp, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+import { createKey, startServer } from './server.mjs';
+
+const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const CHROMIUM_ARGS = [
+  '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+];
+const STUDY_MS = 120_000;
+
+let server;
+let context;
+let page;
+let scratch;
+let keyA;
+let otherStudy;
+const pageErrors = [];
+
+before(async () => {
+  scratch = await mkdtemp(join(tmpdir(), 'metrodyn-keyed-'));
+  keyA = createKey({ root: ROOT, databaseDir: scratch, name: 'team-a', scopes: 'submit,read' });
+  const keyB = createKey({ root: ROOT, databaseDir: scratch, name: 'team-b', scopes: 'submit,read' });
+  server = await startServer({ root: ROOT, databaseDir: scratch });
+  // Team B's study, submitted over HTTP as another team's client would.
+  const answer = await fetch(`${server.url}/v1/studies`, {
+    method: 'POST',
+    headers: { 'Content-Type': 'application/json', Authorization: `Bearer ${keyB}` },
+    body: JSON.stringify({ speeds_kmh: [60], samples: 4096, warmup_s: 1 }),
+  });
+  assert.equal(answer.status, 202);
+  otherStudy = (await answer.json()).id;
+
+  context = await chromium.launchPersistentContext(join(scratch, 'profile'), {
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport: { width: 1400, height: 1000 },
+  });
+  page = context.pages()[0] ?? (await context.newPage());
+  page.on('pageerror', (error) => pageErrors.push(`page error: ${error.message}`));
+  page.on('console', (message) => {
+    if (message.type() === 'error' && !expected(message)) {
+      pageErrors.push(`console error: ${message.text()} (${message.location().url})`);
+    }
+  });
+});
+
+after(async () => {
+  await context?.close();
+  await server?.stop();
+  if (scratch) await rm(scratch, { recursive: true, force: true });
+});
+
+// Chromium logs each 4xx answer to fetch() as a console error: the 401s before the key is
+// given and the 404 of the other team's study are the ones this test asks for.
+function expected(message) {
+  return /status of (401|404)\b/.test(message.text());
+}
+
+function assertNoPageErrors() {
+  assert.deepEqual(pageErrors, [], `the page reported errors:\n${pageErrors.join('\n')}`);
+}
+
+const row = () => page.locator('#study-rows tr').first();
+
+test('without a key the dashboard asks for one', async () => {
+  const response = await page.goto(server.url);
+  assert.equal(response.status(), 200);
+  await page.locator('#key-prompt').waitFor({ state: 'visible' });
+  assert.equal(await page.getByLabel('API key').getAttribute('type'), 'password');
+  assert.equal(await page.locator('#study-rows tr').count(), 0);
+  assert.equal(await page.locator('#list-error').isVisible(), false);
+  assertNoPageErrors();
+});
+
+test('a wrong key is refused and asked for again', async () => {
+  await page.getByLabel('API key').fill(`mdk_${'0'.repeat(16)}_${'0'.repeat(64)}`);
+  await page.getByRole('button', { name: 'Use this key' }).click();
+  await page.locator('#key-reason').filter({ hasText: 'not accepted' }).waitFor();
+  assert.equal(await page.evaluate(() => sessionStorage.length), 0);
+  assertNoPageErrors();
+});
+
+test('with a key a study is submitted, followed live and its report opened', { timeout: STUDY_MS }, async (t) => {
+  await page.getByLabel('API key').fill(keyA);
+  await page.getByRole('button', { name: 'Use this key' }).click();
+  await page.locator('#key-prompt').waitFor({ state: 'hidden' });
+  await page.locator('#preset option[value="metro-81-717"]').waitFor({ state: 'attached' });
+  // Only team A's studies are listed: none yet.
+  await page.locator('#no-studies').waitFor({ state: 'visible' });
+  // Kept for the tab: a reload does not ask again.
+  await page.reload();
+  await page.locator('#preset option[value="metro-81-717"]').waitFor({ state: 'attached' });
+  assert.equal(await page.locator('#key-prompt').isVisible(), false);
+
+  await page.evaluate(() => {
+    window.seenStatuses = [];
+    new MutationObserver((changes) => {
+      for (const change of changes) {
+        const status = change.target.dataset?.status;
+        if (status && window.seenStatuses.at(-1) !== status) window.seenStatuses.push(status);
+      }
+    }).observe(document.querySelector('#study-rows'), {
+      subtree: true, childList: true, attributes: true, attributeFilter: ['data-status'],
+    });
+  });
+  await page.getByLabel('Speeds, km/h').fill('40, 60, 80, 100');
+  await page.getByText('Record length').click();
+  await page.getByLabel('Samples per realization').fill('8192');
+  await page.getByLabel('Warm-up, s').fill('2');
+  await page.getByRole('button', { name: 'Submit study' }).click();
+  await page.locator('#submit-status').filter({ hasText: 'queued' }).waitFor();
+  await page.waitForFunction(
+    () => document.querySelector('#study-rows tr')?.dataset.status === 'succeeded',
+    null,
+    { timeout: STUDY_MS - 10_000 },
+  );
+  const statuses = await page.evaluate(() => window.seenStatuses);
+  t.diagnostic(`statuses shown: ${statuses.join(' → ')}`);
+  assert.ok(statuses.length >= 2, `the row went straight to its end: ${statuses}`);
+  assert.ok(Number(await row().getAttribute('data-updates')) >= 1, 'no event reached the row');
+  assert.match(await row().locator('.count').textContent(), /^8\/8 pieces/);
+
+  const [answer] = await Promise.all([
+    page.waitForResponse((r) => /\/v1\/studies\/[^/]+\/report$/.test(new URL(r.url()).pathname)),
+    row().getByRole('link', { name: 'Report' }).click(),
+  ]);
+  assert.equal(answer.status(), 200, `the report answered ${answer.status()}`);
+  assert.match(new URL(answer.url()).search, /^\?ticket=/);
+  await page.waitForLoadState('load');
+  assert.match(await page.title(), /^metrodyn report/);
+  await page.goBack();
+  assertNoPageErrors();
+});
+
+test("another team's study is not found", async () => {
+  await page.locator('#find-id').waitFor({ state: 'visible' });
+  await page.getByLabel('Study id').fill(otherStudy);
+  await page.getByRole('button', { name: 'Show' }).click();
+  const result = page.locator('#find-result');
+  await result.filter({ hasText: 'not found' }).waitFor();
+  assert.equal(await page.locator(`#study-rows tr[data-study-id="${otherStudy}"]`).count(), 0);
+  assertNoPageErrors();
+});
