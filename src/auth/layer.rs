@@ -64,7 +64,11 @@ impl Authenticator {
     }
 
     /// A ticket for the read routes of `study`, for `caller` (who may see it).
-    pub async fn issue_ticket(&self, caller: &Caller, study: Uuid) -> Result<(String, u64), ApiError> {
+    pub async fn issue_ticket(
+        &self,
+        caller: &Caller,
+        study: Uuid,
+    ) -> Result<(String, u64), ApiError> {
         let key_id = caller.key.as_ref().map_or("open", |k| k.id.as_str());
         Ok(self.tickets().await?.issue(key_id, study, unix_now()))
     }
@@ -80,7 +84,9 @@ impl Authenticator {
                     .shared_secret(SECRET_NAME, fresh.secret_hex())
                     .await?;
                 Tickets::from_hex(&stored).ok_or_else(|| {
-                    ApiError::Internal(format!("the stored {SECRET_NAME} secret is not 64 hex digits"))
+                    ApiError::Internal(format!(
+                        "the stored {SECRET_NAME} secret is not 64 hex digits"
+                    ))
                 })
             })
             .await

@@ -46,6 +46,15 @@ pub fn take(bucket: Option<Bucket>, quota: &TenantQuota, now_ms: i64) -> Take {
     Take::Empty { retry_after_ms }
 }
 
+/// The answer of the quotas to one submission.
+#[derive(Clone, Debug)]
+pub enum Admission {
+    /// Store this bucket with the study.
+    Admitted(Bucket),
+    /// The refusal naming the quota.
+    Refused(SubmitOutcome),
+}
+
 /// Whether the tenant of `new` may submit it now: the bucket to store if the study is
 /// stored, or the refusal naming the quota. Both backends load the same two facts (the
 /// stored bucket, the tenant's live pieces) in their dialect and decide here.
@@ -55,23 +64,23 @@ pub fn admit(
     new: &NewStudy,
     quota: &TenantQuota,
     now_ms: i64,
-) -> Result<Bucket, SubmitOutcome> {
+) -> Admission {
     let bucket = match take(stored, quota, now_ms) {
         Take::Taken(bucket) => bucket,
         Take::Empty { retry_after_ms } => {
-            return Err(SubmitOutcome::RateLimited {
+            return Admission::Refused(SubmitOutcome::RateLimited {
                 retry_after_ms,
                 per_minute: quota.per_minute,
             });
         }
     };
     if tenant_active_pieces + u64::from(new.pieces_total) > quota.max_queued_pieces {
-        return Err(SubmitOutcome::TenantQueueFull {
+        return Admission::Refused(SubmitOutcome::TenantQueueFull {
             active_pieces: tenant_active_pieces,
             limit: quota.max_queued_pieces,
         });
     }
-    Ok(bucket)
+    Admission::Admitted(bucket)
 }
 
 #[cfg(test)]

@@ -23,6 +23,7 @@ use sqlx::sqlite::{
 };
 use uuid::Uuid;
 
+use super::bucket::Admission;
 use super::rows::{
     CandidateRow, StudyRow, failure_json, gave_up, millis, over_bound, parse_id, parse_status,
     replay, sha256_hex, to_u64,
@@ -143,8 +144,8 @@ impl SqliteStore {
         }
         let bucket = match &new.quota {
             Some(quota) => match quota::check(&mut tx, &new, quota).await? {
-                Ok(bucket) => Some(bucket),
-                Err(refused) => return Ok(refused),
+                Admission::Admitted(bucket) => Some(bucket),
+                Admission::Refused(refused) => return Ok(refused),
             },
             None => None,
         };

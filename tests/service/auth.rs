@@ -346,7 +346,7 @@ async fn metrics_off_loopback_need_an_admin_key_or_their_own_address() {
     let admin = keys_create(database, "ops", "admin");
     let reader = keys_create(database, "reader", "read");
     let mut served = serve(
-        &database,
+        database,
         &["--bind", "0.0.0.0:0", "--metrics-bind", "127.0.0.1:0"],
     );
     let mut second = String::new();
@@ -456,5 +456,9 @@ fn keys(database: &str, args: &[&str]) {
         .args(["--database", database])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

@@ -5,16 +5,16 @@
 
 use sqlx::postgres::PgConnection;
 
-use crate::store::bucket::{self, Bucket};
+use crate::store::bucket::{self, Admission, Bucket};
 use crate::store::rows::to_u64;
-use crate::store::{NewStudy, StoreResult, SubmitOutcome, TenantQuota};
+use crate::store::{NewStudy, StoreResult, TenantQuota};
 
-/// The bucket to save if the study is stored, or the refusal.
+/// The bucket to save with the study, or the refusal.
 pub(super) async fn check(
     conn: &mut PgConnection,
     new: &NewStudy,
     quota: &TenantQuota,
-) -> StoreResult<Result<Bucket, SubmitOutcome>> {
+) -> StoreResult<Admission> {
     let (now_ms, tokens, refilled_ms, active): (i64, Option<f64>, Option<i64>, i64) =
         sqlx::query_as(
             "SELECT (extract(epoch FROM clock_timestamp()) * 1000)::int8, \

@@ -4,6 +4,7 @@ use sqlx::postgres::{PgConnection, PgPool};
 use uuid::Uuid;
 
 use super::{WORK_CHANNEL, quota};
+use crate::store::bucket::Admission;
 use crate::store::rows::{StudyRow, over_bound, parse_id, replay, sha256_hex, to_u64};
 use crate::store::{
     CancelOutcome, ListQuery, NewStudy, StoreError, StoreResult, StudyRecord, StudyStatus,
@@ -59,8 +60,8 @@ pub(super) async fn submit(pool: &PgPool, new: NewStudy) -> StoreResult<SubmitOu
     }
     let bucket = match &new.quota {
         Some(quota) => match quota::check(&mut tx, &new, quota).await? {
-            Ok(bucket) => Some(bucket),
-            Err(refused) => return Ok(refused),
+            Admission::Admitted(bucket) => Some(bucket),
+            Admission::Refused(refused) => return Ok(refused),
         },
         None => None,
     };

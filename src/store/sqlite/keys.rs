@@ -145,10 +145,11 @@ impl SqliteStore {
         .bind(fresh)
         .execute(&self.writer)
         .await?;
-        let (value,): (String,) = sqlx::query_as("SELECT value FROM service_secrets WHERE name = ?")
-            .bind(name)
-            .fetch_one(&self.writer)
-            .await?;
+        let (value,): (String,) =
+            sqlx::query_as("SELECT value FROM service_secrets WHERE name = ?")
+                .bind(name)
+                .fetch_one(&self.writer)
+                .await?;
         Ok(value)
     }
 }
@@ -204,4 +205,3 @@ async fn key_by(
         .await?;
     row.map(KeyRow::into_credential).transpose()
 }
-

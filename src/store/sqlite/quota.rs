@@ -5,15 +5,15 @@
 use sqlx::sqlite::SqliteConnection;
 
 use super::now_ms;
-use crate::store::bucket::{self, Bucket};
-use crate::store::{NewStudy, StoreResult, SubmitOutcome, TenantQuota};
+use crate::store::bucket::{self, Admission, Bucket};
+use crate::store::{NewStudy, StoreResult, TenantQuota};
 
-/// The bucket to save if the study is stored, or the refusal.
+/// The bucket to save with the study, or the refusal.
 pub(super) async fn check(
     conn: &mut SqliteConnection,
     new: &NewStudy,
     quota: &TenantQuota,
-) -> StoreResult<Result<Bucket, SubmitOutcome>> {
+) -> StoreResult<Admission> {
     let stored: Option<(f64, i64)> =
         sqlx::query_as("SELECT tokens, refilled_ms FROM tenant_buckets WHERE tenant = ?")
             .bind(&new.tenant)
