@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 use uuid::Uuid;
 
 mod location;
+mod migrations;
 pub mod postgres;
 mod rows;
 pub mod sqlite;

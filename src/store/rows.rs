@@ -12,7 +12,6 @@ use super::{
 };
 
 /// A study with its running-piece count. Timestamps are RFC 3339 text on both backends.
-#[derive(sqlx::FromRow)]
 pub(super) struct StudyRow {
     pub id: String,
     pub status: String,
@@ -28,13 +27,38 @@ pub(super) struct StudyRow {
 }
 
 /// A piece that a claim may take, with the request its worker will simulate.
-#[derive(sqlx::FromRow)]
 pub(super) struct CandidateRow {
     pub study_id: String,
     pub idx: i64,
     pub attempt: i64,
     pub request: String,
 }
+
+/// Reading a row by column name, on either backend: what `#[derive(sqlx::FromRow)]` would
+/// write, by hand because the derive needs sqlx's `macros` feature (see build.rs).
+macro_rules! from_row {
+    ($row_type:ident { $($field:ident),* $(,)? }) => {
+        impl<'r, R> sqlx::FromRow<'r, R> for $row_type
+        where
+            R: sqlx::Row,
+            &'r str: sqlx::ColumnIndex<R>,
+            String: sqlx::Decode<'r, R::Database> + sqlx::Type<R::Database>,
+            Option<String>: sqlx::Decode<'r, R::Database> + sqlx::Type<R::Database>,
+            i64: sqlx::Decode<'r, R::Database> + sqlx::Type<R::Database>,
+            bool: sqlx::Decode<'r, R::Database> + sqlx::Type<R::Database>,
+        {
+            fn from_row(row: &'r R) -> Result<Self, sqlx::Error> {
+                Ok($row_type { $($field: row.try_get(stringify!($field))?),* })
+            }
+        }
+    };
+}
+
+from_row!(StudyRow {
+    id, status, request, pieces_total, pieces_done, pieces_running, cancel_requested, error,
+    created_at, started_at, finished_at,
+});
+from_row!(CandidateRow { study_id, idx, attempt, request });
 
 impl StudyRow {
     pub fn into_record(self) -> StoreResult<StudyRecord> {

@@ -429,7 +429,7 @@ impl Store for SqliteStore {
 async fn migrate(writer: &SqlitePool) -> StoreResult<()> {
     let mut conn = writer.acquire().await?;
     let mut tx = conn.begin_with("BEGIN IMMEDIATE").await?;
-    sqlx::migrate!("./migrations/sqlite").run(&mut *tx).await?;
+    super::migrations::sqlite().run(&mut *tx).await?;
     tx.commit().await?;
     Ok(())
 }

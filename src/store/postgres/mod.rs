@@ -51,7 +51,7 @@ impl PostgresStore {
             .acquire_timeout(ACQUIRE_TIMEOUT)
             .connect(url)
             .await?;
-        sqlx::migrate!("./migrations/postgres").run(&pool).await?;
+        crate::store::migrations::postgres().run(&pool).await?;
         Ok(PostgresStore {
             pool,
             url: url.to_string(),
