@@ -214,11 +214,14 @@ fn run(path: &PathBuf, csv: bool, threads: Option<usize>) -> Result<String, Stri
     let total = study.pieces().len();
     let progress = |n: usize, spec: &PieceSpec, ok: bool| {
         let status = if ok { "" } else { " failed" };
-        eprintln!(
-            "[{n}/{total}] {} km/h {}{status}",
-            spec.speed_kmh,
-            spec.variant.name()
-        );
+        match spec.start {
+            Some(k) => eprintln!("[{n}/{total}] start {k}{status}"),
+            None => eprintln!(
+                "[{n}/{total}] {} km/h {}{status}",
+                spec.speed_kmh,
+                spec.variant.name()
+            ),
+        }
     };
     let plan = Plan::new(study);
     let pieces = run_all(&plan, threads.unwrap_or_else(default_threads), &progress)

@@ -333,3 +333,28 @@ fn assert_close(got: &serde_json::Value, want: &serde_json::Value, at: &str) {
         _ => assert_eq!(got, want, "{at}"),
     }
 }
+
+#[test]
+fn run_optimises_and_calibrates_a_design_study() {
+    let optimise = r#"{"speeds_kmh":[60],"optimize":{"parameters":[{"path":"variants.electromechanical.r_n","min":20,"max":400}],
+        "objective":{"maximize":"power_total"},"subject_to":["C1","C2"],"max_evaluations":16,"starts":2}}"#;
+    let out = metrodyn(&["run", "-"], Some(optimise));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(v["evaluations"].as_array().unwrap().len(), 16);
+    assert_eq!(v["optimum"]["feasible"], true);
+    let rn = v["optimum"]["parameters"]["variants.electromechanical.r_n"]
+        .as_f64()
+        .unwrap();
+    assert!((20.0..=400.0).contains(&rn), "{rn}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("[2/2] start"));
+
+    let calibrate = r#"{"calibrate":{"parameters":[{"path":"variants.electromechanical.r_n","min":20,"max":2000}],
+        "targets":[{"indicator":"power_total","speed_kmh":60,"value":46},{"indicator":"power_total","speed_kmh":100,"value":189}],
+        "max_evaluations":20,"starts":1}}"#;
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout(&metrodyn(&["run", "-"], Some(calibrate)))).unwrap();
+    let c = &v["calibration"];
+    assert!(c["fitted"]["variants.electromechanical.r_n"].is_number(), "{c}");
+    assert_eq!(c["residuals"].as_array().unwrap().len(), 2);
+    assert_eq!(c["residuals"][1]["target"], 189.0);
+}

@@ -166,4 +166,9 @@ pub struct PieceResult {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Option<Object>)]
     pub parameters: Option<serde_json::Map<String, serde_json::Value>>,
+    /// The search of one start of an optimisation or calibration; the piece's indicators are
+    /// then those of the start's best point at the highest design speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<super::design::job::DesignRun>)]
+    pub design: Option<Box<super::design::job::DesignRun>>,
 }

@@ -7,7 +7,8 @@
 
 use std::collections::BTreeMap;
 
-use super::error::SimError;
+use super::design::job::Design;
+use super::error::{InputError, SimError};
 use super::indicators::registry::{self, INDICATORS};
 use super::measures::{Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails};
 use super::model::{Model, OutputKind};
@@ -26,10 +27,13 @@ impl Plan {
     /// Compute piece `index` (docs/model.md §4–5).
     pub fn run_piece(&self, index: usize) -> Result<PieceResult, SimError> {
         let spec = self.piece(index)?;
+        if let (Some(start), Some(design)) = (spec.start, &self.study.design) {
+            return design_piece(self, design, index, start);
+        }
         if let Some(case) = spec.case {
-            // A sweep case is a plain study of its own vehicle. Its plan is compiled per
-            // piece for now: the variant models differ by case, the weights do not.
-            let plain = Plan::new(self.study.case_study(case));
+            // A sweep case is a plain study of its own vehicle: its models are its own, the
+            // track weights those of this plan (the same at every case).
+            let plain = self.case(case);
             let mut result = plain.run_piece(index % self.study.pieces_per_case())?;
             result.index = index;
             result.parameters = Some(self.study.cases[case].0.to_json());
@@ -58,8 +62,34 @@ impl Plan {
             indicators,
             details,
             parameters: None,
+            design: None,
         })
     }
+}
+
+/// A start of an optimisation or calibration: its search, reported with the indicators of
+/// its best point at the highest design speed.
+fn design_piece(
+    plan: &Plan,
+    design: &Design,
+    index: usize,
+    start: usize,
+) -> Result<PieceResult, SimError> {
+    let run = super::design::job::run_start(plan, design, start)?;
+    let top = run.pieces.last().cloned().ok_or_else(|| {
+        InputError::new(
+            "optimize",
+            format!(
+                "start {start} found no point that can be simulated: {}",
+                run.best.error.clone().unwrap_or_default()
+            ),
+        )
+    })?;
+    Ok(PieceResult {
+        index,
+        design: Some(Box::new(run)),
+        ..top
+    })
 }
 
 fn mean(x: &[f64]) -> f64 {

@@ -7,8 +7,13 @@
 //! piece of a study pays for that piece's variant and speed only, and the threads running the
 //! other pieces reuse what is there. Compiling is deterministic, so which thread compiles a
 //! part does not change a byte of the result.
+//!
+//! A sweep case or a point of an optimisation is another car on the same track: its plan
+//! ([`Plan::case`], [`Plan::child`]) compiles its own variant models but shares the speeds
+//! (track weights, grids, plot skeletons) and the weightings with the study's plan, since
+//! those depend on the track and the run settings alone.
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use super::error::{InputError, SimError};
 use super::grid::RunGrid;
@@ -26,6 +31,13 @@ pub struct Plan {
     pub study: Study,
     pieces: Vec<PieceSpec>,
     variants: Vec<(Variant, OnceLock<Result<VariantPlan, SimError>>)>,
+    shared: Arc<Shared>,
+    /// The plans of the sweep's cases, compiled on first use.
+    cases: Vec<OnceLock<Plan>>,
+}
+
+/// What does not depend on the vehicle, shared by a study's plan and its cases' plans.
+struct Shared {
     speeds: Vec<(f64, OnceLock<SpeedPlan>)>,
     weightings: OnceLock<Weightings>,
 }
@@ -65,6 +77,18 @@ pub struct TrackWeights {
 impl Plan {
     /// The plan of a validated study; nothing is computed until a piece asks for it.
     pub fn new(study: Study) -> Plan {
+        let mut speeds = study.speeds_kmh.clone();
+        if let Some(d) = &study.design {
+            speeds.extend(d.speeds_kmh.iter().filter(|s| !study.speeds_kmh.contains(s)));
+        }
+        let shared = Shared {
+            speeds: speeds.into_iter().map(|s| (s, OnceLock::new())).collect(),
+            weightings: OnceLock::new(),
+        };
+        Plan::sharing(study, Arc::new(shared))
+    }
+
+    fn sharing(study: Study, shared: Arc<Shared>) -> Plan {
         Plan {
             pieces: study.pieces(),
             variants: study
@@ -72,14 +96,27 @@ impl Plan {
                 .iter()
                 .map(|&v| (v, OnceLock::new()))
                 .collect(),
-            speeds: study
-                .speeds_kmh
-                .iter()
-                .map(|&s| (s, OnceLock::new()))
-                .collect(),
-            weightings: OnceLock::new(),
+            cases: study.cases.iter().map(|_| OnceLock::new()).collect(),
+            shared,
             study,
         }
+    }
+
+    /// The plan of another car on this study's track and run settings (a point of an
+    /// optimisation): its own models, this plan's speeds. Its speeds must be this plan's.
+    pub fn child(&self, study: Study) -> Plan {
+        debug_assert!(study.speeds_kmh.iter().all(|s| self.has_speed(*s)));
+        debug_assert_eq!(study.request.track, self.study.request.track);
+        Plan::sharing(study, self.shared.clone())
+    }
+
+    /// The plan of sweep case `case` (the plain study of its vehicle), compiled once.
+    pub fn case(&self, case: usize) -> &Plan {
+        self.cases[case].get_or_init(|| self.child(self.study.case_study(case)))
+    }
+
+    fn has_speed(&self, speed_kmh: f64) -> bool {
+        self.shared.speeds.iter().any(|(s, _)| *s == speed_kmh)
     }
 
     pub fn pieces(&self) -> &[PieceSpec] {
@@ -109,6 +146,7 @@ impl Plan {
     /// The compiled speed.
     pub fn speed(&self, speed_kmh: f64) -> &SpeedPlan {
         let (_, cell) = self
+            .shared
             .speeds
             .iter()
             .find(|(s, _)| *s == speed_kmh)
@@ -118,7 +156,7 @@ impl Plan {
 
     /// The weightings of the record's periodogram (time method).
     pub fn weightings(&self) -> &Weightings {
-        self.weightings.get_or_init(|| {
+        self.shared.weightings.get_or_init(|| {
             let r = &self.study.request;
             Weightings::new(r.samples, r.dt_s, self.study.band())
         })

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use super::design::job::{Calibration, Evaluation, Optimum};
 use super::indicators::registry::{self, governs_speed};
 use super::indicators::{AllowableSpeed, SpeedBound, allowable_speed};
 use super::measures::PieceResult;
@@ -39,6 +40,16 @@ pub struct StudyResult {
     /// and each case is another car.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub cases: Vec<CaseResult>,
+    /// An optimisation or calibration: the best point over the starts done so far (the best
+    /// feasible one, or the least infeasible one marked so) with its full indicator table.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimum: Option<Optimum>,
+    /// A calibration: fitted values, the residual of every target, parameters at a bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<Calibration>,
+    /// Every evaluation of an optimisation or calibration, start by start, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub evaluations: Vec<Evaluation>,
 }
 
 /// One case of a sweep.
@@ -90,7 +101,14 @@ pub fn assemble(study: &Study, pieces: &[PieceResult]) -> StudyResult {
     pieces.sort_by_key(|p| p.index);
     pieces.dedup_by_key(|p| p.index);
     let total = study.pieces().len();
-    let sweep = !study.cases.is_empty();
+    let sweep = !study.cases.is_empty() || study.design.is_some();
+    let (optimum, calibration, evaluations) = match &study.design {
+        Some(d) => {
+            let runs: Vec<_> = pieces.iter().filter_map(|p| p.design.as_deref()).collect();
+            super::design::job::assemble(d, &runs)
+        }
+        None => (None, None, Vec::new()),
+    };
     let whole: &[PieceResult] = if sweep { &[] } else { &pieces };
     StudyResult {
         partial: pieces.len() < total,
@@ -107,6 +125,9 @@ pub fn assemble(study: &Study, pieces: &[PieceResult]) -> StudyResult {
         power_curve: power_curve(whole),
         modal: modal_tables(study),
         cases: case_results(study, &pieces),
+        optimum,
+        calibration,
+        evaluations,
         pieces,
     }
 }

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
+use super::design::job::{CalibrateSpec, Design, OptimizeSpec};
 use super::design::sweep::{Case, SweepSpec};
 use super::error::{InputError, non_negative, positive};
 use super::grid::RunGrid;
@@ -100,6 +101,14 @@ pub struct StudyRequest {
     /// every speed and variant, as pieces of this one study.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSpec>,
+    /// Optimisation of vehicle parameters (method `spectral` unless given): the best feasible
+    /// point by Deb's rules, with every evaluation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimize: Option<OptimizeSpec>,
+    /// Calibration of vehicle parameters to measured or published figures (least squares on
+    /// relative deviations; method `spectral` unless given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibrate: Option<CalibrateSpec>,
 }
 
 /// Track input (docs/model.md §3), tagged by `kind`.
@@ -265,6 +274,9 @@ pub struct PieceSpec {
     /// The sweep case, when the study sweeps parameters.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub case: Option<usize>,
+    /// The start of an optimisation or calibration (its piece runs one search).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<usize>,
 }
 
 /// A validated study: every value usable, defaults filled in.
@@ -278,6 +290,8 @@ pub struct Study {
     pub variants: Vec<Variant>,
     /// The sweep's cases (empty without a sweep), each with its validated vehicle.
     pub cases: Vec<(Case, VehicleParams)>,
+    /// An optimisation or calibration.
+    pub design: Option<Design>,
 }
 
 /// Parse and validate a study document; errors name the field (`speeds_kmh[2]`).
@@ -286,6 +300,7 @@ pub fn parse_study(json: &[u8]) -> Result<Study, InputError> {
         .map_err(|e| InputError::new("", format!("malformed JSON: {e}")))?;
     objects_where_expected(&value, "")?;
     default_track_kind(&mut value);
+    default_design_method(&mut value);
     let request: StudyRequest = serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
         let field = if path == "." { String::new() } else { path };
@@ -294,10 +309,21 @@ pub fn parse_study(json: &[u8]) -> Result<Study, InputError> {
     Study::new(request)
 }
 
+/// An optimisation or calibration evaluates many points: the spectral method unless the
+/// document names one.
+fn default_design_method(value: &mut Value) {
+    if let Some(doc) = value.as_object_mut()
+        && (doc.contains_key("optimize") || doc.contains_key("calibrate"))
+    {
+        doc.entry("method")
+            .or_insert_with(|| Value::String("spectral".into()));
+    }
+}
+
 /// The lists of the document (paths without their `[k]` indices); everywhere else an array
 /// is refused, because serde would read it as a struct field by field
 /// (`[{"preset": …}, ["spring"], [60]]` as a whole study).
-const LISTS: [&str; 8] = [
+const LISTS: [&str; 13] = [
     "speeds_kmh",
     "variants",
     "band_hz",
@@ -306,6 +332,11 @@ const LISTS: [&str; 8] = [
     "track.right_m",
     "sweep.parameters",
     "sweep.parameters.values",
+    "optimize.parameters",
+    "optimize.speeds_kmh",
+    "optimize.subject_to",
+    "calibrate.parameters",
+    "calibrate.targets",
 ];
 
 /// `sweep.parameters[1].values` → `sweep.parameters.values`.
@@ -389,12 +420,14 @@ impl Study {
             Some(sweep) => sweep_cases(sweep, &vehicle)?,
             None => Vec::new(),
         };
+        let design = design_of(&request, &vehicle, &speeds_kmh)?;
         let study = Study {
             request,
             vehicle,
             speeds_kmh,
             variants,
             cases,
+            design,
         };
         study.check_pieces()?;
         study.check_work()?;
@@ -417,6 +450,18 @@ impl Study {
     /// The pieces, case-major then speed-major: piece `k` of a case is speed
     /// `k / n_variants`, variant `k % n_variants`; a sweep repeats that for every case.
     pub fn pieces(&self) -> Vec<PieceSpec> {
+        if let Some(d) = &self.design {
+            let top = *d.speeds_kmh.last().expect("design speeds are validated");
+            return (0..d.starts)
+                .map(|k| PieceSpec {
+                    index: k,
+                    speed_kmh: top,
+                    variant: d.variant,
+                    case: None,
+                    start: Some(k),
+                })
+                .collect();
+        }
         let cases: Vec<Option<usize>> = if self.cases.is_empty() {
             vec![None]
         } else {
@@ -431,6 +476,7 @@ impl Study {
                         speed_kmh,
                         variant,
                         case,
+                        start: None,
                     });
                 }
             }
@@ -455,6 +501,7 @@ impl Study {
             speeds_kmh: self.speeds_kmh.clone(),
             variants: self.variants.clone(),
             cases: Vec::new(),
+            design: None,
         }
     }
 
@@ -484,7 +531,11 @@ impl Study {
 
     /// Time steps the whole study asks for (the time method; the spectral one is far cheaper).
     pub fn total_steps(&self) -> u64 {
-        let pieces = (self.cases.len().max(1) * self.pieces_per_case()) as u64;
+        let pieces = match &self.design {
+            // Every evaluation runs the design speeds; each start runs its best point again.
+            Some(d) => ((d.max_evaluations + d.starts) * d.speeds_kmh.len()) as u64,
+            None => (self.cases.len().max(1) * self.pieces_per_case()) as u64,
+        };
         pieces * self.request.realizations as u64 * self.steps_per_run()
     }
 
@@ -557,12 +608,14 @@ impl Study {
                     Some(sweep) => sweep_cases(sweep, &s.vehicle)?,
                     None => Vec::new(),
                 };
+                let design = design_of(&s.request, &s.vehicle, &s.speeds_kmh)?;
                 Ok(Study {
                     request: s.request,
                     vehicle: s.vehicle,
                     speeds_kmh: s.speeds_kmh,
                     variants: s.variants,
                     cases,
+                    design,
                 })
             }
             Some(other) => Err(InputError::new(
@@ -661,6 +714,40 @@ fn sweep_cases(
             Ok((case, v))
         })
         .collect()
+}
+
+fn design_of(
+    request: &StudyRequest,
+    vehicle: &VehicleParams,
+    speeds: &[f64],
+) -> Result<Option<Design>, InputError> {
+    use super::design::job::{calibrate_design, optimize_design};
+    let given = [
+        request.sweep.is_some(),
+        request.optimize.is_some(),
+        request.calibrate.is_some(),
+    ];
+    if given.iter().filter(|g| **g).count() > 1 {
+        return Err(InputError::new(
+            if request.calibrate.is_some() {
+                "calibrate"
+            } else {
+                "optimize"
+            },
+            "a study is at most one of a sweep, an optimisation and a calibration",
+        ));
+    }
+    if let Some(o) = &request.optimize {
+        return optimize_design(o, vehicle, speeds)
+            .map(Some)
+            .map_err(|e| e.within("optimize"));
+    }
+    if let Some(c) = &request.calibrate {
+        return calibrate_design(c, vehicle)
+            .map(Some)
+            .map_err(|e| e.within("calibrate"));
+    }
+    Ok(None)
 }
 
 fn resolve_vehicle(v: &Value) -> Result<VehicleParams, InputError> {

@@ -79,3 +79,59 @@ async fn bad_sweeps_are_refused_naming_the_field() {
     }
     assert!(app.all_ids().await.is_empty(), "nothing is stored");
 }
+
+#[tokio::test]
+async fn an_optimisation_runs_its_starts_as_pieces_and_reports_the_optimum() {
+    let app = spawn_app();
+    let study = json!({"speeds_kmh": [60],
+        "optimize": {"parameters": [{"path": "variants.electromechanical.r_n", "min": 20, "max": 400}],
+            "objective": {"maximize": "power_total"}, "subject_to": ["C1", "C2"], "max_evaluations": 24, "starts": 3}});
+    let id = app.submit_ok(&study).await;
+    let done = app.wait_succeeded(&id).await;
+    assert_eq!(done["progress"]["pieces_total"], 3);
+    let got = app.get(&format!("/v1/studies/{id}/results")).await.json();
+    assert_eq!(got, direct_result(&study));
+    assert_eq!(got["evaluations"].as_array().unwrap().len(), 24);
+    let optimum = &got["optimum"];
+    assert_eq!(optimum["feasible"], true);
+    let best = optimum["objective"].as_f64().unwrap();
+    let traced = got["evaluations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["feasible"] == true)
+        .map(|e| e["objective"].as_f64().unwrap())
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(best, traced);
+    assert_eq!(
+        optimum["pieces"][0]["indicators"]["power_total"]["value"],
+        best
+    );
+}
+
+#[tokio::test]
+async fn a_calibration_reports_fitted_values_residuals_and_bounds() {
+    let app = spawn_app();
+    let study = json!({"speeds_kmh": [60, 100],
+        "calibrate": {"parameters": [{"path": "variants.electromechanical.r_n", "min": 20, "max": 2000}],
+            "targets": [{"indicator": "power_total", "speed_kmh": 60, "value": 46},
+                        {"indicator": "power_total", "speed_kmh": 100, "value": 189}],
+            "max_evaluations": 30, "starts": 2}});
+    let id = app.submit_ok(&study).await;
+    app.wait_succeeded(&id).await;
+    let got = app.get(&format!("/v1/studies/{id}/results")).await.json();
+    let c = &got["calibration"];
+    assert!(
+        c["fitted"]["variants.electromechanical.r_n"].is_number(),
+        "{c}"
+    );
+    assert_eq!(c["residuals"].as_array().unwrap().len(), 2);
+    assert!(c["at_bound"].is_array());
+    let bad = app
+        .submit(
+            &json!({"calibrate": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}],
+            "targets": [{"indicator": "power", "speed_kmh": 60, "value": 46}]}}),
+        )
+        .await;
+    bad.assert_problem(422, Some("calibrate.targets[0].indicator"));
+}

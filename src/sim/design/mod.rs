@@ -3,10 +3,12 @@
 //! - [`sweep`]: the sweep specification → the Cartesian product of override cases.
 //! - [`optimize`]: a bounded derivative-free minimiser with constraints (1–4 parameters).
 //! - [`least_squares`]: bounded Levenberg–Marquardt for calibration on relative deviations.
+//! - [`job`]: optimisation and calibration as studies whose pieces are independent starts.
 //!
 //! All of it is pure: the simulator is passed in as a closure, so the numerics are tested on
 //! functions with known optima and the studies reuse them unchanged.
 
+pub mod job;
 pub mod least_squares;
 pub mod optimize;
 pub mod sweep;

@@ -1,0 +1,964 @@
+//! Optimisation and calibration as studies (issue 10 §2–3).
+//!
+//! How a sequential search becomes pieces of a job. An optimiser needs each evaluation's result
+//! before it picks the next point, so its evaluations cannot be spread over workers one by one
+//! without a coordinator. Instead a design study is split into `starts` independent searches
+//! (multistart): with one parameter, start k searches the k-th of `starts` equal sub-intervals
+//! (scan, then golden section); with more, start k runs Nelder–Mead (or Levenberg–Marquardt)
+//! from the k-th point of a Halton sequence, the first from the centre of the box. Each start is
+//! one piece with its share of `max_evaluations`, so the queue, leases, progress (pieces done of
+//! `starts`), cancellation (between starts) and the work limits hold unchanged, the starts run
+//! in parallel on several workers, and the result, the best of all starts by Deb's rules, is
+//! more robust against local optima than a single search. An evaluation is the case's pieces at
+//! `speeds_kmh` for one variant, by the spectral method unless the study names the method.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use utoipa::ToSchema;
+
+use super::least_squares;
+use super::optimize::{self, Bounds, Outcome, Settings, Trial};
+use crate::sim::error::{InputError, SimError};
+use crate::sim::measures::PieceResult;
+use crate::sim::plan::Plan;
+use crate::sim::study::Study;
+use crate::sim::vehicle::{Variant, VehicleParams};
+
+pub const MAX_EVALUATIONS: usize = 2000;
+pub const MAX_STARTS: usize = 16;
+
+/// A parameter of the search with its bounds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"path": "variants.electromechanical.r_n", "min": 10, "max": 400}))]
+pub struct BoundedParameter {
+    /// A numeric vehicle parameter by dotted path, as in `vehicle.overrides`.
+    pub path: String,
+    pub min: f64,
+    pub max: f64,
+}
+
+/// `{"maximize": "power_total"}` or `{"minimize": "C1"}`: an indicator, averaged over the
+/// design speeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Objective {
+    Maximize(String),
+    Minimize(String),
+}
+
+impl Objective {
+    pub fn indicator(&self) -> &str {
+        match self {
+            Objective::Maximize(n) | Objective::Minimize(n) => n,
+        }
+    }
+
+    /// The value the optimiser minimises.
+    fn minimised(&self, mean: f64) -> f64 {
+        match self {
+            Objective::Maximize(_) => -mean,
+            Objective::Minimize(_) => mean,
+        }
+    }
+}
+
+/// `"limits"`: every indicator with a Table 1 limit; or a list of indicator names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(untagged)]
+pub enum SubjectTo {
+    Keyword(LimitsKeyword),
+    Named(Vec<String>),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitsKeyword {
+    Limits,
+    None,
+}
+
+impl Default for SubjectTo {
+    fn default() -> Self {
+        SubjectTo::Keyword(LimitsKeyword::Limits)
+    }
+}
+
+/// `"optimize"` of a study document.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"parameters": [{"path": "variants.electromechanical.r_n", "min": 10, "max": 400}],
+    "objective": {"maximize": "power_total"}, "speeds_kmh": [60, 80, 100], "subject_to": ["C1", "C2"],
+    "max_evaluations": 80}))]
+pub struct OptimizeSpec {
+    /// 1–4 parameters with bounds.
+    pub parameters: Vec<BoundedParameter>,
+    pub objective: Objective,
+    /// Speeds of every evaluation, km/h (default: the study's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speeds_kmh: Option<Vec<f64>>,
+    /// `"limits"` (default: every Table 1 limit at every design speed), `"none"`, or the names
+    /// of the indicators whose limits must hold.
+    #[serde(default)]
+    pub subject_to: SubjectTo,
+    /// Evaluations in all, shared by the starts (default 100).
+    #[serde(default = "default_evaluations")]
+    pub max_evaluations: usize,
+    /// Independent searches, one piece each (default 4).
+    #[serde(default = "default_starts")]
+    pub starts: usize,
+    /// The variant evaluated (default electromechanical).
+    #[serde(default = "default_variant")]
+    pub variant: Variant,
+}
+
+/// A measured or published figure to match.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"indicator": "power_total", "speed_kmh": 60, "value": 46}))]
+pub struct Target {
+    pub indicator: String,
+    pub speed_kmh: f64,
+    /// The figure, in the unit of the indicator; not zero (the deviation is relative).
+    pub value: f64,
+}
+
+/// `"calibrate"` of a study document.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"parameters": [{"path": "variants.electromechanical.r_n", "min": 10, "max": 2000},
+    {"path": "variants.electromechanical.k_e", "min": 500, "max": 4000}],
+    "targets": [{"indicator": "power_total", "speed_kmh": 60, "value": 46},
+                {"indicator": "power_total", "speed_kmh": 100, "value": 189}]}))]
+pub struct CalibrateSpec {
+    pub parameters: Vec<BoundedParameter>,
+    /// 1–50 targets; the fit minimises Σ ((model − value)/value)².
+    pub targets: Vec<Target>,
+    #[serde(default = "default_evaluations")]
+    pub max_evaluations: usize,
+    #[serde(default = "default_starts")]
+    pub starts: usize,
+    #[serde(default = "default_variant")]
+    pub variant: Variant,
+}
+
+fn default_evaluations() -> usize {
+    100
+}
+fn default_starts() -> usize {
+    4
+}
+fn default_variant() -> Variant {
+    Variant::Electromechanical
+}
+
+/// Indicator names of a piece of `variant` (docs/model.md §5); a test holds this list to what
+/// a piece reports.
+pub fn indicator_names(variant: Variant) -> Vec<String> {
+    let mut n: Vec<String> = ["C1", "C2", "zdd1", "zdd2", "coupler_front", "coupler_rear"]
+        .map(String::from)
+        .to_vec();
+    n.extend((1..=4).map(|k| format!("kdc{k}")));
+    n.extend((1..=8).map(|k| format!("kdb{k}")));
+    n.extend((1..=2).flat_map(|k| [format!("sperling_wz{k}"), format!("iso2631_awz{k}")]));
+    n.push("wheel_unloading".into());
+    if variant == Variant::Electromechanical {
+        n.extend(["power_total", "copper_loss_total", "mechanical_power_total"].map(String::from));
+        n.extend(["1L", "1R", "2L", "2R"].map(|s| format!("power_{s}")));
+    }
+    n.sort();
+    n
+}
+
+/// A validated design study: what is searched, how it is judged.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Design {
+    pub kind: DesignKind,
+    pub paths: Vec<String>,
+    pub bounds: Bounds,
+    pub speeds_kmh: Vec<f64>,
+    pub variant: Variant,
+    pub max_evaluations: usize,
+    pub starts: usize,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum DesignKind {
+    Optimize {
+        objective: Objective,
+        /// `None`: every indicator that decides [v]; otherwise these names.
+        constraints: Option<Vec<String>>,
+    },
+    Calibrate {
+        targets: Vec<Target>,
+    },
+}
+
+/// Checks an `optimize` spec against the study's vehicle; errors relative to `optimize`.
+pub fn optimize_design(
+    spec: &OptimizeSpec,
+    vehicle: &VehicleParams,
+    study_speeds: &[f64],
+) -> Result<Design, InputError> {
+    let names = indicator_names(spec.variant);
+    known(&names, spec.objective.indicator()).map_err(|e| e.within("objective"))?;
+    let constraints = match &spec.subject_to {
+        SubjectTo::Keyword(LimitsKeyword::Limits) => None,
+        SubjectTo::Keyword(LimitsKeyword::None) => Some(Vec::new()),
+        SubjectTo::Named(list) => {
+            for (k, name) in list.iter().enumerate() {
+                known(&names, name).map_err(|e| e.within(&format!("subject_to[{k}]")))?;
+            }
+            Some(list.clone())
+        }
+    };
+    let speeds = match &spec.speeds_kmh {
+        Some(s) => checked_speeds(s)?,
+        None => study_speeds.to_vec(),
+    };
+    let kind = DesignKind::Optimize {
+        objective: spec.objective.clone(),
+        constraints,
+    };
+    design(
+        kind,
+        &spec.parameters,
+        vehicle,
+        speeds,
+        spec.variant,
+        spec.max_evaluations,
+        spec.starts,
+    )
+}
+
+/// Checks a `calibrate` spec; the design speeds are those of its targets.
+pub fn calibrate_design(
+    spec: &CalibrateSpec,
+    vehicle: &VehicleParams,
+) -> Result<Design, InputError> {
+    let names = indicator_names(spec.variant);
+    if spec.targets.is_empty() || spec.targets.len() > 50 {
+        return Err(InputError::new("targets", "must list 1–50 targets"));
+    }
+    let mut speeds = Vec::new();
+    for (k, t) in spec.targets.iter().enumerate() {
+        let within = |e: InputError| e.within(&format!("targets[{k}]"));
+        known(&names, &t.indicator).map_err(|e| within(InputError::new("indicator", e.reason)))?;
+        if !(t.value.is_finite() && t.value != 0.0) {
+            return Err(within(InputError::new(
+                "value",
+                "must be a finite number other than 0 (the deviation is relative to it)",
+            )));
+        }
+        if !(t.speed_kmh.is_finite() && (1.0..=400.0).contains(&t.speed_kmh)) {
+            return Err(within(InputError::new(
+                "speed_kmh",
+                format!("{} km/h is outside 1–400 km/h", t.speed_kmh),
+            )));
+        }
+        if !speeds.contains(&t.speed_kmh) {
+            speeds.push(t.speed_kmh);
+        }
+    }
+    speeds.sort_by(f64::total_cmp);
+    let kind = DesignKind::Calibrate {
+        targets: spec.targets.clone(),
+    };
+    design(
+        kind,
+        &spec.parameters,
+        vehicle,
+        speeds,
+        spec.variant,
+        spec.max_evaluations,
+        spec.starts,
+    )
+}
+
+fn known(names: &[String], name: &str) -> Result<(), InputError> {
+    if names.iter().any(|n| n == name) {
+        Ok(())
+    } else {
+        Err(InputError::new(
+            "",
+            format!(
+                "unknown indicator {name:?} for this variant; known: {}",
+                names.join(", ")
+            ),
+        ))
+    }
+}
+
+fn checked_speeds(s: &[f64]) -> Result<Vec<f64>, InputError> {
+    if s.is_empty() || s.len() > 20 {
+        return Err(InputError::new("speeds_kmh", "must list 1–20 speeds"));
+    }
+    for (k, v) in s.iter().enumerate() {
+        if !(v.is_finite() && (1.0..=400.0).contains(v)) {
+            return Err(InputError::new(
+                format!("speeds_kmh[{k}]"),
+                format!("{v} km/h is outside 1–400 km/h"),
+            ));
+        }
+    }
+    let mut out = s.to_vec();
+    out.sort_by(f64::total_cmp);
+    out.dedup();
+    Ok(out)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn design(
+    kind: DesignKind,
+    parameters: &[BoundedParameter],
+    vehicle: &VehicleParams,
+    speeds_kmh: Vec<f64>,
+    variant: Variant,
+    max_evaluations: usize,
+    starts: usize,
+) -> Result<Design, InputError> {
+    if parameters.is_empty() || parameters.len() > 4 {
+        return Err(InputError::new("parameters", "must list 1–4 parameters"));
+    }
+    let (mut lo, mut hi, mut paths) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, p) in parameters.iter().enumerate() {
+        let within = |e: InputError| e.within(&format!("parameters[{k}]"));
+        if paths.contains(&p.path) {
+            return Err(within(InputError::new("path", "is listed twice")));
+        }
+        if !(p.min.is_finite() && p.max.is_finite() && p.min < p.max) {
+            return Err(within(InputError::new(
+                "max",
+                format!("[{}, {}] must be finite with min < max", p.min, p.max),
+            )));
+        }
+        for (field, v) in [("min", p.min), ("max", p.max)] {
+            vehicle
+                .with_overrides([(p.path.as_str(), v)])
+                .map_err(|e| {
+                    within(InputError::new(
+                        if e.field == "path" { "path" } else { field },
+                        e.reason,
+                    ))
+                })?;
+        }
+        lo.push(p.min);
+        hi.push(p.max);
+        paths.push(p.path.clone());
+    }
+    if !(1..=MAX_EVALUATIONS).contains(&max_evaluations) {
+        return Err(InputError::new(
+            "max_evaluations",
+            format!("{max_evaluations} is outside 1–{MAX_EVALUATIONS}"),
+        ));
+    }
+    if !(1..=MAX_STARTS).contains(&starts) || starts > max_evaluations {
+        return Err(InputError::new(
+            "starts",
+            format!("{starts} is outside 1–{MAX_STARTS} (and at most max_evaluations)"),
+        ));
+    }
+    Ok(Design {
+        kind,
+        paths,
+        bounds: Bounds { lo, hi },
+        speeds_kmh,
+        variant,
+        max_evaluations,
+        starts,
+    })
+}
+
+/// One evaluation as reported: the point, what it scored, and (for calibration) the residuals.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Evaluation {
+    pub start: usize,
+    #[schema(value_type = Object)]
+    pub parameters: serde_json::Map<String, Value>,
+    /// The objective (optimisation: the indicator's mean over the speeds; calibration: Σ r²).
+    pub objective: Option<f64>,
+    /// Σ max(0, value/limit − 1) over the constrained indicators and speeds (0: feasible).
+    pub violation: Option<f64>,
+    pub feasible: bool,
+    /// Why the point could not be evaluated (an invalid car, a mode that does not decay).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// What one start (one piece) found.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct DesignRun {
+    pub start: usize,
+    pub evaluations: Vec<Evaluation>,
+    pub best: Evaluation,
+    /// The best point of this start with its full indicator table at every design speed
+    /// (pieces as in `StudyResult.pieces`; an object here, as a piece holds this run).
+    #[schema(value_type = Vec<Object>)]
+    pub pieces: Vec<PieceResult>,
+    /// Calibration: per target, model value and relative residual; and bounds reached.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub residuals: Vec<Residual>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub at_bound: Vec<BoundHit>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Residual {
+    pub indicator: String,
+    pub speed_kmh: f64,
+    pub target: f64,
+    pub model: f64,
+    /// (model − target)/target.
+    pub relative: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct BoundHit {
+    pub path: String,
+    /// `lower` or `upper`.
+    pub bound: String,
+}
+
+/// The plain study one evaluation runs: the case vehicle at the design speeds, one variant.
+fn evaluation_study(study: &Study, design: &Design, x: &[f64]) -> Result<Study, InputError> {
+    let vehicle = study.vehicle.with_overrides(
+        design
+            .paths
+            .iter()
+            .map(String::as_str)
+            .zip(x.iter().copied()),
+    )?;
+    let mut request = study.request.clone();
+    request.optimize = None;
+    request.calibrate = None;
+    request.sweep = None;
+    request.speeds_kmh = design.speeds_kmh.clone();
+    request.variants = vec![design.variant];
+    Ok(Study {
+        request,
+        vehicle,
+        speeds_kmh: design.speeds_kmh.clone(),
+        variants: vec![design.variant],
+        cases: Vec::new(),
+        design: None,
+    })
+}
+
+/// The pieces of one point, on a plan that shares the study's track weights.
+fn run_point(plan: &Plan, design: &Design, x: &[f64]) -> Result<Vec<PieceResult>, String> {
+    let plain = evaluation_study(&plan.study, design, x).map_err(|e| e.reason)?;
+    let point = plan.child(plain);
+    (0..design.speeds_kmh.len())
+        .map(|k| point.run_piece(k).map_err(|e| e.to_string()))
+        .collect()
+}
+
+fn parameters_json(design: &Design, x: &[f64]) -> serde_json::Map<String, Value> {
+    design
+        .paths
+        .iter()
+        .zip(x)
+        .map(|(p, v)| (p.clone(), serde_json::json!(v)))
+        .collect()
+}
+
+/// Objective and violation of the pieces of one point.
+fn judge(
+    objective: &Objective,
+    constraints: &Option<Vec<String>>,
+    pieces: &[PieceResult],
+) -> Outcome {
+    let name = objective.indicator();
+    let mean = pieces.iter().map(|p| p.indicators[name].value).sum::<f64>() / pieces.len() as f64;
+    let mut violation = 0.0;
+    for p in pieces {
+        for (n, c) in &p.indicators {
+            let constrained = match constraints {
+                None => crate::sim::indicators::registry::governs_speed(n),
+                Some(list) => list.contains(n),
+            };
+            if let (true, Some(r)) = (constrained, c.ratio()) {
+                violation += (r - 1.0).max(0.0);
+            }
+        }
+    }
+    Outcome {
+        objective: objective.minimised(mean),
+        violation,
+    }
+}
+
+/// The sub-box and start point of start `k` (see the module docs).
+fn start_of(design: &Design, k: usize) -> (Bounds, Option<Vec<f64>>) {
+    let b = &design.bounds;
+    if b.dim() == 1 {
+        let w = (b.hi[0] - b.lo[0]) / design.starts as f64;
+        let lo = b.lo[0] + w * k as f64;
+        let hi = if k + 1 == design.starts {
+            b.hi[0]
+        } else {
+            lo + w
+        };
+        return (
+            Bounds {
+                lo: vec![lo],
+                hi: vec![hi],
+            },
+            None,
+        );
+    }
+    let start = (k > 0).then(|| {
+        (0..b.dim())
+            .map(|i| b.lo[i] + halton(k, [2, 3, 5, 7][i]) * (b.hi[i] - b.lo[i]))
+            .collect()
+    });
+    (b.clone(), start)
+}
+
+fn halton(mut k: usize, base: usize) -> f64 {
+    let (mut f, mut r) = (1.0, 0.0);
+    while k > 0 {
+        f /= base as f64;
+        r += f * (k % base) as f64;
+        k /= base;
+    }
+    r
+}
+
+/// Budget of start `k`: `max_evaluations` shared out, the first starts taking the remainder.
+fn budget(design: &Design, k: usize) -> usize {
+    design.max_evaluations / design.starts + usize::from(k < design.max_evaluations % design.starts)
+}
+
+/// Runs start `k` of a design study: the piece of an optimisation or a calibration.
+pub fn run_start(plan: &Plan, design: &Design, k: usize) -> Result<DesignRun, SimError> {
+    match &design.kind {
+        DesignKind::Optimize {
+            objective,
+            constraints,
+        } => optimize_start(plan, design, k, objective, constraints),
+        DesignKind::Calibrate { targets } => calibrate_start(plan, design, k, targets),
+    }
+}
+
+fn evaluation(
+    design: &Design,
+    k: usize,
+    x: &[f64],
+    o: Option<Outcome>,
+    error: Option<String>,
+    kind: &DesignKind,
+) -> Evaluation {
+    let sign = match kind {
+        DesignKind::Optimize {
+            objective: Objective::Maximize(_),
+            ..
+        } => -1.0,
+        _ => 1.0,
+    };
+    Evaluation {
+        start: k,
+        parameters: parameters_json(design, x),
+        objective: o.map(|o| sign * o.objective).filter(|v| v.is_finite()),
+        violation: o.map(|o| o.violation).filter(|v| v.is_finite()),
+        feasible: o.is_some_and(|o| o.violation <= 0.0 && o.objective.is_finite()),
+        error,
+    }
+}
+
+fn optimize_start(
+    plan: &Plan,
+    design: &Design,
+    k: usize,
+    objective: &Objective,
+    constraints: &Option<Vec<String>>,
+) -> Result<DesignRun, SimError> {
+    let mut evaluations = Vec::new();
+    let mut f = |x: &[f64]| -> Result<Outcome, SimError> {
+        let (o, error) = match run_point(plan, design, x) {
+            Ok(pieces) => (judge(objective, constraints, &pieces), None),
+            Err(e) => (
+                Outcome {
+                    objective: f64::NAN,
+                    violation: f64::NAN,
+                },
+                Some(e),
+            ),
+        };
+        evaluations.push(evaluation(design, k, x, Some(o), error, &design.kind));
+        Ok(o)
+    };
+    let (bounds, start) = start_of(design, k);
+    let settings = Settings {
+        max_evaluations: budget(design, k),
+        x_tol: 1e-6,
+        scan_points: 5,
+    };
+    let search = optimize::minimize(&mut f, &bounds, start.as_deref(), &settings)?;
+    finish(
+        plan,
+        design,
+        k,
+        &search.best,
+        evaluations,
+        Vec::new(),
+        Vec::new(),
+    )
+}
+
+fn finish(
+    plan: &Plan,
+    design: &Design,
+    k: usize,
+    best: &Trial,
+    evaluations: Vec<Evaluation>,
+    residuals: Vec<Residual>,
+    at_bound: Vec<BoundHit>,
+) -> Result<DesignRun, SimError> {
+    let point = parameters_json(design, &best.x);
+    let mut pieces = run_point(plan, design, &best.x).unwrap_or_default();
+    for p in &mut pieces {
+        p.parameters = Some(point.clone());
+    }
+    let best = evaluations
+        .iter()
+        .find(|e| e.parameters == point)
+        .cloned()
+        .unwrap_or_else(|| evaluation(design, k, &best.x, Some(best.outcome), None, &design.kind));
+    Ok(DesignRun {
+        start: k,
+        evaluations,
+        best,
+        pieces,
+        residuals,
+        at_bound,
+    })
+}
+
+fn calibrate_start(
+    plan: &Plan,
+    design: &Design,
+    k: usize,
+    targets: &[Target],
+) -> Result<DesignRun, SimError> {
+    let mut evaluations = Vec::new();
+    let residuals_of = |pieces: &[PieceResult]| -> Vec<f64> {
+        targets
+            .iter()
+            .map(|t| {
+                let p = pieces
+                    .iter()
+                    .find(|p| p.speed_kmh == t.speed_kmh)
+                    .expect("a piece per target speed");
+                (p.indicators[&t.indicator].value - t.value) / t.value
+            })
+            .collect()
+    };
+    let mut f = |x: &[f64]| -> Result<Vec<f64>, SimError> {
+        let (r, error) = match run_point(plan, design, x) {
+            Ok(pieces) => (residuals_of(&pieces), None),
+            Err(e) => (vec![f64::NAN; targets.len()], Some(e)),
+        };
+        let cost: f64 = r.iter().map(|v| v * v).sum();
+        let o = Outcome {
+            objective: cost,
+            violation: 0.0,
+        };
+        evaluations.push(evaluation(design, k, x, Some(o), error, &design.kind));
+        Ok(r)
+    };
+    let (bounds, start) = start_of(design, k);
+    let fit = least_squares::fit(
+        &mut f,
+        &bounds.lo,
+        &bounds.hi,
+        start.as_deref(),
+        budget(design, k),
+    )?;
+    let residuals = targets
+        .iter()
+        .zip(&fit.residuals)
+        .map(|(t, r)| Residual {
+            indicator: t.indicator.clone(),
+            speed_kmh: t.speed_kmh,
+            target: t.value,
+            model: t.value * (1.0 + r),
+            relative: *r,
+        })
+        .collect();
+    // A bound of a sub-interval (1-D starts) is not a bound of the problem.
+    let at_bound = design
+        .paths
+        .iter()
+        .zip(&fit.x)
+        .enumerate()
+        .filter_map(|(i, (p, &x))| {
+            let b = if x <= design.bounds.lo[i] {
+                "lower"
+            } else if x >= design.bounds.hi[i] {
+                "upper"
+            } else {
+                return None;
+            };
+            Some(BoundHit {
+                path: p.clone(),
+                bound: b.into(),
+            })
+        })
+        .collect();
+    let best = Trial {
+        x: fit.x.clone(),
+        outcome: Outcome {
+            objective: fit.cost,
+            violation: 0.0,
+        },
+    };
+    finish(plan, design, k, &best, evaluations, residuals, at_bound)
+}
+
+/// The optimum of a design study over the starts done so far.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Optimum {
+    #[schema(value_type = Object)]
+    pub parameters: serde_json::Map<String, Value>,
+    /// The objective indicator's mean over the design speeds (calibration: Σ r²).
+    pub objective: Option<f64>,
+    /// Every constrained indicator within its limit at every design speed. When no evaluated
+    /// point is feasible this is the least infeasible one, marked `false`.
+    pub feasible: bool,
+    pub violation: Option<f64>,
+    /// The full indicator table of the optimum at every design speed (pieces as in
+    /// `StudyResult.pieces`).
+    #[schema(value_type = Vec<Object>)]
+    pub pieces: Vec<PieceResult>,
+}
+
+/// The calibration: fitted values, every target's residual, parameters that ended at a bound.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Calibration {
+    #[schema(value_type = Object)]
+    pub fitted: serde_json::Map<String, Value>,
+    /// Σ ((model − target)/target)².
+    pub cost: Option<f64>,
+    pub residuals: Vec<Residual>,
+    pub at_bound: Vec<BoundHit>,
+}
+
+/// Deb's order on reported evaluations (the sign of a maximised objective undone).
+fn rank(design: &Design, e: &Evaluation) -> (u8, f64) {
+    let min = match &design.kind {
+        DesignKind::Optimize {
+            objective: Objective::Maximize(_),
+            ..
+        } => e.objective.map(|v| -v),
+        _ => e.objective,
+    };
+    match (e.feasible, min, e.violation) {
+        (true, Some(v), _) => (0, v),
+        (false, _, Some(v)) if e.error.is_none() => (1, v),
+        _ => (2, 0.0),
+    }
+}
+
+/// The optimum (and for a calibration its fit) from the runs of the starts done.
+pub fn assemble(
+    design: &Design,
+    runs: &[&DesignRun],
+) -> (Option<Optimum>, Option<Calibration>, Vec<Evaluation>) {
+    let evaluations: Vec<Evaluation> = runs
+        .iter()
+        .flat_map(|r| r.evaluations.iter().cloned())
+        .collect();
+    let best = runs.iter().min_by(|a, b| {
+        rank(design, &a.best)
+            .partial_cmp(&rank(design, &b.best))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let Some(best) = best else {
+        return (None, None, evaluations);
+    };
+    let optimum = Optimum {
+        parameters: best.best.parameters.clone(),
+        objective: best.best.objective,
+        feasible: best.best.feasible,
+        violation: best.best.violation,
+        pieces: best.pieces.clone(),
+    };
+    let calibration = matches!(design.kind, DesignKind::Calibrate { .. }).then(|| Calibration {
+        fitted: best.best.parameters.clone(),
+        cost: best.best.objective,
+        residuals: best.residuals.clone(),
+        at_bound: best.at_bound.clone(),
+    });
+    (Some(optimum), calibration, evaluations)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::{Plan, PieceResult, StudyResult, assemble, parse_study};
+    use serde_json::json;
+
+    fn run(doc: Value) -> StudyResult {
+        let plan = Plan::new(parse_study(doc.to_string().as_bytes()).unwrap());
+        let pieces: Vec<PieceResult> = (0..plan.pieces().len())
+            .map(|k| plan.run_piece(k).unwrap())
+            .collect();
+        assemble(&plan.study, &pieces)
+    }
+
+    /// (r_n, power_total, kdc1) of a fine sweep of r_n at 60 km/h, spectral method.
+    fn fine_sweep() -> Vec<(f64, f64, f64)> {
+        let r = run(
+            json!({"speeds_kmh": [60], "variants": ["electromechanical"], "method": "spectral",
+            "sweep": {"parameters": [{"path": "variants.electromechanical.r_n", "from": 20, "to": 400, "steps": 40}]}}),
+        );
+        r.pieces
+            .iter()
+            .map(|p| {
+                let rn = p.parameters.as_ref().unwrap()["variants.electromechanical.r_n"]
+                    .as_f64()
+                    .unwrap();
+                (
+                    rn,
+                    p.indicators["power_total"].value,
+                    p.indicators["kdc1"].value,
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn indicator_names_are_what_a_piece_reports() {
+        for v in Variant::ALL {
+            let r = run(json!({"speeds_kmh": [60], "variants": [v], "method": "spectral"}));
+            let reported: Vec<String> = r.pieces[0].indicators.keys().cloned().collect();
+            assert_eq!(indicator_names(v), reported, "{v:?}");
+        }
+    }
+
+    #[test]
+    fn one_parameter_optimum_beats_a_fine_sweep_and_honours_the_constraint() {
+        let sweep = fine_sweep();
+        // A kdc limit that excludes part of the range, so the constraint binds.
+        let mut kdc: Vec<f64> = sweep.iter().map(|s| s.2).collect();
+        kdc.sort_by(f64::total_cmp);
+        let limit = kdc[kdc.len() / 2];
+        let best_feasible = sweep
+            .iter()
+            .filter(|s| s.2 <= limit)
+            .map(|s| s.1)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let r = run(json!({"speeds_kmh": [60], "limits": {"kdc": limit},
+            "optimize": {"parameters": [{"path": "variants.electromechanical.r_n", "min": 20, "max": 400}],
+                "objective": {"maximize": "power_total"}, "subject_to": ["kdc1"], "max_evaluations": 120}}));
+        let o = r.optimum.unwrap();
+        assert!(o.feasible);
+        let top = &o.pieces[0];
+        assert!(top.indicators["kdc1"].value <= limit * (1.0 + 1e-12));
+        assert!(
+            o.objective.unwrap() >= best_feasible,
+            "{:?} vs {best_feasible}",
+            o.objective
+        );
+        assert_eq!(o.objective.unwrap(), top.indicators["power_total"].value);
+        assert_eq!(r.evaluations.len(), 120);
+        assert_eq!(r.pieces.len(), 4, "four starts");
+        assert!(r.evaluations.iter().all(|e| e.error.is_none()));
+    }
+
+    #[test]
+    fn with_every_limit_failing_the_least_infeasible_point_is_marked() {
+        // Table 2 as printed makes k_db fail everywhere (docs/model.md §7).
+        let r = run(json!({"speeds_kmh": [80],
+            "optimize": {"parameters": [{"path": "variants.electromechanical.r_n", "min": 20, "max": 400},
+                {"path": "variants.electromechanical.k_e", "min": 1600, "max": 3400}],
+                "objective": {"minimize": "C1"}, "max_evaluations": 40, "starts": 2}}));
+        let o = r.optimum.unwrap();
+        assert!(!o.feasible && o.violation.unwrap() > 0.0);
+        let least = r
+            .evaluations
+            .iter()
+            .map(|e| e.violation.unwrap())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(o.violation.unwrap(), least);
+    }
+
+    #[test]
+    fn calibration_recovers_a_known_parameter_and_reports_residuals() {
+        // Targets made by the model itself at r_n = 150: the fit must find it.
+        let truth = run(
+            json!({"speeds_kmh": [60, 100], "variants": ["electromechanical"], "method": "spectral",
+            "vehicle": {"preset": "metro-81-717", "overrides": {"variants.electromechanical.r_n": 150}}}),
+        );
+        let p = |k: usize| truth.pieces[k].indicators["power_total"].value;
+        let r = run(json!({"speeds_kmh": [60, 100],
+            "calibrate": {"parameters": [{"path": "variants.electromechanical.r_n", "min": 20, "max": 1000}],
+                "targets": [{"indicator": "power_total", "speed_kmh": 60, "value": p(0)},
+                            {"indicator": "power_total", "speed_kmh": 100, "value": p(1)}],
+                "max_evaluations": 60, "starts": 2}}));
+        let c = r.calibration.unwrap();
+        let rn = c.fitted["variants.electromechanical.r_n"].as_f64().unwrap();
+        assert!((rn - 150.0).abs() < 1e-3, "{rn}");
+        assert!(
+            c.residuals.iter().all(|x| x.relative.abs() < 1e-6),
+            "{:?}",
+            c.residuals
+        );
+        assert!(c.at_bound.is_empty());
+    }
+
+    #[test]
+    fn bad_designs_name_the_field() {
+        let cases = [
+            (
+                json!({"optimize": {"parameters": [], "objective": {"maximize": "power_total"}}}),
+                "optimize.parameters",
+            ),
+            (
+                json!({"optimize": {"parameters": [{"path": "body.mass", "min": 3e4, "max": 2e4}], "objective": {"maximize": "power_total"}}}),
+                "optimize.parameters[0].max",
+            ),
+            (
+                json!({"optimize": {"parameters": [{"path": "body.mas", "min": 2e4, "max": 3e4}], "objective": {"maximize": "power_total"}}}),
+                "optimize.parameters[0].path",
+            ),
+            (
+                json!({"optimize": {"parameters": [{"path": "body.mass", "min": -1, "max": 3e4}], "objective": {"maximize": "power_total"}}}),
+                "optimize.parameters[0].min",
+            ),
+            (
+                json!({"optimize": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}], "objective": {"maximize": "power"}}}),
+                "optimize.objective",
+            ),
+            (
+                json!({"optimize": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}], "objective": {"minimize": "C1"}, "subject_to": ["C9"]}}),
+                "optimize.subject_to[0]",
+            ),
+            (
+                json!({"optimize": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}], "objective": {"minimize": "C1"}, "starts": 0}}),
+                "optimize.starts",
+            ),
+            (
+                json!({"calibrate": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}], "targets": [{"indicator": "C1", "speed_kmh": 60, "value": 0}]}}),
+                "calibrate.targets[0].value",
+            ),
+            (
+                json!({"calibrate": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}], "targets": []}}),
+                "calibrate.targets",
+            ),
+            (
+                json!({"sweep": {"parameters": [{"path": "body.mass", "values": [3e4]}]},
+                "optimize": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}], "objective": {"minimize": "C1"}}}),
+                "optimize",
+            ),
+        ];
+        for (doc, field) in cases {
+            let err = parse_study(doc.to_string().as_bytes()).expect_err(&doc.to_string());
+            assert!(err.field.starts_with(field), "{doc}: {err:?}");
+        }
+        let s = parse_study(br#"{"optimize": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}], "objective": {"minimize": "C1"}}}"#).unwrap();
+        assert_eq!(s.request.method, crate::sim::study::Method::Spectral);
+        assert_eq!(s.pieces().len(), 4);
+    }
+}
