@@ -19,6 +19,7 @@ use uuid::Uuid;
 pub mod bucket;
 pub mod keys;
 mod location;
+mod migrations;
 pub mod postgres;
 mod rows;
 pub mod sqlite;
