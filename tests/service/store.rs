@@ -8,7 +8,8 @@ use std::time::Duration;
 
 use futures::future::join_all;
 use metrodyn::store::{
-    Claim, FailureKind, MAX_ATTEMPTS, NewStudy, Refusal, Store, StudyStatus, SubmitOutcome,
+    Claim, Failure, FailureKind, MAX_ATTEMPTS, NewStudy, Refusal, Store, StoreError, StudyStatus,
+    SubmitOutcome,
 };
 use metrodyn::worker::{NodeId, take_over_dead_leases};
 
@@ -216,4 +217,53 @@ async fn simultaneous_claims_hand_out_every_piece_once() {
     let distinct: HashSet<_> = all.iter().map(|(s, i, _)| (*s, *i)).collect();
     assert_eq!((all.len(), distinct.len()), (40, 40), "{all:?}");
     assert!(all.iter().all(|(_, _, attempt)| *attempt == 1));
+}
+
+/// A cancel from an HTTP node, a worker failing a piece, another completing one and four
+/// more claiming, all on one study at the same moment. They lock the same rows; taken in
+/// different orders (a piece then its study, the pieces then the study) PostgreSQL breaks
+/// the cycle by aborting one of them as a deadlock (SQLSTATE 40P01), and a worker or the
+/// client got an error. Every call must succeed, and the study end cancelled or failed.
+#[tokio::test]
+async fn a_cancel_racing_a_failure_completions_and_claims_of_one_study_never_errors() {
+    let (_db, store) = open().await;
+    for round in 0..40 {
+        let id = submit(&*store, 40).await;
+        let completing = claim(&*store, LONG).await.expect("claim");
+        let failing = claim(&*store, LONG).await.expect("claim");
+        let failure = Failure {
+            kind: FailureKind::Simulation,
+            piece: failing.key.index,
+            detail: "unstable".into(),
+        };
+        let claimers = join_all((0..4).map(|n| claim_some(Arc::clone(&store), n, 5)));
+        let (cancelled, failed, completed, claimed) = tokio::join!(
+            store.cancel(id),
+            store.fail(failing.key, failure),
+            store.complete(completing.key, "{}".into(), 1.0),
+            claimers
+        );
+        let context = format!("round {round}");
+        cancelled.expect(&context);
+        failed.expect(&context);
+        completed.expect(&context);
+        for claims in claimed {
+            claims.expect(&context);
+        }
+        let record = store.study(id).await.unwrap().unwrap();
+        assert!(
+            matches!(record.status, StudyStatus::Cancelled | StudyStatus::Failed),
+            "{context}: {record:?}"
+        );
+    }
+}
+
+/// Claim up to `most` pieces as the worker `racer-{n}`.
+async fn claim_some(store: Arc<dyn Store>, n: usize, most: usize) -> Result<usize, StoreError> {
+    let owner = format!("racer-{n}");
+    let mut held = 0;
+    while held < most && store.claim(&owner, LONG).await?.is_some() {
+        held += 1;
+    }
+    Ok(held)
 }

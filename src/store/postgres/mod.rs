@@ -14,6 +14,7 @@
 
 mod notify;
 mod queue;
+mod retry;
 mod studies;
 
 use futures::future::BoxFuture;
@@ -27,6 +28,7 @@ use super::{
     CancelOutcome, Claim, ClaimKey, Failure, ListQuery, NewStudy, Stats, Store, StoreFuture,
     StoreResult, StudyRecord, SubmitOutcome,
 };
+use retry::retrying;
 
 /// Connections per node: one per worker thread at most is busy at a time, plus the
 /// heartbeats and the API's reads; the listener has its own.
@@ -111,10 +113,12 @@ impl Store for PostgresStore {
         Box::pin(studies::piece_results(&self.pool, id))
     }
     fn cancel(&self, id: Uuid) -> StoreFuture<'_, CancelOutcome> {
-        Box::pin(studies::cancel(&self.pool, id))
+        Box::pin(retrying("cancel", move || studies::cancel(&self.pool, id)))
     }
     fn claim<'a>(&'a self, owner: &'a str, lease: Duration) -> StoreFuture<'a, Option<Claim>> {
-        Box::pin(queue::claim(&self.pool, owner, lease))
+        Box::pin(retrying("claim", move || {
+            queue::claim(&self.pool, owner, lease)
+        }))
     }
     fn heartbeat(&self, key: ClaimKey, lease: Duration) -> StoreFuture<'_, bool> {
         Box::pin(queue::heartbeat(&self.pool, key, lease))
@@ -125,16 +129,22 @@ impl Store for PostgresStore {
         result_json: String,
         sim_seconds: f64,
     ) -> StoreFuture<'_, bool> {
-        Box::pin(queue::complete(&self.pool, key, result_json, sim_seconds))
+        Box::pin(retrying("complete", move || {
+            queue::complete(&self.pool, key, result_json.clone(), sim_seconds)
+        }))
     }
     fn fail(&self, key: ClaimKey, failure: Failure) -> StoreFuture<'_, bool> {
-        Box::pin(queue::fail(&self.pool, key, failure))
+        Box::pin(retrying("fail", move || {
+            queue::fail(&self.pool, key, failure.clone())
+        }))
     }
     fn lease_owners(&self) -> StoreFuture<'_, Vec<String>> {
         Box::pin(queue::lease_owners(&self.pool))
     }
     fn expire_leases_of<'a>(&'a self, owners: &'a [String]) -> StoreFuture<'a, u64> {
-        Box::pin(queue::expire_leases_of(&self.pool, owners))
+        Box::pin(retrying("expire leases", move || {
+            queue::expire_leases_of(&self.pool, owners)
+        }))
     }
     fn work_notifications(&self) -> StoreFuture<'_, Option<BoxStream<'static, ()>>> {
         Box::pin(async move { Ok(Some(notify::work(&self.url).await?)) })

@@ -141,14 +141,14 @@ pub(super) async fn piece_results(pool: &PgPool, id: Uuid) -> StoreResult<Vec<St
 
 pub(super) async fn cancel(pool: &PgPool, id: Uuid) -> StoreResult<CancelOutcome> {
     let mut tx = pool.begin().await?;
-    // Lock its pieces, then the study: the order in which claims and completions take them
-    // (a piece, then its study), so that a concurrent claim or completion on another node
-    // waits for this cancel, or this for it, and never both for each other.
-    sqlx::query("SELECT 1 FROM pieces WHERE study_id = $1::uuid ORDER BY idx FOR UPDATE")
+    // Lock the study, then its pieces in `idx` order: the order of every write path
+    // (queue.rs), so that a claim, completion or failure on another node waits for this
+    // cancel, or this for it, and never both for each other.
+    sqlx::query("SELECT 1 FROM studies WHERE id = $1::uuid FOR UPDATE")
         .bind(id.to_string())
         .execute(&mut *tx)
         .await?;
-    sqlx::query("SELECT 1 FROM studies WHERE id = $1::uuid FOR UPDATE")
+    sqlx::query("SELECT 1 FROM pieces WHERE study_id = $1::uuid ORDER BY idx FOR UPDATE")
         .bind(id.to_string())
         .execute(&mut *tx)
         .await?;
