@@ -3,7 +3,8 @@
 //! - [`sim`]: the physics, pure and deterministic (vehicle, model, track, integration,
 //!   spectral method, indicators, modal analysis, studies, the checks of docs/model.md §8).
 //! - [`cli`]: the `metrodyn` command line; [`validate`] its validation report; [`logging`]
-//!   where and how the service logs; [`readable_json`] JSON laid out for people.
+//!   where and how the service logs; [`readable_json`] JSON laid out for people;
+//!   [`strict_json`] JSON read with every key once (the API and the CLI).
 //! - [`server`]: the REST service, built from [`api`] (HTTP), [`store`] (SQLite) and
 //!   [`worker`] (the simulation thread pool).
 pub mod api;
@@ -14,5 +15,6 @@ pub mod report;
 pub mod server;
 pub mod sim;
 pub mod store;
+pub mod strict_json;
 pub mod validate;
 pub mod worker;

@@ -160,6 +160,44 @@ fn bad_studies_exit_2_naming_the_field() {
     assert_eq!(missing.status.code(), Some(2));
 }
 
+/// A key named twice means different things to different JSON readers (serde keeps the last):
+/// `run` and `modes` refuse the document, naming the key, as the API does (400), and run
+/// nothing. A file is read the same way as standard input.
+#[test]
+fn a_key_named_twice_is_refused_naming_the_key() {
+    let cases = [
+        (
+            r#"{"vehicle":{"preset":"metro-81-717","overrides":{"body.mass":-1,"body.mass":30000}}}"#,
+            "vehicle.overrides.body.mass",
+        ),
+        (r#"{"speeds_kmh":[60],"seed":1,"seed":2}"#, "seed"),
+        (
+            r#"{"track":{"components":[{"alpha_rad_m":1,"a":1,"a":1,"omega_rad_m":0}]}}"#,
+            "track.components[0].a",
+        ),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("study.json");
+    for (doc, field) in cases {
+        std::fs::write(&file, doc).unwrap();
+        let path = file.to_str().unwrap();
+        for (args, stdin) in [
+            (vec!["run", "-"], Some(doc)),
+            (vec!["run", path], None),
+            (vec!["modes", path], None),
+        ] {
+            let o = metrodyn(&args, stdin);
+            let err = String::from_utf8(o.stderr).unwrap();
+            assert_eq!(o.status.code(), Some(2), "{args:?} {doc}: {err}");
+            assert!(
+                err.contains(&format!("invalid study: {field}: the key appears twice")),
+                "{args:?} {doc}: {err}"
+            );
+            assert!(o.stdout.is_empty(), "{args:?} {doc}");
+        }
+    }
+}
+
 #[test]
 fn modes_prints_the_modal_table() {
     let out = stdout(&metrodyn(&["modes"], None));

@@ -176,10 +176,7 @@ impl ApiError {
             ApiError::DuplicateKey { field } => (
                 "duplicate-key",
                 "The request body names a key twice",
-                format!(
-                    "{field}: the key appears twice in the same object; JSON readers disagree on \
-                     which one counts, so each key may appear once"
-                ),
+                format!("{field}: {}", crate::strict_json::DUPLICATE_REASON),
                 field_named(field, "appears twice in the same object"),
             ),
             ApiError::UnsupportedMediaType { found } => (

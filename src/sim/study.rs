@@ -282,8 +282,8 @@ pub struct Study {
 
 /// Parse and validate a study document; errors name the field (`speeds_kmh[2]`).
 pub fn parse_study(json: &[u8]) -> Result<Study, InputError> {
-    let mut value: Value = serde_json::from_slice(json)
-        .map_err(|e| InputError::new("", format!("malformed JSON: {e}")))?;
+    // Every key once: the API (which answers 400 before it gets here) and the CLI agree.
+    let mut value = crate::strict_json::parse(json)?;
     objects_where_expected(&value, "")?;
     default_track_kind(&mut value);
     let request: StudyRequest = serde_path_to_error::deserialize(value).map_err(|e| {
