@@ -5,8 +5,10 @@
 # - db: PostgreSQL 15, the shared queue and store (data on the volume pgdata).
 # - api1, api2: HTTP-only nodes (`serve --workers 0`) on host ports 8081 and 8082; put a
 #   load balancer in front of them. Either one answers for every study.
-# - worker: simulation-only processes (`metrodyn worker`); scale to the cores you can spare.
-#   Each serves /healthz, /readyz and /metrics on port 9090 for the orchestrator.
+# - worker: simulation-only processes (`metrodyn worker`), one thread each unless
+#   METRODYN_WORKERS says otherwise; scale to the cores you can spare. Each serves /healthz,
+#   /readyz and /metrics on port 9090 (not published, so that scaled copies do not collide);
+#   the image's HEALTHCHECK probes it there.
 #
 # Every node runs the migrations on start; they take PostgreSQL's advisory lock, so nodes
 # starting together apply them once. The password is for this local demonstration only.
@@ -55,6 +57,9 @@ services:
     environment:
       <<: *metrodyn-env
       METRODYN_HEALTH_URL: http://127.0.0.1:9090/healthz
+      # Threads per worker container. Without it each container runs one per core of the
+      # host, so `--scale worker=3` on one machine would run three simulations per core.
+      METRODYN_WORKERS: ${METRODYN_WORKERS:-1}
     # SIGTERM lets the running pieces finish; give them time before SIGKILL.
     stop_grace_period: 60s
 
