@@ -15,7 +15,7 @@
 # The toolchain the repository is developed with (edition 2024; utoipa 6 needs 1.88+).
 FROM rust:1.95-bookworm AS build
 WORKDIR /src
-COPY Cargo.toml Cargo.lock ./
+COPY Cargo.toml Cargo.lock build.rs ./
 COPY src src
 COPY migrations migrations
 # The dashboard is embedded in the binary (include_str!), so its assets are build inputs.
