@@ -11,7 +11,10 @@ use std::{env, fs, path::Path};
 fn main() {
     let out = Path::new(&env::var("OUT_DIR").expect("cargo sets OUT_DIR")).join("migrations.rs");
     let mut code = String::new();
-    for (name, dir) in [("SQLITE", "migrations/sqlite"), ("POSTGRES", "migrations/postgres")] {
+    for (name, dir) in [
+        ("SQLITE", "migrations/sqlite"),
+        ("POSTGRES", "migrations/postgres"),
+    ] {
         println!("cargo:rerun-if-changed={dir}");
         code.push_str(&format!("pub(super) const {name}: &[Embedded] = &[\n"));
         for (version, description, path) in files(dir) {
@@ -30,15 +33,25 @@ fn files(dir: &str) -> Vec<(i64, String, String)> {
     let mut found = Vec::new();
     for entry in fs::read_dir(&root).unwrap_or_else(|e| panic!("{}: {e}", root.display())) {
         let path = entry.expect("a readable directory").path();
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
-        let Some(stem) = name.strip_suffix(".sql") else { continue };
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_string();
+        let Some(stem) = name.strip_suffix(".sql") else {
+            continue;
+        };
         let (version, description) = stem
             .split_once('_')
             .unwrap_or_else(|| panic!("{name}: expected <VERSION>_<DESCRIPTION>.sql"));
         let version: i64 = version
             .parse()
             .unwrap_or_else(|_| panic!("{name}: the version must be an integer"));
-        found.push((version, description.replace('_', " "), path.display().to_string()));
+        found.push((
+            version,
+            description.replace('_', " "),
+            path.display().to_string(),
+        ));
     }
     found.sort();
     found

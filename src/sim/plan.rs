@@ -79,7 +79,11 @@ impl Plan {
     pub fn new(study: Study) -> Plan {
         let mut speeds = study.speeds_kmh.clone();
         if let Some(d) = &study.design {
-            speeds.extend(d.speeds_kmh.iter().filter(|s| !study.speeds_kmh.contains(s)));
+            speeds.extend(
+                d.speeds_kmh
+                    .iter()
+                    .filter(|s| !study.speeds_kmh.contains(s)),
+            );
         }
         let shared = Shared {
             speeds: speeds.into_iter().map(|s| (s, OnceLock::new())).collect(),

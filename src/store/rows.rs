@@ -57,10 +57,25 @@ macro_rules! from_row {
 }
 
 from_row!(StudyRow {
-    id, tenant, status, request, pieces_total, pieces_done, pieces_running, cancel_requested, error,
-    created_at, started_at, finished_at,
+    id,
+    tenant,
+    status,
+    request,
+    pieces_total,
+    pieces_done,
+    pieces_running,
+    cancel_requested,
+    error,
+    created_at,
+    started_at,
+    finished_at,
 });
-from_row!(CandidateRow { study_id, idx, attempt, request });
+from_row!(CandidateRow {
+    study_id,
+    idx,
+    attempt,
+    request
+});
 
 impl StudyRow {
     pub fn into_record(self) -> StoreResult<StudyRecord> {
@@ -194,8 +209,17 @@ pub(super) struct KeyRow {
 }
 
 from_row!(KeyRow {
-    id, name, tenant, token_hash, scopes, max_queued_pieces, submissions_per_minute,
-    submission_burst, created_at, last_used_at, revoked_at,
+    id,
+    name,
+    tenant,
+    token_hash,
+    scopes,
+    max_queued_pieces,
+    submissions_per_minute,
+    submission_burst,
+    created_at,
+    last_used_at,
+    revoked_at,
 });
 
 /// An audit log entry as both backends read it.
@@ -211,7 +235,17 @@ pub(super) struct AuditRow {
     pub detail: Option<String>,
 }
 
-from_row!(AuditRow { seq, at, key_id, key_name, tenant, action, target, client, detail });
+from_row!(AuditRow {
+    seq,
+    at,
+    key_id,
+    key_name,
+    tenant,
+    action,
+    target,
+    client,
+    detail
+});
 
 impl KeyRow {
     pub fn into_credential(self) -> StoreResult<KeyCredential> {

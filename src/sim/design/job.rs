@@ -796,7 +796,7 @@ pub fn assemble(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{Plan, PieceResult, StudyResult, assemble, parse_study};
+    use crate::sim::{PieceResult, Plan, StudyResult, assemble, parse_study};
     use serde_json::json;
 
     fn run(doc: Value) -> StudyResult {
