@@ -38,7 +38,6 @@ use utoipa_swagger_ui::SwaggerUi;
 use crate::auth::{Authenticator, authenticate};
 use crate::store::{Store, TenantQuota};
 use crate::worker::Doorbell;
-use keys::BearerSecurity;
 use problem::ApiError;
 
 /// What every handler can reach.
@@ -106,7 +105,6 @@ impl Default for ApiSettings {
         (name = "operations", description = "Health, readiness and metrics"),
         (name = "access", description = "API keys and the audit log (admin keys only)"),
     ),
-    modifiers(&BearerSecurity),
     security(("bearer" = [])),
     components(schemas(problem::FieldError, crate::store::StudyStatus))
 )]

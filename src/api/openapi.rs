@@ -17,8 +17,11 @@ use crate::sim::study::{
     MAX_WARMUP_S, MAX_WAVENUMBER_RAD_M, MAX_WEIGHTS, MIN_ALPHA_RAD_M, MIN_SAMPLES, SPEED_RANGE_KMH,
 };
 
-/// `doc` with the limits of the study document.
-pub fn with_limits(doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenApi {
+/// `doc` with the limits of the study document, and the bearer scheme with its 401 and 403
+/// answers on every operation that needs a key (a modifier of the derived document would
+/// see no paths: the routes join it later, from the router).
+pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenApi {
+    utoipa::Modify::modify(&super::keys::BearerSecurity, &mut doc);
     let mut value = serde_json::to_value(&doc).expect("an OpenAPI document serializes");
     let schemas = &mut value["components"]["schemas"];
     study_request(&mut schemas["StudyRequest"]["properties"]);
