@@ -52,6 +52,10 @@ pub enum SimError {
     /// A computation produced NaN or infinity (parameters of wildly different magnitude).
     #[error("non-finite numbers in {what}: the parameters are out of the range the solver handles")]
     NonFinite { what: String },
+    /// The run was stopped through its [`Cancel`](super::cancel::Cancel) flag: its study was
+    /// cancelled or its lease taken over, so nothing it computed is wanted.
+    #[error("the run was cancelled")]
+    Cancelled,
 }
 
 /// Validate that `value` is a finite number greater than zero.

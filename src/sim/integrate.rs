@@ -7,6 +7,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::cancel::{Cancel, STEPS_PER_CHECK};
 use super::error::SimError;
 use super::model::{Model, N_RAIL, StateSpace};
 
@@ -63,11 +64,12 @@ impl RailSamples {
         self.eta.ncols() - 1
     }
 
-    /// [η_k; δ_k] for every step k < steps, δ_k the slope of step k (16 × steps).
-    fn with_slopes(&self, dt: f64) -> DMatrix<f64> {
+    /// [η_k; δ_k] for every step k < steps, δ_k the slope of step k (16 per step), into `u`.
+    fn fill_inputs(&self, dt: f64, u: &mut Vec<f64>) {
         let steps = self.steps();
         let eta = self.eta.as_slice();
-        let mut u = vec![0.0; 2 * N_RAIL * steps];
+        u.clear();
+        u.resize(2 * N_RAIL * steps, 0.0);
         for (k, col) in u.chunks_exact_mut(2 * N_RAIL).enumerate() {
             let (now, next) = (&eta[k * N_RAIL..], &eta[(k + 1) * N_RAIL..]);
             for w in 0..N_RAIL {
@@ -75,7 +77,6 @@ impl RailSamples {
                 col[N_RAIL + w] = (next[w] - now[w]) / dt;
             }
         }
-        DMatrix::from_vec(2 * N_RAIL, steps, u)
     }
 }
 
@@ -89,31 +90,32 @@ pub fn states(
     count: usize,
 ) -> DMatrix<f64> {
     let ns = x0.len();
-    let inputs = checked_inputs(rails, disc.dt, first, count);
+    let mut inputs = Vec::new();
+    checked_inputs(rails, disc.dt, first, count, &mut inputs);
     let mut out = DMatrix::zeros(count, ns);
     let record = out.as_mut_slice();
-    StepKernel::new(&disc.phi, &disc.gamma).run(x0.as_slice(), &inputs, first, count, |k, x| {
+    let kernel = StepKernel::new(&disc.phi, &disc.gamma);
+    let run = kernel.run(x0.as_slice(), &inputs, first, count, Cancel::never(), |k, x| {
         for (s, &v) in x.iter().enumerate() {
             record[s * count + k] = v;
         }
     });
+    run.expect("a flag that is never set");
     out
 }
 
-/// [η_k; δ_k] of every step, checked to cover the record.
-fn checked_inputs(rails: &RailSamples, dt: f64, first: usize, count: usize) -> Vec<f64> {
+/// [η_k; δ_k] of every step into `inputs`, checked to cover the record.
+fn checked_inputs(rails: &RailSamples, dt: f64, first: usize, count: usize, inputs: &mut Vec<f64>) {
     assert!(
         count > 0 && first + count <= rails.steps() + 1,
         "record exceeds the rail samples"
     );
-    rails.with_slopes(dt).as_slice().to_vec()
+    rails.fill_inputs(dt, inputs);
 }
 
 /// Simulate from static equilibrium on the rails at t = 0 and return the outputs of samples
-/// `first..first+count` (warm-up discarded), one contiguous column per output:
-/// `y = C·x + D_η·η + D_η̇·η̇`, η̇ the mean of the slopes either side of the sample (the input
-/// is only known as a piecewise-linear function). The outputs are formed inside the step
-/// loop from the sparse rows of C, so no state record is kept.
+/// `first..first+count` (warm-up discarded), one contiguous column per output (see
+/// [`Simulator::run`]). Compiles a [`Simulator`] for this one run.
 pub fn simulate(
     model: &Model,
     disc: &Discretization,
@@ -121,57 +123,115 @@ pub fn simulate(
     first: usize,
     count: usize,
 ) -> Result<DMatrix<f64>, SimError> {
-    let eta0: [f64; N_RAIL] = std::array::from_fn(|w| rails.eta[(w, 0)]);
-    let x0 = model.static_state(&eta0)?;
-    let inputs = checked_inputs(rails, disc.dt, first, count);
-    let rows = SparseRows::new(&model.ss);
-    let n_out = rows.start.len() - 1;
-    let mut y = vec![0.0; count * n_out];
-    let last_step = rails.steps() - 1;
-    let kernel = StepKernel::new(&disc.phi, &disc.gamma);
-    let mut u = [0.0; N_INPUT];
-    kernel.run(x0.as_slice(), &inputs, first, count, |k, x| {
-        let now = first + k;
-        let (a, b) = (now.saturating_sub(1).min(last_step), now.min(last_step));
-        let before = &inputs[a * N_INPUT + N_RAIL..(a + 1) * N_INPUT];
-        let after = &inputs[b * N_INPUT + N_RAIL..(b + 1) * N_INPUT];
-        for w in 0..N_RAIL {
-            u[w] = rails.eta[(w, now)];
-            u[N_RAIL + w] = if a == b {
-                after[w]
-            } else {
-                0.5 * (before[w] + after[w])
-            };
+    let simulator = Simulator::new(model, disc);
+    let mut buffers = RunBuffers::default();
+    let y = simulator.run(model, rails, first, count, &mut buffers, Cancel::never())?;
+    Ok(DMatrix::from_column_slice(count, simulator.n_outputs(), y))
+}
+
+/// The exact step and the output rows of one variant, compiled once and shared by every run.
+#[derive(Debug)]
+pub struct Simulator {
+    dt: f64,
+    kernel: StepKernel,
+    rows: SparseRows,
+}
+
+/// The buffers of a run (inputs, a block of states, the outputs), kept between runs so that
+/// a realization allocates nothing: every element is written before it is read.
+#[derive(Debug, Default)]
+pub struct RunBuffers {
+    inputs: Vec<f64>,
+    /// [x; u] of [`BLOCK`] consecutive samples, one row of `BLOCK` per coordinate.
+    block: Vec<f64>,
+    y: Vec<f64>,
+}
+
+/// Samples whose states are gathered before the outputs are formed from them: the sparse
+/// rows of C then run over contiguous series (vectorized) instead of one sample at a time,
+/// and a block of states stays in the L1/L2 cache.
+const BLOCK: usize = 256;
+
+impl Simulator {
+    pub fn new(model: &Model, disc: &Discretization) -> Simulator {
+        Simulator {
+            dt: disc.dt,
+            kernel: StepKernel::new(&disc.phi, &disc.gamma),
+            rows: SparseRows::new(&model.ss),
         }
-        for o in 0..n_out {
-            y[o * count + k] = rows.dot(o, x, &u);
-        }
-    });
-    // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
-    if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
-        return Err(SimError::NonFinite {
-            what: "the simulated response".into(),
-        });
     }
-    Ok(DMatrix::from_vec(count, n_out, y))
+
+    pub fn n_outputs(&self) -> usize {
+        self.rows.start.len() - 1
+    }
+
+    /// The outputs of samples `first..first+count` from static equilibrium on the rails at
+    /// t = 0, one contiguous column of `count` per output: `y = C·x + D_η·η + D_η̇·η̇`, η̇ the
+    /// mean of the slopes either side of the sample (the input is only known as a
+    /// piecewise-linear function). Stops with [`SimError::Cancelled`] once `cancel` is set.
+    pub fn run<'b>(
+        &self,
+        model: &Model,
+        rails: &RailSamples,
+        first: usize,
+        count: usize,
+        buffers: &'b mut RunBuffers,
+        cancel: &Cancel,
+    ) -> Result<&'b [f64], SimError> {
+        let eta0: [f64; N_RAIL] = std::array::from_fn(|w| rails.eta[(w, 0)]);
+        let x0 = model.static_state(&eta0)?;
+        let RunBuffers { inputs, block, y } = buffers;
+        checked_inputs(rails, self.dt, first, count, inputs);
+        let n_out = self.n_outputs();
+        let ns = self.kernel.ns;
+        y.resize(count * n_out, 0.0);
+        block.resize((ns + N_INPUT) * BLOCK, 0.0);
+        let last_step = rails.steps() - 1;
+        let eta = rails.eta.as_slice();
+        self.kernel.run(x0.as_slice(), inputs, first, count, cancel, |k, x| {
+            let (now, b) = (first + k, k % BLOCK);
+            for (s, &v) in x.iter().enumerate() {
+                block[s * BLOCK + b] = v;
+            }
+            let (a, c) = (now.saturating_sub(1).min(last_step), now.min(last_step));
+            let before = &inputs[a * N_INPUT + N_RAIL..(a + 1) * N_INPUT];
+            let after = &inputs[c * N_INPUT + N_RAIL..(c + 1) * N_INPUT];
+            for w in 0..N_RAIL {
+                block[(ns + w) * BLOCK + b] = eta[now * N_RAIL + w];
+                block[(ns + N_RAIL + w) * BLOCK + b] = if a == c {
+                    after[w]
+                } else {
+                    0.5 * (before[w] + after[w])
+                };
+            }
+            if b + 1 == BLOCK || k + 1 == count {
+                self.rows.block_outputs(block, k + 1 - (b + 1), b + 1, y, count);
+            }
+        })?;
+        // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
+        if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
+            return Err(SimError::NonFinite {
+                what: "the simulated response".into(),
+            });
+        }
+        Ok(&y[..count * n_out])
+    }
 }
 
 /// The nonzeros of the output rows [C, D_η, D_η̇] in compressed rows: an element force reads
 /// only the ≤ 10 coordinates its kinematic row touches, a sixth of a dense row.
+#[derive(Debug)]
 struct SparseRows {
     start: Vec<usize>,
     /// Column in z = [x; η; η̇] and coefficient.
     entries: Vec<(usize, f64)>,
-    ns: usize,
 }
 
 impl SparseRows {
     fn new(ss: &StateSpace) -> Self {
-        let ns = ss.n_states();
         let mut out = SparseRows {
             start: vec![0],
             entries: Vec::new(),
-            ns,
         };
         for o in 0..ss.c.nrows() {
             let (c, d_eta, d_deta) = (ss.c.row(o), ss.d_eta.row(o), ss.d_deta.row(o));
@@ -183,12 +243,21 @@ impl SparseRows {
         out
     }
 
-    #[inline]
-    fn dot(&self, o: usize, x: &[f64], u: &[f64; N_INPUT]) -> f64 {
-        self.entries[self.start[o]..self.start[o + 1]]
-            .iter()
-            .map(|&(j, c)| c * if j < self.ns { x[j] } else { u[j - self.ns] })
-            .sum()
+    /// Outputs of the `len` samples from `k0` gathered in `block` (row j of [`BLOCK`] values
+    /// is coordinate j of z = [x; η; η̇]) into `y` (column o of `count` is output o). Each
+    /// output is summed over its entries in the same order, from the same −0.0, as a dot
+    /// product sample by sample would: the figures do not change by a bit.
+    fn block_outputs(&self, block: &[f64], k0: usize, len: usize, y: &mut [f64], count: usize) {
+        for (o, span) in self.start.windows(2).enumerate() {
+            let out = &mut y[o * count + k0..o * count + k0 + len];
+            out.fill(-0.0);
+            for &(j, c) in &self.entries[span[0]..span[1]] {
+                let series = &block[j * BLOCK..j * BLOCK + len];
+                for (yk, &zk) in out.iter_mut().zip(series) {
+                    *yk += c * zk;
+                }
+            }
+        }
     }
 }
 
@@ -198,6 +267,7 @@ impl SparseRows {
 /// `x_{k+1} += column_j·z_j` (z = [x_k; u_k]) runs over whole SIMD vectors. On processors with
 /// AVX2 and FMA a kernel that keeps the whole new state in vector registers is chosen at run
 /// time (the binary itself stays portable); elsewhere a plain loop the compiler vectorizes.
+#[derive(Debug)]
 struct StepKernel {
     ns: usize,
     stride: usize,
@@ -228,19 +298,25 @@ impl StepKernel {
     }
 
     /// Advance from `x0` through the inputs u_k ([η_k; δ_k], 16 each), handing each state
-    /// x_k, k = first..first+count, to `sink(k − first, x_k)`.
+    /// x_k, k = first..first+count, to `sink(k − first, x_k)`; looks at `cancel` every
+    /// [`STEPS_PER_CHECK`] steps.
     fn run(
         &self,
         x0: &[f64],
         inputs: &[f64],
         first: usize,
         count: usize,
+        cancel: &Cancel,
         mut sink: impl FnMut(usize, &[f64]),
-    ) {
+    ) -> Result<(), SimError> {
         assert!(inputs.len() >= (first + count - 1) * N_INPUT);
-        let mut z = vec![0.0; self.ns + N_INPUT];
+        let mut z = [0.0; MAX_STRIDE + N_INPUT];
+        let z = &mut z[..self.ns + N_INPUT];
         z[..self.ns].copy_from_slice(x0);
         for k in 0..first + count {
+            if k % STEPS_PER_CHECK == 0 {
+                cancel.check()?;
+            }
             if k >= first {
                 sink(k - first, &z[..self.ns]);
             }
@@ -248,8 +324,9 @@ impl StepKernel {
                 break;
             }
             z[self.ns..].copy_from_slice(&inputs[k * N_INPUT..(k + 1) * N_INPUT]);
-            self.step(&mut z);
+            self.step(z);
         }
+        Ok(())
     }
 
     /// z[..ns] ← [Φ, Γ]·z.

@@ -7,6 +7,7 @@
 //! [`registry`](indicators::registry); [`result::assemble`] derives the study result.
 
 pub mod batch;
+pub mod cancel;
 pub mod checks;
 pub mod design;
 pub mod error;
@@ -30,6 +31,7 @@ pub mod track;
 pub mod track_catalogue;
 pub mod vehicle;
 
+pub use cancel::Cancel;
 pub use error::{InputError, SimError};
 pub use measures::PieceResult;
 pub use plan::Plan;

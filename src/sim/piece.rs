@@ -7,6 +7,7 @@
 
 use std::collections::BTreeMap;
 
+use super::cancel::Cancel;
 use super::error::SimError;
 use super::indicators::registry::{self, INDICATORS};
 use super::measures::{Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails};
@@ -25,12 +26,17 @@ pub fn run_piece(study: &Study, index: usize) -> Result<PieceResult, SimError> {
 impl Plan {
     /// Compute piece `index` (docs/model.md §4–5).
     pub fn run_piece(&self, index: usize) -> Result<PieceResult, SimError> {
+        self.run_piece_until(index, Cancel::never())
+    }
+
+    /// [`Plan::run_piece`], stopped with [`SimError::Cancelled`] soon after `cancel` is set.
+    pub fn run_piece_until(&self, index: usize, cancel: &Cancel) -> Result<PieceResult, SimError> {
         let spec = self.piece(index)?;
         if let Some(case) = spec.case {
             // A sweep case is a plain study of its own vehicle. Its plan is compiled per
             // piece for now: the variant models differ by case, the weights do not.
             let plain = Plan::new(self.study.case_study(case));
-            let mut result = plain.run_piece(index % self.study.pieces_per_case())?;
+            let mut result = plain.run_piece_until(index % self.study.pieces_per_case(), cancel)?;
             result.index = index;
             result.parameters = Some(self.study.cases[case].0.to_json());
             return Ok(result);
@@ -38,8 +44,8 @@ impl Plan {
         let variant = self.variant(spec.variant)?;
         let speed = self.speed(spec.speed_kmh);
         let (measures, track) = match self.study.request.method {
-            Method::Time => super::time_piece::measures(self, variant, speed)?,
-            Method::Spectral => super::spectral_piece::measures(self, variant, speed)?,
+            Method::Time => super::time_piece::measures(self, variant, speed, cancel)?,
+            Method::Spectral => super::spectral_piece::measures(self, variant, speed, cancel)?,
         };
         let model = &variant.model;
         let limits = &self.study.request.limits;

@@ -13,7 +13,7 @@ use std::sync::OnceLock;
 use super::error::{InputError, SimError};
 use super::grid::RunGrid;
 use super::indicators::{self as ind, smoothness_filter, sperling_weight};
-use super::integrate::Discretization;
+use super::integrate::{Discretization, Simulator};
 use super::model::{Model, max_real_eigenvalue};
 use super::rails::random_weights;
 use super::spectra::{self, Spectra};
@@ -44,6 +44,8 @@ impl std::fmt::Debug for Plan {
 pub struct VariantPlan {
     pub model: Model,
     pub discretization: Option<Discretization>,
+    /// The step kernel and output rows built from the discretization (time method).
+    pub simulator: Option<Simulator>,
 }
 
 /// One speed: its grid, the random track's weights c_j of eq. 7 and the plot skeleton.
@@ -138,9 +140,13 @@ impl VariantPlan {
             Method::Time => Some(Discretization::new(&model.ss, study.request.dt_s)?),
             Method::Spectral => None,
         };
+        let simulator = discretization
+            .as_ref()
+            .map(|disc| Simulator::new(&model, disc));
         Ok(VariantPlan {
             model,
             discretization,
+            simulator,
         })
     }
 }

@@ -38,13 +38,17 @@ pub fn sample(
 fn on_grid(
     model: &Model,
     grid: &RunGrid,
-    left: &[f64],
-    right: &[f64],
+    (left, right): (&[f64], &[f64]),
     behind: usize,
-) -> RailSamples {
+    out: &mut RailSamples,
+) {
     let dx = grid.v * grid.dt;
     let steps = grid.steps();
-    let mut eta = DMatrix::zeros(N_RAIL, steps + 1);
+    // Every element is written below: a buffer of the right shape is reused as it is.
+    let eta = &mut out.eta;
+    if eta.shape() != (N_RAIL, steps + 1) {
+        *eta = DMatrix::zeros(N_RAIL, steps + 1);
+    }
     for (j, offset) in wheel_offsets(model).into_iter().enumerate() {
         let t = behind as f64 - offset / dx;
         let (i0, frac) = (t.floor() as usize, t - t.floor());
@@ -56,7 +60,6 @@ fn on_grid(
             }
         }
     }
-    RailSamples { eta }
 }
 
 thread_local! {
@@ -88,15 +91,17 @@ pub fn random_weights(study: &Study, v: f64) -> Option<(TrackPsd, Vec<f64>)> {
     }
 }
 
-/// Rail inputs of realization `r` and, for the random track, the sample variance of the
-/// generated irregularity (m², both rails) over the stretch the car runs on.
+/// Rail inputs of realization `r` into `out` (a buffer kept between realizations) and, for
+/// the random track, the sample variance of the generated irregularity (m², both rails) over
+/// the stretch the car runs on.
 pub fn rails_for(
     study: &Study,
     model: &Model,
     grid: &RunGrid,
     weights: Option<&[f64]>,
     realization: u32,
-) -> (RailSamples, Option<f64>) {
+    out: &mut RailSamples,
+) -> Option<f64> {
     let g = &model.params.geometry;
     let wheelbase = 2.0 * (g.l + g.a);
     match (&study.request.track, weights) {
@@ -116,10 +121,8 @@ pub fn rails_for(
                     .rails(c, n, *coherence, mean_mm * 1e-3, seed, stream)
             });
             let variance = (sample_variance(&pair.left) + sample_variance(&pair.right)) / 2.0;
-            (
-                on_grid(model, grid, &pair.left, &pair.right, behind),
-                Some(variance),
-            )
+            on_grid(model, grid, (&pair.left, &pair.right), behind, out);
+            Some(variance)
         }
         (
             TrackSpec::Harmonic {
@@ -134,7 +137,8 @@ pub fn rails_for(
                 wavelength_m: *wavelength_m,
                 right_phase_rad: *right_phase_rad,
             };
-            (sample(model, grid, &p, wheelbase), None)
+            *out = sample(model, grid, &p, wheelbase);
+            None
         }
         (
             TrackSpec::Bump {
@@ -151,7 +155,8 @@ pub fn rails_for(
                 length_m: *length_m,
                 start_m: start_m.unwrap_or(record_start),
             };
-            (sample(model, grid, &p, wheelbase), None)
+            *out = sample(model, grid, &p, wheelbase);
+            None
         }
         (
             TrackSpec::Measured {
@@ -168,7 +173,8 @@ pub fn rails_for(
                 left: left_m.clone(),
                 right: right_m.clone(),
             };
-            (sample(model, grid, &p, start_m.unwrap_or(wheelbase)), None)
+            *out = sample(model, grid, &p, start_m.unwrap_or(wheelbase));
+            None
         }
         (TrackSpec::Random { .. }, None) => unreachable!("random track without weights"),
     }

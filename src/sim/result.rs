@@ -86,6 +86,15 @@ pub struct PowerPoint {
 
 /// Assemble the result from the pieces finished so far (any subset, in any order).
 pub fn assemble(study: &Study, pieces: &[PieceResult]) -> StudyResult {
+    assemble_with(study, pieces, modal_tables(study))
+}
+
+/// [`assemble`] with modal tables computed before (they depend on the study alone).
+pub fn assemble_with(
+    study: &Study,
+    pieces: &[PieceResult],
+    modal: BTreeMap<Variant, ModalTable>,
+) -> StudyResult {
     let mut pieces = pieces.to_vec();
     pieces.sort_by_key(|p| p.index);
     pieces.dedup_by_key(|p| p.index);
@@ -105,7 +114,7 @@ pub fn assemble(study: &Study, pieces: &[PieceResult]) -> StudyResult {
         },
         comparison: comparison(whole),
         power_curve: power_curve(whole),
-        modal: modal_tables(study),
+        modal,
         cases: case_results(study, &pieces),
         pieces,
     }

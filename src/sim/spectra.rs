@@ -7,7 +7,12 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::indicators::periodogram;
+use std::sync::Arc;
+
+use realfft::num_complex::Complex;
+use realfft::{RealFftPlanner, RealToComplex};
+
+use super::indicators::{periodogram, unpaired_bin_factor};
 use super::track::{TrackPsd, filter_psd};
 
 /// Log-spaced bin centres from 0.1 Hz up to 100 Hz or the Nyquist frequency.
@@ -43,18 +48,33 @@ pub fn bin_centres(dt: f64) -> Vec<f64> {
 /// One-sided PSD per Hz from a two-sided periodogram (`indicators::periodogram`), averaged
 /// over the periodogram bins inside each log bin (the nearest bin where none falls inside).
 pub fn bin_periodogram(freqs: &[f64], g_two_sided: &[f64], centres: &[f64]) -> Vec<f64> {
-    let half = 10f64.powf(0.5 / BINS_PER_DECADE as f64);
     let df = freqs.get(1).copied().unwrap_or(1.0);
+    bin_on_grid(df, freqs.len(), g_two_sided, centres)
+}
+
+/// [`bin_periodogram`] of the periodogram G_k of a record of `n` samples every `dt` (the grid
+/// f_k = k/(n·dt) of [`Periodograms`]).
+pub fn bin_periodogram_on(g_two_sided: &[f64], n: usize, dt: f64, centres: &[f64]) -> Vec<f64> {
+    let df = if g_two_sided.len() > 1 {
+        1.0 / (n as f64 * dt)
+    } else {
+        1.0
+    };
+    bin_on_grid(df, g_two_sided.len(), g_two_sided, centres)
+}
+
+fn bin_on_grid(df: f64, bins: usize, g_two_sided: &[f64], centres: &[f64]) -> Vec<f64> {
+    let half = 10f64.powf(0.5 / BINS_PER_DECADE as f64);
     centres
         .iter()
         .map(|&fc| {
             let (lo, hi) = (fc / half, fc * half);
             let first = (lo / df).ceil() as usize;
-            let last = ((hi / df).floor() as usize).min(freqs.len().saturating_sub(1));
+            let last = ((hi / df).floor() as usize).min(bins.saturating_sub(1));
             if first <= last {
                 2.0 * g_two_sided[first..=last].iter().sum::<f64>() / (last + 1 - first) as f64
             } else {
-                2.0 * g_two_sided[((fc / df).round() as usize).min(freqs.len() - 1)]
+                2.0 * g_two_sided[((fc / df).round() as usize).min(bins - 1)]
             }
         })
         .collect()
@@ -76,6 +96,105 @@ pub fn hann_periodogram(q: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
     let power = (0..n).map(|k| w(k).powi(2)).sum::<f64>() / n as f64;
     let (f, g) = periodogram(&windowed, dt);
     (f, g.into_iter().map(|v| v / power).collect())
+}
+
+/// The periodograms of records of one length with everything they need kept: the FFT plan,
+/// its scratch, the Hann window and its mean square, the buffers. A worker thread keeps one,
+/// so the realizations of a piece transform their records without allocating. The figures
+/// are those of [`periodogram`] and [`hann_periodogram`], bit for bit (the same operations in
+/// the same order).
+pub struct Periodograms {
+    n: usize,
+    dt: f64,
+    fft: Arc<dyn RealToComplex<f64>>,
+    hann: Vec<f64>,
+    hann_power: f64,
+    input: Vec<f64>,
+    spectrum: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+    g: Vec<f64>,
+}
+
+impl std::fmt::Debug for Periodograms {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Periodograms").field("n", &self.n).finish_non_exhaustive()
+    }
+}
+
+impl Periodograms {
+    /// For records of `n ≥ 1` samples every `dt` seconds.
+    pub fn new(n: usize, dt: f64) -> Periodograms {
+        let fft = RealFftPlanner::new().plan_fft_forward(n);
+        let hann: Vec<f64> = (0..n)
+            .map(|k| 0.5 - 0.5 * (2.0 * PI * k as f64 / n as f64).cos())
+            .collect();
+        let hann_power = hann.iter().map(|w| w.powi(2)).sum::<f64>() / n as f64;
+        Periodograms {
+            input: fft.make_input_vec(),
+            spectrum: fft.make_output_vec(),
+            scratch: fft.make_scratch_vec(),
+            g: vec![0.0; n / 2 + 1],
+            n,
+            dt,
+            fft,
+            hann,
+            hann_power,
+        }
+    }
+
+    /// Whether this serves records of `n` samples every `dt`.
+    pub fn fits(&self, n: usize, dt: f64) -> bool {
+        self.n == n && self.dt == dt
+    }
+
+    /// The two-sided periodogram G_k of [`periodogram`] (k = 0..=N/2).
+    pub fn plain(&mut self, q: &[f64]) -> &[f64] {
+        let record_mean = mean(q);
+        for (x, &v) in self.input.iter_mut().zip(q) {
+            *x = v - record_mean;
+        }
+        self.transform(1.0)
+    }
+
+    /// The Hann-windowed periodogram of [`hann_periodogram`].
+    pub fn hann(&mut self, q: &[f64]) -> &[f64] {
+        self.hann_of(q.iter().copied())
+    }
+
+    /// [`Periodograms::hann`] of a record read from `samples` (n of them).
+    pub fn hann_of(&mut self, samples: impl Iterator<Item = f64>) -> &[f64] {
+        for (x, v) in self.input.iter_mut().zip(samples) {
+            *x = v;
+        }
+        let record_mean = mean(&self.input);
+        for (x, &w) in self.input.iter_mut().zip(&self.hann) {
+            *x = (*x - record_mean) * w;
+        }
+        // `periodogram` removes the mean of the windowed record again.
+        let windowed_mean = mean(&self.input);
+        for x in self.input.iter_mut() {
+            *x -= windowed_mean;
+        }
+        self.transform(self.hann_power)
+    }
+
+    /// G_k from the record in `input`, divided by `power` (1 for no window).
+    fn transform(&mut self, power: f64) -> &[f64] {
+        debug_assert_eq!(self.input.len(), self.n);
+        self.fft
+            .process_with_scratch(&mut self.input, &mut self.spectrum, &mut self.scratch)
+            .expect("buffers come from the plan, so their lengths match");
+        let scale = self.dt / self.n as f64;
+        for (k, (g, x)) in self.g.iter_mut().zip(&self.spectrum).enumerate() {
+            let v = x.norm_sqr() * scale * unpaired_bin_factor(k, self.n);
+            *g = v / power;
+        }
+        &self.g
+    }
+}
+
+fn mean(q: &[f64]) -> f64 {
+    q.iter().sum::<f64>() / q.len() as f64
 }
 
 /// Linear interpolation of (xs, ys) at `at` (xs ascending), clamped at the ends.

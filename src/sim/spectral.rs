@@ -42,6 +42,7 @@ use std::f64::consts::PI;
 
 use nalgebra::Complex;
 
+use super::cancel::Cancel;
 use super::error::{InputError, SimError};
 use super::modal::state_eigenvalues;
 use super::model::{Model, N_DOF, N_RAIL};
@@ -101,7 +102,17 @@ pub struct ResponseSpectra {
 
 /// Response spectra of every output of `model` on the rails `rails` (docs/model.md §8.3).
 pub fn response_spectra(model: &Model, rails: &RailSpectrum) -> Result<ResponseSpectra, SimError> {
-    spectra_on_split_grid(model, rails, 1)
+    spectra_on_split_grid(model, rails, 1, Cancel::never())
+}
+
+/// [`response_spectra`], stopped with [`SimError::Cancelled`] at the next panel of the
+/// frequency grid once `cancel` is set.
+pub fn response_spectra_until(
+    model: &Model,
+    rails: &RailSpectrum,
+    cancel: &Cancel,
+) -> Result<ResponseSpectra, SimError> {
+    spectra_on_split_grid(model, rails, 1, cancel)
 }
 
 /// [`response_spectra`] with every panel of the grid split into `split` equal panels (the
@@ -110,6 +121,7 @@ fn spectra_on_split_grid(
     model: &Model,
     rails: &RailSpectrum,
     split: usize,
+    cancel: &Cancel,
 ) -> Result<ResponseSpectra, SimError> {
     validate(rails)?;
     let eigenvalues = state_eigenvalues(model)?;
@@ -133,6 +145,7 @@ fn spectra_on_split_grid(
     };
     let mut h = vec![[Complex::from(0.0); 2]; n_out];
     for &(lo, hi) in &spectra.panels {
+        cancel.check()?;
         let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
         for (xi, wi) in x.iter().zip(&w) {
             let omega = mid + half * xi;
@@ -1010,7 +1023,7 @@ mod tests {
             let r = rails(&psd, v, 0.0);
             let (a, b) = (
                 response_spectra(&m, &r).unwrap(),
-                spectra_on_split_grid(&m, &r, 2).unwrap(),
+                spectra_on_split_grid(&m, &r, 2, Cancel::never()).unwrap(),
             );
             for y in 0..a.n_outputs() {
                 assert!(

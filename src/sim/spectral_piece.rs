@@ -4,13 +4,14 @@
 
 use std::f64::consts::PI;
 
+use super::cancel::Cancel;
 use super::error::SimError;
 use super::indicators::{self as ind, expected_max, smoothness_filter, sperling_weight};
 use super::measures::{Measures, ProcessStats, TrackDetails};
 use super::model::{Model, OutputKind};
 use super::plan::{Plan, SpeedPlan, VariantPlan};
 use super::spectra::interpolate;
-use super::spectral::{RailSpectrum, ResponseSpectra, response_spectra};
+use super::spectral::{RailSpectrum, ResponseSpectra, response_spectra_until};
 use super::study::{SpectralPsd, TrackSpec};
 use super::track::{TrackPsd, filter_psd};
 
@@ -19,6 +20,7 @@ pub fn measures(
     plan: &Plan,
     variant: &VariantPlan,
     speed: &SpeedPlan,
+    cancel: &Cancel,
 ) -> Result<(Vec<Measures>, TrackDetails), SimError> {
     let study = &plan.study;
     let TrackSpec::Random {
@@ -44,7 +46,7 @@ pub fn measures(
         coherence: *coherence,
         speed_m_s: grid.v,
     };
-    let spectra = response_spectra(model, &rails)?;
+    let spectra = response_spectra_until(model, &rails, cancel)?;
     let mut m = from_spectra(model, &spectra, grid.record_s(), study.band());
     for (p, y) in model
         .outputs_of(OutputKind::FloorAcceleration)

@@ -1,40 +1,91 @@
 //! A piece by the time method (docs/model.md §3–5): for each realization, the rails, the
 //! exact integration and the reduction of the recorded outputs to [`Measures`].
 
+use std::cell::RefCell;
+
 use nalgebra::DMatrix;
 
+use super::cancel::Cancel;
 use super::error::SimError;
-use super::indicators::{self as ind, max_stats, periodogram};
-use super::integrate::{RailSamples, simulate};
+use super::indicators::{self as ind, max_stats};
+use super::integrate::{RailSamples, RunBuffers};
 use super::measures::{Measures, ProcessStats, TrackDetails};
 use super::model::{Model, OutputKind};
 use super::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
 use super::rails::rails_for;
-use super::spectra;
+use super::spectra::{self, Periodograms};
 
-/// The measures of every realization of one speed × variant, and the track details.
+thread_local! {
+    /// The buffers of a worker thread, kept between realizations and pieces: a realization
+    /// of the default study would otherwise allocate (and fault in) ~20 MB.
+    static WORKSPACE: RefCell<Workspace> = RefCell::new(Workspace::default());
+}
+
+#[derive(Default)]
+struct Workspace {
+    rails: Option<RailSamples>,
+    run: RunBuffers,
+    periodograms: Option<Periodograms>,
+}
+
+/// The periodograms kept in `slot`, planned again when the record length changes.
+fn fitted(slot: &mut Option<Periodograms>, n: usize, dt: f64) -> &mut Periodograms {
+    if !slot.as_ref().is_some_and(|p| p.fits(n, dt)) {
+        *slot = Some(Periodograms::new(n, dt));
+    }
+    slot.as_mut().expect("just made")
+}
+
+/// The measures of every realization of one speed × variant, and the track details; stops
+/// between realizations (and inside a run) once `cancel` is set.
 pub fn measures(
     plan: &Plan,
     variant: &VariantPlan,
     speed: &SpeedPlan,
+    cancel: &Cancel,
+) -> Result<(Vec<Measures>, TrackDetails), SimError> {
+    WORKSPACE.with(|w| measures_in(plan, variant, speed, cancel, &mut w.borrow_mut()))
+}
+
+fn measures_in(
+    plan: &Plan,
+    variant: &VariantPlan,
+    speed: &SpeedPlan,
+    cancel: &Cancel,
+    work: &mut Workspace,
 ) -> Result<(Vec<Measures>, TrackDetails), SimError> {
     let study = &plan.study;
     let model = &variant.model;
-    let disc = variant
-        .discretization
+    let simulator = variant
+        .simulator
         .as_ref()
         .expect("a time-method plan discretizes every variant");
     let grid = &speed.grid;
     let weightings = plan.weightings();
     let mut track = TrackDetails::of(&study.request.track, speed.c());
     let mut out = Vec::with_capacity(study.request.realizations as usize);
+    let Workspace {
+        rails,
+        run,
+        periodograms,
+    } = work;
+    let rails = rails.get_or_insert_with(|| RailSamples {
+        eta: DMatrix::zeros(0, 0),
+    });
+    let periodograms = fitted(periodograms, grid.samples, grid.dt);
     for r in 0..study.request.realizations {
-        let (rails, variance) = rails_for(study, model, grid, speed.c(), r);
-        let y = simulate(model, disc, &rails, grid.warmup_steps, grid.samples)?;
-        let mut m = measure_record(model, &y, grid.dt, weightings, &speed.skeleton.f_hz);
+        cancel.check()?;
+        let variance = rails_for(study, model, grid, speed.c(), r, rails);
+        let y = simulator.run(model, rails, grid.warmup_steps, grid.samples, run, cancel)?;
+        let record = Record {
+            y,
+            count: grid.samples,
+            dt: grid.dt,
+        };
+        let mut m = measure_record(model, &record, weightings, &speed.skeleton.f_hz, periodograms);
         m.track_variance_m2 = variance;
         if variance.is_some() {
-            m.track_psd = Some(rail_psd(&rails, speed, &speed.skeleton.f_hz));
+            m.track_psd = Some(rail_psd(rails, speed, &speed.skeleton.f_hz, periodograms));
         }
         out.push(m);
     }
@@ -46,39 +97,59 @@ pub fn measures(
     Ok((out, track))
 }
 
+/// The recorded outputs of one run: column o of `count` samples is output o.
+struct Record<'a> {
+    y: &'a [f64],
+    count: usize,
+    dt: f64,
+}
+
+impl Record<'_> {
+    fn outputs(&self) -> usize {
+        self.y.len() / self.count
+    }
+
+    fn row(&self, o: usize) -> &[f64] {
+        &self.y[o * self.count..(o + 1) * self.count]
+    }
+}
+
 /// PSD of the leading wheel's left rail over the record, on the spectra's bins.
-fn rail_psd(rails: &RailSamples, speed: &SpeedPlan, centres: &[f64]) -> Vec<f64> {
+fn rail_psd(
+    rails: &RailSamples,
+    speed: &SpeedPlan,
+    centres: &[f64],
+    periodograms: &mut Periodograms,
+) -> Vec<f64> {
     let grid = &speed.grid;
-    let record: Vec<f64> = (grid.warmup_steps..grid.warmup_steps + grid.samples)
-        .map(|k| rails.eta[(0, k)])
-        .collect();
-    let (f, g) = spectra::hann_periodogram(&record, grid.dt);
-    spectra::bin_periodogram(&f, &g, centres)
+    let record = (grid.warmup_steps..grid.warmup_steps + grid.samples).map(|k| rails.eta[(0, k)]);
+    let g = periodograms.hann_of(record);
+    spectra::bin_periodogram_on(g, grid.samples, grid.dt, centres)
 }
 
 /// Reduce the recorded outputs of one realization to its measures.
 fn measure_record(
     model: &Model,
-    y: &DMatrix<f64>,
-    dt: f64,
+    y: &Record,
     w: &Weightings,
     centres: &[f64],
+    periodograms: &mut Periodograms,
 ) -> Measures {
-    let n = y.nrows();
-    let row = |k: usize| -> &[f64] { &y.as_slice()[k * n..(k + 1) * n] };
-    let processes = (0..y.ncols())
+    let (n, dt) = (y.count, y.dt);
+    let row = |k: usize| y.row(k);
+    let processes = (0..y.outputs())
         .map(|k| ProcessStats::from(&max_stats(row(k), dt)))
         .collect();
     let floor = model.outputs_of(OutputKind::FloorAcceleration);
     let mut m = Measures::new(n as f64 * dt, processes);
     for (p, &k) in floor.iter().enumerate() {
-        let (f, g) = periodogram(row(k), dt);
-        debug_assert_eq!(f.len(), w.freqs.len());
-        let (fh, gh) = spectra::hann_periodogram(row(k), dt);
-        m.floor_psd[p] = spectra::bin_periodogram(&fh, &gh, centres);
-        m.smoothness_ms[p] = ind::weighted_mean_square(&w.smoothness, &g, &w.freqs);
-        m.sperling_ms[p] = ind::weighted_mean_square(&w.sperling, &g, &w.freqs);
-        m.iso_rms[p] = ind::weighted_mean_square(&w.iso, &g, &w.freqs).sqrt();
+        let g = periodograms.plain(row(k));
+        debug_assert_eq!(g.len(), w.freqs.len());
+        m.smoothness_ms[p] = ind::weighted_mean_square(&w.smoothness, g, &w.freqs);
+        m.sperling_ms[p] = ind::weighted_mean_square(&w.sperling, g, &w.freqs);
+        m.iso_rms[p] = ind::weighted_mean_square(&w.iso, g, &w.freqs).sqrt();
+        let gh = periodograms.hann(row(k));
+        m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
     }
     if let Some(ab) = model.central.absorber {
         let currents = model.outputs_of(OutputKind::Current);

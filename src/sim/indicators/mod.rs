@@ -182,7 +182,7 @@ fn real_spectrum(q: &[f64]) -> Vec<realfft::num_complex::Complex<f64>> {
     spectrum
 }
 
-fn unpaired_bin_factor(k: usize, n: usize) -> f64 {
+pub(crate) fn unpaired_bin_factor(k: usize, n: usize) -> f64 {
     let is_nyquist = n.is_multiple_of(2) && k == n / 2;
     if k == 0 || is_nyquist { 0.5 } else { 1.0 }
 }

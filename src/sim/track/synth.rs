@@ -56,6 +56,9 @@ pub fn random_rails(
 /// results are identical either way.
 pub struct TrackSynthesizer {
     planner: RealFftPlanner<f64>,
+    /// The convolver of the last weights and length: the realizations of a piece share it
+    /// (its filter spectrum is one FFT of the whole block length).
+    last: Option<(Vec<f64>, usize, Convolver)>,
 }
 
 impl Default for TrackSynthesizer {
@@ -75,6 +78,7 @@ impl TrackSynthesizer {
     pub fn new() -> Self {
         Self {
             planner: RealFftPlanner::new(),
+            last: None,
         }
     }
 
@@ -89,6 +93,16 @@ impl TrackSynthesizer {
     /// As [`convolve_fft`] (eq. 6).
     pub fn convolve(&mut self, c: &[f64], eps: &[f64]) -> Vec<f64> {
         Convolver::new(&mut self.planner, c, eps.len()).apply(eps)
+    }
+
+    /// The convolver for weights `c` and inputs of `len`, planned again only when they change.
+    fn convolver(&mut self, c: &[f64], len: usize) -> &Convolver {
+        let kept = matches!(&self.last, Some((kc, kl, _)) if *kl == len && kc.as_slice() == c);
+        if !kept {
+            let conv = Convolver::new(&mut self.planner, c, len);
+            self.last = Some((c.to_vec(), len, conv));
+        }
+        &self.last.as_ref().expect("kept or just planned").2
     }
 
     /// As [`random_rails`] (eq. 6, docs/model.md §3).
@@ -114,7 +128,7 @@ impl TrackSynthesizer {
             .expect("stream_base must be below 2^63");
         assert!(!c.is_empty(), "at least one weight c_0 is needed");
         let len = n + 2 * (c.len() - 1);
-        let conv = Convolver::new(&mut self.planner, c, len);
+        let conv = self.convolver(c, len);
         let realization = |s: u64| {
             let mut eps = vec![0.0; len];
             GaussianNoise::new(seed, s).fill(&mut eps);
