@@ -4,10 +4,12 @@
 //!   spectral method, indicators, modal analysis, studies, the checks of docs/model.md §8).
 //! - [`cli`]: the `metrodyn` command line; [`validate`] its validation report; [`logging`]
 //!   where and how the service logs; [`readable_json`] JSON laid out for people.
+//! - [`derived`]: the figures a study's reads serve, derived from its pieces once.
 //! - [`server`]: the REST service, built from [`api`] (HTTP), [`store`] (SQLite) and
 //!   [`worker`] (the simulation thread pool).
 pub mod api;
 pub mod cli;
+pub mod derived;
 pub mod logging;
 pub mod readable_json;
 pub mod report;

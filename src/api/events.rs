@@ -1,6 +1,7 @@
 //! `GET /v1/studies/{id}/events`: Server-Sent Events with the progress of a study.
 //!
-//! The stream polls the store rather than listening to the workers, so that it also sees
+//! The stream polls the study's progress (status and counts, never its request) in the store
+//! rather than listening to the workers, so that it also sees
 //! workers of other processes sharing the database. It sends a `progress` event whenever
 //! the status or the counts change, then one `end` event once the study is final, and
 //! closes. It also closes when the server shuts down, so that graceful shutdown never waits
@@ -50,7 +51,7 @@ pub async fn events(
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
     let id = parse_study_id(&id)?;
-    let first = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
+    let first = state.store.progress(id).await?.ok_or_else(|| not_found(id))?;
     Ok(Sse::new(progress(state, first)).keep_alive(KeepAlive::default()))
 }
 
@@ -75,7 +76,7 @@ fn progress(
                 _ = tokio::time::sleep(state.settings.events_poll) => {}
                 _ = shutdown.changed() => break,
             }
-            match state.store.study(record.id).await {
+            match state.store.progress(record.id).await {
                 Ok(Some(next)) => record = next,
                 Ok(None) => break,
                 Err(e) => {

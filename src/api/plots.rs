@@ -1,5 +1,5 @@
 //! Plots (SVG) and the HTML report of a study, drawn from the pieces saved so far: a running
-//! study shows what it has.
+//! study shows what it has; a final study's report page is stored once ([`crate::derived`]).
 //!
 //! The handlers only load the study and hand it to [`crate::report`]; drawing a few charts
 //! takes milliseconds, so it stays on the request's task.
@@ -15,10 +15,11 @@ use utoipa::{IntoParams, IntoResponses};
 
 use super::AppState;
 use super::problem::{ApiError, Problem, StudyErrors};
-use super::reports::loaded;
+use super::reports::{Served, served};
 use super::studies::{StudyPath, parse_study_id, query_error};
 use crate::report::{self, PLOT_NAMES, PlotError, ReportInput};
 use crate::sim::study::SPEED_RANGE_KMH;
+use crate::store::DerivedPart;
 
 const SVG: &str = "image/svg+xml";
 const HTML: &str = "text/html; charset=utf-8";
@@ -99,7 +100,7 @@ pub async fn plot(
     let Query(params) = params.map_err(query_error)?;
     check_speed(params.speed_kmh)?;
     let id = parse_study_id(&id)?;
-    let (_, _, result) = loaded(&state, id).await?;
+    let result = served(&state, id, DerivedPart::Results).await?.result()?;
     let name = plot.strip_suffix(".svg").unwrap_or("");
     let data = report::plot_data(&result, name, params.speed_kmh).map_err(|e| match e {
         PlotError::UnknownPlot(_) => unknown_plot(&plot),
@@ -155,13 +156,16 @@ pub async fn report_page(
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Response, ApiError> {
     let id = parse_study_id(&id)?;
-    let (record, study, result) = loaded(&state, id).await?;
+    let live = match served(&state, id, DerivedPart::Report).await? {
+        Served::Stored(page) => return Ok(with_type(page, HTML)),
+        Served::Live(live) => live,
+    };
     let id = id.to_string();
     let page = report::render(&ReportInput {
         id: &id,
-        status: record.status.as_str(),
-        request: &study.request,
-        result: &result,
+        status: live.record.status.as_str(),
+        request: &live.study.request,
+        result: &live.result,
     })
     .map_err(|e| ApiError::Internal(e.to_string()))?;
     Ok(with_type(page, HTML))

@@ -1,7 +1,8 @@
 //! Results and power curve of a study, as JSON or RFC 4180 CSV.
 //!
-//! Results are assembled on read from the pieces saved so far, so a running study shows
-//! its partial results (marked `partial`), and the stored rows stay the single source.
+//! A running study's results are assembled on read from the pieces saved so far (marked
+//! `partial`); a final study's are derived once and stored ([`crate::derived`]), so reading
+//! them fetches one row.
 
 use axum::Json;
 use axum::extract::rejection::QueryRejection;
@@ -16,8 +17,9 @@ use super::AppState;
 use super::problem::{ApiError, ReportErrors};
 use super::resource::PowerReport;
 use super::studies::{StudyPath, not_found, parse_study_id, query_error};
+use crate::derived;
 use crate::sim::{self, PieceResult, Study, StudyResult};
-use crate::store::StudyRecord;
+use crate::store::{DerivedPart, StudyRecord};
 
 const CSV: &str = "text/csv; charset=utf-8; header=present";
 
@@ -68,10 +70,13 @@ pub async fn results(
     params: Result<Query<ReportParams>, QueryRejection>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let (id, format, result) = report(&state, &id, params, &headers).await?;
-    Ok(match format {
-        Format::Json => Json(result).into_response(),
-        Format::Csv => csv(sim::results_csv(&result), id, "results"),
+    let format = negotiate(params, &headers)?;
+    let id = parse_study_id(&id)?;
+    let served = served(&state, id, DerivedPart::Results).await?;
+    Ok(match (format, served) {
+        (Format::Json, Served::Stored(body)) => json_body(body),
+        (Format::Json, Served::Live(live)) => Json(live.result).into_response(),
+        (Format::Csv, served) => csv(sim::results_csv(&served.result()?), id, "results"),
     })
 }
 
@@ -93,48 +98,96 @@ pub async fn power(
     params: Result<Query<ReportParams>, QueryRejection>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let (id, format, result) = report(&state, &id, params, &headers).await?;
+    let format = negotiate(params, &headers)?;
+    let id = parse_study_id(&id)?;
     Ok(match format {
-        Format::Json => Json(PowerReport {
-            partial: result.partial,
-            pieces_done: result.pieces_done,
-            pieces_total: result.pieces_total,
-            power_curve: result.power_curve,
-        })
-        .into_response(),
-        Format::Csv => csv(sim::power_csv(&result), id, "power"),
+        Format::Json => match served(&state, id, DerivedPart::Power).await? {
+            Served::Stored(body) => json_body(body),
+            Served::Live(live) => Json(derived::power_report(&live.result)).into_response(),
+        },
+        Format::Csv => {
+            let result = served(&state, id, DerivedPart::Results).await?.result()?;
+            csv(sim::power_csv(&result), id, "power")
+        }
     })
 }
 
-/// What both report routes start from: the study, the format asked for, the result.
-async fn report(
-    state: &AppState,
-    id: &str,
-    params: Result<Query<ReportParams>, QueryRejection>,
-    headers: &HeaderMap,
-) -> Result<(Uuid, Format, StudyResult), ApiError> {
-    let format = negotiate(params, headers)?;
-    let id = parse_study_id(id)?;
-    Ok((id, format, assembled(state, id).await?))
+/// What a report route serves: the stored body of a final study, or the result of a study
+/// still running, assembled from the pieces saved so far.
+pub(super) enum Served {
+    Stored(String),
+    Live(Box<Live>),
 }
 
-/// The study result from the pieces saved so far.
-async fn assembled(state: &AppState, id: Uuid) -> Result<StudyResult, ApiError> {
-    Ok(loaded(state, id).await?.2)
+/// A running study and its result so far.
+pub(super) struct Live {
+    pub record: StudyRecord,
+    pub study: Study,
+    pub result: StudyResult,
 }
 
-/// The stored study, its parsed request and its result from the pieces saved so far.
-pub(super) async fn loaded(
+impl Served {
+    /// The study result (a stored one read back: no simulation work).
+    pub(super) fn result(self) -> Result<StudyResult, ApiError> {
+        match self {
+            Served::Stored(body) => serde_json::from_str(&body)
+                .map_err(|e| ApiError::Internal(format!("stored result unreadable: {e}"))),
+            Served::Live(live) => Ok(live.result),
+        }
+    }
+}
+
+/// `part` of study `id`. A final study's figures are stored (by the worker that completed
+/// its last piece, or here at the first read of a study that ended otherwise or was stored
+/// by an earlier version), so a read fetches one row; a running study's result is
+/// assembled from its pieces with the modal tables its workers stored.
+pub(super) async fn served(
     state: &AppState,
     id: Uuid,
-) -> Result<(StudyRecord, Study, StudyResult), ApiError> {
+    part: DerivedPart,
+) -> Result<Served, ApiError> {
+    let progress = state.store.progress(id).await?.ok_or_else(|| not_found(id))?;
+    if progress.status.is_final()
+        && let Some(body) = state.store.derived(id, part).await?
+    {
+        return Ok(Served::Stored(body));
+    }
+    let (record, study, pieces) = loaded(state, id).await?;
+    let stored = state.store.derived(id, DerivedPart::Modal).await?;
+    let stored = stored.as_deref().and_then(derived::parse_modal);
+    if !record.status.is_final() {
+        let result = sim::result::assemble_with(&study, &pieces, stored.unwrap_or_default());
+        return Ok(Served::Live(Box::new(Live {
+            record,
+            study,
+            result,
+        })));
+    }
+    let modal = stored.unwrap_or_else(|| sim::result::modal_tables(&study));
+    let figures = derived::derive(&id.to_string(), record.status, &study, &pieces, modal)
+        .map_err(ApiError::Internal)?;
+    state.store.save_derived(id, figures.clone()).await?;
+    Ok(Served::Stored(match part {
+        DerivedPart::Modal => figures.modal,
+        DerivedPart::Results => figures.results,
+        DerivedPart::Power => figures.power,
+        DerivedPart::Report => figures.report,
+    }))
+}
+
+/// The stored study, its parsed request and the pieces saved so far.
+async fn loaded(
+    state: &AppState,
+    id: Uuid,
+) -> Result<(StudyRecord, Study, Vec<PieceResult>), ApiError> {
     let record = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
     let request = record.request_json.clone().unwrap_or_default();
     // Accepted by an earlier version whose validation was looser: the study stays readable
     // as a resource, but its results cannot be assembled by this one.
     let study = Study::from_stored(&request).map_err(|e| {
         ApiError::Conflict(format!(
-            "study {id} was accepted by an earlier version and no longer validates ({e});              its results cannot be assembled"
+            "study {id} was accepted by an earlier version and no longer validates ({e}); \
+             its results cannot be assembled"
         ))
     })?;
     let pieces = state.store.piece_results(id).await?;
@@ -143,8 +196,7 @@ pub(super) async fn loaded(
         .enumerate()
         .filter_map(|(k, json)| readable_piece(id, k, json))
         .collect();
-    let result = sim::assemble(&study, &pieces);
-    Ok((record, study, result))
+    Ok((record, study, pieces))
 }
 
 /// A stored piece, or `None` (logged) when it cannot be read back: earlier versions stored
@@ -155,6 +207,14 @@ fn readable_piece(id: Uuid, k: usize, json: &str) -> Option<PieceResult> {
             |e| tracing::warn!(study = %id, row = k, error = %e, "unreadable stored piece"),
         )
         .ok()
+}
+
+fn json_body(body: String) -> Response {
+    (
+        [(header::CONTENT_TYPE, HeaderValue::from_static("application/json"))],
+        body,
+    )
+        .into_response()
 }
 
 /// `?format=` wins; otherwise the first of JSON or CSV that `Accept` lists (JSON when it

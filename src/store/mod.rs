@@ -216,6 +216,29 @@ impl Refusal {
     }
 }
 
+/// A figure derived from a study's pieces and stored once (issue 9: a read does no
+/// simulation work): the modal tables, and the bodies of the results, power and report routes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DerivedPart {
+    Modal,
+    Results,
+    Power,
+    Report,
+}
+
+/// Every derived figure of a final study.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Derived {
+    /// The modal tables per variant (JSON).
+    pub modal: String,
+    /// The study result (JSON).
+    pub results: String,
+    /// The power report (JSON).
+    pub power: String,
+    /// The report page (HTML).
+    pub report: String,
+}
+
 /// Open (creating if missing, migrating) the database at `location`.
 pub async fn open(location: &Location) -> StoreResult<Arc<dyn Store>> {
     Ok(match location {
@@ -231,6 +254,15 @@ pub trait Store: Send + Sync + 'static {
     /// Enqueue a study and its pieces atomically, or explain why not.
     fn submit(&self, new: NewStudy) -> StoreFuture<'_, SubmitOutcome>;
     fn study(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>>;
+    /// The study without its request (which can hold megabytes of measured track): the
+    /// status and counts the event stream polls.
+    fn progress(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>>;
+    /// One derived figure of the study, if it was stored.
+    fn derived(&self, id: Uuid, part: DerivedPart) -> StoreFuture<'_, Option<String>>;
+    /// Store the modal tables of a study (those stored first are kept: they are equal).
+    fn save_modal(&self, id: Uuid, modal_json: String) -> StoreFuture<'_, ()>;
+    /// Store every derived figure of a final study.
+    fn save_derived(&self, id: Uuid, figures: Derived) -> StoreFuture<'_, ()>;
     fn list(&self, query: ListQuery) -> StoreFuture<'_, Vec<StudyRecord>>;
     /// The results (JSON) of the pieces finished so far, by index.
     fn piece_results(&self, id: Uuid) -> StoreFuture<'_, Vec<String>>;

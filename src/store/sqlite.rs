@@ -28,7 +28,7 @@ use super::rows::{
     replay, sha256_hex, to_u64,
 };
 use super::{
-    CancelOutcome, Claim, ClaimKey, Failure, ListQuery, MAX_ATTEMPTS, NewStudy, Refusal, Stats,
+    CancelOutcome, Claim, ClaimKey, Derived, DerivedPart, Failure, ListQuery, MAX_ATTEMPTS, NewStudy, Refusal, Stats,
     Store, StoreError, StoreFuture, StoreResult, StudyRecord, StudyStatus, SubmitOutcome,
 };
 
@@ -55,6 +55,8 @@ macro_rules! select_study {
         )
     };
 }
+
+mod derived;
 
 const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
 const READERS: u32 = 4;
@@ -372,6 +374,18 @@ impl SqliteStore {
 impl Store for SqliteStore {
     fn submit(&self, new: NewStudy) -> StoreFuture<'_, SubmitOutcome> {
         Box::pin(self.submit_impl(new))
+    }
+    fn progress(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
+        Box::pin(self.progress_impl(id))
+    }
+    fn derived(&self, id: Uuid, part: DerivedPart) -> StoreFuture<'_, Option<String>> {
+        Box::pin(self.derived_impl(id, part))
+    }
+    fn save_modal(&self, id: Uuid, modal_json: String) -> StoreFuture<'_, ()> {
+        Box::pin(self.save_modal_impl(id, modal_json))
+    }
+    fn save_derived(&self, id: Uuid, figures: Derived) -> StoreFuture<'_, ()> {
+        Box::pin(self.save_derived_impl(id, figures))
     }
     fn study(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
         Box::pin(self.study_impl(id))

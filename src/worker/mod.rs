@@ -5,8 +5,9 @@
 //! be bounded per study or stopped). Each worker claims one piece at a time from the store
 //! (the store decides fairness), runs it outside any transaction while a tokio task renews the
 //! lease, and saves the result at once, fenced by its attempt number. A cancel ends the
-//! leases of the study's running pieces: the heartbeat reports the lease lost and the result
-//! is refused; the store never hands out a piece of a cancelled study.
+//! leases of the study's running pieces: the heartbeat reports the lease lost and sets the
+//! piece's [`Cancel`] flag, the simulation stops at its next look at it (within about a
+//! millisecond) and nothing is written; the store never hands out a piece of a cancelled study.
 //!
 //! The pool can run in `serve` beside the API or alone (`metrodyn worker`); either way the
 //! workers of one process share one [`NodeId`], written on every lease they hold.
@@ -28,15 +29,16 @@ pub use doorbell::{Doorbell, ring_on_notifications};
 pub use node::NodeId;
 pub use takeover::take_over_dead_leases;
 
-use crate::sim::{PieceResult, Plan, SimError};
+use crate::sim::{Cancel, PieceResult, Plan, SimError};
 use crate::store::Store;
 
-/// What computes a piece: [`Plan::run_piece`] in the service; tests substitute a runner that
-/// fails or panics to exercise those paths.
-pub type Runner = Arc<dyn Fn(&Plan, usize) -> Result<PieceResult, SimError> + Send + Sync>;
+/// What computes a piece: [`Plan::run_piece_until`] in the service, stopping once the flag is
+/// set; tests substitute a runner that fails or panics to exercise those paths.
+pub type Runner =
+    Arc<dyn Fn(&Plan, usize, &Cancel) -> Result<PieceResult, SimError> + Send + Sync>;
 
 pub fn sim_runner() -> Runner {
-    Arc::new(Plan::run_piece)
+    Arc::new(Plan::run_piece_until)
 }
 
 #[derive(Clone, Debug)]

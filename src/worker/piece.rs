@@ -7,8 +7,12 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use super::Context;
-use crate::sim::{PieceResult, SimError};
-use crate::store::{Claim, ClaimKey, Failure, FailureKind, Store};
+use crate::derived;
+use crate::sim::result::modal_tables;
+use crate::sim::{Cancel, InputError, PieceResult, Plan, SimError};
+use crate::store::{
+    Claim, ClaimKey, DerivedPart, Failure, FailureKind, Store, StoreError, StudyStatus,
+};
 
 /// The end of one piece, before it is written.
 enum Outcome {
@@ -17,19 +21,30 @@ enum Outcome {
         sim_seconds: f64,
     },
     Failed(Failure),
+    /// The run stopped at its cancel flag: the lease had ended, there is nothing to write.
+    Stopped,
 }
 
 pub(super) fn run(context: &Context, claim: Claim) {
     let key = claim.key;
+    let cancel = Arc::new(Cancel::default());
     let heartbeat = context.runtime.spawn(heartbeat(
         Arc::clone(&context.store),
         key,
         context.config.lease,
         context.config.heartbeat,
+        Arc::clone(&cancel),
     ));
-    let outcome = simulate(context, &claim);
+    let plan = compiled(context, &claim);
+    let outcome = simulate(context, &claim, plan.as_ref(), &cancel);
     heartbeat.abort();
+    let completed = matches!(outcome, Outcome::Done { .. });
     let saved = match outcome {
+        Outcome::Stopped => {
+            tracing::info!(study = %key.study_id, piece = key.index, attempt = key.attempt,
+                "lease ended (cancelled or taken over): the run stopped, nothing stored");
+            return;
+        }
         Outcome::Done {
             result_json,
             sim_seconds,
@@ -43,7 +58,11 @@ pub(super) fn run(context: &Context, claim: Claim) {
         }
     };
     match saved {
-        Ok(true) => {}
+        Ok(true) => {
+            if let (true, Ok(plan)) = (completed, &plan) {
+                finish_if_last(context, key, plan);
+            }
+        }
         // Another worker took the piece over (this one stalled past its lease), or the study
         // was cancelled: the store refused the write and counted it.
         Ok(false) => tracing::warn!(study = %key.study_id, piece = key.index,
@@ -54,12 +73,62 @@ pub(super) fn run(context: &Context, claim: Claim) {
     }
 }
 
-fn simulate(context: &Context, claim: &Claim) -> Outcome {
+/// The study's plan, compiled once per process; the worker that compiles it stores the modal
+/// tables, which the reads of a running study show.
+fn compiled(context: &Context, claim: &Claim) -> Result<Arc<Plan>, InputError> {
+    let id = claim.key.study_id;
+    let (plan, fresh) = context.plans.get_or_compile(id, &claim.request_json)?;
+    if fresh {
+        let modal = derived::modal_json(&plan.study);
+        if let Err(e) = context.runtime.block_on(context.store.save_modal(id, modal)) {
+            tracing::warn!(study = %id, error = %e, "storing the modal tables failed");
+        }
+    }
+    Ok(plan)
+}
+
+/// After this worker completed a piece: if that was the study's last, derive and store every
+/// figure its reads serve, so that no read computes them (a failure here only leaves them to
+/// the first read).
+fn finish_if_last(context: &Context, key: ClaimKey, plan: &Plan) {
+    let id = key.study_id;
+    let store = &context.store;
+    let figures: Result<Option<()>, StoreError> = context.runtime.block_on(async {
+        let progress = store.progress(id).await?;
+        let Some(record) = progress.filter(|r| r.status == StudyStatus::Succeeded) else {
+            return Ok(None);
+        };
+        let pieces: Vec<PieceResult> = store
+            .piece_results(id)
+            .await?
+            .iter()
+            .filter_map(|json| serde_json::from_str(json).ok())
+            .collect();
+        let modal = store.derived(id, DerivedPart::Modal).await?;
+        let modal = modal.as_deref().and_then(derived::parse_modal);
+        let modal = modal.unwrap_or_else(|| modal_tables(&plan.study));
+        let figures = derived::derive(&id.to_string(), record.status, &plan.study, &pieces, modal);
+        match figures {
+            Ok(figures) => store.save_derived(id, figures).await.map(Some),
+            Err(e) => {
+                tracing::warn!(study = %id, error = %e, "deriving the figures failed");
+                Ok(None)
+            }
+        }
+    });
+    if let Err(e) = figures {
+        tracing::warn!(study = %id, error = %e, "storing the derived figures failed");
+    }
+}
+
+fn simulate(
+    context: &Context,
+    claim: &Claim,
+    plan: Result<&Arc<Plan>, &InputError>,
+    cancel: &Cancel,
+) -> Outcome {
     let index = claim.key.index;
-    let plan = match context
-        .plans
-        .get_or_compile(claim.key.study_id, &claim.request_json)
-    {
+    let plan = match plan {
         Ok(plan) => plan,
         // Accepted once, rejected now: the simulator's validation changed since submission.
         Err(e) => {
@@ -71,10 +140,13 @@ fn simulate(context: &Context, claim: &Claim) -> Outcome {
         }
     };
     let started = Instant::now();
-    let run = catch_unwind(AssertUnwindSafe(|| (context.runner)(&plan, index as usize)));
+    let run = catch_unwind(AssertUnwindSafe(|| {
+        (context.runner)(plan, index as usize, cancel)
+    }));
     let sim_seconds = started.elapsed().as_secs_f64();
     match run {
         Ok(Ok(result)) => done(result, sim_seconds, index),
+        Ok(Err(SimError::Cancelled)) => Outcome::Stopped,
         Ok(Err(e)) => failed(FailureKind::Simulation, index, sim_error(&e, index)),
         Err(panic) => failed(
             FailureKind::Panic,
@@ -138,17 +210,24 @@ fn panic_message(panic: &(dyn Any + Send)) -> &str {
         .unwrap_or("(no message)")
 }
 
-/// Renew the lease until aborted; stops early when the claim is lost.
-async fn heartbeat(store: Arc<dyn Store>, key: ClaimKey, lease: Duration, every: Duration) {
+/// Renew the lease until aborted; when the claim is lost, set `cancel` and stop.
+async fn heartbeat(
+    store: Arc<dyn Store>,
+    key: ClaimKey,
+    lease: Duration,
+    every: Duration,
+    cancel: Arc<Cancel>,
+) {
     loop {
         tokio::time::sleep(every).await;
         match store.heartbeat(key, lease).await {
             Ok(true) => {}
-            // Taken over after a stall, or the study was cancelled: whatever this piece
-            // still computes will be refused when it is saved.
+            // Taken over after a stall, or the study was cancelled: stop the run (a runner
+            // that does not look at the flag has its result refused when it is saved).
             Ok(false) => {
                 tracing::warn!(study = %key.study_id, piece = key.index, attempt = key.attempt,
-                    "lease lost (taken over or cancelled); the result will be refused");
+                    "lease lost (taken over or cancelled); stopping the run");
+                cancel.set();
                 return;
             }
             Err(e) => tracing::warn!(study = %key.study_id, error = %e, "heartbeat failed"),

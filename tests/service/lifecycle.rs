@@ -85,6 +85,46 @@ async fn a_running_study_cancelled_stores_nothing_computed_after_the_cancel() {
     );
 }
 
+/// A cancel stops the piece itself, not only its result: the only worker, in the middle of a
+/// piece of ~30 million steps, is free again within about a heartbeat and runs the next
+/// study; the stopped piece writes nothing (not even a refused result).
+#[tokio::test]
+async fn a_cancel_interrupts_the_running_piece_and_frees_its_worker() {
+    let app = spawn_app_with(AppOptions {
+        workers: 1,
+        heartbeat: Duration::from_millis(200),
+        ..AppOptions::default()
+    });
+    let long = json!({"speeds_kmh": [60], "variants": ["spring"], "realizations": 200,
+                      "samples": 131072});
+    let id = app.submit_ok(&long).await;
+    app.wait_for(&id, "its piece running", |s| {
+        s["progress"]["pieces_running"] == 1
+    })
+    .await;
+    let cancelled = Instant::now();
+    let cancel = app.post_raw(&format!("/v1/studies/{id}/cancel"), "").await;
+    assert_eq!(cancel.status, StatusCode::ACCEPTED);
+    let next = json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 1024,
+                      "warmup_s": 0.2});
+    let next = app.submit_ok(&next).await;
+    app.wait_succeeded(&next).await;
+    let freed = cancelled.elapsed();
+    // The cancelled piece alone needs well over 10 s of CPU on a fast core.
+    assert!(
+        freed < Duration::from_secs(8),
+        "the worker was busy for {freed:?} after the cancel"
+    );
+    let study = app.study(&id).await;
+    assert_eq!(study["status"], "cancelled");
+    assert_eq!(study["progress"]["pieces_done"], 0);
+    let metrics = app.get("/metrics").await.text;
+    assert!(
+        metrics.contains("metrodyn_refused_writes_total{reason=\"cancelled\"} 0"),
+        "the stopped piece tried to write: {metrics}"
+    );
+}
+
 #[tokio::test]
 async fn a_finished_study_cannot_be_cancelled() {
     let app = spawn_app();
@@ -184,10 +224,13 @@ async fn studies_share_the_workers_in_turn() {
 /// otherwise.
 fn faulty_runner() -> Runner {
     Arc::new(
-        |plan: &sim::Plan, index: usize| match (plan.study.request.seed, index) {
+        |plan: &sim::Plan, index: usize, cancel: &sim::Cancel| match (
+            plan.study.request.seed,
+            index,
+        ) {
             (666, 1) => Err(SimError::Unstable { max_real_part: 0.5 }),
             (777, 1) => panic!("index out of bounds in a test"),
-            _ => plan.run_piece(index),
+            _ => plan.run_piece_until(index, cancel),
         },
     )
 }

@@ -166,3 +166,36 @@ async fn the_format_parameter_wins_over_accept_and_unknown_formats_are_refused()
         .await
         .assert_problem(400, Some("format"));
 }
+
+/// A final study's figures are derived once and stored (by the worker that completed the last
+/// piece): every read answers the same bytes, the power route is the power part of the
+/// results, and the report page and the charts come from the same result.
+#[tokio::test]
+async fn a_finished_study_is_read_from_its_stored_figures() {
+    let app = spawn_app();
+    let id = finished(&app, &small_study()).await;
+    let results = app.get(&format!("/v1/studies/{id}/results")).await;
+    assert_eq!(results.status, StatusCode::OK);
+    assert_eq!(results.content_type(), "application/json");
+    let again = app.get(&format!("/v1/studies/{id}/results")).await;
+    assert_eq!(results.text, again.text);
+    let result = results.json();
+    assert_eq!(result["partial"], false);
+    assert_eq!(result, direct_result(&small_study()));
+    assert!(!result["modal"]["spring"].is_null(), "{}", result["modal"]);
+    let power = app.get(&format!("/v1/studies/{id}/power")).await;
+    assert_eq!(power.content_type(), "application/json");
+    assert_eq!(
+        power.json(),
+        json!({"partial": false, "pieces_done": result["pieces_done"],
+               "pieces_total": result["pieces_total"], "power_curve": result["power_curve"]})
+    );
+    let page = app.get(&format!("/v1/studies/{id}/report")).await;
+    assert_eq!(page.status, StatusCode::OK);
+    assert_eq!(page.text, app.get(&format!("/v1/studies/{id}/report")).await.text);
+    assert!(page.text.contains("<section id=\"modal\">"));
+    let chart = app.get(&format!("/v1/studies/{id}/plots/smoothness.svg")).await;
+    assert_eq!(chart.status, StatusCode::OK);
+    let csv = app.get(&format!("/v1/studies/{id}/results?format=csv")).await;
+    assert_eq!(csv.text, cli_run(&small_study(), true));
+}

@@ -33,6 +33,8 @@ pub struct AppOptions {
     pub runner: Runner,
     pub max_queue: u64,
     pub cors_origins: Vec<String>,
+    /// How often a running piece renews its lease (and learns of a cancel).
+    pub heartbeat: Duration,
 }
 
 impl Default for AppOptions {
@@ -42,6 +44,7 @@ impl Default for AppOptions {
             runner: sim_runner(),
             max_queue: 2000,
             cors_origins: Vec::new(),
+            heartbeat: WorkerConfig::default().heartbeat,
         }
     }
 }
@@ -68,6 +71,7 @@ pub fn spawn_app_with(options: AppOptions) -> TestApp {
         worker: WorkerConfig {
             workers: options.workers,
             idle_poll: Duration::from_millis(200),
+            heartbeat: options.heartbeat,
             ..WorkerConfig::default()
         },
     };
@@ -332,7 +336,9 @@ impl Gate {
     pub fn runner(self: &Arc<Self>) -> Runner {
         let gate = Arc::clone(self);
         Arc::new(
-            move |plan: &sim::Plan, index: usize| -> Result<PieceResult, SimError> {
+            // The gated pieces ignore the cancel flag: they stand for a runner that cannot be
+            // interrupted, whose result the store refuses.
+            move |plan: &sim::Plan, index: usize, _: &sim::Cancel| -> Result<PieceResult, SimError> {
                 let open = gate.open.lock().unwrap();
                 let _open = gate
                     .changed

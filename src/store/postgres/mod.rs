@@ -12,6 +12,7 @@
 //! - Migrations (migrations/postgres/) run on start; sqlx's migrator holds an advisory lock
 //!   while it runs, so nodes starting together apply them once.
 
+mod derived;
 mod notify;
 mod queue;
 mod studies;
@@ -24,8 +25,8 @@ use uuid::Uuid;
 
 use super::rows::{parse_status, refusals, to_u64};
 use super::{
-    CancelOutcome, Claim, ClaimKey, Failure, ListQuery, NewStudy, Stats, Store, StoreFuture,
-    StoreResult, StudyRecord, SubmitOutcome,
+    CancelOutcome, Claim, ClaimKey, Derived, DerivedPart, Failure, ListQuery, NewStudy, Stats,
+    Store, StoreFuture, StoreResult, StudyRecord, SubmitOutcome,
 };
 
 /// Connections per node: one per worker thread at most is busy at a time, plus the
@@ -100,6 +101,18 @@ impl PostgresStore {
 impl Store for PostgresStore {
     fn submit(&self, new: NewStudy) -> StoreFuture<'_, SubmitOutcome> {
         Box::pin(studies::submit(&self.pool, new))
+    }
+    fn progress(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
+        Box::pin(studies::progress(&self.pool, id))
+    }
+    fn derived(&self, id: Uuid, part: DerivedPart) -> StoreFuture<'_, Option<String>> {
+        Box::pin(derived::derived(&self.pool, id, part))
+    }
+    fn save_modal(&self, id: Uuid, modal_json: String) -> StoreFuture<'_, ()> {
+        Box::pin(derived::save_modal(&self.pool, id, modal_json))
+    }
+    fn save_derived(&self, id: Uuid, figures: Derived) -> StoreFuture<'_, ()> {
+        Box::pin(derived::save_derived(&self.pool, id, figures))
     }
     fn study(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
         Box::pin(studies::study(&self.pool, id))

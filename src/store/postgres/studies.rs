@@ -115,6 +115,16 @@ pub(super) async fn study(pool: &PgPool, id: Uuid) -> StoreResult<Option<StudyRe
     fetch_study(&mut conn, id).await
 }
 
+/// The study without its request: its status and counts.
+pub(super) async fn progress(pool: &PgPool, id: Uuid) -> StoreResult<Option<StudyRecord>> {
+    let row: Option<StudyRow> =
+        sqlx::query_as(select_study!("NULL::text", "WHERE s.id = $1::uuid"))
+            .bind(id.to_string())
+            .fetch_optional(pool)
+            .await?;
+    row.map(StudyRow::into_record).transpose()
+}
+
 pub(super) async fn list(pool: &PgPool, q: ListQuery) -> StoreResult<Vec<StudyRecord>> {
     let rows: Vec<StudyRow> = sqlx::query_as(select_study!(
         "NULL::text",
