@@ -88,6 +88,16 @@ fn time_piece(b: divan::Bencher) {
     b.bench(|| divan::black_box(sim::run_piece(&study, 0).unwrap()));
 }
 
+/// The same piece on a plan compiled before (what a worker runs once the study's variant and
+/// speed are compiled): `time_piece` is its baseline.
+#[divan::bench]
+fn time_piece_on_a_compiled_plan(b: divan::Bencher) {
+    let study = parse_study(br#"{"speeds_kmh":[70],"variants":["electromechanical"]}"#).unwrap();
+    let plan = sim::Plan::new(study);
+    plan.run_piece(0).unwrap();
+    b.bench(|| divan::black_box(plan.run_piece(0).unwrap()));
+}
+
 /// One whole piece by the spectral method.
 #[divan::bench]
 fn spectral_piece(b: divan::Bencher) {
@@ -95,6 +105,15 @@ fn spectral_piece(b: divan::Bencher) {
         parse_study(br#"{"speeds_kmh":[70],"variants":["electromechanical"],"method":"spectral"}"#)
             .unwrap();
     b.bench(|| divan::black_box(sim::run_piece(&study, 0).unwrap()));
+}
+
+/// The default study with 8 realizations per piece, one thread (`full_default_study` with
+/// one thread is its baseline: 8 realizations cost less than 8 studies).
+#[divan::bench(sample_count = 3)]
+fn default_study_8_realizations() {
+    let study = parse_study(br#"{"realizations":8}"#).unwrap();
+    let plan = sim::Plan::new(study);
+    divan::black_box(batch::run_all(&plan, 1, &|_, _, _| {}).unwrap());
 }
 
 /// The paper's full study `{}` (2 variants × 7 speeds), single-threaded and on all cores.
