@@ -282,6 +282,13 @@ async fn rows_an_earlier_version_stored_never_make_a_read_answer_500() {
         .execute(&db)
         .await
         .unwrap();
+    // Those versions stored no derived figures either: the reads derive them from these rows.
+    sqlx::query("DELETE FROM derived WHERE study_id IN (?, ?)")
+        .bind(&broken)
+        .bind(&stale)
+        .execute(&db)
+        .await
+        .unwrap();
     db.close().await;
 
     for (path, status) in read_routes(&app, &broken).await {
