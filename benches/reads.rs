@@ -38,16 +38,21 @@ fn start() -> Fixture {
         api: Default::default(),
         worker: WorkerConfig::default(),
     };
-    let runtime = Runtime::new().expect("runtime");
-    let listener = runtime
-        .block_on(tokio::net::TcpListener::bind("127.0.0.1:0"))
-        .expect("bind");
-    let base = format!("http://{}", listener.local_addr().expect("address"));
-    runtime.spawn(async move {
-        run(config, sim_runner(), listener, std::future::pending())
-            .await
-            .expect("server")
+    // The server on its own thread and runtime, as in production (and as the service tests
+    // run it): its future holds database connections that are not `Send` across awaits.
+    let (addr_tx, addr_rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let runtime = Runtime::new().expect("runtime");
+        runtime.block_on(async move {
+            let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.expect("bind");
+            addr_tx.send(listener.local_addr().expect("address")).expect("send");
+            run(config, sim_runner(), listener, std::future::pending())
+                .await
+                .expect("server")
+        })
     });
+    let base = format!("http://{}", addr_rx.recv().expect("the server's address"));
+    let runtime = Runtime::new().expect("runtime");
     let client = reqwest::Client::builder()
         .no_proxy()
         .build()
