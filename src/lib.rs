@@ -5,11 +5,13 @@
 //! - [`cli`]: the `metrodyn` command line; [`validate`] its validation report; [`logging`]
 //!   where and how the service logs; [`readable_json`] JSON laid out for people;
 //!   [`strict_json`] JSON read with every key once (the API and the CLI).
+//! - [`derived`]: the figures a study's reads serve, derived from its pieces once.
 //! - [`server`]: the REST service, built from [`api`] (HTTP), [`store`] (SQLite) and
 //!   [`worker`] (the simulation thread pool), behind [`auth`] (API keys, scopes, tenants).
 pub mod api;
 pub mod auth;
 pub mod cli;
+pub mod derived;
 pub mod logging;
 pub mod readable_json;
 pub mod report;

@@ -1,6 +1,7 @@
 //! `GET /v1/studies/{id}/events`: Server-Sent Events with the progress of a study.
 //!
-//! The stream polls the store rather than listening to the workers, so that it also sees
+//! The stream polls the study's progress (status and counts, never its request) in the store
+//! rather than listening to the workers, so that it also sees
 //! workers of other processes sharing the database. It sends a `progress` event whenever
 //! the status or the counts change, then one `end` event once the study is final, and
 //! closes. It also closes when the server shuts down, so that graceful shutdown never waits
@@ -16,7 +17,7 @@ use futures::Stream;
 use super::AppState;
 use super::problem::{ApiError, StudyErrors};
 use super::resource::StudyResource;
-use super::studies::{StudyPath, find_study, parse_study_id};
+use super::studies::{StudyPath, find_progress, parse_study_id};
 use crate::auth::Caller;
 use crate::store::StudyRecord;
 
@@ -53,7 +54,7 @@ pub async fn events(
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
     let id = parse_study_id(&id)?;
-    let first = find_study(&state, &caller, id).await?;
+    let first = find_progress(&state, &caller, id).await?;
     Ok(Sse::new(progress(state, first)).keep_alive(KeepAlive::default()))
 }
 
@@ -78,7 +79,7 @@ fn progress(
                 _ = tokio::time::sleep(state.settings.events_poll) => {}
                 _ = shutdown.changed() => break,
             }
-            match state.store.study(record.id).await {
+            match state.store.progress(record.id).await {
                 Ok(Some(next)) => record = next,
                 Ok(None) => break,
                 Err(e) => {

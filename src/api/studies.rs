@@ -157,6 +157,20 @@ pub async fn find_study(
         .ok_or_else(|| not_found(id))
 }
 
+/// Study `id`'s status and progress alone (no request), if `caller` may see it.
+pub async fn find_progress(
+    state: &AppState,
+    caller: &Caller,
+    id: Uuid,
+) -> Result<StudyRecord, ApiError> {
+    state
+        .store
+        .progress(id)
+        .await?
+        .filter(|record| caller.can_see(&record.tenant))
+        .ok_or_else(|| not_found(id))
+}
+
 fn accepted(study: StudyResource, replayed: bool) -> Result<Response, ApiError> {
     let location = HeaderValue::try_from(study_path(study.id))
         .map_err(|e| ApiError::Internal(e.to_string()))?;

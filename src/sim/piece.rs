@@ -7,6 +7,7 @@
 
 use std::collections::BTreeMap;
 
+use super::cancel::Cancel;
 use super::design::job::Design;
 use super::error::{InputError, SimError};
 use super::indicators::registry::{self, INDICATORS};
@@ -26,6 +27,11 @@ pub fn run_piece(study: &Study, index: usize) -> Result<PieceResult, SimError> {
 impl Plan {
     /// Compute piece `index` (docs/model.md §4–5).
     pub fn run_piece(&self, index: usize) -> Result<PieceResult, SimError> {
+        self.run_piece_until(index, Cancel::never())
+    }
+
+    /// [`Plan::run_piece`], stopped with [`SimError::Cancelled`] soon after `cancel` is set.
+    pub fn run_piece_until(&self, index: usize, cancel: &Cancel) -> Result<PieceResult, SimError> {
         let spec = self.piece(index)?;
         if let (Some(start), Some(design)) = (spec.start, &self.study.design) {
             return design_piece(self, design, index, start);
@@ -34,7 +40,7 @@ impl Plan {
             // A sweep case is a plain study of its own vehicle: its models are its own, the
             // track weights those of this plan (the same at every case).
             let plain = self.case(case);
-            let mut result = plain.run_piece(index % self.study.pieces_per_case())?;
+            let mut result = plain.run_piece_until(index % self.study.pieces_per_case(), cancel)?;
             result.index = index;
             result.parameters = Some(self.study.cases[case].0.to_json());
             return Ok(result);
@@ -42,8 +48,8 @@ impl Plan {
         let variant = self.variant(spec.variant)?;
         let speed = self.speed(spec.speed_kmh);
         let (measures, track) = match self.study.request.method {
-            Method::Time => super::time_piece::measures(self, variant, speed)?,
-            Method::Spectral => super::spectral_piece::measures(self, variant, speed)?,
+            Method::Time => super::time_piece::measures(self, variant, speed, cancel)?,
+            Method::Spectral => super::spectral_piece::measures(self, variant, speed, cancel)?,
         };
         let model = &variant.model;
         let limits = &self.study.request.limits;

@@ -29,7 +29,7 @@ use super::rows::{
     replay, sha256_hex, to_u64,
 };
 use super::{
-    CancelOutcome, Claim, ClaimKey, Failure, ListQuery, MAX_ATTEMPTS, NewStudy, Refusal, Stats,
+    CancelOutcome, Claim, ClaimKey, Derived, DerivedPart, Failure, ListQuery, MAX_ATTEMPTS, NewStudy, Refusal, Stats,
     Store, StoreError, StoreFuture, StoreResult, StudyRecord, StudyStatus, SubmitOutcome,
 };
 
@@ -58,6 +58,7 @@ macro_rules! select_study {
 }
 
 // After the macros, which they use.
+mod derived;
 mod keys;
 mod quota;
 
@@ -391,6 +392,18 @@ impl SqliteStore {
 impl Store for SqliteStore {
     fn submit(&self, new: NewStudy) -> StoreFuture<'_, SubmitOutcome> {
         Box::pin(self.submit_impl(new))
+    }
+    fn progress(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
+        Box::pin(self.progress_impl(id))
+    }
+    fn derived(&self, id: Uuid, part: DerivedPart) -> StoreFuture<'_, Option<String>> {
+        Box::pin(self.derived_impl(id, part))
+    }
+    fn save_modal(&self, id: Uuid, modal_json: String) -> StoreFuture<'_, ()> {
+        Box::pin(self.save_modal_impl(id, modal_json))
+    }
+    fn save_derived(&self, id: Uuid, figures: Derived) -> StoreFuture<'_, ()> {
+        Box::pin(self.save_derived_impl(id, figures))
     }
     fn study(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
         Box::pin(self.study_impl(id))

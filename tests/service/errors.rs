@@ -202,7 +202,7 @@ async fn numbers_beyond_physical_bounds_are_refused_by_field() {
 
 /// A runner whose results carry a NaN, as a model pushed outside floating point would.
 fn nan_runner() -> metrodyn::worker::Runner {
-    std::sync::Arc::new(|plan: &metrodyn::sim::Plan, index: usize| {
+    std::sync::Arc::new(|plan: &metrodyn::sim::Plan, index: usize, _: &metrodyn::sim::Cancel| {
         let mut result = plan.run_piece(index)?;
         if let Some(c1) = result.indicators.get_mut("C1") {
             c1.value = f64::NAN;
@@ -278,6 +278,13 @@ async fn rows_an_earlier_version_stored_never_make_a_read_answer_500() {
     stale_request["warmup_s"] = json!(1e9);
     sqlx::query("UPDATE studies SET request = ? WHERE id = ?")
         .bind(stale_request.to_string())
+        .bind(&stale)
+        .execute(&db)
+        .await
+        .unwrap();
+    // Those versions stored no derived figures either: the reads derive them from these rows.
+    sqlx::query("DELETE FROM derived WHERE study_id IN (?, ?)")
+        .bind(&broken)
         .bind(&stale)
         .execute(&db)
         .await

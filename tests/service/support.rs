@@ -36,6 +36,8 @@ pub struct AppOptions {
     pub cors_origins: Vec<String>,
     /// Per-tenant quotas of keys that set none.
     pub tenant_quota: Option<TenantQuota>,
+    /// How often a running piece renews its lease (and learns of a cancel).
+    pub heartbeat: Duration,
 }
 
 impl Default for AppOptions {
@@ -46,6 +48,7 @@ impl Default for AppOptions {
             max_queue: 2000,
             cors_origins: Vec::new(),
             tenant_quota: None,
+            heartbeat: WorkerConfig::default().heartbeat,
         }
     }
 }
@@ -72,6 +75,7 @@ pub fn spawn_app_with(options: AppOptions) -> TestApp {
         worker: WorkerConfig {
             workers: options.workers,
             idle_poll: Duration::from_millis(200),
+            heartbeat: options.heartbeat,
             ..WorkerConfig::default()
         },
         insecure_open: false,
@@ -412,7 +416,9 @@ impl Gate {
     pub fn runner(self: &Arc<Self>) -> Runner {
         let gate = Arc::clone(self);
         Arc::new(
-            move |plan: &sim::Plan, index: usize| -> Result<PieceResult, SimError> {
+            // The gated pieces ignore the cancel flag: they stand for a runner that cannot be
+            // interrupted, whose result the store refuses.
+            move |plan: &sim::Plan, index: usize, _: &sim::Cancel| -> Result<PieceResult, SimError> {
                 let open = gate.open.lock().unwrap();
                 let _open = gate
                     .changed

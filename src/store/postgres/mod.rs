@@ -24,6 +24,7 @@ macro_rules! rfc3339 {
 }
 
 // After the macro, which they use.
+mod derived;
 mod keys;
 mod notify;
 mod queue;
@@ -39,8 +40,8 @@ use uuid::Uuid;
 
 use super::rows::{parse_status, refusals, to_u64};
 use super::{
-    CancelOutcome, Claim, ClaimKey, Failure, ListQuery, NewStudy, Stats, Store, StoreFuture,
-    StoreResult, StudyRecord, SubmitOutcome,
+    CancelOutcome, Claim, ClaimKey, Derived, DerivedPart, Failure, ListQuery, NewStudy, Stats,
+    Store, StoreFuture, StoreResult, StudyRecord, SubmitOutcome,
 };
 use retry::retrying;
 
@@ -116,6 +117,18 @@ impl PostgresStore {
 impl Store for PostgresStore {
     fn submit(&self, new: NewStudy) -> StoreFuture<'_, SubmitOutcome> {
         Box::pin(studies::submit(&self.pool, new))
+    }
+    fn progress(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
+        Box::pin(studies::progress(&self.pool, id))
+    }
+    fn derived(&self, id: Uuid, part: DerivedPart) -> StoreFuture<'_, Option<String>> {
+        Box::pin(derived::derived(&self.pool, id, part))
+    }
+    fn save_modal(&self, id: Uuid, modal_json: String) -> StoreFuture<'_, ()> {
+        Box::pin(derived::save_modal(&self.pool, id, modal_json))
+    }
+    fn save_derived(&self, id: Uuid, figures: Derived) -> StoreFuture<'_, ()> {
+        Box::pin(derived::save_derived(&self.pool, id, figures))
     }
     fn study(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
         Box::pin(studies::study(&self.pool, id))
