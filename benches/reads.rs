@@ -37,6 +37,9 @@ fn start() -> Fixture {
         database: path.to_str().expect("UTF-8 path").parse().expect("a path"),
         api: Default::default(),
         worker: WorkerConfig::default(),
+        // Open, as the README's loopback service is: no key exists.
+        insecure_open: false,
+        metrics_bind: None,
     };
     // The server on its own thread and runtime, as in production (and as the service tests
     // run it): its future holds database connections that are not `Send` across awaits.

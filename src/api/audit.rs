@@ -55,7 +55,7 @@ pub struct AuditParams {
     #[param(value_type = Option<u32>, minimum = 1, maximum = 100, example = 50)]
     limit: Option<String>,
     /// `next_cursor` of the previous page.
-    #[param(value_type = Option<String>, pattern = "^[0-9]{1,19}$", example = "42")]
+    #[param(value_type = Option<String>, pattern = "^[1-9][0-9]{0,17}$", example = "42")]
     cursor: Option<String>,
 }
 

@@ -57,15 +57,45 @@ pub struct NewKeyBody {
     pub tenant: Option<String>,
     #[schema(min_items = 1)]
     pub scopes: Vec<Scope>,
-    #[serde(default)]
-    #[schema(minimum = 1)]
+    #[serde(default, deserialize_with = "up_to_2_53")]
+    #[schema(minimum = 1, maximum = 9007199254740991_u64)]
     pub max_queued_pieces: Option<u64>,
-    #[serde(default)]
-    #[schema(minimum = 1)]
+    #[serde(default, deserialize_with = "up_to_2_31")]
+    #[schema(minimum = 1, maximum = 2147483647_u64)]
     pub submissions_per_minute: Option<u32>,
-    #[serde(default)]
-    #[schema(minimum = 1)]
+    #[serde(default, deserialize_with = "up_to_2_31")]
+    #[schema(minimum = 1, maximum = 2147483647_u64)]
     pub submission_burst: Option<u32>,
+}
+
+/// A quota as a whole number. JSON Schema counts `30.0` as the integer 30 (and schemathesis
+/// sends such numbers), so a whole-valued number is accepted whatever its spelling; a
+/// fraction or a number beyond the documented maximum is refused, naming the value.
+fn whole_number<'de, D, T>(deserializer: D, max: f64) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: TryFrom<u64>,
+{
+    use serde::de::Error;
+    let Some(value) = Option::<f64>::deserialize(deserializer)? else {
+        return Ok(None);
+    };
+    if value.fract() != 0.0 || !(0.0..=max).contains(&value) {
+        return Err(D::Error::custom(format!("{value} is not a whole number 0–{max}")));
+    }
+    T::try_from(value as u64)
+        .map(Some)
+        .map_err(|_| D::Error::custom(format!("{value} is out of range")))
+}
+
+/// The documented `int32` range of the per-minute and burst quotas.
+fn up_to_2_31<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<u32>, D::Error> {
+    whole_number(d, f64::from(i32::MAX))
+}
+
+/// 2^53 − 1: beyond it a double no longer holds every whole number exactly.
+fn up_to_2_53<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<u64>, D::Error> {
+    whole_number(d, 9_007_199_254_740_991.0)
 }
 
 /// The key just made, with its token: shown this once, never again.

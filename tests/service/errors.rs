@@ -264,6 +264,22 @@ async fn rows_an_earlier_version_stored_never_make_a_read_answer_500() {
     };
     let url = format!("sqlite://{}", file.display());
     let db = sqlx::SqlitePool::connect(&url).await.unwrap();
+    // The worker that completed a study stores its figures just after marking it succeeded:
+    // wait for them, or they could land after the DELETE below and be served.
+    for _ in 0..200 {
+        let (stored,): (i64,) = sqlx::query_as(
+            "SELECT COUNT(*) FROM derived WHERE study_id IN (?, ?) AND results IS NOT NULL",
+        )
+        .bind(&broken)
+        .bind(&stale)
+        .fetch_one(&db)
+        .await
+        .unwrap();
+        if stored == 2 {
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(25)).await;
+    }
     sqlx::query(
         "UPDATE pieces SET result = replace(result, '\"value\":', '\"value\":null,\"x\":')
          WHERE study_id = ? AND idx = 0",
