@@ -28,6 +28,7 @@ mod errors;
 mod lifecycle;
 mod load;
 mod nodes;
+mod pg_admin;
 mod plots;
 mod recovery;
 mod results;
