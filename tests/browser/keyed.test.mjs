@@ -1,6 +1,3 @@
-// NOT RUN by `node --test tests/browser/` (the name does not match *.test.mjs): on the
-// first run of this test (after its branch landed) the key prompt never appeared in Chromium
-// although the API answers 401; to be debugged, then renamed back to keyed.test.mjs.
 // The dashboard against a keyed service (issue 8): with no key it asks for one; with a key
 // it submits, follows the progress (the event stream read with fetch, carrying the key)
 // and opens the report (with a ticket); another team's study is not found.
@@ -82,14 +79,14 @@ test('without a key the dashboard asks for one', async () => {
   const response = await page.goto(server.url);
   assert.equal(response.status(), 200);
   await page.locator('#key-prompt').waitFor({ state: 'visible' });
-  assert.equal(await page.getByLabel('API key').getAttribute('type'), 'password');
+  assert.equal(await page.locator('#key-form').getByLabel('API key').getAttribute('type'), 'password');
   assert.equal(await page.locator('#study-rows tr').count(), 0);
   assert.equal(await page.locator('#list-error').isVisible(), false);
   assertNoPageErrors();
 });
 
 test('a wrong key is refused and asked for again', async () => {
-  await page.getByLabel('API key').fill(`mdk_${'0'.repeat(16)}_${'0'.repeat(64)}`);
+  await page.locator('#key-form').getByLabel('API key').fill(`mdk_${'0'.repeat(16)}_${'0'.repeat(64)}`);
   await page.getByRole('button', { name: 'Use this key' }).click();
   await page.locator('#key-reason').filter({ hasText: 'not accepted' }).waitFor();
   assert.equal(await page.evaluate(() => sessionStorage.length), 0);
@@ -97,7 +94,7 @@ test('a wrong key is refused and asked for again', async () => {
 });
 
 test('with a key a study is submitted, followed live and its report opened', { timeout: STUDY_MS }, async (t) => {
-  await page.getByLabel('API key').fill(keyA);
+  await page.locator('#key-form').getByLabel('API key').fill(keyA);
   await page.getByRole('button', { name: 'Use this key' }).click();
   await page.locator('#key-prompt').waitFor({ state: 'hidden' });
   await page.locator('#preset option[value="metro-81-717"]').waitFor({ state: 'attached' });
@@ -142,7 +139,9 @@ test('with a key a study is submitted, followed live and its report opened', { t
   ]);
   assert.equal(answer.status(), 200, `the report answered ${answer.status()}`);
   assert.match(new URL(answer.url()).search, /^\?ticket=/);
-  await page.waitForLoadState('load');
+  // The response arrives before the navigation commits (the title is Chromium's "Loading …"
+  // until then): wait for the report's own URL to have loaded.
+  await page.waitForURL(/\/report\?ticket=/, { waitUntil: 'load' });
   assert.match(await page.title(), /^metrodyn report/);
   await page.goBack();
   assertNoPageErrors();
