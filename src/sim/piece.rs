@@ -53,7 +53,8 @@ impl Plan {
             .map(|i| (i.name.to_string(), i.evaluate(model, &measures, limits)))
             .collect();
         let mut details = details(&self.study, model, &measures, track);
-        details.spectra = pooled_spectra(speed.skeleton.clone(), &measures);
+        let skeleton = speed.skeleton_for(model.params.geometry.s);
+        details.spectra = pooled_spectra(skeleton, &measures);
         Ok(PieceResult {
             index,
             speed_kmh: spec.speed_kmh,

@@ -26,10 +26,11 @@ pub fn measures(
         .expect("a time-method plan discretizes every variant");
     let grid = &speed.grid;
     let weightings = plan.weightings();
-    let mut track = TrackDetails::of(&study.request.track, speed.c());
+    let s = model.params.geometry.s;
+    let mut track = TrackDetails::of(&study.request.track, speed.weights.as_ref(), s);
     let mut out = Vec::with_capacity(study.request.realizations as usize);
     for r in 0..study.request.realizations {
-        let (rails, variance) = rails_for(study, model, grid, speed.c(), r);
+        let (rails, variance) = rails_for(study, model, grid, speed.weights.as_ref(), r);
         let y = simulate(model, disc, &rails, grid.warmup_steps, grid.samples)?;
         let mut m = measure_record(model, &y, grid.dt, weightings, &speed.skeleton.f_hz);
         m.track_variance_m2 = variance;

@@ -31,6 +31,7 @@ mod nodes;
 mod plots;
 mod recovery;
 mod results;
+mod spectra;
 mod store;
 mod studies;
 mod support;
