@@ -47,8 +47,12 @@ fn start() -> Fixture {
     std::thread::spawn(move || {
         let runtime = Runtime::new().expect("runtime");
         runtime.block_on(async move {
-            let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.expect("bind");
-            addr_tx.send(listener.local_addr().expect("address")).expect("send");
+            let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
+                .await
+                .expect("bind");
+            addr_tx
+                .send(listener.local_addr().expect("address"))
+                .expect("send");
             run(config, sim_runner(), listener, std::future::pending())
                 .await
                 .expect("server")
@@ -104,7 +108,11 @@ fn get(path: &str) {
     let url = format!("{}{}", f.base, path.replace("{id}", &f.study));
     let body = f.runtime.block_on(async {
         let response = f.client.get(&url).send().await.expect("GET");
-        assert!(response.status().is_success(), "{url}: {}", response.status());
+        assert!(
+            response.status().is_success(),
+            "{url}: {}",
+            response.status()
+        );
         response.bytes().await.expect("body")
     });
     divan::black_box(body);

@@ -81,7 +81,9 @@ where
         return Ok(None);
     };
     if value.fract() != 0.0 || !(0.0..=max).contains(&value) {
-        return Err(D::Error::custom(format!("{value} is not a whole number 0–{max}")));
+        return Err(D::Error::custom(format!(
+            "{value} is not a whole number 0–{max}"
+        )));
     }
     T::try_from(value as u64)
         .map(Some)

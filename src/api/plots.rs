@@ -103,7 +103,9 @@ pub async fn plot(
     let Query(params) = params.map_err(query_error)?;
     check_speed(params.speed_kmh)?;
     let id = parse_study_id(&id)?;
-    let result = served(&state, &caller, id, DerivedPart::Results).await?.result()?;
+    let result = served(&state, &caller, id, DerivedPart::Results)
+        .await?
+        .result()?;
     let name = plot.strip_suffix(".svg").unwrap_or("");
     let data = report::plot_data(&result, name, params.speed_kmh).map_err(|e| match e {
         PlotError::UnknownPlot(_) => unknown_plot(&plot),

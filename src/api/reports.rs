@@ -109,7 +109,9 @@ pub async fn power(
             Served::Live(live) => Json(derived::power_report(&live.result)).into_response(),
         },
         Format::Csv => {
-            let result = served(&state, &caller, id, DerivedPart::Results).await?.result()?;
+            let result = served(&state, &caller, id, DerivedPart::Results)
+                .await?
+                .result()?;
             csv(sim::power_csv(&result), id, "power")
         }
     })
@@ -215,7 +217,10 @@ fn readable_piece(id: Uuid, k: usize, json: &str) -> Option<PieceResult> {
 
 fn json_body(body: String) -> Response {
     (
-        [(header::CONTENT_TYPE, HeaderValue::from_static("application/json"))],
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/json"),
+        )],
         body,
     )
         .into_response()

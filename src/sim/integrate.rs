@@ -95,11 +95,18 @@ pub fn states(
     let mut out = DMatrix::zeros(count, ns);
     let record = out.as_mut_slice();
     let kernel = StepKernel::new(&disc.phi, &disc.gamma);
-    let run = kernel.run(x0.as_slice(), &inputs, first, count, Cancel::never(), |k, x| {
-        for (s, &v) in x.iter().enumerate() {
-            record[s * count + k] = v;
-        }
-    });
+    let run = kernel.run(
+        x0.as_slice(),
+        &inputs,
+        first,
+        count,
+        Cancel::never(),
+        |k, x| {
+            for (s, &v) in x.iter().enumerate() {
+                record[s * count + k] = v;
+            }
+        },
+    );
     run.expect("a flag that is never set");
     out
 }
@@ -188,26 +195,28 @@ impl Simulator {
         block.resize((ns + N_INPUT) * BLOCK, 0.0);
         let last_step = rails.steps() - 1;
         let eta = rails.eta.as_slice();
-        self.kernel.run(x0.as_slice(), inputs, first, count, cancel, |k, x| {
-            let (now, b) = (first + k, k % BLOCK);
-            for (s, &v) in x.iter().enumerate() {
-                block[s * BLOCK + b] = v;
-            }
-            let (a, c) = (now.saturating_sub(1).min(last_step), now.min(last_step));
-            let before = &inputs[a * N_INPUT + N_RAIL..(a + 1) * N_INPUT];
-            let after = &inputs[c * N_INPUT + N_RAIL..(c + 1) * N_INPUT];
-            for w in 0..N_RAIL {
-                block[(ns + w) * BLOCK + b] = eta[now * N_RAIL + w];
-                block[(ns + N_RAIL + w) * BLOCK + b] = if a == c {
-                    after[w]
-                } else {
-                    0.5 * (before[w] + after[w])
-                };
-            }
-            if b + 1 == BLOCK || k + 1 == count {
-                self.rows.block_outputs(block, k + 1 - (b + 1), b + 1, y, count);
-            }
-        })?;
+        self.kernel
+            .run(x0.as_slice(), inputs, first, count, cancel, |k, x| {
+                let (now, b) = (first + k, k % BLOCK);
+                for (s, &v) in x.iter().enumerate() {
+                    block[s * BLOCK + b] = v;
+                }
+                let (a, c) = (now.saturating_sub(1).min(last_step), now.min(last_step));
+                let before = &inputs[a * N_INPUT + N_RAIL..(a + 1) * N_INPUT];
+                let after = &inputs[c * N_INPUT + N_RAIL..(c + 1) * N_INPUT];
+                for w in 0..N_RAIL {
+                    block[(ns + w) * BLOCK + b] = eta[now * N_RAIL + w];
+                    block[(ns + N_RAIL + w) * BLOCK + b] = if a == c {
+                        after[w]
+                    } else {
+                        0.5 * (before[w] + after[w])
+                    };
+                }
+                if b + 1 == BLOCK || k + 1 == count {
+                    self.rows
+                        .block_outputs(block, k + 1 - (b + 1), b + 1, y, count);
+                }
+            })?;
         // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
         if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
             return Err(SimError::NonFinite {

@@ -117,7 +117,9 @@ pub struct Periodograms {
 
 impl std::fmt::Debug for Periodograms {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Periodograms").field("n", &self.n).finish_non_exhaustive()
+        f.debug_struct("Periodograms")
+            .field("n", &self.n)
+            .finish_non_exhaustive()
     }
 }
 

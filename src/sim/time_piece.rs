@@ -82,7 +82,13 @@ fn measures_in(
             count: grid.samples,
             dt: grid.dt,
         };
-        let mut m = measure_record(model, &record, weightings, &speed.skeleton.f_hz, periodograms);
+        let mut m = measure_record(
+            model,
+            &record,
+            weightings,
+            &speed.skeleton.f_hz,
+            periodograms,
+        );
         m.track_variance_m2 = variance;
         if variance.is_some() {
             m.track_psd = Some(rail_psd(rails, speed, &speed.skeleton.f_hz, periodograms));

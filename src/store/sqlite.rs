@@ -29,8 +29,9 @@ use super::rows::{
     replay, sha256_hex, to_u64,
 };
 use super::{
-    CancelOutcome, Claim, ClaimKey, Derived, DerivedPart, Failure, ListQuery, MAX_ATTEMPTS, NewStudy, Refusal, Stats,
-    Store, StoreError, StoreFuture, StoreResult, StudyRecord, StudyStatus, SubmitOutcome,
+    CancelOutcome, Claim, ClaimKey, Derived, DerivedPart, Failure, ListQuery, MAX_ATTEMPTS,
+    NewStudy, Refusal, Stats, Store, StoreError, StoreFuture, StoreResult, StudyRecord,
+    StudyStatus, SubmitOutcome,
 };
 
 /// The current time as stored (RFC 3339, UTC, milliseconds), computed by SQLite so that every

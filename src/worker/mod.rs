@@ -34,8 +34,7 @@ use crate::store::Store;
 
 /// What computes a piece: [`Plan::run_piece_until`] in the service, stopping once the flag is
 /// set; tests substitute a runner that fails or panics to exercise those paths.
-pub type Runner =
-    Arc<dyn Fn(&Plan, usize, &Cancel) -> Result<PieceResult, SimError> + Send + Sync>;
+pub type Runner = Arc<dyn Fn(&Plan, usize, &Cancel) -> Result<PieceResult, SimError> + Send + Sync>;
 
 pub fn sim_runner() -> Runner {
     Arc::new(Plan::run_piece_until)

@@ -80,7 +80,10 @@ fn compiled(context: &Context, claim: &Claim) -> Result<Arc<Plan>, InputError> {
     let (plan, fresh) = context.plans.get_or_compile(id, &claim.request_json)?;
     if fresh {
         let modal = derived::modal_json(&plan.study);
-        if let Err(e) = context.runtime.block_on(context.store.save_modal(id, modal)) {
+        if let Err(e) = context
+            .runtime
+            .block_on(context.store.save_modal(id, modal))
+        {
             tracing::warn!(study = %id, error = %e, "storing the modal tables failed");
         }
     }

@@ -202,13 +202,15 @@ async fn numbers_beyond_physical_bounds_are_refused_by_field() {
 
 /// A runner whose results carry a NaN, as a model pushed outside floating point would.
 fn nan_runner() -> metrodyn::worker::Runner {
-    std::sync::Arc::new(|plan: &metrodyn::sim::Plan, index: usize, _: &metrodyn::sim::Cancel| {
-        let mut result = plan.run_piece(index)?;
-        if let Some(c1) = result.indicators.get_mut("C1") {
-            c1.value = f64::NAN;
-        }
-        Ok(result)
-    })
+    std::sync::Arc::new(
+        |plan: &metrodyn::sim::Plan, index: usize, _: &metrodyn::sim::Cancel| {
+            let mut result = plan.run_piece(index)?;
+            if let Some(c1) = result.indicators.get_mut("C1") {
+                c1.value = f64::NAN;
+            }
+            Ok(result)
+        },
+    )
 }
 
 /// Every read route of a study, with the status it answered.

@@ -223,16 +223,13 @@ async fn studies_share_the_workers_in_turn() {
 /// A runner that fails (`seed` 666) or panics (`seed` 777) on piece 1, and simulates
 /// otherwise.
 fn faulty_runner() -> Runner {
-    Arc::new(
-        |plan: &sim::Plan, index: usize, cancel: &sim::Cancel| match (
-            plan.study.request.seed,
-            index,
-        ) {
+    Arc::new(|plan: &sim::Plan, index: usize, cancel: &sim::Cancel| {
+        match (plan.study.request.seed, index) {
             (666, 1) => Err(SimError::Unstable { max_real_part: 0.5 }),
             (777, 1) => panic!("index out of bounds in a test"),
             _ => plan.run_piece_until(index, cancel),
-        },
-    )
+        }
+    })
 }
 
 async fn assert_fails_then_worker_lives(seed: u64, kind: &str, says: &str) {

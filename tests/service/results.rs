@@ -192,10 +192,17 @@ async fn a_finished_study_is_read_from_its_stored_figures() {
     );
     let page = app.get(&format!("/v1/studies/{id}/report")).await;
     assert_eq!(page.status, StatusCode::OK);
-    assert_eq!(page.text, app.get(&format!("/v1/studies/{id}/report")).await.text);
+    assert_eq!(
+        page.text,
+        app.get(&format!("/v1/studies/{id}/report")).await.text
+    );
     assert!(page.text.contains("<section id=\"modal\">"));
-    let chart = app.get(&format!("/v1/studies/{id}/plots/smoothness.svg")).await;
+    let chart = app
+        .get(&format!("/v1/studies/{id}/plots/smoothness.svg"))
+        .await;
     assert_eq!(chart.status, StatusCode::OK);
-    let csv = app.get(&format!("/v1/studies/{id}/results?format=csv")).await;
+    let csv = app
+        .get(&format!("/v1/studies/{id}/results?format=csv"))
+        .await;
     assert_eq!(csv.text, cli_run(&small_study(), true));
 }

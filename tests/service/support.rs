@@ -419,7 +419,10 @@ impl Gate {
         Arc::new(
             // The gated pieces ignore the cancel flag: they stand for a runner that cannot be
             // interrupted, whose result the store refuses.
-            move |plan: &sim::Plan, index: usize, _: &sim::Cancel| -> Result<PieceResult, SimError> {
+            move |plan: &sim::Plan,
+                  index: usize,
+                  _: &sim::Cancel|
+                  -> Result<PieceResult, SimError> {
                 let open = gate.open.lock().unwrap();
                 let _open = gate
                     .changed
