@@ -8,11 +8,10 @@ use utoipa::{IntoParams, ToSchema};
 
 use super::AppState;
 use super::problem::{ApiError, Problem};
-use super::studies::query_error;
+use super::studies::{page_limit, query_error};
 use crate::store::{AuditQuery, AuditRecord};
 
 const DEFAULT_PAGE: u32 = 50;
-const MAX_PAGE: u32 = 100;
 
 /// One entry of the audit log.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -77,14 +76,7 @@ pub async fn list_audit(
         field: field.into(),
         reason: reason.into(),
     };
-    let limit = match params.limit.as_deref() {
-        None => DEFAULT_PAGE,
-        Some(text) => text
-            .parse::<u32>()
-            .ok()
-            .filter(|n| (1..=MAX_PAGE).contains(n))
-            .ok_or_else(|| bad("limit", "must be a whole number 1–100"))?,
-    };
+    let limit = page_limit(params.limit.as_deref(), DEFAULT_PAGE)?;
     let before = params
         .cursor
         .as_deref()

@@ -283,24 +283,26 @@ pub async fn list_studies(
     Ok(Json(StudyPage { items, next_cursor }))
 }
 
+/// The `limit` of a paged list (studies, the audit log): 1–100, `default` when absent.
+pub(super) fn page_limit(text: Option<&str>, default: u32) -> Result<u32, ApiError> {
+    let Some(text) = text else {
+        return Ok(default);
+    };
+    text.parse::<u32>()
+        .ok()
+        .filter(|n| (1..=MAX_PAGE).contains(n))
+        .ok_or_else(|| ApiError::BadParameter {
+            field: "limit".into(),
+            reason: format!("{text:?} is not a whole number 1–{MAX_PAGE}"),
+        })
+}
+
 fn list_query(params: &ListParams) -> Result<ListQuery, ApiError> {
     let bad = |field: &str, reason: String| ApiError::BadParameter {
         field: field.into(),
         reason,
     };
-    let limit = match &params.limit {
-        None => DEFAULT_PAGE,
-        Some(text) => text
-            .parse::<u32>()
-            .ok()
-            .filter(|n| (1..=MAX_PAGE).contains(n))
-            .ok_or_else(|| {
-                bad(
-                    "limit",
-                    format!("{text:?} is not a whole number 1–{MAX_PAGE}"),
-                )
-            })?,
-    };
+    let limit = page_limit(params.limit.as_deref(), DEFAULT_PAGE)?;
     let before = params
         .cursor
         .as_deref()
