@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::cancel::{Cancel, STEPS_PER_CHECK};
 use super::error::SimError;
-use super::model::{Model, N_RAIL, StateSpace};
+use super::model::{Model, N_RAIL, StateSpace, StaticSolver};
 
 /// The exact one-step map for a time step `dt`.
 #[derive(Clone, Debug)]
@@ -132,7 +132,7 @@ pub fn simulate(
 ) -> Result<DMatrix<f64>, SimError> {
     let simulator = Simulator::new(model, disc);
     let mut buffers = RunBuffers::default();
-    let y = simulator.run(model, rails, first, count, &mut buffers, Cancel::never())?;
+    let y = simulator.run(rails, first, count, &mut buffers, Cancel::never())?;
     Ok(DMatrix::from_column_slice(count, simulator.n_outputs(), y))
 }
 
@@ -142,12 +142,16 @@ pub struct Simulator {
     dt: f64,
     kernel: StepKernel,
     rows: SparseRows,
+    /// The factorized stiffness: each run starts from the static equilibrium on its rails.
+    statics: StaticSolver,
 }
 
 /// The buffers of a run (inputs, a block of states, the outputs), kept between runs so that
 /// a realization allocates nothing: every element is written before it is read.
 #[derive(Debug, Default)]
 pub struct RunBuffers {
+    /// The initial state x_0.
+    x0: Vec<f64>,
     inputs: Vec<f64>,
     /// [x; u] of [`BLOCK`] consecutive samples, one row of `BLOCK` per coordinate.
     block: Vec<f64>,
@@ -165,6 +169,7 @@ impl Simulator {
             dt: disc.dt,
             kernel: StepKernel::new(&disc.phi, &disc.gamma),
             rows: SparseRows::new(&model.ss),
+            statics: StaticSolver::new(model),
         }
     }
 
@@ -178,7 +183,6 @@ impl Simulator {
     /// piecewise-linear function). Stops with [`SimError::Cancelled`] once `cancel` is set.
     pub fn run<'b>(
         &self,
-        model: &Model,
         rails: &RailSamples,
         first: usize,
         count: usize,
@@ -186,37 +190,42 @@ impl Simulator {
         cancel: &Cancel,
     ) -> Result<&'b [f64], SimError> {
         let eta0: [f64; N_RAIL] = std::array::from_fn(|w| rails.eta[(w, 0)]);
-        let x0 = model.static_state(&eta0)?;
-        let RunBuffers { inputs, block, y } = buffers;
+        let RunBuffers {
+            x0,
+            inputs,
+            block,
+            y,
+        } = buffers;
+        let ns = self.kernel.ns;
+        x0.resize(ns, 0.0);
+        self.statics.solve(&eta0, x0)?;
         checked_inputs(rails, self.dt, first, count, inputs);
         let n_out = self.n_outputs();
-        let ns = self.kernel.ns;
         y.resize(count * n_out, 0.0);
         block.resize((ns + N_INPUT) * BLOCK, 0.0);
         let last_step = rails.steps() - 1;
         let eta = rails.eta.as_slice();
-        self.kernel
-            .run(x0.as_slice(), inputs, first, count, cancel, |k, x| {
-                let (now, b) = (first + k, k % BLOCK);
-                for (s, &v) in x.iter().enumerate() {
-                    block[s * BLOCK + b] = v;
-                }
-                let (a, c) = (now.saturating_sub(1).min(last_step), now.min(last_step));
-                let before = &inputs[a * N_INPUT + N_RAIL..(a + 1) * N_INPUT];
-                let after = &inputs[c * N_INPUT + N_RAIL..(c + 1) * N_INPUT];
-                for w in 0..N_RAIL {
-                    block[(ns + w) * BLOCK + b] = eta[now * N_RAIL + w];
-                    block[(ns + N_RAIL + w) * BLOCK + b] = if a == c {
-                        after[w]
-                    } else {
-                        0.5 * (before[w] + after[w])
-                    };
-                }
-                if b + 1 == BLOCK || k + 1 == count {
-                    self.rows
-                        .block_outputs(block, k + 1 - (b + 1), b + 1, y, count);
-                }
-            })?;
+        self.kernel.run(x0, inputs, first, count, cancel, |k, x| {
+            let (now, b) = (first + k, k % BLOCK);
+            for (s, &v) in x.iter().enumerate() {
+                block[s * BLOCK + b] = v;
+            }
+            let (a, c) = (now.saturating_sub(1).min(last_step), now.min(last_step));
+            let before = &inputs[a * N_INPUT + N_RAIL..(a + 1) * N_INPUT];
+            let after = &inputs[c * N_INPUT + N_RAIL..(c + 1) * N_INPUT];
+            for w in 0..N_RAIL {
+                block[(ns + w) * BLOCK + b] = eta[now * N_RAIL + w];
+                block[(ns + N_RAIL + w) * BLOCK + b] = if a == c {
+                    after[w]
+                } else {
+                    0.5 * (before[w] + after[w])
+                };
+            }
+            if b + 1 == BLOCK || k + 1 == count {
+                self.rows
+                    .block_outputs(block, k + 1 - (b + 1), b + 1, y, count);
+            }
+        })?;
         // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
         if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
             return Err(SimError::NonFinite {

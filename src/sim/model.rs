@@ -166,28 +166,23 @@ impl Model {
 
     /// Indices of the outputs of one kind, in element order.
     pub fn outputs_of(&self, kind: OutputKind) -> Vec<usize> {
-        (0..self.outputs.len())
-            .filter(|&k| self.outputs[k].kind == kind)
-            .collect()
+        self.output_indices(kind).collect()
+    }
+
+    /// [`Model::outputs_of`] without a vector: what the loops over realizations use.
+    pub fn output_indices(&self, kind: OutputKind) -> impl Iterator<Item = usize> + '_ {
+        (0..self.outputs.len()).filter(move |&k| self.outputs[k].kind == kind)
+    }
+
+    /// The `n`-th output of a kind, in element order.
+    pub fn output_of(&self, kind: OutputKind, n: usize) -> Option<usize> {
+        self.output_indices(kind).nth(n)
     }
 
     /// Static equilibrium on rails standing at `eta` (docs/model.md §2: the run starts there).
     pub fn static_state(&self, eta: &[f64; N_RAIL]) -> Result<DVector<f64>, SimError> {
-        let k3 = self.params.track_support.k3;
-        let mut f = DVector::zeros(N_DOF);
-        for (w, row) in self.wheel_rows.iter().enumerate() {
-            f.axpy(k3 * eta[w], row, 1.0);
-        }
-        let q = self
-            .stiffness
-            .clone()
-            .lu()
-            .solve(&f)
-            .ok_or_else(|| SimError::Singular {
-                what: "the stiffness matrix".into(),
-            })?;
         let mut x = DVector::zeros(self.ss.n_states());
-        x.rows_mut(0, N_DOF).copy_from(&q);
+        StaticSolver::new(self).solve(eta, x.as_mut_slice())?;
         Ok(x)
     }
 
@@ -255,6 +250,42 @@ impl Model {
             }
         }
         out
+    }
+}
+
+/// The static equilibrium of [`Model::static_state`] with the stiffness factorized once: every
+/// realization of a piece starts from the equilibrium on its own rails at t = 0.
+#[derive(Clone, Debug)]
+pub struct StaticSolver {
+    k3: f64,
+    wheel_rows: Vec<DVector<f64>>,
+    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+}
+
+impl StaticSolver {
+    pub fn new(model: &Model) -> StaticSolver {
+        StaticSolver {
+            k3: model.params.track_support.k3,
+            wheel_rows: model.wheel_rows.clone(),
+            lu: model.stiffness.clone().lu(),
+        }
+    }
+
+    /// The state of static equilibrium on rails at `eta` into `x` (a whole state: the
+    /// displacements, then zero velocities and currents). The load vector is formed and
+    /// solved in place, in `x`'s first N_DOF entries.
+    pub fn solve(&self, eta: &[f64; N_RAIL], x: &mut [f64]) -> Result<(), SimError> {
+        x.fill(0.0);
+        let mut q = nalgebra::DVectorViewMut::from_slice(&mut x[..N_DOF], N_DOF);
+        for (w, row) in self.wheel_rows.iter().enumerate() {
+            q.axpy(self.k3 * eta[w], row, 1.0);
+        }
+        if !self.lu.solve_mut(&mut q) {
+            return Err(SimError::Singular {
+                what: "the stiffness matrix".into(),
+            });
+        }
+        Ok(())
     }
 }
 

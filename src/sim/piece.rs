@@ -121,12 +121,19 @@ fn details(study: &Study, model: &Model, ms: &[Measures], track: TrackDetails) -
         }
         processes.insert(o.name.clone(), stats);
     }
-    let per_realization: Vec<Vec<f64>> = ms
-        .iter()
-        .map(|m| registry::wheel_unloading(model, m).collect())
-        .collect();
-    let wheel_unloading: Vec<f64> = (0..per_realization.first().map_or(0, Vec::len))
-        .map(|w| mean(&per_realization.iter().map(|u| u[w]).collect::<Vec<_>>()))
+    // The mean over realizations of each wheel's unloading, summed in realization order.
+    let wheels = ms
+        .first()
+        .map_or(0, |m| registry::wheel_unloading(model, m).count());
+    let wheel_unloading: Vec<f64> = (0..wheels)
+        .map(|w| {
+            let of = |m| {
+                registry::wheel_unloading(model, m)
+                    .nth(w)
+                    .expect("every wheel")
+            };
+            ms.iter().map(of).sum::<f64>() / ms.len() as f64
+        })
         .collect();
     if wheel_unloading.iter().any(|&u| u > 1.0) {
         flags.push(
@@ -150,30 +157,32 @@ fn details(study: &Study, model: &Model, ms: &[Measures], track: TrackDetails) -
     }
 }
 
-/// The spectra skeleton completed with the mean PSDs over realizations.
+/// The spectra skeleton completed with the mean PSDs over realizations (read in place: the
+/// realizations' curves are not copied).
 fn pooled_spectra(mut s: Spectra, ms: &[Measures]) -> Spectra {
     s.floor_psd = (0..2)
-        .map(|p| {
-            spectra::mean_curve(
-                &ms.iter()
-                    .map(|m| m.floor_psd[p].clone())
-                    .collect::<Vec<_>>(),
-            )
-        })
+        .map(|p| spectra::mean_curve(ms.iter().map(|m| m.floor_psd[p].as_slice())))
         .collect();
-    let rails: Vec<Vec<f64>> = ms.iter().filter_map(|m| m.track_psd.clone()).collect();
-    s.track_generated = (!rails.is_empty()).then(|| spectra::mean_curve(&rails));
+    let rails = ms.iter().filter_map(|m| m.track_psd.as_deref());
+    s.track_generated = rails
+        .clone()
+        .next()
+        .is_some()
+        .then(|| spectra::mean_curve(rails));
     s
 }
 
 fn mean_stats(all: &[&ProcessStats]) -> ProcessStats {
     let avg = |f: fn(&ProcessStats) -> f64| mean(&all.iter().map(|s| f(s)).collect::<Vec<_>>());
-    let observed: Vec<f64> = all.iter().filter_map(|s| s.observed_max).collect();
+    let observed = || all.iter().filter_map(|s| s.observed_max);
     ProcessStats {
         s_q: avg(|s| s.s_q),
         f_e_hz: avg(|s| s.f_e_hz),
         expected_max: avg(|s| s.expected_max),
-        observed_max: (!observed.is_empty()).then(|| mean(&observed)),
+        observed_max: observed()
+            .next()
+            .is_some()
+            .then(|| observed().sum::<f64>() / observed().count() as f64),
         formula_valid: all.iter().all(|s| s.formula_valid),
     }
 }

@@ -8,7 +8,8 @@ use super::integrate::RailSamples;
 use super::model::{Model, N_RAIL};
 use super::study::{Study, TrackSpec};
 use super::track::{
-    BumpProfile, HarmonicProfile, Rail, RailProfile, SampledProfile, TrackPsd, TrackSynthesizer,
+    BumpProfile, HarmonicProfile, Rail, RailDraw, RailPair, RailProfile, SampledRails, TrackPsd,
+    TrackSynthesizer,
 };
 
 /// Distance of each wheelset behind the leading one, m.
@@ -16,20 +17,33 @@ pub fn wheel_offsets(model: &Model) -> [f64; 4] {
     model.wheelset_x.map(|x| model.wheelset_x[0] - x)
 }
 
-/// Sample every wheel's rail at its position: the leading wheelset is at `x_lead0 + v·t`.
+/// Sample every wheel's rail at its position into `out` (its matrix reused when it has the
+/// right shape): the leading wheelset is at `x_lead0 + v·t`.
 pub fn sample(
     model: &Model,
     grid: &RunGrid,
     profile: &dyn RailProfile,
     x_lead0: f64,
-) -> RailSamples {
+    out: &mut RailSamples,
+) {
     let offsets = wheel_offsets(model);
-    let eta = DMatrix::from_fn(N_RAIL, grid.steps() + 1, |w, k| {
-        let rail = if w % 2 == 0 { Rail::Left } else { Rail::Right };
-        let x = x_lead0 + grid.v * grid.dt * k as f64 - offsets[w / 2];
-        profile.height(rail, x)
-    });
-    RailSamples { eta }
+    let eta = shaped(out, grid.steps());
+    for k in 0..eta.ncols() {
+        for w in 0..N_RAIL {
+            let rail = if w % 2 == 0 { Rail::Left } else { Rail::Right };
+            let x = x_lead0 + grid.v * grid.dt * k as f64 - offsets[w / 2];
+            eta[(w, k)] = profile.height(rail, x);
+        }
+    }
+}
+
+/// The matrix of `out` with N_RAIL rows and `steps + 1` columns, kept if it has that shape
+/// (its elements are then stale: the callers write every one).
+fn shaped(out: &mut RailSamples, steps: usize) -> &mut DMatrix<f64> {
+    if out.eta.shape() != (N_RAIL, steps + 1) {
+        out.eta = DMatrix::zeros(N_RAIL, steps + 1);
+    }
+    &mut out.eta
 }
 
 /// Rails generated one sample per time step, the leading wheelset over sample `behind` at
@@ -44,11 +58,7 @@ fn on_grid(
 ) {
     let dx = grid.v * grid.dt;
     let steps = grid.steps();
-    // Every element is written below: a buffer of the right shape is reused as it is.
-    let eta = &mut out.eta;
-    if eta.shape() != (N_RAIL, steps + 1) {
-        *eta = DMatrix::zeros(N_RAIL, steps + 1);
-    }
+    let eta = shaped(out, steps);
     for (j, offset) in wheel_offsets(model).into_iter().enumerate() {
         let t = behind as f64 - offset / dx;
         let (i0, frac) = (t.floor() as usize, t - t.floor());
@@ -62,10 +72,19 @@ fn on_grid(
     }
 }
 
+/// The synthesizer of a worker thread and the rail pair it draws into.
+struct Synthesis {
+    synth: TrackSynthesizer,
+    pair: RailPair,
+}
+
 thread_local! {
-    /// FFT plans per worker thread: planning costs as much as the synthesis itself, and the
-    /// results do not depend on whether a plan is fresh.
-    static SYNTHESIZER: std::cell::RefCell<TrackSynthesizer> = std::cell::RefCell::new(TrackSynthesizer::new());
+    /// FFT plans and rail buffers per worker thread: planning costs as much as the synthesis
+    /// itself, and the results do not depend on whether a plan or a buffer is fresh.
+    static SYNTHESIZER: std::cell::RefCell<Synthesis> = std::cell::RefCell::new(Synthesis {
+        synth: TrackSynthesizer::new(),
+        pair: RailPair { left: Vec::new(), right: Vec::new() },
+    });
 }
 
 /// Sliding-summation weights c_0..c_M for the random track of the study at speed v.
@@ -83,6 +102,7 @@ pub fn random_weights(study: &Study, v: f64) -> Option<(TrackPsd, Vec<f64>)> {
             };
             let c = SYNTHESIZER.with(|s| {
                 s.borrow_mut()
+                    .synth
                     .weights(&psd, v, study.request.dt_s, weights / 2)
             });
             Some((psd, c))
@@ -114,15 +134,18 @@ pub fn rails_for(
             let dx = grid.v * grid.dt;
             let behind = (wheelbase / dx).ceil() as usize + 1;
             let n = grid.steps() + behind + 2;
-            let stream = stream_base(grid.v, realization);
-            let pair = SYNTHESIZER.with(|s| {
-                let seed = study.request.seed;
-                s.borrow_mut()
-                    .rails(c, n, *coherence, mean_mm * 1e-3, seed, stream)
-            });
-            let variance = (sample_variance(&pair.left) + sample_variance(&pair.right)) / 2.0;
-            on_grid(model, grid, (&pair.left, &pair.right), behind, out);
-            Some(variance)
+            let draw = RailDraw {
+                coherence: *coherence,
+                eta_mean: mean_mm * 1e-3,
+                seed: study.request.seed,
+                stream_base: stream_base(grid.v, realization),
+            };
+            SYNTHESIZER.with(|s| {
+                let Synthesis { synth, pair } = &mut *s.borrow_mut();
+                synth.rails_into(c, n, draw, pair);
+                on_grid(model, grid, (&pair.left, &pair.right), behind, out);
+                Some((sample_variance(&pair.left) + sample_variance(&pair.right)) / 2.0)
+            })
         }
         (
             TrackSpec::Harmonic {
@@ -137,7 +160,7 @@ pub fn rails_for(
                 wavelength_m: *wavelength_m,
                 right_phase_rad: *right_phase_rad,
             };
-            *out = sample(model, grid, &p, wheelbase);
+            sample(model, grid, &p, wheelbase, out);
             None
         }
         (
@@ -155,7 +178,7 @@ pub fn rails_for(
                 length_m: *length_m,
                 start_m: start_m.unwrap_or(record_start),
             };
-            *out = sample(model, grid, &p, wheelbase);
+            sample(model, grid, &p, wheelbase, out);
             None
         }
         (
@@ -167,13 +190,13 @@ pub fn rails_for(
             },
             _,
         ) => {
-            let p = SampledProfile {
+            let p = SampledRails {
                 x0_m: 0.0,
                 dx_m: *spacing_m,
-                left: left_m.clone(),
-                right: right_m.clone(),
+                left: left_m,
+                right: right_m,
             };
-            *out = sample(model, grid, &p, start_m.unwrap_or(wheelbase));
+            sample(model, grid, &p, start_m.unwrap_or(wheelbase), out);
             None
         }
         (TrackSpec::Random { .. }, None) => unreachable!("random track without weights"),

@@ -233,11 +233,12 @@ pub fn track_curves(
     (per_hz(&|w| psd.g(w, v)), per_hz(&|w| filter_psd(c, dt, w)))
 }
 
-/// Element-wise mean of equally long curves.
-pub fn mean_curve(curves: &[Vec<f64>]) -> Vec<f64> {
-    let n = curves.len() as f64;
-    (0..curves.first().map_or(0, Vec::len))
-        .map(|k| curves.iter().map(|c| c[k]).sum::<f64>() / n)
+/// Element-wise mean of equally long curves, each point summed in the curves' order.
+pub fn mean_curve<'a>(curves: impl Iterator<Item = &'a [f64]> + Clone) -> Vec<f64> {
+    let n = curves.clone().count() as f64;
+    let len = curves.clone().next().map_or(0, <[f64]>::len);
+    (0..len)
+        .map(|k| curves.clone().map(|c| c[k]).sum::<f64>() / n)
         .collect()
 }
 

@@ -49,8 +49,7 @@ pub fn measures(
     let spectra = response_spectra_until(model, &rails, cancel)?;
     let mut m = from_spectra(model, &spectra, grid.record_s(), study.band());
     for (p, y) in model
-        .outputs_of(OutputKind::FloorAcceleration)
-        .into_iter()
+        .output_indices(OutputKind::FloorAcceleration)
         .enumerate()
     {
         let (f, g) = spectra.psd_hz(y);
@@ -72,9 +71,9 @@ fn from_spectra(model: &Model, s: &ResponseSpectra, t_p: f64, band: (f64, f64)) 
     let processes = (0..model.outputs.len())
         .map(|y| rice_stats(s.variance(y), s.derivative_variance(y), t_p))
         .collect();
-    let floor = model.outputs_of(OutputKind::FloorAcceleration);
+    let floor = model.output_indices(OutputKind::FloorAcceleration);
     let mut m = Measures::new(t_p, processes);
-    for (p, &y) in floor.iter().enumerate() {
+    for (p, y) in floor.enumerate() {
         m.smoothness_ms[p] = s.band_mean_square(y, band, &smoothness_filter);
         m.sperling_ms[p] = s.band_mean_square(y, ind::SPERLING_BAND_HZ, &sperling_weight);
         m.iso_rms[p] = s
@@ -82,11 +81,10 @@ fn from_spectra(model: &Model, s: &ResponseSpectra, t_p: f64, band: (f64, f64)) 
             .sqrt();
     }
     if let Some(ab) = model.central.absorber {
-        let currents = model.outputs_of(OutputKind::Current);
-        let velocities = model.outputs_of(OutputKind::CentralVelocity);
-        for a in 0..4 {
-            let iw = s.cross(currents[a], velocities[a]);
-            m.set_absorber(a, &ab, s.variance(currents[a]), iw);
+        let currents = model.output_indices(OutputKind::Current);
+        let velocities = model.output_indices(OutputKind::CentralVelocity);
+        for (a, (i, w)) in currents.zip(velocities).enumerate().take(4) {
+            m.set_absorber(a, &ab, s.variance(i), s.cross(i, w));
         }
     }
     m

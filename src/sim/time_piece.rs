@@ -76,7 +76,7 @@ fn measures_in(
     for r in 0..study.request.realizations {
         cancel.check()?;
         let variance = rails_for(study, model, grid, speed.c(), r, rails);
-        let y = simulator.run(model, rails, grid.warmup_steps, grid.samples, run, cancel)?;
+        let y = simulator.run(rails, grid.warmup_steps, grid.samples, run, cancel)?;
         let record = Record {
             y,
             count: grid.samples,
@@ -95,10 +95,10 @@ fn measures_in(
         }
         out.push(m);
     }
-    let generated: Vec<f64> = out.iter().filter_map(|m| m.track_variance_m2).collect();
-    if !generated.is_empty() {
+    let generated = || out.iter().filter_map(|m| m.track_variance_m2);
+    if generated().next().is_some() {
         track.generated_variance_mm2 =
-            Some(generated.iter().sum::<f64>() / generated.len() as f64 * 1e6);
+            Some(generated().sum::<f64>() / generated().count() as f64 * 1e6);
     }
     Ok((out, track))
 }
@@ -146,9 +146,9 @@ fn measure_record(
     let processes = (0..y.outputs())
         .map(|k| ProcessStats::from(&max_stats(row(k), dt)))
         .collect();
-    let floor = model.outputs_of(OutputKind::FloorAcceleration);
+    let floor = model.output_indices(OutputKind::FloorAcceleration);
     let mut m = Measures::new(n as f64 * dt, processes);
-    for (p, &k) in floor.iter().enumerate() {
+    for (p, k) in floor.enumerate() {
         let g = periodograms.plain(row(k));
         debug_assert_eq!(g.len(), w.freqs.len());
         m.smoothness_ms[p] = ind::weighted_mean_square(&w.smoothness, g, &w.freqs);
@@ -158,10 +158,10 @@ fn measure_record(
         m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
     }
     if let Some(ab) = model.central.absorber {
-        let currents = model.outputs_of(OutputKind::Current);
-        let velocities = model.outputs_of(OutputKind::CentralVelocity);
-        for a in 0..4 {
-            let (i, w) = (row(currents[a]), row(velocities[a]));
+        let currents = model.output_indices(OutputKind::Current);
+        let velocities = model.output_indices(OutputKind::CentralVelocity);
+        for (a, (i, w)) in currents.zip(velocities).enumerate().take(4) {
+            let (i, w) = (row(i), row(w));
             let i2 = i.iter().map(|x| x * x).sum::<f64>() / i.len() as f64;
             let iw = i.iter().zip(w.iter()).map(|(x, v)| x * v).sum::<f64>() / i.len() as f64;
             m.set_absorber(a, &ab, i2, iw);

@@ -142,7 +142,10 @@ impl Indicator {
     fn of_realization(&self, model: &Model, m: &Measures) -> f64 {
         let loads = model.static_loads();
         let maximum = |kind: OutputKind, n: usize, scale: f64| {
-            m.processes[model.outputs_of(kind)[n]].expected_max / scale
+            let k = model
+                .output_of(kind, n)
+                .expect("the registry names outputs the model has");
+            m.processes[k].expected_max / scale
         };
         match self.how {
             How::Smoothness(_) => unreachable!("C is pooled, not averaged"),
@@ -168,8 +171,7 @@ impl Indicator {
 pub fn wheel_unloading(model: &Model, m: &Measures) -> impl Iterator<Item = f64> {
     let p = model.static_loads().wheel;
     model
-        .outputs_of(OutputKind::WheelForce)
-        .into_iter()
+        .output_indices(OutputKind::WheelForce)
         .map(move |k| m.processes[k].expected_max / p)
 }
 

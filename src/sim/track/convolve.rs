@@ -10,13 +10,23 @@ use super::weights::smooth_at_least;
 
 /// FFT linear convolution with the symmetric filter h_k = c_|k−M|
 /// (k = 0..2M) by overlap-save: each block of `n_fft` inputs yields
-/// `n_fft − 2M` full sums.
+/// `n_fft − 2M` full sums. The block buffers and the FFT scratch are kept, so
+/// the realizations of a piece convolve without allocating.
 pub(super) struct Convolver {
     pub(super) half: usize,
     pub(super) n_fft: usize,
     pub(super) fwd: Arc<dyn RealToComplex<f64>>,
     pub(super) inv: Arc<dyn ComplexToReal<f64>>,
     pub(super) filter: Vec<Complex<f64>>,
+    block: Block,
+}
+
+/// One block's input, spectrum, result and the scratch of both transforms.
+struct Block {
+    input: Vec<f64>,
+    spectrum: Vec<Complex<f64>>,
+    result: Vec<f64>,
+    scratch: Vec<Complex<f64>>,
 }
 
 impl Convolver {
@@ -37,30 +47,53 @@ impl Convolver {
         let mut filter = fwd.make_output_vec();
         fwd.process(&mut h, &mut filter)
             .expect("buffer lengths come from the plan");
+        let scratch_len = fwd.get_scratch_len().max(inv.get_scratch_len());
+        let block = Block {
+            input: fwd.make_input_vec(),
+            spectrum: fwd.make_output_vec(),
+            result: inv.make_output_vec(),
+            scratch: vec![Complex::default(); scratch_len],
+        };
         Self {
             half,
             n_fft,
             fwd,
             inv,
             filter,
+            block,
         }
     }
 
-    pub(super) fn apply(&self, eps: &[f64]) -> Vec<f64> {
+    /// The full sums of `eps` as a new vector.
+    pub(super) fn apply(&mut self, eps: &[f64]) -> Vec<f64> {
+        let mut out = Vec::new();
+        self.apply_into(eps, &mut out);
+        out
+    }
+
+    /// The full sums of `eps` into `out` (cleared first; its capacity is reused).
+    pub(super) fn apply_into(&mut self, eps: &[f64], out: &mut Vec<f64>) {
         let m2 = 2 * self.half;
         let out_len = eps.len().saturating_sub(m2);
         let valid = self.n_fft - m2;
-        let mut out = Vec::with_capacity(out_len);
-        let mut buf = self.fwd.make_input_vec();
-        let mut spec = self.fwd.make_output_vec();
-        let mut res = self.inv.make_output_vec();
+        out.clear();
+        out.reserve(out_len);
+        let Block {
+            input: buf,
+            spectrum: spec,
+            result: res,
+            scratch,
+        } = &mut self.block;
+        // Each transform is handed exactly the scratch it asks for.
+        let fwd_scratch = self.fwd.get_scratch_len();
+        let inv_scratch = self.inv.get_scratch_len();
         let mut start = 0;
         while start < out_len {
             let end = (start + self.n_fft).min(eps.len());
             buf[..end - start].copy_from_slice(&eps[start..end]);
             buf[end - start..].fill(0.0);
             self.fwd
-                .process(&mut buf, &mut spec)
+                .process_with_scratch(buf, spec, &mut scratch[..fwd_scratch])
                 .expect("buffer lengths come from the plan");
             for (s, f) in spec.iter_mut().zip(&self.filter) {
                 *s *= f;
@@ -71,13 +104,12 @@ impl Convolver {
                 last.im = 0.0;
             }
             self.inv
-                .process(&mut spec, &mut res)
+                .process_with_scratch(spec, res, &mut scratch[..inv_scratch])
                 .expect("buffer lengths come from the plan");
             let count = valid.min(out_len - start);
             out.extend_from_slice(&res[m2..m2 + count]);
             start += count;
         }
-        out
     }
 }
 

@@ -27,9 +27,9 @@ pub use convolve::{convolve_direct, convolve_fft};
 pub use direct::sliding_weights_direct;
 pub use filter::{filter_psd, filter_variance};
 pub use noise::GaussianNoise;
-pub use profile::{BumpProfile, HarmonicProfile, Rail, RailProfile, SampledProfile};
+pub use profile::{BumpProfile, HarmonicProfile, Rail, RailProfile, SampledProfile, SampledRails};
 pub use psd::{PsdComponent, TrackPsd};
-pub use synth::{RailPair, TrackSynthesizer, random_rails};
+pub use synth::{RailDraw, RailPair, TrackSynthesizer, random_rails};
 pub use weights::sliding_weights;
 
 /// The paper's number of weights is 2M = 9600 (eq. 6–7), so M = 4800.

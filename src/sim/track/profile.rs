@@ -89,16 +89,42 @@ impl SampledProfile {
 impl RailProfile for SampledProfile {
     /// Linear interpolation, clamped to the end samples; an empty rail is flat.
     fn height(&self, rail: Rail, x_m: f64) -> f64 {
-        let s = self.samples(rail);
-        match s.len() {
-            0 => 0.0,
-            1 => s[0],
-            n => {
-                let t = ((x_m - self.x0_m) / self.dx_m).clamp(0.0, (n - 1) as f64);
-                let i = (t.floor() as usize).min(n - 2);
-                let frac = t - i as f64;
-                s[i] + frac * (s[i + 1] - s[i])
-            }
+        interpolated(self.x0_m, self.dx_m, self.samples(rail), x_m)
+    }
+}
+
+/// A [`SampledProfile`] on borrowed samples (e.g. a measured track of a study, read by every
+/// realization of a piece without a copy), validated by its owner.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampledRails<'a> {
+    pub x0_m: f64,
+    pub dx_m: f64,
+    pub left: &'a [f64],
+    pub right: &'a [f64],
+}
+
+impl RailProfile for SampledRails<'_> {
+    /// As [`SampledProfile`]: linear interpolation, clamped to the end samples.
+    fn height(&self, rail: Rail, x_m: f64) -> f64 {
+        let s = match rail {
+            Rail::Left => self.left,
+            Rail::Right => self.right,
+        };
+        interpolated(self.x0_m, self.dx_m, s, x_m)
+    }
+}
+
+/// Samples `s` at x0 + i·dx, linearly interpolated at x, clamped to the end samples; an
+/// empty rail is flat.
+fn interpolated(x0_m: f64, dx_m: f64, s: &[f64], x_m: f64) -> f64 {
+    match s.len() {
+        0 => 0.0,
+        1 => s[0],
+        n => {
+            let t = ((x_m - x0_m) / dx_m).clamp(0.0, (n - 1) as f64);
+            let i = (t.floor() as usize).min(n - 2);
+            let frac = t - i as f64;
+            s[i] + frac * (s[i + 1] - s[i])
         }
     }
 }

@@ -49,6 +49,16 @@ pub fn random_rails(
     TrackSynthesizer::new().rails(c, n, coherence, eta_mean, seed, stream_base)
 }
 
+/// What a pair of rails of eq. 6 is drawn with beside the weights: the coherence γ in
+/// [0, 1], the mean irregularity η̄ (m), the seed and the realization's stream base.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RailDraw {
+    pub coherence: f64,
+    pub eta_mean: f64,
+    pub seed: u64,
+    pub stream_base: u64,
+}
+
 /// The synthesis of eq. 6–7 with its FFT plans kept between calls: the
 /// free functions [`sliding_weights`], [`convolve_fft`] and [`random_rails`]
 /// plan their FFTs afresh (≈ 1 ms at the default sizes), while one
@@ -59,6 +69,10 @@ pub struct TrackSynthesizer {
     /// The convolver of the last weights and length: the realizations of a piece share it
     /// (its filter spectrum is one FFT of the whole block length).
     last: Option<(Vec<f64>, usize, Convolver)>,
+    /// The white noise of one rail and the independent part of the right rail, kept so that
+    /// the realizations of a piece allocate nothing ([`TrackSynthesizer::rails_into`]).
+    noise: Vec<f64>,
+    other: Vec<f64>,
 }
 
 impl Default for TrackSynthesizer {
@@ -79,6 +93,8 @@ impl TrackSynthesizer {
         Self {
             planner: RealFftPlanner::new(),
             last: None,
+            noise: Vec::new(),
+            other: Vec::new(),
         }
     }
 
@@ -96,13 +112,13 @@ impl TrackSynthesizer {
     }
 
     /// The convolver for weights `c` and inputs of `len`, planned again only when they change.
-    fn convolver(&mut self, c: &[f64], len: usize) -> &Convolver {
+    fn convolver(&mut self, c: &[f64], len: usize) -> &mut Convolver {
         let kept = matches!(&self.last, Some((kc, kl, _)) if *kl == len && kc.as_slice() == c);
         if !kept {
             let conv = Convolver::new(&mut self.planner, c, len);
             self.last = Some((c.to_vec(), len, conv));
         }
-        &self.last.as_ref().expect("kept or just planned").2
+        &mut self.last.as_mut().expect("kept or just planned").2
     }
 
     /// As [`random_rails`] (eq. 6, docs/model.md §3).
@@ -115,6 +131,29 @@ impl TrackSynthesizer {
         seed: u64,
         stream_base: u64,
     ) -> RailPair {
+        let mut out = RailPair {
+            left: Vec::new(),
+            right: Vec::new(),
+        };
+        let draw = RailDraw {
+            coherence,
+            eta_mean,
+            seed,
+            stream_base,
+        };
+        self.rails_into(c, n, draw, &mut out);
+        out
+    }
+
+    /// [`TrackSynthesizer::rails`] into `out`, whose vectors are reused: once the first
+    /// realization of a piece has sized them, the others allocate nothing. The same bits.
+    pub fn rails_into(&mut self, c: &[f64], n: usize, draw: RailDraw, out: &mut RailPair) {
+        let RailDraw {
+            coherence,
+            eta_mean,
+            seed,
+            stream_base,
+        } = draw;
         assert!(
             (0.0..=1.0).contains(&coherence),
             "coherence {coherence} must be in [0, 1]"
@@ -128,28 +167,33 @@ impl TrackSynthesizer {
             .expect("stream_base must be below 2^63");
         assert!(!c.is_empty(), "at least one weight c_0 is needed");
         let len = n + 2 * (c.len() - 1);
+        let mut noise = std::mem::take(&mut self.noise);
+        let mut other = std::mem::take(&mut self.other);
         let conv = self.convolver(c, len);
-        let realization = |s: u64| {
-            let mut eps = vec![0.0; len];
-            GaussianNoise::new(seed, s).fill(&mut eps);
-            conv.apply(&eps)
+        let mut realization = |s: u64, into: &mut Vec<f64>| {
+            noise.clear();
+            noise.resize(len, 0.0);
+            GaussianNoise::new(seed, s).fill(&mut noise);
+            conv.apply_into(&noise, into);
         };
-        let left = realization(stream);
-        let right = if coherence == 1.0 {
-            left.clone()
+        realization(stream, &mut out.left);
+        let RailPair { left, right } = out;
+        right.clear();
+        if coherence == 1.0 {
+            right.extend_from_slice(left);
         } else {
-            let other = realization(stream + 1);
+            realization(stream + 1, &mut other);
             let own = (1.0 - coherence * coherence).sqrt();
-            left.iter()
-                .zip(&other)
-                .map(|(l, o)| coherence * l + own * o)
-                .collect()
-        };
-        let shift = |v: Vec<f64>| v.into_iter().map(|x| x + eta_mean).collect();
-        RailPair {
-            left: shift(left),
-            right: shift(right),
+            right.extend(
+                left.iter()
+                    .zip(&other)
+                    .map(|(l, o)| coherence * l + own * o),
+            );
         }
+        for x in left.iter_mut().chain(right.iter_mut()) {
+            *x += eta_mean;
+        }
+        (self.noise, self.other) = (noise, other);
     }
 }
 
