@@ -68,7 +68,7 @@ impl RailSamples {
     fn fill_inputs(&self, dt: f64, u: &mut Vec<f64>) {
         let steps = self.steps();
         let eta = self.eta.as_slice();
-        u.clear();
+        // Every element is written below: a kept buffer is only resized, not cleared.
         u.resize(2 * N_RAIL * steps, 0.0);
         for (k, col) in u.chunks_exact_mut(2 * N_RAIL).enumerate() {
             let (now, next) = (&eta[k * N_RAIL..], &eta[(k + 1) * N_RAIL..]);
@@ -347,7 +347,7 @@ impl StepKernel {
         Ok(())
     }
 
-    /// z[..ns] ← [Φ, Γ]·z.
+    /// z[..ns] ← [Φ, Γ]·z. The inputs z[ns..] are consumed: the caller writes the next ones.
     #[inline]
     fn step(&self, z: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
@@ -364,17 +364,19 @@ impl StepKernel {
         self.step_portable(z);
     }
 
-    /// `C` vectors of 4 rows: the accumulators stay in registers across all columns.
+    /// `C` vectors of 4 rows: the accumulators stay in registers across all columns, and are
+    /// stored straight into z (its first 4·C ≤ ns + 16 entries): the rows past ns are the
+    /// zero padding of [Φ, Γ], written over the inputs u_k, which the next step replaces.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn step_avx<const C: usize>(&self, z: &mut [f64]) {
         use std::arch::x86_64::*;
         debug_assert_eq!(self.stride, 4 * C);
         debug_assert_eq!(z.len(), self.ns + N_INPUT);
-        debug_assert!(self.columns.len() >= z.len() * self.stride && 4 * C <= 40);
-        let mut next = [0.0; 40];
+        debug_assert!(self.columns.len() >= z.len() * self.stride && 4 * C <= z.len());
         // SAFETY: every load is inside `columns` ((ns + 16)·stride values, column j of
-        // `stride` = 4·C values for j < z.len()); the stores fill `next` (4·C ≤ 40).
+        // `stride` = 4·C values for j < z.len()); the stores write z[..4·C], inside z
+        // (4·C = stride < ns + 4 ≤ z.len()), after the last load from z.
         unsafe {
             let mut acc = [_mm256_setzero_pd(); C];
             for (j, &zj) in z.iter().enumerate() {
@@ -385,10 +387,9 @@ impl StepKernel {
                 }
             }
             for (c, a) in acc.iter().enumerate() {
-                _mm256_storeu_pd(next.as_mut_ptr().add(4 * c), *a);
+                _mm256_storeu_pd(z.as_mut_ptr().add(4 * c), *a);
             }
         }
-        z[..self.ns].copy_from_slice(&next[..self.ns]);
     }
 
     /// The same product on any processor, with no allocation: the state has at most
@@ -453,17 +454,20 @@ mod tests {
             let m = Model::new(&params, variant).unwrap();
             let disc = Discretization::new(&m.ss, 1e-3).unwrap();
             let kernel = StepKernel::new(&disc.phi, &disc.gamma);
-            let n = m.ss.n_states() + N_INPUT;
-            let mut a: Vec<f64> = (0..n)
+            let (ns, n) = (m.ss.n_states(), m.ss.n_states() + N_INPUT);
+            let start: Vec<f64> = (0..n)
                 .map(|k| ((k * 7919) % 13) as f64 * 1e-3 - 6e-3)
                 .collect();
-            let mut b = a.clone();
+            let (mut a, mut b) = (start.clone(), start.clone());
             for _ in 0..200 {
+                // As in a run: the inputs are written before every step.
+                a[ns..].copy_from_slice(&start[ns..]);
+                b[ns..].copy_from_slice(&start[ns..]);
                 kernel.step(&mut a);
                 kernel.step_portable(&mut b);
             }
-            let scale = a.iter().fold(0.0f64, |s, x| s.max(x.abs()));
-            for (x, y) in a.iter().zip(&b) {
+            let scale = a[..ns].iter().fold(0.0f64, |s, x| s.max(x.abs()));
+            for (x, y) in a[..ns].iter().zip(&b[..ns]) {
                 assert!((x - y).abs() <= 1e-12 * scale, "{variant:?}: {x} vs {y}");
             }
         }

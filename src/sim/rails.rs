@@ -59,15 +59,19 @@ fn on_grid(
     let dx = grid.v * grid.dt;
     let steps = grid.steps();
     let eta = shaped(out, steps);
-    for (j, offset) in wheel_offsets(model).into_iter().enumerate() {
-        let t = behind as f64 - offset / dx;
+    let offsets = wheel_offsets(model);
+    // Wheel w reads its rail from sample i0 on, at the fraction `frac` past each sample.
+    let taps: [(&[f64], f64); N_RAIL] = std::array::from_fn(|w| {
+        let t = behind as f64 - offsets[w / 2] / dx;
         let (i0, frac) = (t.floor() as usize, t - t.floor());
-        for (side, rail) in [left, right].into_iter().enumerate() {
-            let w = 2 * j + side;
-            let window = &rail[i0..i0 + steps + 2];
-            for (k, pair) in window.windows(2).enumerate() {
-                eta[(w, k)] = pair[0] + frac * (pair[1] - pair[0]);
-            }
+        let rail = if w % 2 == 0 { left } else { right };
+        (&rail[i0..i0 + steps + 2], frac)
+    });
+    // Column k holds the eight rails at t_k: written in memory order, one column at a time.
+    for (k, column) in eta.as_mut_slice().chunks_exact_mut(N_RAIL).enumerate() {
+        for (e, (window, frac)) in column.iter_mut().zip(&taps) {
+            let (a, b) = (window[k], window[k + 1]);
+            *e = a + frac * (b - a);
         }
     }
 }

@@ -7,7 +7,7 @@ use nalgebra::DMatrix;
 
 use super::cancel::Cancel;
 use super::error::SimError;
-use super::indicators::{self as ind, max_stats};
+use super::indicators::{self as ind, max_stats_each};
 use super::integrate::{RailSamples, RunBuffers};
 use super::measures::{Measures, ProcessStats, TrackDetails};
 use super::model::{Model, OutputKind};
@@ -143,9 +143,8 @@ fn measure_record(
 ) -> Measures {
     let (n, dt) = (y.count, y.dt);
     let row = |k: usize| y.row(k);
-    let processes = (0..y.outputs())
-        .map(|k| ProcessStats::from(&max_stats(row(k), dt)))
-        .collect();
+    let mut processes = Vec::with_capacity(y.outputs());
+    max_stats_each(y.y, n, dt, |s| processes.push(ProcessStats::from(&s)));
     let floor = model.output_indices(OutputKind::FloorAcceleration);
     let mut m = Measures::new(n as f64 * dt, processes);
     for (p, k) in floor.enumerate() {

@@ -59,28 +59,151 @@ pub struct MaxStats {
 /// inputs report `observed_max` beside it. An empty record gives zeros and
 /// `formula_valid = false`.
 pub fn max_stats(q: &[f64], dt: f64) -> MaxStats {
-    if q.is_empty() {
-        return MaxStats {
+    let [stats] = side_by_side([q], dt);
+    stats
+}
+
+/// [`max_stats`] of records of one length `len` laid end to end in `records`, handed to
+/// `each` in order, each bit for bit what [`max_stats`] gives it. The records are read
+/// [`LANES`] side by side: every sum, count and maximum still runs through its own record
+/// in order, but the dependency chains of neighbouring records overlap rather than run one
+/// after another (one record's chain of additions is what bounds its statistics).
+pub fn max_stats_each(records: &[f64], len: usize, dt: f64, mut each: impl FnMut(MaxStats)) {
+    if len == 0 {
+        return;
+    }
+    debug_assert_eq!(records.len() % len, 0, "whole records");
+    let mut groups = records.chunks_exact(LANES * len);
+    for group in &mut groups {
+        let lanes: [&[f64]; LANES] = std::array::from_fn(|j| &group[j * len..(j + 1) * len]);
+        side_by_side(lanes, dt).into_iter().for_each(&mut each);
+    }
+    for q in groups.remainder().chunks_exact(len) {
+        each(max_stats(q, dt));
+    }
+}
+
+/// Records [`max_stats_each`] reads side by side: enough independent chains of additions to
+/// keep a core's adders busy.
+pub const LANES: usize = 8;
+
+/// [`max_stats`] of `L` records of one length: the means side by side, then per block of
+/// [`SCAN_BLOCK`] samples the sums of squares side by side and each record's largest
+/// deviation and sign changes (while the block is in the L1 cache).
+// The lanes are indexed side by side on purpose: one sample of each record per step.
+#[allow(clippy::needless_range_loop)]
+fn side_by_side<const L: usize>(q: [&[f64]; L], dt: f64) -> [MaxStats; L] {
+    let n = q[0].len();
+    assert!(q.iter().all(|r| r.len() == n), "records of one length");
+    if n == 0 {
+        return [(); L].map(|_| MaxStats {
             s_q: 0.0,
             f_e_hz: 0.0,
             expected_max: 0.0,
             observed_max: 0.0,
             formula_valid: false,
+        });
+    }
+    // −0.0 is the identity of addition: the sums are those of `Iterator::sum`.
+    let mut sum = [-0.0; L];
+    for k in 0..n {
+        for j in 0..L {
+            sum[j] += q[j][k];
+        }
+    }
+    let mean = sum.map(|s| s / n as f64);
+    let mut squares = [-0.0; L];
+    let mut scans = [Scan::default(); L];
+    for start in (0..n).step_by(SCAN_BLOCK) {
+        let end = (start + SCAN_BLOCK).min(n);
+        for k in start..end {
+            for j in 0..L {
+                let d = q[j][k] - mean[j];
+                squares[j] += d * d;
+            }
+        }
+        for j in 0..L {
+            // The block with the sample before it, so that a change across blocks counts.
+            scans[j].add(&q[j][start.saturating_sub(1)..end], mean[j]);
+        }
+    }
+    let t_p = n as f64 * dt;
+    std::array::from_fn(|j| {
+        let s_q = (squares[j] / n as f64).sqrt();
+        let crossings = if scans[j].at_mean {
+            zero_crossings(q[j], mean[j])
+        } else {
+            scans[j].changes
         };
+        let f_e_hz = crossings as f64 / (2.0 * t_p);
+        let top = scans[j].top;
+        let (h, formula_valid) = expected_max(s_q, f_e_hz, t_p);
+        MaxStats {
+            s_q,
+            f_e_hz,
+            expected_max: if formula_valid { h } else { top },
+            observed_max: top,
+            formula_valid,
+        }
+    })
+}
+
+/// Samples of a block of [`side_by_side`]: small enough that L records of it stay in L1.
+const SCAN_BLOCK: usize = 256;
+
+/// The largest |q − q̄| so far and the sign changes of q − q̄ between neighbouring samples,
+/// in loops without a branch (vectorized): the zero crossings of eq. 12 while no sample lies
+/// exactly at the mean, which is then noted so that they are counted the careful way.
+#[derive(Clone, Copy, Default)]
+struct Scan {
+    top: f64,
+    changes: usize,
+    at_mean: bool,
+}
+
+impl Scan {
+    /// The samples `q` (their first one already scanned, unless it is the record's first).
+    fn add(&mut self, q: &[f64], mean: f64) {
+        // The maximum is exact whatever the order (NaN is passed over, as by `f64::max`).
+        let mut top = [self.top; 4];
+        let mut chunks = q.chunks_exact(4);
+        for c in &mut chunks {
+            for i in 0..4 {
+                top[i] = top[i].max((c[i] - mean).abs());
+            }
+        }
+        for &x in chunks.remainder() {
+            top[0] = top[0].max((x - mean).abs());
+        }
+        self.top = top.into_iter().fold(top[0], f64::max);
+        let mut changes = 0;
+        let mut at_mean = false;
+        for (&a, &b) in q.iter().zip(&q[1..]) {
+            changes += usize::from((a - mean > 0.0) != (b - mean > 0.0));
+            at_mean |= b - mean == 0.0;
+        }
+        self.changes += changes;
+        self.at_mean |= at_mean || q.first().is_some_and(|&a| a - mean == 0.0);
     }
-    let mean = mean(q);
-    let s_q = std_dev_about(q, mean);
-    let t_p = q.len() as f64 * dt;
-    let f_e_hz = zero_crossings(q, mean) as f64 / (2.0 * t_p);
-    let observed_max = q.iter().map(|x| (x - mean).abs()).fold(0.0, f64::max);
-    let (h, formula_valid) = expected_max(s_q, f_e_hz, t_p);
-    MaxStats {
-        s_q,
-        f_e_hz,
-        expected_max: if formula_valid { h } else { observed_max },
-        observed_max,
-        formula_valid,
+}
+
+/// Sign changes of q − level; samples exactly at the level are skipped so a
+/// record that touches the level and turns back is not counted twice.
+fn zero_crossings(q: &[f64], level: f64) -> usize {
+    let mut last_positive: Option<bool> = None;
+    let mut count = 0;
+    for &x in q {
+        let d = x - level;
+        if d == 0.0 {
+            continue;
+        }
+        let positive = d > 0.0;
+        if last_positive.is_some_and(|p| p != positive) {
+            count += 1;
+        }
+        last_positive = Some(positive);
     }
+    count
 }
 
 /// H of eq. 11 from S_q, f_e and t_p; returns (H, valid).
@@ -103,30 +226,6 @@ pub fn expected_max(s_q: f64, f_e_hz: f64, t_p: f64) -> (f64, bool) {
 
 fn mean(q: &[f64]) -> f64 {
     q.iter().sum::<f64>() / q.len() as f64
-}
-
-fn std_dev_about(q: &[f64], mean: f64) -> f64 {
-    let ss: f64 = q.iter().map(|x| (x - mean) * (x - mean)).sum();
-    (ss / q.len() as f64).sqrt()
-}
-
-/// Sign changes of q − level; samples exactly at the level are skipped so a
-/// record that touches the level and turns back is not counted twice.
-fn zero_crossings(q: &[f64], level: f64) -> usize {
-    let mut last_positive: Option<bool> = None;
-    let mut count = 0;
-    for &x in q {
-        let d = x - level;
-        if d == 0.0 {
-            continue;
-        }
-        let positive = d > 0.0;
-        if last_positive.is_some_and(|p| p != positive) {
-            count += 1;
-        }
-        last_positive = Some(positive);
-    }
-    count
 }
 
 // ---------------------------------------------------------------------------
@@ -561,6 +660,64 @@ mod tests {
     }
 
     // --- max_stats ---------------------------------------------------------
+
+    /// The statistics of eq. 11–13 the plain way, one pass each (the stateful crossing count
+    /// throughout): the reference of the side-by-side passes of `max_stats`.
+    fn reference_max_stats(q: &[f64], dt: f64) -> MaxStats {
+        let mean = mean(q);
+        let s_q = std_dev_about(q, mean);
+        let t_p = q.len() as f64 * dt;
+        let f_e_hz = zero_crossings(q, mean) as f64 / (2.0 * t_p);
+        let observed_max = q.iter().map(|x| (x - mean).abs()).fold(0.0, f64::max);
+        let (h, formula_valid) = expected_max(s_q, f_e_hz, t_p);
+        MaxStats {
+            s_q,
+            f_e_hz,
+            expected_max: if formula_valid { h } else { observed_max },
+            observed_max,
+            formula_valid,
+        }
+    }
+
+    fn std_dev_about(q: &[f64], mean: f64) -> f64 {
+        let ss: f64 = q.iter().map(|x| (x - mean) * (x - mean)).sum();
+        (ss / q.len() as f64).sqrt()
+    }
+
+    fn bits(m: &MaxStats) -> [u64; 4] {
+        [m.s_q, m.f_e_hz, m.expected_max, m.observed_max].map(f64::to_bits)
+    }
+
+    #[test]
+    fn records_side_by_side_give_the_bits_of_one_at_a_time() {
+        let (len, dt) = (1500, 0.002);
+        let mut records: Vec<Vec<f64>> = (0..2 * LANES as u64 + 3)
+            .map(|seed| {
+                white_noise(seed + 40, len)
+                    .iter()
+                    .map(|x| x * 0.1 + 3.0)
+                    .collect()
+            })
+            .collect();
+        // Samples exactly at the mean, a constant record, a signed zero and a NaN.
+        records[1] = (0..len).map(|k| [0.0, 1.0, 0.0, -1.0][k % 4]).collect();
+        records[2] = vec![-0.0; len];
+        records[3] = vec![2.5; len];
+        records[5][700] = f64::NAN;
+        let flat: Vec<f64> = records.concat();
+        let mut got = Vec::new();
+        max_stats_each(&flat, len, dt, |m| got.push(m));
+        assert_eq!(got.len(), records.len());
+        for (k, (m, q)) in got.iter().zip(&records).enumerate() {
+            let want = reference_max_stats(q, dt);
+            assert_eq!(bits(m), bits(&want), "record {k}");
+            assert_eq!(m.formula_valid, want.formula_valid, "record {k}");
+            assert_eq!(bits(&max_stats(q, dt)), bits(&want), "record {k} alone");
+        }
+        let mut none = 0;
+        max_stats_each(&[], 0, dt, |_| none += 1);
+        assert_eq!(none, 0);
+    }
 
     #[test]
     fn max_stats_of_a_sine() {

@@ -171,7 +171,7 @@ impl TrackSynthesizer {
         let mut other = std::mem::take(&mut self.other);
         let conv = self.convolver(c, len);
         let mut realization = |s: u64, into: &mut Vec<f64>| {
-            noise.clear();
+            // `fill` writes every element: a kept buffer is only resized, not cleared.
             noise.resize(len, 0.0);
             GaussianNoise::new(seed, s).fill(&mut noise);
             conv.apply_into(&noise, into);
