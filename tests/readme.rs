@@ -167,7 +167,7 @@ fn the_subcommands_and_the_plots_are_listed() {
             "README does not show `metrodyn {name}`"
         );
     }
-    for plot in metrodyn::report::PLOT_NAMES {
+    for plot in metrodyn::report::all_plot_names() {
         assert!(
             readme.contains(&format!("`{plot}`")),
             "README does not list the plot `{plot}`"

@@ -33,6 +33,8 @@ document.addEventListener('DOMContentLoaded', () => {
     submit(form);
   });
   $('#track-kind').addEventListener('change', showTrackKind);
+  $('#preset').addEventListener('change', loadParameterPaths);
+  $('#add-parameter').addEventListener('click', addParameter);
   $('#refresh').addEventListener('click', () => loadStudies(false));
   $('#more').addEventListener('click', () => loadStudies(true));
   $('#key-form').addEventListener('submit', (event) => {
@@ -153,10 +155,147 @@ async function loadPresets() {
         : preset.name;
       select.append(option);
     }
+    await loadParameterPaths();
   } catch (error) {
     if (error.status === 401) return;
     showFieldError('vehicle', `the presets could not be loaded: ${error.message}`);
   }
+}
+
+// ---- the sweep editor -------------------------------------------------------------------
+
+// The numeric parameters of the chosen preset by dotted path (`body.mass`,
+// `variants.electromechanical.r_n`), as a sweep and `vehicle.overrides` name them.
+let parameterPaths = [];
+// Metadata is no parameter: the API refuses these as paths.
+const METADATA = new Set(['name', 'description', 'sources', 'fit']);
+// What a new swept parameter starts with: the absorber's load and machine constant.
+const DEFAULT_SWEPT = ['variants.electromechanical.r_n', 'variants.electromechanical.k_e'];
+const MAX_SWEPT = 4;
+
+async function loadParameterPaths() {
+  const name = $('#preset').value;
+  if (name === '') return;
+  try {
+    const preset = await getJson(`/v1/presets/${encodeURIComponent(name)}`);
+    parameterPaths = numericLeaves(preset, '');
+    for (const select of document.querySelectorAll('.sweep-path')) fillPaths(select);
+  } catch (error) {
+    if (error.status === 401) return;
+    showFieldError('sweep', `the parameters of the preset could not be loaded: ${error.message}`);
+  }
+}
+
+function numericLeaves(node, prefix) {
+  const out = [];
+  for (const [key, value] of Object.entries(node)) {
+    if (METADATA.has(key)) continue;
+    const path = prefix === '' ? key : `${prefix}.${key}`;
+    if (typeof value === 'number') {
+      out.push({ path, value });
+    } else if (value !== null && typeof value === 'object' && !Array.isArray(value)) {
+      out.push(...numericLeaves(value, path));
+    }
+  }
+  return out;
+}
+
+// The options of a path selector; the choice survives a reload of the paths.
+function fillPaths(select) {
+  const chosen = select.value || select.dataset.wanted;
+  select.replaceChildren();
+  for (const { path } of parameterPaths) {
+    const option = document.createElement('option');
+    option.value = path;
+    option.textContent = path;
+    select.append(option);
+  }
+  if (parameterPaths.some((p) => p.path === chosen)) select.value = chosen;
+  showPresetValue(select);
+}
+
+function showPresetValue(select) {
+  const found = parameterPaths.find((p) => p.path === select.value);
+  $('.sweep-now', select.closest('li')).textContent =
+    found ? `preset value: ${found.value}` : '';
+}
+
+function addParameter() {
+  const list = $('#sweep-parameters');
+  const item = $('#swept-parameter').content.firstElementChild.cloneNode(true);
+  const select = $('.sweep-path', item);
+  const taken = [...list.querySelectorAll('.sweep-path')].map((s) => s.value);
+  select.dataset.wanted = DEFAULT_SWEPT.find((p) => !taken.includes(p)) ?? '';
+  select.addEventListener('change', () => showPresetValue(select));
+  for (const radio of item.querySelectorAll('.sweep-mode input')) {
+    radio.addEventListener('change', () => showMode(item));
+  }
+  $('.remove-parameter', item).addEventListener('click', () => {
+    item.remove();
+    numberParameters();
+    $('#add-parameter').focus();
+  });
+  list.append(item);
+  fillPaths(select);
+  numberParameters();
+  showMode(item);
+  select.focus();
+}
+
+// Ids, labels and the field paths the API's errors name follow each parameter's position.
+function numberParameters() {
+  const items = [...document.querySelectorAll('#sweep-parameters > li')];
+  items.forEach((item, k) => {
+    const base = `sweep.parameters[${k}]`;
+    item.dataset.field = base;
+    for (const holder of item.querySelectorAll('.field[data-role]')) {
+      const { role } = holder.dataset;
+      const id = `sweep-${k}-${role}`;
+      const control = $('input, select', holder);
+      const error = $('.error', holder);
+      holder.dataset.field = `${base}.${role}`;
+      control.id = id;
+      $('label', holder).htmlFor = id;
+      error.id = `${id}-error`;
+      control.setAttribute('aria-describedby', error.id);
+    }
+    for (const radio of item.querySelectorAll('.sweep-mode input')) radio.name = `sweep-mode-${k}`;
+    $('.sweep-mode legend', item).textContent = `Values of parameter ${k + 1}`;
+  });
+  $('#add-parameter').hidden = items.length >= MAX_SWEPT;
+}
+
+function modeOf(item) {
+  return $('.sweep-mode input:checked', item)?.value ?? 'list';
+}
+
+function showMode(item) {
+  const range = modeOf(item) === 'range';
+  $('.field[data-role="values"]', item).hidden = range;
+  $('.sweep-range', item).hidden = !range;
+}
+
+// The `sweep` of the study document, or null when no parameter is swept.
+function readSweep(errors) {
+  const items = [...document.querySelectorAll('#sweep-parameters > li')];
+  if (items.length === 0) return null;
+  const parameters = items.map((item, k) => {
+    const base = `sweep.parameters[${k}]`;
+    const parameter = { path: $('.sweep-path', item).value };
+    if (modeOf(item) === 'list') {
+      const texts = $('.sweep-values', item).value.split(',').map((t) => t.trim())
+        .filter((t) => t !== '');
+      parameter.values = texts.map(Number);
+      const bad = texts.find((t) => !Number.isFinite(Number(t)));
+      if (bad !== undefined) errors.push({ field: `${base}.values`, reason: `"${bad}" is not a number` });
+    } else {
+      for (const key of ['from', 'to', 'steps']) {
+        readNumber($(`.sweep-${key}`, item), `${base}.${key}`, errors, (v) => { parameter[key] = v; });
+      }
+    }
+    return parameter;
+  });
+  return { parameters };
 }
 
 function showTrackKind() {
@@ -192,7 +331,10 @@ async function submit(form) {
       status.textContent = 'The study was not accepted.';
       return;
     }
-    status.textContent = `Study ${shortId(answer.id)} queued.`;
+    status.textContent = built.sweep
+      ? `Study ${shortId(answer.id)} queued: a sweep of ${answer.progress.pieces_total} pieces; `
+        + 'its report charts it.'
+      : `Study ${shortId(answer.id)} queued.`;
     addRow(answer, true);
     follow(answer);
   } catch (error) {
@@ -228,6 +370,8 @@ function buildRequest(form) {
   }
 
   request.method = form.querySelector('input[name="method"]:checked').value;
+  const sweep = readSweep(errors);
+  if (sweep !== null) request.sweep = sweep;
   readNumber($('#realizations'), 'realizations', errors, (v) => { request.realizations = v; });
   readNumber($('#samples'), 'samples', errors, (v) => { request.samples = v; });
   readNumber($('#warmup'), 'warmup_s', errors, (v) => { request.warmup_s = v; });
@@ -243,7 +387,7 @@ function buildRequest(form) {
       errors.push({ field: 'seed', reason: 'must be a whole number ≥ 0' });
     }
   }
-  return { body, errors };
+  return { body, errors, sweep: sweep !== null };
 }
 
 // An empty field is left out, so the API's default applies.
@@ -269,17 +413,17 @@ function showProblem(problem, response) {
 }
 
 // The API names fields by path (`speeds_kmh[1]`, `track.amplitude_m`,
-// `vehicle.overrides.body.mass`); the error goes to the closest field of the form that
-// holds that path, else above the form.
+// `sweep.parameters[1].values[2]`, `vehicle.overrides.body.mass`); the error goes to the
+// closest field of the form that holds that path, else above the form.
 function showFieldError(field, reason) {
   const form = $('#study-form');
-  let path = field.replace(/\[\d+\]/g, '');
+  let path = field;
   let holder = null;
   while (path !== '' && holder === null) {
     holder = form.querySelector(`[data-field="${CSS.escape(path)}"]`);
     if (holder === null || holder.closest('fieldset[disabled]')) {
       holder = null;
-      path = path.includes('.') ? path.slice(0, path.lastIndexOf('.')) : '';
+      path = parentPath(path);
     }
   }
   const slot = holder ? $('.error', holder) : $('#form-error');
@@ -294,6 +438,12 @@ function showFieldError(field, reason) {
       control.setAttribute('aria-invalid', 'true');
     }
   }
+}
+
+// `a.b[2]` → `a.b` → `a` → ''.
+function parentPath(path) {
+  if (path.endsWith(']')) return path.slice(0, path.lastIndexOf('['));
+  return path.includes('.') ? path.slice(0, path.lastIndexOf('.')) : '';
 }
 
 function clearErrors(form) {

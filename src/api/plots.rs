@@ -13,14 +13,17 @@ use serde::Deserialize;
 use utoipa::openapi::RefOr;
 use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
 use utoipa::{IntoParams, IntoResponses};
+use uuid::Uuid;
 
 use super::AppState;
 use super::problem::{ApiError, Problem, StudyErrors};
 use super::reports::{Served, served};
-use super::studies::{StudyPath, parse_study_id, query_error};
+use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
 use crate::auth::Caller;
-use crate::report::{self, PLOT_NAMES, PlotError, ReportInput};
+use crate::report::{self, ChartQuery, PlotError, ReportInput, all_plot_names};
 use crate::sim::study::SPEED_RANGE_KMH;
+use crate::sim::vehicle::Variant;
+use crate::sim::{Study, StudyRequest};
 use crate::store::DerivedPart;
 
 const SVG: &str = "image/svg+xml";
@@ -33,8 +36,13 @@ pub struct PlotPath {
     /// Study id (UUID v7, as `POST /v1/studies` answered).
     #[param(example = "019a2b3c-4d5e-7f60-8a9b-0c1d2e3f4a5b")]
     pub id: String,
-    /// The chart, `NAME.svg`: each indicator group against speed (both variants, the
-    /// limit as a line), the floor-acceleration PSD or the track PSD.
+    /// The chart, `NAME.svg`. Plain studies: each indicator group against speed (both
+    /// variants, the limit as a line), the floor-acceleration PSD or the track PSD. Sweeps:
+    /// `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
+    /// a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
+    /// Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:
+    /// `residuals` (relative deviation per target) and `trace`. A chart that does not apply
+    /// to the study is 404, naming those that do.
     #[param(value_type = PlotFile, inline, example = "smoothness.svg")]
     pub plot: String,
 }
@@ -46,7 +54,10 @@ pub struct PlotFile;
 
 impl utoipa::PartialSchema for PlotFile {
     fn schema() -> RefOr<Schema> {
-        let files = PLOT_NAMES.map(|n| format!("{n}.svg"));
+        let files: Vec<String> = all_plot_names()
+            .iter()
+            .map(|n| format!("{n}.svg"))
+            .collect();
         ObjectBuilder::new()
             .schema_type(Type::String)
             .enum_values(Some(files))
@@ -61,21 +72,32 @@ impl utoipa::ToSchema for PlotFile {}
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
 pub struct PlotParams {
-    /// Speed of the spectra charts (`floor-psd`, `track-psd`), km/h; one of the study's
-    /// speeds with results (default the highest; another speed is 404). The other charts
-    /// ignore it.
+    /// Speed, km/h, of the spectra charts (`floor-psd`, `track-psd`), of the `heatmap` and of
+    /// the `sweep` chart of a sweep over several parameters: one of the study's speeds with
+    /// results (default the highest; another speed is 404). The other charts ignore it.
     #[param(minimum = 1, maximum = 400, example = 80)]
     pub speed_kmh: Option<f64>,
+    /// The indicator of the `sweep` and `heatmap` charts (default: the harvested power
+    /// `power_total` when the electromechanical variant is studied, else `C1`); one the
+    /// study's variants report. The other charts ignore it.
+    #[param(example = "C1")]
+    pub indicator: Option<String>,
+    /// The variant of the `heatmap` (default electromechanical when studied); the other
+    /// charts ignore it.
+    #[param(value_type = Option<Variant>, example = "electromechanical")]
+    pub variant: Option<String>,
 }
 
 /// The error answers of the plot route (for the OpenAPI document).
 #[derive(IntoResponses)]
 pub enum PlotErrors {
-    /// `speed_kmh` is not a number, or an unknown query parameter
+    /// `speed_kmh` is not a number or out of range, `indicator` is not an indicator of the
+    /// study's variants, `variant` is not one of the study's, or an unknown query parameter
     #[response(status = 400, content_type = "application/problem+json")]
     BadQuery(Problem),
-    /// No such study, no such plot (the problem lists the known plots), or no results at
-    /// `speed_kmh` (the problem lists the speeds with results)
+    /// No such study, no such plot (the problem lists the known plots), a plot that does not
+    /// apply to this study (the problem lists those that do), or no results at `speed_kmh`
+    /// (the problem lists the speeds with results)
     #[response(status = 404, content_type = "application/problem+json")]
     NotFound(Problem),
     /// The study was accepted by an earlier version and no longer validates
@@ -83,7 +105,8 @@ pub enum PlotErrors {
     Stale(Problem),
 }
 
-/// One chart of a study as SVG: the paper's Figs. 4–9 and the spectra.
+/// One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
+/// trace and residual charts of design studies.
 #[utoipa::path(
     get, path = "/v1/studies/{id}/plots/{plot}", tag = "results",
     params(PlotPath, PlotParams),
@@ -102,21 +125,79 @@ pub async fn plot(
 ) -> Result<Response, ApiError> {
     let Query(params) = params.map_err(query_error)?;
     check_speed(params.speed_kmh)?;
+    let variant = parse_variant(params.variant.as_deref())?;
     let id = parse_study_id(&id)?;
-    let result = served(&state, &caller, id, DerivedPart::Results)
-        .await?
-        .result()?;
     let name = plot.strip_suffix(".svg").unwrap_or("");
-    let data = report::plot_data(&result, name, params.speed_kmh).map_err(|e| match e {
-        PlotError::UnknownPlot(_) => unknown_plot(&plot),
+    if !all_plot_names().contains(&name) {
+        // Before any read: an unknown name is 404 whatever the study.
+        find_progress(&state, &caller, id).await?;
+        return Err(unknown_plot(&plot));
+    }
+    let (request, result) = match served(&state, &caller, id, DerivedPart::Results).await? {
+        Served::Live(live) => (live.study.request, live.result),
+        stored => (stored_request(&state, id).await?, stored.result()?),
+    };
+    let query = ChartQuery {
+        indicator: params.indicator,
+        speed_kmh: params.speed_kmh,
+        variant,
+    };
+    let data = report::chart(&request, &result, name, &query).map_err(|e| plot_error(&plot, e))?;
+    let svg = report::chart_svg(&data).map_err(|e| ApiError::Internal(e.to_string()))?;
+    Ok(with_type(svg, SVG))
+}
+
+/// The request of a final study (its result is stored; which charts apply depends on it).
+async fn stored_request(state: &AppState, id: Uuid) -> Result<StudyRequest, ApiError> {
+    let record = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
+    let text = record.request_json.unwrap_or_default();
+    Study::from_stored(&text).map(|s| s.request).map_err(|e| {
+        ApiError::Conflict(format!(
+            "study {id} was accepted by an earlier version and no longer validates ({e})"
+        ))
+    })
+}
+
+fn plot_error(file: &str, e: PlotError) -> ApiError {
+    match e {
+        PlotError::UnknownPlot(_) => unknown_plot(file),
+        PlotError::NotApplicable { applicable, .. } => {
+            let files: Vec<String> = applicable.iter().map(|n| format!("{n}.svg")).collect();
+            ApiError::NotFound {
+                what: format!(
+                    "plot {file:?} for this study: it does not apply (applicable plots: {})",
+                    files.join(", ")
+                ),
+                field: "plot",
+            }
+        }
         // The chart at that speed is a resource that does not exist (yet).
         PlotError::NoSuchSpeed { .. } => ApiError::NotFound {
             what: format!("a chart at this speed_kmh ({e})"),
             field: "speed_kmh",
         },
-    })?;
-    let svg = report::svg(&data).map_err(|e| ApiError::Internal(e.to_string()))?;
-    Ok(with_type(svg, SVG))
+        PlotError::BadIndicator { .. } => ApiError::BadParameter {
+            field: "indicator".into(),
+            reason: e.to_string(),
+        },
+        PlotError::BadVariant(..) => ApiError::BadParameter {
+            field: "variant".into(),
+            reason: e.to_string(),
+        },
+    }
+}
+
+/// `spring` or `electromechanical`, parsed here so that a bad value names its field.
+fn parse_variant(text: Option<&str>) -> Result<Option<Variant>, ApiError> {
+    let Some(text) = text else { return Ok(None) };
+    Variant::ALL
+        .into_iter()
+        .find(|v| v.name() == text)
+        .map(Some)
+        .ok_or_else(|| ApiError::BadParameter {
+            field: "variant".into(),
+            reason: format!("{text:?}: one of spring, electromechanical"),
+        })
 }
 
 /// A speed no study can have is a bad parameter for every chart, also those that ignore it.
@@ -132,7 +213,10 @@ fn check_speed(speed_kmh: Option<f64>) -> Result<(), ApiError> {
 }
 
 fn unknown_plot(file: &str) -> ApiError {
-    let known: Vec<String> = PLOT_NAMES.iter().map(|n| format!("{n}.svg")).collect();
+    let known: Vec<String> = all_plot_names()
+        .iter()
+        .map(|n| format!("{n}.svg"))
+        .collect();
     ApiError::NotFound {
         what: format!("plot {file:?} (known plots: {})", known.join(", ")),
         field: "plot",

@@ -14,8 +14,10 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::plots::{LimitLine, PlotData, Series, curve_label};
+use super::plots::{Draw, LimitLine, PlotData, Series, curve_label};
 use crate::sim::vehicle::Variant;
+
+const SPEED_AXIS: &str = super::plots::SPEED_AXIS;
 
 pub const WIDTH: u32 = 760;
 pub const HEIGHT: u32 = 440;
@@ -41,15 +43,21 @@ pub struct DrawError {
     detail: String,
 }
 
+impl DrawError {
+    pub fn new(plot: &str, detail: String) -> DrawError {
+        DrawError {
+            plot: plot.to_string(),
+            detail,
+        }
+    }
+}
+
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 /// The chart of `plot` as an SVG document.
 pub fn svg(plot: &PlotData) -> Result<String, DrawError> {
     let mut out = String::new();
-    draw(&mut out, plot).map_err(|detail| DrawError {
-        plot: plot.name.clone(),
-        detail,
-    })?;
+    draw(&mut out, plot).map_err(|detail| DrawError::new(&plot.name, detail))?;
     Ok(out)
 }
 
@@ -166,6 +174,9 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
+    if series.draw != Draw::Curve {
+        return markers(chart, series, colour);
+    }
     let style = colour.stroke_width(2);
     let lowest = floor.unwrap_or(f64::NEG_INFINITY);
     let points = series.points.iter().map(|&(x, y)| (x, y.max(lowest)));
@@ -194,6 +205,21 @@ where
 {
     let style = colour.filled();
     let points = series.points.iter().copied();
+    match series.draw {
+        Draw::Dots => {
+            return chart
+                .draw_series(points.map(|p| Circle::new(p, 3, style)))
+                .map(drop)
+                .map_err(text);
+        }
+        Draw::Crosses => {
+            return chart
+                .draw_series(points.map(|p| Cross::new(p, 4, colour.stroke_width(2))))
+                .map(drop)
+                .map_err(text);
+        }
+        Draw::Curve => {}
+    }
     match series.variant {
         Some(Variant::Spring) => chart
             .draw_series(points.map(|p| Circle::new(p, 4, style)))
@@ -239,8 +265,15 @@ fn legend(area: &Area, plot: &PlotData, colours: &[RGBColor]) -> Result<(), Stri
     let row = |i: usize| 24 + 17 * i as i32;
     for (i, (series, &colour)) in plot.series.iter().zip(colours).enumerate() {
         let y = row(i);
-        let marked = !plot.log_log;
-        sample(area, y, colour, series.variant, marked)?;
+        match series.draw {
+            Draw::Curve => sample(area, y, colour, series.variant, !plot.log_log)?,
+            Draw::Dots => area
+                .draw(&Circle::new((13, y), 3, colour.filled()))
+                .map_err(text)?,
+            Draw::Crosses => area
+                .draw(&Cross::new((13, y), 4, colour.stroke_width(2)))
+                .map_err(text)?,
+        }
         area.draw_text(&series.label, &style, (30, y))
             .map_err(text)?;
     }
@@ -294,8 +327,14 @@ fn ranges(plot: &PlotData) -> (Range<f64>, Range<f64>) {
     }
     // Indicators are magnitudes: the axis starts at zero so that ratios read true.
     let y_hi = if y_hi > 0.0 { y_hi * 1.15 } else { 1.0 };
+    // Speeds are padded by 5 km/h; a swept parameter or an evaluation number by 5 % of its span.
+    let pad = if plot.x_label == SPEED_AXIS {
+        5.0
+    } else {
+        0.05 * (x_hi - x_lo)
+    };
     (
-        linear_range(x_lo - 5.0, x_hi + 5.0, 30.0..110.0),
+        linear_range(x_lo - pad, x_hi + pad, 30.0..110.0),
         linear_range(y_lo.min(0.0), y_hi, 0.0..1.0),
     )
 }

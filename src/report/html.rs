@@ -5,16 +5,18 @@
 //! Markers other code relies on (the browser test): `<title>` starts with
 //! `metrodyn report`; `<table id="indicators">` with failed cells of class `fail`;
 //! `<section id="plots">` holding `<figure class="plot" data-plot="NAME">` with an inline
-//! `<svg>`; sections `allowable-speed`, `comparison` and `modal`.
+//! `<svg>`; sections `allowable-speed`, `comparison` and `modal`; for design studies a
+//! section `design` with its own figures (`data-plot="sweep"`, …).
 
 use std::fmt::Write;
 
 use serde_json::Value;
 
-use super::draw::{DrawError, svg};
+use super::design_plots::{ChartQuery, DESIGN_PLOT_NAMES, applicable, chart};
+use super::draw::DrawError;
+use super::draw_design::chart_svg;
 use super::markup::{Cell, esc, num, table};
-use super::plots::{PLOT_NAMES, plot_data};
-use super::sections;
+use super::{design_section, sections};
 use crate::sim::study::Limits;
 use crate::sim::{StudyRequest, StudyResult};
 
@@ -37,7 +39,7 @@ const CSS: &str = include_str!("report.css");
 pub fn render(input: &ReportInput) -> Result<String, DrawError> {
     let mut page = head(input);
     page.push_str(&status(input));
-    let sections: [(&str, &str, String); 7] = [
+    let mut sections: Vec<(&str, &str, String)> = vec![
         (
             "inputs",
             "Inputs",
@@ -60,8 +62,13 @@ pub fn render(input: &ReportInput) -> Result<String, DrawError> {
         ),
         ("modal", "Modal analysis", sections::modal(input.result)),
         ("flags", "Flags", sections::flags(input.result)),
-        ("plots", "Plots", plots(input.result)?),
+        ("plots", "Plots", plots(input, false)?),
     ];
+    // Sweeps, optimisations and calibrations: what they found, before the tables of pieces.
+    if let Some(body) = design_section::design(input.request, input.result) {
+        let charts = plots(input, true)?;
+        sections.insert(1, ("design", "Design", format!("{body}{charts}")));
+    }
     page.push_str(&contents(&sections));
     for (id, title, body) in &sections {
         let _ = write!(
@@ -217,21 +224,29 @@ fn words(value: &impl serde::Serialize) -> String {
         .unwrap_or_default()
 }
 
-/// Every chart inline. The SVG namespace attribute is dropped: HTML puts `<svg>` in it by
-/// itself, and the page then holds no URL at all.
-fn plots(result: &StudyResult) -> Result<String, DrawError> {
+/// Every chart that applies to the study inline: the design charts (`design`) or the others.
+/// The SVG namespace attribute is dropped: HTML puts `<svg>` in it by itself, and the page
+/// then holds no URL at all.
+fn plots(input: &ReportInput, design: bool) -> Result<String, DrawError> {
     let mut out = String::new();
-    for name in PLOT_NAMES {
-        let Ok(plot) = plot_data(result, name, None) else {
+    let names = applicable(input.request);
+    let shown = names
+        .iter()
+        .filter(|n| DESIGN_PLOT_NAMES.contains(n) == design);
+    for name in shown {
+        let Ok(plot) = chart(input.request, input.result, name, &ChartQuery::default()) else {
             continue;
         };
-        let drawn = svg(&plot)?.replace(" xmlns=\"http://www.w3.org/2000/svg\"", "");
+        let drawn = chart_svg(&plot)?.replace(" xmlns=\"http://www.w3.org/2000/svg\"", "");
         let _ = write!(
             out,
             "<figure class=\"plot\" data-plot=\"{name}\">\n{drawn}\n<figcaption>{}</figcaption>\n\
              </figure>\n",
-            esc(&plot.title)
+            esc(plot.title())
         );
+    }
+    if out.is_empty() && !design {
+        out.push_str("<p>No chart against speed applies: see the design section.</p>\n");
     }
     Ok(out)
 }
@@ -239,6 +254,7 @@ fn plots(result: &StudyResult) -> Result<String, DrawError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::PLOT_NAMES;
     use crate::report::plots::tests::small_result;
     use crate::sim::parse_study;
 

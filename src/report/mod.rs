@@ -6,17 +6,24 @@
 //!   with the results number for number.
 //! - [`draw`]: that plot data drawn with plotters' SVG backend (text stays `<text>`: no font
 //!   files are read).
+//! - [`design_plots`] and [`draw_design`]: the same for sweeps, optimisations and
+//!   calibrations (indicator against a swept parameter, heat map, trace, residuals).
 //! - [`html`]: the report page, with the plots inline (its tables in `sections`, escaping
 //!   and number formatting in `markup`).
 //!
 //! Pure functions of their inputs: the API fetches the study and hands it over.
 
+pub mod design_plots;
+mod design_section;
 pub mod draw;
+pub mod draw_design;
 pub mod html;
 mod markup;
 pub mod plots;
 mod sections;
 
+pub use design_plots::{Chart, ChartQuery, all_plot_names, applicable, chart};
 pub use draw::svg;
+pub use draw_design::chart_svg;
 pub use html::{ReportInput, render};
 pub use plots::{PLOT_NAMES, PlotData, PlotError, Series, plot_data};

@@ -8,6 +8,7 @@
 
 use serde::Serialize;
 
+use super::design_plots::all_plot_names;
 use crate::sim::indicators::registry::{self, Family, Limit};
 use crate::sim::vehicle::Variant;
 use crate::sim::{PieceResult, StudyResult};
@@ -43,7 +44,18 @@ pub struct Series {
     pub label: String,
     /// The variant the curve belongs to; it sets the marker (curve 1 or 2 of the paper).
     pub variant: Option<Variant>,
+    /// How the points are drawn.
+    pub draw: Draw,
     pub points: Vec<(f64, f64)>,
+}
+
+/// A curve through the points (marked by the variant), or the points alone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Draw {
+    Curve,
+    Dots,
+    Crosses,
 }
 
 /// The permissible value, drawn as a horizontal line.
@@ -55,10 +67,19 @@ pub struct LimitLine {
 
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PlotError {
-    #[error("no plot {0:?}; known plots: {known}", known = PLOT_NAMES.join(", "))]
+    #[error("no plot {0:?}; known plots: {known}", known = all_plot_names().join(", "))]
     UnknownPlot(String),
     #[error("no results at {asked} km/h; speeds with results: {present:?}")]
     NoSuchSpeed { asked: f64, present: Vec<f64> },
+    #[error("plot {plot:?} does not apply to this study; applicable plots: {}", applicable.join(", "))]
+    NotApplicable {
+        plot: String,
+        applicable: Vec<String>,
+    },
+    #[error("{asked:?} is not an indicator of the variants charted; known: {known}")]
+    BadIndicator { asked: String, known: String },
+    #[error("the study has no variant {0:?}; its variants: {1:?}")]
+    BadVariant(Variant, Vec<Variant>),
 }
 
 /// The data of plot `name`; `speed_kmh` picks the speed of the spectra charts (default the
@@ -149,7 +170,7 @@ pub fn charted_indicators() -> impl Iterator<Item = &'static str> {
     GROUPS.iter().flat_map(|g| registry::names(g.family))
 }
 
-const SPEED_AXIS: &str = "speed v, km/h";
+pub(crate) const SPEED_AXIS: &str = "speed v, km/h";
 const FREQUENCY_AXIS: &str = "frequency f, Hz";
 
 fn indicator_plot(result: &StudyResult, group: &Group) -> PlotData {
@@ -161,6 +182,7 @@ fn indicator_plot(result: &StudyResult, group: &Group) -> PlotData {
                 series.push(Series {
                     label: format!("{name} {}", curve_label(variant)),
                     variant: Some(variant),
+                    draw: Draw::Curve,
                     points,
                 });
             }
@@ -221,7 +243,7 @@ fn limit_of(result: &StudyResult, group: &Group) -> Option<f64> {
 }
 
 /// `symbol, unit`, with the unit as a person writes it; dimensionless shows no unit.
-fn axis_label(symbol: &str, unit: Option<&str>) -> String {
+pub(crate) fn axis_label(symbol: &str, unit: Option<&str>) -> String {
     match unit {
         None | Some("1") | Some("") => symbol.to_string(),
         Some(unit) => format!("{symbol}, {}", pretty_unit(unit)),
@@ -233,7 +255,7 @@ pub fn pretty_unit(unit: &str) -> String {
 }
 
 /// A limit as people write it (0.35, 3.25), without float noise (3.4335000000000004).
-fn short(x: f64) -> String {
+pub(crate) fn short(x: f64) -> String {
     let rounded = format!("{x:.4}");
     rounded
         .trim_end_matches('0')
@@ -251,7 +273,10 @@ pub fn speeds_with_results(result: &StudyResult) -> Vec<f64> {
 
 /// The speed the spectra are shown at: the one asked for, or the highest with results
 /// (the most demanding). None when no piece is done yet: the chart is then empty.
-fn spectra_speed(result: &StudyResult, asked: Option<f64>) -> Result<Option<f64>, PlotError> {
+pub(crate) fn spectra_speed(
+    result: &StudyResult,
+    asked: Option<f64>,
+) -> Result<Option<f64>, PlotError> {
     let present = speeds_with_results(result);
     match asked {
         None => Ok(present.last().copied()),
@@ -292,6 +317,7 @@ fn floor_psd(result: &StudyResult, speed: Option<f64>) -> PlotData {
             series.push(Series {
                 label: format!("pivot {} {}", pivot + 1, curve_label(piece.variant)),
                 variant: Some(piece.variant),
+                draw: Draw::Curve,
                 points: positive_points(&spectra.f_hz, psd),
             });
         }
@@ -324,6 +350,7 @@ fn track_psd(result: &StudyResult, speed: Option<f64>) -> PlotData {
                 series.push(Series {
                     label: label.to_string(),
                     variant: None,
+                    draw: Draw::Curve,
                     points: positive_points(&s.f_hz, psd),
                 });
             }

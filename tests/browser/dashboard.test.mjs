@@ -209,3 +209,50 @@ test("the study's report shows the indicators and the plots", { timeout: 60_000 
   }
   assertNoPageErrors();
 });
+
+test('a sweep submitted through the form runs and its report charts it', { timeout: STUDY_MS }, async () => {
+  await page.goto(server.url);
+  await page.locator('#preset option[value="metro-81-717"]').waitFor({ state: 'attached' });
+  await page.getByLabel('Speeds, km/h').fill('60, 100');
+  await page.getByRole('radio', { name: /spectral/ }).check();
+  await page.getByRole('button', { name: 'Add a swept parameter' }).click();
+  const swept = page.locator('#sweep-parameters > li').first();
+  // The paths are the preset's numeric parameters; the first one offered is the load resistance.
+  const path = swept.getByLabel('Parameter');
+  assert.equal(await path.inputValue(), 'variants.electromechanical.r_n');
+  assert.ok(await path.locator('option[value="body.mass"]').count() === 1, 'no body.mass path');
+  assert.equal(await path.locator('option[value^="sources"]').count(), 0, 'metadata offered');
+  assert.match(await swept.locator('.sweep-now').textContent(), /^preset value: 90$/);
+  await swept.getByLabel('Values (comma-separated)').fill('30, 90, x');
+  await page.getByRole('button', { name: 'Submit study' }).click();
+  // A value that is no number is refused beside its field, before anything is sent.
+  const valuesError = page.locator('#sweep-0-values-error');
+  await valuesError.waitFor({ state: 'visible' });
+  assert.match(await valuesError.textContent(), /"x" is not a number/);
+
+  await swept.getByLabel('Values (comma-separated)').fill('30, 90, 270');
+  await page.getByRole('button', { name: 'Submit study' }).click();
+  await page.locator('#submit-status').filter({ hasText: 'a sweep of 12 pieces' }).waitFor();
+  await page.waitForFunction(
+    () => document.querySelector('#study-rows tr')?.dataset.status === 'succeeded',
+    null,
+    { timeout: STUDY_MS - 20_000 },
+  );
+  assert.match(await row().locator('.count').textContent(), /^12\/12 pieces/);
+  assert.equal(await row().locator('progress').evaluate((bar) => bar.value), 100);
+
+  await Promise.all([
+    page.waitForResponse((r) => /\/v1\/studies\/[^/]+\/report$/.test(new URL(r.url()).pathname)),
+    row().getByRole('link', { name: 'Report' }).click(),
+  ]);
+  await page.waitForLoadState('load');
+  const design = page.locator('section#design');
+  await design.waitFor({ state: 'visible' });
+  assert.equal(await design.locator('table#design-cases tbody tr').count(), 3);
+  const plot = design.locator('figure.plot[data-plot="sweep"] svg');
+  await plot.waitFor({ state: 'visible' });
+  assert.match(await plot.textContent(), /power_total against r_n/);
+  assert.equal(await page.locator('figure.plot[data-plot="smoothness"]').count(), 0);
+  await plot.screenshot({ path: join(SHOTS, 'sweep-plot.png') });
+  assertNoPageErrors();
+});

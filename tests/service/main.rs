@@ -15,6 +15,7 @@
 //! - `backends`: the nested run of the whole suite on PostgreSQL.
 //! - `load`: many simultaneous clients, the bounded queue.
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
+//! - `design_plots`: their charts (sweep, heat map, trace, residuals) and report section.
 //! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics.
 //! - `auth`: API keys, bearer authentication, scopes, `/v1/keys`, the start-up modes.
 //! - `tenants`: isolation between tenants, per-tenant idempotency, quotas, fairness.
@@ -27,6 +28,7 @@ mod audit;
 mod auth;
 mod backends;
 mod cluster;
+mod design_plots;
 mod designs;
 mod docs;
 mod errors;

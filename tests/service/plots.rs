@@ -9,14 +9,19 @@ use metrodyn::report::{PLOT_NAMES, plot_data, svg};
 use metrodyn::sim::StudyResult;
 
 async fn finished_small(app: &TestApp) -> (String, Value) {
-    let id = app.submit_ok(&small_study()).await;
+    finished(app, &small_study()).await
+}
+
+/// Submits `study`, waits for it to succeed and returns its id and results JSON.
+pub(crate) async fn finished(app: &TestApp, study: &Value) -> (String, Value) {
+    let id = app.submit_ok(study).await;
     app.wait_succeeded(&id).await;
     let results = app.get(&format!("/v1/studies/{id}/results")).await;
     assert_eq!(results.status, StatusCode::OK);
     (id, results.json())
 }
 
-fn xml(text: &str) -> roxmltree::Document<'_> {
+pub(crate) fn xml(text: &str) -> roxmltree::Document<'_> {
     let options = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..Default::default()
@@ -127,6 +132,10 @@ async fn the_report_is_self_contained_html_with_every_indicator() {
     }
     assert!(!html.contains("http://") && !html.contains("https://"));
     assert!(!html.contains("Partial results"));
+    assert!(
+        !html.contains("id=\"design\""),
+        "a plain study has no design section"
+    );
 }
 
 #[tokio::test]
@@ -187,7 +196,10 @@ async fn both_routes_are_in_the_openapi_document() {
         .find(|p| p["name"] == "plot")
         .map(|p| p["schema"]["enum"].clone())
         .unwrap();
-    let expected: Vec<String> = PLOT_NAMES.iter().map(|n| format!("{n}.svg")).collect();
+    let expected: Vec<String> = metrodyn::report::all_plot_names()
+        .iter()
+        .map(|n| format!("{n}.svg"))
+        .collect();
     assert_eq!(files, serde_json::json!(expected));
     assert!(plot["responses"]["200"]["content"]["image/svg+xml"].is_object());
     let report = &spec["paths"]["/v1/studies/{id}/report"]["get"];
