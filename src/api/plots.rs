@@ -86,13 +86,18 @@ pub struct PlotParams {
     /// charts ignore it.
     #[param(value_type = Option<Variant>, example = "electromechanical")]
     pub variant: Option<String>,
+    /// The swept path along x of the `sweep` chart (default the first swept); the other
+    /// charts ignore it.
+    #[param(example = "variants.electromechanical.k_e")]
+    pub parameter: Option<String>,
 }
 
 /// The error answers of the plot route (for the OpenAPI document).
 #[derive(IntoResponses)]
 pub enum PlotErrors {
     /// `speed_kmh` is not a number or out of range, `indicator` is not an indicator of the
-    /// study's variants, `variant` is not one of the study's, or an unknown query parameter
+    /// study's variants, `variant` is not one of the study's, `parameter` is not swept, or an
+    /// unknown query parameter
     #[response(status = 400, content_type = "application/problem+json")]
     BadQuery(Problem),
     /// No such study, no such plot (the problem lists the known plots), a plot that does not
@@ -141,6 +146,7 @@ pub async fn plot(
         indicator: params.indicator,
         speed_kmh: params.speed_kmh,
         variant,
+        parameter: params.parameter,
     };
     let data = report::chart(&request, &result, name, &query).map_err(|e| plot_error(&plot, e))?;
     let svg = report::chart_svg(&data).map_err(|e| ApiError::Internal(e.to_string()))?;
@@ -178,6 +184,10 @@ fn plot_error(file: &str, e: PlotError) -> ApiError {
         },
         PlotError::BadIndicator { .. } => ApiError::BadParameter {
             field: "indicator".into(),
+            reason: e.to_string(),
+        },
+        PlotError::BadParameter { .. } => ApiError::BadParameter {
+            field: "parameter".into(),
             reason: e.to_string(),
         },
         PlotError::BadVariant(..) => ApiError::BadParameter {

@@ -43,6 +43,8 @@ pub struct ChartQuery {
     pub speed_kmh: Option<f64>,
     /// The variant of the heat map (default electromechanical when the study has it).
     pub variant: Option<Variant>,
+    /// The swept path along x of the sweep chart (default the first swept).
+    pub parameter: Option<String>,
 }
 
 /// A chart of any kind.
@@ -300,8 +302,9 @@ fn sweep_chart(
     let (indicator, variants) = indicator_of(request, query)?;
     let paths = swept_paths(request);
     let names = short_names(&paths);
-    let x = &paths[0];
-    let mut title = format!("{indicator} against {}", names[0]);
+    let along = x_parameter(&paths, query.parameter.as_deref())?;
+    let x = &paths[along];
+    let mut title = format!("{indicator} against {}", names[along]);
     let mut series = Vec::new();
     if paths.len() == 1 {
         for &variant in &variants {
@@ -320,7 +323,7 @@ fn sweep_chart(
     } else if let Some(speed) = spectra_speed(result, query.speed_kmh)? {
         title = format!("{title} at {} km/h", short(speed));
         for &variant in &variants {
-            for others in other_values(result, &paths) {
+            for others in other_values(result, &paths, along) {
                 let points = sweep_points(result, x, &indicator, |p| {
                     p.variant == variant
                         && p.speed_kmh == speed
@@ -353,12 +356,25 @@ fn sweep_chart(
     })
 }
 
-/// Every combination of the parameters other than the first, as (index of the path, value),
-/// in the order the cases sweep them.
-fn other_values(result: &StudyResult, paths: &[String]) -> Vec<Vec<(usize, f64)>> {
+/// The index of the swept path asked for along x (default the first).
+fn x_parameter(paths: &[String], asked: Option<&str>) -> Result<usize, PlotError> {
+    let Some(asked) = asked else { return Ok(0) };
+    paths
+        .iter()
+        .position(|p| p == asked)
+        .ok_or_else(|| PlotError::BadParameter {
+            asked: asked.to_string(),
+            swept: paths.to_vec(),
+        })
+}
+
+/// Every combination of the parameters other than the one along x, as (index of the path,
+/// value), in the order the cases sweep them.
+fn other_values(result: &StudyResult, paths: &[String], along: usize) -> Vec<Vec<(usize, f64)>> {
     let mut out: Vec<Vec<(usize, f64)>> = Vec::new();
     for case in &result.cases {
-        let combo: Vec<(usize, f64)> = (1..paths.len())
+        let combo: Vec<(usize, f64)> = (0..paths.len())
+            .filter(|&k| k != along)
             .filter_map(|k| Some((k, case.parameters.get(&paths[k])?.as_f64()?)))
             .collect();
         if combo.len() == paths.len() - 1 && !out.contains(&combo) {
@@ -683,6 +699,25 @@ mod tests {
             plot.series[1].points,
             [(30.0, at(30.0, 2500.0)), (270.0, at(270.0, 2500.0))]
         );
+        let q = ChartQuery {
+            parameter: Some("variants.electromechanical.k_e".into()),
+            ..Default::default()
+        };
+        let along_ke = lines(chart(request, result, "sweep", &q).unwrap());
+        assert_eq!(along_ke.series.len(), 2, "a curve per r_n");
+        assert_eq!(along_ke.series[0].label, "r_n = 30 electromechanical (2)");
+        assert_eq!(
+            along_ke.series[0].points,
+            [1600.0, 2500.0, 3400.0].map(|ke| (ke, at(30.0, ke)))
+        );
+        let q = ChartQuery {
+            parameter: Some("body.mass".into()),
+            ..Default::default()
+        };
+        assert!(matches!(
+            chart(request, result, "sweep", &q),
+            Err(PlotError::BadParameter { .. })
+        ));
     }
 
     #[test]

@@ -78,6 +78,8 @@ pub enum PlotError {
     },
     #[error("{asked:?} is not an indicator of the variants charted; known: {known}")]
     BadIndicator { asked: String, known: String },
+    #[error("{asked:?} is not swept by this study; swept: {}", swept.join(", "))]
+    BadParameter { asked: String, swept: Vec<String> },
     #[error("the study has no variant {0:?}; its variants: {1:?}")]
     BadVariant(Variant, Vec<Variant>),
 }

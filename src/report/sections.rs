@@ -3,6 +3,7 @@
 
 use std::collections::BTreeSet;
 
+use super::design_plots::short_names;
 use super::markup::{Cell, esc, num, opt_num, table};
 use super::plots::{charted_indicators, curve_label, pretty_unit};
 use crate::sim::indicators::Checked;
@@ -78,11 +79,14 @@ pub fn indicators(result: &StudyResult) -> String {
     let pieces = columns(result);
     let names = ordered_names(pieces.iter().flat_map(|p| p.indicators.keys().cloned()));
     let mut header = ["indicator", "unit", "limit"].map(String::from).to_vec();
-    header.extend(
-        pieces
-            .iter()
-            .map(|p| format!("{} km/h {}", num(p.speed_kmh), short_variant(p.variant))),
-    );
+    header.extend(pieces.iter().map(|p| {
+        format!(
+            "{} km/h {}{}",
+            num(p.speed_kmh),
+            short_variant(p.variant),
+            case_label(p)
+        )
+    }));
     let rows: Vec<Vec<Cell>> = names
         .iter()
         .map(|name| indicator_row(name, &pieces))
@@ -93,6 +97,20 @@ pub fn indicators(result: &StudyResult) -> String {
         "<div class=\"scroll\">{}</div>",
         table(Some("indicators"), &header, &rows)
     )
+}
+
+/// A sweep's columns say which case they are: ` · r_n = 30, k_e = 1600`.
+fn case_label(piece: &PieceResult) -> String {
+    let Some(parameters) = &piece.parameters else {
+        return String::new();
+    };
+    let paths: Vec<String> = parameters.keys().cloned().collect();
+    let values = short_names(&paths)
+        .into_iter()
+        .zip(parameters.values())
+        .map(|(name, v)| format!("{name} = {}", v.as_f64().map_or_else(String::new, num)))
+        .collect::<Vec<_>>();
+    format!(" · {}", values.join(", "))
 }
 
 fn short_variant(v: Variant) -> &'static str {

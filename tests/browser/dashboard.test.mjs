@@ -254,5 +254,8 @@ test('a sweep submitted through the form runs and its report charts it', { timeo
   assert.match(await plot.textContent(), /power_total against r_n/);
   assert.equal(await page.locator('figure.plot[data-plot="smoothness"]').count(), 0);
   await plot.screenshot({ path: join(SHOTS, 'sweep-plot.png') });
+  if (process.env.UPDATE_SCREENSHOTS) {
+    await copyFile(join(SHOTS, 'sweep-plot.png'), join(DOCS_SHOTS, 'sweep-plot.png'));
+  }
   assertNoPageErrors();
 });

@@ -195,6 +195,15 @@ async fn a_two_parameter_sweep_has_a_heat_map_of_the_results() {
     app.get(&heat("indicator=nope"))
         .await
         .assert_problem(400, Some("indicator"));
+    let along_ke = app
+        .get(&format!("/v1/studies/{id}/plots/sweep.svg?parameter={KE}"))
+        .await;
+    assert!(texts(&along_ke.text).contains(&"power_total against k_e at 100 km/h".to_string()));
+    app.get(&format!(
+        "/v1/studies/{id}/plots/sweep.svg?parameter=body.mass"
+    ))
+    .await
+    .assert_problem(400, Some("parameter"));
 
     let report = app.get(&format!("/v1/studies/{id}/report")).await;
     assert_eq!(report.status, StatusCode::OK);
@@ -213,6 +222,10 @@ async fn a_two_parameter_sweep_has_a_heat_map_of_the_results() {
     assert!(
         !html.contains("data-plot=\"smoothness\""),
         "mixes the cases"
+    );
+    assert!(
+        html.contains("<th scope=\"col\">60 km/h e-m (2) · k_e = 1600, r_n = 30</th>"),
+        "the indicator table names the case of each column"
     );
     // The stored report (derived once, the study being final) is the one served again.
     assert_eq!(
@@ -344,7 +357,7 @@ async fn the_design_plots_and_their_query_are_in_the_openapi_document() {
             "{files}"
         );
     }
-    for name in ["indicator", "variant", "speed_kmh"] {
+    for name in ["indicator", "variant", "parameter", "speed_kmh"] {
         assert!(params.iter().any(|p| p["name"] == name), "no {name}");
     }
 }
