@@ -498,6 +498,7 @@ function addRow(study, onTop) {
     $('a.report', row).href = `${study.links.self}/report`;
     $('a.csv', row).href = `${results}?format=csv`;
     $('a.json', row).href = results;
+    showDesignLink(row, study);
     for (const link of row.querySelectorAll('a')) link.dataset.ticketFor = study.id;
     const body = $('#study-rows');
     if (onTop) body.prepend(row); else body.append(row);
@@ -505,6 +506,22 @@ function addRow(study, onTop) {
     $('#no-studies').hidden = true;
   }
   render(row, study);
+}
+
+// A design study (known when the answer carries its request: after a submit or a lookup by
+// id) links its main chart, and its report opens at the design section.
+const DESIGN_CHARTS = [['sweep', 'sweep', 'Sweep plot'], ['optimize', 'trace', 'Trace'],
+  ['calibrate', 'residuals', 'Residuals']];
+
+function showDesignLink(row, study) {
+  const found = DESIGN_CHARTS.find(([key]) => study.request?.[key]);
+  if (!found) return;
+  const [, plot, text] = found;
+  const link = $('a.design-plot', row);
+  link.href = `${study.links.self}/plots/${plot}.svg`;
+  link.textContent = text;
+  $('.design', row).hidden = false;
+  $('a.report', row).href = `${study.links.self}/report#design`;
 }
 
 function render(row, study) {

@@ -240,6 +240,11 @@ test('a sweep submitted through the form runs and its report charts it', { timeo
   );
   assert.match(await row().locator('.count').textContent(), /^12\/12 pieces/);
   assert.equal(await row().locator('progress').evaluate((bar) => bar.value), 100);
+  const chart = await page.request.get(
+    await row().getByRole('link', { name: 'Sweep plot' }).evaluate((a) => a.href),
+  );
+  assert.equal(chart.status(), 200);
+  assert.equal(chart.headers()['content-type'], 'image/svg+xml');
 
   await Promise.all([
     page.waitForResponse((r) => /\/v1\/studies\/[^/]+\/report$/.test(new URL(r.url()).pathname)),
