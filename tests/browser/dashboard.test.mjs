@@ -229,6 +229,11 @@ test('a sweep submitted through the form runs and its report charts it', { timeo
   const valuesError = page.locator('#sweep-0-values-error');
   await valuesError.waitFor({ state: 'visible' });
   assert.match(await valuesError.textContent(), /"x" is not a number/);
+  // The API's rule on a value lands beside the values of that parameter, with its exact path.
+  await swept.getByLabel('Values (comma-separated)').fill('30, -5');
+  await page.getByRole('button', { name: 'Submit study' }).click();
+  await valuesError.filter({ hasText: 'sweep.parameters[0].values[1]' }).waitFor();
+  assert.match(await valuesError.textContent(), /must be a finite number > 0, got -5/);
 
   await swept.getByLabel('Values (comma-separated)').fill('30, 90, 270');
   await page.getByRole('button', { name: 'Submit study' }).click();
