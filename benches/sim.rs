@@ -4,7 +4,10 @@
 //! as ratios on a noisy machine: FFT sliding summation against the direct 2M+1-tap loop, exact
 //! discretization against a plain Runge–Kutta integration of the same model.
 
-use metrodyn::sim::integrate::{Discretization, RailSamples, simulate, states_rk4};
+use metrodyn::sim::Cancel;
+use metrodyn::sim::integrate::{
+    Discretization, RailSamples, RunBuffers, Simulator, simulate, states_rk4,
+};
 use metrodyn::sim::model::{Model, N_RAIL};
 use metrodyn::sim::track::{
     GaussianNoise, TrackPsd, convolve_direct, convolve_fft, random_rails, sliding_weights,
@@ -72,6 +75,21 @@ fn time_domain_run(b: divan::Bencher, variant: Variant) {
     b.bench(|| divan::black_box(simulate(&m, &disc, &rails, 5000, 32768).unwrap()));
 }
 
+/// The same run as a worker does it: the simulator compiled once with the plan, the run's
+/// buffers kept between realizations (`time_domain_run` compiles and allocates each time).
+#[divan::bench(args = [Variant::Spring, Variant::Electromechanical])]
+fn time_domain_run_on_kept_buffers(b: divan::Bencher, variant: Variant) {
+    let m = model(variant);
+    let disc = Discretization::new(&m.ss, DT).unwrap();
+    let simulator = Simulator::new(&m, &disc);
+    let rails = random_input(STEPS);
+    let mut buffers = RunBuffers::default();
+    b.bench_local(|| {
+        let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
+        divan::black_box(y.unwrap().len());
+    });
+}
+
 /// Baseline: classical RK4 (one substep per sample) of the same model and input.
 #[divan::bench(args = [Variant::Electromechanical], sample_count = 10)]
 fn runge_kutta_baseline(b: divan::Bencher, variant: Variant) {
@@ -105,6 +123,19 @@ fn spectral_piece(b: divan::Bencher) {
         parse_study(br#"{"speeds_kmh":[70],"variants":["electromechanical"],"method":"spectral"}"#)
             .unwrap();
     b.bench(|| divan::black_box(sim::run_piece(&study, 0).unwrap()));
+}
+
+/// The same spectral piece on a plan compiled before (model, stability check and track
+/// weights done once, as a worker runs the pieces of a study): `spectral_piece` is its
+/// baseline.
+#[divan::bench]
+fn spectral_piece_on_a_compiled_plan(b: divan::Bencher) {
+    let study =
+        parse_study(br#"{"speeds_kmh":[70],"variants":["electromechanical"],"method":"spectral"}"#)
+            .unwrap();
+    let plan = sim::Plan::new(study);
+    plan.run_piece(0).unwrap();
+    b.bench(|| divan::black_box(plan.run_piece(0).unwrap()));
 }
 
 /// The default study with 8 realizations per piece, one thread (`full_default_study` with
