@@ -399,3 +399,30 @@ fn run_optimises_and_calibrates_a_design_study() {
     assert_eq!(c["residuals"].as_array().unwrap().len(), 2);
     assert_eq!(c["residuals"][1]["target"], 189.0);
 }
+
+#[test]
+fn run_takes_a_standard_track_spectrum() {
+    let study = r#"{"speeds_kmh":[80],"method":"spectral","track":{"spectrum":"ore-b176-high"}}"#;
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout(&metrodyn(&["run", "-"], Some(study)))).unwrap();
+    let track = &v["pieces"][0]["details"]["track"];
+    assert_eq!(track["spectrum"], "ore-b176-high");
+    // ∫S_v dΩ of ORE B176 high in closed form, 80.345 mm², plus s²·∫S_θ dΩ of the roll.
+    let target = track["target_variance_mm2"].as_f64().unwrap();
+    assert!(target > 80.34, "{target}");
+    let paper = stdout(&metrodyn(
+        &["run", "-"],
+        Some(r#"{"speeds_kmh":[80],"method":"spectral"}"#),
+    ));
+    let paper: serde_json::Value = serde_json::from_str(&paper).unwrap();
+    assert_ne!(
+        v["pieces"][0]["indicators"],
+        paper["pieces"][0]["indicators"]
+    );
+    let bad = metrodyn(
+        &["run", "-"],
+        Some(r#"{"track":{"spectrum":"fra-4","components":[]}}"#),
+    );
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("track.components"));
+}

@@ -11,6 +11,7 @@ use super::AppState;
 use super::problem::{ApiError, Problem};
 use super::resource::{Health, PresetSummary};
 use crate::sim::study::Limits;
+use crate::sim::track_catalogue::{SpectrumInfo, catalogue};
 use crate::sim::vehicle::{PRESET_NAMES, VehicleParams};
 use crate::store::{Refusal, Stats, StudyStatus};
 
@@ -66,6 +67,21 @@ fn preset(name: &str) -> Result<VehicleParams, ApiError> {
 )]
 pub async fn limits() -> Json<Limits> {
     Json(Limits::default())
+}
+
+/// The random track's spectra: the paper's eq. 5 (the default) and the standard ones of the
+/// railway literature, each with its formula, parameters and source; a study names one as
+/// `track.spectrum`.
+#[utoipa::path(
+    get, path = "/v1/track-spectra", tag = "reference",
+    responses((status = 200, description = "Every spectrum", body = Vec<SpectrumInfo>,
+        example = json!([{"name": "ore-b176-low", "title": "ORE B176, low level",
+            "vertical": "S_v(Ω) = A·Ω_c²/((Ω²+Ω_r²)(Ω²+Ω_c²)), m²/(rad/m), one-sided",
+            "parameters": {"a_m_rad": 4.032e-7, "omega_c_rad_m": 0.8246},
+            "validity_wavelengths_m": null, "notes": "…", "source": "ORE B176 …"}])))
+)]
+pub async fn track_spectra() -> Json<Vec<SpectrumInfo>> {
+    Json(catalogue())
 }
 
 /// Liveness: the process answers.

@@ -125,6 +125,7 @@ fn routes() -> (OpenApiRouter<AppState>, OpenApiRouter<AppState>) {
         .routes(routes!(meta::presets))
         .routes(routes!(meta::preset_by_name))
         .routes(routes!(meta::limits))
+        .routes(routes!(meta::track_spectra))
         .routes(routes!(meta::healthz))
         .routes(routes!(meta::readyz))
         .routes(routes!(meta::metrics))

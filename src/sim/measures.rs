@@ -7,9 +7,9 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::indicators::{Checked, MaxStats};
+use super::random_track::TrackWeights;
 use super::spectra::Spectra;
 use super::study::{Method, TrackSpec};
-use super::track::filter_variance;
 use super::vehicle::{Absorber, Variant};
 
 /// Statistics of one response process (docs/model.md §5), in the unit of the process.
@@ -118,22 +118,31 @@ pub struct TrackDetails {
     pub generated_variance_mm2: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub weights_2m: Option<usize>,
+    /// The standard spectrum the random track was drawn from (absent: the paper's eq. 5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spectrum: Option<String>,
 }
 
 impl TrackDetails {
-    /// The details of `track`; `weights` are the sliding-summation weights of the random track.
-    pub fn of(track: &TrackSpec, weights: Option<&[f64]>) -> TrackDetails {
+    /// The details of `track`; `weights` are the sliding-summation weights of the random track,
+    /// `s` the car's half contact spacing (a standard spectrum's rails depend on it).
+    pub fn of(track: &TrackSpec, weights: Option<&TrackWeights>, s: f64) -> TrackDetails {
         match track {
             TrackSpec::Random {
                 variance_mm2,
                 weights: two_m,
+                spectrum,
                 ..
             } => TrackDetails {
                 kind: "random".into(),
-                target_variance_mm2: Some(*variance_mm2),
-                filter_variance_mm2: weights.map(|c| filter_variance(c) * 1e6),
+                target_variance_mm2: Some(match (spectrum.standard(), weights) {
+                    (Some(_), Some(w)) => w.target_variance_m2(s) * 1e6,
+                    _ => *variance_mm2,
+                }),
+                filter_variance_mm2: weights.map(|w| w.filter_variance_m2(s) * 1e6),
                 generated_variance_mm2: None,
                 weights_2m: Some(*two_m),
+                spectrum: spectrum.standard().map(|_| spectrum.as_str().to_string()),
             },
             TrackSpec::Harmonic { .. } => TrackDetails {
                 kind: "harmonic".into(),

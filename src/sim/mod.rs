@@ -21,6 +21,7 @@ pub mod numeric;
 pub mod piece;
 pub mod plan;
 pub mod rails;
+pub mod random_track;
 pub mod result;
 pub mod spectra;
 pub mod spectral;

@@ -34,7 +34,7 @@ impl Plan {
     pub fn run_piece_until(&self, index: usize, cancel: &Cancel) -> Result<PieceResult, SimError> {
         let spec = self.piece(index)?;
         if let (Some(start), Some(design)) = (spec.start, &self.study.design) {
-            return design_piece(self, design, index, start);
+            return design_piece(self, design, index, start, cancel);
         }
         if let Some(case) = spec.case {
             // A sweep case is a plain study of its own vehicle: its models are its own, the
@@ -59,7 +59,8 @@ impl Plan {
             .map(|i| (i.name.to_string(), i.evaluate(model, &measures, limits)))
             .collect();
         let mut details = details(&self.study, model, &measures, track);
-        details.spectra = pooled_spectra(speed.skeleton.clone(), &measures);
+        let skeleton = speed.skeleton_for(model.params.geometry.s);
+        details.spectra = pooled_spectra(skeleton, &measures);
         Ok(PieceResult {
             index,
             speed_kmh: spec.speed_kmh,
@@ -80,8 +81,9 @@ fn design_piece(
     design: &Design,
     index: usize,
     start: usize,
+    cancel: &Cancel,
 ) -> Result<PieceResult, SimError> {
-    let run = super::design::job::run_start(plan, design, start)?;
+    let run = super::design::job::run_start(plan, design, start, cancel)?;
     let top = run.pieces.last().cloned().ok_or_else(|| {
         InputError::new(
             "optimize",

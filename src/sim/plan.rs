@@ -21,9 +21,10 @@ use super::indicators::{self as ind, smoothness_filter, sperling_weight};
 use super::integrate::{Discretization, Simulator};
 use super::model::{Model, max_real_eigenvalue};
 use super::rails::random_weights;
+use super::random_track::{RandomTrack, TrackWeights};
 use super::spectra::{self, Spectra};
 use super::study::{Method, PieceSpec, Study};
-use super::track::TrackPsd;
+use super::track::filter_psd;
 use super::vehicle::Variant;
 
 /// A study ready to run: cheap to share between threads (`Arc<Plan>`).
@@ -65,15 +66,12 @@ pub struct VariantPlan {
 pub struct SpeedPlan {
     pub grid: RunGrid,
     pub weights: Option<TrackWeights>,
-    /// Bins of the plot spectra and, for the random track, its target and filter PSDs.
+    /// Bins of the plot spectra and, for the random track, its target and filter PSDs
+    /// (a standard spectrum: those of the vertical profile).
     pub skeleton: Spectra,
-}
-
-/// The PSD of eq. 5 and its sliding-summation weights c_0..c_M at one speed.
-#[derive(Debug)]
-pub struct TrackWeights {
-    pub psd: TrackPsd,
-    pub c: Vec<f64>,
+    /// A standard spectrum: the roll angle's target and filter PSDs on the bins, which a car
+    /// adds to the skeleton's times s² (its left rail is z + s·θ).
+    roll_curves: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl Plan {
@@ -196,11 +194,27 @@ impl VariantPlan {
 impl SpeedPlan {
     fn new(study: &Study, speed_kmh: f64) -> SpeedPlan {
         let grid = study.grid(speed_kmh);
-        let weights = random_weights(study, grid.v).map(|(psd, c)| TrackWeights { psd, c });
+        let weights = random_weights(study, grid.v);
         let f_hz = spectra::bin_centres(grid.dt);
-        let curves = weights
-            .as_ref()
-            .map(|w| spectra::track_curves(&w.psd, &w.c, grid.v, grid.dt, &f_hz));
+        let (v, dt) = (grid.v, grid.dt);
+        let curves = weights.as_ref().map(|w| match &w.track {
+            RandomTrack::Paper { psd, .. } => {
+                spectra::track_curves(&|o| psd.g(o, v), &|o| filter_psd(&w.c, dt, o), &f_hz)
+            }
+            RandomTrack::Standard(s) => spectra::track_curves(
+                &|o| s.vertical(o / v) / v,
+                &|o| filter_psd(&w.c, dt, o),
+                &f_hz,
+            ),
+        });
+        let roll_curves = weights.as_ref().and_then(|w| match (&w.track, &w.c_roll) {
+            (RandomTrack::Standard(s), Some(c)) => Some(spectra::track_curves(
+                &|o| s.cross_level_angle(o / v) / v,
+                &|o| filter_psd(c, dt, o),
+                &f_hz,
+            )),
+            _ => None,
+        });
         let (track_target, track_filter) = curves.unzip();
         SpeedPlan {
             grid,
@@ -211,7 +225,23 @@ impl SpeedPlan {
                 ..Default::default()
             },
             weights,
+            roll_curves,
         }
+    }
+
+    /// The plot skeleton for a car of half contact spacing `s`: its left rail's curves.
+    pub fn skeleton_for(&self, s: f64) -> Spectra {
+        let mut out = self.skeleton.clone();
+        if let Some((target, filter)) = &self.roll_curves {
+            let add = |curve: &mut Option<Vec<f64>>, roll: &[f64]| {
+                for (c, r) in curve.iter_mut().flatten().zip(roll) {
+                    *c += s * s * r;
+                }
+            };
+            add(&mut out.track_target, target);
+            add(&mut out.track_filter, filter);
+        }
+        out
     }
 
     pub fn c(&self) -> Option<&[f64]> {

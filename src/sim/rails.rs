@@ -6,9 +6,10 @@ use nalgebra::DMatrix;
 use super::grid::RunGrid;
 use super::integrate::RailSamples;
 use super::model::{Model, N_RAIL};
+use super::random_track::TrackWeights;
 use super::study::{Study, TrackSpec};
 use super::track::{
-    BumpProfile, HarmonicProfile, Rail, RailProfile, SampledProfile, TrackPsd, TrackSynthesizer,
+    BumpProfile, HarmonicProfile, Rail, RailProfile, SampledProfile, TrackSynthesizer,
 };
 
 /// Distance of each wheelset behind the leading one, m.
@@ -69,26 +70,15 @@ thread_local! {
 }
 
 /// Sliding-summation weights c_0..c_M for the random track of the study at speed v.
-pub fn random_weights(study: &Study, v: f64) -> Option<(TrackPsd, Vec<f64>)> {
-    match &study.request.track {
-        TrackSpec::Random {
-            variance_mm2,
-            components,
-            weights,
-            ..
-        } => {
-            let psd = TrackPsd {
-                variance_m2: variance_mm2 * 1e-6,
-                components: components.clone(),
-            };
-            let c = SYNTHESIZER.with(|s| {
-                s.borrow_mut()
-                    .weights(&psd, v, study.request.dt_s, weights / 2)
-            });
-            Some((psd, c))
-        }
-        _ => None,
-    }
+pub fn random_weights(study: &Study, v: f64) -> Option<TrackWeights> {
+    SYNTHESIZER.with(|s| {
+        TrackWeights::new(
+            &mut s.borrow_mut(),
+            &study.request.track,
+            v,
+            study.request.dt_s,
+        )
+    })
 }
 
 /// Rail inputs of realization `r` into `out` (a buffer kept between realizations) and, for
@@ -98,7 +88,7 @@ pub fn rails_for(
     study: &Study,
     model: &Model,
     grid: &RunGrid,
-    weights: Option<&[f64]>,
+    weights: Option<&TrackWeights>,
     realization: u32,
     out: &mut RailSamples,
 ) -> Option<f64> {
@@ -109,16 +99,19 @@ pub fn rails_for(
             TrackSpec::Random {
                 coherence, mean_mm, ..
             },
-            Some(c),
+            Some(w),
         ) => {
             let dx = grid.v * grid.dt;
             let behind = (wheelbase / dx).ceil() as usize + 1;
             let n = grid.steps() + behind + 2;
             let stream = stream_base(grid.v, realization);
+            let (seed, mean) = (study.request.seed, mean_mm * 1e-3);
             let pair = SYNTHESIZER.with(|s| {
-                let seed = study.request.seed;
-                s.borrow_mut()
-                    .rails(c, n, *coherence, mean_mm * 1e-3, seed, stream)
+                let mut s = s.borrow_mut();
+                match &w.c_roll {
+                    None => s.rails(&w.c, n, *coherence, mean, seed, stream),
+                    Some(roll) => s.rolled_rails(&w.c, roll, g.s, n, mean, seed, stream),
+                }
             });
             let variance = (sample_variance(&pair.left) + sample_variance(&pair.right)) / 2.0;
             on_grid(model, grid, (&pair.left, &pair.right), behind, out);

@@ -178,7 +178,11 @@ fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
 /// its pieces already, with the reason, so it is left out here.
 pub fn modal_tables(study: &Study) -> BTreeMap<Variant, ModalTable> {
     let peaks: Vec<f64> = match &study.request.track {
-        TrackSpec::Random { components, .. } => components
+        TrackSpec::Random {
+            components,
+            spectrum,
+            ..
+        } if spectrum.standard().is_none() => components
             .iter()
             .map(|c| c.omega_rad_m)
             .filter(|&w| w > 0.0)

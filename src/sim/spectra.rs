@@ -13,7 +13,6 @@ use realfft::num_complex::Complex;
 use realfft::{RealFftPlanner, RealToComplex};
 
 use super::indicators::{periodogram, unpaired_bin_factor};
-use super::track::{TrackPsd, filter_psd};
 
 /// Log-spaced bin centres from 0.1 Hz up to 100 Hz or the Nyquist frequency.
 pub const BINS_PER_DECADE: usize = 20;
@@ -216,12 +215,11 @@ pub fn interpolate(xs: &[f64], ys: &[f64], at: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Target and filter PSDs of the random track on the bins, per Hz: G_f(f) = 2π·G(2πf).
+/// Target and filter PSDs of the random track (functions of ω, rad/s) on the bins, per Hz:
+/// G_f(f) = 2π·G(2πf).
 pub fn track_curves(
-    psd: &TrackPsd,
-    c: &[f64],
-    v: f64,
-    dt: f64,
+    target: &dyn Fn(f64) -> f64,
+    filter: &dyn Fn(f64) -> f64,
     centres: &[f64],
 ) -> (Vec<f64>, Vec<f64>) {
     let per_hz = |g: &dyn Fn(f64) -> f64| -> Vec<f64> {
@@ -230,7 +228,7 @@ pub fn track_curves(
             .map(|&f| 2.0 * PI * g(2.0 * PI * f))
             .collect()
     };
-    (per_hz(&|w| psd.g(w, v)), per_hz(&|w| filter_psd(c, dt, w)))
+    (per_hz(target), per_hz(filter))
 }
 
 /// Element-wise mean of equally long curves.

@@ -78,6 +78,9 @@ pub struct RailSpectrum<'a> {
     pub omega_max: f64,
     /// γ: S_LR = γ·G (left/right), 0 = independent rails, 1 = identical rails.
     pub coherence: f64,
+    /// S_LR(ω) when the rails' coherence varies with ω (a standard spectrum's z ± s·θ);
+    /// `None`: γ·G. |S_LR| ≤ G is required.
+    pub cross_psd: Option<&'a dyn Fn(f64) -> f64>,
     /// For the wheelset delays τ_j = (x_w1 − x_wj)/v, m/s.
     pub speed_m_s: f64,
 }
@@ -86,7 +89,8 @@ pub struct RailSpectrum<'a> {
 #[derive(Clone, Debug)]
 pub struct ResponseSpectra {
     names: Vec<String>,
-    coherence: f64,
+    /// γ_k = S_LR/G at node k (constant for the paper's rails).
+    coherence: Vec<f64>,
     /// Panel bounds; panel p holds the nodes p·GL_NODES .. (p+1)·GL_NODES.
     panels: Vec<(f64, f64)>,
     omega: Vec<f64>,
@@ -133,7 +137,7 @@ fn spectra_on_split_grid(
     let n_out = model.outputs.len();
     let mut spectra = ResponseSpectra {
         names: model.outputs.iter().map(|o| o.name.clone()).collect(),
-        coherence: rails.coherence,
+        coherence: Vec::new(),
         panels: breaks.windows(2).map(|p| (p[0], p[1])).collect(),
         omega: Vec::new(),
         weight: Vec::new(),
@@ -151,7 +155,12 @@ fn spectra_on_split_grid(
             let omega = mid + half * xi;
             let g = (rails.psd)(omega);
             check_psd(omega, g)?;
+            let gamma = match rails.cross_psd {
+                Some(cross) => coherence_of(omega, g, cross(omega))?,
+                None => rails.coherence,
+            };
             evaluator.evaluate(omega, &side_inputs(omega, &tau), &mut h)?;
+            spectra.coherence.push(gamma);
             spectra.omega.push(omega);
             spectra.weight.push(half * wi);
             spectra.rail_psd.push(g);
@@ -191,6 +200,21 @@ fn validate(rails: &RailSpectrum) -> Result<(), InputError> {
         }
     }
     Ok(())
+}
+
+/// S_LR/G at ω, checked to lie in [−1, 1] (0 where G vanishes).
+fn coherence_of(omega: f64, g: f64, cross: f64) -> Result<f64, InputError> {
+    if !(cross.is_finite() && cross.abs() <= g * (1.0 + 1e-12)) {
+        return Err(InputError::new(
+            "rails.cross_psd",
+            format!("|S_LR| = {cross} exceeds G = {g} at {omega} rad/s"),
+        ));
+    }
+    Ok(if g > 0.0 {
+        (cross / g).clamp(-1.0, 1.0)
+    } else {
+        0.0
+    })
 }
 
 /// A PSD value must be a finite number ≥ 0.
@@ -251,7 +275,7 @@ impl ResponseSpectra {
             .map(|k| {
                 let a = self.response[k * n_out + y1];
                 let b = self.response[k * n_out + y2];
-                self.weight[k] * self.rail_psd[k] * self.cross_factor(a, b)
+                self.weight[k] * self.rail_psd[k] * self.cross_factor(k, a, b)
             })
             .sum()
     }
@@ -305,11 +329,12 @@ impl ResponseSpectra {
         (f, g)
     }
 
-    /// Re of H_a·S·H_bᴴ per unit G, S = [[1, γ], [γ, 1]] the rails' coherence matrix.
-    fn cross_factor(&self, a: [Complex<f64>; 2], b: [Complex<f64>; 2]) -> f64 {
+    /// Re of H_a·S·H_bᴴ per unit G at node k, S = [[1, γ_k], [γ_k, 1]] the rails'
+    /// coherence matrix.
+    fn cross_factor(&self, k: usize, a: [Complex<f64>; 2], b: [Complex<f64>; 2]) -> f64 {
         let direct = a[0] * b[0].conj() + a[1] * b[1].conj();
         let mixed = a[0] * b[1].conj() + a[1] * b[0].conj();
-        (direct + mixed * self.coherence).re
+        (direct + mixed * self.coherence[k]).re
     }
 
     fn fill_psd_and_moments(&mut self) {
@@ -319,7 +344,7 @@ impl ResponseSpectra {
             let (g, wk, omega) = (self.rail_psd[k], self.weight[k], self.omega[k]);
             for y in 0..n_out {
                 let h = self.response[k * n_out + y];
-                let gy = g * self.cross_factor(h, h);
+                let gy = g * self.cross_factor(k, h, h);
                 self.psd[y * n + k] = gy;
                 self.m0[y] += wk * gy;
                 self.m2[y] += wk * omega * omega * gy;
@@ -769,6 +794,7 @@ mod tests {
             features: paper_features(v),
             omega_max: PI / 1e-3,
             coherence,
+            cross_psd: None,
             speed_m_s: v,
         }
     }
@@ -834,6 +860,7 @@ mod tests {
                 features: Vec::new(),
                 omega_max,
                 coherence: 0.0,
+                cross_psd: None,
                 speed_m_s: v,
             };
             let s = response_spectra(&m, &spec).unwrap();
@@ -933,6 +960,7 @@ mod tests {
             features: vec![(c, w)],
             omega_max: PI / 1e-3,
             coherence: 0.0,
+            cross_psd: None,
             speed_m_s: v,
         };
         let s = response_spectra(&m, &spec).unwrap();
@@ -972,6 +1000,7 @@ mod tests {
             features: Vec::new(),
             omega_max,
             coherence: 1.0,
+            cross_psd: None,
             speed_m_s: 1e7,
         };
         let s = response_spectra(&m, &spec).unwrap();
@@ -1071,6 +1100,7 @@ mod tests {
             features: vec![],
             omega_max: 10.0,
             coherence: 1.5,
+            cross_psd: None,
             speed_m_s: 10.0,
         };
         let m = model(Variant::Spring);

@@ -13,7 +13,6 @@ use super::plan::{Plan, SpeedPlan, VariantPlan};
 use super::spectra::interpolate;
 use super::spectral::{RailSpectrum, ResponseSpectra, response_spectra_until};
 use super::study::{SpectralPsd, TrackSpec};
-use super::track::{TrackPsd, filter_psd};
 
 /// The one set of measures of the spectral evaluation, and the track details.
 pub fn measures(
@@ -33,18 +32,22 @@ pub fn measures(
     };
     let (model, grid) = (&variant.model, &speed.grid);
     let weights = speed.weights.as_ref().expect("random track has weights");
-    let (psd, c) = (&weights.psd, &weights.c);
-    let ideal: &dyn Fn(f64) -> f64 = &|w| psd.g(w, grid.v);
-    let truncated: &dyn Fn(f64) -> f64 = &|w| filter_psd(c, grid.dt, w);
+    let (v, dt, s) = (grid.v, grid.dt, model.params.geometry.s);
+    let rail = |w: f64| match spectral_psd {
+        SpectralPsd::Ideal => weights.target(w, v, s),
+        SpectralPsd::Truncated => weights.filtered(w, dt, s),
+    };
+    let direct = |w: f64| rail(w).direct;
+    let cross = |w: f64| rail(w).cross;
+    let standard = weights.c_roll.is_some();
     let rails = RailSpectrum {
-        psd: match spectral_psd {
-            SpectralPsd::Ideal => ideal,
-            SpectralPsd::Truncated => truncated,
-        },
-        features: features(psd, grid.v),
-        omega_max: PI / grid.dt,
-        coherence: *coherence,
-        speed_m_s: grid.v,
+        psd: &direct,
+        // The paper's rails have a constant coherence; a standard spectrum's S_LR/S_LL varies.
+        cross_psd: standard.then_some(&cross as &dyn Fn(f64) -> f64),
+        features: weights.features(v),
+        omega_max: PI / dt,
+        coherence: if standard { 0.0 } else { *coherence },
+        speed_m_s: v,
     };
     let spectra = response_spectra_until(model, &rails, cancel)?;
     let mut m = from_spectra(model, &spectra, grid.record_s(), study.band());
@@ -56,16 +59,8 @@ pub fn measures(
         let (f, g) = spectra.psd_hz(y);
         m.floor_psd[p] = interpolate(&f, &g, &speed.skeleton.f_hz);
     }
-    Ok((vec![m], TrackDetails::of(&study.request.track, Some(c))))
-}
-
-/// Peaks of eq. 5 where the frequency grid must be fine: exp(−(ω − ω_j·v)²/(4α_j²v²)) has
-/// centre ω_j·v and width 2α_j·v in the form exp(−((ω − c)/w)²) the grid expects.
-fn features(psd: &TrackPsd, v: f64) -> Vec<(f64, f64)> {
-    psd.components
-        .iter()
-        .map(|c| (c.omega_rad_m * v, 2.0 * c.alpha_rad_m * v))
-        .collect()
+    let track = TrackDetails::of(&study.request.track, Some(weights), s);
+    Ok((vec![m], track))
 }
 
 fn from_spectra(model: &Model, s: &ResponseSpectra, t_p: f64, band: (f64, f64)) -> Measures {

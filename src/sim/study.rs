@@ -14,6 +14,7 @@ use super::design::sweep::{Case, SweepSpec};
 use super::error::{InputError, non_negative, positive};
 use super::grid::RunGrid;
 use super::track::PsdComponent;
+use super::track_catalogue::SpectrumName;
 use super::vehicle::{Variant, VehicleParams};
 
 /// Upper bound on the time steps a study may ask for (speeds × variants × realizations ×
@@ -136,6 +137,13 @@ pub enum TrackSpec {
         /// sliding-summation filter's, which the time method sees).
         #[serde(default)]
         spectral_psd: SpectralPsd,
+        /// `paper-table-2` (eq. 5 with `variance_mm2` and `components`, the default) or a
+        /// standard spectrum of `GET /v1/track-spectra` (`fra-1` … `fra-6`, `ore-b176-low`,
+        /// `ore-b176-high`), which states its own level and its cross level: then
+        /// `variance_mm2`, `components` and `coherence` do not apply.
+        #[serde(default)]
+        #[schema(example = "fra-4")]
+        spectrum: SpectrumName,
     },
     /// A harmonic irregularity on both rails (in phase unless a phase is given).
     Harmonic {
@@ -174,6 +182,7 @@ impl Default for TrackSpec {
             coherence: 0.0,
             mean_mm: 0.0,
             spectral_psd: SpectralPsd::Ideal,
+            spectrum: SpectrumName::PaperTable2,
         }
     }
 }
@@ -300,6 +309,7 @@ pub fn parse_study(json: &[u8]) -> Result<Study, InputError> {
     let mut value = crate::strict_json::parse(json)?;
     objects_where_expected(&value, "")?;
     default_track_kind(&mut value);
+    known_spectrum(&value)?;
     default_design_method(&mut value);
     let request: StudyRequest = serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
@@ -395,6 +405,21 @@ fn objects_where_expected(value: &Value, path: &str) -> Result<(), InputError> {
             "a study is a JSON object ({} is the paper's study)",
         )),
         _ => Ok(()),
+    }
+}
+
+/// `track.spectrum` checked before serde reads the tagged track, whose errors lose the path.
+fn known_spectrum(value: &Value) -> Result<(), InputError> {
+    let Some(name) = value.pointer("/track/spectrum") else {
+        return Ok(());
+    };
+    let known = SpectrumName::ALL.map(SpectrumName::as_str);
+    match name.as_str() {
+        Some(n) if known.contains(&n) => Ok(()),
+        _ => Err(InputError::new(
+            "track.spectrum",
+            format!("{name} is not a spectrum; known: {}", known.join(", ")),
+        )),
     }
 }
 
@@ -888,8 +913,12 @@ fn validate_track(t: &TrackSpec) -> Result<(), InputError> {
             weights,
             coherence,
             mean_mm,
+            spectrum,
             ..
-        } => validate_random(*variance_mm2, components, *weights, *coherence, *mean_mm),
+        } => {
+            validate_random(*variance_mm2, components, *weights, *coherence, *mean_mm)?;
+            validate_spectrum(*spectrum, *variance_mm2, components, *coherence)
+        }
         TrackSpec::Harmonic {
             amplitude_m,
             wavelength_m,
@@ -919,6 +948,38 @@ fn validate_track(t: &TrackSpec) -> Result<(), InputError> {
             start_m,
         } => validate_measured(*spacing_m, left_m, right_m, *start_m),
     }
+}
+
+/// A standard spectrum states its level and its cross level: the paper's parameters given
+/// beside it would be silently ignored, so they are refused.
+fn validate_spectrum(
+    spectrum: SpectrumName,
+    variance_mm2: f64,
+    components: &[PsdComponent],
+    coherence: f64,
+) -> Result<(), InputError> {
+    if spectrum.standard().is_none() {
+        return Ok(());
+    }
+    let why = |field: &str| {
+        Err(InputError::new(
+            field,
+            format!(
+                "applies to spectrum paper-table-2 only; {} states its own (leave it out)",
+                spectrum.as_str()
+            ),
+        ))
+    };
+    if variance_mm2 != default_variance() {
+        return why("variance_mm2");
+    }
+    if components != default_components().as_slice() {
+        return why("components");
+    }
+    if coherence != 0.0 {
+        return why("coherence");
+    }
+    Ok(())
 }
 
 fn validate_random(

@@ -62,7 +62,8 @@ fn measures_in(
         .expect("a time-method plan discretizes every variant");
     let grid = &speed.grid;
     let weightings = plan.weightings();
-    let mut track = TrackDetails::of(&study.request.track, speed.c());
+    let s = model.params.geometry.s;
+    let mut track = TrackDetails::of(&study.request.track, speed.weights.as_ref(), s);
     let mut out = Vec::with_capacity(study.request.realizations as usize);
     let Workspace {
         rails,
@@ -75,7 +76,7 @@ fn measures_in(
     let periodograms = fitted(periodograms, grid.samples, grid.dt);
     for r in 0..study.request.realizations {
         cancel.check()?;
-        let variance = rails_for(study, model, grid, speed.c(), r, rails);
+        let variance = rails_for(study, model, grid, speed.weights.as_ref(), r, rails);
         let y = simulator.run(model, rails, grid.warmup_steps, grid.samples, run, cancel)?;
         let record = Record {
             y,

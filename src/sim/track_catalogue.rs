@@ -226,6 +226,40 @@ impl StandardSpectrum {
         }
     }
 
+    /// ∫_0^∞ S_v dΩ, the variance of the vertical profile, m².
+    pub fn vertical_variance(&self) -> f64 {
+        self.variance_of(&|o| self.vertical(o))
+    }
+
+    /// ∫_0^∞ S_θ dΩ, the variance of the roll angle, rad².
+    pub fn cross_level_variance(&self) -> f64 {
+        self.variance_of(&|o| self.cross_level_angle(o))
+    }
+
+    /// Adaptive Gauss–Kronrod on geometric breaks around the pole scales, and the Ω⁻⁴ tail
+    /// (both spectra fall as Ω⁻⁴) beyond 10⁴ times the largest scale in closed form.
+    fn variance_of(&self, s: &dyn Fn(f64) -> f64) -> f64 {
+        let scales = self.scales();
+        let lo = scales.iter().copied().fold(f64::INFINITY, f64::min) * 1e-3;
+        let end = scales.iter().copied().fold(0.0, f64::max) * 1e4;
+        let mut breaks = vec![0.0];
+        let mut x = lo;
+        while x < end {
+            breaks.push(x);
+            x *= 1.5;
+        }
+        breaks.push(end);
+        let tail = s(end) * end / 3.0;
+        // The tolerance relative to a midpoint-rule estimate of the integral: 1e-13 of it is
+        // well above the rounding of the running error sum, which no bisection removes.
+        let rough: f64 = breaks
+            .windows(2)
+            .map(|w| s(0.5 * (w[0] + w[1])) * (w[1] - w[0]))
+            .sum();
+        let tol = 1e-13 * rough.max(f64::MIN_POSITIVE);
+        crate::sim::numeric::quadrature::adaptive_gk15(&s, &breaks, tol, 1 << 14) + tail
+    }
+
     /// Spatial frequencies (rad/m) of the poles of the spectrum: where a quadrature grid or a
     /// sampling of the spectrum must be fine.
     pub fn scales(&self) -> Vec<f64> {
@@ -440,6 +474,50 @@ mod tests {
         let var_cm2 = FRA_K * 0.0339 * (prim(hi) - prim(lo));
         let rms_mm = 10.0 * var_cm2.sqrt();
         assert!((5.0..8.0).contains(&rms_mm), "{rms_mm} mm");
+    }
+
+    /// The FRA variances (the vertical profile with its cut-off, the roll angle) once sent the
+    /// adaptive quadrature into an endless loop: they end, and agree with a midpoint sum on a
+    /// fine geometric grid with the Ω⁻⁴ tail added.
+    #[test]
+    fn fra_variances_agree_with_a_fine_midpoint_sum() {
+        for name in [SpectrumName::Fra1, SpectrumName::Fra4, SpectrumName::Fra6] {
+            let fra = name.standard().unwrap();
+            let sum = |s: &dyn Fn(f64) -> f64| {
+                let (lo, hi, n) = (1e-7_f64, 1e4_f64, 400_000);
+                let r = (hi / lo).powf(1.0 / n as f64);
+                let body: f64 = (0..n)
+                    .map(|k| {
+                        let (a, b) = (lo * r.powi(k), lo * r.powi(k + 1));
+                        s(0.5 * (a + b)) * (b - a)
+                    })
+                    .sum();
+                body + s(hi) * hi / 3.0
+            };
+            let (v, c) = (fra.vertical_variance(), fra.cross_level_variance());
+            let (want_v, want_c) = (
+                sum(&|o| fra.vertical(o)),
+                sum(&|o| fra.cross_level_angle(o)),
+            );
+            assert!(close(v, want_v, 1e-6), "{name:?} vertical: {v} vs {want_v}");
+            assert!(close(c, want_c, 1e-6), "{name:?} roll: {c} vs {want_c}");
+        }
+    }
+
+    #[test]
+    fn ore_b176_variance_in_closed_form() {
+        // ∫_0^∞ A·Ω_c²/((Ω²+Ω_r²)(Ω²+Ω_c²)) dΩ = A·π·Ω_c/(2·Ω_r·(Ω_r+Ω_c)).
+        let high = SpectrumName::OreB176High.standard().unwrap();
+        let closed =
+            ORE_A_HIGH * PI * ORE_OMEGA_C / (2.0 * ORE_OMEGA_R * (ORE_OMEGA_R + ORE_OMEGA_C));
+        assert!(
+            close(high.vertical_variance(), closed, 1e-9),
+            "{} vs {closed}",
+            high.vertical_variance()
+        );
+        // By hand: 1.080e-6·π·0.8246/(2·0.0206·0.8452) = 2.797802e-6/0.03482224 = 8.03453e-5 m².
+        assert!(close(closed, 8.03453e-5, 1e-5));
+        assert!(high.cross_level_variance() > 0.0);
     }
 
     #[test]

@@ -37,6 +37,7 @@ mod pg_admin;
 mod plots;
 mod recovery;
 mod results;
+mod spectra;
 mod store;
 mod studies;
 mod support;

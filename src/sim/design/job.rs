@@ -7,8 +7,8 @@
 //! (scan, then golden section); with more, start k runs Nelder–Mead (or Levenberg–Marquardt)
 //! from the k-th point of a Halton sequence, the first from the centre of the box. Each start is
 //! one piece with its share of `max_evaluations`, so the queue, leases, progress (pieces done of
-//! `starts`), cancellation (between starts) and the work limits hold unchanged, the starts run
-//! in parallel on several workers, and the result, the best of all starts by Deb's rules, is
+//! `starts`), cancellation (looked at inside every evaluation) and the work limits hold
+//! unchanged, the starts run in parallel on several workers, and the result, the best of all starts by Deb's rules, is
 //! more robust against local optima than a single search. An evaluation is the case's pieces at
 //! `speeds_kmh` for one variant, by the spectral method unless the study names the method.
 
@@ -18,6 +18,7 @@ use utoipa::ToSchema;
 
 use super::least_squares;
 use super::optimize::{self, Bounds, Outcome, Settings, Trial};
+use crate::sim::cancel::Cancel;
 use crate::sim::error::{InputError, SimError};
 use crate::sim::measures::PieceResult;
 use crate::sim::plan::Plan;
@@ -445,12 +446,29 @@ fn evaluation_study(study: &Study, design: &Design, x: &[f64]) -> Result<Study, 
 }
 
 /// The pieces of one point, on a plan that shares the study's track weights.
-fn run_point(plan: &Plan, design: &Design, x: &[f64]) -> Result<Vec<PieceResult>, String> {
-    let plain = evaluation_study(&plan.study, design, x).map_err(|e| e.reason)?;
+/// The pieces of the point `x` at every design speed, or why the point cannot be simulated
+/// (an evaluation that failed, recorded in the trace); `Err` only when the study was
+/// cancelled, which ends the whole search.
+fn run_point(
+    plan: &Plan,
+    design: &Design,
+    x: &[f64],
+    cancel: &Cancel,
+) -> Result<Result<Vec<PieceResult>, String>, SimError> {
+    let plain = match evaluation_study(&plan.study, design, x) {
+        Ok(plain) => plain,
+        Err(e) => return Ok(Err(e.reason)),
+    };
     let point = plan.child(plain);
-    (0..design.speeds_kmh.len())
-        .map(|k| point.run_piece(k).map_err(|e| e.to_string()))
-        .collect()
+    let mut pieces = Vec::with_capacity(design.speeds_kmh.len());
+    for k in 0..design.speeds_kmh.len() {
+        match point.run_piece_until(k, cancel) {
+            Ok(piece) => pieces.push(piece),
+            Err(SimError::Cancelled) => return Err(SimError::Cancelled),
+            Err(e) => return Ok(Err(e.to_string())),
+        }
+    }
+    Ok(Ok(pieces))
 }
 
 fn parameters_json(design: &Design, x: &[f64]) -> serde_json::Map<String, Value> {
@@ -531,13 +549,37 @@ fn budget(design: &Design, k: usize) -> usize {
 }
 
 /// Runs start `k` of a design study: the piece of an optimisation or a calibration.
-pub fn run_start(plan: &Plan, design: &Design, k: usize) -> Result<DesignRun, SimError> {
+/// Stops with [`SimError::Cancelled`] soon after `cancel` is set (it is looked at inside
+/// every evaluation's pieces).
+pub fn run_start(
+    plan: &Plan,
+    design: &Design,
+    k: usize,
+    cancel: &Cancel,
+) -> Result<DesignRun, SimError> {
     match &design.kind {
         DesignKind::Optimize {
             objective,
             constraints,
-        } => optimize_start(plan, design, k, objective, constraints),
-        DesignKind::Calibrate { targets } => calibrate_start(plan, design, k, targets),
+        } => optimize_start(
+            &Start {
+                plan,
+                design,
+                k,
+                cancel,
+            },
+            objective,
+            constraints,
+        ),
+        DesignKind::Calibrate { targets } => calibrate_start(
+            &Start {
+                plan,
+                design,
+                k,
+                cancel,
+            },
+            targets,
+        ),
     }
 }
 
@@ -566,16 +608,28 @@ fn evaluation(
     }
 }
 
-fn optimize_start(
-    plan: &Plan,
-    design: &Design,
+/// One start of a design study: what its search and its final point run on.
+struct Start<'a> {
+    plan: &'a Plan,
+    design: &'a Design,
     k: usize,
+    cancel: &'a Cancel,
+}
+
+fn optimize_start(
+    start: &Start,
     objective: &Objective,
     constraints: &Option<Vec<String>>,
 ) -> Result<DesignRun, SimError> {
+    let Start {
+        plan,
+        design,
+        k,
+        cancel,
+    } = *start;
     let mut evaluations = Vec::new();
     let mut f = |x: &[f64]| -> Result<Outcome, SimError> {
-        let (o, error) = match run_point(plan, design, x) {
+        let (o, error) = match run_point(plan, design, x, cancel)? {
             Ok(pieces) => (judge(objective, constraints, &pieces), None),
             Err(e) => (
                 Outcome {
@@ -588,35 +642,31 @@ fn optimize_start(
         evaluations.push(evaluation(design, k, x, Some(o), error, &design.kind));
         Ok(o)
     };
-    let (bounds, start) = start_of(design, k);
+    let (bounds, from) = start_of(design, k);
     let settings = Settings {
         max_evaluations: budget(design, k),
         x_tol: 1e-6,
         scan_points: 5,
     };
-    let search = optimize::minimize(&mut f, &bounds, start.as_deref(), &settings)?;
-    finish(
-        plan,
-        design,
-        k,
-        &search.best,
-        evaluations,
-        Vec::new(),
-        Vec::new(),
-    )
+    let search = optimize::minimize(&mut f, &bounds, from.as_deref(), &settings)?;
+    finish(start, &search.best, evaluations, Vec::new(), Vec::new())
 }
 
 fn finish(
-    plan: &Plan,
-    design: &Design,
-    k: usize,
+    start: &Start,
     best: &Trial,
     evaluations: Vec<Evaluation>,
     residuals: Vec<Residual>,
     at_bound: Vec<BoundHit>,
 ) -> Result<DesignRun, SimError> {
+    let Start {
+        plan,
+        design,
+        k,
+        cancel,
+    } = *start;
     let point = parameters_json(design, &best.x);
-    let mut pieces = run_point(plan, design, &best.x).unwrap_or_default();
+    let mut pieces = run_point(plan, design, &best.x, cancel)?.unwrap_or_default();
     for p in &mut pieces {
         p.parameters = Some(point.clone());
     }
@@ -635,12 +685,13 @@ fn finish(
     })
 }
 
-fn calibrate_start(
-    plan: &Plan,
-    design: &Design,
-    k: usize,
-    targets: &[Target],
-) -> Result<DesignRun, SimError> {
+fn calibrate_start(start: &Start, targets: &[Target]) -> Result<DesignRun, SimError> {
+    let Start {
+        plan,
+        design,
+        k,
+        cancel,
+    } = *start;
     let mut evaluations = Vec::new();
     let residuals_of = |pieces: &[PieceResult]| -> Vec<f64> {
         targets
@@ -655,7 +706,7 @@ fn calibrate_start(
             .collect()
     };
     let mut f = |x: &[f64]| -> Result<Vec<f64>, SimError> {
-        let (r, error) = match run_point(plan, design, x) {
+        let (r, error) = match run_point(plan, design, x, cancel)? {
             Ok(pieces) => (residuals_of(&pieces), None),
             Err(e) => (vec![f64::NAN; targets.len()], Some(e)),
         };
@@ -667,12 +718,12 @@ fn calibrate_start(
         evaluations.push(evaluation(design, k, x, Some(o), error, &design.kind));
         Ok(r)
     };
-    let (bounds, start) = start_of(design, k);
+    let (bounds, from) = start_of(design, k);
     let fit = least_squares::fit(
         &mut f,
         &bounds.lo,
         &bounds.hi,
-        start.as_deref(),
+        from.as_deref(),
         budget(design, k),
     )?;
     let residuals = targets
@@ -713,7 +764,7 @@ fn calibrate_start(
             violation: 0.0,
         },
     };
-    finish(plan, design, k, &best, evaluations, residuals, at_bound)
+    finish(start, &best, evaluations, residuals, at_bound)
 }
 
 /// The optimum of a design study over the starts done so far.

@@ -140,6 +140,12 @@ pub(crate) fn adaptive_gk15<F: Fn(f64) -> f64>(
     while total_err > abs_tol && heap.len() < max_intervals {
         let Some(worst) = heap.pop() else { break };
         let mid = 0.5 * (worst.a + worst.b);
+        if worst.err <= 0.0 {
+            // Every interval is exact or cannot be split: what is left of `total_err` is the
+            // rounding of its running sum, which no bisection can remove.
+            heap.push(worst);
+            break;
+        }
         if mid <= worst.a || mid >= worst.b {
             // Cannot split further: accept it as it is.
             total_err -= worst.err;
@@ -164,6 +170,17 @@ mod tests {
     use super::*;
     /// The panel rule of the track weights.
     const PANEL_POINTS: usize = 16;
+
+    /// A tolerance below what rounding allows still gives the integral (the loop stops at
+    /// the interval limit or when nothing is left to refine; the FRA variances, which once
+    /// looped for ever, are checked in `track_catalogue`).
+    #[test]
+    fn adaptive_quadrature_ends_when_the_tolerance_is_below_rounding() {
+        let f = |x: f64| 1.0 / (1.0 + x * x);
+        let breaks: Vec<f64> = (0..=60).map(|k| k as f64 * 0.5).collect();
+        let got = adaptive_gk15(&f, &breaks, 1e-300, 1 << 14);
+        assert!((got - 30f64.atan()).abs() < 1e-14, "{got}");
+    }
 
     #[test]
     fn quadrature_rules_integrate_polynomials_exactly() {

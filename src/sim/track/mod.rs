@@ -20,6 +20,7 @@ mod noise;
 mod peaks;
 mod profile;
 mod psd;
+mod shaped;
 mod synth;
 mod weights;
 

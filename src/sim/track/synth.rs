@@ -90,6 +90,58 @@ impl TrackSynthesizer {
         c
     }
 
+    /// Weights c_0..=c_m of eq. 7 for a PSD given as a function of ω (rad/s) that varies on
+    /// no scale finer than `scale` rad/s (the standard spectra; see [`super::shaped`]).
+    pub fn shaped_weights(
+        &mut self,
+        g: &dyn Fn(f64) -> f64,
+        scale: f64,
+        dt: f64,
+        m: usize,
+    ) -> Vec<f64> {
+        super::shaped::shaped_weights(&mut self.planner, g, scale, dt, m)
+    }
+
+    /// Rails of a track given as vertical profile z and roll angle θ, independent processes
+    /// of weights `c_z` and `c_roll` (the same length): η_L = η̄ + z + s·θ, η_R = η̄ + z − s·θ
+    /// with s the half contact spacing. Seeds as in [`Self::rails`]: z uses the left rail's
+    /// stream, θ the right rail's independent part.
+    #[allow(clippy::too_many_arguments)]
+    pub fn rolled_rails(
+        &mut self,
+        c_z: &[f64],
+        c_roll: &[f64],
+        half_spacing: f64,
+        n: usize,
+        eta_mean: f64,
+        seed: u64,
+        stream_base: u64,
+    ) -> RailPair {
+        assert_eq!(c_z.len(), c_roll.len(), "one window for both processes");
+        assert!(!c_z.is_empty(), "at least one weight c_0 is needed");
+        let stream = stream_base
+            .checked_mul(2)
+            .expect("stream_base must be below 2^63");
+        let len = n + 2 * (c_z.len() - 1);
+        let mut realization = |c: &[f64], s: u64| {
+            let mut eps = vec![0.0; len];
+            GaussianNoise::new(seed, s).fill(&mut eps);
+            Convolver::new(&mut self.planner, c, len).apply(&eps)
+        };
+        let z = realization(c_z, stream);
+        let theta = realization(c_roll, stream + 1);
+        let side = |sign: f64| -> Vec<f64> {
+            z.iter()
+                .zip(&theta)
+                .map(|(z, t)| eta_mean + z + sign * half_spacing * t)
+                .collect()
+        };
+        RailPair {
+            left: side(1.0),
+            right: side(-1.0),
+        }
+    }
+
     /// As [`convolve_fft`] (eq. 6).
     pub fn convolve(&mut self, c: &[f64], eps: &[f64]) -> Vec<f64> {
         Convolver::new(&mut self.planner, c, eps.len()).apply(eps)
