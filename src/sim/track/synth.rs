@@ -49,6 +49,19 @@ pub fn random_rails(
     TrackSynthesizer::new().rails(c, n, coherence, eta_mean, seed, stream_base)
 }
 
+/// Convolvers a synthesizer keeps: one per process of a track (a standard spectrum has two).
+const KEPT_CONVOLVERS: usize = 2;
+
+/// What a pair of rails of eq. 6 is drawn with beside the weights: the coherence γ in
+/// [0, 1], the mean irregularity η̄ (m), the seed and the realization's stream base.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RailDraw {
+    pub coherence: f64,
+    pub eta_mean: f64,
+    pub seed: u64,
+    pub stream_base: u64,
+}
+
 /// The synthesis of eq. 6–7 with its FFT plans kept between calls: the
 /// free functions [`sliding_weights`], [`convolve_fft`] and [`random_rails`]
 /// plan their FFTs afresh (≈ 1 ms at the default sizes), while one
@@ -56,9 +69,14 @@ pub fn random_rails(
 /// results are identical either way.
 pub struct TrackSynthesizer {
     planner: RealFftPlanner<f64>,
-    /// The convolver of the last weights and length: the realizations of a piece share it
-    /// (its filter spectrum is one FFT of the whole block length).
-    last: Option<(Vec<f64>, usize, Convolver)>,
+    /// The convolvers of the last two weights and lengths: the realizations of a piece share
+    /// them (a filter spectrum is one FFT of the whole block length); two, because a standard
+    /// spectrum draws its vertical profile and its roll angle with their own weights.
+    last: Vec<(Vec<f64>, usize, Convolver)>,
+    /// The white noise of one rail and the independent part of the right rail, kept so that
+    /// the realizations of a piece allocate nothing ([`TrackSynthesizer::rails_into`]).
+    noise: Vec<f64>,
+    other: Vec<f64>,
 }
 
 impl Default for TrackSynthesizer {
@@ -78,7 +96,9 @@ impl TrackSynthesizer {
     pub fn new() -> Self {
         Self {
             planner: RealFftPlanner::new(),
-            last: None,
+            last: Vec::with_capacity(KEPT_CONVOLVERS),
+            noise: Vec::new(),
+            other: Vec::new(),
         }
     }
 
@@ -103,43 +123,56 @@ impl TrackSynthesizer {
     }
 
     /// Rails of a track given as vertical profile z and roll angle θ, independent processes
-    /// of weights `c_z` and `c_roll` (the same length): η_L = η̄ + z + s·θ, η_R = η̄ + z − s·θ
-    /// with s the half contact spacing. Seeds as in [`Self::rails`]: z uses the left rail's
-    /// stream, θ the right rail's independent part.
-    #[allow(clippy::too_many_arguments)]
-    pub fn rolled_rails(
+    /// of weights `c_z` and `c_roll` (the same length), into `out`: η_L = η̄ + z + s·θ,
+    /// η_R = η̄ + z − s·θ with s the half contact spacing (`draw.coherence` does not apply).
+    /// Streams as in [`Self::rails_into`]: z uses the left rail's, θ the right rail's
+    /// independent part. Like it, allocates nothing once the buffers are sized.
+    pub fn rolled_rails_into(
         &mut self,
-        c_z: &[f64],
-        c_roll: &[f64],
+        (c_z, c_roll): (&[f64], &[f64]),
         half_spacing: f64,
         n: usize,
-        eta_mean: f64,
-        seed: u64,
-        stream_base: u64,
-    ) -> RailPair {
+        draw: RailDraw,
+        out: &mut RailPair,
+    ) {
         assert_eq!(c_z.len(), c_roll.len(), "one window for both processes");
         assert!(!c_z.is_empty(), "at least one weight c_0 is needed");
-        let stream = stream_base
+        let stream = draw
+            .stream_base
             .checked_mul(2)
             .expect("stream_base must be below 2^63");
         let len = n + 2 * (c_z.len() - 1);
-        let mut realization = |c: &[f64], s: u64| {
-            let mut eps = vec![0.0; len];
-            GaussianNoise::new(seed, s).fill(&mut eps);
-            Convolver::new(&mut self.planner, c, len).apply(&eps)
-        };
-        let z = realization(c_z, stream);
-        let theta = realization(c_roll, stream + 1);
-        let side = |sign: f64| -> Vec<f64> {
-            z.iter()
+        let mut noise = std::mem::take(&mut self.noise);
+        let mut theta = std::mem::take(&mut self.other);
+        self.draw_into(c_z, len, (draw.seed, stream), &mut noise, &mut out.left);
+        self.draw_into(c_roll, len, (draw.seed, stream + 1), &mut noise, &mut theta);
+        let RailPair { left, right } = out;
+        right.clear();
+        right.extend(
+            left.iter()
                 .zip(&theta)
-                .map(|(z, t)| eta_mean + z + sign * half_spacing * t)
-                .collect()
-        };
-        RailPair {
-            left: side(1.0),
-            right: side(-1.0),
+                .map(|(z, t)| draw.eta_mean + z - half_spacing * t),
+        );
+        for (z, t) in left.iter_mut().zip(&theta) {
+            *z = draw.eta_mean + *z + half_spacing * t;
         }
+        (self.noise, self.other) = (noise, theta);
+    }
+
+    /// One realization of eq. 6 of `len` samples, weights `c`, noise of (seed, stream), into
+    /// `into`; `noise` is the scratch of the white noise.
+    fn draw_into(
+        &mut self,
+        c: &[f64],
+        len: usize,
+        (seed, stream): (u64, u64),
+        noise: &mut Vec<f64>,
+        into: &mut Vec<f64>,
+    ) {
+        noise.clear();
+        noise.resize(len, 0.0);
+        GaussianNoise::new(seed, stream).fill(noise);
+        self.convolver(c, len).apply_into(noise, into);
     }
 
     /// As [`convolve_fft`] (eq. 6).
@@ -148,13 +181,23 @@ impl TrackSynthesizer {
     }
 
     /// The convolver for weights `c` and inputs of `len`, planned again only when they change.
-    fn convolver(&mut self, c: &[f64], len: usize) -> &Convolver {
-        let kept = matches!(&self.last, Some((kc, kl, _)) if *kl == len && kc.as_slice() == c);
-        if !kept {
-            let conv = Convolver::new(&mut self.planner, c, len);
-            self.last = Some((c.to_vec(), len, conv));
-        }
-        &self.last.as_ref().expect("kept or just planned").2
+    fn convolver(&mut self, c: &[f64], len: usize) -> &mut Convolver {
+        let kept = self
+            .last
+            .iter()
+            .position(|(kc, kl, _)| *kl == len && kc.as_slice() == c);
+        let at = match kept {
+            Some(at) => at,
+            None => {
+                if self.last.len() == KEPT_CONVOLVERS {
+                    self.last.remove(0);
+                }
+                let conv = Convolver::new(&mut self.planner, c, len);
+                self.last.push((c.to_vec(), len, conv));
+                self.last.len() - 1
+            }
+        };
+        &mut self.last[at].2
     }
 
     /// As [`random_rails`] (eq. 6, docs/model.md §3).
@@ -167,6 +210,29 @@ impl TrackSynthesizer {
         seed: u64,
         stream_base: u64,
     ) -> RailPair {
+        let mut out = RailPair {
+            left: Vec::new(),
+            right: Vec::new(),
+        };
+        let draw = RailDraw {
+            coherence,
+            eta_mean,
+            seed,
+            stream_base,
+        };
+        self.rails_into(c, n, draw, &mut out);
+        out
+    }
+
+    /// [`TrackSynthesizer::rails`] into `out`, whose vectors are reused: once the first
+    /// realization of a piece has sized them, the others allocate nothing. The same bits.
+    pub fn rails_into(&mut self, c: &[f64], n: usize, draw: RailDraw, out: &mut RailPair) {
+        let RailDraw {
+            coherence,
+            eta_mean,
+            seed,
+            stream_base,
+        } = draw;
         assert!(
             (0.0..=1.0).contains(&coherence),
             "coherence {coherence} must be in [0, 1]"
@@ -180,28 +246,26 @@ impl TrackSynthesizer {
             .expect("stream_base must be below 2^63");
         assert!(!c.is_empty(), "at least one weight c_0 is needed");
         let len = n + 2 * (c.len() - 1);
-        let conv = self.convolver(c, len);
-        let realization = |s: u64| {
-            let mut eps = vec![0.0; len];
-            GaussianNoise::new(seed, s).fill(&mut eps);
-            conv.apply(&eps)
-        };
-        let left = realization(stream);
-        let right = if coherence == 1.0 {
-            left.clone()
+        let mut noise = std::mem::take(&mut self.noise);
+        let mut other = std::mem::take(&mut self.other);
+        self.draw_into(c, len, (seed, stream), &mut noise, &mut out.left);
+        let RailPair { left, right } = out;
+        right.clear();
+        if coherence == 1.0 {
+            right.extend_from_slice(left);
         } else {
-            let other = realization(stream + 1);
+            self.draw_into(c, len, (seed, stream + 1), &mut noise, &mut other);
             let own = (1.0 - coherence * coherence).sqrt();
-            left.iter()
-                .zip(&other)
-                .map(|(l, o)| coherence * l + own * o)
-                .collect()
-        };
-        let shift = |v: Vec<f64>| v.into_iter().map(|x| x + eta_mean).collect();
-        RailPair {
-            left: shift(left),
-            right: shift(right),
+            right.extend(
+                left.iter()
+                    .zip(&other)
+                    .map(|(l, o)| coherence * l + own * o),
+            );
         }
+        for x in left.iter_mut().chain(right.iter_mut()) {
+            *x += eta_mean;
+        }
+        (self.noise, self.other) = (noise, other);
     }
 }
 
