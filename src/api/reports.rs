@@ -153,8 +153,10 @@ pub(super) async fn served(
     part: DerivedPart,
 ) -> Result<Served, ApiError> {
     let progress = find_progress(state, caller, id).await?;
+    // A report page stored by a version with another layout is derived again (and stored).
     if progress.status.is_final()
         && let Some(body) = state.store.derived(id, part).await?
+        && (part != DerivedPart::Report || crate::report::html::is_current(&body))
     {
         return Ok(Served::Stored(body));
     }

@@ -35,6 +35,18 @@ const MAX_LISTED: usize = 12;
 
 const CSS: &str = include_str!("report.css");
 
+/// Names the layout of the page. Final studies' pages are stored ([`crate::derived`]); one
+/// stored by a version with another layout (before the design section, say) lacks this mark
+/// and is derived again on its next read. Change it whenever the page gains or loses content.
+const GENERATOR: &str = "metrodyn report 2 (design section)";
+
+/// Whether a stored page has this version's layout.
+pub fn is_current(page: &str) -> bool {
+    page.contains(&format!(
+        "<meta name=\"generator\" content=\"{GENERATOR}\"/>"
+    ))
+}
+
 /// The whole page.
 pub fn render(input: &ReportInput) -> Result<String, DrawError> {
     let mut page = head(input);
@@ -85,6 +97,7 @@ fn head(input: &ReportInput) -> String {
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
+         <meta name=\"generator\" content=\"{GENERATOR}\"/>\n\
          <title>metrodyn report: study {id}</title>\n<style>\n{CSS}</style>\n</head>\n<body>\n\
          <header>\n<h1>metrodyn report</h1>\n<p>Study <code>{id}</code>: dynamic quality of \
          the metro car with spring (1) and electromechanical (2) central suspension.</p>\n\
@@ -311,6 +324,8 @@ mod tests {
         assert_eq!(figures, PLOT_NAMES);
         assert!(!html.contains("http://") && !html.contains("https://"));
         assert!(!html.contains("Partial results"));
+        assert!(is_current(&html));
+        assert!(!is_current("<!DOCTYPE html>\n<html lang=\"en\">…</html>"));
     }
 
     #[test]

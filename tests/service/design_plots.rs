@@ -361,3 +361,51 @@ async fn the_design_plots_and_their_query_are_in_the_openapi_document() {
         assert!(params.iter().any(|p| p["name"] == name), "no {name}");
     }
 }
+
+#[tokio::test]
+async fn a_report_stored_by_an_earlier_version_is_derived_again_with_the_design_section() {
+    let app = spawn_app();
+    let study = one_parameter_sweep();
+    let (id, _) = finished(&app, &study).await;
+    let Some(file) = app.database() else {
+        println!("skipped on PostgreSQL: the row is planted with SQLite's SQL");
+        return;
+    };
+    let db = sqlx::SqlitePool::connect(&format!("sqlite://{}", file.display()))
+        .await
+        .unwrap();
+    // The worker that completed the study stores its figures just after marking it final.
+    for _ in 0..200 {
+        let (stored,): (i64,) = sqlx::query_as(
+            "SELECT COUNT(*) FROM derived WHERE study_id = ? AND report IS NOT NULL",
+        )
+        .bind(&id)
+        .fetch_one(&db)
+        .await
+        .unwrap();
+        if stored == 1 {
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(25)).await;
+    }
+    let old = "<!DOCTYPE html>\n<html lang=\"en\"><body>a page of an earlier version</body></html>";
+    sqlx::query("UPDATE derived SET report = ? WHERE study_id = ?")
+        .bind(old)
+        .bind(&id)
+        .execute(&db)
+        .await
+        .unwrap();
+    let page = app.get(&format!("/v1/studies/{id}/report")).await;
+    assert_eq!(page.status, StatusCode::OK);
+    assert!(
+        page.text.contains("<section id=\"design\">"),
+        "{}",
+        page.text
+    );
+    let (stored,): (String,) = sqlx::query_as("SELECT report FROM derived WHERE study_id = ?")
+        .bind(&id)
+        .fetch_one(&db)
+        .await
+        .unwrap();
+    assert_eq!(stored, page.text, "the page derived again is stored");
+}
