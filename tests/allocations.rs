@@ -129,6 +129,20 @@ fn a_time_piece_with_coherent_rails_and_a_mean_allocates_only_its_measures() {
     );
 }
 
+/// A standard spectrum draws two processes (vertical profile and roll angle) per realization,
+/// each with its own kept convolver: no more allocations than the paper's track.
+#[test]
+fn a_time_piece_on_a_standard_spectrum_allocates_only_its_measures() {
+    // A record long enough that the coupler's slow processes carry no flag either way.
+    let r = 2;
+    let doc = r#"{"speeds_kmh":[70],"samples":16384,"warmup_s":1,"variants":["electromechanical"],
+        "track":{"kind":"random","spectrum":"ore-b176-low","weights":2000}}"#;
+    assert_eq!(
+        extra_allocations(doc, r),
+        vec![r as u64 * (MEASURES_VECTORS + 1)]
+    );
+}
+
 #[test]
 fn a_time_piece_on_deterministic_tracks_allocates_only_its_measures() {
     let r = 2;

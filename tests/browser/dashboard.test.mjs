@@ -229,6 +229,11 @@ test('a sweep submitted through the form runs and its report charts it', { timeo
   const valuesError = page.locator('#sweep-0-values-error');
   await valuesError.waitFor({ state: 'visible' });
   assert.match(await valuesError.textContent(), /"x" is not a number/);
+  // The API's rule on a value lands beside the values of that parameter, with its exact path.
+  await swept.getByLabel('Values (comma-separated)').fill('30, -5');
+  await page.getByRole('button', { name: 'Submit study' }).click();
+  await valuesError.filter({ hasText: 'sweep.parameters[0].values[1]' }).waitFor();
+  assert.match(await valuesError.textContent(), /must be a finite number > 0, got -5/);
 
   await swept.getByLabel('Values (comma-separated)').fill('30, 90, 270');
   await page.getByRole('button', { name: 'Submit study' }).click();
@@ -240,6 +245,11 @@ test('a sweep submitted through the form runs and its report charts it', { timeo
   );
   assert.match(await row().locator('.count').textContent(), /^12\/12 pieces/);
   assert.equal(await row().locator('progress').evaluate((bar) => bar.value), 100);
+  const chart = await page.request.get(
+    await row().getByRole('link', { name: 'Sweep plot' }).evaluate((a) => a.href),
+  );
+  assert.equal(chart.status(), 200);
+  assert.equal(chart.headers()['content-type'], 'image/svg+xml');
 
   await Promise.all([
     page.waitForResponse((r) => /\/v1\/studies\/[^/]+\/report$/.test(new URL(r.url()).pathname)),
@@ -254,5 +264,8 @@ test('a sweep submitted through the form runs and its report charts it', { timeo
   assert.match(await plot.textContent(), /power_total against r_n/);
   assert.equal(await page.locator('figure.plot[data-plot="smoothness"]').count(), 0);
   await plot.screenshot({ path: join(SHOTS, 'sweep-plot.png') });
+  if (process.env.UPDATE_SCREENSHOTS) {
+    await copyFile(join(SHOTS, 'sweep-plot.png'), join(DOCS_SHOTS, 'sweep-plot.png'));
+  }
   assertNoPageErrors();
 });

@@ -195,6 +195,15 @@ async fn a_two_parameter_sweep_has_a_heat_map_of_the_results() {
     app.get(&heat("indicator=nope"))
         .await
         .assert_problem(400, Some("indicator"));
+    let along_ke = app
+        .get(&format!("/v1/studies/{id}/plots/sweep.svg?parameter={KE}"))
+        .await;
+    assert!(texts(&along_ke.text).contains(&"power_total against k_e at 100 km/h".to_string()));
+    app.get(&format!(
+        "/v1/studies/{id}/plots/sweep.svg?parameter=body.mass"
+    ))
+    .await
+    .assert_problem(400, Some("parameter"));
 
     let report = app.get(&format!("/v1/studies/{id}/report")).await;
     assert_eq!(report.status, StatusCode::OK);
@@ -213,6 +222,10 @@ async fn a_two_parameter_sweep_has_a_heat_map_of_the_results() {
     assert!(
         !html.contains("data-plot=\"smoothness\""),
         "mixes the cases"
+    );
+    assert!(
+        html.contains("<th scope=\"col\">60 km/h e-m (2) · k_e = 1600, r_n = 30</th>"),
+        "the indicator table names the case of each column"
     );
     // The stored report (derived once, the study being final) is the one served again.
     assert_eq!(
@@ -344,7 +357,55 @@ async fn the_design_plots_and_their_query_are_in_the_openapi_document() {
             "{files}"
         );
     }
-    for name in ["indicator", "variant", "speed_kmh"] {
+    for name in ["indicator", "variant", "parameter", "speed_kmh"] {
         assert!(params.iter().any(|p| p["name"] == name), "no {name}");
     }
+}
+
+#[tokio::test]
+async fn a_report_stored_by_an_earlier_version_is_derived_again_with_the_design_section() {
+    let app = spawn_app();
+    let study = one_parameter_sweep();
+    let (id, _) = finished(&app, &study).await;
+    let Some(file) = app.database() else {
+        println!("skipped on PostgreSQL: the row is planted with SQLite's SQL");
+        return;
+    };
+    let db = sqlx::SqlitePool::connect(&format!("sqlite://{}", file.display()))
+        .await
+        .unwrap();
+    // The worker that completed the study stores its figures just after marking it final.
+    for _ in 0..200 {
+        let (stored,): (i64,) = sqlx::query_as(
+            "SELECT COUNT(*) FROM derived WHERE study_id = ? AND report IS NOT NULL",
+        )
+        .bind(&id)
+        .fetch_one(&db)
+        .await
+        .unwrap();
+        if stored == 1 {
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(25)).await;
+    }
+    let old = "<!DOCTYPE html>\n<html lang=\"en\"><body>a page of an earlier version</body></html>";
+    sqlx::query("UPDATE derived SET report = ? WHERE study_id = ?")
+        .bind(old)
+        .bind(&id)
+        .execute(&db)
+        .await
+        .unwrap();
+    let page = app.get(&format!("/v1/studies/{id}/report")).await;
+    assert_eq!(page.status, StatusCode::OK);
+    assert!(
+        page.text.contains("<section id=\"design\">"),
+        "{}",
+        page.text
+    );
+    let (stored,): (String,) = sqlx::query_as("SELECT report FROM derived WHERE study_id = ?")
+        .bind(&id)
+        .fetch_one(&db)
+        .await
+        .unwrap();
+    assert_eq!(stored, page.text, "the page derived again is stored");
 }

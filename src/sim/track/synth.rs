@@ -169,7 +169,7 @@ impl TrackSynthesizer {
         noise: &mut Vec<f64>,
         into: &mut Vec<f64>,
     ) {
-        noise.clear();
+        // `fill` writes every element: a kept buffer is only resized, not cleared.
         noise.resize(len, 0.0);
         GaussianNoise::new(seed, stream).fill(noise);
         self.convolver(c, len).apply_into(noise, into);
