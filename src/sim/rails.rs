@@ -6,9 +6,10 @@ use nalgebra::DMatrix;
 use super::grid::RunGrid;
 use super::integrate::RailSamples;
 use super::model::{Model, N_RAIL};
+use super::random_track::TrackWeights;
 use super::study::{Study, TrackSpec};
 use super::track::{
-    BumpProfile, HarmonicProfile, Rail, RailDraw, RailPair, RailProfile, SampledRails, TrackPsd,
+    BumpProfile, HarmonicProfile, Rail, RailDraw, RailPair, RailProfile, SampledRails,
     TrackSynthesizer,
 };
 
@@ -92,27 +93,15 @@ thread_local! {
 }
 
 /// Sliding-summation weights c_0..c_M for the random track of the study at speed v.
-pub fn random_weights(study: &Study, v: f64) -> Option<(TrackPsd, Vec<f64>)> {
-    match &study.request.track {
-        TrackSpec::Random {
-            variance_mm2,
-            components,
-            weights,
-            ..
-        } => {
-            let psd = TrackPsd {
-                variance_m2: variance_mm2 * 1e-6,
-                components: components.clone(),
-            };
-            let c = SYNTHESIZER.with(|s| {
-                s.borrow_mut()
-                    .synth
-                    .weights(&psd, v, study.request.dt_s, weights / 2)
-            });
-            Some((psd, c))
-        }
-        _ => None,
-    }
+pub fn random_weights(study: &Study, v: f64) -> Option<TrackWeights> {
+    SYNTHESIZER.with(|s| {
+        TrackWeights::new(
+            &mut s.borrow_mut().synth,
+            &study.request.track,
+            v,
+            study.request.dt_s,
+        )
+    })
 }
 
 /// Rail inputs of realization `r` into `out` (a buffer kept between realizations) and, for
@@ -122,7 +111,7 @@ pub fn rails_for(
     study: &Study,
     model: &Model,
     grid: &RunGrid,
-    weights: Option<&[f64]>,
+    weights: Option<&TrackWeights>,
     realization: u32,
     out: &mut RailSamples,
 ) -> Option<f64> {
@@ -133,7 +122,7 @@ pub fn rails_for(
             TrackSpec::Random {
                 coherence, mean_mm, ..
             },
-            Some(c),
+            Some(w),
         ) => {
             let dx = grid.v * grid.dt;
             let behind = (wheelbase / dx).ceil() as usize + 1;
@@ -146,7 +135,10 @@ pub fn rails_for(
             };
             SYNTHESIZER.with(|s| {
                 let Synthesis { synth, pair } = &mut *s.borrow_mut();
-                synth.rails_into(c, n, draw, pair);
+                match &w.c_roll {
+                    None => synth.rails_into(&w.c, n, draw, pair),
+                    Some(roll) => synth.rolled_rails_into((&w.c, roll), g.s, n, draw, pair),
+                }
                 on_grid(model, grid, (&pair.left, &pair.right), behind, out);
                 Some((sample_variance(&pair.left) + sample_variance(&pair.right)) / 2.0)
             })

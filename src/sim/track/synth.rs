@@ -49,6 +49,9 @@ pub fn random_rails(
     TrackSynthesizer::new().rails(c, n, coherence, eta_mean, seed, stream_base)
 }
 
+/// Convolvers a synthesizer keeps: one per process of a track (a standard spectrum has two).
+const KEPT_CONVOLVERS: usize = 2;
+
 /// What a pair of rails of eq. 6 is drawn with beside the weights: the coherence γ in
 /// [0, 1], the mean irregularity η̄ (m), the seed and the realization's stream base.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,9 +69,10 @@ pub struct RailDraw {
 /// results are identical either way.
 pub struct TrackSynthesizer {
     planner: RealFftPlanner<f64>,
-    /// The convolver of the last weights and length: the realizations of a piece share it
-    /// (its filter spectrum is one FFT of the whole block length).
-    last: Option<(Vec<f64>, usize, Convolver)>,
+    /// The convolvers of the last two weights and lengths: the realizations of a piece share
+    /// them (a filter spectrum is one FFT of the whole block length); two, because a standard
+    /// spectrum draws its vertical profile and its roll angle with their own weights.
+    last: Vec<(Vec<f64>, usize, Convolver)>,
     /// The white noise of one rail and the independent part of the right rail, kept so that
     /// the realizations of a piece allocate nothing ([`TrackSynthesizer::rails_into`]).
     noise: Vec<f64>,
@@ -92,7 +96,7 @@ impl TrackSynthesizer {
     pub fn new() -> Self {
         Self {
             planner: RealFftPlanner::new(),
-            last: None,
+            last: Vec::with_capacity(KEPT_CONVOLVERS),
             noise: Vec::new(),
             other: Vec::new(),
         }
@@ -106,6 +110,71 @@ impl TrackSynthesizer {
         c
     }
 
+    /// Weights c_0..=c_m of eq. 7 for a PSD given as a function of ω (rad/s) that varies on
+    /// no scale finer than `scale` rad/s (the standard spectra; see [`super::shaped`]).
+    pub fn shaped_weights(
+        &mut self,
+        g: &dyn Fn(f64) -> f64,
+        scale: f64,
+        dt: f64,
+        m: usize,
+    ) -> Vec<f64> {
+        super::shaped::shaped_weights(&mut self.planner, g, scale, dt, m)
+    }
+
+    /// Rails of a track given as vertical profile z and roll angle θ, independent processes
+    /// of weights `c_z` and `c_roll` (the same length), into `out`: η_L = η̄ + z + s·θ,
+    /// η_R = η̄ + z − s·θ with s the half contact spacing (`draw.coherence` does not apply).
+    /// Streams as in [`Self::rails_into`]: z uses the left rail's, θ the right rail's
+    /// independent part. Like it, allocates nothing once the buffers are sized.
+    pub fn rolled_rails_into(
+        &mut self,
+        (c_z, c_roll): (&[f64], &[f64]),
+        half_spacing: f64,
+        n: usize,
+        draw: RailDraw,
+        out: &mut RailPair,
+    ) {
+        assert_eq!(c_z.len(), c_roll.len(), "one window for both processes");
+        assert!(!c_z.is_empty(), "at least one weight c_0 is needed");
+        let stream = draw
+            .stream_base
+            .checked_mul(2)
+            .expect("stream_base must be below 2^63");
+        let len = n + 2 * (c_z.len() - 1);
+        let mut noise = std::mem::take(&mut self.noise);
+        let mut theta = std::mem::take(&mut self.other);
+        self.draw_into(c_z, len, (draw.seed, stream), &mut noise, &mut out.left);
+        self.draw_into(c_roll, len, (draw.seed, stream + 1), &mut noise, &mut theta);
+        let RailPair { left, right } = out;
+        right.clear();
+        right.extend(
+            left.iter()
+                .zip(&theta)
+                .map(|(z, t)| draw.eta_mean + z - half_spacing * t),
+        );
+        for (z, t) in left.iter_mut().zip(&theta) {
+            *z = draw.eta_mean + *z + half_spacing * t;
+        }
+        (self.noise, self.other) = (noise, theta);
+    }
+
+    /// One realization of eq. 6 of `len` samples, weights `c`, noise of (seed, stream), into
+    /// `into`; `noise` is the scratch of the white noise.
+    fn draw_into(
+        &mut self,
+        c: &[f64],
+        len: usize,
+        (seed, stream): (u64, u64),
+        noise: &mut Vec<f64>,
+        into: &mut Vec<f64>,
+    ) {
+        // `fill` writes every element: a kept buffer is only resized, not cleared.
+        noise.resize(len, 0.0);
+        GaussianNoise::new(seed, stream).fill(noise);
+        self.convolver(c, len).apply_into(noise, into);
+    }
+
     /// As [`convolve_fft`] (eq. 6).
     pub fn convolve(&mut self, c: &[f64], eps: &[f64]) -> Vec<f64> {
         Convolver::new(&mut self.planner, c, eps.len()).apply(eps)
@@ -113,12 +182,22 @@ impl TrackSynthesizer {
 
     /// The convolver for weights `c` and inputs of `len`, planned again only when they change.
     fn convolver(&mut self, c: &[f64], len: usize) -> &mut Convolver {
-        let kept = matches!(&self.last, Some((kc, kl, _)) if *kl == len && kc.as_slice() == c);
-        if !kept {
-            let conv = Convolver::new(&mut self.planner, c, len);
-            self.last = Some((c.to_vec(), len, conv));
-        }
-        &mut self.last.as_mut().expect("kept or just planned").2
+        let kept = self
+            .last
+            .iter()
+            .position(|(kc, kl, _)| *kl == len && kc.as_slice() == c);
+        let at = match kept {
+            Some(at) => at,
+            None => {
+                if self.last.len() == KEPT_CONVOLVERS {
+                    self.last.remove(0);
+                }
+                let conv = Convolver::new(&mut self.planner, c, len);
+                self.last.push((c.to_vec(), len, conv));
+                self.last.len() - 1
+            }
+        };
+        &mut self.last[at].2
     }
 
     /// As [`random_rails`] (eq. 6, docs/model.md §3).
@@ -169,20 +248,13 @@ impl TrackSynthesizer {
         let len = n + 2 * (c.len() - 1);
         let mut noise = std::mem::take(&mut self.noise);
         let mut other = std::mem::take(&mut self.other);
-        let conv = self.convolver(c, len);
-        let mut realization = |s: u64, into: &mut Vec<f64>| {
-            // `fill` writes every element: a kept buffer is only resized, not cleared.
-            noise.resize(len, 0.0);
-            GaussianNoise::new(seed, s).fill(&mut noise);
-            conv.apply_into(&noise, into);
-        };
-        realization(stream, &mut out.left);
+        self.draw_into(c, len, (seed, stream), &mut noise, &mut out.left);
         let RailPair { left, right } = out;
         right.clear();
         if coherence == 1.0 {
             right.extend_from_slice(left);
         } else {
-            realization(stream + 1, &mut other);
+            self.draw_into(c, len, (seed, stream + 1), &mut noise, &mut other);
             let own = (1.0 - coherence * coherence).sqrt();
             right.extend(
                 left.iter()
