@@ -45,7 +45,7 @@ fn the_same_cases_as_49_plain_studies() {
     for r_n in R_N {
         for k_e in K_E {
             let mut doc = base();
-            doc["vehicle"] = json!({"overrides": {"variants.electromechanical.r_n": r_n,
+            doc["vehicle"] = json!({"preset": "metro-81-717", "overrides": {"variants.electromechanical.r_n": r_n,
                 "variants.electromechanical.k_e": k_e}});
             n += run(&doc).len();
         }
