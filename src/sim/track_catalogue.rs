@@ -50,6 +50,7 @@
 use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
+use serde_json::json;
 use utoipa::ToSchema;
 
 /// Names of the spectra a random track may take (`"track": {"spectrum": …}`).
@@ -280,6 +281,17 @@ pub struct RailPsd {
 
 /// One entry of `GET /v1/track-spectra`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({
+    "name": "ore-b176-low",
+    "title": "ORE B176, low level",
+    "vertical": "S_v(Ω) = A·Ω_c²/((Ω²+Ω_r²)(Ω²+Ω_c²)), m²/(rad/m), one-sided",
+    "cross_level": "S_θ(Ω) = (A/b²)·Ω_c²Ω²/((Ω²+Ω_r²)(Ω²+Ω_c²)(Ω²+Ω_s²)), rad²/(rad/m): the track roll angle",
+    "parameters": {"a_m_rad": 4.032e-7, "omega_c_rad_m": 0.8246, "omega_r_rad_m": 0.0206,
+                   "omega_s_rad_m": 0.438, "b_m": 0.75},
+    "validity_wavelengths_m": null,
+    "notes": "Finite at every wavelength, used as published at all of them; the car's rails differ by 2s·θ.",
+    "source": "ORE B176 (ERRI B176) Report No. 1, Utrecht 1989, in the form of the ERRI B176 reports and the simulation literature"
+}))]
 pub struct SpectrumInfo {
     /// The name to give as `track.spectrum`.
     pub name: String,
@@ -518,6 +530,15 @@ mod tests {
         // By hand: 1.080e-6·π·0.8246/(2·0.0206·0.8452) = 2.797802e-6/0.03482224 = 8.03453e-5 m².
         assert!(close(closed, 8.03453e-5, 1e-5));
         assert!(high.cross_level_variance() > 0.0);
+    }
+
+    /// The OpenAPI example is the catalogue's own entry, so the document cannot drift from it.
+    #[test]
+    fn the_openapi_example_is_the_catalogue_entry() {
+        use utoipa::PartialSchema;
+        let schema = serde_json::to_value(SpectrumInfo::schema()).unwrap();
+        let entry = serde_json::to_value(info(SpectrumName::OreB176Low)).unwrap();
+        assert_eq!(schema["example"], entry);
     }
 
     #[test]
