@@ -159,9 +159,10 @@ pub struct RunBuffers {
 }
 
 /// Samples whose states are gathered before the outputs are formed from them: the sparse
-/// rows of C then run over contiguous series (vectorized) instead of one sample at a time,
-/// and a block of states stays in the L1/L2 cache.
-const BLOCK: usize = 256;
+/// rows of C then run over contiguous series (vectorized) instead of one sample at a time.
+/// A block of [x; u] (54 rows of 64 samples, 27 KB) stays in the L1 cache while a step's
+/// state is scattered into it (with 256 samples it did not, and the run was 7 % slower).
+const BLOCK: usize = 64;
 
 impl Simulator {
     pub fn new(model: &Model, disc: &Discretization) -> Simulator {
