@@ -50,7 +50,6 @@
 use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
-use serde_json::json;
 use utoipa::ToSchema;
 
 /// Names of the spectra a random track may take (`"track": {"spectrum": …}`).
