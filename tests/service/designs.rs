@@ -1,11 +1,11 @@
 //! Design studies through HTTP: sweeps as pieces of one study, their results, CSV and errors.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
-use crate::support::{AppOptions, direct_result, spawn_app, spawn_app_with};
+use crate::support::{cancel_while_running, direct_result, spawn_app};
 
 fn sweep_study() -> Value {
     json!({"speeds_kmh": [60, 100], "variants": ["electromechanical"], "method": "spectral",
@@ -142,28 +142,11 @@ async fn a_calibration_reports_fitted_values_residuals_and_bounds() {
 /// start whose evaluations are long time-domain runs, is free again within about a heartbeat.
 #[tokio::test]
 async fn a_cancel_interrupts_a_running_optimisation_start() {
-    let app = spawn_app_with(AppOptions {
-        workers: 1,
-        heartbeat: Duration::from_millis(200),
-        ..AppOptions::default()
-    });
     let long = json!({"speeds_kmh": [60], "method": "time", "realizations": 8,
         "samples": 131072,
         "optimize": {"parameters": [{"path": "variants.electromechanical.r_n", "min": 20, "max": 400}],
             "objective": {"maximize": "power_total"}, "max_evaluations": 40, "starts": 1}});
-    let id = app.submit_ok(&long).await;
-    app.wait_for(&id, "its start running", |s| {
-        s["progress"]["pieces_running"] == 1
-    })
-    .await;
-    let cancelled = Instant::now();
-    let cancel = app.post_raw(&format!("/v1/studies/{id}/cancel"), "").await;
-    assert_eq!(cancel.status, StatusCode::ACCEPTED);
-    let next = json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 1024,
-                      "warmup_s": 0.2});
-    let next = app.submit_ok(&next).await;
-    app.wait_succeeded(&next).await;
-    let freed = cancelled.elapsed();
+    let (app, id, freed) = cancel_while_running(&long).await;
     // The start is 41 evaluations of 8 runs of 135k steps: 44 million steps, well over 10 s
     // of CPU (the single piece of `a_cancel_interrupts_the_running_piece…` is 26 million).
     assert!(

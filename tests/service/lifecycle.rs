@@ -9,7 +9,8 @@ use reqwest::StatusCode;
 use serde_json::{Value, json};
 
 use crate::support::{
-    AppOptions, STUDY_DEADLINE, TestApp, gated_app, small_study, spawn_app, spawn_app_with,
+    AppOptions, STUDY_DEADLINE, TestApp, cancel_while_running, gated_app, small_study, spawn_app,
+    spawn_app_with,
 };
 use metrodyn::sim::{self, SimError};
 use metrodyn::worker::Runner;
@@ -90,26 +91,9 @@ async fn a_running_study_cancelled_stores_nothing_computed_after_the_cancel() {
 /// study; the stopped piece writes nothing (not even a refused result).
 #[tokio::test]
 async fn a_cancel_interrupts_the_running_piece_and_frees_its_worker() {
-    let app = spawn_app_with(AppOptions {
-        workers: 1,
-        heartbeat: Duration::from_millis(200),
-        ..AppOptions::default()
-    });
     let long = json!({"speeds_kmh": [60], "variants": ["spring"], "realizations": 200,
                       "samples": 131072});
-    let id = app.submit_ok(&long).await;
-    app.wait_for(&id, "its piece running", |s| {
-        s["progress"]["pieces_running"] == 1
-    })
-    .await;
-    let cancelled = Instant::now();
-    let cancel = app.post_raw(&format!("/v1/studies/{id}/cancel"), "").await;
-    assert_eq!(cancel.status, StatusCode::ACCEPTED);
-    let next = json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 1024,
-                      "warmup_s": 0.2});
-    let next = app.submit_ok(&next).await;
-    app.wait_succeeded(&next).await;
-    let freed = cancelled.elapsed();
+    let (app, id, freed) = cancel_while_running(&long).await;
     // The cancelled piece alone needs well over 10 s of CPU on a fast core.
     assert!(
         freed < Duration::from_secs(8),

@@ -529,3 +529,28 @@ impl Drop for TestDatabase {
         }
     }
 }
+
+/// On an app with one worker and a 200 ms heartbeat: submit `long`, cancel it once its piece
+/// runs, then run a tiny study; the app, the cancelled study's id and how long after the
+/// cancel the tiny study had succeeded (the worker was free again).
+pub async fn cancel_while_running(long: &Value) -> (TestApp, String, std::time::Duration) {
+    let app = spawn_app_with(AppOptions {
+        workers: 1,
+        heartbeat: std::time::Duration::from_millis(200),
+        ..AppOptions::default()
+    });
+    let id = app.submit_ok(long).await;
+    app.wait_for(&id, "its piece running", |s| {
+        s["progress"]["pieces_running"] == 1
+    })
+    .await;
+    let cancelled = std::time::Instant::now();
+    let cancel = app.post_raw(&format!("/v1/studies/{id}/cancel"), "").await;
+    assert_eq!(cancel.status, reqwest::StatusCode::ACCEPTED);
+    let next = serde_json::json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 1024,
+                      "warmup_s": 0.2});
+    let next = app.submit_ok(&next).await;
+    app.wait_succeeded(&next).await;
+    let freed = cancelled.elapsed();
+    (app, id, freed)
+}
