@@ -11,19 +11,13 @@ import { copyFile, mkdir, mkdtemp, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
 
+import { openPage, rowSucceeded, seenStatuses, watchStatuses } from './browser.mjs';
 import { startServer } from './server.mjs';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 const SHOTS = join(ROOT, 'target/browser');
 const DOCS_SHOTS = join(ROOT, 'docs/screenshots');
-// Without the background-networking flags Chromium keeps calling Google's hosts, which this
-// machine's closed network refuses (and logs); --no-sandbox because CI runs as root.
-const CHROMIUM_ARGS = [
-  '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync',
-];
 const STUDY_MS = 120_000;
 
 let server;
@@ -31,33 +25,17 @@ let context;
 let page;
 let scratch;
 // Everything the page reported that is an error; each test ends by asserting none.
-const pageErrors = [];
+let pageErrors;
 
 before(async () => {
   scratch = await mkdtemp(join(tmpdir(), 'metrodyn-browser-'));
   await mkdir(SHOTS, { recursive: true });
   server = await startServer({ root: ROOT, databaseDir: scratch });
-  // A persistent context is how playwright takes a user-data dir: a fresh one per run,
-  // so no profile state of an earlier run leaks in.
-  context = await chromium.launchPersistentContext(join(scratch, 'profile'), {
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    headless: true,
-    args: CHROMIUM_ARGS,
-    viewport: { width: 1400, height: 1000 },
-  });
-  page = context.pages()[0] ?? (await context.newPage());
-  page.on('pageerror', (error) => pageErrors.push(`page error: ${error.message}`));
-  page.on('console', (message) => {
-    if (message.type() === 'error' && !expectedRejection(message)) {
-      pageErrors.push(`console error: ${message.text()} (${message.location().url})`);
-    }
-  });
-  page.on('requestfailed', (request) => {
-    // A closed event stream counts as failed when its study ends; nothing else may fail.
-    if (!request.url().endsWith('/events')) {
-      pageErrors.push(`request failed: ${request.url()} ${request.failure()?.errorText}`);
-    }
-  });
+  // A closed event stream counts as failed when its study ends; nothing else may fail.
+  ({ context, page, errors: pageErrors } = await openPage(join(scratch, 'profile'), {
+    expected: expectedRejection,
+    failureAllowed: (request) => request.url().endsWith('/events'),
+  }));
 });
 
 after(async () => {
@@ -98,17 +76,7 @@ test('the dashboard loads its presets and an empty study list', async () => {
 const LIVE = 'a study submitted through the form runs to the end with live progress';
 test(LIVE, { timeout: STUDY_MS }, async (t) => {
   // Every status the row shows, in order, as the SSE events arrive.
-  await page.evaluate(() => {
-    window.seenStatuses = [];
-    new MutationObserver((changes) => {
-      for (const change of changes) {
-        const status = change.target.dataset?.status;
-        if (status && window.seenStatuses.at(-1) !== status) window.seenStatuses.push(status);
-      }
-    }).observe(document.querySelector('#study-rows'), {
-      subtree: true, childList: true, attributes: true, attributeFilter: ['data-status'],
-    });
-  });
+  await watchStatuses(page);
 
   // A small study of the time method, so that it shows running pieces but ends in seconds.
   await page.getByLabel('Speeds, km/h').fill('40, 50, 60, 70, 80, 90, 100');
@@ -119,12 +87,8 @@ test(LIVE, { timeout: STUDY_MS }, async (t) => {
   await page.getByRole('button', { name: 'Submit study' }).click();
 
   await page.locator('#submit-status').filter({ hasText: 'queued' }).waitFor();
-  await page.waitForFunction(
-    () => document.querySelector('#study-rows tr')?.dataset.status === 'succeeded',
-    null,
-    { timeout: STUDY_MS - 10_000 },
-  );
-  const statuses = await page.evaluate(() => window.seenStatuses);
+  await rowSucceeded(page, STUDY_MS - 10_000);
+  const statuses = await seenStatuses(page);
   t.diagnostic(`statuses shown: ${statuses.join(' → ')}`);
   assert.equal(statuses.at(-1), 'succeeded');
   assert.ok(statuses.length >= 2, `the row went straight to its end: ${statuses}`);
@@ -238,11 +202,7 @@ test('a sweep submitted through the form runs and its report charts it', { timeo
   await swept.getByLabel('Values (comma-separated)').fill('30, 90, 270');
   await page.getByRole('button', { name: 'Submit study' }).click();
   await page.locator('#submit-status').filter({ hasText: 'a sweep of 12 pieces' }).waitFor();
-  await page.waitForFunction(
-    () => document.querySelector('#study-rows tr')?.dataset.status === 'succeeded',
-    null,
-    { timeout: STUDY_MS - 20_000 },
-  );
+  await rowSucceeded(page, STUDY_MS - 20_000);
   assert.match(await row().locator('.count').textContent(), /^12\/12 pieces/);
   assert.equal(await row().locator('progress').evaluate((bar) => bar.value), 100);
   const chart = await page.request.get(

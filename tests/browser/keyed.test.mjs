@@ -9,15 +9,11 @@ import { mkdtemp, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
 
+import { openPage, rowSucceeded, seenStatuses, watchStatuses } from './browser.mjs';
 import { createKey, startServer } from './server.mjs';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
-const CHROMIUM_ARGS = [
-  '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync',
-];
 const STUDY_MS = 120_000;
 
 let server;
@@ -26,7 +22,7 @@ let page;
 let scratch;
 let keyA;
 let otherStudy;
-const pageErrors = [];
+let pageErrors;
 
 before(async () => {
   scratch = await mkdtemp(join(tmpdir(), 'metrodyn-keyed-'));
@@ -42,19 +38,9 @@ before(async () => {
   assert.equal(answer.status, 202);
   otherStudy = (await answer.json()).id;
 
-  context = await chromium.launchPersistentContext(join(scratch, 'profile'), {
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    headless: true,
-    args: CHROMIUM_ARGS,
-    viewport: { width: 1400, height: 1000 },
-  });
-  page = context.pages()[0] ?? (await context.newPage());
-  page.on('pageerror', (error) => pageErrors.push(`page error: ${error.message}`));
-  page.on('console', (message) => {
-    if (message.type() === 'error' && !expected(message)) {
-      pageErrors.push(`console error: ${message.text()} (${message.location().url})`);
-    }
-  });
+  ({ context, page, errors: pageErrors } = await openPage(join(scratch, 'profile'), {
+    expected,
+  }));
 });
 
 after(async () => {
@@ -105,29 +91,15 @@ test('with a key a study is submitted, followed live and its report opened', { t
   await page.locator('#preset option[value="metro-81-717"]').waitFor({ state: 'attached' });
   assert.equal(await page.locator('#key-prompt').isVisible(), false);
 
-  await page.evaluate(() => {
-    window.seenStatuses = [];
-    new MutationObserver((changes) => {
-      for (const change of changes) {
-        const status = change.target.dataset?.status;
-        if (status && window.seenStatuses.at(-1) !== status) window.seenStatuses.push(status);
-      }
-    }).observe(document.querySelector('#study-rows'), {
-      subtree: true, childList: true, attributes: true, attributeFilter: ['data-status'],
-    });
-  });
+  await watchStatuses(page);
   await page.getByLabel('Speeds, km/h').fill('40, 60, 80, 100');
   await page.getByText('Record length').click();
   await page.getByLabel('Samples per realization').fill('8192');
   await page.getByLabel('Warm-up, s').fill('2');
   await page.getByRole('button', { name: 'Submit study' }).click();
   await page.locator('#submit-status').filter({ hasText: 'queued' }).waitFor();
-  await page.waitForFunction(
-    () => document.querySelector('#study-rows tr')?.dataset.status === 'succeeded',
-    null,
-    { timeout: STUDY_MS - 10_000 },
-  );
-  const statuses = await page.evaluate(() => window.seenStatuses);
+  await rowSucceeded(page, STUDY_MS - 10_000);
+  const statuses = await seenStatuses(page);
   t.diagnostic(`statuses shown: ${statuses.join(' → ')}`);
   assert.ok(statuses.length >= 2, `the row went straight to its end: ${statuses}`);
   assert.ok(Number(await row().getAttribute('data-updates')) >= 1, 'no event reached the row');
