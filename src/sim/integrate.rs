@@ -265,20 +265,88 @@ impl SparseRows {
     /// Outputs of the `len` samples from `k0` gathered in `block` (row j of [`BLOCK`] values
     /// is coordinate j of z = [x; η; η̇]) into `y` (column o of `count` is output o). Each
     /// output is summed over its entries in the same order, from the same −0.0, as a dot
-    /// product sample by sample would: the figures do not change by a bit.
+    /// product sample by sample would: the figures do not change by a bit. On processors
+    /// with AVX2 the same code is compiled for its wider vectors (a multiply and an add per
+    /// term, never fused, so the bits are those of the portable build).
     fn block_outputs(&self, block: &[f64], k0: usize, len: usize, y: &mut [f64], count: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx512() {
+            // SAFETY: AVX-512F was detected.
+            return unsafe { self.block_outputs_avx512(block, (k0, len), y, count) };
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: AVX2 was detected just above.
+            return unsafe { self.block_outputs_avx2(block, (k0, len), y, count) };
+        }
+        self.block_outputs_in(block, (k0, len), y, count);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn block_outputs_avx2(
+        &self,
+        block: &[f64],
+        at: (usize, usize),
+        y: &mut [f64],
+        count: usize,
+    ) {
+        self.block_outputs_in(block, at, y, count);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2")]
+    unsafe fn block_outputs_avx512(
+        &self,
+        block: &[f64],
+        at: (usize, usize),
+        y: &mut [f64],
+        count: usize,
+    ) {
+        self.block_outputs_in(block, at, y, count);
+    }
+
+    /// [`Self::block_outputs`] in runs of [`LANES`] samples whose sums stay in registers over
+    /// all of an output's entries (the output is stored once, not once per entry).
+    #[inline(always)]
+    fn block_outputs_in(
+        &self,
+        block: &[f64],
+        (k0, len): (usize, usize),
+        y: &mut [f64],
+        count: usize,
+    ) {
         for (o, span) in self.start.windows(2).enumerate() {
+            let entries = &self.entries[span[0]..span[1]];
             let out = &mut y[o * count + k0..o * count + k0 + len];
-            out.fill(-0.0);
-            for &(j, c) in &self.entries[span[0]..span[1]] {
-                let series = &block[j * BLOCK..j * BLOCK + len];
-                for (yk, &zk) in out.iter_mut().zip(series) {
+            let mut runs = out.chunks_exact_mut(LANES);
+            for (r, run) in (&mut runs).enumerate() {
+                let mut acc = [-0.0f64; LANES];
+                for &(j, c) in entries {
+                    let series = &block[j * BLOCK + r * LANES..j * BLOCK + (r + 1) * LANES];
+                    for (a, &z) in acc.iter_mut().zip(series) {
+                        *a += c * z;
+                    }
+                }
+                run.copy_from_slice(&acc);
+            }
+            let rest = runs.into_remainder();
+            let from = len - rest.len();
+            rest.fill(-0.0);
+            for &(j, c) in entries {
+                for (yk, &zk) in rest
+                    .iter_mut()
+                    .zip(&block[j * BLOCK + from..j * BLOCK + len])
+                {
                     *yk += c * zk;
                 }
             }
         }
     }
 }
+
+/// Samples of one output summed together in registers by [`SparseRows::block_outputs`].
+const LANES: usize = 16;
 
 /// The recurrence x_{k+1} = Φ·x_k + Γ·u_k, the one inherently sequential part of a run.
 ///
@@ -295,6 +363,19 @@ struct StepKernel {
 }
 
 const N_INPUT: usize = 2 * N_RAIL;
+
+/// Whether the 8-row kernel may run: AVX-512F beside the AVX2 and FMA of the 4-row one.
+/// `METRODYN_NO_AVX512=1` turns it off, so that a benchmark can put both side by side.
+#[cfg(target_arch = "x86_64")]
+fn has_avx512() -> bool {
+    static ALLOWED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ALLOWED.get_or_init(|| {
+        std::env::var_os("METRODYN_NO_AVX512").is_none_or(|v| v != "1")
+            && std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+    })
+}
 
 /// Rows the step kernel holds on the stack (38 states for `electromechanical`, 34 for `spring`).
 const MAX_STRIDE: usize = 64;
@@ -352,6 +433,16 @@ impl StepKernel {
     #[inline]
     fn step(&self, z: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
+        if has_avx512() {
+            // SAFETY: AVX-512F, AVX2 and FMA were detected; `step_avx512` asserts (in debug
+            // builds) the sizes its loads and stores rely on.
+            // The 36 rows of `spring` stay with the 4-row kernel: four 8-row vectors and a
+            // 4-row tail measured slower than nine 4-row vectors.
+            if self.stride == 40 {
+                return unsafe { self.step_avx512::<5, 0>(z) };
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: AVX2 and FMA were detected just above; `step_avx` asserts (in debug
@@ -389,6 +480,42 @@ impl StepKernel {
             }
             for (c, a) in acc.iter().enumerate() {
                 _mm256_storeu_pd(z.as_mut_ptr().add(4 * c), *a);
+            }
+        }
+    }
+
+    /// The AVX2 kernel with 8-row vectors: `C` of them and `T` (0 or 1) 4-row vectors for the
+    /// rest of the stride. Each row is the same chain of fused multiply-adds over the columns,
+    /// in the same order, as in [`Self::step_avx`]: the same bits, in half the instructions.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    unsafe fn step_avx512<const C: usize, const T: usize>(&self, z: &mut [f64]) {
+        use std::arch::x86_64::*;
+        debug_assert!(T <= 1);
+        debug_assert_eq!(self.stride, 8 * C + 4 * T);
+        debug_assert_eq!(z.len(), self.ns + N_INPUT);
+        debug_assert!(self.columns.len() >= z.len() * self.stride && self.stride <= z.len());
+        // SAFETY: every load is inside `columns` (column j of `stride` = 8·C + 4·T values for
+        // j < z.len()); the stores write z[..stride], inside z (stride < ns + 8 ≤ z.len()),
+        // after the last load from z, as in `step_avx`.
+        unsafe {
+            let mut acc = [_mm512_setzero_pd(); C];
+            let mut tail = [_mm256_setzero_pd(); T];
+            for (j, &zj) in z.iter().enumerate() {
+                let col = self.columns.as_ptr().add(j * self.stride);
+                let z8 = _mm512_set1_pd(zj);
+                for (c, a) in acc.iter_mut().enumerate() {
+                    *a = _mm512_fmadd_pd(_mm512_loadu_pd(col.add(8 * c)), z8, *a);
+                }
+                for t in tail.iter_mut() {
+                    *t = _mm256_fmadd_pd(_mm256_loadu_pd(col.add(8 * C)), _mm256_set1_pd(zj), *t);
+                }
+            }
+            for (c, a) in acc.iter().enumerate() {
+                _mm512_storeu_pd(z.as_mut_ptr().add(8 * c), *a);
+            }
+            for t in &tail {
+                _mm256_storeu_pd(z.as_mut_ptr().add(8 * C), *t);
             }
         }
     }
@@ -448,6 +575,69 @@ mod tests {
 
     /// The portable path, which runs on processors without AVX2/FMA, gives the state the
     /// dispatched (possibly SIMD) path gives, to rounding, for both variants.
+    /// The outputs formed by the dispatched code (AVX-512 or AVX2 where there is one) and by
+    /// the portable build of the same loops are the same bits, for a whole block and for a
+    /// last block shorter than a run of `LANES`.
+    #[test]
+    fn dispatched_block_outputs_equal_the_portable_ones() {
+        let params = VehicleParams::preset("metro-81-717").unwrap();
+        let m = Model::new(&params, Variant::Electromechanical).unwrap();
+        let rows = SparseRows::new(&m.ss);
+        let n_out = rows.start.len() - 1;
+        let n_z = m.ss.n_states() + N_INPUT;
+        let block: Vec<f64> = (0..n_z * BLOCK)
+            .map(|k| ((k * 7919) % 101) as f64 * 1.3e-3 - 0.07)
+            .collect();
+        for len in [BLOCK, 37] {
+            let count = 2 * BLOCK;
+            let (mut a, mut b) = (vec![0.0; n_out * count], vec![0.0; n_out * count]);
+            rows.block_outputs(&block, 5, len, &mut a, count);
+            rows.block_outputs_in(&block, (5, len), &mut b, count);
+            assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "len {len}");
+            assert!(a.iter().any(|&x| x != 0.0));
+        }
+    }
+
+    /// The 8-row kernel gives the 4-row kernel's bits (same FMA chains, same order), for
+    /// both strides (36 rows: four 8-row vectors and a 4-row tail; 40 rows: five).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx512_step_gives_the_bits_of_the_avx2_step() {
+        use std::arch::is_x86_feature_detected as has;
+        if !(has!("avx512f") && has!("avx2") && has!("fma")) {
+            eprintln!("no AVX-512F here: the 8-row kernel is not run on this machine");
+            return;
+        }
+        for variant in Variant::ALL {
+            let params = VehicleParams::preset("metro-81-717").unwrap();
+            let m = Model::new(&params, variant).unwrap();
+            let disc = Discretization::new(&m.ss, 1e-3).unwrap();
+            let kernel = StepKernel::new(&disc.phi, &disc.gamma);
+            let (ns, n) = (m.ss.n_states(), m.ss.n_states() + N_INPUT);
+            let start: Vec<f64> = (0..n)
+                .map(|k| ((k * 7919) % 13) as f64 * 1e-3 - 6e-3)
+                .collect();
+            let (mut a, mut b) = (start.clone(), start.clone());
+            for _ in 0..200 {
+                a[ns..].copy_from_slice(&start[ns..]);
+                b[ns..].copy_from_slice(&start[ns..]);
+                // SAFETY: the features were detected above; the strides are 36 and 40.
+                unsafe {
+                    match kernel.stride {
+                        36 => kernel.step_avx512::<4, 1>(&mut a),
+                        40 => kernel.step_avx512::<5, 0>(&mut a),
+                        s => panic!("stride {s}"),
+                    }
+                    match kernel.stride {
+                        36 => kernel.step_avx::<9>(&mut b),
+                        _ => kernel.step_avx::<10>(&mut b),
+                    }
+                }
+            }
+            assert_eq!(a[..ns], b[..ns], "{variant:?}");
+        }
+    }
+
     #[test]
     fn portable_step_equals_the_dispatched_step() {
         for variant in Variant::ALL {
