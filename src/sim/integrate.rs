@@ -208,19 +208,20 @@ impl Simulator {
         let eta = rails.eta.as_slice();
         self.kernel.run(x0, inputs, first, count, cancel, |k, x| {
             let (now, b) = (first + k, k % BLOCK);
-            for (s, &v) in x.iter().enumerate() {
-                block[s * BLOCK + b] = v;
+            let (states, rails_part) = block.split_at_mut(ns * BLOCK);
+            for (row, &v) in states.chunks_exact_mut(BLOCK).zip(x) {
+                row[b] = v;
             }
             let (a, c) = (now.saturating_sub(1).min(last_step), now.min(last_step));
             let before = &inputs[a * N_INPUT + N_RAIL..(a + 1) * N_INPUT];
             let after = &inputs[c * N_INPUT + N_RAIL..(c + 1) * N_INPUT];
-            for w in 0..N_RAIL {
-                block[(ns + w) * BLOCK + b] = eta[now * N_RAIL + w];
-                block[(ns + N_RAIL + w) * BLOCK + b] = if a == c {
-                    after[w]
-                } else {
-                    0.5 * (before[w] + after[w])
-                };
+            let (heights, slopes) = rails_part.split_at_mut(N_RAIL * BLOCK);
+            let here = &eta[now * N_RAIL..(now + 1) * N_RAIL];
+            for (row, &h) in heights.chunks_exact_mut(BLOCK).zip(here) {
+                row[b] = h;
+            }
+            for ((row, &p), &q) in slopes.chunks_exact_mut(BLOCK).zip(before).zip(after) {
+                row[b] = if a == c { q } else { 0.5 * (p + q) };
             }
             if b + 1 == BLOCK || k + 1 == count {
                 self.rows
@@ -593,7 +594,10 @@ mod tests {
             let (mut a, mut b) = (vec![0.0; n_out * count], vec![0.0; n_out * count]);
             rows.block_outputs(&block, 5, len, &mut a, count);
             rows.block_outputs_in(&block, (5, len), &mut b, count);
-            assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "len {len}");
+            assert!(
+                a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "len {len}"
+            );
             assert!(a.iter().any(|&x| x != 0.0));
         }
     }

@@ -69,6 +69,29 @@ pub fn max_stats(q: &[f64], dt: f64) -> MaxStats {
 /// in order, but the dependency chains of neighbouring records overlap rather than run one
 /// after another (one record's chain of additions is what bounds its statistics).
 pub fn max_stats_each(records: &[f64], len: usize, dt: f64, mut each: impl FnMut(MaxStats)) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 was detected just above.
+        return unsafe { max_stats_each_avx2(records, len, dt, &mut each) };
+    }
+    max_stats_each_in(records, len, dt, &mut each);
+}
+
+/// [`max_stats_each`] compiled for AVX2's wider vectors: the same operations on each lane
+/// (no multiply-add is fused), so the same bits as the portable build.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn max_stats_each_avx2(
+    records: &[f64],
+    len: usize,
+    dt: f64,
+    each: &mut dyn FnMut(MaxStats),
+) {
+    max_stats_each_in(records, len, dt, each);
+}
+
+#[inline(always)]
+fn max_stats_each_in(records: &[f64], len: usize, dt: f64, each: &mut dyn FnMut(MaxStats)) {
     if len == 0 {
         return;
     }
@@ -76,7 +99,7 @@ pub fn max_stats_each(records: &[f64], len: usize, dt: f64, mut each: impl FnMut
     let mut groups = records.chunks_exact(LANES * len);
     for group in &mut groups {
         let lanes: [&[f64]; LANES] = std::array::from_fn(|j| &group[j * len..(j + 1) * len]);
-        side_by_side(lanes, dt).into_iter().for_each(&mut each);
+        side_by_side(lanes, dt).into_iter().for_each(&mut *each);
     }
     for q in groups.remainder().chunks_exact(len) {
         each(max_stats(q, dt));
@@ -92,6 +115,7 @@ pub const LANES: usize = 8;
 /// deviation and sign changes (while the block is in the L1 cache).
 // The lanes are indexed side by side on purpose: one sample of each record per step.
 #[allow(clippy::needless_range_loop)]
+#[inline(always)]
 fn side_by_side<const L: usize>(q: [&[f64]; L], dt: f64) -> [MaxStats; L] {
     let n = q[0].len();
     assert!(q.iter().all(|r| r.len() == n), "records of one length");
@@ -163,6 +187,7 @@ struct Scan {
 
 impl Scan {
     /// The samples `q` (their first one already scanned, unless it is the record's first).
+    #[inline(always)]
     fn add(&mut self, q: &[f64], mean: f64) {
         // The maximum is exact whatever the order (NaN is passed over, as by `f64::max`).
         let mut top = [self.top; 4];
