@@ -149,12 +149,7 @@ pub async fn find_study(
     caller: &Caller,
     id: Uuid,
 ) -> Result<StudyRecord, ApiError> {
-    state
-        .store
-        .study(id)
-        .await?
-        .filter(|record| caller.can_see(&record.tenant))
-        .ok_or_else(|| not_found(id))
+    visible(caller, id, state.store.study(id).await?)
 }
 
 /// Study `id`'s status and progress alone (no request), if `caller` may see it.
@@ -163,10 +158,16 @@ pub async fn find_progress(
     caller: &Caller,
     id: Uuid,
 ) -> Result<StudyRecord, ApiError> {
-    state
-        .store
-        .progress(id)
-        .await?
+    visible(caller, id, state.store.progress(id).await?)
+}
+
+/// `record` if it exists and `caller` may see it, else the 404 of `id`.
+fn visible(
+    caller: &Caller,
+    id: Uuid,
+    record: Option<StudyRecord>,
+) -> Result<StudyRecord, ApiError> {
+    record
         .filter(|record| caller.can_see(&record.tenant))
         .ok_or_else(|| not_found(id))
 }

@@ -435,12 +435,12 @@ impl StepKernel {
     fn step(&self, z: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if has_avx512() {
-            // SAFETY: AVX-512F, AVX2 and FMA were detected; `step_avx512` asserts (in debug
-            // builds) the sizes its loads and stores rely on.
             // The 36 rows of `spring` stay with the 4-row kernel: four 8-row vectors and a
             // 4-row tail measured slower than nine 4-row vectors.
             if self.stride == 40 {
-                return unsafe { self.step_avx512::<5, 0>(z) };
+                // SAFETY: AVX-512F, AVX2 and FMA were detected; `step_avx512` asserts (in
+                // debug builds) the sizes its loads and stores rely on.
+                return unsafe { self.step_avx512::<5>(z) };
             }
         }
         #[cfg(target_arch = "x86_64")]
@@ -485,38 +485,30 @@ impl StepKernel {
         }
     }
 
-    /// The AVX2 kernel with 8-row vectors: `C` of them and `T` (0 or 1) 4-row vectors for the
-    /// rest of the stride. Each row is the same chain of fused multiply-adds over the columns,
-    /// in the same order, as in [`Self::step_avx`]: the same bits, in half the instructions.
+    /// The 4-row kernel on AVX-512's 8-row vectors, `C` of them (the stride is 8·C). Each row
+    /// is the same chain of fused multiply-adds over the columns, in the same order, as in
+    /// [`Self::step_avx`]: the same bits, in half the instructions.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx2,fma")]
-    unsafe fn step_avx512<const C: usize, const T: usize>(&self, z: &mut [f64]) {
+    unsafe fn step_avx512<const C: usize>(&self, z: &mut [f64]) {
         use std::arch::x86_64::*;
-        debug_assert!(T <= 1);
-        debug_assert_eq!(self.stride, 8 * C + 4 * T);
+        debug_assert_eq!(self.stride, 8 * C);
         debug_assert_eq!(z.len(), self.ns + N_INPUT);
         debug_assert!(self.columns.len() >= z.len() * self.stride && self.stride <= z.len());
-        // SAFETY: every load is inside `columns` (column j of `stride` = 8·C + 4·T values for
+        // SAFETY: every load is inside `columns` (column j of `stride` = 8·C values for
         // j < z.len()); the stores write z[..stride], inside z (stride < ns + 8 ≤ z.len()),
         // after the last load from z, as in `step_avx`.
         unsafe {
             let mut acc = [_mm512_setzero_pd(); C];
-            let mut tail = [_mm256_setzero_pd(); T];
             for (j, &zj) in z.iter().enumerate() {
                 let col = self.columns.as_ptr().add(j * self.stride);
                 let z8 = _mm512_set1_pd(zj);
                 for (c, a) in acc.iter_mut().enumerate() {
                     *a = _mm512_fmadd_pd(_mm512_loadu_pd(col.add(8 * c)), z8, *a);
                 }
-                for t in tail.iter_mut() {
-                    *t = _mm256_fmadd_pd(_mm256_loadu_pd(col.add(8 * C)), _mm256_set1_pd(zj), *t);
-                }
             }
             for (c, a) in acc.iter().enumerate() {
                 _mm512_storeu_pd(z.as_mut_ptr().add(8 * c), *a);
-            }
-            for t in &tail {
-                _mm256_storeu_pd(z.as_mut_ptr().add(8 * C), *t);
             }
         }
     }
@@ -602,8 +594,39 @@ mod tests {
         }
     }
 
-    /// The 8-row kernel gives the 4-row kernel's bits (same FMA chains, same order), for
-    /// both strides (36 rows: four 8-row vectors and a 4-row tail; 40 rows: five).
+    /// The step kernel of `variant` and a state with inputs to start from.
+    fn kernel_and_start(variant: Variant) -> (StepKernel, usize, Vec<f64>) {
+        let params = VehicleParams::preset("metro-81-717").unwrap();
+        let m = Model::new(&params, variant).unwrap();
+        let disc = Discretization::new(&m.ss, 1e-3).unwrap();
+        let (ns, n) = (m.ss.n_states(), m.ss.n_states() + N_INPUT);
+        let start = (0..n)
+            .map(|k| ((k * 7919) % 13) as f64 * 1e-3 - 6e-3)
+            .collect();
+        (StepKernel::new(&disc.phi, &disc.gamma), ns, start)
+    }
+
+    /// Two kernels from the same state through 200 steps, the inputs written before every
+    /// step as in a run: the states they end in.
+    fn stepped_apart(
+        (kernel, ns, start): &(StepKernel, usize, Vec<f64>),
+        mut one: impl FnMut(&StepKernel, &mut [f64]),
+        mut other: impl FnMut(&StepKernel, &mut [f64]),
+    ) -> (Vec<f64>, Vec<f64>) {
+        let (mut a, mut b) = (start.clone(), start.clone());
+        for _ in 0..200 {
+            a[*ns..].copy_from_slice(&start[*ns..]);
+            b[*ns..].copy_from_slice(&start[*ns..]);
+            one(kernel, &mut a);
+            other(kernel, &mut b);
+        }
+        a.truncate(*ns);
+        b.truncate(*ns);
+        (a, b)
+    }
+
+    /// The 8-row kernel gives the 4-row kernel's bits (same FMA chains, same order) for the
+    /// electromechanical variant's 40 rows, the stride it runs on.
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn the_avx512_step_gives_the_bits_of_the_avx2_step() {
@@ -612,57 +635,27 @@ mod tests {
             eprintln!("no AVX-512F here: the 8-row kernel is not run on this machine");
             return;
         }
-        for variant in Variant::ALL {
-            let params = VehicleParams::preset("metro-81-717").unwrap();
-            let m = Model::new(&params, variant).unwrap();
-            let disc = Discretization::new(&m.ss, 1e-3).unwrap();
-            let kernel = StepKernel::new(&disc.phi, &disc.gamma);
-            let (ns, n) = (m.ss.n_states(), m.ss.n_states() + N_INPUT);
-            let start: Vec<f64> = (0..n)
-                .map(|k| ((k * 7919) % 13) as f64 * 1e-3 - 6e-3)
-                .collect();
-            let (mut a, mut b) = (start.clone(), start.clone());
-            for _ in 0..200 {
-                a[ns..].copy_from_slice(&start[ns..]);
-                b[ns..].copy_from_slice(&start[ns..]);
-                // SAFETY: the features were detected above; the strides are 36 and 40.
-                unsafe {
-                    match kernel.stride {
-                        36 => kernel.step_avx512::<4, 1>(&mut a),
-                        40 => kernel.step_avx512::<5, 0>(&mut a),
-                        s => panic!("stride {s}"),
-                    }
-                    match kernel.stride {
-                        36 => kernel.step_avx::<9>(&mut b),
-                        _ => kernel.step_avx::<10>(&mut b),
-                    }
-                }
-            }
-            assert_eq!(a[..ns], b[..ns], "{variant:?}");
-        }
+        let setup = kernel_and_start(Variant::Electromechanical);
+        assert_eq!(setup.0.stride, 40);
+        // SAFETY: the features were detected above; the stride is 40 = 8·5 = 4·10.
+        let (a, b) = stepped_apart(
+            &setup,
+            |k, z| unsafe { k.step_avx512::<5>(z) },
+            |k, z| unsafe { k.step_avx::<10>(z) },
+        );
+        assert_eq!(a, b);
     }
 
     #[test]
     fn portable_step_equals_the_dispatched_step() {
         for variant in Variant::ALL {
-            let params = VehicleParams::preset("metro-81-717").unwrap();
-            let m = Model::new(&params, variant).unwrap();
-            let disc = Discretization::new(&m.ss, 1e-3).unwrap();
-            let kernel = StepKernel::new(&disc.phi, &disc.gamma);
-            let (ns, n) = (m.ss.n_states(), m.ss.n_states() + N_INPUT);
-            let start: Vec<f64> = (0..n)
-                .map(|k| ((k * 7919) % 13) as f64 * 1e-3 - 6e-3)
-                .collect();
-            let (mut a, mut b) = (start.clone(), start.clone());
-            for _ in 0..200 {
-                // As in a run: the inputs are written before every step.
-                a[ns..].copy_from_slice(&start[ns..]);
-                b[ns..].copy_from_slice(&start[ns..]);
-                kernel.step(&mut a);
-                kernel.step_portable(&mut b);
-            }
-            let scale = a[..ns].iter().fold(0.0f64, |s, x| s.max(x.abs()));
-            for (x, y) in a[..ns].iter().zip(&b[..ns]) {
+            let (a, b) = stepped_apart(
+                &kernel_and_start(variant),
+                StepKernel::step,
+                StepKernel::step_portable,
+            );
+            let scale = a.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+            for (x, y) in a.iter().zip(&b) {
                 assert!((x - y).abs() <= 1e-12 * scale, "{variant:?}: {x} vs {y}");
             }
         }

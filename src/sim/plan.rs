@@ -197,23 +197,23 @@ impl SpeedPlan {
         let weights = random_weights(study, grid.v);
         let f_hz = spectra::bin_centres(grid.dt);
         let (v, dt) = (grid.v, grid.dt);
-        let curves = weights.as_ref().map(|w| match &w.track {
-            RandomTrack::Paper { psd, .. } => {
-                spectra::track_curves(&|o| psd.g(o, v), &|o| filter_psd(&w.c, dt, o), &f_hz)
-            }
-            RandomTrack::Standard(s) => spectra::track_curves(
-                &|o| s.vertical(o / v) / v,
-                &|o| filter_psd(&w.c, dt, o),
-                &f_hz,
-            ),
+        let curves = weights.as_ref().map(|w| {
+            let filter = |o| filter_psd(&w.c, dt, o);
+            let target: &dyn Fn(f64) -> f64 = match &w.track {
+                RandomTrack::Paper { psd, .. } => &|o| psd.g(o, v),
+                RandomTrack::Standard { spectrum, .. } => &|o| spectrum.vertical(o / v) / v,
+            };
+            spectra::track_curves(target, &filter, &f_hz)
         });
-        let roll_curves = weights.as_ref().and_then(|w| match (&w.track, &w.c_roll) {
-            (RandomTrack::Standard(s), Some(c)) => Some(spectra::track_curves(
-                &|o| s.cross_level_angle(o / v) / v,
-                &|o| filter_psd(c, dt, o),
+        let roll_curves = weights.as_ref().and_then(|w| match &w.track {
+            RandomTrack::Standard {
+                spectrum, c_roll, ..
+            } => Some(spectra::track_curves(
+                &|o| spectrum.cross_level_angle(o / v) / v,
+                &|o| filter_psd(c_roll, dt, o),
                 &f_hz,
             )),
-            _ => None,
+            RandomTrack::Paper { .. } => None,
         });
         let (track_target, track_filter) = curves.unzip();
         SpeedPlan {
@@ -242,10 +242,6 @@ impl SpeedPlan {
             add(&mut out.track_filter, filter);
         }
         out
-    }
-
-    pub fn c(&self) -> Option<&[f64]> {
-        self.weights.as_ref().map(|w| w.c.as_slice())
     }
 }
 

@@ -135,7 +135,7 @@ pub fn rails_for(
             };
             SYNTHESIZER.with(|s| {
                 let Synthesis { synth, pair } = &mut *s.borrow_mut();
-                match &w.c_roll {
+                match w.c_roll() {
                     None => synth.rails_into(&w.c, n, draw, pair),
                     Some(roll) => synth.rolled_rails_into((&w.c, roll), g.s, n, draw, pair),
                 }

@@ -17,8 +17,17 @@ use super::track_catalogue::{RailPsd, StandardSpectrum};
 /// What the random track's weights were computed from.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RandomTrack {
-    Paper { psd: TrackPsd, coherence: f64 },
-    Standard(StandardSpectrum),
+    Paper {
+        psd: TrackPsd,
+        coherence: f64,
+    },
+    /// With the roll angle's weights (the window of the vertical profile's) and the
+    /// variances ∫_0^∞ S_z dΩ and ∫_0^∞ S_θ dΩ (m², rad²).
+    Standard {
+        spectrum: StandardSpectrum,
+        c_roll: Vec<f64>,
+        variances: (f64, f64),
+    },
 }
 
 /// The weights c_j of eq. 7 at one speed, with what they describe.
@@ -27,10 +36,6 @@ pub struct TrackWeights {
     pub track: RandomTrack,
     /// The paper: each rail's weights; a standard spectrum: the vertical profile's.
     pub c: Vec<f64>,
-    /// A standard spectrum: the roll angle's weights (the same window).
-    pub c_roll: Option<Vec<f64>>,
-    /// A standard spectrum: ∫_0^∞ S_z dΩ and ∫_0^∞ S_θ dΩ (m², rad²).
-    variances: (f64, f64),
 }
 
 impl TrackWeights {
@@ -67,8 +72,6 @@ impl TrackWeights {
                         coherence: *coherence,
                     },
                     c,
-                    c_roll: None,
-                    variances: (0.0, 0.0),
                 }
             }
             Some(s) => {
@@ -77,9 +80,11 @@ impl TrackWeights {
                 let theta = |w: f64| s.cross_level_angle(w.abs() / v) / v;
                 TrackWeights {
                     c: synth.shaped_weights(&z, scale, dt, m),
-                    c_roll: Some(synth.shaped_weights(&theta, scale, dt, m)),
-                    variances: (s.vertical_variance(), s.cross_level_variance()),
-                    track: RandomTrack::Standard(s),
+                    track: RandomTrack::Standard {
+                        spectrum: s,
+                        c_roll: synth.shaped_weights(&theta, scale, dt, m),
+                        variances: (s.vertical_variance(), s.cross_level_variance()),
+                    },
                 }
             }
         })
@@ -96,7 +101,7 @@ impl TrackWeights {
                     cross: coherence * g,
                 }
             }
-            RandomTrack::Standard(spectrum) => spectrum.rails(omega, v, s),
+            RandomTrack::Standard { spectrum, .. } => spectrum.rails(omega, v, s),
         }
     }
 
@@ -104,21 +109,18 @@ impl TrackWeights {
     /// method's rails have).
     pub fn filtered(&self, omega: f64, dt: f64, s: f64) -> RailPsd {
         let z = filter_psd(&self.c, dt, omega);
-        match (&self.track, &self.c_roll) {
-            (RandomTrack::Standard(_), Some(c)) => {
-                let roll = s * s * filter_psd(c, dt, omega);
+        match &self.track {
+            RandomTrack::Standard { c_roll, .. } => {
+                let roll = s * s * filter_psd(c_roll, dt, omega);
                 RailPsd {
                     direct: z + roll,
                     cross: z - roll,
                 }
             }
-            (RandomTrack::Paper { coherence, .. }, _) => RailPsd {
+            RandomTrack::Paper { coherence, .. } => RailPsd {
                 direct: z,
                 cross: coherence * z,
             },
-            (RandomTrack::Standard(_), None) => {
-                unreachable!("a standard spectrum has roll weights")
-            }
         }
     }
 
@@ -131,7 +133,9 @@ impl TrackWeights {
                 .iter()
                 .map(|c| (c.omega_rad_m * v, 2.0 * c.alpha_rad_m * v))
                 .collect(),
-            RandomTrack::Standard(s) => s.scales().iter().map(|o| (0.0, o * v)).collect(),
+            RandomTrack::Standard { spectrum, .. } => {
+                spectrum.scales().iter().map(|o| (0.0, o * v)).collect()
+            }
         }
     }
 
@@ -139,17 +143,21 @@ impl TrackWeights {
     pub fn target_variance_m2(&self, s: f64) -> f64 {
         match &self.track {
             RandomTrack::Paper { psd, .. } => psd.variance_m2,
-            RandomTrack::Standard(_) => self.variances.0 + s * s * self.variances.1,
+            RandomTrack::Standard { variances, .. } => variances.0 + s * s * variances.1,
         }
     }
 
     /// Variance of one rail the truncated filter produces, m².
     pub fn filter_variance_m2(&self, s: f64) -> f64 {
-        filter_variance(&self.c)
-            + self
-                .c_roll
-                .as_ref()
-                .map_or(0.0, |c| s * s * filter_variance(c))
+        filter_variance(&self.c) + self.c_roll().map_or(0.0, |c| s * s * filter_variance(c))
+    }
+
+    /// A standard spectrum's roll-angle weights; `None` for the paper's rails.
+    pub fn c_roll(&self) -> Option<&[f64]> {
+        match &self.track {
+            RandomTrack::Standard { c_roll, .. } => Some(c_roll),
+            RandomTrack::Paper { .. } => None,
+        }
     }
 }
 
@@ -207,6 +215,6 @@ mod tests {
         let r = w.target(3.0, v, 0.8);
         assert_eq!(r.direct, psd.g(3.0, v));
         assert_eq!(r.cross, 0.5 * r.direct);
-        assert!(w.c_roll.is_none());
+        assert!(w.c_roll().is_none());
     }
 }

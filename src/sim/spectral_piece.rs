@@ -39,7 +39,7 @@ pub fn measures(
     };
     let direct = |w: f64| rail(w).direct;
     let cross = |w: f64| rail(w).cross;
-    let standard = weights.c_roll.is_some();
+    let standard = weights.c_roll().is_some();
     let rails = RailSpectrum {
         psd: &direct,
         // The paper's rails have a constant coherence; a standard spectrum's S_LR/S_LL varies.

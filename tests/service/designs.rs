@@ -1,11 +1,9 @@
 //! Design studies through HTTP: sweeps as pieces of one study, their results, CSV and errors.
 
-use std::time::Duration;
-
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
-use crate::support::{cancel_while_running, direct_result, spawn_app};
+use crate::support::{assert_a_cancel_frees_the_worker, direct_result, spawn_app};
 
 fn sweep_study() -> Value {
     json!({"speeds_kmh": [60, 100], "variants": ["electromechanical"], "method": "spectral",
@@ -146,14 +144,7 @@ async fn a_cancel_interrupts_a_running_optimisation_start() {
         "samples": 131072,
         "optimize": {"parameters": [{"path": "variants.electromechanical.r_n", "min": 20, "max": 400}],
             "objective": {"maximize": "power_total"}, "max_evaluations": 40, "starts": 1}});
-    let (app, id, freed) = cancel_while_running(&long).await;
     // The start is 41 evaluations of 8 runs of 135k steps: 44 million steps, well over 10 s
     // of CPU (the single piece of `a_cancel_interrupts_the_running_piece…` is 26 million).
-    assert!(
-        freed < Duration::from_secs(8),
-        "the worker was busy for {freed:?} after the cancel"
-    );
-    let study = app.study(&id).await;
-    assert_eq!(study["status"], "cancelled");
-    assert_eq!(study["progress"]["pieces_done"], 0);
+    assert_a_cancel_frees_the_worker(&long).await;
 }

@@ -9,8 +9,8 @@ use reqwest::StatusCode;
 use serde_json::{Value, json};
 
 use crate::support::{
-    AppOptions, STUDY_DEADLINE, TestApp, cancel_while_running, gated_app, small_study, spawn_app,
-    spawn_app_with,
+    AppOptions, STUDY_DEADLINE, TestApp, assert_a_cancel_frees_the_worker, gated_app, small_study,
+    spawn_app, spawn_app_with,
 };
 use metrodyn::sim::{self, SimError};
 use metrodyn::worker::Runner;
@@ -93,15 +93,8 @@ async fn a_running_study_cancelled_stores_nothing_computed_after_the_cancel() {
 async fn a_cancel_interrupts_the_running_piece_and_frees_its_worker() {
     let long = json!({"speeds_kmh": [60], "variants": ["spring"], "realizations": 200,
                       "samples": 131072});
-    let (app, id, freed) = cancel_while_running(&long).await;
     // The cancelled piece alone needs well over 10 s of CPU on a fast core.
-    assert!(
-        freed < Duration::from_secs(8),
-        "the worker was busy for {freed:?} after the cancel"
-    );
-    let study = app.study(&id).await;
-    assert_eq!(study["status"], "cancelled");
-    assert_eq!(study["progress"]["pieces_done"], 0);
+    let (app, _) = assert_a_cancel_frees_the_worker(&long).await;
     let metrics = app.get("/metrics").await.text;
     assert!(
         metrics.contains("metrodyn_refused_writes_total{reason=\"cancelled\"} 0"),

@@ -530,10 +530,11 @@ impl Drop for TestDatabase {
     }
 }
 
-/// On an app with one worker and a 200 ms heartbeat: submit `long`, cancel it once its piece
-/// runs, then run a tiny study; the app, the cancelled study's id and how long after the
-/// cancel the tiny study had succeeded (the worker was free again).
-pub async fn cancel_while_running(long: &Value) -> (TestApp, String, std::time::Duration) {
+/// On an app with one worker and a 200 ms heartbeat: submit `long` (a study whose running
+/// piece needs well over 10 s of CPU), cancel it once its piece runs, then run a tiny study,
+/// and assert that it succeeded within 8 s of the cancel (the worker was free again) and that
+/// the cancelled study is `cancelled` with no piece done. The app and the cancelled id.
+pub async fn assert_a_cancel_frees_the_worker(long: &Value) -> (TestApp, String) {
     let app = spawn_app_with(AppOptions {
         workers: 1,
         heartbeat: std::time::Duration::from_millis(200),
@@ -552,5 +553,12 @@ pub async fn cancel_while_running(long: &Value) -> (TestApp, String, std::time::
     let next = app.submit_ok(&next).await;
     app.wait_succeeded(&next).await;
     let freed = cancelled.elapsed();
-    (app, id, freed)
+    assert!(
+        freed < std::time::Duration::from_secs(8),
+        "the worker was busy for {freed:?} after the cancel"
+    );
+    let study = app.study(&id).await;
+    assert_eq!(study["status"], "cancelled");
+    assert_eq!(study["progress"]["pieces_done"], 0);
+    (app, id)
 }
