@@ -86,7 +86,23 @@ fn time_domain_run_on_kept_buffers(b: divan::Bencher, variant: Variant) {
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
         let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
-        divan::black_box(y.unwrap().len());
+        divan::black_box(y.unwrap().y.len());
+    });
+}
+
+/// Baseline of the one above: the same run stepping the whole car (38 or 34 states at once)
+/// rather than its two mirror halves.
+#[divan::bench(args = [Variant::Spring, Variant::Electromechanical])]
+fn time_domain_run_whole_car_baseline(b: divan::Bencher, variant: Variant) {
+    let m = model(variant);
+    let disc = Discretization::new(&m.ss, DT).unwrap();
+    let simulator = Simulator::whole(&m, &disc);
+    assert!(!simulator.splits() && Simulator::new(&m, &disc).splits());
+    let rails = random_input(STEPS);
+    let mut buffers = RunBuffers::default();
+    b.bench_local(|| {
+        let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
+        divan::black_box(y.unwrap().y.len());
     });
 }
 

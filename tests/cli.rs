@@ -309,7 +309,10 @@ fn log_format_json_gives_one_object_a_line() {
 /// Today's numbers, recorded by `metrodyn run` before the simulator was made faster
 /// (issue 9): `tests/golden/NAME.study.json` and the result it gave, `NAME.result.json`.
 /// Every number of the result must stay within 1e-9 relative (the speed work may reorder
-/// floating-point sums, never change what is computed); text and flags stay exact.
+/// floating-point sums, never change what is computed); text and flags stay exact. A number
+/// in a list of numbers (a spectrum, a curve) is measured against the list's largest: the DC
+/// bin of a spectrum whose mean was removed is rounding noise (1e-35 beside 1e-6), and any
+/// reordered sum changes it wholly.
 #[test]
 fn results_match_the_recorded_golden_studies() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
@@ -344,6 +347,12 @@ fn results_match_the_recorded_golden_studies() {
     }
 }
 
+/// The values of a non-empty list of numbers only.
+fn numbers(list: &[serde_json::Value]) -> Option<Vec<f64>> {
+    let values: Option<Vec<f64>> = list.iter().map(serde_json::Value::as_f64).collect();
+    values.filter(|v| !v.is_empty())
+}
+
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
@@ -354,6 +363,14 @@ fn assert_close(got: &serde_json::Value, want: &serde_json::Value, at: &str) {
         (Value::Number(a), Value::Number(b)) => {
             let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
             assert!(close(x, y), "{at}: {x} vs {y}");
+        }
+        (Value::Array(a), Value::Array(b)) if numbers(a).is_some() => {
+            let (x, y) = (numbers(a).unwrap(), numbers(b).expect("numbers"));
+            assert_eq!(x.len(), y.len(), "{at}: length");
+            let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (k, (x, y)) in x.iter().zip(&y).enumerate() {
+                assert!((x - y).abs() <= 1e-9 * scale, "{at}[{k}]: {x} vs {y}");
+            }
         }
         (Value::Array(a), Value::Array(b)) => {
             assert_eq!(a.len(), b.len(), "{at}: length");

@@ -7,9 +7,14 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::cancel::{Cancel, STEPS_PER_CHECK};
+use super::cancel::Cancel;
 use super::error::SimError;
+use super::indicators;
+use super::mirror::MirrorSplit;
 use super::model::{Model, N_RAIL, StateSpace, StaticSolver};
+use super::step_kernel::StepKernel;
+#[cfg(target_arch = "x86_64")]
+use super::step_kernel::has_avx512;
 
 /// The exact one-step map for a time step `dt`.
 #[derive(Clone, Debug)]
@@ -23,15 +28,14 @@ pub struct Discretization {
 
 impl Discretization {
     pub fn new(ss: &StateSpace, dt: f64) -> Result<Self, SimError> {
-        let ns = ss.n_states();
-        let n = ns + 2 * N_RAIL;
+        let (ns, nr) = (ss.n_states(), ss.b_eta.ncols());
+        let n = ns + 2 * nr;
         let mut abar = DMatrix::zeros(n, n);
         abar.view_mut((0, 0), (ns, ns)).copy_from(&ss.a);
-        abar.view_mut((0, ns), (ns, N_RAIL)).copy_from(&ss.b_eta);
-        abar.view_mut((0, ns + N_RAIL), (ns, N_RAIL))
-            .copy_from(&ss.b_deta);
-        for r in 0..N_RAIL {
-            abar[(ns + r, ns + N_RAIL + r)] = 1.0;
+        abar.view_mut((0, ns), (ns, nr)).copy_from(&ss.b_eta);
+        abar.view_mut((0, ns + nr), (ns, nr)).copy_from(&ss.b_deta);
+        for r in 0..nr {
+            abar[(ns + r, ns + nr + r)] = 1.0;
         }
         abar *= dt;
         if abar.iter().any(|v| !v.is_finite()) {
@@ -48,7 +52,7 @@ impl Discretization {
         Ok(Discretization {
             dt,
             phi: e.view((0, 0), (ns, ns)).into_owned(),
-            gamma: e.view((0, ns), (ns, 2 * N_RAIL)).into_owned(),
+            gamma: e.view((0, ns), (ns, 2 * nr)).into_owned(),
         })
     }
 }
@@ -64,18 +68,55 @@ impl RailSamples {
         self.eta.ncols() - 1
     }
 
-    /// [η_k; δ_k] for every step k < steps, δ_k the slope of step k (16 per step), into `u`.
-    fn fill_inputs(&self, dt: f64, u: &mut Vec<f64>) {
-        let steps = self.steps();
-        let eta = self.eta.as_slice();
-        // Every element is written below: a kept buffer is only resized, not cleared.
-        u.resize(2 * N_RAIL * steps, 0.0);
-        for (k, col) in u.chunks_exact_mut(2 * N_RAIL).enumerate() {
-            let (now, next) = (&eta[k * N_RAIL..], &eta[(k + 1) * N_RAIL..]);
-            for w in 0..N_RAIL {
-                col[w] = now[w];
-                col[N_RAIL + w] = (next[w] - now[w]) / dt;
-            }
+    /// The samples of the record `first..first+count`, checked to lie inside the rails.
+    fn check_record(&self, first: usize, count: usize) {
+        assert!(
+            count > 0 && first + count <= self.steps() + 1,
+            "record exceeds the rail samples"
+        );
+    }
+}
+
+/// The inputs of step k, [η_k; δ_k] with δ_k = (η_{k+1} − η_k)/dt the slope of the step,
+/// formed from the rail samples as each step needs them (a buffer of every step's inputs
+/// was 5 MB written and read again per run: 5 % of a run, in memory traffic).
+#[derive(Clone, Copy)]
+struct Inputs<'a> {
+    eta: &'a [f64],
+    /// 1/dt: a product, not a quotient per slope (a division was a further 1 %; the slope
+    /// differs by at most an ulp).
+    per_dt: f64,
+}
+
+impl<'a> Inputs<'a> {
+    fn new(rails: &'a RailSamples, dt: f64) -> Self {
+        Inputs {
+            eta: rails.eta.as_slice(),
+            per_dt: 1.0 / dt,
+        }
+    }
+
+    /// The rail heights η_k at sample k.
+    #[inline(always)]
+    fn heights(&self, k: usize) -> &'a [f64] {
+        &self.eta[k * N_RAIL..(k + 1) * N_RAIL]
+    }
+
+    /// The slope of rail w over step k; past the last step, that of the last step (the
+    /// slope the outputs of the last sample see).
+    #[inline(always)]
+    fn slope(&self, k: usize, w: usize) -> f64 {
+        let k = k.min(self.eta.len() / N_RAIL - 2);
+        (self.eta[(k + 1) * N_RAIL + w] - self.eta[k * N_RAIL + w]) * self.per_dt
+    }
+
+    /// [η_k; δ_k] into `u` (16 values).
+    #[inline(always)]
+    fn step_into(&self, k: usize, u: &mut [f64]) {
+        let (heights, slopes) = u.split_at_mut(N_RAIL);
+        heights.copy_from_slice(self.heights(k));
+        for (w, d) in slopes.iter_mut().enumerate() {
+            *d = self.slope(k, w);
         }
     }
 }
@@ -90,18 +131,17 @@ pub fn states(
     count: usize,
 ) -> DMatrix<f64> {
     let ns = x0.len();
-    let mut inputs = Vec::new();
-    checked_inputs(rails, disc.dt, first, count, &mut inputs);
+    rails.check_record(first, count);
     let mut out = DMatrix::zeros(count, ns);
     let record = out.as_mut_slice();
     let kernel = StepKernel::new(&disc.phi, &disc.gamma);
+    let inputs = Inputs::new(rails, disc.dt);
     let run = kernel.run(
         x0.as_slice(),
-        &inputs,
-        first,
-        count,
+        (first, count),
         Cancel::never(),
-        |k, x| {
+        |k, u| inputs.step_into(k, u),
+        |k, x, _| {
             for (s, &v) in x.iter().enumerate() {
                 record[s * count + k] = v;
             }
@@ -109,15 +149,6 @@ pub fn states(
     );
     run.expect("a flag that is never set");
     out
-}
-
-/// [η_k; δ_k] of every step into `inputs`, checked to cover the record.
-fn checked_inputs(rails: &RailSamples, dt: f64, first: usize, count: usize, inputs: &mut Vec<f64>) {
-    assert!(
-        count > 0 && first + count <= rails.steps() + 1,
-        "record exceeds the rail samples"
-    );
-    rails.fill_inputs(dt, inputs);
 }
 
 /// Simulate from static equilibrium on the rails at t = 0 and return the outputs of samples
@@ -132,31 +163,67 @@ pub fn simulate(
 ) -> Result<DMatrix<f64>, SimError> {
     let simulator = Simulator::new(model, disc);
     let mut buffers = RunBuffers::default();
-    let y = simulator.run(rails, first, count, &mut buffers, Cancel::never())?;
-    Ok(DMatrix::from_column_slice(count, simulator.n_outputs(), y))
+    let run = simulator.run(rails, first, count, &mut buffers, Cancel::never())?;
+    Ok(DMatrix::from_column_slice(
+        count,
+        simulator.n_outputs(),
+        run.y,
+    ))
 }
 
 /// The exact step and the output rows of one variant, compiled once and shared by every run.
 #[derive(Debug)]
 pub struct Simulator {
     dt: f64,
-    kernel: StepKernel,
+    stepper: Stepper,
     rows: SparseRows,
     /// The factorized stiffness: each run starts from the static equilibrium on its rails.
     statics: StaticSolver,
 }
 
-/// The buffers of a run (inputs, a block of states, the outputs), kept between runs so that
-/// a realization allocates nothing: every element is written before it is read.
+/// The buffers of a run (a block of states, the outputs and their sums), kept between runs
+/// so that a realization allocates nothing: every element is written before it is read.
 #[derive(Debug, Default)]
 pub struct RunBuffers {
     /// The initial state x_0.
     x0: Vec<f64>,
-    inputs: Vec<f64>,
     /// [x; u] of [`BLOCK`] consecutive samples, one row of `BLOCK` per coordinate.
     block: Vec<f64>,
     y: Vec<f64>,
+    /// Per output, [`LANES`] running sums of its samples.
+    sums: Vec<f64>,
 }
+
+/// The outputs of a run: column o of `count` samples is output o.
+pub struct RunOutputs<'b> {
+    pub y: &'b [f64],
+    pub count: usize,
+    sums: &'b [f64],
+}
+
+impl RunOutputs<'_> {
+    pub fn outputs(&self) -> usize {
+        self.y.len() / self.count
+    }
+
+    pub fn row(&self, o: usize) -> &[f64] {
+        &self.y[o * self.count..(o + 1) * self.count]
+    }
+
+    /// Σ of output o's samples, added in the order of [`indicators::lane_sum`], so its very
+    /// bits: the sums were kept as the outputs were formed, while they were in the cache
+    /// (a pass over the 8 MB of a record for its mean was 6 % of a piece).
+    pub fn sum(&self, o: usize) -> f64 {
+        let tail = &self.row(o)[self.count / LANES * LANES..];
+        self.sums[o * LANES..(o + 1) * LANES]
+            .iter()
+            .chain(tail)
+            .sum()
+    }
+}
+
+/// Inputs of a step of the whole car: η and δ of each rail.
+const N_INPUT: usize = 2 * N_RAIL;
 
 /// Samples whose states are gathered before the outputs are formed from them: the sparse
 /// rows of C then run over contiguous series (vectorized) instead of one sample at a time.
@@ -164,14 +231,57 @@ pub struct RunBuffers {
 /// state is scattered into it (with 256 samples it did not, and the run was 7 % slower).
 const BLOCK: usize = 64;
 
+/// The step of a run: the two mirror halves of a symmetric car, or the whole car.
+#[derive(Debug)]
+enum Stepper {
+    Halves(MirrorSplit),
+    Whole(StepKernel),
+}
+
+impl Stepper {
+    fn ns(&self) -> usize {
+        match self {
+            Stepper::Halves(split) => split.n_states(),
+            Stepper::Whole(kernel) => kernel.ns,
+        }
+    }
+}
+
 impl Simulator {
+    /// The simulator of `model`, stepping its mirror halves where it is symmetric (every car
+    /// the parameters can describe is; see [`MirrorSplit`]).
     pub fn new(model: &Model, disc: &Discretization) -> Simulator {
+        let stepper = match MirrorSplit::new(&model.ss, disc.dt) {
+            Some(split) => Stepper::Halves(split),
+            None => Stepper::Whole(StepKernel::new(&disc.phi, &disc.gamma)),
+        };
+        Simulator::with(model, disc, stepper)
+    }
+
+    /// The simulator that steps the whole car: the baseline of the halves' benchmark.
+    pub fn whole(model: &Model, disc: &Discretization) -> Simulator {
+        let stepper = Stepper::Whole(StepKernel::new(&disc.phi, &disc.gamma));
+        Simulator::with(model, disc, stepper)
+    }
+
+    fn with(model: &Model, disc: &Discretization, stepper: Stepper) -> Simulator {
+        let ss = &model.ss;
+        // The outputs read the states the run steps: the halves' where it steps halves.
+        let c = match &stepper {
+            Stepper::Halves(split) => split.rows_of_halves(&ss.c),
+            Stepper::Whole(_) => ss.c.clone(),
+        };
         Simulator {
             dt: disc.dt,
-            kernel: StepKernel::new(&disc.phi, &disc.gamma),
-            rows: SparseRows::new(&model.ss),
+            stepper,
+            rows: SparseRows::new(&c, &ss.d_eta, &ss.d_deta),
             statics: StaticSolver::new(model),
         }
+    }
+
+    /// Whether the run steps the car's mirror halves.
+    pub fn splits(&self) -> bool {
+        matches!(self.stepper, Stepper::Halves(_))
     }
 
     pub fn n_outputs(&self) -> usize {
@@ -189,52 +299,67 @@ impl Simulator {
         count: usize,
         buffers: &'b mut RunBuffers,
         cancel: &Cancel,
-    ) -> Result<&'b [f64], SimError> {
+    ) -> Result<RunOutputs<'b>, SimError> {
+        rails.check_record(first, count);
         let eta0: [f64; N_RAIL] = std::array::from_fn(|w| rails.eta[(w, 0)]);
-        let RunBuffers {
-            x0,
-            inputs,
-            block,
-            y,
-        } = buffers;
-        let ns = self.kernel.ns;
+        let RunBuffers { x0, block, y, sums } = buffers;
+        let ns = self.stepper.ns();
         x0.resize(ns, 0.0);
         self.statics.solve(&eta0, x0)?;
-        checked_inputs(rails, self.dt, first, count, inputs);
         let n_out = self.n_outputs();
         y.resize(count * n_out, 0.0);
+        sums.clear();
+        sums.resize(n_out * LANES, -0.0);
         block.resize((ns + N_INPUT) * BLOCK, 0.0);
-        let last_step = rails.steps() - 1;
-        let eta = rails.eta.as_slice();
-        self.kernel.run(x0, inputs, first, count, cancel, |k, x| {
-            let (now, b) = (first + k, k % BLOCK);
+        let inputs = Inputs::new(rails, self.dt);
+        // The slopes of the step before the sample: at t = 0 there is none, and the slope
+        // after stands alone (the mean of it with itself is itself, exactly).
+        let mut before: [f64; N_RAIL] =
+            std::array::from_fn(|w| inputs.slope(first.saturating_sub(1), w));
+        let write_inputs = |k: usize, u: &mut [f64]| inputs.step_into(k, u);
+        let mut sink = |k: usize, parts: [&[f64]; 2], u: &[f64]| {
+            let b = k % BLOCK;
             let (states, rails_part) = block.split_at_mut(ns * BLOCK);
-            for (row, &v) in states.chunks_exact_mut(BLOCK).zip(x) {
-                row[b] = v;
+            let mut rows = states.chunks_exact_mut(BLOCK);
+            for part in parts {
+                // The part first: a zip stops on its first side's end without taking a row.
+                for (&v, row) in part.iter().zip(&mut rows) {
+                    row[b] = v;
+                }
             }
-            let (a, c) = (now.saturating_sub(1).min(last_step), now.min(last_step));
-            let before = &inputs[a * N_INPUT + N_RAIL..(a + 1) * N_INPUT];
-            let after = &inputs[c * N_INPUT + N_RAIL..(c + 1) * N_INPUT];
             let (heights, slopes) = rails_part.split_at_mut(N_RAIL * BLOCK);
-            let here = &eta[now * N_RAIL..(now + 1) * N_RAIL];
+            let (here, after) = u.split_at(N_RAIL);
             for (row, &h) in heights.chunks_exact_mut(BLOCK).zip(here) {
                 row[b] = h;
             }
-            for ((row, &p), &q) in slopes.chunks_exact_mut(BLOCK).zip(before).zip(after) {
-                row[b] = if a == c { q } else { 0.5 * (p + q) };
+            for ((row, p), &q) in slopes.chunks_exact_mut(BLOCK).zip(&mut before).zip(after) {
+                row[b] = 0.5 * (*p + q);
+                *p = q;
             }
             if b + 1 == BLOCK || k + 1 == count {
-                self.rows
-                    .block_outputs(block, k + 1 - (b + 1), b + 1, y, count);
+                let at = (k + 1 - (b + 1), b + 1);
+                self.rows.block_outputs(block, at, (y, count), sums);
             }
-        })?;
+        };
+        let record = (first, count);
+        match &self.stepper {
+            Stepper::Halves(split) => split.run(x0, record, cancel, write_inputs, sink)?,
+            Stepper::Whole(kernel) => {
+                let whole = |k: usize, x: &[f64], u: &[f64]| sink(k, [x, &[]], u);
+                kernel.run(x0, record, cancel, write_inputs, whole)?
+            }
+        }
         // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
         if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
             return Err(SimError::NonFinite {
                 what: "the simulated response".into(),
             });
         }
-        Ok(&y[..count * n_out])
+        Ok(RunOutputs {
+            y: &y[..count * n_out],
+            count,
+            sums,
+        })
     }
 }
 
@@ -248,13 +373,13 @@ struct SparseRows {
 }
 
 impl SparseRows {
-    fn new(ss: &StateSpace) -> Self {
+    fn new(c: &DMatrix<f64>, d_eta: &DMatrix<f64>, d_deta: &DMatrix<f64>) -> Self {
         let mut out = SparseRows {
             start: vec![0],
             entries: Vec::new(),
         };
-        for o in 0..ss.c.nrows() {
-            let (c, d_eta, d_deta) = (ss.c.row(o), ss.d_eta.row(o), ss.d_deta.row(o));
+        for o in 0..c.nrows() {
+            let (c, d_eta, d_deta) = (c.row(o), d_eta.row(o), d_deta.row(o));
             let row = c.iter().chain(d_eta.iter()).chain(d_deta.iter()).copied();
             out.entries
                 .extend(row.enumerate().filter(|(_, c)| *c != 0.0));
@@ -263,269 +388,142 @@ impl SparseRows {
         out
     }
 
-    /// Outputs of the `len` samples from `k0` gathered in `block` (row j of [`BLOCK`] values
-    /// is coordinate j of z = [x; η; η̇]) into `y` (column o of `count` is output o). Each
-    /// output is summed over its entries in the same order, from the same −0.0, as a dot
-    /// product sample by sample would: the figures do not change by a bit. On processors
-    /// with AVX2 the same code is compiled for its wider vectors (a multiply and an add per
-    /// term, never fused, so the bits are those of the portable build).
-    fn block_outputs(&self, block: &[f64], k0: usize, len: usize, y: &mut [f64], count: usize) {
+    /// Outputs of the `len` samples from `k0` (`at`) gathered in `block` (row j of [`BLOCK`]
+    /// values is coordinate j of z = [x; η; η̇]) into `y` (column o of `count` is output o),
+    /// each run of [`LANES`] samples also added to the output's running sums in `sums`. Each
+    /// output is summed over its entries in the same order, from −0.0, for every sample. On
+    /// processors with AVX-512 or AVX2 and FMA the same loops are compiled for their wider
+    /// vectors with each product and sum fused (half the instructions; the figures differ
+    /// from the portable build's by rounding).
+    fn block_outputs(&self, block: &[f64], at: (usize, usize), y: Out, sums: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if has_avx512() {
-            // SAFETY: AVX-512F was detected.
-            return unsafe { self.block_outputs_avx512(block, (k0, len), y, count) };
-        }
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: AVX2 was detected just above.
-            return unsafe { self.block_outputs_avx2(block, (k0, len), y, count) };
-        }
-        self.block_outputs_in(block, (k0, len), y, count);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn block_outputs_avx2(
-        &self,
-        block: &[f64],
-        at: (usize, usize),
-        y: &mut [f64],
-        count: usize,
-    ) {
-        self.block_outputs_in(block, at, y, count);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx2")]
-    unsafe fn block_outputs_avx512(
-        &self,
-        block: &[f64],
-        at: (usize, usize),
-        y: &mut [f64],
-        count: usize,
-    ) {
-        self.block_outputs_in(block, at, y, count);
-    }
-
-    /// [`Self::block_outputs`] in runs of [`LANES`] samples whose sums stay in registers over
-    /// all of an output's entries (the output is stored once, not once per entry).
-    #[inline(always)]
-    fn block_outputs_in(
-        &self,
-        block: &[f64],
-        (k0, len): (usize, usize),
-        y: &mut [f64],
-        count: usize,
-    ) {
-        for (o, span) in self.start.windows(2).enumerate() {
-            let entries = &self.entries[span[0]..span[1]];
-            let out = &mut y[o * count + k0..o * count + k0 + len];
-            let mut runs = out.chunks_exact_mut(LANES);
-            for (r, run) in (&mut runs).enumerate() {
-                let mut acc = [-0.0f64; LANES];
-                for &(j, c) in entries {
-                    let series = &block[j * BLOCK + r * LANES..j * BLOCK + (r + 1) * LANES];
-                    for (a, &z) in acc.iter_mut().zip(series) {
-                        *a += c * z;
-                    }
-                }
-                run.copy_from_slice(&acc);
-            }
-            let rest = runs.into_remainder();
-            let from = len - rest.len();
-            rest.fill(-0.0);
-            for &(j, c) in entries {
-                for (yk, &zk) in rest
-                    .iter_mut()
-                    .zip(&block[j * BLOCK + from..j * BLOCK + len])
-                {
-                    *yk += c * zk;
-                }
-            }
-        }
-    }
-}
-
-/// Samples of one output summed together in registers by [`SparseRows::block_outputs`].
-const LANES: usize = 16;
-
-/// The recurrence x_{k+1} = Φ·x_k + Γ·u_k, the one inherently sequential part of a run.
-///
-/// [Φ, Γ] is stored column-major with its rows padded to a multiple of 4 (`stride`), so that
-/// `x_{k+1} += column_j·z_j` (z = [x_k; u_k]) runs over whole SIMD vectors. On processors with
-/// AVX2 and FMA a kernel that keeps the whole new state in vector registers is chosen at run
-/// time (the binary itself stays portable); elsewhere a plain loop the compiler vectorizes.
-#[derive(Debug)]
-struct StepKernel {
-    ns: usize,
-    stride: usize,
-    /// Columns of Φ, then of Γ (ns + 16 columns of `stride` rows).
-    columns: Vec<f64>,
-}
-
-const N_INPUT: usize = 2 * N_RAIL;
-
-/// Whether the 8-row kernel may run: AVX-512F beside the AVX2 and FMA of the 4-row one.
-/// `METRODYN_NO_AVX512=1` turns it off, so that a benchmark can put both side by side.
-#[cfg(target_arch = "x86_64")]
-fn has_avx512() -> bool {
-    static ALLOWED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *ALLOWED.get_or_init(|| {
-        std::env::var_os("METRODYN_NO_AVX512").is_none_or(|v| v != "1")
-            && std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma")
-    })
-}
-
-/// Rows the step kernel holds on the stack (38 states for `electromechanical`, 34 for `spring`).
-const MAX_STRIDE: usize = 64;
-
-impl StepKernel {
-    fn new(phi: &DMatrix<f64>, gamma: &DMatrix<f64>) -> Self {
-        let ns = phi.nrows();
-        let stride = ns.div_ceil(4) * 4;
-        assert!(stride <= MAX_STRIDE, "{ns} states: at most {MAX_STRIDE}");
-        let mut columns = vec![0.0; stride * (ns + N_INPUT)];
-        let all = phi.column_iter().chain(gamma.column_iter());
-        for (j, col) in all.enumerate() {
-            columns[j * stride..j * stride + ns].copy_from_slice(col.as_slice());
-        }
-        StepKernel {
-            ns,
-            stride,
-            columns,
-        }
-    }
-
-    /// Advance from `x0` through the inputs u_k ([η_k; δ_k], 16 each), handing each state
-    /// x_k, k = first..first+count, to `sink(k − first, x_k)`; looks at `cancel` every
-    /// [`STEPS_PER_CHECK`] steps.
-    fn run(
-        &self,
-        x0: &[f64],
-        inputs: &[f64],
-        first: usize,
-        count: usize,
-        cancel: &Cancel,
-        mut sink: impl FnMut(usize, &[f64]),
-    ) -> Result<(), SimError> {
-        assert!(inputs.len() >= (first + count - 1) * N_INPUT);
-        let mut z = [0.0; MAX_STRIDE + N_INPUT];
-        let z = &mut z[..self.ns + N_INPUT];
-        z[..self.ns].copy_from_slice(x0);
-        for k in 0..first + count {
-            if k % STEPS_PER_CHECK == 0 {
-                cancel.check()?;
-            }
-            if k >= first {
-                sink(k - first, &z[..self.ns]);
-            }
-            if k + 1 == first + count {
-                break;
-            }
-            z[self.ns..].copy_from_slice(&inputs[k * N_INPUT..(k + 1) * N_INPUT]);
-            self.step(z);
-        }
-        Ok(())
-    }
-
-    /// z[..ns] ← [Φ, Γ]·z. The inputs z[ns..] are consumed: the caller writes the next ones.
-    #[inline]
-    fn step(&self, z: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if has_avx512() {
-            // The 36 rows of `spring` stay with the 4-row kernel: four 8-row vectors and a
-            // 4-row tail measured slower than nine 4-row vectors.
-            if self.stride == 40 {
-                // SAFETY: AVX-512F, AVX2 and FMA were detected; `step_avx512` asserts (in
-                // debug builds) the sizes its loads and stores rely on.
-                return unsafe { self.step_avx512::<5>(z) };
-            }
+            // SAFETY: AVX-512F, AVX2 and FMA were detected.
+            return unsafe { self.block_outputs_avx512(block, at, y, sums) };
         }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
-            // SAFETY: AVX2 and FMA were detected just above; `step_avx` asserts (in debug
-            // builds) the sizes its loads and stores rely on.
-            match self.stride {
-                36 => return unsafe { self.step_avx::<9>(z) },
-                40 => return unsafe { self.step_avx::<10>(z) },
-                _ => {}
-            }
+            // SAFETY: AVX2 and FMA were detected just above.
+            return unsafe { self.block_outputs_avx2(block, at, y, sums) };
         }
-        self.step_portable(z);
+        self.block_outputs_in::<false>(block, at, y, sums);
     }
 
-    /// `C` vectors of 4 rows: the accumulators stay in registers across all columns, and are
-    /// stored straight into z (its first 4·C ≤ ns + 16 entries): the rows past ns are the
-    /// zero padding of [Φ, Γ], written over the inputs u_k, which the next step replaces.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn step_avx<const C: usize>(&self, z: &mut [f64]) {
-        use std::arch::x86_64::*;
-        debug_assert_eq!(self.stride, 4 * C);
-        debug_assert_eq!(z.len(), self.ns + N_INPUT);
-        debug_assert!(self.columns.len() >= z.len() * self.stride && 4 * C <= z.len());
-        // SAFETY: every load is inside `columns` ((ns + 16)·stride values, column j of
-        // `stride` = 4·C values for j < z.len()); the stores write z[..4·C], inside z
-        // (4·C = stride < ns + 4 ≤ z.len()), after the last load from z.
-        unsafe {
-            let mut acc = [_mm256_setzero_pd(); C];
-            for (j, &zj) in z.iter().enumerate() {
-                let zj = _mm256_set1_pd(zj);
-                let col = self.columns.as_ptr().add(j * self.stride);
-                for (c, a) in acc.iter_mut().enumerate() {
-                    *a = _mm256_fmadd_pd(_mm256_loadu_pd(col.add(4 * c)), zj, *a);
-                }
-            }
-            for (c, a) in acc.iter().enumerate() {
-                _mm256_storeu_pd(z.as_mut_ptr().add(4 * c), *a);
-            }
-        }
+    unsafe fn block_outputs_avx2(
+        &self,
+        block: &[f64],
+        at: (usize, usize),
+        y: Out,
+        sums: &mut [f64],
+    ) {
+        self.block_outputs_in::<true>(block, at, y, sums);
     }
 
-    /// The 4-row kernel on AVX-512's 8-row vectors, `C` of them (the stride is 8·C). Each row
-    /// is the same chain of fused multiply-adds over the columns, in the same order, as in
-    /// [`Self::step_avx`]: the same bits, in half the instructions.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx2,fma")]
-    unsafe fn step_avx512<const C: usize>(&self, z: &mut [f64]) {
-        use std::arch::x86_64::*;
-        debug_assert_eq!(self.stride, 8 * C);
-        debug_assert_eq!(z.len(), self.ns + N_INPUT);
-        debug_assert!(self.columns.len() >= z.len() * self.stride && self.stride <= z.len());
-        // SAFETY: every load is inside `columns` (column j of `stride` = 8·C values for
-        // j < z.len()); the stores write z[..stride], inside z (stride < ns + 8 ≤ z.len()),
-        // after the last load from z, as in `step_avx`.
-        unsafe {
-            let mut acc = [_mm512_setzero_pd(); C];
-            for (j, &zj) in z.iter().enumerate() {
-                let col = self.columns.as_ptr().add(j * self.stride);
-                let z8 = _mm512_set1_pd(zj);
-                for (c, a) in acc.iter_mut().enumerate() {
-                    *a = _mm512_fmadd_pd(_mm512_loadu_pd(col.add(8 * c)), z8, *a);
-                }
-            }
-            for (c, a) in acc.iter().enumerate() {
-                _mm512_storeu_pd(z.as_mut_ptr().add(8 * c), *a);
-            }
-        }
+    unsafe fn block_outputs_avx512(
+        &self,
+        block: &[f64],
+        at: (usize, usize),
+        y: Out,
+        sums: &mut [f64],
+    ) {
+        self.block_outputs_in::<true>(block, at, y, sums);
     }
 
-    /// The same product on any processor, with no allocation: the state has at most
-    /// [`MAX_STRIDE`] rows.
-    fn step_portable(&self, z: &mut [f64]) {
-        let mut next = [0.0; MAX_STRIDE];
-        let next = &mut next[..self.stride];
-        for (col, &zj) in self.columns.chunks_exact(self.stride).zip(z.iter()) {
-            for (n, &p) in next.iter_mut().zip(col) {
-                *n += p * zj;
+    /// [`Self::block_outputs`] in runs of [`WIDE`] (then [`LANES`]) samples, by [`run_of`].
+    #[inline(always)]
+    fn block_outputs_in<const FUSED: bool>(
+        &self,
+        block: &[f64],
+        (k0, len): (usize, usize),
+        (y, count): Out,
+        sums: &mut [f64],
+    ) {
+        debug_assert_eq!(
+            k0 % LANES,
+            0,
+            "runs of LANES line up with the record's lanes"
+        );
+        for (o, span) in self.start.windows(2).enumerate() {
+            let entries = &self.entries[span[0]..span[1]];
+            let out = &mut y[o * count + k0..o * count + k0 + len];
+            let lanes = &mut sums[o * LANES..(o + 1) * LANES];
+            let mut done = 0;
+            while done + WIDE <= len {
+                let acc = run_of::<WIDE, FUSED>(entries, block, done);
+                keep_run(&acc, &mut out[done..done + WIDE], lanes);
+                done += WIDE;
+            }
+            if done + LANES <= len {
+                let acc = run_of::<LANES, FUSED>(entries, block, done);
+                keep_run(&acc, &mut out[done..done + LANES], lanes);
+                done += LANES;
+            }
+            let rest = &mut out[done..];
+            rest.fill(-0.0);
+            for &(j, c) in entries {
+                for (yk, &zk) in rest
+                    .iter_mut()
+                    .zip(&block[j * BLOCK + done..j * BLOCK + len])
+                {
+                    *yk = term::<FUSED>(*yk, c, zk);
+                }
             }
         }
-        z[..self.ns].copy_from_slice(&next[..self.ns]);
     }
 }
+
+/// a + c·z, fused where the processor has a fused multiply-add (without one `mul_add` is a
+/// slow call).
+#[inline(always)]
+fn term<const FUSED: bool>(a: f64, c: f64, z: f64) -> f64 {
+    if FUSED { c.mul_add(z, a) } else { a + c * z }
+}
+
+/// An output's samples `from..from + N` of the block, summed over its entries in `N`
+/// registers' lanes (the output is stored once, not once per entry).
+#[inline(always)]
+fn run_of<const N: usize, const FUSED: bool>(
+    entries: &[(usize, f64)],
+    block: &[f64],
+    from: usize,
+) -> [f64; N] {
+    let mut acc = [-0.0f64; N];
+    for &(j, c) in entries {
+        let series = &block[j * BLOCK + from..j * BLOCK + from + N];
+        for (a, &z) in acc.iter_mut().zip(series) {
+            *a = term::<FUSED>(*a, c, z);
+        }
+    }
+    acc
+}
+
+/// A run's samples into the output, and into its running sums [`LANES`] at a time, in order.
+#[inline(always)]
+fn keep_run(acc: &[f64], out: &mut [f64], lanes: &mut [f64]) {
+    out.copy_from_slice(acc);
+    for part in acc.chunks_exact(LANES) {
+        for (l, a) in lanes.iter_mut().zip(part) {
+            *l += a;
+        }
+    }
+}
+
+/// Samples summed side by side by [`run_of`] in a block's whole runs: four AVX-512 (eight
+/// AVX2) registers, so that four chains of multiply-adds overlap (with two, each entry
+/// waited for the latency of the last: the output rows ran at half the adder's rate).
+const WIDE: usize = 2 * LANES;
+
+/// The outputs a block is formed into: all of them, and the samples of each (`count`).
+type Out<'a> = (&'a mut [f64], usize);
+
+/// The lanes of [`indicators::lane_sum`]: each lane's running sum is kept as the outputs are
+/// formed, in the order that function adds them.
+const LANES: usize = indicators::LANES;
 
 /// Classical fourth-order Runge–Kutta on the same piecewise-linear input, `substeps` per
 /// sample: the independent reference of docs/model.md §8.2 and the benchmark baseline.
@@ -566,16 +564,14 @@ mod tests {
     use super::*;
     use crate::sim::vehicle::{Variant, VehicleParams};
 
-    /// The portable path, which runs on processors without AVX2/FMA, gives the state the
-    /// dispatched (possibly SIMD) path gives, to rounding, for both variants.
-    /// The outputs formed by the dispatched code (AVX-512 or AVX2 where there is one) and by
-    /// the portable build of the same loops are the same bits, for a whole block and for a
-    /// last block shorter than a run of `LANES`.
+    /// The outputs formed by the dispatched code (fused, on AVX-512 or AVX2 where there is
+    /// one) and by the portable build of the same loops agree to rounding, for a whole block
+    /// and for a last block shorter than a run of `LANES`.
     #[test]
     fn dispatched_block_outputs_equal_the_portable_ones() {
         let params = VehicleParams::preset("metro-81-717").unwrap();
         let m = Model::new(&params, Variant::Electromechanical).unwrap();
-        let rows = SparseRows::new(&m.ss);
+        let rows = SparseRows::new(&m.ss.c, &m.ss.d_eta, &m.ss.d_deta);
         let n_out = rows.start.len() - 1;
         let n_z = m.ss.n_states() + N_INPUT;
         let block: Vec<f64> = (0..n_z * BLOCK)
@@ -584,80 +580,24 @@ mod tests {
         for len in [BLOCK, 37] {
             let count = 2 * BLOCK;
             let (mut a, mut b) = (vec![0.0; n_out * count], vec![0.0; n_out * count]);
-            rows.block_outputs(&block, 5, len, &mut a, count);
-            rows.block_outputs_in(&block, (5, len), &mut b, count);
-            assert!(
-                a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
-                "len {len}"
-            );
-            assert!(a.iter().any(|&x| x != 0.0));
-        }
-    }
-
-    /// The step kernel of `variant` and a state with inputs to start from.
-    fn kernel_and_start(variant: Variant) -> (StepKernel, usize, Vec<f64>) {
-        let params = VehicleParams::preset("metro-81-717").unwrap();
-        let m = Model::new(&params, variant).unwrap();
-        let disc = Discretization::new(&m.ss, 1e-3).unwrap();
-        let (ns, n) = (m.ss.n_states(), m.ss.n_states() + N_INPUT);
-        let start = (0..n)
-            .map(|k| ((k * 7919) % 13) as f64 * 1e-3 - 6e-3)
-            .collect();
-        (StepKernel::new(&disc.phi, &disc.gamma), ns, start)
-    }
-
-    /// Two kernels from the same state through 200 steps, the inputs written before every
-    /// step as in a run: the states they end in.
-    fn stepped_apart(
-        (kernel, ns, start): &(StepKernel, usize, Vec<f64>),
-        mut one: impl FnMut(&StepKernel, &mut [f64]),
-        mut other: impl FnMut(&StepKernel, &mut [f64]),
-    ) -> (Vec<f64>, Vec<f64>) {
-        let (mut a, mut b) = (start.clone(), start.clone());
-        for _ in 0..200 {
-            a[*ns..].copy_from_slice(&start[*ns..]);
-            b[*ns..].copy_from_slice(&start[*ns..]);
-            one(kernel, &mut a);
-            other(kernel, &mut b);
-        }
-        a.truncate(*ns);
-        b.truncate(*ns);
-        (a, b)
-    }
-
-    /// The 8-row kernel gives the 4-row kernel's bits (same FMA chains, same order) for the
-    /// electromechanical variant's 40 rows, the stride it runs on.
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn the_avx512_step_gives_the_bits_of_the_avx2_step() {
-        use std::arch::is_x86_feature_detected as has;
-        if !(has!("avx512f") && has!("avx2") && has!("fma")) {
-            eprintln!("no AVX-512F here: the 8-row kernel is not run on this machine");
-            return;
-        }
-        let setup = kernel_and_start(Variant::Electromechanical);
-        assert_eq!(setup.0.stride, 40);
-        // SAFETY: the features were detected above; the stride is 40 = 8·5 = 4·10.
-        let (a, b) = stepped_apart(
-            &setup,
-            |k, z| unsafe { k.step_avx512::<5>(z) },
-            |k, z| unsafe { k.step_avx::<10>(z) },
-        );
-        assert_eq!(a, b);
-    }
-
-    #[test]
-    fn portable_step_equals_the_dispatched_step() {
-        for variant in Variant::ALL {
-            let (a, b) = stepped_apart(
-                &kernel_and_start(variant),
-                StepKernel::step,
-                StepKernel::step_portable,
-            );
-            let scale = a.iter().fold(0.0f64, |s, x| s.max(x.abs()));
-            for (x, y) in a.iter().zip(&b) {
-                assert!((x - y).abs() <= 1e-12 * scale, "{variant:?}: {x} vs {y}");
+            let mut sums = vec![-0.0; n_out * LANES];
+            rows.block_outputs(&block, (16, len), (&mut a, count), &mut sums);
+            rows.block_outputs_in::<false>(&block, (16, len), (&mut b, count), &mut sums);
+            for (o, span) in rows.start.windows(2).enumerate() {
+                // Each of an output's terms rounds once in either build.
+                let bound: f64 = rows.entries[span[0]..span[1]]
+                    .iter()
+                    .map(|&(_, c)| c.abs() * 0.07)
+                    .sum::<f64>()
+                    * 4.0
+                    * f64::EPSILON
+                    * (span[1] - span[0]) as f64;
+                for k in 0..count {
+                    let (x, y) = (a[o * count + k], b[o * count + k]);
+                    assert!((x - y).abs() <= bound, "len {len}, output {o}: {x} vs {y}");
+                }
             }
+            assert!(a.iter().any(|&x| x != 0.0));
         }
     }
 }

@@ -7,8 +7,8 @@ use nalgebra::DMatrix;
 
 use super::cancel::Cancel;
 use super::error::SimError;
-use super::indicators::{self as ind, max_stats_each};
-use super::integrate::{RailSamples, RunBuffers};
+use super::indicators::{self as ind, max_stats_of_sum};
+use super::integrate::{RailSamples, RunBuffers, RunOutputs};
 use super::measures::{Measures, ProcessStats, TrackDetails};
 use super::model::{Model, OutputKind};
 use super::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
@@ -77,15 +77,10 @@ fn measures_in(
     for r in 0..study.request.realizations {
         cancel.check()?;
         let variance = rails_for(study, model, grid, speed.weights.as_ref(), r, rails);
-        let y = simulator.run(rails, grid.warmup_steps, grid.samples, run, cancel)?;
-        let record = Record {
-            y,
-            count: grid.samples,
-            dt: grid.dt,
-        };
+        let record = simulator.run(rails, grid.warmup_steps, grid.samples, run, cancel)?;
         let mut m = measure_record(
             model,
-            &record,
+            (&record, grid.dt),
             weightings,
             &speed.skeleton.f_hz,
             periodograms,
@@ -104,23 +99,6 @@ fn measures_in(
     Ok((out, track))
 }
 
-/// The recorded outputs of one run: column o of `count` samples is output o.
-struct Record<'a> {
-    y: &'a [f64],
-    count: usize,
-    dt: f64,
-}
-
-impl Record<'_> {
-    fn outputs(&self) -> usize {
-        self.y.len() / self.count
-    }
-
-    fn row(&self, o: usize) -> &[f64] {
-        &self.y[o * self.count..(o + 1) * self.count]
-    }
-}
-
 /// PSD of the leading wheel's left rail over the record, on the spectra's bins.
 fn rail_psd(
     rails: &RailSamples,
@@ -137,15 +115,16 @@ fn rail_psd(
 /// Reduce the recorded outputs of one realization to its measures.
 fn measure_record(
     model: &Model,
-    y: &Record,
+    (y, dt): (&RunOutputs, f64),
     w: &Weightings,
     centres: &[f64],
     periodograms: &mut Periodograms,
 ) -> Measures {
-    let (n, dt) = (y.count, y.dt);
+    let n = y.count;
     let row = |k: usize| y.row(k);
-    let mut processes = Vec::with_capacity(y.outputs());
-    max_stats_each(y.y, n, dt, |s| processes.push(ProcessStats::from(&s)));
+    let processes = (0..y.outputs())
+        .map(|o| ProcessStats::from(&max_stats_of_sum(row(o), y.sum(o), dt)))
+        .collect();
     let floor = model.output_indices(OutputKind::FloorAcceleration);
     let mut m = Measures::new(n as f64 * dt, processes);
     for (p, k) in floor.enumerate() {

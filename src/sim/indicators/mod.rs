@@ -59,156 +59,159 @@ pub struct MaxStats {
 /// inputs report `observed_max` beside it. An empty record gives zeros and
 /// `formula_valid = false`.
 pub fn max_stats(q: &[f64], dt: f64) -> MaxStats {
-    let [stats] = side_by_side([q], dt);
-    stats
+    max_stats_of_sum(q, lane_sum(q), dt)
 }
 
-/// [`max_stats`] of records of one length `len` laid end to end in `records`, handed to
-/// `each` in order, each bit for bit what [`max_stats`] gives it. The records are read
-/// [`LANES`] side by side: every sum, count and maximum still runs through its own record
-/// in order, but the dependency chains of neighbouring records overlap rather than run one
-/// after another (one record's chain of additions is what bounds its statistics).
-pub fn max_stats_each(records: &[f64], len: usize, dt: f64, mut each: impl FnMut(MaxStats)) {
+/// [`max_stats`] of a record whose sum Σq is already known: the run that formed the record
+/// kept it (with [`lane_sum`]'s order, hence [`max_stats`]'s bits), so only the pass over the
+/// deviations from the mean remains.
+pub fn max_stats_of_sum(q: &[f64], sum: f64, dt: f64) -> MaxStats {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: AVX2 was detected just above.
-        return unsafe { max_stats_each_avx2(records, len, dt, &mut each) };
+        return unsafe { max_stats_avx2(q, sum, dt) };
     }
-    max_stats_each_in(records, len, dt, &mut each);
+    max_stats_in(q, sum, dt)
 }
 
-/// [`max_stats_each`] compiled for AVX2's wider vectors: the same operations on each lane
+/// [`max_stats_of_sum`] compiled for AVX2's wider vectors: the same operations on each lane
 /// (no multiply-add is fused), so the same bits as the portable build.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn max_stats_each_avx2(
-    records: &[f64],
-    len: usize,
-    dt: f64,
-    each: &mut dyn FnMut(MaxStats),
-) {
-    max_stats_each_in(records, len, dt, each);
+unsafe fn max_stats_avx2(q: &[f64], sum: f64, dt: f64) -> MaxStats {
+    max_stats_in(q, sum, dt)
 }
 
+/// The pass over the deviations from the mean. Like [`lane_sum`] it keeps running figures
+/// in lanes, one per sample position modulo their number, combined at the end: independent chains
+/// of additions a core's vector adders run side by side (one chain, the plain sum, is bound
+/// by the latency of an addition). The sums are so reordered (to rounding); the maximum and
+/// the crossing count are exact whatever the order.
 #[inline(always)]
-fn max_stats_each_in(records: &[f64], len: usize, dt: f64, each: &mut dyn FnMut(MaxStats)) {
-    if len == 0 {
-        return;
-    }
-    debug_assert_eq!(records.len() % len, 0, "whole records");
-    let mut groups = records.chunks_exact(LANES * len);
-    for group in &mut groups {
-        let lanes: [&[f64]; LANES] = std::array::from_fn(|j| &group[j * len..(j + 1) * len]);
-        side_by_side(lanes, dt).into_iter().for_each(&mut *each);
-    }
-    for q in groups.remainder().chunks_exact(len) {
-        each(max_stats(q, dt));
-    }
-}
-
-/// Records [`max_stats_each`] reads side by side: enough independent chains of additions to
-/// keep a core's adders busy.
-pub const LANES: usize = 8;
-
-/// [`max_stats`] of `L` records of one length: the means side by side, then per block of
-/// [`SCAN_BLOCK`] samples the sums of squares side by side and each record's largest
-/// deviation and sign changes (while the block is in the L1 cache).
-// The lanes are indexed side by side on purpose: one sample of each record per step.
-#[allow(clippy::needless_range_loop)]
-#[inline(always)]
-fn side_by_side<const L: usize>(q: [&[f64]; L], dt: f64) -> [MaxStats; L] {
-    let n = q[0].len();
-    assert!(q.iter().all(|r| r.len() == n), "records of one length");
+fn max_stats_in(q: &[f64], sum: f64, dt: f64) -> MaxStats {
+    let n = q.len();
     if n == 0 {
-        return [(); L].map(|_| MaxStats {
+        return MaxStats {
             s_q: 0.0,
             f_e_hz: 0.0,
             expected_max: 0.0,
             observed_max: 0.0,
             formula_valid: false,
-        });
-    }
-    // −0.0 is the identity of addition: the sums are those of `Iterator::sum`.
-    let mut sum = [-0.0; L];
-    for k in 0..n {
-        for j in 0..L {
-            sum[j] += q[j][k];
-        }
-    }
-    let mean = sum.map(|s| s / n as f64);
-    let mut squares = [-0.0; L];
-    let mut scans = [Scan::default(); L];
-    for start in (0..n).step_by(SCAN_BLOCK) {
-        let end = (start + SCAN_BLOCK).min(n);
-        for k in start..end {
-            for j in 0..L {
-                let d = q[j][k] - mean[j];
-                squares[j] += d * d;
-            }
-        }
-        for j in 0..L {
-            // The block with the sample before it, so that a change across blocks counts.
-            scans[j].add(&q[j][start.saturating_sub(1)..end], mean[j]);
-        }
-    }
-    let t_p = n as f64 * dt;
-    std::array::from_fn(|j| {
-        let s_q = (squares[j] / n as f64).sqrt();
-        let crossings = if scans[j].at_mean {
-            zero_crossings(q[j], mean[j])
-        } else {
-            scans[j].changes
         };
-        let f_e_hz = crossings as f64 / (2.0 * t_p);
-        let top = scans[j].top;
-        let (h, formula_valid) = expected_max(s_q, f_e_hz, t_p);
-        MaxStats {
-            s_q,
-            f_e_hz,
-            expected_max: if formula_valid { h } else { top },
-            observed_max: top,
-            formula_valid,
-        }
-    })
+    }
+    let mean = sum / n as f64;
+    let dev = Deviations::of(q, mean);
+    let t_p = n as f64 * dt;
+    let s_q = (dev.squares / n as f64).sqrt();
+    let crossings = if dev.at_mean {
+        zero_crossings(q, mean)
+    } else {
+        dev.changes
+    };
+    let f_e_hz = crossings as f64 / (2.0 * t_p);
+    let (h, formula_valid) = expected_max(s_q, f_e_hz, t_p);
+    MaxStats {
+        s_q,
+        f_e_hz,
+        expected_max: if formula_valid { h } else { dev.top },
+        observed_max: dev.top,
+        formula_valid,
+    }
 }
 
-/// Samples of a block of [`side_by_side`]: small enough that L records of it stay in L1.
-const SCAN_BLOCK: usize = 256;
+/// Running figures [`max_stats`] keeps side by side: two AVX-512 or four AVX2 vectors.
+pub const LANES: usize = 16;
 
-/// The largest |q − q̄| so far and the sign changes of q − q̄ between neighbouring samples,
-/// in loops without a branch (vectorized): the zero crossings of eq. 12 while no sample lies
-/// exactly at the mean, which is then noted so that they are counted the careful way.
-#[derive(Clone, Copy, Default)]
-struct Scan {
+/// Σ q in [`LANES`] running sums: lane i adds the samples k ≡ i (mod `LANES`) in order,
+/// from −0.0; then the lanes in order, then the samples past the last whole run of `LANES`.
+#[inline(always)]
+pub fn lane_sum(q: &[f64]) -> f64 {
+    // −0.0 is the identity of addition (a record of −0.0 sums to −0.0, as `Iterator::sum`).
+    let mut acc = [-0.0; LANES];
+    let mut chunks = q.chunks_exact(LANES);
+    for c in &mut chunks {
+        for (a, &x) in acc.iter_mut().zip(c) {
+            *a += x;
+        }
+    }
+    acc.iter().chain(chunks.remainder()).sum()
+}
+
+/// Running figures of each kind [`Deviations::of`] keeps: four kinds of 8 lanes fill the
+/// 16 AVX2 registers (with 16 lanes they spilled to the stack).
+const DEVIATION_LANES: usize = 8;
+
+/// What the second pass finds: Σ (q − q̄)², the largest |q − q̄|, the sign changes of
+/// q − q̄ between neighbouring samples, and whether a sample lies exactly at the mean (then
+/// the crossings are counted the careful way, by [`zero_crossings`]).
+struct Deviations {
+    squares: f64,
     top: f64,
     changes: usize,
     at_mean: bool,
 }
 
-impl Scan {
-    /// The samples `q` (their first one already scanned, unless it is the record's first).
+impl Deviations {
+    /// Over the pairs (q_k, q_{k+1}): the square and maximum of the first, the change of sign
+    /// between them, whether the second is at the mean; the first sample's own check and the
+    /// last's square and maximum after. Branch-free, so that it vectorizes.
     #[inline(always)]
-    fn add(&mut self, q: &[f64], mean: f64) {
-        // The maximum is exact whatever the order (NaN is passed over, as by `f64::max`).
-        let mut top = [self.top; 4];
-        let mut chunks = q.chunks_exact(4);
-        for c in &mut chunks {
-            for i in 0..4 {
-                top[i] = top[i].max((c[i] - mean).abs());
+    fn of(q: &[f64], mean: f64) -> Deviations {
+        let n = q.len();
+        let (now, next) = (&q[..n - 1], &q[1..]);
+        let mut lanes = Lanes::default();
+        let mut chunks = now
+            .chunks_exact(DEVIATION_LANES)
+            .zip(next.chunks_exact(DEVIATION_LANES));
+        for (a, b) in &mut chunks {
+            for i in 0..DEVIATION_LANES {
+                lanes.add(i, a[i] - mean, b[i] - mean);
             }
         }
-        for &x in chunks.remainder() {
-            top[0] = top[0].max((x - mean).abs());
+        let done = (n - 1) / DEVIATION_LANES * DEVIATION_LANES;
+        for (&a, &b) in now[done..].iter().zip(&next[done..]) {
+            lanes.add(0, a - mean, b - mean);
         }
-        self.top = top.into_iter().fold(top[0], f64::max);
-        let mut changes = 0;
-        let mut at_mean = false;
-        for (&a, &b) in q.iter().zip(&q[1..]) {
-            changes += usize::from((a - mean > 0.0) != (b - mean > 0.0));
-            at_mean |= b - mean == 0.0;
+        let last = q[n - 1] - mean;
+        lanes.squares[0] += last * last;
+        lanes.top[0] = lanes.top[0].max(last.abs());
+        Deviations {
+            squares: lanes.squares.iter().sum(),
+            // NaN is passed over, as by `f64::max`.
+            top: lanes.top.into_iter().fold(0.0, f64::max),
+            changes: lanes.changes.iter().sum::<u64>() as usize,
+            at_mean: lanes.at_mean.iter().any(|&z| z != 0) || q[0] - mean == 0.0,
         }
-        self.changes += changes;
-        self.at_mean |= at_mean || q.first().is_some_and(|&a| a - mean == 0.0);
+    }
+}
+
+/// The running figures of [`Deviations::of`], one of each per lane.
+struct Lanes {
+    squares: [f64; DEVIATION_LANES],
+    top: [f64; DEVIATION_LANES],
+    changes: [u64; DEVIATION_LANES],
+    at_mean: [u64; DEVIATION_LANES],
+}
+
+impl Default for Lanes {
+    fn default() -> Self {
+        Lanes {
+            squares: [-0.0; DEVIATION_LANES],
+            top: [0.0; DEVIATION_LANES],
+            changes: [0; DEVIATION_LANES],
+            at_mean: [0; DEVIATION_LANES],
+        }
+    }
+}
+
+impl Lanes {
+    /// Deviations `d` = q_k − q̄ and `e` = q_{k+1} − q̄ into lane `i`.
+    #[inline(always)]
+    fn add(&mut self, i: usize, d: f64, e: f64) {
+        self.squares[i] += d * d;
+        self.top[i] = self.top[i].max(d.abs());
+        self.changes[i] += u64::from((d > 0.0) != (e > 0.0));
+        self.at_mean[i] |= u64::from(e == 0.0);
     }
 }
 
@@ -713,10 +716,13 @@ mod tests {
         [m.s_q, m.f_e_hz, m.expected_max, m.observed_max].map(f64::to_bits)
     }
 
+    /// `max_stats` against the plain passes: the crossings exact, the mean and the sums
+    /// (reordered into lanes) to rounding; the dispatched (AVX2) build gives the portable
+    /// build's bits.
     #[test]
-    fn records_side_by_side_give_the_bits_of_one_at_a_time() {
+    fn max_stats_agrees_with_the_plain_passes() {
         let (len, dt) = (1500, 0.002);
-        let mut records: Vec<Vec<f64>> = (0..2 * LANES as u64 + 3)
+        let mut records: Vec<Vec<f64>> = (0..8)
             .map(|seed| {
                 white_noise(seed + 40, len)
                     .iter()
@@ -724,24 +730,35 @@ mod tests {
                     .collect()
             })
             .collect();
-        // Samples exactly at the mean, a constant record, a signed zero and a NaN.
+        // Samples exactly at the mean, a constant record, a signed zero, a NaN and a record
+        // shorter than the lanes.
         records[1] = (0..len).map(|k| [0.0, 1.0, 0.0, -1.0][k % 4]).collect();
         records[2] = vec![-0.0; len];
         records[3] = vec![2.5; len];
         records[5][700] = f64::NAN;
-        let flat: Vec<f64> = records.concat();
-        let mut got = Vec::new();
-        max_stats_each(&flat, len, dt, |m| got.push(m));
-        assert_eq!(got.len(), records.len());
-        for (k, (m, q)) in got.iter().zip(&records).enumerate() {
-            let want = reference_max_stats(q, dt);
-            assert_eq!(bits(m), bits(&want), "record {k}");
+        records[6].truncate(LANES - 3);
+        for (k, q) in records.iter().enumerate() {
+            let (m, want) = (max_stats(q, dt), reference_max_stats(q, dt));
+            assert_eq!(
+                bits(&m),
+                bits(&max_stats_in(q, lane_sum(q), dt)),
+                "record {k}"
+            );
+            // The crossings are counted exactly; the mean (so every deviation from it) and
+            // the sums are the same to rounding.
+            assert_eq!(m.f_e_hz.to_bits(), want.f_e_hz.to_bits(), "record {k}");
             assert_eq!(m.formula_valid, want.formula_valid, "record {k}");
-            assert_eq!(bits(&max_stats(q, dt)), bits(&want), "record {k} alone");
+            let figures = [
+                (m.s_q, want.s_q),
+                (m.expected_max, want.expected_max),
+                (m.observed_max, want.observed_max),
+            ];
+            for (a, b) in figures {
+                let close = (a - b).abs() <= 1e-13 * b.abs();
+                assert!(a.is_nan() && b.is_nan() || close, "record {k}: {a} vs {b}");
+            }
         }
-        let mut none = 0;
-        max_stats_each(&[], 0, dt, |_| none += 1);
-        assert_eq!(none, 0);
+        assert!(max_stats(&records[4], dt).formula_valid);
     }
 
     #[test]
