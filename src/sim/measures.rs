@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::indicators::{Checked, MaxStats};
@@ -178,6 +179,59 @@ pub struct PieceResult {
     /// The search of one start of an optimisation or calibration; the piece's indicators are
     /// then those of the start's best point at the highest design speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(value_type = Option<super::design::job::DesignRun>)]
-    pub design: Option<Box<super::design::job::DesignRun>>,
+    #[schema(value_type = Option<DesignRun>)]
+    pub design: Option<Box<DesignRun>>,
+}
+
+// What a design study's start yields. It lives here, beside the piece that holds it (a start's
+// best point carries its pieces, and each piece its start): the two types refer to each other.
+
+/// One evaluation as reported: the point, what it scored, and (for calibration) the residuals.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Evaluation {
+    pub start: usize,
+    #[schema(value_type = Object)]
+    pub parameters: serde_json::Map<String, Value>,
+    /// The objective (optimisation: the indicator's mean over the speeds; calibration: Σ r²).
+    pub objective: Option<f64>,
+    /// Σ max(0, value/limit − 1) over the constrained indicators and speeds (0: feasible).
+    pub violation: Option<f64>,
+    pub feasible: bool,
+    /// Why the point could not be evaluated (an invalid car, a mode that does not decay).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// What one start (one piece) found.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct DesignRun {
+    pub start: usize,
+    pub evaluations: Vec<Evaluation>,
+    pub best: Evaluation,
+    /// The best point of this start with its full indicator table at every design speed
+    /// (pieces as in `StudyResult.pieces`; an object here, as a piece holds this run).
+    #[schema(value_type = Vec<Object>)]
+    pub pieces: Vec<PieceResult>,
+    /// Calibration: per target, model value and relative residual; and bounds reached.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub residuals: Vec<Residual>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub at_bound: Vec<BoundHit>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Residual {
+    pub indicator: String,
+    pub speed_kmh: f64,
+    pub target: f64,
+    pub model: f64,
+    /// (model − target)/target.
+    pub relative: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct BoundHit {
+    pub path: String,
+    /// `lower` or `upper`.
+    pub bound: String,
 }

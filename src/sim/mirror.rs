@@ -16,8 +16,8 @@
 use nalgebra::DMatrix;
 
 use super::cancel::Cancel;
+use super::discretization::Discretization;
 use super::error::SimError;
-use super::integrate::Discretization;
 use super::model::{N_DOF, N_RAIL, StateSpace, dof};
 use super::step_kernel::{StepKernel, each_step};
 

@@ -10,6 +10,7 @@ pub mod batch;
 pub mod cancel;
 pub mod checks;
 pub mod design;
+pub mod discretization;
 pub mod error;
 pub mod grid;
 pub mod indicators;

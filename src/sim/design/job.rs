@@ -21,6 +21,7 @@ use super::optimize::{self, Bounds, Outcome, Settings, Trial};
 use crate::sim::cancel::Cancel;
 use crate::sim::error::{InputError, SimError};
 use crate::sim::measures::PieceResult;
+pub use crate::sim::measures::{BoundHit, DesignRun, Evaluation, Residual};
 use crate::sim::plan::Plan;
 use crate::sim::study::Study;
 use crate::sim::vehicle::{Variant, VehicleParams};
@@ -368,56 +369,6 @@ fn design(
         max_evaluations,
         starts,
     })
-}
-
-/// One evaluation as reported: the point, what it scored, and (for calibration) the residuals.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct Evaluation {
-    pub start: usize,
-    #[schema(value_type = Object)]
-    pub parameters: serde_json::Map<String, Value>,
-    /// The objective (optimisation: the indicator's mean over the speeds; calibration: Σ r²).
-    pub objective: Option<f64>,
-    /// Σ max(0, value/limit − 1) over the constrained indicators and speeds (0: feasible).
-    pub violation: Option<f64>,
-    pub feasible: bool,
-    /// Why the point could not be evaluated (an invalid car, a mode that does not decay).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub error: Option<String>,
-}
-
-/// What one start (one piece) found.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct DesignRun {
-    pub start: usize,
-    pub evaluations: Vec<Evaluation>,
-    pub best: Evaluation,
-    /// The best point of this start with its full indicator table at every design speed
-    /// (pieces as in `StudyResult.pieces`; an object here, as a piece holds this run).
-    #[schema(value_type = Vec<Object>)]
-    pub pieces: Vec<PieceResult>,
-    /// Calibration: per target, model value and relative residual; and bounds reached.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub residuals: Vec<Residual>,
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub at_bound: Vec<BoundHit>,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct Residual {
-    pub indicator: String,
-    pub speed_kmh: f64,
-    pub target: f64,
-    pub model: f64,
-    /// (model − target)/target.
-    pub relative: f64,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct BoundHit {
-    pub path: String,
-    /// `lower` or `upper`.
-    pub bound: String,
 }
 
 /// The plain study one evaluation runs: the case vehicle at the design speeds, one variant.
