@@ -7,8 +7,9 @@
 //! right currents and rails; roll, their differences) the system falls into two independent
 //! halves, and so does its exact step: Φ and Γ are block-diagonal. A step of the halves costs
 //! 22·30 + 16·24 multiply-adds where the whole car's costs 38·54 (electromechanical), and
-//! the kernel was half of a run. The halves are discretized on their own; the step they give
-//! is the whole car's to rounding (tested, and the golden studies hold to 1e-9).
+//! the step was about a third of a run. The halves are discretized on their own; the step
+//! they give is the whole car's to the rounding of the exponentials, and closer to a fine
+//! Runge–Kutta (tested; the golden studies hold to 1e-9).
 //!
 //! Should a car ever not be symmetric (the check below finds a coupling between the halves),
 //! the simulator keeps the whole-car step.
