@@ -7,7 +7,9 @@ use std::process::{Command, Stdio};
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
-use crate::support::{TestApp, direct_result, parse, small_study, spawn_app};
+use crate::support::{
+    AppOptions, TestApp, direct_result, parse, small_study, spawn_app, spawn_app_with,
+};
 use metrodyn::sim::{self, StudyResult};
 
 async fn finished(app: &TestApp, study: &Value) -> String {
@@ -165,6 +167,29 @@ async fn the_format_parameter_wins_over_accept_and_unknown_formats_are_refused()
     app.get(&format!("{path}?format=xml"))
         .await
         .assert_problem(400, Some("format"));
+}
+
+/// A study still queued (here on a node with no workers, so nothing ever takes it up) shows
+/// its modal tables in its results as soon as they are stored at submission, the same tables
+/// the finished study reports.
+#[tokio::test]
+async fn a_queued_study_shows_its_modal_tables() {
+    let app = spawn_app_with(AppOptions {
+        workers: 0,
+        ..AppOptions::default()
+    });
+    let id = app.submit_ok(&small_study()).await;
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+    let result = loop {
+        let result = app.get(&format!("/v1/studies/{id}/results")).await.json();
+        if !result["modal"]["spring"].is_null() || std::time::Instant::now() > deadline {
+            break result;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+    };
+    assert_eq!(result["partial"], true);
+    assert_eq!(result["pieces_done"], 0);
+    assert_eq!(result["modal"], direct_result(&small_study())["modal"]);
 }
 
 /// A final study's figures are derived once and stored (by the worker that completed the last
