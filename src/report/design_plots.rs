@@ -14,25 +14,13 @@
 use serde::Serialize;
 
 use super::plots::{
-    Draw, LimitLine, PLOT_NAMES, PlotData, PlotError, Series, axis_label, curve_label, short,
-    spectra_speed,
+    Draw, LimitLine, PLOT_NAMES, PlotData, PlotError, Series, all_plot_names, axis_label,
+    curve_label, short, spectra_speed,
 };
 use crate::sim::design::job::{Objective, indicator_names};
 use crate::sim::indicators::registry;
 use crate::sim::vehicle::Variant;
 use crate::sim::{PieceResult, StudyRequest, StudyResult};
-
-/// The charts of design studies, in the order the report shows them.
-pub const DESIGN_PLOT_NAMES: [&str; 4] = ["sweep", "heatmap", "trace", "residuals"];
-
-/// Every chart name the plot route knows.
-pub fn all_plot_names() -> Vec<&'static str> {
-    PLOT_NAMES
-        .iter()
-        .chain(&DESIGN_PLOT_NAMES)
-        .copied()
-        .collect()
-}
 
 /// What the caller may choose of a chart; `None` takes the default.
 #[derive(Clone, Debug, Default, PartialEq)]

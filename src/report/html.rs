@@ -12,10 +12,11 @@ use std::fmt::Write;
 
 use serde_json::Value;
 
-use super::design_plots::{ChartQuery, DESIGN_PLOT_NAMES, applicable, chart};
+use super::design_plots::{ChartQuery, applicable, chart};
 use super::draw::DrawError;
 use super::draw_design::chart_svg;
 use super::markup::{Cell, esc, num, table};
+use super::plots::DESIGN_PLOT_NAMES;
 use super::{design_section, sections};
 use crate::sim::study::Limits;
 use crate::sim::{StudyRequest, StudyResult};

@@ -22,8 +22,8 @@ mod markup;
 pub mod plots;
 mod sections;
 
-pub use design_plots::{Chart, ChartQuery, all_plot_names, applicable, chart};
+pub use design_plots::{Chart, ChartQuery, applicable, chart};
 pub use draw::svg;
 pub use draw_design::chart_svg;
 pub use html::{ReportInput, render};
-pub use plots::{PLOT_NAMES, PlotData, PlotError, Series, plot_data};
+pub use plots::{PLOT_NAMES, PlotData, PlotError, Series, all_plot_names, plot_data};

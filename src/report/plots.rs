@@ -8,10 +8,21 @@
 
 use serde::Serialize;
 
-use super::design_plots::all_plot_names;
 use crate::sim::indicators::registry::{self, Family, Limit};
 use crate::sim::vehicle::Variant;
 use crate::sim::{PieceResult, StudyResult};
+
+/// The charts of design studies, in the order the report shows them.
+pub const DESIGN_PLOT_NAMES: [&str; 4] = ["sweep", "heatmap", "trace", "residuals"];
+
+/// Every chart name the plot route knows.
+pub fn all_plot_names() -> Vec<&'static str> {
+    PLOT_NAMES
+        .iter()
+        .chain(&DESIGN_PLOT_NAMES)
+        .copied()
+        .collect()
+}
 
 /// Every chart there is, in the order the report shows them.
 pub const PLOT_NAMES: [&str; 8] = [

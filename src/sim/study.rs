@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::design::job::{CalibrateSpec, Design, OptimizeSpec};
+use super::design::spec::{CalibrateSpec, Design, OptimizeSpec};
 use super::design::sweep::{Case, SweepSpec};
 use super::error::{InputError, non_negative, positive};
 use super::grid::RunGrid;
@@ -746,7 +746,7 @@ fn design_of(
     vehicle: &VehicleParams,
     speeds: &[f64],
 ) -> Result<Option<Design>, InputError> {
-    use super::design::job::{calibrate_design, optimize_design};
+    use super::design::spec::{calibrate_design, optimize_design};
     let given = [
         request.sweep.is_some(),
         request.optimize.is_some(),

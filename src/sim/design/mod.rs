@@ -3,6 +3,7 @@
 //! - [`sweep`]: the sweep specification → the Cartesian product of override cases.
 //! - [`optimize`]: a bounded derivative-free minimiser with constraints (1–4 parameters).
 //! - [`least_squares`]: bounded Levenberg–Marquardt for calibration on relative deviations.
+//! - [`spec`]: what an optimisation or a calibration asks for, checked into a design.
 //! - [`job`]: optimisation and calibration as studies whose pieces are independent starts.
 //!
 //! All of it is pure: the simulator is passed in as a closure, so the numerics are tested on
@@ -11,4 +12,5 @@
 pub mod job;
 pub mod least_squares;
 pub mod optimize;
+pub mod spec;
 pub mod sweep;
