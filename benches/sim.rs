@@ -70,9 +70,8 @@ fn synthesis_fft(b: divan::Bencher) {
 #[divan::bench(args = [Variant::Spring, Variant::Electromechanical])]
 fn time_domain_run(b: divan::Bencher, variant: Variant) {
     let m = model(variant);
-    let disc = Discretization::new(&m.ss, DT).unwrap();
     let rails = random_input(STEPS);
-    b.bench(|| divan::black_box(simulate(&m, &disc, &rails, 5000, 32768).unwrap()));
+    b.bench(|| divan::black_box(simulate(&m, DT, &rails, 5000, 32768).unwrap()));
 }
 
 /// The same run as a worker does it: the simulator compiled once with the plan, the run's
@@ -80,8 +79,7 @@ fn time_domain_run(b: divan::Bencher, variant: Variant) {
 #[divan::bench(args = [Variant::Spring, Variant::Electromechanical])]
 fn time_domain_run_on_kept_buffers(b: divan::Bencher, variant: Variant) {
     let m = model(variant);
-    let disc = Discretization::new(&m.ss, DT).unwrap();
-    let simulator = Simulator::new(&m, &disc);
+    let simulator = Simulator::new(&m, DT).unwrap();
     let rails = random_input(STEPS);
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
@@ -97,7 +95,7 @@ fn time_domain_run_whole_car_baseline(b: divan::Bencher, variant: Variant) {
     let m = model(variant);
     let disc = Discretization::new(&m.ss, DT).unwrap();
     let simulator = Simulator::whole(&m, &disc);
-    assert!(!simulator.splits() && Simulator::new(&m, &disc).splits());
+    assert!(!simulator.splits() && Simulator::new(&m, DT).unwrap().splits());
     let rails = random_input(STEPS);
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {

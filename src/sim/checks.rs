@@ -111,7 +111,7 @@ fn harmonic_error(m: &Model, disc: &Discretization, f_hz: f64, v: f64) -> f64 {
         1e-3 * (omega * (k as f64 * dt - tau[w / 2]) + phase(w)).sin()
     });
     let rails = RailSamples { eta };
-    let y = simulate(m, disc, &rails, warm, record).expect("simulation");
+    let y = simulate(m, dt, &rails, warm, record).expect("simulation");
     let u: [Complex<f64>; N_RAIL] =
         std::array::from_fn(|w| Complex::new(0.0, phase(w) - omega * tau[w / 2]).exp() * 1e-3);
     let h = m.frequency_response(omega, &u).expect("frequency response");

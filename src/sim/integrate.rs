@@ -39,6 +39,8 @@ impl RailSamples {
 #[derive(Clone, Copy)]
 struct Inputs<'a> {
     eta: &'a [f64],
+    /// The last step of the rails (steps − 1).
+    last_step: usize,
     /// 1/dt: a product, not a quotient per slope (a division was a further 1 %; the slope
     /// differs by at most an ulp).
     per_dt: f64,
@@ -48,6 +50,7 @@ impl<'a> Inputs<'a> {
     fn new(rails: &'a RailSamples, dt: f64) -> Self {
         Inputs {
             eta: rails.eta.as_slice(),
+            last_step: rails.steps() - 1,
             per_dt: 1.0 / dt,
         }
     }
@@ -62,7 +65,7 @@ impl<'a> Inputs<'a> {
     /// slope the outputs of the last sample see).
     #[inline(always)]
     fn slope(&self, k: usize, w: usize) -> f64 {
-        let k = k.min(self.eta.len() / N_RAIL - 2);
+        let k = k.min(self.last_step);
         (self.eta[(k + 1) * N_RAIL + w] - self.eta[k * N_RAIL + w]) * self.per_dt
     }
 
@@ -112,12 +115,12 @@ pub fn states(
 /// [`Simulator::run`]). Compiles a [`Simulator`] for this one run.
 pub fn simulate(
     model: &Model,
-    disc: &Discretization,
+    dt: f64,
     rails: &RailSamples,
     first: usize,
     count: usize,
 ) -> Result<DMatrix<f64>, SimError> {
-    let simulator = Simulator::new(model, disc);
+    let simulator = Simulator::new(model, dt)?;
     let mut buffers = RunBuffers::default();
     let run = simulator.run(rails, first, count, &mut buffers, Cancel::never())?;
     Ok(DMatrix::from_column_slice(
@@ -204,23 +207,27 @@ impl Stepper {
 }
 
 impl Simulator {
-    /// The simulator of `model`, stepping its mirror halves where it is symmetric (every car
-    /// the parameters can describe is; see [`MirrorSplit`]).
-    pub fn new(model: &Model, disc: &Discretization) -> Simulator {
-        let stepper = match MirrorSplit::new(&model.ss, disc.dt) {
+    /// The simulator of `model` for steps of `dt`, stepping its mirror halves where it is
+    /// symmetric (every car the parameters can describe is; see [`MirrorSplit`]): only what it
+    /// steps is discretized, the whole car (a 54 × 54 exponential) only where it cannot split.
+    pub fn new(model: &Model, dt: f64) -> Result<Simulator, SimError> {
+        let stepper = match MirrorSplit::new(&model.ss, dt) {
             Some(split) => Stepper::Halves(split),
-            None => Stepper::Whole(StepKernel::new(&disc.phi, &disc.gamma)),
+            None => {
+                let disc = Discretization::new(&model.ss, dt)?;
+                Stepper::Whole(StepKernel::new(&disc.phi, &disc.gamma))
+            }
         };
-        Simulator::with(model, disc, stepper)
+        Ok(Simulator::with(model, dt, stepper))
     }
 
     /// The simulator that steps the whole car: the baseline of the halves' benchmark.
     pub fn whole(model: &Model, disc: &Discretization) -> Simulator {
         let stepper = Stepper::Whole(StepKernel::new(&disc.phi, &disc.gamma));
-        Simulator::with(model, disc, stepper)
+        Simulator::with(model, disc.dt, stepper)
     }
 
-    fn with(model: &Model, disc: &Discretization, stepper: Stepper) -> Simulator {
+    fn with(model: &Model, dt: f64, stepper: Stepper) -> Simulator {
         let ss = &model.ss;
         // The outputs read the states the run steps: the halves' where it steps halves.
         let c = match &stepper {
@@ -228,7 +235,7 @@ impl Simulator {
             Stepper::Whole(_) => ss.c.clone(),
         };
         Simulator {
-            dt: disc.dt,
+            dt,
             stepper,
             rows: SparseRows::new(&c, &ss.d_eta, &ss.d_deta),
             statics: StaticSolver::new(model),

@@ -18,7 +18,7 @@ use std::sync::{Arc, OnceLock};
 use super::error::{InputError, SimError};
 use super::grid::RunGrid;
 use super::indicators::{self as ind, smoothness_filter, sperling_weight};
-use super::integrate::{Discretization, Simulator};
+use super::integrate::Simulator;
 use super::model::{Model, max_real_eigenvalue};
 use super::rails::random_weights;
 use super::random_track::{RandomTrack, TrackWeights};
@@ -51,13 +51,11 @@ impl std::fmt::Debug for Plan {
     }
 }
 
-/// One suspension variant: the model, checked to be stable, and (time method) its exact
-/// one-step map (docs/model.md §2).
+/// One suspension variant: the model, checked to be stable, and (time method) its simulator:
+/// the exact one-step map (docs/model.md §2) and the output rows.
 #[derive(Debug)]
 pub struct VariantPlan {
     pub model: Model,
-    pub discretization: Option<Discretization>,
-    /// The step kernel and output rows built from the discretization (time method).
     pub simulator: Option<Simulator>,
 }
 
@@ -176,18 +174,11 @@ impl VariantPlan {
                 max_real_part: growth,
             });
         }
-        let discretization = match study.request.method {
-            Method::Time => Some(Discretization::new(&model.ss, study.request.dt_s)?),
+        let simulator = match study.request.method {
+            Method::Time => Some(Simulator::new(&model, study.request.dt_s)?),
             Method::Spectral => None,
         };
-        let simulator = discretization
-            .as_ref()
-            .map(|disc| Simulator::new(&model, disc));
-        Ok(VariantPlan {
-            model,
-            discretization,
-            simulator,
-        })
+        Ok(VariantPlan { model, simulator })
     }
 }
 
