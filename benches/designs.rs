@@ -6,7 +6,8 @@
 //! same overrides, each compiled from nothing), which is what a designer did by hand before
 //! sweeps; and one case alone, so the figures read as ratios on a noisy machine.
 
-use metrodyn::sim::{self, batch, parse_study};
+use metrodyn::sim::run::batch;
+use metrodyn::sim::{self, parse_study};
 use serde_json::json;
 
 fn main() {

@@ -5,15 +5,16 @@
 //! discretization against a plain Runge–Kutta integration of the same model.
 
 use metrodyn::sim::Cancel;
-use metrodyn::sim::integrate::{
+use metrodyn::sim::car::model::{Model, N_RAIL};
+use metrodyn::sim::car::vehicle::{Variant, VehicleParams};
+use metrodyn::sim::methods::integrate::{
     Discretization, RailSamples, RunBuffers, Simulator, simulate, states_rk4,
 };
-use metrodyn::sim::model::{Model, N_RAIL};
+use metrodyn::sim::run::batch;
 use metrodyn::sim::track::{
     GaussianNoise, TrackPsd, convolve_direct, convolve_fft, random_rails, sliding_weights,
 };
-use metrodyn::sim::vehicle::{Variant, VehicleParams};
-use metrodyn::sim::{self, batch, parse_study};
+use metrodyn::sim::{self, parse_study};
 use nalgebra::DMatrix;
 
 fn main() {

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::logging::LogFormat;
-use crate::sim::batch::{default_threads, run_all};
+use crate::sim::run::batch::{default_threads, run_all};
 use crate::sim::{self, PieceSpec, Plan, Study, StudyRequest};
 
 #[derive(Debug, Parser)]
@@ -127,7 +127,7 @@ fn modes(path: Option<&PathBuf>, json: bool) -> Result<String, String> {
         Some(p) => read_input(p)?,
         None => b"{}".to_vec(),
     };
-    let tables = sim::result::modal_tables(&parse(&bytes)?);
+    let tables = sim::run::result::modal_tables(&parse(&bytes)?);
     if json {
         return Ok(serde_json::to_string_pretty(&tables).expect("modal tables serialize") + "\n");
     }

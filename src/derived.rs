@@ -8,11 +8,11 @@
 
 use std::collections::BTreeMap;
 
-use crate::api::resource::PowerReport;
+use crate::http::resource::PowerReport;
 use crate::report::{self, ReportInput};
-use crate::sim::modal::ModalTable;
-use crate::sim::result::{assemble_with, modal_tables};
-use crate::sim::vehicle::Variant;
+use crate::sim::car::modal::ModalTable;
+use crate::sim::car::vehicle::Variant;
+use crate::sim::run::result::{assemble_with, modal_tables};
 use crate::sim::{PieceResult, Study, StudyResult};
 use crate::store::{Derived, StudyStatus};
 

@@ -35,7 +35,7 @@ use crate::worker::{
 pub struct ServeArgs {
     /// The database: a SQLite file (path or `sqlite:` URL; created and migrated on start) or
     /// a PostgreSQL server (`postgres://user@host/db`) shared by several nodes.
-    #[arg(long, env = "METRODYN_DATABASE", default_value = "metrodyn.db", value_parser = parse_location)]
+    #[arg(long, env = "METRODYN_DATABASE", default_value = "metrodyn.db")]
     pub database: Location,
     /// Address to listen on (`127.0.0.1:0` picks a free port; the address is printed).
     #[arg(long, env = "METRODYN_BIND", default_value = "127.0.0.1:8080")]
@@ -82,7 +82,7 @@ pub struct ServeArgs {
 #[derive(Debug, clap::Args)]
 pub struct WorkerArgs {
     /// The database the HTTP nodes use (a `postgres://` URL, or a SQLite file on this host).
-    #[arg(long, env = "METRODYN_DATABASE", value_parser = parse_location)]
+    #[arg(long, env = "METRODYN_DATABASE")]
     pub database: Location,
     /// Worker threads running simulations (default: the number of cores).
     #[arg(long, env = "METRODYN_WORKERS", value_parser = clap::value_parser!(u16).range(1..))]
@@ -90,10 +90,6 @@ pub struct WorkerArgs {
     /// Serve `/healthz`, `/readyz` and `/metrics` on this address (none: no HTTP at all).
     #[arg(long, env = "METRODYN_BIND")]
     pub bind: Option<String>,
-}
-
-pub(crate) fn parse_location(s: &str) -> Result<Location, String> {
-    s.parse().map_err(|e: store::LocationError| e.to_string())
 }
 
 /// Everything the server needs, with defaults for tests and embedding.
@@ -332,7 +328,7 @@ pub async fn run(
     }
     tracing::info!(node = %node.id, addr = %addr, workers = config.worker.workers, "serving");
     // Wrapped so that hyper's own error answers (a 100 kB path) are problem details too.
-    let listener = api::connection::ProblemListener(listener);
+    let listener = crate::http::connection::ProblemListener(listener);
     // The peer address reaches the audit log.
     let app =
         api::router(state).into_make_service_with_connect_info::<crate::auth::layer::PeerAddr>();

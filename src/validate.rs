@@ -7,11 +7,11 @@
 
 use std::fmt::Write;
 
-use crate::sim::batch::run_all;
+use crate::sim::car::modal::{ModeKind, modal_analysis};
+use crate::sim::car::model::Model;
+use crate::sim::car::vehicle::{PRESET_81_717, Variant, VehicleParams};
 use crate::sim::checks::{self, Check};
-use crate::sim::modal::{ModeKind, modal_analysis};
-use crate::sim::model::Model;
-use crate::sim::vehicle::{PRESET_81_717, Variant, VehicleParams};
+use crate::sim::run::batch::run_all;
 use crate::sim::{Plan, StudyResult, assemble, parse_study};
 
 /// Build the whole report (about a minute of CPU on one core; parallel where it can be).

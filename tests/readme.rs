@@ -550,10 +550,10 @@ fn reference_vehicle_page(preset: &Value) -> String {
     let _ = writeln!(
         out,
         "# The reference vehicle: metro car 81-717\n\n\
-         <!-- Generated from src/sim/metro-81-717.json by tests/readme.rs; edit the preset and \
+         <!-- Generated from src/sim/car/metro-81-717.json by tests/readme.rs; edit the preset and \
          run `UPDATE_DOCS=1 cargo test --test readme` rather than this page. -->\n\n\
          The preset `{}` is the car of the paper cited in [model.md](model.md), embedded in the \
-         binary from `src/sim/metro-81-717.json`. A study uses it with `\"vehicle\": {{\"preset\": \
+         binary from `src/sim/car/metro-81-717.json`. A study uses it with `\"vehicle\": {{\"preset\": \
          \"{0}\"}}` and may override any value by its dotted path, e.g. `\"overrides\": \
          {{\"body.mass\": 30000}}` (docs/model.md §7).\n\n{}\n",
         preset["name"].as_str().unwrap(),
@@ -593,7 +593,7 @@ fn reference_vehicle_page(preset: &Value) -> String {
         out,
         "\n## The fit to Table 3\n\n{}.\n\nNatural frequencies in Hz: the paper's Table 3, the \
          fitting program's own implementation of the model, and the difference. A unit test \
-         (`src/sim/modal.rs`) keeps metrodyn's model within 5e-5 Hz of these values; \
+         (`src/sim/car/modal.rs`) keeps metrodyn's model within 5e-5 Hz of these values; \
          `metrodyn validate` prints metrodyn's beside the paper's.\n",
         fit["method"].as_str().unwrap()
     );
@@ -622,7 +622,7 @@ fn reference_vehicle_page(preset: &Value) -> String {
 
 #[test]
 fn the_reference_vehicle_page_is_the_preset() {
-    let preset: Value = serde_json::from_str(metrodyn::sim::vehicle::PRESET_81_717).unwrap();
+    let preset: Value = serde_json::from_str(metrodyn::sim::car::vehicle::PRESET_81_717).unwrap();
     let want = reference_vehicle_page(&preset);
     let path = "docs/reference-vehicle.md";
     if updating() {

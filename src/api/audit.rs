@@ -7,8 +7,8 @@ use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 
 use super::AppState;
-use super::problem::{ApiError, Problem};
 use super::studies::{page_limit, query_error};
+use crate::http::problem::{ApiError, Problem};
 use crate::store::{AuditQuery, AuditRecord};
 
 const DEFAULT_PAGE: u32 = 50;

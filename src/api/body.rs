@@ -3,13 +3,13 @@
 //! The media type is checked because a `text/plain` or form POST is a "simple" cross-origin
 //! request that a browser sends from any page without a CORS preflight: refusing it (415)
 //! means no other web page can submit studies through a visitor's browser. Duplicate keys are
-//! refused (400, naming the key) by [`crate::strict_json`], as the command line refuses them.
+//! refused (400, naming the key) by [`crate::sim::study::strict`], as the command line refuses them.
 
 use axum::http::{HeaderMap, header};
 use serde_json::Value;
 
-use super::problem::ApiError;
-use crate::strict_json::{self, StrictJsonError};
+use crate::http::problem::ApiError;
+use crate::sim::study::strict::{self, StrictJsonError};
 
 /// The one media type the JSON routes read (parameters such as `charset` are allowed).
 pub const JSON: &str = "application/json";
@@ -35,7 +35,7 @@ pub fn require_json(headers: &HeaderMap) -> Result<(), ApiError> {
 
 /// Parse `body` as JSON, refusing duplicate keys (400 naming the key's full path).
 pub fn strict_json(body: &[u8]) -> Result<Value, ApiError> {
-    strict_json::parse(body).map_err(|e| match e {
+    strict::parse(body).map_err(|e| match e {
         StrictJsonError::DuplicateKey { field } => ApiError::DuplicateKey { field },
         malformed => ApiError::MalformedBody(malformed.into()),
     })

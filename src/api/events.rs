@@ -15,10 +15,10 @@ use axum::response::sse::{Event, KeepAlive, Sse};
 use futures::Stream;
 
 use super::AppState;
-use super::problem::{ApiError, StudyErrors};
-use super::resource::StudyResource;
 use super::studies::{StudyPath, find_progress, parse_study_id};
 use crate::auth::Caller;
+use crate::http::problem::{ApiError, StudyErrors};
+use crate::http::resource::StudyResource;
 use crate::store::StudyRecord;
 
 /// One event of the stream, as the fields of its `text/event-stream` frame.

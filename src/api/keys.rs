@@ -12,7 +12,7 @@ use utoipa::openapi::{ContentBuilder, OpenApi, RefOr, ResponseBuilder};
 use utoipa::{Modify, ToSchema};
 
 use super::AppState;
-use super::problem::{ApiError, PROBLEM_JSON, Problem};
+use crate::http::problem::{ApiError, PROBLEM_JSON, Problem};
 use std::sync::Arc;
 
 use super::studies::{StudyPath, find_study, parse_study_id};

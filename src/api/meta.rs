@@ -8,11 +8,11 @@ use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 
 use super::AppState;
-use super::problem::{ApiError, Problem};
-use super::resource::{Health, PresetSummary};
+use crate::http::problem::{ApiError, Problem};
+use crate::http::resource::{Health, PresetSummary};
+use crate::sim::car::vehicle::{PRESET_NAMES, VehicleParams};
 use crate::sim::study::Limits;
-use crate::sim::track_catalogue::{SpectrumInfo, catalogue};
-use crate::sim::vehicle::{PRESET_NAMES, VehicleParams};
+use crate::sim::track::catalogue::{SpectrumInfo, catalogue};
 use crate::store::{Refusal, Stats, StudyStatus};
 
 /// The built-in vehicles.

@@ -1,22 +1,19 @@
 //! The HTTP API: turns requests into validated domain calls and results into responses.
 //!
 //! Handlers are thin (parse, call the store, map errors); they never simulate. Every error
-//! leaves as RFC 9457 problem details ([`problem`]). The OpenAPI document is generated from
+//! leaves as RFC 9457 problem details ([`crate::http::problem`]). The OpenAPI document is generated from
 //! the handlers' annotations ([`openapi`]) and served with a vendored Swagger UI at `/docs`;
 //! the dashboard for people is at `/` ([`dashboard`]).
 
 pub mod audit;
 pub mod body;
-pub mod connection;
 pub mod dashboard;
 pub mod events;
 pub mod keys;
 pub mod meta;
 pub mod openapi;
 pub mod plots;
-pub mod problem;
 pub mod reports;
-pub mod resource;
 pub mod security;
 pub mod studies;
 
@@ -36,9 +33,9 @@ use utoipa_axum::routes;
 use utoipa_swagger_ui::SwaggerUi;
 
 use crate::auth::{Authenticator, authenticate};
+use crate::http::problem::{self, ApiError};
 use crate::store::{Store, TenantQuota};
 use crate::worker::Doorbell;
-use problem::ApiError;
 
 /// What every handler can reach.
 #[derive(Clone)]

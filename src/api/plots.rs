@@ -16,13 +16,13 @@ use utoipa::{IntoParams, IntoResponses};
 use uuid::Uuid;
 
 use super::AppState;
-use super::problem::{ApiError, Problem, StudyErrors};
 use super::reports::{Served, served};
 use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
 use crate::auth::Caller;
+use crate::http::problem::{ApiError, Problem, StudyErrors};
 use crate::report::{self, ChartQuery, PlotError, ReportInput, all_plot_names};
+use crate::sim::car::vehicle::Variant;
 use crate::sim::study::SPEED_RANGE_KMH;
-use crate::sim::vehicle::Variant;
 use crate::sim::{Study, StudyRequest};
 use crate::store::DerivedPart;
 

@@ -14,11 +14,11 @@ use utoipa::IntoParams;
 use uuid::Uuid;
 
 use super::AppState;
-use super::problem::{ApiError, ReportErrors};
-use super::resource::PowerReport;
 use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
 use crate::auth::Caller;
 use crate::derived;
+use crate::http::problem::{ApiError, ReportErrors};
+use crate::http::resource::PowerReport;
 use crate::sim::{self, PieceResult, Study, StudyResult};
 use crate::store::{DerivedPart, StudyRecord};
 
@@ -164,14 +164,14 @@ pub(super) async fn served(
     let stored = state.store.derived(id, DerivedPart::Modal).await?;
     let stored = stored.as_deref().and_then(derived::parse_modal);
     if !record.status.is_final() {
-        let result = sim::result::assemble_with(&study, &pieces, stored.unwrap_or_default());
+        let result = sim::run::result::assemble_with(&study, &pieces, stored.unwrap_or_default());
         return Ok(Served::Live(Box::new(Live {
             record,
             study,
             result,
         })));
     }
-    let modal = stored.unwrap_or_else(|| sim::result::modal_tables(&study));
+    let modal = stored.unwrap_or_else(|| sim::run::result::modal_tables(&study));
     let figures = derived::derive(&id.to_string(), record.status, &study, &pieces, modal)
         .map_err(ApiError::Internal)?;
     state.store.save_derived(id, figures.clone()).await?;

@@ -12,11 +12,11 @@ use serde::Deserialize;
 use utoipa::IntoParams;
 use uuid::Uuid;
 
-use super::problem::{ApiError, Problem, StudyErrors};
-use super::resource::{StudyPage, StudyResource, study_path};
 use super::{AppState, body};
 use crate::auth::Caller;
 use crate::derived;
+use crate::http::problem::{ApiError, Problem, StudyErrors};
+use crate::http::resource::{StudyPage, StudyResource, study_path};
 use crate::sim::{self, StudyRequest};
 use crate::store::{CancelOutcome, ListQuery, NewStudy, StudyRecord, StudyStatus, SubmitOutcome};
 

@@ -18,8 +18,7 @@ pub struct KeysArgs {
 pub struct Database {
     /// The service's database (the same as `serve --database`: a SQLite path or `sqlite:`
     /// URL, or a `postgres://` URL).
-    #[arg(long, env = "METRODYN_DATABASE", default_value = "metrodyn.db",
-        value_parser = crate::server::parse_location)]
+    #[arg(long, env = "METRODYN_DATABASE", default_value = "metrodyn.db")]
     pub database: Location,
 }
 

@@ -19,8 +19,8 @@ use tokio::sync::OnceCell;
 use super::caller::Caller;
 use super::ticket::{SECRET_NAME, Tickets};
 use super::token::{Token, constant_time_eq};
-use crate::api::connection::ProblemListener;
-use crate::api::problem::{ApiError, Unauthorized};
+use crate::http::connection::ProblemListener;
+use crate::http::problem::{ApiError, Unauthorized};
 use crate::store::{KeyRecord, Scope, Store};
 use uuid::Uuid;
 

@@ -17,9 +17,9 @@ use super::plots::{
     Draw, LimitLine, PLOT_NAMES, PlotData, PlotError, Series, all_plot_names, axis_label,
     curve_label, short, spectra_speed,
 };
+use crate::sim::car::vehicle::Variant;
 use crate::sim::design::job::{Objective, indicator_names};
 use crate::sim::indicators::registry;
-use crate::sim::vehicle::Variant;
 use crate::sim::{PieceResult, StudyRequest, StudyResult};
 
 /// What the caller may choose of a chart; `None` takes the default.

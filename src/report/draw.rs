@@ -15,7 +15,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::plots::{Draw, LimitLine, PlotData, Series, curve_label};
-use crate::sim::vehicle::Variant;
+use crate::sim::car::vehicle::Variant;
 
 const SPEED_AXIS: &str = super::plots::SPEED_AXIS;
 

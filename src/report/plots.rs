@@ -8,8 +8,8 @@
 
 use serde::Serialize;
 
+use crate::sim::car::vehicle::Variant;
 use crate::sim::indicators::registry::{self, Family, Limit};
-use crate::sim::vehicle::Variant;
 use crate::sim::{PieceResult, StudyResult};
 
 /// The charts of design studies, in the order the report shows them.
@@ -401,7 +401,7 @@ fn positive_points(f_hz: &[f64], psd: &[f64]) -> Vec<(f64, f64)> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::sim::model::G;
+    use crate::sim::car::model::G;
     use crate::sim::{self, parse_study};
 
     /// A finished study of two speeds and both variants, computed once per test binary.

@@ -6,9 +6,9 @@ use std::collections::BTreeSet;
 use super::design_plots::short_names;
 use super::markup::{Cell, esc, num, opt_num, table};
 use super::plots::{charted_indicators, curve_label, pretty_unit};
+use crate::sim::car::modal::ModalTable;
+use crate::sim::car::vehicle::Variant;
 use crate::sim::indicators::Checked;
-use crate::sim::modal::ModalTable;
-use crate::sim::vehicle::Variant;
 use crate::sim::{PieceResult, StudyResult};
 
 /// [v] per variant and whether it reaches the design speed.

@@ -8,11 +8,11 @@ use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
 
 use super::indicators::registry::{self, Family};
-use super::integrate::{Discretization, RailSamples, simulate, states, states_rk4};
-use super::model::{Model, N_DOF, N_RAIL, OutputKind};
 use super::study::parse_study;
 use super::track::{TrackPsd, sliding_weights, sliding_weights_direct};
-use super::vehicle::{Variant, VehicleParams};
+use crate::sim::car::model::{Model, N_DOF, N_RAIL, OutputKind};
+use crate::sim::car::vehicle::{Variant, VehicleParams};
+use crate::sim::methods::integrate::{Discretization, RailSamples, simulate, states, states_rk4};
 
 /// One check: `figure` must not exceed `tolerance`.
 #[derive(Clone, Debug, Serialize)]
@@ -338,10 +338,11 @@ pub fn spectral_against_time(realizations: u32) -> Vec<Check> {
 /// §8.5: the preset's natural frequencies against Table 3, both variants (largest |Δ|/f).
 pub fn table3() -> Check {
     let fit: serde_json::Value =
-        serde_json::from_str(super::vehicle::PRESET_81_717).expect("preset JSON");
+        serde_json::from_str(crate::sim::car::vehicle::PRESET_81_717).expect("preset JSON");
     let mut worst = 0.0f64;
     for variant in Variant::ALL {
-        let table = super::modal::modal_analysis(&preset_model(variant), &[]).expect("modal");
+        let table =
+            crate::sim::car::modal::modal_analysis(&preset_model(variant), &[]).expect("modal");
         for k in &table.by_kind {
             let paper = fit["fit"]["table3_paper_hz"][variant.name()][k.kind.label()].as_f64();
             if let Some(paper) = paper {

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use super::Context;
 use crate::derived;
-use crate::sim::result::modal_tables;
+use crate::sim::run::result::modal_tables;
 use crate::sim::{Cancel, InputError, PieceResult, Plan, SimError};
 use crate::store::{
     Claim, ClaimKey, DerivedPart, Failure, FailureKind, Store, StoreError, StudyStatus,

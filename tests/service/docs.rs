@@ -10,8 +10,8 @@ use reqwest::StatusCode;
 use serde_json::{Value, json};
 
 use crate::support::{AppOptions, small_study, spawn_app, spawn_app_with};
+use metrodyn::sim::car::vehicle::VehicleParams;
 use metrodyn::sim::study::Limits;
-use metrodyn::sim::vehicle::VehicleParams;
 
 fn committed_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("openapi/openapi.json")

@@ -25,9 +25,9 @@ pub use super::spec::{
 };
 use crate::sim::cancel::Cancel;
 use crate::sim::error::{InputError, SimError};
-use crate::sim::measures::PieceResult;
-pub use crate::sim::measures::{BoundHit, DesignRun, Evaluation, Residual};
-use crate::sim::plan::Plan;
+use crate::sim::indicators::measures::PieceResult;
+pub use crate::sim::indicators::measures::{BoundHit, DesignRun, Evaluation, Residual};
+use crate::sim::run::plan::Plan;
 use crate::sim::study::Study;
 
 /// The plain study one evaluation runs: the case vehicle at the design speeds, one variant.
@@ -457,7 +457,7 @@ pub fn assemble(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::vehicle::Variant;
+    use crate::sim::car::vehicle::Variant;
     use crate::sim::{PieceResult, Plan, StudyResult, assemble, parse_study};
     use serde_json::json;
 

@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::optimize::Bounds;
+use crate::sim::car::vehicle::{Variant, VehicleParams};
 use crate::sim::error::InputError;
-use crate::sim::vehicle::{Variant, VehicleParams};
 
 pub const MAX_EVALUATIONS: usize = 2000;
 pub const MAX_STARTS: usize = 16;

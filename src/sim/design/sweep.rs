@@ -5,8 +5,8 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use crate::sim::car::vehicle::VehicleParams;
 use crate::sim::error::InputError;
-use crate::sim::vehicle::VehicleParams;
 
 /// At most this many swept parameters (a heat map shows two; four is already 10⁴ cases).
 pub const MAX_PARAMETERS: usize = 4;

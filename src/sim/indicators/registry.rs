@@ -4,8 +4,8 @@
 //! than spelling the names themselves.
 
 use super::{Checked, check, mean_min_max, smoothness_coefficient, sperling_wz};
-use crate::sim::measures::Measures;
-use crate::sim::model::{G, Model, OutputKind};
+use crate::sim::car::model::{G, Model, OutputKind};
+use crate::sim::indicators::measures::Measures;
 use crate::sim::study::Limits;
 
 /// A family of indicators: the ones a chart or a check takes together.

@@ -13,6 +13,7 @@
 //!
 //! How the weights are computed is told in [`weights`].
 
+pub mod catalogue;
 mod convolve;
 mod direct;
 mod filter;
@@ -20,6 +21,8 @@ mod noise;
 mod peaks;
 mod profile;
 mod psd;
+pub mod rails;
+pub mod random;
 mod shaped;
 mod synth;
 mod weights;

@@ -7,16 +7,18 @@
 
 use std::collections::BTreeMap;
 
-use super::cancel::Cancel;
-use super::design::job::Design;
-use super::error::{InputError, SimError};
-use super::indicators::registry::{self, INDICATORS};
-use super::measures::{Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails};
-use super::model::{Model, OutputKind};
-use super::plan::Plan;
-use super::spectra::{self, Spectra};
-use super::study::{Method, Study, TrackSpec};
-use super::vehicle::Variant;
+use crate::sim::cancel::Cancel;
+use crate::sim::car::model::{Model, OutputKind};
+use crate::sim::car::vehicle::Variant;
+use crate::sim::design::job::Design;
+use crate::sim::error::{InputError, SimError};
+use crate::sim::indicators::measures::{
+    Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails,
+};
+use crate::sim::indicators::registry::{self, INDICATORS};
+use crate::sim::indicators::spectra::{self, Spectra};
+use crate::sim::run::plan::Plan;
+use crate::sim::study::{Method, Study, TrackSpec};
 
 /// Compute piece `index` of `study` (docs/model.md §4–5), compiling a plan for it alone. To
 /// run several pieces of one study, compile the [`Plan`] once and call [`Plan::run_piece`].
@@ -48,8 +50,12 @@ impl Plan {
         let variant = self.variant(spec.variant)?;
         let speed = self.speed(spec.speed_kmh);
         let (measures, track) = match self.study.request.method {
-            Method::Time => super::time_piece::measures(self, variant, speed, cancel)?,
-            Method::Spectral => super::spectral_piece::measures(self, variant, speed, cancel)?,
+            Method::Time => {
+                crate::sim::methods::time_piece::measures(self, variant, speed, cancel)?
+            }
+            Method::Spectral => {
+                crate::sim::methods::spectral_piece::measures(self, variant, speed, cancel)?
+            }
         };
         let model = &variant.model;
         let limits = &self.study.request.limits;
@@ -83,7 +89,7 @@ fn design_piece(
     start: usize,
     cancel: &Cancel,
 ) -> Result<PieceResult, SimError> {
-    let run = super::design::job::run_start(plan, design, start, cancel)?;
+    let run = crate::sim::design::job::run_start(plan, design, start, cancel)?;
     let top = run.pieces.last().cloned().ok_or_else(|| {
         InputError::new(
             "optimize",

@@ -227,7 +227,7 @@ impl ApiError {
             ApiError::DuplicateKey { field } => (
                 "duplicate-key",
                 "The request body names a key twice",
-                format!("{field}: {}", crate::strict_json::DUPLICATE_REASON),
+                format!("{field}: {}", crate::sim::study::strict::DUPLICATE_REASON),
                 field_named(field, "appears twice in the same object"),
             ),
             ApiError::UnsupportedMediaType { found } => (

@@ -5,7 +5,7 @@
 //! target over 64 KiB gets 414, oversized headers 431, a malformed request line 400, each
 //! with an empty body. The wrapper recognises exactly those answers as they are written (an
 //! error status with `content-length: 0` and no content type, which no response of the
-//! application has: [`super::problem::finish_problems`] gives every error a body) and writes
+//! application has: [`crate::http::problem::finish_problems`] gives every error a body) and writes
 //! a problem in their place. hyper closes the connection after them, so nothing follows.
 
 use std::io;
@@ -17,7 +17,7 @@ use axum::serve::Listener;
 use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
 use tokio::net::{TcpListener, TcpStream};
 
-use super::problem::{PROBLEM_JSON, Problem};
+use crate::http::problem::{PROBLEM_JSON, Problem};
 
 /// A TCP listener whose connections are [`ProblemIo`].
 pub struct ProblemListener(pub TcpListener);
@@ -134,7 +134,7 @@ fn rewrite(head: &[u8]) -> Option<Vec<u8>> {
         status,
         detail: detail.into(),
         instance: None,
-        errors: vec![super::problem::FieldError {
+        errors: vec![crate::http::problem::FieldError {
             field: field.into(),
             reason: detail.into(),
         }],

@@ -3,12 +3,12 @@
 
 use nalgebra::DMatrix;
 
-use super::grid::RunGrid;
-use super::integrate::RailSamples;
-use super::model::{Model, N_RAIL};
-use super::random_track::TrackWeights;
-use super::study::{Study, TrackSpec};
-use super::track::{
+use crate::sim::car::model::{Model, N_RAIL};
+use crate::sim::methods::grid::RunGrid;
+use crate::sim::methods::integrate::RailSamples;
+use crate::sim::study::{Study, TrackSpec};
+use crate::sim::track::random::TrackWeights;
+use crate::sim::track::{
     BumpProfile, HarmonicProfile, Rail, RailDraw, RailPair, RailProfile, SampledRails,
     TrackSynthesizer,
 };

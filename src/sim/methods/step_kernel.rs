@@ -4,8 +4,8 @@
 
 use nalgebra::DMatrix;
 
-use super::cancel::{Cancel, STEPS_PER_CHECK};
-use super::error::SimError;
+use crate::sim::cancel::{Cancel, STEPS_PER_CHECK};
+use crate::sim::error::SimError;
 
 /// The recurrence x_{k+1} = Φ·x_k + Γ·u_k, the one inherently sequential part of a run.
 ///

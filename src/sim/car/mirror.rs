@@ -16,11 +16,11 @@
 
 use nalgebra::DMatrix;
 
-use super::cancel::Cancel;
-use super::discretization::Discretization;
-use super::error::SimError;
-use super::model::{N_DOF, N_RAIL, StateSpace, dof};
-use super::step_kernel::{StepKernel, each_step};
+use crate::sim::cancel::Cancel;
+use crate::sim::car::model::{N_DOF, N_RAIL, StateSpace, dof};
+use crate::sim::error::SimError;
+use crate::sim::methods::discretization::Discretization;
+use crate::sim::methods::step_kernel::{StepKernel, each_step};
 
 /// One state of a half: a physical state as it is, or the sum or the difference of a
 /// mirrored pair (left, right).
@@ -247,8 +247,8 @@ fn rail_inverses() -> (DMatrix<f64>, DMatrix<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::model::Model;
-    use crate::sim::vehicle::{Variant, VehicleParams};
+    use crate::sim::car::model::Model;
+    use crate::sim::car::vehicle::{Variant, VehicleParams};
 
     fn model(variant: Variant) -> Model {
         Model::new(&VehicleParams::preset("metro-81-717").unwrap(), variant).unwrap()
@@ -347,7 +347,7 @@ mod tests {
     /// is 2e-10 off (the body's bounce). The smaller matrices are the better conditioned.
     #[test]
     fn the_halves_are_closer_to_a_fine_runge_kutta_than_the_whole_car() {
-        use crate::sim::integrate::{RailSamples, states_rk4};
+        use crate::sim::methods::integrate::{RailSamples, states_rk4};
         for variant in Variant::ALL {
             let ss = model(variant).ss;
             let ns = ss.n_states();

@@ -4,8 +4,8 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use uuid::Uuid;
 
-use super::problem::{ApiError, Problem, failure_problem};
-use crate::sim::result::PowerPoint;
+use crate::http::problem::{ApiError, Problem, failure_problem};
+use crate::sim::run::result::PowerPoint;
 use crate::sim::{Study, StudyRequest};
 use crate::store::{StudyRecord, StudyStatus};
 

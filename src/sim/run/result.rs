@@ -6,14 +6,14 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::design::job::{Calibration, Evaluation, Optimum};
-use super::indicators::registry::{self, governs_speed};
-use super::indicators::{AllowableSpeed, SpeedBound, allowable_speed};
-use super::measures::PieceResult;
-use super::modal::{ModalTable, modal_analysis};
-use super::model::Model;
-use super::study::{Limits, Study, TrackSpec};
-use super::vehicle::Variant;
+use crate::sim::car::modal::{ModalTable, modal_analysis};
+use crate::sim::car::model::Model;
+use crate::sim::car::vehicle::Variant;
+use crate::sim::design::job::{Calibration, Evaluation, Optimum};
+use crate::sim::indicators::measures::PieceResult;
+use crate::sim::indicators::registry::{self, governs_speed};
+use crate::sim::indicators::{AllowableSpeed, SpeedBound, allowable_speed};
+use crate::sim::study::{Limits, Study, TrackSpec};
 
 /// Every piece done so far plus what is derived from them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -114,7 +114,7 @@ pub fn assemble_with(
     let (optimum, calibration, evaluations) = match &study.design {
         Some(d) => {
             let runs: Vec<_> = pieces.iter().filter_map(|p| p.design.as_deref()).collect();
-            super::design::job::assemble(d, &runs)
+            crate::sim::design::job::assemble(d, &runs)
         }
         None => (None, None, Vec::new()),
     };

@@ -15,17 +15,17 @@
 
 use std::sync::{Arc, OnceLock};
 
-use super::error::{InputError, SimError};
-use super::grid::RunGrid;
-use super::indicators::{self as ind, smoothness_filter, sperling_weight};
-use super::integrate::Simulator;
-use super::model::{Model, max_real_eigenvalue};
-use super::rails::random_weights;
-use super::random_track::{RandomTrack, TrackWeights};
-use super::spectra::{self, Spectra};
-use super::study::{Method, PieceSpec, Study};
-use super::track::filter_psd;
-use super::vehicle::Variant;
+use crate::sim::car::model::{Model, max_real_eigenvalue};
+use crate::sim::car::vehicle::Variant;
+use crate::sim::error::{InputError, SimError};
+use crate::sim::indicators::spectra::{self, Spectra};
+use crate::sim::indicators::{self as ind, smoothness_filter, sperling_weight};
+use crate::sim::methods::grid::RunGrid;
+use crate::sim::methods::integrate::Simulator;
+use crate::sim::study::{Method, PieceSpec, Study};
+use crate::sim::track::filter_psd;
+use crate::sim::track::rails::random_weights;
+use crate::sim::track::random::{RandomTrack, TrackWeights};
 
 /// A study ready to run: cheap to share between threads (`Arc<Plan>`).
 pub struct Plan {

@@ -12,9 +12,9 @@ use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::error::{InputError, SimError};
-use super::model::{Model, N_DOF, dof};
-use super::vehicle::Variant;
+use crate::sim::car::model::{Model, N_DOF, dof};
+use crate::sim::car::vehicle::Variant;
+use crate::sim::error::{InputError, SimError};
 
 /// Kind of motion a mode is labelled with. The eight mechanical labels are those of
 /// Table 3 (and of `fit.table3_paper_hz` in the preset); "absorber circuit" marks the
@@ -412,7 +412,7 @@ fn resonant_speeds(by_kind: &[KindFrequency], peaks_rad_m: &[f64]) -> Vec<Resona
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::vehicle::{PRESET_81_717, VehicleParams};
+    use crate::sim::car::vehicle::{PRESET_81_717, VehicleParams};
     use serde_json::Value;
 
     fn table(variant: Variant) -> ModalTable {

@@ -3,15 +3,15 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::cancel::Cancel;
-pub use super::discretization::Discretization;
-use super::error::SimError;
-use super::indicators;
-use super::mirror::MirrorSplit;
-use super::model::{Model, N_RAIL, StateSpace, StaticSolver};
-use super::step_kernel::StepKernel;
+use crate::sim::cancel::Cancel;
+use crate::sim::car::mirror::MirrorSplit;
+use crate::sim::car::model::{Model, N_RAIL, StateSpace, StaticSolver};
+use crate::sim::error::SimError;
+use crate::sim::indicators;
+pub use crate::sim::methods::discretization::Discretization;
+use crate::sim::methods::step_kernel::StepKernel;
 #[cfg(target_arch = "x86_64")]
-use super::step_kernel::has_avx512;
+use crate::sim::methods::step_kernel::has_avx512;
 
 /// Rail inputs sampled on the time grid: `eta[(w, k)]` is rail w (wheel order 1L…4R) at
 /// t_k = k·dt, k = 0..=steps.
@@ -525,7 +525,7 @@ pub fn states_rk4(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::vehicle::{Variant, VehicleParams};
+    use crate::sim::car::vehicle::{Variant, VehicleParams};
 
     /// The outputs formed by the dispatched code (fused, on AVX-512 or AVX2 where there is
     /// one) and by the portable build of the same loops agree to rounding, for a whole block

@@ -5,17 +5,19 @@
 //! `Study` is the validated, resolved form that can only hold usable values. A study splits
 //! into independent pieces (one speed × variant) so callers can run them in parallel.
 
+pub mod strict;
+
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::design::spec::{CalibrateSpec, Design, OptimizeSpec};
-use super::design::sweep::{Case, SweepSpec};
-use super::error::{InputError, non_negative, positive};
-use super::grid::RunGrid;
-use super::track::PsdComponent;
-use super::track_catalogue::SpectrumName;
-use super::vehicle::{Variant, VehicleParams};
+use crate::sim::car::vehicle::{Variant, VehicleParams};
+use crate::sim::design::spec::{CalibrateSpec, Design, OptimizeSpec};
+use crate::sim::design::sweep::{Case, SweepSpec};
+use crate::sim::error::{InputError, non_negative, positive};
+use crate::sim::methods::grid::RunGrid;
+use crate::sim::track::PsdComponent;
+use crate::sim::track::catalogue::SpectrumName;
 
 /// Upper bound on the time steps a study may ask for (speeds × variants × realizations ×
 /// (warm-up + record)): about a minute of CPU on one core, so no request can occupy the
@@ -268,7 +270,7 @@ fn default_variance() -> f64 {
     13.01
 }
 fn default_components() -> Vec<PsdComponent> {
-    super::track::TrackPsd::paper().components
+    crate::sim::track::TrackPsd::paper().components
 }
 fn default_weights() -> usize {
     9600
@@ -306,7 +308,7 @@ pub struct Study {
 /// Parse and validate a study document; errors name the field (`speeds_kmh[2]`).
 pub fn parse_study(json: &[u8]) -> Result<Study, InputError> {
     // Every key once: the API (which answers 400 before it gets here) and the CLI agree.
-    let mut value = crate::strict_json::parse(json)?;
+    let mut value = crate::sim::study::strict::parse(json)?;
     objects_where_expected(&value, "")?;
     default_track_kind(&mut value);
     known_spectrum(&value)?;
@@ -717,7 +719,7 @@ fn sweep_cases(
     sweep: &SweepSpec,
     vehicle: &VehicleParams,
 ) -> Result<Vec<(Case, VehicleParams)>, InputError> {
-    let cases = super::design::sweep::expand(sweep, vehicle).map_err(|e| e.within("sweep"))?;
+    let cases = crate::sim::design::sweep::expand(sweep, vehicle).map_err(|e| e.within("sweep"))?;
     cases
         .into_iter()
         .map(|case| {
@@ -746,7 +748,7 @@ fn design_of(
     vehicle: &VehicleParams,
     speeds: &[f64],
 ) -> Result<Option<Design>, InputError> {
-    use super::design::spec::{calibrate_design, optimize_design};
+    use crate::sim::design::spec::{calibrate_design, optimize_design};
     let given = [
         request.sweep.is_some(),
         request.optimize.is_some(),

@@ -6,8 +6,8 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use super::error::SimError;
-use super::vehicle::{Absorber, Central, Variant, VehicleParams};
+use crate::sim::car::vehicle::{Absorber, Central, Variant, VehicleParams};
+use crate::sim::error::SimError;
 
 /// Gravity, m/s² (docs/model.md §1).
 pub const G: f64 = 9.81;

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::error::{InputError, non_negative, positive};
+use crate::sim::error::{InputError, non_negative, positive};
 
 /// The built-in preset: the paper's car (docs/reference-vehicle.md is generated from it).
 pub const PRESET_81_717: &str = include_str!("metro-81-717.json");

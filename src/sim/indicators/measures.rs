@@ -7,11 +7,11 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::indicators::{Checked, MaxStats};
-use super::random_track::TrackWeights;
-use super::spectra::Spectra;
-use super::study::{Method, TrackSpec};
-use super::vehicle::{Absorber, Variant};
+use crate::sim::car::vehicle::{Absorber, Variant};
+use crate::sim::indicators::spectra::Spectra;
+use crate::sim::indicators::{Checked, MaxStats};
+use crate::sim::study::{Method, TrackSpec};
+use crate::sim::track::random::TrackWeights;
 
 /// Statistics of one response process (docs/model.md §5), in the unit of the process.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]

@@ -42,12 +42,12 @@ use std::f64::consts::PI;
 
 use nalgebra::Complex;
 
-use super::cancel::Cancel;
-use super::error::{InputError, SimError};
-use super::modal::state_eigenvalues;
-use super::model::{Model, N_DOF, N_RAIL};
-use super::numeric::quadrature::gauss_legendre;
-use super::vehicle::Absorber;
+use crate::sim::cancel::Cancel;
+use crate::sim::car::modal::state_eigenvalues;
+use crate::sim::car::model::{Model, N_DOF, N_RAIL};
+use crate::sim::car::vehicle::Absorber;
+use crate::sim::error::{InputError, SimError};
+use crate::sim::numeric::quadrature::gauss_legendre;
 
 /// Gauss–Legendre nodes per panel.
 pub const GL_NODES: usize = 8;
@@ -748,9 +748,9 @@ fn solve_two(d: &mut [Complex<f64>; N_DOF * N_DOF], b: &mut [[Complex<f64>; 2]; 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::model::OutputKind;
+    use crate::sim::car::model::OutputKind;
+    use crate::sim::car::vehicle::{Variant, VehicleParams};
     use crate::sim::track::TrackPsd;
-    use crate::sim::vehicle::{Variant, VehicleParams};
 
     fn preset() -> VehicleParams {
         VehicleParams::preset("metro-81-717").unwrap()

@@ -4,10 +4,10 @@
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::error::SimError;
-use super::measures::PieceResult;
-use super::plan::Plan;
-use super::study::PieceSpec;
+use crate::sim::error::SimError;
+use crate::sim::indicators::measures::PieceResult;
+use crate::sim::run::plan::Plan;
+use crate::sim::study::PieceSpec;
 
 /// Run every piece on `threads` threads, calling `progress(pieces done, piece, ok)` after
 /// each. Pieces are independent and deterministic, so the result does not depend on the

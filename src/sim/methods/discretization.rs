@@ -7,8 +7,8 @@
 
 use nalgebra::DMatrix;
 
-use super::error::SimError;
-use super::model::StateSpace;
+use crate::sim::car::model::StateSpace;
+use crate::sim::error::SimError;
 
 /// The exact one-step map for a time step `dt`.
 #[derive(Clone, Debug)]

@@ -5,15 +5,15 @@ use std::cell::RefCell;
 
 use nalgebra::DMatrix;
 
-use super::cancel::Cancel;
-use super::error::SimError;
-use super::indicators::{self as ind, max_stats_of_sum};
-use super::integrate::{RailSamples, RunBuffers, RunOutputs};
-use super::measures::{Measures, ProcessStats, TrackDetails};
-use super::model::{Model, OutputKind};
-use super::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
-use super::rails::rails_for;
-use super::spectra::{self, Periodograms};
+use crate::sim::cancel::Cancel;
+use crate::sim::car::model::{Model, OutputKind};
+use crate::sim::error::SimError;
+use crate::sim::indicators::measures::{Measures, ProcessStats, TrackDetails};
+use crate::sim::indicators::spectra::{self, Periodograms};
+use crate::sim::indicators::{self as ind, max_stats_of_sum};
+use crate::sim::methods::integrate::{RailSamples, RunBuffers, RunOutputs};
+use crate::sim::run::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
+use crate::sim::track::rails::rails_for;
 
 thread_local! {
     /// The buffers of a worker thread, kept between realizations and pieces: a realization

@@ -2,7 +2,7 @@
 //!
 //! - the paper's eq. 5 (`"spectrum": "paper-table-2"`, the default): each rail has the PSD G,
 //!   the right rail coherent with the left by γ;
-//! - a standard spectrum of [`track_catalogue`](super::track_catalogue): a vertical profile z
+//! - a standard spectrum of [`track_catalogue`](crate::sim::track_catalogue): a vertical profile z
 //!   and a track roll angle θ, independent, under the rails η_L = z + s·θ and η_R = z − s·θ, so
 //!   S_LL = S_RR = S_z + s²S_θ and S_LR = S_z − s²S_θ (s the car's half contact spacing).
 //!
@@ -10,9 +10,9 @@
 //! them once per speed and every car of a sweep or an optimisation reuses them; s enters where
 //! the rails are combined (the time method's samples, the spectral method's 2×2 PSD).
 
-use super::study::TrackSpec;
-use super::track::{TrackPsd, TrackSynthesizer, filter_psd, filter_variance};
-use super::track_catalogue::{RailPsd, StandardSpectrum};
+use crate::sim::study::TrackSpec;
+use crate::sim::track::catalogue::{RailPsd, StandardSpectrum};
+use crate::sim::track::{TrackPsd, TrackSynthesizer, filter_psd, filter_variance};
 
 /// What the random track's weights were computed from.
 #[derive(Clone, Debug, PartialEq)]
@@ -164,7 +164,7 @@ impl TrackWeights {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::track_catalogue::SpectrumName;
+    use crate::sim::track::catalogue::SpectrumName;
     use std::f64::consts::PI;
 
     fn standard(name: SpectrumName, v: f64, dt: f64, two_m: usize) -> TrackWeights {

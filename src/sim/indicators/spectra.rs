@@ -12,7 +12,7 @@ use std::sync::Arc;
 use realfft::num_complex::Complex;
 use realfft::{RealFftPlanner, RealToComplex};
 
-use super::indicators::{periodogram, unpaired_bin_factor};
+use crate::sim::indicators::{periodogram, unpaired_bin_factor};
 
 /// Log-spaced bin centres from 0.1 Hz up to 100 Hz or the Nyquist frequency.
 pub const BINS_PER_DECADE: usize = 20;

@@ -1,0 +1,8 @@
+//! The car (docs/model.md §1–2, §6): its parameters and the 81-717 preset, the 17-degree-of-
+//! freedom model assembled from its elements, the car split into its mirror halves, and its
+//! modes.
+
+pub mod mirror;
+pub mod modal;
+pub mod model;
+pub mod vehicle;

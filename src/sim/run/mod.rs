@@ -1,0 +1,8 @@
+//! Running a study: the [`Plan`](plan::Plan) it compiles to once, one piece (a speed × variant)
+//! by either method, a batch of pieces on N threads, and the study result assembled from the
+//! pieces.
+
+pub mod batch;
+pub mod piece;
+pub mod plan;
+pub mod result;
