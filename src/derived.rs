@@ -40,7 +40,7 @@ pub fn derive(
     let report = report::render(&ReportInput {
         id,
         status: status.as_str(),
-        request: &study.request,
+        request: study.request(),
         result: &result,
     })
     .map_err(|e| e.to_string())?;

@@ -4,12 +4,13 @@
 //! request that a browser sends from any page without a CORS preflight: refusing it (415)
 //! means no other web page can submit studies through a visitor's browser. Duplicate keys are
 //! refused (400, naming the key) by [`crate::sim::study::strict`], as the command line refuses them.
+//! A study's body is read by [`crate::sim::parse_study`] alone, which includes that reader.
 
 use axum::http::{HeaderMap, header};
 use serde_json::Value;
 
 use crate::http::problem::ApiError;
-use crate::sim::study::strict::{self, StrictJsonError};
+use crate::sim::study::strict;
 
 /// The one media type the JSON routes read (parameters such as `charset` are allowed).
 pub const JSON: &str = "application/json";
@@ -35,10 +36,7 @@ pub fn require_json(headers: &HeaderMap) -> Result<(), ApiError> {
 
 /// Parse `body` as JSON, refusing duplicate keys (400 naming the key's full path).
 pub fn strict_json(body: &[u8]) -> Result<Value, ApiError> {
-    strict::parse(body).map_err(|e| match e {
-        StrictJsonError::DuplicateKey { field } => ApiError::DuplicateKey { field },
-        malformed => ApiError::MalformedBody(malformed.into()),
-    })
+    strict::parse(body).map_err(|e| ApiError::from_input(e.into()))
 }
 
 /// A JSON object body read into `T` by the same rules as a study (`application/json`, no

@@ -20,10 +20,11 @@ use super::reports::{Served, served};
 use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
 use crate::auth::Caller;
 use crate::http::problem::{ApiError, Problem, StudyErrors};
+use crate::http::resource::stored_study;
 use crate::report::{self, ChartQuery, PlotError, ReportInput, all_plot_names};
+use crate::sim::StudyRequest;
 use crate::sim::car::vehicle::Variant;
 use crate::sim::study::SPEED_RANGE_KMH;
-use crate::sim::{Study, StudyRequest};
 use crate::store::DerivedPart;
 
 const SVG: &str = "image/svg+xml";
@@ -139,7 +140,7 @@ pub async fn plot(
         return Err(unknown_plot(&plot));
     }
     let (request, result) = match served(&state, &caller, id, DerivedPart::Results).await? {
-        Served::Live(live) => (live.study.request, live.result),
+        Served::Live(live) => (live.study.request().clone(), live.result),
         stored => (stored_request(&state, id).await?, stored.result()?),
     };
     let query = ChartQuery {
@@ -156,12 +157,7 @@ pub async fn plot(
 /// The request of a final study (its result is stored; which charts apply depends on it).
 async fn stored_request(state: &AppState, id: Uuid) -> Result<StudyRequest, ApiError> {
     let record = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
-    let text = record.request_json.unwrap_or_default();
-    Study::from_stored(&text).map(|s| s.request).map_err(|e| {
-        ApiError::Conflict(format!(
-            "study {id} was accepted by an earlier version and no longer validates ({e})"
-        ))
-    })
+    Ok(stored_study(&record, "")?.request().clone())
 }
 
 fn plot_error(file: &str, e: PlotError) -> ApiError {
@@ -264,7 +260,7 @@ pub async fn report_page(
     let page = report::render(&ReportInput {
         id: &id,
         status: live.record.status.as_str(),
-        request: &live.study.request,
+        request: live.study.request(),
         result: &live.result,
     })
     .map_err(|e| ApiError::Internal(e.to_string()))?;

@@ -18,7 +18,7 @@ use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_
 use crate::auth::Caller;
 use crate::derived;
 use crate::http::problem::{ApiError, ReportErrors};
-use crate::http::resource::PowerReport;
+use crate::http::resource::{PowerReport, stored_study};
 use crate::sim::{self, PieceResult, Study, StudyResult};
 use crate::store::{DerivedPart, StudyRecord};
 
@@ -189,15 +189,9 @@ async fn loaded(
     id: Uuid,
 ) -> Result<(StudyRecord, Study, Vec<PieceResult>), ApiError> {
     let record = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
-    let request = record.request_json.clone().unwrap_or_default();
     // Accepted by an earlier version whose validation was looser: the study stays readable
     // as a resource, but its results cannot be assembled by this one.
-    let study = Study::from_stored(&request).map_err(|e| {
-        ApiError::Conflict(format!(
-            "study {id} was accepted by an earlier version and no longer validates ({e}); \
-             its results cannot be assembled"
-        ))
-    })?;
+    let study = stored_study(&record, "; its results cannot be assembled")?;
     let pieces = state.store.piece_results(id).await?;
     let pieces: Vec<PieceResult> = pieces
         .iter()

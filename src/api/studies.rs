@@ -73,7 +73,7 @@ pub async fn submit(
     let body = body.map_err(|e| ApiError::from_body(e, state.settings.max_body_bytes))?;
     body::require_json(&headers)?;
     let idempotency_key = idempotency_key(&headers)?;
-    body::strict_json(&body)?;
+    // One parse, the strict reader included; its error's kind decides 400 or 422.
     let study = sim::parse_study(&body).map_err(ApiError::from_input)?;
     // Stored typed (docs: `Study::to_stored`), so that no reader validates it again.
     let request_json = study.to_stored();

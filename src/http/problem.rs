@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use uuid::Uuid;
 
-use crate::sim::InputError;
+use crate::sim::study::StoredError;
+use crate::sim::{InputError, InputKind};
 use crate::store::{Failure, FailureKind, Scope, StoreError};
 
 pub const PROBLEM_JSON: &str = "application/problem+json";
@@ -164,6 +165,10 @@ pub enum ApiError {
         detail: String,
         retry_after_s: u64,
     },
+    /// A stored study whose row cannot be read back (corrupt, or of a later version): named,
+    /// since no request can mend it and an operator must find the row.
+    #[error("stored study {id} cannot be read: {reason}")]
+    CorruptStudy { id: Uuid, reason: String },
     /// A bug or a broken database: logged in full, answered opaquely.
     #[error("internal error: {0}")]
     Internal(String),
@@ -190,7 +195,9 @@ impl ApiError {
             ApiError::Unauthorized(_) => StatusCode::UNAUTHORIZED,
             ApiError::Forbidden { .. } => StatusCode::FORBIDDEN,
             ApiError::QuotaExceeded { .. } => StatusCode::TOO_MANY_REQUESTS,
-            ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
+            ApiError::CorruptStudy { .. } | ApiError::Internal(_) => {
+                StatusCode::INTERNAL_SERVER_ERROR
+            }
         }
     }
 
@@ -352,6 +359,11 @@ impl ApiError {
                 format!("no answer within {seconds} s; retry later"),
             ),
             ApiError::Unavailable(detail) => ("unavailable", "Unavailable", detail.clone()),
+            ApiError::CorruptStudy { id, reason } => (
+                "corrupt-study",
+                "A stored study cannot be read",
+                format!("the stored row of study {id} cannot be read back: {reason}"),
+            ),
             _ => (
                 "internal",
                 "Internal server error",
@@ -370,12 +382,29 @@ impl ApiError {
         }
     }
 
-    /// A study that failed to parse: 400 when it is not JSON at all, 422 when its values are.
+    /// A study that failed to parse, by the error's kind: 400 when the body is not JSON or
+    /// names a key twice, 422 when a key is unknown or a value cannot be used.
     pub fn from_input(e: InputError) -> ApiError {
-        if e.field.is_empty() && e.reason.starts_with("malformed JSON") {
-            ApiError::MalformedBody(e)
-        } else {
-            ApiError::InvalidStudy(e)
+        match e.kind {
+            InputKind::Malformed => ApiError::MalformedBody(e),
+            InputKind::DuplicateKey => ApiError::DuplicateKey { field: e.field },
+            InputKind::UnknownField | InputKind::BadValue => ApiError::InvalidStudy(e),
+        }
+    }
+
+    /// A stored study that cannot be read back: a row an earlier version accepted under
+    /// looser bounds is a conflict (409, `consequence` says what cannot be done), any other a
+    /// corrupt row (500 naming the study).
+    pub fn from_stored(id: Uuid, e: StoredError, consequence: &str) -> ApiError {
+        match e {
+            StoredError::Outdated(e) => ApiError::Conflict(format!(
+                "study {id} was accepted by an earlier version and no longer validates \
+                 ({e}){consequence}"
+            )),
+            other => ApiError::CorruptStudy {
+                id,
+                reason: other.to_string(),
+            },
         }
     }
 }
@@ -404,6 +433,9 @@ impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         if let ApiError::Internal(detail) = &self {
             tracing::error!(%detail, "internal error");
+        }
+        if let ApiError::CorruptStudy { id, reason } = &self {
+            tracing::error!(study = %id, %reason, "a stored study cannot be read");
         }
         let mut response = self.status().into_response();
         if let ApiError::QueueFull { retry_after_s, .. }

@@ -115,6 +115,19 @@ pub struct Health {
     pub status: String,
 }
 
+/// The study a stored record holds, read back as it was stored; `consequence` as for
+/// [`ApiError::from_stored`]. A record read without its request is a corrupt row.
+pub fn stored_study(record: &StudyRecord, consequence: &str) -> Result<Study, ApiError> {
+    let text = record
+        .request_json
+        .as_deref()
+        .ok_or_else(|| ApiError::CorruptStudy {
+            id: record.id,
+            reason: "the row has no request".into(),
+        })?;
+    Study::from_stored(text).map_err(|e| ApiError::from_stored(record.id, e, consequence))
+}
+
 impl StudyResource {
     /// `request` is parsed back from the stored text when the record carries it.
     pub fn from_record(record: &StudyRecord) -> Result<StudyResource, ApiError> {
@@ -123,7 +136,7 @@ impl StudyResource {
             .as_deref()
             .map(Study::request_from_stored)
             .transpose()
-            .map_err(|e| ApiError::Internal(format!("stored request of {}: {e}", record.id)))?;
+            .map_err(|e| ApiError::from_stored(record.id, e, ""))?;
         Ok(StudyResource {
             id: record.id,
             status: record.status,

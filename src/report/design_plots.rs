@@ -550,7 +550,7 @@ mod tests {
         let pieces: Vec<PieceResult> = (0..plan.pieces().len())
             .map(|k| plan.run_piece(k).unwrap())
             .collect();
-        (plan.study.request.clone(), assemble(&plan.study, &pieces))
+        (plan.study.request().clone(), assemble(&plan.study, &pieces))
     }
 
     fn sweep_of(params: serde_json::Value, variants: serde_json::Value) -> serde_json::Value {

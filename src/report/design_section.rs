@@ -225,6 +225,6 @@ mod tests {
     fn plain_studies_have_no_design_section() {
         let study = crate::sim::parse_study(br#"{"speeds_kmh": [60]}"#).unwrap();
         let result = crate::report::plots::tests::small_result();
-        assert_eq!(design(&study.request, result), None);
+        assert_eq!(design(study.request(), result), None);
     }
 }

@@ -278,7 +278,7 @@ mod tests {
         render(&ReportInput {
             id: "0190-test",
             status,
-            request: &study.request,
+            request: study.request(),
             result,
         })
         .unwrap()

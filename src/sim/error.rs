@@ -3,20 +3,45 @@
 use serde::Serialize;
 
 /// A request value that cannot be used, with the path of the field (as a user wrote it, e.g.
-/// `vehicle.overrides.body.mass` or `speeds_kmh[2]`) and the reason.
+/// `vehicle.overrides.body.mass` or `speeds_kmh[2]`), the reason and its kind.
 #[derive(Clone, Debug, PartialEq, Serialize, thiserror::Error)]
 #[error("{field}: {reason}")]
 pub struct InputError {
     pub field: String,
     pub reason: String,
+    /// What sort of problem it is: callers decide by this, never by the text of `reason`.
+    #[serde(skip)]
+    pub kind: InputKind,
+}
+
+/// The sorts of bad input, from the outermost (the text is not JSON) to the innermost (a value
+/// that cannot be used).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum InputKind {
+    /// The text is not one JSON value.
+    Malformed,
+    /// An object names a key twice.
+    DuplicateKey,
+    /// An object names a key its type does not have.
+    UnknownField,
+    /// A value of the wrong type, out of range, or inconsistent with another.
+    #[default]
+    BadValue,
 }
 
 impl InputError {
+    /// A value that cannot be used ([`InputKind::BadValue`]).
     pub fn new(field: impl Into<String>, reason: impl Into<String>) -> Self {
         Self {
             field: field.into(),
             reason: reason.into(),
+            kind: InputKind::BadValue,
         }
+    }
+
+    /// The same error, of another kind.
+    pub fn of_kind(self, kind: InputKind) -> Self {
+        Self { kind, ..self }
     }
 
     /// The same error seen from one level up (`body.mass` inside `vehicle` → `vehicle.body.mass`).

@@ -31,7 +31,7 @@ pub mod study;
 pub mod track;
 
 pub use cancel::Cancel;
-pub use error::{InputError, SimError};
+pub use error::{InputError, InputKind, SimError};
 pub use indicators::measures::PieceResult;
 pub use run::plan::Plan;
 pub use run::result::{StudyResult, assemble, power_csv, results_csv};

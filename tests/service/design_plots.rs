@@ -59,7 +59,7 @@ async fn served_chart(
     assert_eq!(reply.status, StatusCode::OK, "{file}: {}", reply.text);
     assert_eq!(reply.content_type(), "image/svg+xml");
     let result: StudyResult = serde_json::from_value(results.clone()).unwrap();
-    let data = chart(&parse(study).request, &result, file, &query).unwrap();
+    let data = chart(parse(study).request(), &result, file, &query).unwrap();
     assert_eq!(reply.text, chart_svg(&data).unwrap(), "{file}");
     xml(&reply.text);
     data

@@ -201,7 +201,7 @@ async fn studies_share_the_workers_in_turn() {
 /// otherwise.
 fn faulty_runner() -> Runner {
     Arc::new(|plan: &sim::Plan, index: usize, cancel: &sim::Cancel| {
-        match (plan.study.request.seed, index) {
+        match (plan.study.request().seed, index) {
             (666, 1) => Err(SimError::Unstable { max_real_part: 0.5 }),
             (777, 1) => panic!("index out of bounds in a test"),
             _ => plan.run_piece_until(index, cancel),

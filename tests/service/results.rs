@@ -101,7 +101,7 @@ async fn an_overridden_vehicle_gives_what_the_simulator_gives() {
     let id = finished(&app, &study).await;
     let got = app.get(&format!("/v1/studies/{id}/results")).await.json();
     assert_eq!(got, direct_result(&study));
-    assert_eq!(parse(&study).vehicle.body.mass, 30000.0);
+    assert_eq!(parse(&study).vehicle().body.mass, 30000.0);
     // The override reached the simulation: the paper's car gives other numbers.
     assert_ne!(got["pieces"], direct_result(&small_study())["pieces"]);
 
@@ -122,7 +122,7 @@ async fn a_full_vehicle_object_from_the_preset_route_runs_as_given() {
     let id = finished(&app, &study).await;
     let got = app.get(&format!("/v1/studies/{id}/results")).await.json();
     assert_eq!(got, direct_result(&study));
-    assert_eq!(parse(&study).vehicle.body.mass, 33000.0);
+    assert_eq!(parse(&study).vehicle().body.mass, 33000.0);
 }
 
 #[tokio::test]

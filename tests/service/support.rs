@@ -432,7 +432,7 @@ impl Gate {
                 gate.log
                     .lock()
                     .unwrap()
-                    .push((plan.study.request.seed, index));
+                    .push((plan.study.request().seed, index));
                 plan.run_piece(index)
             },
         )

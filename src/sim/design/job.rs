@@ -32,27 +32,14 @@ use crate::sim::study::Study;
 
 /// The plain study one evaluation runs: the case vehicle at the design speeds, one variant.
 fn evaluation_study(study: &Study, design: &Design, x: &[f64]) -> Result<Study, InputError> {
-    let vehicle = study.vehicle.with_overrides(
+    let vehicle = study.vehicle().with_overrides(
         design
             .paths
             .iter()
             .map(String::as_str)
             .zip(x.iter().copied()),
     )?;
-    let mut request = study.request.clone();
-    request.optimize = None;
-    request.calibrate = None;
-    request.sweep = None;
-    request.speeds_kmh = design.speeds_kmh.clone();
-    request.variants = vec![design.variant];
-    Ok(Study {
-        request,
-        vehicle,
-        speeds_kmh: design.speeds_kmh.clone(),
-        variants: vec![design.variant],
-        cases: Vec::new(),
-        design: None,
-    })
+    Ok(study.evaluation_study(design, vehicle))
 }
 
 /// The pieces of one point, on a plan that shares the study's track weights.
@@ -620,7 +607,7 @@ mod tests {
             assert!(err.field.starts_with(field), "{doc}: {err:?}");
         }
         let s = parse_study(br#"{"optimize": {"parameters": [{"path": "body.mass", "min": 2e4, "max": 3e4}], "objective": {"minimize": "C1"}}}"#).unwrap();
-        assert_eq!(s.request.method, crate::sim::study::Method::Spectral);
+        assert_eq!(s.request().method, crate::sim::study::Method::Spectral);
         assert_eq!(s.pieces().len(), 4);
     }
 }

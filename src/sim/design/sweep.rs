@@ -348,7 +348,7 @@ mod tests {
                 {"path": "variants.electromechanical.r_n", "values": [30, 270]},
                 {"path": "primary.c1", "from": 10000, "to": 20000, "steps": 3}]});
             let s = study(swept);
-            assert_eq!((s.cases.len(), s.pieces().len()), (6, 24));
+            assert_eq!((s.cases().len(), s.pieces().len()), (6, 24));
             // Case 4 is r_n = 270, c1 = 15000; its piece 2 is 90 km/h, spring.
             let mut plain = base.clone();
             plain["vehicle"]["overrides"]["variants.electromechanical.r_n"] = json!(270);

@@ -26,7 +26,7 @@ pub fn measures(
         coherence,
         spectral_psd,
         ..
-    } = &study.request.track
+    } = &study.request().track
     else {
         unreachable!("Study::new admits the spectral method only with the random track")
     };
@@ -58,7 +58,7 @@ pub fn measures(
         let (f, g) = spectra.psd_hz(y);
         m.floor_psd[p] = interpolate(&f, &g, &speed.skeleton.f_hz);
     }
-    let track = TrackDetails::of(&study.request.track, Some(weights), s);
+    let track = TrackDetails::of(&study.request().track, Some(weights), s);
     Ok((vec![m], track))
 }
 

@@ -63,8 +63,8 @@ fn measures_in(
     let grid = &speed.grid;
     let weightings = plan.weightings();
     let s = model.params.geometry.s;
-    let mut track = TrackDetails::of(&study.request.track, speed.weights.as_ref(), s);
-    let mut out = Vec::with_capacity(study.request.realizations as usize);
+    let mut track = TrackDetails::of(&study.request().track, speed.weights.as_ref(), s);
+    let mut out = Vec::with_capacity(study.request().realizations as usize);
     let Workspace {
         rails,
         run,
@@ -74,7 +74,7 @@ fn measures_in(
         eta: DMatrix::zeros(0, 0),
     });
     let periodograms = fitted(periodograms, grid.samples, grid.dt);
-    for r in 0..study.request.realizations {
+    for r in 0..study.request().realizations {
         cancel.check()?;
         let variance = rails_for(study, model, grid, speed.weights.as_ref(), r, rails);
         let record = simulator.run(rails, grid.warmup_steps, grid.samples, run, cancel)?;

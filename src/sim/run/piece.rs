@@ -35,7 +35,7 @@ impl Plan {
     /// [`Plan::run_piece`], stopped with [`SimError::Cancelled`] soon after `cancel` is set.
     pub fn run_piece_until(&self, index: usize, cancel: &Cancel) -> Result<PieceResult, SimError> {
         let spec = self.piece(index)?;
-        if let (Some(start), Some(design)) = (spec.start, &self.study.design) {
+        if let (Some(start), Some(design)) = (spec.start, self.study.design()) {
             return design_piece(self, design, index, start, cancel);
         }
         if let Some(case) = spec.case {
@@ -44,12 +44,12 @@ impl Plan {
             let plain = self.case(case);
             let mut result = plain.run_piece_until(index % self.study.pieces_per_case(), cancel)?;
             result.index = index;
-            result.parameters = Some(self.study.cases[case].0.to_json());
+            result.parameters = Some(self.study.cases()[case].0.to_json());
             return Ok(result);
         }
         let variant = self.variant(spec.variant)?;
         let speed = self.speed(spec.speed_kmh);
-        let (measures, track) = match self.study.request.method {
+        let (measures, track) = match self.study.request().method {
             Method::Time => {
                 crate::sim::methods::time_piece::measures(self, variant, speed, cancel)?
             }
@@ -58,7 +58,7 @@ impl Plan {
             }
         };
         let model = &variant.model;
-        let limits = &self.study.request.limits;
+        let limits = &self.study.request().limits;
         let indicators = INDICATORS
             .iter()
             .filter(|i| i.applies_to(model))
@@ -71,7 +71,7 @@ impl Plan {
             index,
             speed_kmh: spec.speed_kmh,
             variant: spec.variant,
-            method: self.study.request.method,
+            method: self.study.request().method,
             indicators,
             details,
             parameters: None,
@@ -149,7 +149,7 @@ fn details(study: &Study, model: &Model, ms: &[Measures], track: TrackDetails) -
                 .into(),
         );
     }
-    if !matches!(study.request.track, TrackSpec::Random { .. }) {
+    if !matches!(study.request().track, TrackSpec::Random { .. }) {
         flags.push(
             "deterministic input: eq. 11 assumes a Gaussian process, compare H with the observed maximum in `processes`".into(),
         );

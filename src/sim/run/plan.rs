@@ -75,12 +75,12 @@ pub struct SpeedPlan {
 impl Plan {
     /// The plan of a validated study; nothing is computed until a piece asks for it.
     pub fn new(study: Study) -> Plan {
-        let mut speeds = study.speeds_kmh.clone();
-        if let Some(d) = &study.design {
+        let mut speeds = study.speeds_kmh().to_vec();
+        if let Some(d) = study.design() {
             speeds.extend(
                 d.speeds_kmh
                     .iter()
-                    .filter(|s| !study.speeds_kmh.contains(s)),
+                    .filter(|s| !study.speeds_kmh().contains(s)),
             );
         }
         let shared = Shared {
@@ -94,11 +94,11 @@ impl Plan {
         Plan {
             pieces: study.pieces(),
             variants: study
-                .variants
+                .variants()
                 .iter()
                 .map(|&v| (v, OnceLock::new()))
                 .collect(),
-            cases: study.cases.iter().map(|_| OnceLock::new()).collect(),
+            cases: study.cases().iter().map(|_| OnceLock::new()).collect(),
             shared,
             study,
         }
@@ -107,8 +107,8 @@ impl Plan {
     /// The plan of another car on this study's track and run settings (a point of an
     /// optimisation): its own models, this plan's speeds. Its speeds must be this plan's.
     pub fn child(&self, study: Study) -> Plan {
-        debug_assert!(study.speeds_kmh.iter().all(|s| self.has_speed(*s)));
-        debug_assert_eq!(study.request.track, self.study.request.track);
+        debug_assert!(study.speeds_kmh().iter().all(|s| self.has_speed(*s)));
+        debug_assert_eq!(study.request().track, self.study.request().track);
         Plan::sharing(study, self.shared.clone())
     }
 
@@ -159,7 +159,7 @@ impl Plan {
     /// The weightings of the record's periodogram (time method).
     pub fn weightings(&self) -> &Weightings {
         self.shared.weightings.get_or_init(|| {
-            let r = &self.study.request;
+            let r = self.study.request();
             Weightings::new(r.samples, r.dt_s, self.study.band())
         })
     }
@@ -167,15 +167,15 @@ impl Plan {
 
 impl VariantPlan {
     fn new(study: &Study, variant: Variant) -> Result<VariantPlan, SimError> {
-        let model = Model::new(&study.vehicle, variant)?;
+        let model = Model::new(study.vehicle(), variant)?;
         let growth = max_real_eigenvalue(&model.ss.a)?;
         if growth > 0.0 {
             return Err(SimError::Unstable {
                 max_real_part: growth,
             });
         }
-        let simulator = match study.request.method {
-            Method::Time => Some(Simulator::new(&model, study.request.dt_s)?),
+        let simulator = match study.request().method {
+            Method::Time => Some(Simulator::new(&model, study.request().dt_s)?),
             Method::Spectral => None,
         };
         Ok(VariantPlan { model, simulator })

@@ -110,8 +110,8 @@ pub fn assemble_with(
     pieces.sort_by_key(|p| p.index);
     pieces.dedup_by_key(|p| p.index);
     let total = study.pieces().len();
-    let sweep = !study.cases.is_empty() || study.design.is_some();
-    let (optimum, calibration, evaluations) = match &study.design {
+    let sweep = !study.cases().is_empty() || study.design().is_some();
+    let (optimum, calibration, evaluations) = match study.design() {
         Some(d) => {
             let runs: Vec<_> = pieces.iter().filter_map(|p| p.design.as_deref()).collect();
             crate::sim::design::job::assemble(d, &runs)
@@ -123,8 +123,8 @@ pub fn assemble_with(
         partial: pieces.len() < total,
         pieces_total: total,
         pieces_done: pieces.len(),
-        limits: study.request.limits.clone(),
-        design_speed_kmh: study.request.design_speed_kmh,
+        limits: study.request().limits.clone(),
+        design_speed_kmh: study.request().design_speed_kmh,
         allowable_speed: if sweep {
             BTreeMap::new()
         } else {
@@ -143,7 +143,7 @@ pub fn assemble_with(
 
 fn verdicts(study: &Study, pieces: &[PieceResult]) -> BTreeMap<Variant, SpeedVerdict> {
     study
-        .variants
+        .variants()
         .iter()
         .map(|&v| (v, verdict(study, &of_variant(pieces, v))))
         .collect()
@@ -153,7 +153,7 @@ fn verdicts(study: &Study, pieces: &[PieceResult]) -> BTreeMap<Variant, SpeedVer
 fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
     let per_case = study.pieces_per_case();
     study
-        .cases
+        .cases()
         .iter()
         .enumerate()
         .map(|(k, (case, _))| {
@@ -177,7 +177,7 @@ fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
 /// Modal tables of the study's variants; a variant whose model cannot be analysed has failed
 /// its pieces already, with the reason, so it is left out here.
 pub fn modal_tables(study: &Study) -> BTreeMap<Variant, ModalTable> {
-    let peaks: Vec<f64> = match &study.request.track {
+    let peaks: Vec<f64> = match &study.request().track {
         TrackSpec::Random {
             components,
             spectrum,
@@ -190,10 +190,10 @@ pub fn modal_tables(study: &Study) -> BTreeMap<Variant, ModalTable> {
         _ => Vec::new(),
     };
     study
-        .variants
+        .variants()
         .iter()
         .filter_map(|&v| {
-            let model = Model::new(&study.vehicle, v).ok()?;
+            let model = Model::new(study.vehicle(), v).ok()?;
             Some((v, modal_analysis(&model, &peaks).ok()?))
         })
         .collect()
@@ -223,7 +223,7 @@ fn verdict(study: &Study, pieces: &[&PieceResult]) -> SpeedVerdict {
         limited_by,
     } = allowable_speed(&speeds, &ratios);
     SpeedVerdict {
-        meets_design_speed: speed_kmh.is_some_and(|v| v >= study.request.design_speed_kmh),
+        meets_design_speed: speed_kmh.is_some_and(|v| v >= study.request().design_speed_kmh),
         speed_kmh,
         bound,
         limited_by,

@@ -1,7 +1,8 @@
 //! JSON read with every key of every object once. JSON parsers disagree on duplicate keys
 //! (serde keeps the last, others the first), so `{"body.mass": -1, "body.mass": 30000}` would
 //! mean different things to different readers: a study document naming a key twice is
-//! refused, by the API (400) and the command line alike, naming the key's full path.
+//! refused, by the API (400) and the command line alike, naming the key's full path. The
+//! reader is the first step of [`super::parse_study`].
 
 use std::cell::RefCell;
 use std::fmt;
@@ -9,7 +10,7 @@ use std::fmt;
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Number, Value};
 
-use crate::sim::InputError;
+use crate::sim::error::{InputError, InputKind};
 
 /// Why a duplicate key is refused, after the key's path.
 pub const DUPLICATE_REASON: &str = "the key appears twice in the same object; JSON readers \
@@ -27,8 +28,12 @@ pub enum StrictJsonError {
 impl From<StrictJsonError> for InputError {
     fn from(e: StrictJsonError) -> InputError {
         match e {
-            StrictJsonError::DuplicateKey { field } => InputError::new(field, DUPLICATE_REASON),
-            malformed @ StrictJsonError::Malformed(_) => InputError::new("", malformed.to_string()),
+            StrictJsonError::DuplicateKey { field } => {
+                InputError::new(field, DUPLICATE_REASON).of_kind(InputKind::DuplicateKey)
+            }
+            malformed @ StrictJsonError::Malformed(_) => {
+                InputError::new("", malformed.to_string()).of_kind(InputKind::Malformed)
+            }
         }
     }
 }

@@ -97,9 +97,9 @@ pub fn random_weights(study: &Study, v: f64) -> Option<TrackWeights> {
     SYNTHESIZER.with(|s| {
         TrackWeights::new(
             &mut s.borrow_mut().synth,
-            &study.request.track,
+            &study.request().track,
             v,
-            study.request.dt_s,
+            study.request().dt_s,
         )
     })
 }
@@ -117,7 +117,7 @@ pub fn rails_for(
 ) -> Option<f64> {
     let g = &model.params.geometry;
     let wheelbase = 2.0 * (g.l + g.a);
-    match (&study.request.track, weights) {
+    match (&study.request().track, weights) {
         (
             TrackSpec::Random {
                 coherence, mean_mm, ..
@@ -130,7 +130,7 @@ pub fn rails_for(
             let draw = RailDraw {
                 coherence: *coherence,
                 eta_mean: mean_mm * 1e-3,
-                seed: study.request.seed,
+                seed: study.request().seed,
                 stream_base: stream_base(grid.v, realization),
             };
             SYNTHESIZER.with(|s| {

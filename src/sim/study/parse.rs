@@ -1,0 +1,159 @@
+//! A study document read into a [`Study`]: the checks serde cannot make on the JSON value
+//! (an array where an object belongs, a spectrum's name, the defaults that depend on other
+//! keys), then serde, then the value checks of [`Study::new`].
+
+use serde_json::Value;
+
+use super::{Study, StudyRequest, de, strict};
+use crate::sim::error::{InputError, InputKind};
+use crate::sim::track::catalogue::SpectrumName;
+
+/// Parse and validate a study document, once: [`read_request`], then the value checks of
+/// [`Study::new`]. Errors name the field (`speeds_kmh[2]`) and say their [`InputKind`].
+pub fn parse_study(json: &[u8]) -> Result<Study, InputError> {
+    Study::new(read_request(json)?)
+}
+
+/// A study document read into its request, every default filled in, its values not yet
+/// checked: the strict reader (every key once), the checks serde cannot make, then serde.
+pub(super) fn read_request(json: &[u8]) -> Result<StudyRequest, InputError> {
+    let mut value = strict::parse(json)?;
+    let lists = objects_where_expected(&value, "");
+    default_track_kind(&mut value);
+    let spectrum = known_spectrum(&value);
+    default_design_method(&mut value);
+    let read: Result<StudyRequest, InputError> = de::from_value(value);
+    match read {
+        // A key the document's types do not have is reported as unknown whatever its value;
+        // the checks before serde come next, as they came first before keys were told apart.
+        Err(e) if e.kind == InputKind::UnknownField => Err(e),
+        read => {
+            lists?;
+            spectrum?;
+            read
+        }
+    }
+}
+
+/// An optimisation or calibration evaluates many points: the spectral method unless the
+/// document names one.
+fn default_design_method(value: &mut Value) {
+    if let Some(doc) = value.as_object_mut()
+        && (doc.contains_key("optimize") || doc.contains_key("calibrate"))
+    {
+        doc.entry("method")
+            .or_insert_with(|| Value::String("spectral".into()));
+    }
+}
+
+/// The lists of the document (paths without their `[k]` indices); everywhere else an array
+/// is refused, because serde would read it as a struct field by field
+/// (`[{"preset": …}, ["spring"], [60]]` as a whole study).
+const LISTS: [&str; 13] = [
+    "speeds_kmh",
+    "variants",
+    "band_hz",
+    "track.components",
+    "track.left_m",
+    "track.right_m",
+    "sweep.parameters",
+    "sweep.parameters.values",
+    "optimize.parameters",
+    "optimize.speeds_kmh",
+    "optimize.subject_to",
+    "calibrate.parameters",
+    "calibrate.targets",
+];
+
+/// `sweep.parameters[1].values` → `sweep.parameters.values`.
+fn without_indices(path: &str) -> String {
+    let mut out = String::with_capacity(path.len());
+    let mut depth = 0;
+    for c in path.chars() {
+        match c {
+            '[' => depth += 1,
+            ']' => depth -= 1,
+            _ if depth == 0 => out.push(c),
+            _ => {}
+        }
+    }
+    out
+}
+
+fn objects_where_expected(value: &Value, path: &str) -> Result<(), InputError> {
+    let join = |key: &str| match path {
+        "" => key.to_string(),
+        _ => format!("{path}.{key}"),
+    };
+    match value {
+        Value::Array(items) if LISTS.contains(&without_indices(path).as_str()) => {
+            // Paths are spelled only for elements that need one: a measured profile has
+            // millions of numbers.
+            for (k, item) in items.iter().enumerate() {
+                match item {
+                    Value::Array(_) => {
+                        return Err(InputError::new(
+                            format!("{path}[{k}]"),
+                            "must not be a list",
+                        ));
+                    }
+                    Value::Object(_) => objects_where_expected(item, &format!("{path}[{k}]"))?,
+                    _ => {}
+                }
+            }
+            Ok(())
+        }
+        Value::Array(_) if path.is_empty() => Err(InputError::new(
+            "",
+            "a study is a JSON object ({} is the paper's study), not a list",
+        )),
+        Value::Array(_) => Err(InputError::new(
+            path,
+            "must be an object or a value, not a list",
+        )),
+        Value::Object(map) => map
+            .iter()
+            // Free-form provenance of a full parameter object.
+            .filter(|(key, _)| !(path == "vehicle" && not_walked(map, key)))
+            .try_for_each(|(key, item)| objects_where_expected(item, &join(key))),
+        _ if path.is_empty() => Err(InputError::new(
+            "",
+            "a study is a JSON object ({} is the paper's study)",
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// Keys of the vehicle the walk leaves alone: the free-form provenance of a full parameter
+/// object, and any key beside a preset but `preset` and `overrides`, which
+/// [`super::resolve`] reports as an unknown field whatever its value.
+fn not_walked(vehicle: &serde_json::Map<String, Value>, key: &str) -> bool {
+    match vehicle.contains_key("preset") {
+        true => !matches!(key, "preset" | "overrides"),
+        false => matches!(key, "sources" | "fit"),
+    }
+}
+
+/// `track.spectrum` checked before serde reads the tagged track, whose errors lose the path.
+fn known_spectrum(value: &Value) -> Result<(), InputError> {
+    let Some(name) = value.pointer("/track/spectrum") else {
+        return Ok(());
+    };
+    let known = SpectrumName::ALL.map(SpectrumName::as_str);
+    match name.as_str() {
+        Some(n) if known.contains(&n) => Ok(()),
+        _ => Err(InputError::new(
+            "track.spectrum",
+            format!("{name} is not a spectrum; known: {}", known.join(", ")),
+        )),
+    }
+}
+
+/// `"track": {"variance_mm2": 10}` means the random track: `kind` may be left out.
+fn default_track_kind(value: &mut Value) {
+    if let Some(track) = value.get_mut("track").and_then(Value::as_object_mut) {
+        track
+            .entry("kind")
+            .or_insert_with(|| Value::String("random".into()));
+    }
+}

@@ -1,0 +1,103 @@
+//! The parts of a study its request names rather than spells: the vehicle (a preset with
+//! overrides, or a full parameter object), the cases of a sweep, an optimisation or a
+//! calibration. Each is resolved once, when the study is made.
+
+use serde_json::Value;
+
+use super::{StudyRequest, de};
+use crate::sim::car::vehicle::VehicleParams;
+use crate::sim::design::spec::Design;
+use crate::sim::design::sweep::{Case, SweepSpec};
+use crate::sim::error::{InputError, InputKind};
+
+/// The cases of a sweep with the vehicle of each, every one validated (a combination of
+/// values can be invalid where each value alone is not, e.g. a wheelbase longer than l).
+pub(super) fn sweep_cases(
+    sweep: &SweepSpec,
+    vehicle: &VehicleParams,
+) -> Result<Vec<(Case, VehicleParams)>, InputError> {
+    let cases = crate::sim::design::sweep::expand(sweep, vehicle).map_err(|e| e.within("sweep"))?;
+    cases
+        .into_iter()
+        .map(|case| {
+            let v = case.apply(vehicle).map_err(|e| {
+                let values: Vec<String> = case
+                    .parameters
+                    .iter()
+                    .map(|(p, v)| format!("{p} = {v}"))
+                    .collect();
+                InputError::new(
+                    "sweep",
+                    format!(
+                        "the case {} is not a valid car: {}",
+                        values.join(", "),
+                        e.reason
+                    ),
+                )
+            })?;
+            Ok((case, v))
+        })
+        .collect()
+}
+
+pub(super) fn design_of(
+    request: &StudyRequest,
+    vehicle: &VehicleParams,
+    speeds: &[f64],
+) -> Result<Option<Design>, InputError> {
+    use crate::sim::design::spec::{calibrate_design, optimize_design};
+    let given = [
+        request.sweep.is_some(),
+        request.optimize.is_some(),
+        request.calibrate.is_some(),
+    ];
+    if given.iter().filter(|g| **g).count() > 1 {
+        return Err(InputError::new(
+            if request.calibrate.is_some() {
+                "calibrate"
+            } else {
+                "optimize"
+            },
+            "a study is at most one of a sweep, an optimisation and a calibration",
+        ));
+    }
+    if let Some(o) = &request.optimize {
+        return optimize_design(o, vehicle, speeds)
+            .map(Some)
+            .map_err(|e| e.within("optimize"));
+    }
+    if let Some(c) = &request.calibrate {
+        return calibrate_design(c, vehicle)
+            .map(Some)
+            .map_err(|e| e.within("calibrate"));
+    }
+    Ok(None)
+}
+
+pub(super) fn resolve_vehicle(v: &Value) -> Result<VehicleParams, InputError> {
+    let obj = v
+        .as_object()
+        .ok_or_else(|| InputError::new("", "must be an object: {\"preset\": …} or parameters"))?;
+    if let Some(name) = obj.get("preset") {
+        if let Some(extra) = obj.keys().find(|k| *k != "preset" && *k != "overrides") {
+            return Err(InputError::new(
+                extra.as_str(),
+                "unknown field; a preset takes only `preset` and `overrides`",
+            )
+            .of_kind(InputKind::UnknownField));
+        }
+        let name = name
+            .as_str()
+            .ok_or_else(|| InputError::new("preset", "must be a string"))?;
+        let empty = serde_json::Map::new();
+        let overrides = match obj.get("overrides") {
+            None => &empty,
+            Some(Value::Object(m)) => m,
+            Some(_) => return Err(InputError::new("overrides", "must be an object")),
+        };
+        return VehicleParams::from_preset(name, overrides);
+    }
+    let params: VehicleParams = de::read(v.clone()).map_err(|(path, e)| e.at(&path))?;
+    params.validate()?;
+    Ok(params)
+}
