@@ -456,3 +456,79 @@ async fn raw_get(addr: std::net::SocketAddr, path: &str) -> String {
         .unwrap();
     String::from_utf8_lossy(&answer).into_owned()
 }
+
+#[tokio::test]
+async fn an_unknown_key_is_a_422_unknown_field_whatever_its_value() {
+    let app = spawn_app();
+    for (scalar, listed, field) in [
+        (r#"{"foo": 1}"#, r#"{"foo": [1]}"#, "foo"),
+        (
+            r#"{"track": {"foo": 1}}"#,
+            r#"{"track": {"foo": [1]}}"#,
+            "track",
+        ),
+    ] {
+        let expected = refused(&app, scalar, 422, field).await;
+        let problem = refused(&app, listed, 422, field).await;
+        assert_eq!(problem["type"], "urn:metrodyn:problem:invalid-study");
+        let reason = problem["errors"][0]["reason"].as_str().unwrap();
+        assert!(
+            reason.starts_with("unknown field `foo`"),
+            "{listed}: {problem}"
+        );
+        assert_eq!(problem["errors"], expected["errors"], "{listed}");
+        assert_eq!(problem["detail"], expected["detail"], "{listed}");
+    }
+    assert!(app.all_ids().await.is_empty());
+}
+
+#[tokio::test]
+async fn a_stored_study_that_cannot_be_read_is_a_500_naming_it() {
+    let app = spawn_app();
+    let id = app.submit_ok(&small_study()).await;
+    app.wait_succeeded(&id).await;
+    let Some(file) = app.database() else {
+        println!("skipped on PostgreSQL: the row is planted with SQLite's SQL");
+        return;
+    };
+    let db = sqlx::SqlitePool::connect(&format!("sqlite://{}", file.display()))
+        .await
+        .unwrap();
+    for _ in 0..200 {
+        let (stored,): (i64,) = sqlx::query_as(
+            "SELECT COUNT(*) FROM derived WHERE study_id = ? AND results IS NOT NULL",
+        )
+        .bind(&id)
+        .fetch_one(&db)
+        .await
+        .unwrap();
+        if stored == 1 {
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(25)).await;
+    }
+    // A typed row that lacks what it must hold: no default stands in for it.
+    sqlx::query("UPDATE studies SET request = '{\"format\":2}' WHERE id = ?")
+        .bind(&id)
+        .execute(&db)
+        .await
+        .unwrap();
+    sqlx::query("DELETE FROM derived WHERE study_id = ?")
+        .bind(&id)
+        .execute(&db)
+        .await
+        .unwrap();
+    db.close().await;
+    for path in [
+        format!("/v1/studies/{id}"),
+        format!("/v1/studies/{id}/results"),
+    ] {
+        let problem = app.get(&path).await.assert_problem(500, None);
+        assert_eq!(
+            problem["type"], "urn:metrodyn:problem:corrupt-study",
+            "{path}"
+        );
+        let detail = problem["detail"].as_str().unwrap();
+        assert!(detail.contains(&id), "{path}: {detail}");
+    }
+}

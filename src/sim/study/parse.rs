@@ -157,3 +157,73 @@ fn default_track_kind(value: &mut Value) {
             .or_insert_with(|| Value::String("random".into()));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn refused(doc: &str) -> InputError {
+        parse_study(doc.as_bytes()).expect_err(doc)
+    }
+
+    #[test]
+    fn every_error_says_its_kind() {
+        for (doc, kind) in [
+            (r#"{"seed": "#, InputKind::Malformed),
+            (r#"{"seed": 1} x"#, InputKind::Malformed),
+            (r#"{"seed": 1, "seed": 2}"#, InputKind::DuplicateKey),
+            (r#"{"foo": 1}"#, InputKind::UnknownField),
+            (r#"{"limits": {"kdx": 1}}"#, InputKind::UnknownField),
+            (
+                r#"{"vehicle": {"preset": "metro-81-717", "x": 1}}"#,
+                InputKind::UnknownField,
+            ),
+            (r#"{"seed": "one"}"#, InputKind::BadValue),
+            (r#"{"dt_s": 1}"#, InputKind::BadValue),
+            (r#"{"limits": [1]}"#, InputKind::BadValue),
+            ("[]", InputKind::BadValue),
+        ] {
+            assert_eq!(refused(doc).kind, kind, "{doc}");
+        }
+    }
+
+    #[test]
+    fn an_unknown_key_is_unknown_whatever_its_value() {
+        let scalar = refused(r#"{"foo": 1}"#);
+        assert!(
+            scalar.reason.starts_with("unknown field `foo`"),
+            "{scalar:?}"
+        );
+        for doc in [r#"{"foo": [1]}"#, r#"{"foo": {"bar": [1]}}"#] {
+            assert_eq!(refused(doc), scalar, "{doc}");
+        }
+        let nested = refused(r#"{"track": {"foo": 1}}"#);
+        assert_eq!(nested.kind, InputKind::UnknownField);
+        assert!(
+            nested.reason.starts_with("unknown field `foo`"),
+            "{nested:?}"
+        );
+        assert_eq!(refused(r#"{"track": {"foo": [1]}}"#), nested);
+        let beside_preset = refused(r#"{"vehicle": {"preset": "metro-81-717", "x": [1]}}"#);
+        assert_eq!(beside_preset.field, "vehicle.x");
+        assert_eq!(beside_preset.kind, InputKind::UnknownField);
+    }
+
+    #[test]
+    fn a_list_where_an_object_or_a_value_belongs_is_still_refused() {
+        for (doc, field) in [
+            (r#"{"limits": [1]}"#, "limits"),
+            (r#"{"seed": [1]}"#, "seed"),
+            (r#"{"speeds_kmh": [[60]]}"#, "speeds_kmh[0]"),
+            (r#"{"vehicle": {"preset": [1]}}"#, "vehicle.preset"),
+        ] {
+            let e = refused(doc);
+            assert_eq!(
+                (e.field.as_str(), e.kind),
+                (field, InputKind::BadValue),
+                "{doc}"
+            );
+            assert!(e.reason.contains("list"), "{doc}: {e:?}");
+        }
+    }
+}
