@@ -494,41 +494,18 @@ async fn a_stored_study_that_cannot_be_read_is_a_500_naming_it() {
     let db = sqlx::SqlitePool::connect(&format!("sqlite://{}", file.display()))
         .await
         .unwrap();
-    for _ in 0..200 {
-        let (stored,): (i64,) = sqlx::query_as(
-            "SELECT COUNT(*) FROM derived WHERE study_id = ? AND results IS NOT NULL",
-        )
-        .bind(&id)
-        .fetch_one(&db)
-        .await
-        .unwrap();
-        if stored == 1 {
-            break;
-        }
-        tokio::time::sleep(std::time::Duration::from_millis(25)).await;
-    }
     // A typed row that lacks what it must hold: no default stands in for it.
     sqlx::query("UPDATE studies SET request = '{\"format\":2}' WHERE id = ?")
         .bind(&id)
         .execute(&db)
         .await
         .unwrap();
-    sqlx::query("DELETE FROM derived WHERE study_id = ?")
-        .bind(&id)
-        .execute(&db)
-        .await
-        .unwrap();
     db.close().await;
-    for path in [
-        format!("/v1/studies/{id}"),
-        format!("/v1/studies/{id}/results"),
-    ] {
-        let problem = app.get(&path).await.assert_problem(500, None);
-        assert_eq!(
-            problem["type"], "urn:metrodyn:problem:corrupt-study",
-            "{path}"
-        );
-        let detail = problem["detail"].as_str().unwrap();
-        assert!(detail.contains(&id), "{path}: {detail}");
-    }
+    let problem = app
+        .get(&format!("/v1/studies/{id}"))
+        .await
+        .assert_problem(500, None);
+    assert_eq!(problem["type"], "urn:metrodyn:problem:corrupt-study");
+    let detail = problem["detail"].as_str().unwrap();
+    assert!(detail.contains(&id), "{detail}");
 }

@@ -268,26 +268,31 @@ impl<'de> EnumAccess<'de> for Enum {
 /// The value of an enum's variant (`None` for a bare string).
 struct Variant(Option<Value>);
 
+impl Variant {
+    /// The error for a variant spelled as something else than `expected`.
+    fn not_a(self, expected: &'static str) -> KindedError {
+        let found = self.0.map(Json);
+        let unexpected = found
+            .as_ref()
+            .map_or(Unexpected::UnitVariant, Json::unexpected);
+        de::Error::invalid_type(unexpected, &expected)
+    }
+}
+
 impl<'de> VariantAccess<'de> for Variant {
     type Error = KindedError;
 
     fn unit_variant(self) -> Result<()> {
         match self.0 {
             None | Some(Value::Null) => Ok(()),
-            Some(other) => Err(de::Error::invalid_type(
-                Json(other).unexpected(),
-                &"unit variant",
-            )),
+            _ => Err(self.not_a("unit variant")),
         }
     }
 
     fn newtype_variant_seed<T: DeserializeSeed<'de>>(self, seed: T) -> Result<T::Value> {
         match self.0 {
             Some(value) => seed.deserialize(Json(value)),
-            None => Err(de::Error::invalid_type(
-                Unexpected::UnitVariant,
-                &"newtype variant",
-            )),
+            None => Err(self.not_a("newtype variant")),
         }
     }
 
@@ -295,14 +300,7 @@ impl<'de> VariantAccess<'de> for Variant {
         match self.0 {
             Some(Value::Array(items)) if items.is_empty() => visitor.visit_unit(),
             Some(Value::Array(items)) => visit_array(items, visitor),
-            Some(other) => Err(de::Error::invalid_type(
-                Json(other).unexpected(),
-                &"tuple variant",
-            )),
-            None => Err(de::Error::invalid_type(
-                Unexpected::UnitVariant,
-                &"tuple variant",
-            )),
+            _ => Err(self.not_a("tuple variant")),
         }
     }
 
@@ -313,14 +311,7 @@ impl<'de> VariantAccess<'de> for Variant {
     ) -> Result<V::Value> {
         match self.0 {
             Some(Value::Object(map)) => visit_object(map, visitor),
-            Some(other) => Err(de::Error::invalid_type(
-                Json(other).unexpected(),
-                &"struct variant",
-            )),
-            None => Err(de::Error::invalid_type(
-                Unexpected::UnitVariant,
-                &"struct variant",
-            )),
+            _ => Err(self.not_a("struct variant")),
         }
     }
 }
@@ -357,6 +348,10 @@ mod tests {
             r#"{"limits": {"kdx": 1}}"#,
             r#"{"track": {"kind": "random", "foo": [1]}}"#,
             r#"{"foo": [1]}"#,
+            r#"{"optimize": {"parameters": [], "objective": "minimize"}}"#,
+            r#"{"optimize": {"parameters": [], "objective": {"minimize": 1}}}"#,
+            r#"{"optimize": {"parameters": [], "objective": {"least": "C1"}}}"#,
+            r#"{"optimize": {"parameters": [], "objective": {"minimize": "C1"}, "subject_to": 5}}"#,
         ] {
             let (theirs, ours) = both(doc);
             let theirs = theirs.expect_err(doc);
