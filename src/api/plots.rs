@@ -16,11 +16,12 @@ use utoipa::{IntoParams, IntoResponses};
 use uuid::Uuid;
 
 use super::AppState;
-use super::reports::{Served, served};
+use super::reports::served;
 use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
 use crate::auth::Caller;
+use crate::derived::Figure;
 use crate::http::problem::{ApiError, Problem, StudyErrors};
-use crate::report::{self, ChartQuery, PlotError, ReportInput, all_plot_names};
+use crate::report::{self, ChartQuery, PlotError, all_plot_names};
 use crate::sim::car::vehicle::Variant;
 use crate::sim::study::SPEED_RANGE_KMH;
 use crate::sim::{Study, StudyRequest};
@@ -139,7 +140,7 @@ pub async fn plot(
         return Err(unknown_plot(&plot));
     }
     let (request, result) = match served(&state, &caller, id, DerivedPart::Results).await? {
-        Served::Live(live) => (live.study.request, live.result),
+        Figure::Live(live) => (live.study.request, live.result),
         stored => (stored_request(&state, id).await?, stored.result()?),
     };
     let query = ChartQuery {
@@ -256,18 +257,10 @@ pub async fn report_page(
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Response, ApiError> {
     let id = parse_study_id(&id)?;
-    let live = match served(&state, &caller, id, DerivedPart::Report).await? {
-        Served::Stored(page) => return Ok(with_type(page, HTML)),
-        Served::Live(live) => live,
+    let page = match served(&state, &caller, id, DerivedPart::Report).await? {
+        Figure::Stored(page) => page,
+        Figure::Live(live) => live.report_page()?,
     };
-    let id = id.to_string();
-    let page = report::render(&ReportInput {
-        id: &id,
-        status: live.record.status.as_str(),
-        request: &live.study.request,
-        result: &live.result,
-    })
-    .map_err(|e| ApiError::Internal(e.to_string()))?;
     Ok(with_type(page, HTML))
 }
 

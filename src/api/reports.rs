@@ -16,11 +16,11 @@ use uuid::Uuid;
 use super::AppState;
 use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
 use crate::auth::Caller;
-use crate::derived;
+use crate::derived::{self, DeriveError, Figure};
 use crate::http::problem::{ApiError, ReportErrors};
 use crate::http::resource::PowerReport;
-use crate::sim::{self, PieceResult, Study, StudyResult};
-use crate::store::{DerivedPart, StudyRecord};
+use crate::sim::{self, StudyResult};
+use crate::store::DerivedPart;
 
 const CSV: &str = "text/csv; charset=utf-8; header=present";
 
@@ -76,8 +76,8 @@ pub async fn results(
     let id = parse_study_id(&id)?;
     let served = served(&state, &caller, id, DerivedPart::Results).await?;
     Ok(match (format, served) {
-        (Format::Json, Served::Stored(body)) => json_body(body),
-        (Format::Json, Served::Live(live)) => Json(live.result).into_response(),
+        (Format::Json, Figure::Stored(body)) => json_body(body),
+        (Format::Json, Figure::Live(live)) => Json(live.result).into_response(),
         (Format::Csv, served) => csv(sim::results_csv(&served.result()?), id, "results"),
     })
 }
@@ -105,8 +105,8 @@ pub async fn power(
     let id = parse_study_id(&id)?;
     Ok(match format {
         Format::Json => match served(&state, &caller, id, DerivedPart::Power).await? {
-            Served::Stored(body) => json_body(body),
-            Served::Live(live) => Json(derived::power_report(&live.result)).into_response(),
+            Figure::Stored(body) => json_body(body),
+            Figure::Live(live) => Json(derived::power_report(&live.result)).into_response(),
         },
         Format::Csv => {
             let result = served(&state, &caller, id, DerivedPart::Results)
@@ -117,104 +117,27 @@ pub async fn power(
     })
 }
 
-/// What a report route serves: the stored body of a final study, or the result of a study
-/// still running, assembled from the pieces saved so far.
-pub(super) enum Served {
-    Stored(String),
-    Live(Box<Live>),
-}
-
-/// A running study and its result so far.
-pub(super) struct Live {
-    pub record: StudyRecord,
-    pub study: Study,
-    pub result: StudyResult,
-}
-
-impl Served {
-    /// The study result (a stored one read back: no simulation work).
-    pub(super) fn result(self) -> Result<StudyResult, ApiError> {
-        match self {
-            Served::Stored(body) => serde_json::from_str(&body)
-                .map_err(|e| ApiError::Internal(format!("stored result unreadable: {e}"))),
-            Served::Live(live) => Ok(live.result),
-        }
-    }
-}
-
-/// `part` of study `id`. A final study's figures are stored (by the worker that completed
-/// its last piece, or here at the first read of a study that ended otherwise or was stored
-/// by an earlier version), so a read fetches one row; a running study's result is
-/// assembled from its pieces with the modal tables its workers stored.
+/// `part` of study `id` for `caller`: stored once the study is final, assembled from the
+/// pieces saved so far while it runs ([`derived::figure`]).
 pub(super) async fn served(
     state: &AppState,
     caller: &Caller,
     id: Uuid,
     part: DerivedPart,
-) -> Result<Served, ApiError> {
+) -> Result<Figure, ApiError> {
     let progress = find_progress(state, caller, id).await?;
-    // A report page stored by a version with another layout is derived again (and stored).
-    if progress.status.is_final()
-        && let Some(body) = state.store.derived(id, part).await?
-        && (part != DerivedPart::Report || crate::report::html::is_current(&body))
-    {
-        return Ok(Served::Stored(body));
-    }
-    let (record, study, pieces) = loaded(state, id).await?;
-    let stored = state.store.derived(id, DerivedPart::Modal).await?;
-    let stored = stored.as_deref().and_then(derived::parse_modal);
-    if !record.status.is_final() {
-        let result = sim::run::result::assemble_with(&study, &pieces, stored.unwrap_or_default());
-        return Ok(Served::Live(Box::new(Live {
-            record,
-            study,
-            result,
-        })));
-    }
-    let modal = stored.unwrap_or_else(|| sim::run::result::modal_tables(&study));
-    let figures = derived::derive(&id.to_string(), record.status, &study, &pieces, modal)
-        .map_err(ApiError::Internal)?;
-    state.store.save_derived(id, figures.clone()).await?;
-    Ok(Served::Stored(match part {
-        DerivedPart::Modal => figures.modal,
-        DerivedPart::Results => figures.results,
-        DerivedPart::Power => figures.power,
-        DerivedPart::Report => figures.report,
-    }))
+    Ok(derived::figure(state.store.as_ref(), id, progress.status, part).await?)
 }
 
-/// The stored study, its parsed request and the pieces saved so far.
-async fn loaded(
-    state: &AppState,
-    id: Uuid,
-) -> Result<(StudyRecord, Study, Vec<PieceResult>), ApiError> {
-    let record = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
-    let request = record.request_json.clone().unwrap_or_default();
-    // Accepted by an earlier version whose validation was looser: the study stays readable
-    // as a resource, but its results cannot be assembled by this one.
-    let study = Study::from_stored(&request).map_err(|e| {
-        ApiError::Conflict(format!(
-            "study {id} was accepted by an earlier version and no longer validates ({e}); \
-             its results cannot be assembled"
-        ))
-    })?;
-    let pieces = state.store.piece_results(id).await?;
-    let pieces: Vec<PieceResult> = pieces
-        .iter()
-        .enumerate()
-        .filter_map(|(k, json)| readable_piece(id, k, json))
-        .collect();
-    Ok((record, study, pieces))
-}
-
-/// A stored piece, or `None` (logged) when it cannot be read back: earlier versions stored
-/// non-finite numbers as `null`. The study then reads as partial instead of failing every read.
-fn readable_piece(id: Uuid, k: usize, json: &str) -> Option<PieceResult> {
-    serde_json::from_str(json)
-        .inspect_err(
-            |e| tracing::warn!(study = %id, row = k, error = %e, "unreadable stored piece"),
-        )
-        .ok()
+impl From<DeriveError> for ApiError {
+    fn from(e: DeriveError) -> ApiError {
+        match e {
+            DeriveError::NotFound(id) => not_found(id),
+            DeriveError::NoLongerValid { .. } => ApiError::Conflict(e.to_string()),
+            DeriveError::Store(e) => e.into(),
+            DeriveError::Render(detail) => ApiError::Internal(detail),
+        }
+    }
 }
 
 fn json_body(body: String) -> Response {

@@ -90,7 +90,7 @@ pub async fn submit(
     match state.store.submit(new).await? {
         SubmitOutcome::Created(record) => {
             state.bell.ring();
-            store_modal_soon(&state, record.id, study);
+            derived::store_modal_soon(Arc::clone(&state.store), record.id, study);
             let detail = format!("{} pieces", record.pieces_total);
             audit(&state, &caller, "study.submit", &record, detail).await;
             accepted(StudyResource::from_record(&record)?, false)
@@ -129,23 +129,6 @@ pub async fn submit(
             retry_after_s: retry_after_ms.div_ceil(1000).max(1),
         }),
     }
-}
-
-/// The modal tables of a study just queued, computed off the request's thread and stored, so
-/// that its results show them before a worker takes the study up. The worker that compiles
-/// its plan stores the same tables (the first stored are kept); a car whose modes cannot be
-/// found stores none here, and its pieces end with the error that says why.
-fn store_modal_soon(state: &AppState, id: Uuid, study: sim::Study) {
-    let store = Arc::clone(&state.store);
-    tokio::spawn(async move {
-        let Ok(modal) = tokio::task::spawn_blocking(move || derived::modal_json(&study)).await
-        else {
-            return;
-        };
-        if let Err(e) = store.save_modal(id, modal).await {
-            tracing::warn!(study = %id, error = %e, "storing the modal tables failed");
-        }
-    });
 }
 
 /// Record `action` on a study; a failure to record is logged, not answered (the action

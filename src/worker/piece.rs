@@ -2,17 +2,15 @@
 //! heartbeat, save or fail, fenced.
 
 use std::any::Any;
+use std::borrow::Cow;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use super::Context;
 use crate::derived;
-use crate::sim::run::result::modal_tables;
 use crate::sim::{Cancel, InputError, PieceResult, Plan, SimError};
-use crate::store::{
-    Claim, ClaimKey, DerivedPart, Failure, FailureKind, Store, StoreError, StudyStatus,
-};
+use crate::store::{Claim, ClaimKey, Failure, FailureKind, Store};
 
 /// The end of one piece, before it is written.
 enum Outcome {
@@ -73,54 +71,30 @@ pub(super) fn run(context: &Context, claim: Claim) {
     }
 }
 
-/// The study's plan, compiled once per process; the worker that compiles it stores the modal
-/// tables, which the reads of a running study show.
+/// The study's plan, compiled once per process; the worker that compiles it makes sure the
+/// modal tables are stored, which the reads of a running study show.
 fn compiled(context: &Context, claim: &Claim) -> Result<Arc<Plan>, InputError> {
     let id = claim.key.study_id;
     let (plan, fresh) = context.plans.get_or_compile(id, &claim.request_json)?;
     if fresh {
-        let modal = derived::modal_json(&plan.study);
-        if let Err(e) = context
+        let study = Cow::Borrowed(&plan.study);
+        let store = context.store.as_ref();
+        context
             .runtime
-            .block_on(context.store.save_modal(id, modal))
-        {
-            tracing::warn!(study = %id, error = %e, "storing the modal tables failed");
-        }
+            .block_on(derived::modal::ensure_stored(store, id, study));
     }
     Ok(plan)
 }
 
-/// After this worker completed a piece: if that was the study's last, derive and store every
-/// figure its reads serve, so that no read computes them (a failure here only leaves them to
-/// the first read).
+/// After this worker completed a piece: if that was the study's last, its figures are derived
+/// and stored now, so that no read computes them (a failure here only leaves them to the
+/// first read).
 fn finish_if_last(context: &Context, key: ClaimKey, plan: &Plan) {
     let id = key.study_id;
-    let store = &context.store;
-    let figures: Result<Option<()>, StoreError> = context.runtime.block_on(async {
-        let progress = store.progress(id).await?;
-        let Some(record) = progress.filter(|r| r.status == StudyStatus::Succeeded) else {
-            return Ok(None);
-        };
-        let pieces: Vec<PieceResult> = store
-            .piece_results(id)
-            .await?
-            .iter()
-            .filter_map(|json| serde_json::from_str(json).ok())
-            .collect();
-        let modal = store.derived(id, DerivedPart::Modal).await?;
-        let modal = modal.as_deref().and_then(derived::parse_modal);
-        let modal = modal.unwrap_or_else(|| modal_tables(&plan.study));
-        let figures = derived::derive(&id.to_string(), record.status, &plan.study, &pieces, modal);
-        match figures {
-            Ok(figures) => store.save_derived(id, figures).await.map(Some),
-            Err(e) => {
-                tracing::warn!(study = %id, error = %e, "deriving the figures failed");
-                Ok(None)
-            }
-        }
-    });
-    if let Err(e) = figures {
-        tracing::warn!(study = %id, error = %e, "storing the derived figures failed");
+    let store = context.store.as_ref();
+    let finished = derived::after_piece(store, id, &plan.study);
+    if let Err(e) = context.runtime.block_on(finished) {
+        tracing::warn!(study = %id, error = %e, "deriving or storing the figures failed");
     }
 }
 
@@ -163,32 +137,27 @@ fn simulate(
 }
 
 fn done(result: PieceResult, sim_seconds: f64, index: u32) -> Outcome {
-    let result_json = match serde_json::to_string(&result) {
-        Ok(json) => json,
-        Err(e) => {
-            return failed(
-                FailureKind::Simulation,
-                index,
-                format!("the result of piece {index} cannot be stored as JSON: {e}"),
-            );
-        }
-    };
-    // JSON has no NaN or infinity: serde_json writes them as `null`, which no read can turn
-    // back into a number. Store only what reads back; otherwise the study fails, saying where.
-    let mut reader = serde_json::Deserializer::from_str(&result_json);
-    match serde_path_to_error::deserialize::<_, PieceResult>(&mut reader) {
-        Ok(_) => Outcome::Done {
+    // JSON has no NaN or infinity (serde_json would write `null`, which no read turns back into
+    // a number): store only what reads back; otherwise the study fails, saying where.
+    if let Some(path) = result.first_non_finite() {
+        return failed(
+            FailureKind::Simulation,
+            index,
+            format!(
+                "the simulation of piece {index} produced a non-finite number at `{path}`: the \
+                 inputs drive the model outside the range of floating point"
+            ),
+        );
+    }
+    match serde_json::to_string(&result) {
+        Ok(result_json) => Outcome::Done {
             result_json,
             sim_seconds,
         },
         Err(e) => failed(
             FailureKind::Simulation,
             index,
-            format!(
-                "the simulation of piece {index} produced a non-finite number at `{}`: the \
-                 inputs drive the model outside the range of floating point",
-                e.path()
-            ),
+            format!("the result of piece {index} cannot be stored as JSON: {e}"),
         ),
     }
 }

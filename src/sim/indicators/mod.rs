@@ -13,6 +13,7 @@
 //! k = 0..=N/2, folded so that `2·Σ G_k·Δf` over a band is exactly the mean
 //! square in that band (see [`periodogram`]).
 
+pub mod finite;
 pub mod measures;
 pub mod registry;
 pub mod spectra;
