@@ -1,4 +1,4 @@
-# Several metrodyn nodes on one PostgreSQL database (README: "Running several nodes").
+# Several metrodyn nodes on one PostgreSQL database (docs/operations.md, "Several nodes").
 #
 #   docker compose up --build --scale worker=3
 #

@@ -1,7 +1,7 @@
 //! The command line as a user runs it: `metrodyn run`, `modes`, `--version` and the service's
 //! log format, through the real binary. A new CLI behaviour gets its test here; service tests
-//! live in `tests/service/`, the README's examples (and `metrodyn validate`, whose report the
-//! README shows) in `tests/readme.rs`.
+//! live in `tests/service/`, the examples of the README and docs/ (and `metrodyn validate`,
+//! whose report docs/validation.md shows) in `tests/readme/`.
 
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
