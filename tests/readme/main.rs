@@ -4,7 +4,8 @@
 //! - Every fenced block of every page runs by its kind (`page.rs`): `console` sessions are
 //!   replayed against a real `metrodyn serve` with the real `curl` and `jq` (.ci/run installs
 //!   them) and must show the page's lines in order; `sh` blocks run as scripts (a line that
-//!   starts a server, a benchmark or a container is checked instead); `json` blocks are study
+//!   starts a server, a benchmark or a container is checked instead, and nodes on PostgreSQL
+//!   are started for real on `METRODYN_TEST_POSTGRES`); `json` blocks are study
 //!   documents the CLI must read; `python` blocks run with `python3` and print the `text`
 //!   block after them. A block of another kind fails, so that nothing goes unchecked.
 //! - The study document under "Every default" (docs/study.md) is
@@ -18,6 +19,7 @@
 //! are rewritten instead of compared when `UPDATE_DOCS=1` is set; the sessions are compared
 //! only (a failure prints the actual output to paste).
 
+mod cluster;
 mod markdown;
 mod page;
 mod reference_vehicle;

@@ -1,9 +1,11 @@
 //! An `sh` block: a script that must succeed. A line that would start a long-running server,
 //! a benchmark, a container or the test suite itself is checked instead of run: its arguments
-//! parse as `metrodyn`'s, and the benchmark, test, file or service it names exists.
+//! parse as `metrodyn`'s, and the benchmark, test, file or service it names exists. Servers
+//! and workers on PostgreSQL are then started for real (`cluster.rs`).
 
 use clap::Parser;
 
+use crate::cluster;
 use crate::shell::{Workspace, stdout};
 use crate::{read, repo_file};
 
@@ -12,6 +14,15 @@ pub fn run(block: &str, ws: &mut Workspace) -> Result<(), String> {
     let (script, checked) = split(block);
     for line in &checked {
         check(line).map_err(|e| format!("{line}\n{e}"))?;
+    }
+    let nodes: Vec<Vec<String>> = checked
+        .iter()
+        .map(|line| words(line))
+        .filter(|w| cluster::is_node_on_postgres(w))
+        .map(|w| w.iter().map(|s| s.to_string()).collect())
+        .collect();
+    if !nodes.is_empty() {
+        cluster::run(&nodes, ws)?;
     }
     // curl --fail-with-body: an HTTP error fails the script as a shell error would.
     let body = format!(

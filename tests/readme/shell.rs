@@ -11,9 +11,9 @@ use crate::BIN;
 /// The page's address in the examples; the test's server answers there instead.
 pub const DOC_ADDR: &str = "localhost:8080";
 
-struct Server {
+pub struct Server {
     child: Child,
-    addr: String,
+    pub addr: String,
 }
 
 impl Drop for Server {
@@ -46,6 +46,10 @@ impl Workspace {
             path,
             server: None,
         }
+    }
+
+    pub fn dir(&self) -> &Path {
+        self.dir.path()
     }
 
     pub fn file(&self, name: &str) -> PathBuf {
@@ -99,15 +103,21 @@ impl Workspace {
 /// `metrodyn serve` on a free port with its database `metrodyn.db` in `dir`: the default
 /// database of `metrodyn keys`, so that a page's keys are the server's.
 fn serve(dir: &Path) -> Server {
+    let args = ["serve", "--bind", "127.0.0.1:0", "--workers", "2"];
+    spawn_node(&[&args[..], &["--database", "metrodyn.db"]].concat(), dir)
+}
+
+/// A `metrodyn serve` or `metrodyn worker --bind` process, once it says where it listens;
+/// killed when dropped.
+pub fn spawn_node(args: &[&str], dir: &Path) -> Server {
     let mut child = Command::new(BIN)
-        .args(["serve", "--bind", "127.0.0.1:0", "--workers", "2"])
-        .args(["--database", "metrodyn.db"])
+        .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
-        .expect("server starts");
+        .expect("the node starts");
     let mut line = String::new();
     BufReader::new(child.stdout.take().unwrap())
         .read_line(&mut line)
@@ -115,7 +125,7 @@ fn serve(dir: &Path) -> Server {
     let addr = line
         .trim()
         .strip_prefix("listening on http://")
-        .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+        .unwrap_or_else(|| panic!("metrodyn {args:?}: unexpected first line {line:?}"))
         .to_string();
     Server { child, addr }
 }
