@@ -105,8 +105,8 @@ pub fn main(cli: Cli) -> ExitCode {
     }
 }
 
-/// The study document `{}` stands for, every default written out (README, "The study
-/// document", is this output; tests/readme.rs keeps them equal).
+/// The study document `{}` stands for, every default written out (docs/study.md shows this
+/// output; tests/readme keeps them equal).
 pub fn defaults() -> String {
     let request: StudyRequest = serde_json::from_str("{}").expect("`{}` is a valid study");
     crate::readable_json::to_string(&request).expect("a study serializes") + "\n"
