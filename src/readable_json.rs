@@ -1,6 +1,6 @@
-//! JSON for people to read and edit (`metrodyn run --print-defaults`, the README's study
-//! document): a value that fits on its line stays on one line, a longer one gets one member a
-//! line, and fields keep the order the type declares them in.
+//! JSON for people to read and edit (`metrodyn run --print-defaults`, the study document of
+//! docs/study.md): a value that fits on its line stays on one line, a longer one gets one
+//! member a line, and fields keep the order the type declares them in.
 //!
 //! serde_json's pretty printer breaks every array (the seven default speeds would take seven
 //! lines), and going through `serde_json::Value` would sort the fields alphabetically, so

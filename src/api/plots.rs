@@ -16,12 +16,13 @@ use utoipa::{IntoParams, IntoResponses};
 use uuid::Uuid;
 
 use super::AppState;
-use super::reports::{Served, served};
+use super::reports::served;
 use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
 use crate::auth::Caller;
+use crate::derived::Figure;
 use crate::http::problem::{ApiError, Problem, StudyErrors};
 use crate::http::resource::stored_study;
-use crate::report::{self, ChartQuery, PlotError, ReportInput, all_plot_names};
+use crate::report::{self, ChartQuery, PlotError, all_plot_names};
 use crate::sim::StudyRequest;
 use crate::sim::car::vehicle::Variant;
 use crate::sim::study::SPEED_RANGE_KMH;
@@ -140,7 +141,7 @@ pub async fn plot(
         return Err(unknown_plot(&plot));
     }
     let (request, result) = match served(&state, &caller, id, DerivedPart::Results).await? {
-        Served::Live(live) => (live.study.request().clone(), live.result),
+        Figure::Live(live) => (live.study.request().clone(), live.result),
         stored => (stored_request(&state, id).await?, stored.result()?),
     };
     let query = ChartQuery {
@@ -157,7 +158,7 @@ pub async fn plot(
 /// The request of a final study (its result is stored; which charts apply depends on it).
 async fn stored_request(state: &AppState, id: Uuid) -> Result<StudyRequest, ApiError> {
     let record = state.store.study(id).await?.ok_or_else(|| not_found(id))?;
-    Ok(stored_study(&record, "")?.request().clone())
+    Ok(stored_study(&record)?.request().clone())
 }
 
 fn plot_error(file: &str, e: PlotError) -> ApiError {
@@ -252,18 +253,10 @@ pub async fn report_page(
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Response, ApiError> {
     let id = parse_study_id(&id)?;
-    let live = match served(&state, &caller, id, DerivedPart::Report).await? {
-        Served::Stored(page) => return Ok(with_type(page, HTML)),
-        Served::Live(live) => live,
+    let page = match served(&state, &caller, id, DerivedPart::Report).await? {
+        Figure::Stored(page) => page,
+        Figure::Live(live) => live.report_page()?,
     };
-    let id = id.to_string();
-    let page = report::render(&ReportInput {
-        id: &id,
-        status: live.record.status.as_str(),
-        request: live.study.request(),
-        result: &live.result,
-    })
-    .map_err(|e| ApiError::Internal(e.to_string()))?;
     Ok(with_type(page, HTML))
 }
 

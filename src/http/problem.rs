@@ -393,13 +393,11 @@ impl ApiError {
     }
 
     /// A stored study that cannot be read back: a row an earlier version accepted under
-    /// looser bounds is a conflict (409, `consequence` says what cannot be done), any other a
-    /// corrupt row (500 naming the study).
-    pub fn from_stored(id: Uuid, e: StoredError, consequence: &str) -> ApiError {
+    /// looser bounds is a conflict (409), any other a corrupt row (500 naming the study).
+    pub fn from_stored(id: Uuid, e: StoredError) -> ApiError {
         match e {
             StoredError::Outdated(e) => ApiError::Conflict(format!(
-                "study {id} was accepted by an earlier version and no longer validates \
-                 ({e}){consequence}"
+                "study {id} was accepted by an earlier version and no longer validates ({e})"
             )),
             other => ApiError::CorruptStudy {
                 id,

@@ -115,9 +115,9 @@ pub struct Health {
     pub status: String,
 }
 
-/// The study a stored record holds, read back as it was stored; `consequence` as for
-/// [`ApiError::from_stored`]. A record read without its request is a corrupt row.
-pub fn stored_study(record: &StudyRecord, consequence: &str) -> Result<Study, ApiError> {
+/// The study a stored record holds, read back as it was stored (errors as
+/// [`ApiError::from_stored`]). A record read without its request is a corrupt row.
+pub fn stored_study(record: &StudyRecord) -> Result<Study, ApiError> {
     let text = record
         .request_json
         .as_deref()
@@ -125,7 +125,7 @@ pub fn stored_study(record: &StudyRecord, consequence: &str) -> Result<Study, Ap
             id: record.id,
             reason: "the row has no request".into(),
         })?;
-    Study::from_stored(text).map_err(|e| ApiError::from_stored(record.id, e, consequence))
+    Study::from_stored(text).map_err(|e| ApiError::from_stored(record.id, e))
 }
 
 impl StudyResource {
@@ -136,7 +136,7 @@ impl StudyResource {
             .as_deref()
             .map(Study::request_from_stored)
             .transpose()
-            .map_err(|e| ApiError::from_stored(record.id, e, ""))?;
+            .map_err(|e| ApiError::from_stored(record.id, e))?;
         Ok(StudyResource {
             id: record.id,
             status: record.status,
