@@ -7,6 +7,9 @@
 //! one queue), are interchangeable behind `Arc<dyn Store>` in `api` and `worker`; [`open`]
 //! picks one from a [`Location`]. The store speaks JSON text for requests and results: it
 //! never needs to understand the physics.
+//!
+//! Each operation is written once (`flow/`), over a backend that supplies its pools and the
+//! statements of its dialect (`sqlite/`, `postgres/`); `rows.rs` reads what both return.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -17,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use uuid::Uuid;
 
 pub mod bucket;
+mod flow;
 pub mod keys;
 mod location;
 mod migrations;

@@ -5,7 +5,6 @@ use std::time::Duration;
 use futures::stream::BoxStream;
 use sqlx::postgres::PgListener;
 
-use super::WORK_CHANNEL;
 use crate::store::StoreResult;
 
 /// Pause before listening again after an error, so that a database that is down is not
@@ -16,7 +15,7 @@ const RETRY: Duration = Duration::from_secs(1);
 /// have been missed then, and a needless look for work costs one query.
 pub(super) async fn work(url: &str) -> StoreResult<BoxStream<'static, ()>> {
     let mut listener = PgListener::connect(url).await?;
-    listener.listen(WORK_CHANNEL).await?;
+    listener.listen(work_channel!()).await?;
     Ok(Box::pin(async_stream::stream! {
         loop {
             match listener.try_recv().await {

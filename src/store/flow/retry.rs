@@ -1,9 +1,10 @@
 //! Transactions that PostgreSQL aborted to break a deadlock (SQLSTATE 40P01) or a
 //! serialization conflict (40001) run again, a few times. The write paths take their locks in
-//! one order (study, then pieces: queue.rs), so neither should happen; the retry is what keeps
-//! a worker or a client from seeing an error if a path added later, or a server configured
-//! with a stricter `default_transaction_isolation`, meets one. An aborted transaction changed
-//! nothing, so running it again is safe.
+//! one order (study, then pieces: [`super::Sql::lock_study`]), so neither should happen; the
+//! retry is what keeps a worker or a client from seeing an error if a path added later, or a
+//! server configured with a stricter `default_transaction_isolation`, meets one. An aborted
+//! transaction changed nothing, so running it again is safe. SQLite reports neither code (its
+//! writers queue for one lock), so there the first run is the only one.
 
 use std::future::Future;
 

@@ -1,0 +1,227 @@
+//! The queue: claims, heartbeats and the fenced writes of pieces, and the counts of
+//! `/metrics`.
+//!
+//! Every statement that touches a running piece names its attempt and requires
+//! `status = 'running'`: a worker whose lease was taken over, or whose study was cancelled,
+//! matches nothing, and its refusal is counted. Every transaction that writes a study and its
+//! pieces locks the study first ([`super::Sql::lock_study`]).
+
+use std::time::Duration;
+
+use uuid::Uuid;
+
+use super::conn::{Conn, args};
+use super::studies::active_pieces;
+use super::{Backend, Connection, SqlStore};
+use crate::store::rows::{
+    CandidateRow, failure_json, gave_up, millis, parse_status, refusals, to_u64,
+};
+use crate::store::{Claim, ClaimKey, Failure, MAX_ATTEMPTS, Refusal, Stats, StoreResult};
+
+/// Transactions of one claim before it returns empty-handed: each gives a piece up (failing
+/// its study) or finds that another node took the study's last claimable piece meanwhile.
+const CLAIM_ROUNDS: usize = 16;
+
+/// What one transaction of a claim found.
+enum Round {
+    Claimed(Claim),
+    /// Nothing is claimable.
+    Empty,
+    /// A piece was given up, or the study's last claimable piece went to another node
+    /// meanwhile: look again.
+    Again,
+}
+
+impl<B: Backend> SqlStore<B> {
+    /// Claim the next piece: of the tenant served least recently, its study served least
+    /// recently (so tenants share the workers in turn whatever the size of their studies,
+    /// and so do the studies of one tenant).
+    pub(super) async fn claim_impl(
+        &self,
+        owner: &str,
+        lease: Duration,
+    ) -> StoreResult<Option<Claim>> {
+        for _ in 0..CLAIM_ROUNDS {
+            match self.claim_round(owner, lease).await? {
+                Round::Claimed(claim) => return Ok(Some(claim)),
+                Round::Empty => return Ok(None),
+                Round::Again => {}
+            }
+        }
+        Ok(None)
+    }
+
+    /// Pick the study to serve, lock it, then lock one of its claimable pieces.
+    async fn claim_round(&self, owner: &str, lease: Duration) -> StoreResult<Round> {
+        let sql = &B::SQL.queue;
+        let mut tx = self.begin_write().await?;
+        let Some((study_id,)) = tx.fetch_optional::<(String,)>(sql.next_study, &[]).await? else {
+            return Ok(Round::Empty);
+        };
+        let live: Option<(String,)> = tx.fetch_optional(sql.live_study, args![&study_id]).await?;
+        if live.is_none() {
+            return Ok(Round::Again);
+        }
+        let candidate: Option<CandidateRow> =
+            tx.fetch_optional(sql.candidate, args![&study_id]).await?;
+        let Some(row) = candidate else {
+            return Ok(Round::Again);
+        };
+        let key = row.key()?;
+        if key.attempt >= MAX_ATTEMPTS {
+            // Every attempt died with its process: fail the study rather than retry forever.
+            fail_in::<B>(&mut tx, key, &gave_up(key)).await?;
+            tx.commit().await?;
+            return Ok(Round::Again);
+        }
+        let key = take_lease::<B>(&mut tx, key, owner, lease).await?;
+        tx.commit().await?;
+        Ok(Round::Claimed(Claim {
+            key,
+            request_json: row.request,
+        }))
+    }
+
+    pub(super) async fn heartbeat_impl(&self, key: ClaimKey, lease: Duration) -> StoreResult<bool> {
+        let mut conn = self.backend.writer().acquire().await?;
+        let lease = args![lease_ms(lease), key.study_id, key.index, key.attempt];
+        let done = conn.execute(B::SQL.queue.heartbeat, lease).await?;
+        Ok(done == 1)
+    }
+
+    pub(super) async fn complete_impl(
+        &self,
+        key: ClaimKey,
+        result_json: String,
+        sim_seconds: f64,
+    ) -> StoreResult<bool> {
+        let sql = &B::SQL.queue;
+        let mut tx = self.begin_write().await?;
+        lock_study::<B>(&mut tx, key.study_id).await?;
+        let piece = args![
+            &result_json,
+            sim_seconds,
+            key.study_id,
+            key.index,
+            key.attempt
+        ];
+        if tx.execute(sql.complete_piece, piece).await? != 1 {
+            refuse::<B>(&mut tx, key).await?;
+            tx.commit().await?;
+            return Ok(false);
+        }
+        // Under the study's lock, concurrent completions of one study count in turn. A
+        // cancelled study keeps the pieces that were already running, but stays cancelled.
+        tx.execute(sql.count_done, args![key.study_id]).await?;
+        tx.commit().await?;
+        Ok(true)
+    }
+
+    pub(super) async fn fail_impl(&self, key: ClaimKey, failure: Failure) -> StoreResult<bool> {
+        let mut tx = self.begin_write().await?;
+        let failed = fail_in::<B>(&mut tx, key, &failure).await?;
+        if !failed {
+            refuse::<B>(&mut tx, key).await?;
+        }
+        tx.commit().await?;
+        Ok(failed)
+    }
+
+    pub(super) async fn lease_owners_impl(&self) -> StoreResult<Vec<String>> {
+        let mut conn = self.backend.reader().acquire().await?;
+        let rows: Vec<(String,)> = conn.fetch_all(B::SQL.queue.lease_owners, &[]).await?;
+        Ok(rows.into_iter().map(|(owner,)| owner).collect())
+    }
+
+    pub(super) async fn expire_leases_of_impl(&self, owners: &[String]) -> StoreResult<u64> {
+        let sql = &B::SQL.queue;
+        let owners = serde_json::to_string(owners).expect("a list of text is JSON");
+        let mut tx = self.begin_write().await?;
+        // Pieces of studies that ended while they ran will never be saved: retire them.
+        tx.execute(sql.retire_ended, &[]).await?;
+        let expired = tx.execute(sql.expire_owners, args![&owners]).await?;
+        tx.commit().await?;
+        Ok(expired)
+    }
+
+    pub(super) async fn stats_impl(&self) -> StoreResult<Stats> {
+        let sql = &B::SQL.queue;
+        let mut conn = self.backend.reader().acquire().await?;
+        let rows: Vec<(String, i64)> = conn.fetch_all(sql.studies_by_status, &[]).await?;
+        let studies_by_status = rows
+            .into_iter()
+            .map(|(s, n)| Ok((parse_status(&s)?, to_u64(n))))
+            .collect::<StoreResult<_>>()?;
+        let refused: Vec<(String, i64)> = conn.fetch_all(sql.refusals, &[]).await?;
+        let (pieces_queued, pieces_running) = active_pieces::<B>(&mut conn).await?;
+        let (simulation_seconds,): (f64,) = conn.fetch_one(sql.simulation_seconds, &[]).await?;
+        Ok(Stats {
+            studies_by_status,
+            pieces_queued,
+            pieces_running,
+            simulation_seconds,
+            refused_writes: refusals(refused),
+        })
+    }
+}
+
+/// The lease as the statements take it: milliseconds, as a real.
+fn lease_ms(lease: Duration) -> f64 {
+    millis(lease) as f64
+}
+
+async fn lock_study<B: Backend>(conn: &mut Connection<B>, id: Uuid) -> StoreResult<()> {
+    if let Some(lock) = B::SQL.lock_study {
+        conn.execute(lock, args![id]).await?;
+    }
+    Ok(())
+}
+
+async fn take_lease<B: Backend>(
+    conn: &mut Connection<B>,
+    key: ClaimKey,
+    owner: &str,
+    lease: Duration,
+) -> StoreResult<ClaimKey> {
+    let sql = &B::SQL.queue;
+    let attempt = key.attempt + 1;
+    let piece = args![attempt, owner, lease_ms(lease), key.study_id, key.index];
+    conn.execute(sql.take_piece, piece).await?;
+    conn.execute(sql.serve_study, args![key.study_id]).await?;
+    conn.execute(sql.serve_tenant, args![key.study_id]).await?;
+    Ok(ClaimKey { attempt, ..key })
+}
+
+/// Fail the running piece of `key` and its study; `false` when the claim was lost.
+async fn fail_in<B: Backend>(
+    conn: &mut Connection<B>,
+    key: ClaimKey,
+    failure: &Failure,
+) -> StoreResult<bool> {
+    let sql = &B::SQL.queue;
+    lock_study::<B>(conn, key.study_id).await?;
+    let piece = args![key.study_id, key.index, key.attempt];
+    if conn.execute(sql.fail_piece, piece).await? != 1 {
+        return Ok(false);
+    }
+    let error = failure_json(failure)?;
+    conn.execute(sql.fail_study, args![&error, key.study_id])
+        .await?;
+    conn.execute(sql.drop_queued, args![key.study_id]).await?;
+    Ok(true)
+}
+
+/// Count a refused write of `key`, by why it was refused.
+async fn refuse<B: Backend>(conn: &mut Connection<B>, key: ClaimKey) -> StoreResult<()> {
+    let sql = &B::SQL.queue;
+    let status: Option<(String,)> = conn
+        .fetch_optional(sql.piece_status, args![key.study_id, key.index])
+        .await?;
+    let reason = match status.as_ref().map(|(s,)| s.as_str()) {
+        Some("cancelled") => Refusal::Cancelled,
+        _ => Refusal::LeaseLost,
+    };
+    conn.execute(sql.count_refusal, args![reason.as_str()])
+        .await?;
+    Ok(())
+}

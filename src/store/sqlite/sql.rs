@@ -1,0 +1,253 @@
+//! The SQLite dialect of every statement (see [`Sql`] for what each is given and returns).
+//!
+//! Ids and timestamps are text; "now" is SQLite's clock, which every statement reads once,
+//! so that one statement's timestamps agree. Lease ends are integers, milliseconds since the
+//! epoch. No statement locks: `BEGIN IMMEDIATE` holds the write lock for the transaction.
+
+use crate::store::flow::{DerivedSql, KeySql, QueueSql, Sql, StudySql};
+
+/// Now as stored: RFC 3339, UTC, milliseconds.
+macro_rules! now {
+    () => {
+        "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
+    };
+}
+
+/// Now in milliseconds since the epoch (the unit of `lease_expires`).
+macro_rules! now_ms {
+    () => {
+        "CAST(unixepoch('subsec') * 1000 AS INTEGER)"
+    };
+}
+
+/// A lease's end: now plus the milliseconds of parameter `$n`.
+macro_rules! lease_end {
+    ($n:literal) => {
+        concat!("CAST(unixepoch('subsec') * 1000 + ", $n, " AS INTEGER)")
+    };
+}
+
+/// A piece a claim may take: queued, or running under a lease that ran out.
+macro_rules! claimable {
+    () => {
+        concat!(
+            "(p.status = 'queued' OR (p.status = 'running' AND p.lease_expires < ",
+            now_ms!(),
+            "))"
+        )
+    };
+}
+
+/// `SELECT` of a study with its running-piece count; `$request` is `s.request` or `NULL`.
+macro_rules! select_study {
+    ($request:literal, $rest:literal) => {
+        concat!(
+            "SELECT s.id, s.tenant, s.status, ",
+            $request,
+            " AS request, s.pieces_total, s.pieces_done, \
+             (SELECT COUNT(*) FROM pieces p WHERE p.study_id = s.id AND p.status = 'running') \
+             AS pieces_running, s.cancel_requested, s.error, s.created_at, s.started_at, \
+             s.finished_at FROM studies s ",
+            $rest
+        )
+    };
+}
+
+macro_rules! select_key {
+    ($rest:literal) => {
+        concat!(
+            "SELECT id, name, tenant, token_hash, scopes, max_queued_pieces, \
+             submissions_per_minute, submission_burst, created_at, last_used_at, revoked_at \
+             FROM api_keys ",
+            $rest
+        )
+    };
+}
+
+pub(super) const SQL: Sql = Sql {
+    begin_write: "BEGIN IMMEDIATE",
+    lock_study: None,
+    lock_pieces: None,
+    studies: STUDIES,
+    derived: DERIVED,
+    queue: QUEUE,
+    keys: KEYS,
+};
+
+const STUDIES: StudySql = StudySql {
+    lock_submissions: None,
+    find_key: "SELECT id, request_hash FROM studies \
+               WHERE tenant = $1 AND tenant_idempotency_key = $2",
+    by_id: select_study!("s.request", "WHERE s.id = $1"),
+    progress: select_study!("NULL", "WHERE s.id = $1"),
+    list: select_study!(
+        "NULL",
+        "WHERE ($1 IS NULL OR s.status = $1) AND ($2 IS NULL OR s.id < $2) \
+         AND ($4 IS NULL OR s.tenant = $4) ORDER BY s.id DESC LIMIT $3"
+    ),
+    insert: concat!(
+        "INSERT INTO studies (id, tenant, status, request, request_hash, \
+         tenant_idempotency_key, pieces_total, created_at) \
+         VALUES ($1, $2, 'queued', $3, $4, $5, $6, ",
+        now!(),
+        ")"
+    ),
+    insert_pieces: "WITH RECURSIVE seq(i) AS \
+                    (SELECT 0 UNION ALL SELECT i + 1 FROM seq WHERE i + 1 < $2) \
+                    INSERT INTO pieces (study_id, idx, status) SELECT $1, i, 'queued' FROM seq",
+    active_pieces: "SELECT COALESCE(SUM(p.status = 'queued'), 0), \
+                    COALESCE(SUM(p.status = 'running'), 0) \
+                    FROM pieces p JOIN studies s ON s.id = p.study_id \
+                    WHERE s.status IN ('queued', 'running') \
+                      AND p.status IN ('queued', 'running')",
+    quota: concat!(
+        "SELECT ",
+        now_ms!(),
+        ", (SELECT tokens FROM tenant_buckets WHERE tenant = $1), \
+         (SELECT refilled_ms FROM tenant_buckets WHERE tenant = $1), \
+         (SELECT COUNT(*) FROM pieces p JOIN studies s ON s.id = p.study_id \
+          WHERE s.tenant = $1 AND s.status IN ('queued', 'running') \
+            AND p.status IN ('queued', 'running'))"
+    ),
+    save_bucket: "INSERT INTO tenant_buckets (tenant, tokens, refilled_ms) VALUES ($1, $2, $3) \
+                  ON CONFLICT (tenant) DO UPDATE SET tokens = $2, refilled_ms = $3",
+    notify_work: None,
+    piece_results: "SELECT result FROM pieces WHERE study_id = $1 AND status = 'done' \
+                    ORDER BY idx",
+    cancel: concat!(
+        "UPDATE studies SET status = 'cancelled', cancel_requested = 1, finished_at = ",
+        now!(),
+        " WHERE id = $1"
+    ),
+    cancel_pieces: "UPDATE pieces SET status = 'cancelled', lease_owner = NULL, \
+                    lease_expires = NULL \
+                    WHERE study_id = $1 AND status IN ('queued', 'running')",
+};
+
+const DERIVED: DerivedSql = DerivedSql {
+    modal: "SELECT modal FROM derived WHERE study_id = $1",
+    results: "SELECT results FROM derived WHERE study_id = $1",
+    power: "SELECT power FROM derived WHERE study_id = $1",
+    report: "SELECT report FROM derived WHERE study_id = $1",
+    save_modal: "INSERT INTO derived (study_id, modal) VALUES ($1, $2) \
+                 ON CONFLICT (study_id) \
+                 DO UPDATE SET modal = COALESCE(derived.modal, excluded.modal)",
+    save_all: "INSERT INTO derived (study_id, modal, results, power, report) \
+               VALUES ($1, $2, $3, $4, $5) \
+               ON CONFLICT (study_id) DO UPDATE SET modal = excluded.modal, \
+               results = excluded.results, power = excluded.power, report = excluded.report",
+};
+
+const QUEUE: QueueSql = QueueSql {
+    next_study: concat!(
+        "SELECT s.id FROM studies s LEFT JOIN tenant_turns t ON t.tenant = s.tenant \
+         WHERE s.status IN ('queued', 'running') \
+           AND EXISTS (SELECT 1 FROM pieces p WHERE p.study_id = s.id AND ",
+        claimable!(),
+        ") ORDER BY COALESCE(t.last_served, 0), s.last_served, s.id LIMIT 1"
+    ),
+    live_study: "SELECT status FROM studies WHERE id = $1 AND status IN ('queued', 'running')",
+    candidate: concat!(
+        "SELECT p.study_id, p.idx, p.attempt, s.request \
+         FROM pieces p JOIN studies s ON s.id = p.study_id WHERE p.study_id = $1 AND ",
+        claimable!(),
+        " ORDER BY p.idx LIMIT 1"
+    ),
+    take_piece: concat!(
+        "UPDATE pieces SET status = 'running', attempt = $1, lease_owner = $2, \
+         lease_expires = ",
+        lease_end!("$3"),
+        " WHERE study_id = $4 AND idx = $5"
+    ),
+    serve_study: concat!(
+        "UPDATE studies SET status = 'running', started_at = COALESCE(started_at, ",
+        now!(),
+        "), last_served = (SELECT MAX(last_served) + 1 FROM studies) WHERE id = $1"
+    ),
+    // Turns are numbered from the studies' counter, which only grows.
+    serve_tenant: "INSERT INTO tenant_turns (tenant, last_served) \
+                   SELECT tenant, last_served FROM studies WHERE id = $1 \
+                   ON CONFLICT (tenant) DO UPDATE SET last_served = excluded.last_served",
+    heartbeat: concat!(
+        "UPDATE pieces SET lease_expires = ",
+        lease_end!("$1"),
+        " WHERE study_id = $2 AND idx = $3 AND attempt = $4 AND status = 'running'"
+    ),
+    complete_piece: concat!(
+        "UPDATE pieces SET status = 'done', result = $1, sim_seconds = $2, \
+         lease_owner = NULL, lease_expires = NULL, finished_at = ",
+        now!(),
+        " WHERE study_id = $3 AND idx = $4 AND attempt = $5 AND status = 'running'"
+    ),
+    count_done: concat!(
+        "UPDATE studies SET pieces_done = pieces_done + 1, \
+         status = CASE WHEN status = 'running' AND pieces_done + 1 = pieces_total \
+                  THEN 'succeeded' ELSE status END, \
+         finished_at = CASE WHEN status = 'running' AND pieces_done + 1 = pieces_total \
+                       THEN ",
+        now!(),
+        " ELSE finished_at END WHERE id = $1"
+    ),
+    fail_piece: concat!(
+        "UPDATE pieces SET status = 'failed', lease_owner = NULL, lease_expires = NULL, \
+         finished_at = ",
+        now!(),
+        " WHERE study_id = $1 AND idx = $2 AND attempt = $3 AND status = 'running'"
+    ),
+    fail_study: concat!(
+        "UPDATE studies SET status = 'failed', error = $1, finished_at = ",
+        now!(),
+        " WHERE id = $2 AND status IN ('queued', 'running')"
+    ),
+    drop_queued: "UPDATE pieces SET status = 'cancelled' \
+                  WHERE study_id = $1 AND status = 'queued'",
+    piece_status: "SELECT status FROM pieces WHERE study_id = $1 AND idx = $2",
+    count_refusal: "UPDATE refused_writes SET count = count + 1 WHERE reason = $1",
+    lease_owners: "SELECT DISTINCT lease_owner FROM pieces \
+                   WHERE status = 'running' AND lease_owner IS NOT NULL",
+    retire_ended: "UPDATE pieces SET status = 'cancelled', lease_owner = NULL, \
+                   lease_expires = NULL WHERE status = 'running' AND study_id IN \
+                   (SELECT id FROM studies WHERE status IN ('succeeded', 'failed', 'cancelled'))",
+    expire_owners: "UPDATE pieces SET lease_expires = 0 WHERE status = 'running' \
+                    AND lease_owner IN (SELECT value FROM json_each($1))",
+    studies_by_status: "SELECT status, COUNT(*) FROM studies GROUP BY status",
+    refusals: "SELECT reason, count FROM refused_writes ORDER BY reason",
+    simulation_seconds: "SELECT CAST(COALESCE(SUM(sim_seconds), 0) AS REAL) \
+                         FROM pieces WHERE status = 'done'",
+};
+
+const KEYS: KeySql = KeySql {
+    insert: concat!(
+        "INSERT INTO api_keys (id, name, tenant, token_hash, scopes, max_queued_pieces, \
+         submissions_per_minute, submission_burst, created_at) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, ",
+        now!(),
+        ") ON CONFLICT (name) DO NOTHING"
+    ),
+    by_id: select_key!("WHERE id = $1"),
+    by_name: select_key!("WHERE name = $1"),
+    by_name_locked: select_key!("WHERE name = $1"),
+    all: select_key!("ORDER BY created_at, id"),
+    revoke: concat!(
+        "UPDATE api_keys SET revoked_at = ",
+        now!(),
+        " WHERE name = $1"
+    ),
+    touch: concat!(
+        "UPDATE api_keys SET last_used_at = ",
+        now!(),
+        " WHERE id = $1"
+    ),
+    any: "SELECT EXISTS (SELECT 1 FROM api_keys)",
+    insert_audit: concat!(
+        "INSERT INTO audit_log (at, key_id, key_name, tenant, action, target, client, detail) \
+         VALUES (",
+        now!(),
+        ", $1, $2, $3, $4, $5, $6, $7)"
+    ),
+    audit: "SELECT seq, at, key_id, key_name, tenant, action, target, client, detail \
+            FROM audit_log WHERE ($1 IS NULL OR seq < $1) ORDER BY seq DESC LIMIT $2",
+    insert_secret: "INSERT INTO service_secrets (name, value) VALUES ($1, $2) \
+                    ON CONFLICT (name) DO NOTHING",
+    secret: "SELECT value FROM service_secrets WHERE name = $1",
+};
