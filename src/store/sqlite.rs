@@ -20,14 +20,13 @@
 use std::path::Path;
 use std::time::Duration;
 
-use futures::stream::BoxStream;
 use sqlx::Connection;
 use sqlx::sqlite::{
     SqliteConnectOptions, SqliteJournalMode, SqlitePool, SqlitePoolOptions, SqliteSynchronous,
 };
 
+use super::StoreResult;
 use super::flow::{Backend, Sql, SqlStore};
-use super::{StoreFuture, StoreResult};
 
 mod sql;
 
@@ -37,28 +36,13 @@ const READERS: u32 = 4;
 /// The store on a SQLite file.
 pub type SqliteStore = SqlStore<SqliteBackend>;
 
-/// The pools of one SQLite file.
-#[derive(Clone, Debug)]
-pub struct SqliteBackend {
-    writer: SqlitePool,
-    reader: SqlitePool,
-}
+/// SQLite, whose processes learn of new work by polling.
+#[derive(Clone, Copy, Debug)]
+pub struct SqliteBackend;
 
 impl Backend for SqliteBackend {
     type Db = sqlx::Sqlite;
     const SQL: &'static Sql = &sql::SQL;
-
-    fn reader(&self) -> &SqlitePool {
-        &self.reader
-    }
-
-    fn writer(&self) -> &SqlitePool {
-        &self.writer
-    }
-
-    fn work_notifications(&self) -> StoreFuture<'_, Option<BoxStream<'static, ()>>> {
-        Box::pin(async { Ok(None) })
-    }
 }
 
 impl SqlStore<SqliteBackend> {
@@ -86,7 +70,7 @@ impl SqlStore<SqliteBackend> {
             .max_connections(READERS)
             .connect_with(base.read_only(true))
             .await?;
-        Ok(SqlStore::new(SqliteBackend { writer, reader }))
+        Ok(SqlStore::new(reader, writer, SqliteBackend))
     }
 }
 

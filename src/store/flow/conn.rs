@@ -106,21 +106,32 @@ pub trait Conn: Send {
         sql: &'static str,
         args: &[Arg<'_>],
     ) -> BoxFuture<'a, StoreResult<u64>>;
-    fn fetch_one<'a, T: Readable + 'a>(
-        &'a mut self,
-        sql: &'static str,
-        args: &[Arg<'_>],
-    ) -> BoxFuture<'a, StoreResult<T>>;
-    fn fetch_optional<'a, T: Readable + 'a>(
-        &'a mut self,
-        sql: &'static str,
-        args: &[Arg<'_>],
-    ) -> BoxFuture<'a, StoreResult<Option<T>>>;
+
     fn fetch_all<'a, T: Readable + 'a>(
         &'a mut self,
         sql: &'static str,
         args: &[Arg<'_>],
     ) -> BoxFuture<'a, StoreResult<Vec<T>>>;
+
+    /// The row of a statement that selects at most one (by a key, or `LIMIT 1`).
+    fn fetch_optional<'a, T: Readable + 'a>(
+        &'a mut self,
+        sql: &'static str,
+        args: &[Arg<'_>],
+    ) -> BoxFuture<'a, StoreResult<Option<T>>> {
+        let rows = self.fetch_all(sql, args);
+        Box::pin(async move { Ok(rows.await?.into_iter().next()) })
+    }
+
+    /// The row of a statement that selects exactly one (an aggregate, a key just stored).
+    fn fetch_one<'a, T: Readable + 'a>(
+        &'a mut self,
+        sql: &'static str,
+        args: &[Arg<'_>],
+    ) -> BoxFuture<'a, StoreResult<T>> {
+        let row = self.fetch_optional(sql, args);
+        Box::pin(async move { row.await?.ok_or(sqlx::Error::RowNotFound.into()) })
+    }
 }
 
 /// The arguments encoded for `DB`.
@@ -158,30 +169,6 @@ macro_rules! conn_for {
                 Box::pin(async move {
                     let done = sqlx::query_with(sql, arguments?).execute(self).await?;
                     Ok(done.rows_affected())
-                })
-            }
-
-            fn fetch_one<'a, T: Readable + 'a>(
-                &'a mut self,
-                sql: &'static str,
-                args: &[Arg<'_>],
-            ) -> BoxFuture<'a, StoreResult<T>> {
-                let arguments = encode::<$db>(args);
-                Box::pin(
-                    async move { Ok(sqlx::query_as_with(sql, arguments?).fetch_one(self).await?) },
-                )
-            }
-
-            fn fetch_optional<'a, T: Readable + 'a>(
-                &'a mut self,
-                sql: &'static str,
-                args: &[Arg<'_>],
-            ) -> BoxFuture<'a, StoreResult<Option<T>>> {
-                let arguments = encode::<$db>(args);
-                Box::pin(async move {
-                    Ok(sqlx::query_as_with(sql, arguments?)
-                        .fetch_optional(self)
-                        .await?)
                 })
             }
 

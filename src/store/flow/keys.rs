@@ -8,6 +8,12 @@ use crate::store::{
     RevokeOutcome, Scope, StoreError, StoreResult,
 };
 
+// Statements that read the same on both backends.
+const ANY_KEY: &str = "SELECT EXISTS (SELECT 1 FROM api_keys)";
+const INSERT_SECRET: &str = "INSERT INTO service_secrets (name, value) VALUES ($1, $2) \
+                             ON CONFLICT (name) DO NOTHING";
+const SECRET: &str = "SELECT value FROM service_secrets WHERE name = $1";
+
 impl<B: Backend> SqlStore<B> {
     pub(super) async fn create_key_impl(&self, new: NewKey) -> StoreResult<CreateKeyOutcome> {
         let sql = &B::SQL.keys;
@@ -35,7 +41,7 @@ impl<B: Backend> SqlStore<B> {
     }
 
     pub(super) async fn keys_impl(&self) -> StoreResult<Vec<KeyRecord>> {
-        let mut conn = self.backend.reader().acquire().await?;
+        let mut conn = self.reader.acquire().await?;
         let rows: Vec<KeyRow> = conn.fetch_all(B::SQL.keys.all, &[]).await?;
         rows.into_iter()
             .map(|r| r.into_credential().map(|c| c.record))
@@ -43,7 +49,7 @@ impl<B: Backend> SqlStore<B> {
     }
 
     pub(super) async fn key_credential_impl(&self, id: &str) -> StoreResult<Option<KeyCredential>> {
-        let mut conn = self.backend.reader().acquire().await?;
+        let mut conn = self.reader.acquire().await?;
         key_by::<B>(&mut conn, B::SQL.keys.by_id, id).await
     }
 
@@ -65,14 +71,14 @@ impl<B: Backend> SqlStore<B> {
     }
 
     pub(super) async fn touch_key_impl(&self, id: &str) -> StoreResult<()> {
-        let mut conn = self.backend.writer().acquire().await?;
+        let mut conn = self.writer.acquire().await?;
         conn.execute(B::SQL.keys.touch, args![id]).await?;
         Ok(())
     }
 
     pub(super) async fn has_keys_impl(&self) -> StoreResult<bool> {
-        let mut conn = self.backend.reader().acquire().await?;
-        let (any,): (bool,) = conn.fetch_one(B::SQL.keys.any, &[]).await?;
+        let mut conn = self.reader.acquire().await?;
+        let (any,): (bool,) = conn.fetch_one(ANY_KEY, &[]).await?;
         Ok(any)
     }
 
@@ -86,13 +92,13 @@ impl<B: Backend> SqlStore<B> {
             &e.client,
             &e.detail
         ];
-        let mut conn = self.backend.writer().acquire().await?;
+        let mut conn = self.writer.acquire().await?;
         conn.execute(B::SQL.keys.insert_audit, entry).await?;
         Ok(())
     }
 
     pub(super) async fn audit_impl(&self, q: AuditQuery) -> StoreResult<Vec<AuditRecord>> {
-        let mut conn = self.backend.reader().acquire().await?;
+        let mut conn = self.reader.acquire().await?;
         let page = args![q.before, q.limit];
         let rows: Vec<AuditRow> = conn.fetch_all(B::SQL.keys.audit, page).await?;
         Ok(rows.into_iter().map(AuditRow::into_record).collect())
@@ -104,10 +110,9 @@ impl<B: Backend> SqlStore<B> {
         name: &str,
         fresh: String,
     ) -> StoreResult<String> {
-        let sql = &B::SQL.keys;
-        let mut conn = self.backend.writer().acquire().await?;
-        conn.execute(sql.insert_secret, args![name, &fresh]).await?;
-        let (value,): (String,) = conn.fetch_one(sql.secret, args![name]).await?;
+        let mut conn = self.writer.acquire().await?;
+        conn.execute(INSERT_SECRET, args![name, &fresh]).await?;
+        let (value,): (String,) = conn.fetch_one(SECRET, args![name]).await?;
         Ok(value)
     }
 }

@@ -31,39 +31,45 @@ pub use conn::Conn;
 use retry::retrying;
 pub use sql::{DerivedSql, KeySql, QueueSql, Sql, StudySql};
 
-/// A database the store runs on: its pools, its dialect and what only it can do.
-pub trait Backend: Send + Sync + 'static {
+/// A database the store runs on: its dialect, and what only it can do.
+pub trait Backend: Clone + Send + Sync + 'static {
     type Db: sqlx::Database<Connection: Conn>;
     /// The dialect's statements.
     const SQL: &'static Sql;
-    /// Where reads go (SQLite: read-only connections, which WAL lets run beside the writer).
-    fn reader(&self) -> &Pool<Self::Db>;
-    /// Where writes go (SQLite: its one connection, so writers queue here and not in
-    /// `busy_timeout`).
-    fn writer(&self) -> &Pool<Self::Db>;
-    /// See [`Store::work_notifications`].
-    fn work_notifications(&self) -> StoreFuture<'_, Option<BoxStream<'static, ()>>>;
+    /// See [`Store::work_notifications`]; by default there is no such channel (workers poll).
+    fn work_notifications(&self) -> StoreFuture<'_, Option<BoxStream<'static, ()>>> {
+        Box::pin(async { Ok(None) })
+    }
 }
 
 /// The [`Store`] on a [`Backend`].
 #[derive(Clone, Debug)]
-pub struct SqlStore<B> {
+pub struct SqlStore<B: Backend> {
+    /// Where reads go (SQLite: read-only connections, which WAL lets run beside the writer).
+    reader: Pool<B::Db>,
+    /// Where writes go (SQLite: its one connection, so that writers queue here and not in
+    /// `busy_timeout`). It may be the reader.
+    writer: Pool<B::Db>,
     backend: B,
 }
 
 type Connection<B> = <<B as Backend>::Db as sqlx::Database>::Connection;
 
 impl<B: Backend> SqlStore<B> {
-    pub(super) fn new(backend: B) -> SqlStore<B> {
-        SqlStore { backend }
+    pub(super) fn new(reader: Pool<B::Db>, writer: Pool<B::Db>, backend: B) -> SqlStore<B> {
+        SqlStore {
+            reader,
+            writer,
+            backend,
+        }
     }
 
     async fn begin_write(&self) -> StoreResult<Transaction<'static, B::Db>> {
-        Ok(self.backend.writer().begin_with(B::SQL.begin_write).await?)
+        Ok(self.writer.begin_with(B::SQL.begin_write).await?)
     }
 
     async fn ping_impl(&self) -> StoreResult<()> {
-        for pool in [self.backend.reader(), self.backend.writer()] {
+        for pool in [&self.reader, &self.writer] {
             pool.acquire().await?.execute("SELECT 1", &[]).await?;
         }
         Ok(())
@@ -71,8 +77,8 @@ impl<B: Backend> SqlStore<B> {
 
     /// Close the pools (SQLite checkpoints its WAL when its writer closes).
     async fn close_impl(&self) {
-        self.backend.reader().close().await;
-        self.backend.writer().close().await;
+        self.reader.close().await;
+        self.writer.close().await;
     }
 }
 

@@ -22,6 +22,18 @@ use crate::store::{Claim, ClaimKey, Failure, MAX_ATTEMPTS, Refusal, Stats, Store
 /// its study) or finds that another node took the study's last claimable piece meanwhile.
 const CLAIM_ROUNDS: usize = 16;
 
+// Statements that read the same on both backends.
+const COUNT_REFUSAL: &str = "UPDATE refused_writes SET count = count + 1 WHERE reason = $1";
+const LEASE_OWNERS: &str = "SELECT DISTINCT lease_owner FROM pieces \
+                            WHERE status = 'running' AND lease_owner IS NOT NULL";
+/// Pieces of studies that ended while they ran will never be saved: retire them.
+const RETIRE_ENDED: &str = "UPDATE pieces SET status = 'cancelled', lease_owner = NULL, \
+                            lease_expires = NULL WHERE status = 'running' AND study_id IN \
+                            (SELECT id FROM studies \
+                             WHERE status IN ('succeeded', 'failed', 'cancelled'))";
+const STUDIES_BY_STATUS: &str = "SELECT status, COUNT(*) FROM studies GROUP BY status";
+const REFUSALS: &str = "SELECT reason, count FROM refused_writes ORDER BY reason";
+
 /// What one transaction of a claim found.
 enum Round {
     Claimed(Claim),
@@ -83,7 +95,7 @@ impl<B: Backend> SqlStore<B> {
     }
 
     pub(super) async fn heartbeat_impl(&self, key: ClaimKey, lease: Duration) -> StoreResult<bool> {
-        let mut conn = self.backend.writer().acquire().await?;
+        let mut conn = self.writer.acquire().await?;
         let lease = args![lease_ms(lease), key.study_id, key.index, key.attempt];
         let done = conn.execute(B::SQL.queue.heartbeat, lease).await?;
         Ok(done == 1)
@@ -128,8 +140,8 @@ impl<B: Backend> SqlStore<B> {
     }
 
     pub(super) async fn lease_owners_impl(&self) -> StoreResult<Vec<String>> {
-        let mut conn = self.backend.reader().acquire().await?;
-        let rows: Vec<(String,)> = conn.fetch_all(B::SQL.queue.lease_owners, &[]).await?;
+        let mut conn = self.reader.acquire().await?;
+        let rows: Vec<(String,)> = conn.fetch_all(LEASE_OWNERS, &[]).await?;
         Ok(rows.into_iter().map(|(owner,)| owner).collect())
     }
 
@@ -137,8 +149,7 @@ impl<B: Backend> SqlStore<B> {
         let sql = &B::SQL.queue;
         let owners = serde_json::to_string(owners).expect("a list of text is JSON");
         let mut tx = self.begin_write().await?;
-        // Pieces of studies that ended while they ran will never be saved: retire them.
-        tx.execute(sql.retire_ended, &[]).await?;
+        tx.execute(RETIRE_ENDED, &[]).await?;
         let expired = tx.execute(sql.expire_owners, args![&owners]).await?;
         tx.commit().await?;
         Ok(expired)
@@ -146,13 +157,13 @@ impl<B: Backend> SqlStore<B> {
 
     pub(super) async fn stats_impl(&self) -> StoreResult<Stats> {
         let sql = &B::SQL.queue;
-        let mut conn = self.backend.reader().acquire().await?;
-        let rows: Vec<(String, i64)> = conn.fetch_all(sql.studies_by_status, &[]).await?;
+        let mut conn = self.reader.acquire().await?;
+        let rows: Vec<(String, i64)> = conn.fetch_all(STUDIES_BY_STATUS, &[]).await?;
         let studies_by_status = rows
             .into_iter()
             .map(|(s, n)| Ok((parse_status(&s)?, to_u64(n))))
             .collect::<StoreResult<_>>()?;
-        let refused: Vec<(String, i64)> = conn.fetch_all(sql.refusals, &[]).await?;
+        let refused: Vec<(String, i64)> = conn.fetch_all(REFUSALS, &[]).await?;
         let (pieces_queued, pieces_running) = active_pieces::<B>(&mut conn).await?;
         let (simulation_seconds,): (f64,) = conn.fetch_one(sql.simulation_seconds, &[]).await?;
         Ok(Stats {
@@ -221,7 +232,6 @@ async fn refuse<B: Backend>(conn: &mut Connection<B>, key: ClaimKey) -> StoreRes
         Some("cancelled") => Refusal::Cancelled,
         _ => Refusal::LeaseLost,
     };
-    conn.execute(sql.count_refusal, args![reason.as_str()])
-        .await?;
+    conn.execute(COUNT_REFUSAL, args![reason.as_str()]).await?;
     Ok(())
 }

@@ -51,8 +51,6 @@ pub struct StudySql {
     /// since the epoch, the tenant's stored token bucket (`NULL`s when it has none) and its
     /// pieces queued or running in live studies.
     pub quota: &'static str,
-    /// `$1` tenant, `$2` tokens, `$3` refilled_ms: store the tenant's bucket.
-    pub save_bucket: &'static str,
     /// Last in a submission: wake the idle workers of every node once it commits (`None`:
     /// they poll).
     pub notify_work: Option<&'static str>,
@@ -111,19 +109,8 @@ pub struct QueueSql {
     pub drop_queued: &'static str,
     /// `$1` id, `$2` index → `(status,)` of the piece.
     pub piece_status: &'static str,
-    /// `$1` reason: one more refused write.
-    pub count_refusal: &'static str,
-    /// → `(owner,)`: the distinct owners of the leases of running pieces.
-    pub lease_owners: &'static str,
-    /// The running pieces of studies that ended (they will never be saved) cancelled, their
-    /// leases cleared.
-    pub retire_ended: &'static str,
     /// `$1` owners (a JSON array of text): the leases of their running pieces expired.
     pub expire_owners: &'static str,
-    /// → `(status, count)` of the studies.
-    pub studies_by_status: &'static str,
-    /// → `(reason, count)` of the refused writes.
-    pub refusals: &'static str,
     /// → `(seconds,)`: the simulation time of the done pieces (a real).
     pub simulation_seconds: &'static str,
 }
@@ -146,15 +133,9 @@ pub struct KeySql {
     pub revoke: &'static str,
     /// `$1` id: used now.
     pub touch: &'static str,
-    /// → `(any,)`: whether any key exists.
-    pub any: &'static str,
     /// `$1` key id, `$2` key name, `$3` tenant, `$4` action, `$5` target, `$6` client,
     /// `$7` detail: an audit entry at now.
     pub insert_audit: &'static str,
     /// `$1` before (a sequence number, or `NULL`), `$2` limit → `AuditRow`s, newest first.
     pub audit: &'static str,
-    /// `$1` name, `$2` value: stored unless a secret of that name is.
-    pub insert_secret: &'static str,
-    /// `$1` name → `(value,)`.
-    pub secret: &'static str,
 }

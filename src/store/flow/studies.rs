@@ -11,6 +11,12 @@ use crate::store::{
     StudyStatus, SubmitOutcome, TenantQuota,
 };
 
+/// `$1` tenant, `$2` tokens, `$3` refilled_ms: the tenant's bucket stored (the same SQL on
+/// both backends).
+const SAVE_BUCKET: &str = "INSERT INTO tenant_buckets (tenant, tokens, refilled_ms) \
+                           VALUES ($1, $2, $3) \
+                           ON CONFLICT (tenant) DO UPDATE SET tokens = $2, refilled_ms = $3";
+
 impl<B: Backend> SqlStore<B> {
     /// One transaction, serialized with every other submission: the replay of a known
     /// idempotency key, then the tenant's quotas, then the queue bound, then the study.
@@ -53,7 +59,7 @@ impl<B: Backend> SqlStore<B> {
         }) = bucket
         {
             let save = args![&new.tenant, tokens, refilled_ms];
-            tx.execute(sql.save_bucket, save).await?;
+            tx.execute(SAVE_BUCKET, save).await?;
         }
         if let Some(notify) = sql.notify_work {
             // Delivered when the transaction commits.
@@ -67,12 +73,12 @@ impl<B: Backend> SqlStore<B> {
     }
 
     pub(super) async fn study_impl(&self, id: Uuid) -> StoreResult<Option<StudyRecord>> {
-        let mut conn = self.backend.reader().acquire().await?;
+        let mut conn = self.reader.acquire().await?;
         fetch_study::<B>(&mut conn, id).await
     }
 
     pub(super) async fn progress_impl(&self, id: Uuid) -> StoreResult<Option<StudyRecord>> {
-        let mut conn = self.backend.reader().acquire().await?;
+        let mut conn = self.reader.acquire().await?;
         let row: Option<StudyRow> = conn
             .fetch_optional(B::SQL.studies.progress, args![id])
             .await?;
@@ -80,7 +86,7 @@ impl<B: Backend> SqlStore<B> {
     }
 
     pub(super) async fn list_impl(&self, q: ListQuery) -> StoreResult<Vec<StudyRecord>> {
-        let mut conn = self.backend.reader().acquire().await?;
+        let mut conn = self.reader.acquire().await?;
         let status = q.status.map(StudyStatus::as_str);
         let before = q.before.map(|id| id.to_string());
         let filter = args![status, before.as_deref(), q.limit, q.tenant.as_deref()];
@@ -89,7 +95,7 @@ impl<B: Backend> SqlStore<B> {
     }
 
     pub(super) async fn piece_results_impl(&self, id: Uuid) -> StoreResult<Vec<String>> {
-        let mut conn = self.backend.reader().acquire().await?;
+        let mut conn = self.reader.acquire().await?;
         let sql = B::SQL.studies.piece_results;
         let rows: Vec<(String,)> = conn.fetch_all(sql, args![id]).await?;
         Ok(rows.into_iter().map(|(r,)| r).collect())
@@ -137,20 +143,20 @@ impl<B: Backend> SqlStore<B> {
             DerivedPart::Power => sql.power,
             DerivedPart::Report => sql.report,
         };
-        let mut conn = self.backend.reader().acquire().await?;
+        let mut conn = self.reader.acquire().await?;
         let row: Option<(Option<String>,)> = conn.fetch_optional(query, args![id]).await?;
         Ok(row.and_then(|(v,)| v))
     }
 
     pub(super) async fn save_modal_impl(&self, id: Uuid, modal: String) -> StoreResult<()> {
-        let mut conn = self.backend.writer().acquire().await?;
+        let mut conn = self.writer.acquire().await?;
         let sql = B::SQL.derived.save_modal;
         conn.execute(sql, args![id, &modal]).await?;
         Ok(())
     }
 
     pub(super) async fn save_derived_impl(&self, id: Uuid, d: Derived) -> StoreResult<()> {
-        let mut conn = self.backend.writer().acquire().await?;
+        let mut conn = self.writer.acquire().await?;
         let figures = args![id, &d.modal, &d.results, &d.power, &d.report];
         conn.execute(B::SQL.derived.save_all, figures).await?;
         Ok(())

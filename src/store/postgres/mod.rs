@@ -28,7 +28,7 @@ mod notify;
 mod sql;
 
 use futures::stream::BoxStream;
-use sqlx::postgres::{PgPool, PgPoolOptions};
+use sqlx::postgres::PgPoolOptions;
 use std::time::Duration;
 
 use super::flow::{Backend, Sql, SqlStore};
@@ -43,24 +43,15 @@ const ACQUIRE_TIMEOUT: Duration = Duration::from_secs(10);
 /// The store on a PostgreSQL server.
 pub type PostgresStore = SqlStore<PostgresBackend>;
 
-/// The pool of one node, and the URL its listener connects to.
+/// PostgreSQL, and the URL that a node's listener connects to.
 #[derive(Clone, Debug)]
 pub struct PostgresBackend {
-    pool: PgPool,
     url: String,
 }
 
 impl Backend for PostgresBackend {
     type Db = sqlx::Postgres;
     const SQL: &'static Sql = &sql::SQL;
-
-    fn reader(&self) -> &PgPool {
-        &self.pool
-    }
-
-    fn writer(&self) -> &PgPool {
-        &self.pool
-    }
 
     fn work_notifications(&self) -> StoreFuture<'_, Option<BoxStream<'static, ()>>> {
         Box::pin(async move { Ok(Some(notify::work(&self.url).await?)) })
@@ -77,6 +68,7 @@ impl SqlStore<PostgresBackend> {
             .await?;
         crate::store::migrations::postgres().run(&pool).await?;
         let url = url.to_string();
-        Ok(SqlStore::new(PostgresBackend { pool, url }))
+        // One pool for reads and writes: the server runs writers side by side.
+        Ok(SqlStore::new(pool.clone(), pool, PostgresBackend { url }))
     }
 }

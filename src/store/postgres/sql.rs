@@ -113,8 +113,6 @@ const STUDIES: StudySql = StudySql {
                    (SELECT COUNT(*) FROM pieces p JOIN studies s ON s.id = p.study_id \
                     WHERE s.tenant = $1 AND s.status IN ('queued', 'running') \
                       AND p.status IN ('queued', 'running'))",
-    save_bucket: "INSERT INTO tenant_buckets (tenant, tokens, refilled_ms) VALUES ($1, $2, $3) \
-                  ON CONFLICT (tenant) DO UPDATE SET tokens = $2, refilled_ms = $3",
     notify_work: Some(concat!("SELECT pg_notify('", work_channel!(), "', '')")),
     piece_results: "SELECT result FROM pieces WHERE study_id = $1::uuid AND status = 'done' \
                     ORDER BY idx",
@@ -195,19 +193,11 @@ const QUEUE: QueueSql = QueueSql {
     drop_queued: "UPDATE pieces SET status = 'cancelled' \
                   WHERE study_id = $1::uuid AND status = 'queued'",
     piece_status: "SELECT status FROM pieces WHERE study_id = $1::uuid AND idx = $2",
-    count_refusal: "UPDATE refused_writes SET count = count + 1 WHERE reason = $1",
-    lease_owners: "SELECT DISTINCT lease_owner FROM pieces \
-                   WHERE status = 'running' AND lease_owner IS NOT NULL",
-    retire_ended: "UPDATE pieces SET status = 'cancelled', lease_owner = NULL, \
-                   lease_expires = NULL WHERE status = 'running' AND study_id IN \
-                   (SELECT id FROM studies WHERE status IN ('succeeded', 'failed', 'cancelled'))",
     // The pieces are locked in (study, idx) order, the order a cancel locks them in.
     expire_owners: "UPDATE pieces SET lease_expires = '-infinity' WHERE (study_id, idx) IN \
                     (SELECT study_id, idx FROM pieces WHERE status = 'running' \
                        AND lease_owner IN (SELECT jsonb_array_elements_text($1::jsonb)) \
                      ORDER BY study_id, idx FOR UPDATE)",
-    studies_by_status: "SELECT status, COUNT(*) FROM studies GROUP BY status",
-    refusals: "SELECT reason, count FROM refused_writes ORDER BY reason",
     simulation_seconds: "SELECT COALESCE(SUM(sim_seconds), 0)::float8 FROM pieces \
                          WHERE status = 'done'",
 };
@@ -222,7 +212,6 @@ const KEYS: KeySql = KeySql {
     all: select_key!("ORDER BY api_keys.created_at, id"),
     revoke: "UPDATE api_keys SET revoked_at = now() WHERE name = $1",
     touch: "UPDATE api_keys SET last_used_at = now() WHERE id = $1",
-    any: "SELECT EXISTS (SELECT 1 FROM api_keys)",
     insert_audit: "INSERT INTO audit_log \
                    (at, key_id, key_name, tenant, action, target, client, detail) \
                    VALUES (now(), $1, $2, $3, $4, $5, $6, $7)",
@@ -232,7 +221,4 @@ const KEYS: KeySql = KeySql {
         " AS at, key_id, key_name, tenant, action, target, client, detail \
          FROM audit_log WHERE ($1::int8 IS NULL OR seq < $1) ORDER BY seq DESC LIMIT $2"
     ),
-    insert_secret: "INSERT INTO service_secrets (name, value) VALUES ($1, $2) \
-                    ON CONFLICT (name) DO NOTHING",
-    secret: "SELECT value FROM service_secrets WHERE name = $1",
 };

@@ -109,8 +109,6 @@ const STUDIES: StudySql = StudySql {
           WHERE s.tenant = $1 AND s.status IN ('queued', 'running') \
             AND p.status IN ('queued', 'running'))"
     ),
-    save_bucket: "INSERT INTO tenant_buckets (tenant, tokens, refilled_ms) VALUES ($1, $2, $3) \
-                  ON CONFLICT (tenant) DO UPDATE SET tokens = $2, refilled_ms = $3",
     notify_work: None,
     piece_results: "SELECT result FROM pieces WHERE study_id = $1 AND status = 'done' \
                     ORDER BY idx",
@@ -202,16 +200,8 @@ const QUEUE: QueueSql = QueueSql {
     drop_queued: "UPDATE pieces SET status = 'cancelled' \
                   WHERE study_id = $1 AND status = 'queued'",
     piece_status: "SELECT status FROM pieces WHERE study_id = $1 AND idx = $2",
-    count_refusal: "UPDATE refused_writes SET count = count + 1 WHERE reason = $1",
-    lease_owners: "SELECT DISTINCT lease_owner FROM pieces \
-                   WHERE status = 'running' AND lease_owner IS NOT NULL",
-    retire_ended: "UPDATE pieces SET status = 'cancelled', lease_owner = NULL, \
-                   lease_expires = NULL WHERE status = 'running' AND study_id IN \
-                   (SELECT id FROM studies WHERE status IN ('succeeded', 'failed', 'cancelled'))",
     expire_owners: "UPDATE pieces SET lease_expires = 0 WHERE status = 'running' \
                     AND lease_owner IN (SELECT value FROM json_each($1))",
-    studies_by_status: "SELECT status, COUNT(*) FROM studies GROUP BY status",
-    refusals: "SELECT reason, count FROM refused_writes ORDER BY reason",
     simulation_seconds: "SELECT CAST(COALESCE(SUM(sim_seconds), 0) AS REAL) \
                          FROM pieces WHERE status = 'done'",
 };
@@ -238,7 +228,6 @@ const KEYS: KeySql = KeySql {
         now!(),
         " WHERE id = $1"
     ),
-    any: "SELECT EXISTS (SELECT 1 FROM api_keys)",
     insert_audit: concat!(
         "INSERT INTO audit_log (at, key_id, key_name, tenant, action, target, client, detail) \
          VALUES (",
@@ -247,7 +236,4 @@ const KEYS: KeySql = KeySql {
     ),
     audit: "SELECT seq, at, key_id, key_name, tenant, action, target, client, detail \
             FROM audit_log WHERE ($1 IS NULL OR seq < $1) ORDER BY seq DESC LIMIT $2",
-    insert_secret: "INSERT INTO service_secrets (name, value) VALUES ($1, $2) \
-                    ON CONFLICT (name) DO NOTHING",
-    secret: "SELECT value FROM service_secrets WHERE name = $1",
 };
