@@ -129,9 +129,9 @@ impl StudyResource {
             status: record.status,
             progress: Progress::of(record),
             cancel_requested: record.cancel_requested,
-            created_at: record.created_at.clone(),
-            started_at: record.started_at.clone(),
-            finished_at: record.finished_at.clone(),
+            created_at: record.created_at.to_string(),
+            started_at: record.started_at.as_ref().map(ToString::to_string),
+            finished_at: record.finished_at.as_ref().map(ToString::to_string),
             error: record
                 .failure
                 .as_ref()

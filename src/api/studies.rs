@@ -84,7 +84,7 @@ pub async fn submit(
         pieces_total,
         idempotency_key,
         max_active_pieces: state.settings.max_active_pieces,
-        tenant: caller.tenant().to_string(),
+        tenant: caller.tenant().into(),
         quota: caller.quota(&state.settings.tenant_quota),
     };
     match state.store.submit(new).await? {
@@ -189,7 +189,7 @@ fn visible(
     record: Option<StudyRecord>,
 ) -> Result<StudyRecord, ApiError> {
     record
-        .filter(|record| caller.can_see(&record.tenant))
+        .filter(|record| caller.can_see(record.tenant.as_str()))
         .ok_or_else(|| not_found(id))
 }
 
@@ -278,7 +278,7 @@ pub async fn list_studies(
 ) -> Result<Json<StudyPage>, ApiError> {
     let Query(params) = params.map_err(query_error)?;
     let query = ListQuery {
-        tenant: caller.tenant_filter(),
+        tenant: caller.tenant_filter().map(Into::into),
         ..list_query(&params)?
     };
     let limit = query.limit as usize;

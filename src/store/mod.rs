@@ -27,6 +27,8 @@ mod migrations;
 pub mod postgres;
 mod rows;
 pub mod sqlite;
+mod tenant;
+mod timestamp;
 
 pub use keys::{
     AuditEntry, AuditQuery, AuditRecord, CreateKeyOutcome, KeyCredential, KeyQuotas, KeyRecord,
@@ -35,6 +37,8 @@ pub use keys::{
 pub use location::{Location, LocationError};
 pub use postgres::PostgresStore;
 pub use sqlite::SqliteStore;
+pub use tenant::Tenant;
+pub use timestamp::{Timestamp, TimestampError};
 
 /// The tenant of studies submitted while the service is open (no key exists).
 pub const DEFAULT_TENANT: &str = "default";
@@ -130,7 +134,7 @@ pub struct NewStudy {
     /// Refuse the study when the pieces queued or running would exceed this.
     pub max_active_pieces: u64,
     /// The tenant the study belongs to.
-    pub tenant: String,
+    pub tenant: Tenant,
     /// The tenant's quotas; `None` (the open mode) checks only the global queue bound.
     pub quota: Option<TenantQuota>,
 }
@@ -173,7 +177,7 @@ pub enum SubmitOutcome {
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyRecord {
     pub id: Uuid,
-    pub tenant: String,
+    pub tenant: Tenant,
     pub status: StudyStatus,
     /// The normalized request; `None` in listings, which leave it out.
     pub request_json: Option<String>,
@@ -182,16 +186,16 @@ pub struct StudyRecord {
     pub pieces_running: u32,
     pub cancel_requested: bool,
     pub failure: Option<Failure>,
-    pub created_at: String,
-    pub started_at: Option<String>,
-    pub finished_at: Option<String>,
+    pub created_at: Timestamp,
+    pub started_at: Option<Timestamp>,
+    pub finished_at: Option<Timestamp>,
 }
 
 /// A page of studies, newest first, strictly older than `before`.
 #[derive(Clone, Debug, Default)]
 pub struct ListQuery {
     /// Only this tenant's studies; `None`: every tenant's (an admin).
-    pub tenant: Option<String>,
+    pub tenant: Option<Tenant>,
     pub status: Option<StudyStatus>,
     pub before: Option<Uuid>,
     pub limit: u32,

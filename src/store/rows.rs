@@ -8,7 +8,8 @@ use uuid::Uuid;
 
 use super::{
     AuditEntry, AuditRecord, ClaimKey, Failure, FailureKind, KeyCredential, KeyQuotas, KeyRecord,
-    NewStudy, Scope, StoreError, StoreResult, StudyRecord, StudyStatus, SubmitOutcome,
+    NewStudy, Scope, StoreError, StoreResult, StudyRecord, StudyStatus, SubmitOutcome, Tenant,
+    Timestamp,
 };
 
 /// A study with its running-piece count. Timestamps are RFC 3339 text on both backends.
@@ -84,9 +85,13 @@ impl StudyRow {
             .map(|e| serde_json::from_str(&e))
             .transpose()
             .map_err(|e| StoreError::Corrupt(format!("error of study {}: {e}", self.id)))?;
+        let id = parse_id(&self.id)?;
+        let stamp = |text: String| {
+            Timestamp::parse(&text).map_err(|e| StoreError::Corrupt(format!("study {id}: {e}")))
+        };
         Ok(StudyRecord {
-            id: parse_id(&self.id)?,
-            tenant: self.tenant,
+            id,
+            tenant: Tenant::from(self.tenant),
             status: parse_status(&self.status)?,
             request_json: self.request,
             pieces_total: to_u32(self.pieces_total)?,
@@ -94,9 +99,9 @@ impl StudyRow {
             pieces_running: to_u32(self.pieces_running)?,
             cancel_requested: self.cancel_requested,
             failure,
-            created_at: self.created_at,
-            started_at: self.started_at,
-            finished_at: self.finished_at,
+            created_at: stamp(self.created_at)?,
+            started_at: self.started_at.map(stamp).transpose()?,
+            finished_at: self.finished_at.map(stamp).transpose()?,
         })
     }
 }

@@ -7,7 +7,7 @@ use sqlx::postgres::{PgConnection, PgRow};
 use sqlx::sqlite::{SqliteConnection, SqliteRow};
 use uuid::Uuid;
 
-use crate::store::StoreResult;
+use crate::store::{StoreResult, Tenant};
 
 /// One parameter of a statement. Ids travel as their hyphenated text (PostgreSQL casts it to
 /// `uuid` in the statement; SQLite stores it as text), counts as 64-bit integers.
@@ -40,6 +40,12 @@ impl<'a> From<Option<&'a str>> for Arg<'a> {
 impl<'a> From<&'a Option<String>> for Arg<'a> {
     fn from(text: &'a Option<String>) -> Self {
         Arg::Text(text.as_deref())
+    }
+}
+
+impl<'a> From<&'a Tenant> for Arg<'a> {
+    fn from(tenant: &'a Tenant) -> Self {
+        Arg::Text(Some(tenant.as_str()))
     }
 }
 

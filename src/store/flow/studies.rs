@@ -8,7 +8,7 @@ use crate::store::bucket::{self, Admission, Bucket};
 use crate::store::rows::{StudyRow, over_bound, parse_id, replay, sha256_hex, to_u64};
 use crate::store::{
     CancelOutcome, Derived, DerivedPart, ListQuery, NewStudy, StoreError, StoreResult, StudyRecord,
-    StudyStatus, SubmitOutcome, TenantQuota,
+    StudyStatus, SubmitOutcome, Tenant, TenantQuota,
 };
 
 /// `$1` tenant, `$2` tokens, `$3` refilled_ms: the tenant's bucket stored (the same SQL on
@@ -89,7 +89,8 @@ impl<B: Backend> SqlStore<B> {
         let mut conn = self.reader.acquire().await?;
         let status = q.status.map(StudyStatus::as_str);
         let before = q.before.map(|id| id.to_string());
-        let filter = args![status, before.as_deref(), q.limit, q.tenant.as_deref()];
+        let tenant = q.tenant.as_ref().map(Tenant::as_str);
+        let filter = args![status, before.as_deref(), q.limit, tenant];
         let rows: Vec<StudyRow> = conn.fetch_all(B::SQL.studies.list, filter).await?;
         rows.into_iter().map(StudyRow::into_record).collect()
     }
