@@ -1,6 +1,7 @@
 //! Several nodes on one PostgreSQL database, as real processes: HTTP-only nodes
-//! (`serve --workers 0`) and `metrodyn worker` processes. Skipped on SQLite (they run in the
-//! PostgreSQL pass of the suite, see `backends`).
+//! (`serve --workers 0`) and `metrodyn worker` processes. They run in the PostgreSQL pass of
+//! the suite (`backends`). In the SQLite pass they do nothing where that pass will run them,
+//! and otherwise fail in CI or say `SKIPPED` (see `postgres`).
 
 use std::time::{Duration, Instant};
 
@@ -8,15 +9,19 @@ use serde_json::{Value, json};
 
 use crate::lifecycle::events_at;
 use crate::nodes::{Node, fresh_claim_of, piece_rows};
+use crate::postgres::{answering_server, skip_or_fail};
 use crate::results::cli_run;
 use crate::support::{Backend, STUDY_DEADLINE, TestDatabase};
 
-/// `None` (and a note) unless this run is on PostgreSQL.
+/// A fresh database in the PostgreSQL pass; `None` in the SQLite pass, after failing (in CI)
+/// or saying `SKIPPED` if there will be no PostgreSQL pass to run the test.
 fn postgres_database(test: &str) -> Option<TestDatabase> {
     if Backend::current() == Backend::Postgres {
         return Some(TestDatabase::new());
     }
-    println!("skipped {test}: it needs PostgreSQL (it runs in the PostgreSQL pass)");
+    if let Err(reason) = answering_server() {
+        skip_or_fail(test, &reason);
+    }
     None
 }
 

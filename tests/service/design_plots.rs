@@ -6,6 +6,7 @@
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
+use crate::planted::Planted;
 use crate::plots::{finished, xml};
 use crate::support::{AppOptions, TestApp, gated_app, parse, spawn_app};
 use metrodyn::report::{Chart, ChartQuery, chart, chart_svg};
@@ -367,34 +368,14 @@ async fn a_report_stored_by_an_earlier_version_is_derived_again_with_the_design_
     let app = spawn_app();
     let study = one_parameter_sweep();
     let (id, _) = finished(&app, &study).await;
-    let Some(file) = app.database() else {
-        println!("skipped on PostgreSQL: the row is planted with SQLite's SQL");
-        return;
-    };
-    let db = sqlx::SqlitePool::connect(&format!("sqlite://{}", file.display()))
-        .await
-        .unwrap();
-    // The worker that completed the study stores its figures just after marking it final.
-    for _ in 0..200 {
-        let (stored,): (i64,) = sqlx::query_as(
-            "SELECT COUNT(*) FROM derived WHERE study_id = ? AND report IS NOT NULL",
-        )
-        .bind(&id)
-        .fetch_one(&db)
-        .await
-        .unwrap();
-        if stored == 1 {
-            break;
-        }
-        tokio::time::sleep(std::time::Duration::from_millis(25)).await;
-    }
+    let db = Planted::open(&app).await;
+    db.wait_for_derived(&[&id], "report").await;
     let old = "<!DOCTYPE html>\n<html lang=\"en\"><body>a page of an earlier version</body></html>";
-    sqlx::query("UPDATE derived SET report = ? WHERE study_id = ?")
-        .bind(old)
-        .bind(&id)
-        .execute(&db)
-        .await
-        .unwrap();
+    db.change(
+        "UPDATE derived SET report = ? WHERE CAST(study_id AS TEXT) = ?",
+        &[old, &id],
+    )
+    .await;
     let page = app.get(&format!("/v1/studies/{id}/report")).await;
     assert_eq!(page.status, StatusCode::OK);
     assert!(
@@ -402,10 +383,12 @@ async fn a_report_stored_by_an_earlier_version_is_derived_again_with_the_design_
         "{}",
         page.text
     );
-    let (stored,): (String,) = sqlx::query_as("SELECT report FROM derived WHERE study_id = ?")
-        .bind(&id)
-        .fetch_one(&db)
-        .await
-        .unwrap();
+    let stored = db
+        .text(
+            "SELECT report FROM derived WHERE CAST(study_id AS TEXT) = ?",
+            &[&id],
+        )
+        .await;
     assert_eq!(stored, page.text, "the page derived again is stored");
+    db.close().await;
 }

@@ -3,6 +3,7 @@
 
 use serde_json::{Value, json};
 
+use crate::planted::Planted;
 use crate::support::{AppOptions, TestApp, small_study, spawn_app, spawn_app_with};
 
 /// Submit `body` and assert a problem of `status` naming `field`.
@@ -260,53 +261,29 @@ async fn rows_an_earlier_version_stored_never_make_a_read_answer_500() {
     app.wait_succeeded(&stale).await;
     // What versions before the worker's guard and the track bounds could leave behind: a
     // non-finite number stored as `null`, and a request that no longer validates.
-    let Some(file) = app.database() else {
-        println!("skipped on PostgreSQL: the rows are planted with SQLite's SQL");
-        return;
-    };
-    let url = format!("sqlite://{}", file.display());
-    let db = sqlx::SqlitePool::connect(&url).await.unwrap();
-    // The worker that completed a study stores its figures just after marking it succeeded:
-    // wait for them, or they could land after the DELETE below and be served.
-    for _ in 0..200 {
-        let (stored,): (i64,) = sqlx::query_as(
-            "SELECT COUNT(*) FROM derived WHERE study_id IN (?, ?) AND results IS NOT NULL",
-        )
-        .bind(&broken)
-        .bind(&stale)
-        .fetch_one(&db)
-        .await
-        .unwrap();
-        if stored == 2 {
-            break;
-        }
-        tokio::time::sleep(std::time::Duration::from_millis(25)).await;
-    }
-    sqlx::query(
+    let db = Planted::open(&app).await;
+    db.wait_for_derived(&[&broken, &stale], "results").await;
+    db.change(
         "UPDATE pieces SET result = replace(result, '\"value\":', '\"value\":null,\"x\":')
-         WHERE study_id = ? AND idx = 0",
+         WHERE CAST(study_id AS TEXT) = ? AND idx = 0",
+        &[&broken],
     )
-    .bind(&broken)
-    .execute(&db)
-    .await
-    .unwrap();
+    .await;
     // A row of the first stored format (the bare request, validated again on every read) that
     // today's bounds refuse; rows of the typed format are trusted as written.
     let mut stale_request = small_study();
     stale_request["warmup_s"] = json!(1e9);
-    sqlx::query("UPDATE studies SET request = ? WHERE id = ?")
-        .bind(stale_request.to_string())
-        .bind(&stale)
-        .execute(&db)
-        .await
-        .unwrap();
+    db.change(
+        "UPDATE studies SET request = ? WHERE CAST(id AS TEXT) = ?",
+        &[&stale_request.to_string(), &stale],
+    )
+    .await;
     // Those versions stored no derived figures either: the reads derive them from these rows.
-    sqlx::query("DELETE FROM derived WHERE study_id IN (?, ?)")
-        .bind(&broken)
-        .bind(&stale)
-        .execute(&db)
-        .await
-        .unwrap();
+    db.change(
+        "DELETE FROM derived WHERE CAST(study_id AS TEXT) IN (?, ?)",
+        &[&broken, &stale],
+    )
+    .await;
     db.close().await;
 
     for (path, status) in read_routes(&app, &broken).await {

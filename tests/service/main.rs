@@ -1,7 +1,11 @@
 //! Integration tests of the service: HTTP against a real server on 127.0.0.1, port 0, with a
 //! fresh database per test. One test binary, so the crate builds once. The suite runs on
 //! SQLite, then again on PostgreSQL when `METRODYN_TEST_POSTGRES` names a server
-//! (`backends`); the helpers in `support` pick the backend, so tests are written once.
+//! (`backends`); the helpers in `support` pick the backend, so tests are written once. Where
+//! no server answers, the PostgreSQL tests fail when `CI` is set and print a `SKIPPED` line
+//! otherwise (`postgres`). One module on PostgreSQL alone:
+//! `METRODYN_TEST_BACKEND=postgres METRODYN_TEST_POSTGRES=postgres://… cargo test --test
+//! service MODULE`.
 //!
 //! Where a new test goes:
 //! - `studies`: submitting, reading and listing studies; idempotency; pagination.
@@ -13,6 +17,7 @@
 //!   processes on one database.
 //! - `cluster`: HTTP-only nodes and `metrodyn worker` processes on one PostgreSQL database.
 //! - `backends`: the nested run of the whole suite on PostgreSQL.
+//! - `postgres`: whether there is a server; without one, a failure in CI, a visible skip elsewhere.
 //! - `load`: many simultaneous clients, the bounded queue.
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
 //! - `design_plots`: their charts (sweep, heat map, trace, residuals) and report section.
@@ -22,7 +27,8 @@
 //! - `audit`: the audit log of submits, cancels and key changes.
 //!
 //! Shared helpers (`spawn_app`, polling with deadlines, direct simulator runs, a gate that
-//! holds pieces in place) live in `support`. Every wait is bounded.
+//! holds pieces in place) live in `support`; rows planted as an earlier version left them, on
+//! either back-end, in `planted`. Every wait is bounded.
 
 mod audit;
 mod auth;
@@ -36,7 +42,9 @@ mod lifecycle;
 mod load;
 mod nodes;
 mod pg_admin;
+mod planted;
 mod plots;
+mod postgres;
 mod recovery;
 mod results;
 mod spectra;

@@ -226,13 +226,10 @@ pub async fn reply(response: reqwest::Response) -> Reply {
 }
 
 impl TestApp {
-    /// The SQLite file of this app (tests that plant rows an earlier version could have
-    /// written open it directly); `None` on PostgreSQL.
-    pub fn database(&self) -> Option<std::path::PathBuf> {
-        match &self.test_db.kind {
-            DatabaseKind::Sqlite { .. } => Some(self.test_db.url.clone().into()),
-            DatabaseKind::Postgres { .. } => None,
-        }
+    /// This app's database (tests that plant rows an earlier version could have written open
+    /// it directly, see `planted`).
+    pub fn location(&self) -> Location {
+        self.test_db.location()
     }
 
     pub fn url(&self, path: &str) -> String {
