@@ -3,6 +3,7 @@
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
+use crate::results::assert_results_csv;
 use crate::support::{assert_a_cancel_frees_the_worker, direct_result, spawn_app};
 
 fn sweep_study() -> Value {
@@ -47,7 +48,7 @@ async fn a_sweep_runs_as_pieces_of_one_study_and_equals_the_plain_studies() {
         ),
         "{header}"
     );
-    assert_eq!(csv.text.lines().count(), 13);
+    assert_results_csv(&csv.text, &got);
 }
 
 #[tokio::test]

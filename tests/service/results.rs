@@ -1,5 +1,6 @@
 //! Results and power curve as JSON and CSV, compared number for number with the simulator
-//! called directly on the same study.
+//! called directly on the same study; the CSV read with the `csv` crate and compared field by
+//! field with the JSON.
 
 use std::io::Write;
 use std::process::{Command, Stdio};
@@ -10,7 +11,6 @@ use serde_json::{Value, json};
 use crate::support::{
     AppOptions, TestApp, direct_result, parse, small_study, spawn_app, spawn_app_with,
 };
-use metrodyn::sim::{self, StudyResult};
 
 async fn finished(app: &TestApp, study: &Value) -> String {
     let id = app.submit_ok(study).await;
@@ -48,6 +48,131 @@ fn assert_crlf_csv(text: &str) {
     );
 }
 
+/// The header and the records of a CSV body, read by the `csv` crate (RFC 4180: quoted
+/// fields, every record as long as the header).
+fn read_csv(text: &str) -> (Vec<String>, Vec<csv::StringRecord>) {
+    assert_crlf_csv(text);
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader
+        .headers()
+        .expect("a header")
+        .iter()
+        .map(String::from)
+        .collect();
+    let records = reader
+        .records()
+        .collect::<Result<_, _>>()
+        .unwrap_or_else(|e| panic!("not CSV ({e}): {text}"));
+    (header, records)
+}
+
+/// `field` is `expected` within half a unit of its last printed digit (exact for the
+/// shortest round-trip form printed today, and still right were fewer digits printed); an
+/// empty field stands for a missing or non-finite value.
+fn assert_printed(field: &str, expected: Option<f64>, what: &str) {
+    let Some(expected) = expected.filter(|x| x.is_finite()) else {
+        assert_eq!(field, "", "{what}: no value, printed {field:?}");
+        return;
+    };
+    let got: f64 = field
+        .parse()
+        .unwrap_or_else(|_| panic!("{what}: {field:?} is not a number"));
+    let (mantissa, exponent) = field.split_once(['e', 'E']).unwrap_or((field, "0"));
+    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    let exponent: i32 = exponent.parse().expect("an exponent");
+    let half_unit = 0.5 * 10f64.powi(exponent - decimals);
+    assert!(
+        (got - expected).abs() <= half_unit + 4.0 * f64::EPSILON * expected.abs(),
+        "{what}: printed {field}, the JSON holds {expected}"
+    );
+}
+
+/// The results CSV against the results JSON: a row per piece in order; the speed, variant,
+/// each swept parameter and each indicator (its unit in the header) of the piece; whether
+/// all passed and which failed.
+pub(crate) fn assert_results_csv(text: &str, result: &Value) {
+    let (header, rows) = read_csv(text);
+    let pieces = result["pieces"].as_array().expect("pieces");
+    assert_eq!(rows.len(), pieces.len(), "a row per piece");
+    let mut paths: Vec<String> = Vec::new();
+    let mut indicators: Vec<(String, String)> = Vec::new();
+    for p in pieces {
+        for path in p["parameters"]
+            .as_object()
+            .into_iter()
+            .flat_map(|m| m.keys())
+        {
+            if !paths.contains(path) {
+                paths.push(path.clone());
+            }
+        }
+        for (name, c) in p["indicators"].as_object().expect("indicators") {
+            let column = (
+                name.clone(),
+                format!("{name} ({})", c["unit"].as_str().unwrap()),
+            );
+            if !indicators.contains(&column) {
+                indicators.push(column);
+            }
+        }
+    }
+    let column = |name: &str| -> usize {
+        let at: Vec<usize> = (0..header.len()).filter(|&k| header[k] == name).collect();
+        assert_eq!(at.len(), 1, "column {name:?} once in {header:?}");
+        at[0]
+    };
+    assert_eq!(&header[..2], ["speed_kmh", "variant"]);
+    assert_eq!(&header[header.len() - 2..], ["all_pass", "failed"]);
+    assert_eq!(
+        header.len(),
+        4 + paths.len() + indicators.len(),
+        "{header:?}"
+    );
+    for (k, (row, piece)) in rows.iter().zip(pieces).enumerate() {
+        let what = |c: &str| format!("row {k}, {c}");
+        assert_printed(&row[0], piece["speed_kmh"].as_f64(), &what("speed_kmh"));
+        assert_eq!(
+            &row[1],
+            piece["variant"].as_str().unwrap(),
+            "{}",
+            what("variant")
+        );
+        for path in &paths {
+            let value = piece["parameters"][path].as_f64();
+            assert_printed(&row[column(path)], value, &what(path));
+        }
+        for (name, title) in &indicators {
+            let value = piece["indicators"][name]["value"].as_f64();
+            assert_printed(&row[column(title)], value, &what(title));
+        }
+        let failed: Vec<&str> = piece["indicators"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(_, c)| c["pass"] == false)
+            .map(|(n, _)| n.as_str())
+            .collect();
+        assert_eq!(&row[header.len() - 2], failed.is_empty().to_string());
+        let printed: Vec<&str> = row[header.len() - 1].split_whitespace().collect();
+        assert_eq!(printed, failed, "{}", what("failed"));
+    }
+}
+
+/// The power CSV against the power curve of the results JSON, point for point.
+fn assert_power_csv(text: &str, result: &Value) {
+    let (header, rows) = read_csv(text);
+    let columns = ["speed_kmh", "power_w", "min_w", "max_w"];
+    assert_eq!(header, columns);
+    let curve = result["power_curve"].as_array().expect("a power curve");
+    assert!(!curve.is_empty());
+    assert_eq!(rows.len(), curve.len(), "a row per point");
+    for (k, (row, point)) in rows.iter().zip(curve).enumerate() {
+        for (n, name) in columns.iter().enumerate() {
+            assert_printed(&row[n], point[name].as_f64(), &format!("point {k}, {name}"));
+        }
+    }
+}
+
 #[tokio::test]
 async fn the_default_study_gives_what_the_simulator_gives() {
     let app = spawn_app();
@@ -67,11 +192,9 @@ async fn the_default_study_gives_what_the_simulator_gives() {
         .await;
     assert_eq!(csv.status, StatusCode::OK);
     assert!(csv.content_type().starts_with("text/csv"));
-    let expected: StudyResult = serde_json::from_value(expected).unwrap();
-    assert_eq!(csv.text, sim::results_csv(&expected));
-    assert_crlf_csv(&csv.text);
+    assert_results_csv(&csv.text, &expected);
     // One row per speed × variant under the header.
-    assert_eq!(csv.text.split("\r\n").filter(|l| !l.is_empty()).count(), 15);
+    assert_eq!(read_csv(&csv.text).1.len(), 14);
 }
 
 #[tokio::test]
@@ -89,6 +212,7 @@ async fn results_are_what_metrodyn_run_prints() {
         .get(&format!("/v1/studies/{id}/results?format=csv"))
         .await;
     assert_eq!(csv.text, cli_run(&study, true));
+    assert_results_csv(&csv.text, &json);
 }
 
 #[tokio::test]
@@ -108,9 +232,7 @@ async fn an_overridden_vehicle_gives_what_the_simulator_gives() {
     let csv = app
         .get(&format!("/v1/studies/{id}/results?format=csv"))
         .await;
-    let expected: StudyResult = serde_json::from_value(got).unwrap();
-    assert_eq!(csv.text, sim::results_csv(&expected));
-    assert_crlf_csv(&csv.text);
+    assert_results_csv(&csv.text, &got);
 }
 
 #[tokio::test]
@@ -141,9 +263,7 @@ async fn the_power_curve_is_the_simulators_as_json_and_csv() {
         .get_accept(&format!("/v1/studies/{id}/power"), "text/csv")
         .await;
     assert!(csv.content_type().starts_with("text/csv"));
-    let expected: StudyResult = serde_json::from_value(expected).unwrap();
-    assert_eq!(csv.text, sim::power_csv(&expected));
-    assert_crlf_csv(&csv.text);
+    assert_power_csv(&csv.text, &expected);
 }
 
 #[tokio::test]
