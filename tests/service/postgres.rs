@@ -52,7 +52,7 @@ pub fn answering_server() -> Result<String, String> {
 pub fn skip_or_fail(what: &str, reason: &str) {
     let test = current_test(what);
     if in_ci() {
-        panic!("{test} needs PostgreSQL, which CI always has: {reason} (set {POSTGRES_VAR})");
+        panic!("{test} needs PostgreSQL, which CI always has: {reason}");
     }
     let line = format!("SKIPPED {test}: {reason}\n");
     // One write of the whole line, so that parallel tests do not interleave within it.
