@@ -451,10 +451,11 @@ mod tests {
     }
 
     #[test]
-    fn kind_means_agree_with_the_fitters_independent_model() {
-        // fit.model_hz came from the fitter's own implementation, printed to 4 decimals
-        // (Hz): agreement within half a unit of the last one says both assembled the same
-        // matrices (the largest difference is 4.1e-5 Hz, about 2e-5 relative).
+    fn kind_means_match_the_fitters_printed_table() {
+        // fit.model_hz are numbers the fitting program printed to 4 decimals (Hz), shown in
+        // docs/reference-vehicle.md: this pins the model to that table (the largest
+        // difference is 4.1e-5 Hz). A stored table, not a second computation: that is
+        // tests/modal.rs (eigenvalues of the first-order system, roots of the determinant).
         compare_with_fit("model_hz", |ours, theirs| {
             (ours - theirs).abs() <= 0.5e-4 + 1e-12
         });
