@@ -1,0 +1,150 @@
+//! A piece by the time method (docs/model.md §3–5): for each realization, the rails, the
+//! exact integration and the reduction of the recorded outputs to [`Measures`].
+
+use std::cell::RefCell;
+
+use nalgebra::DMatrix;
+
+use crate::sim::cancel::Cancel;
+use crate::sim::car::model::{Model, OutputKind};
+use crate::sim::error::SimError;
+use crate::sim::indicators::measures::{Measures, ProcessStats, TrackDetails};
+use crate::sim::indicators::spectra::{self, Periodograms};
+use crate::sim::indicators::{self as ind, max_stats_of_sum};
+use crate::sim::methods::integrate::{RailSamples, RunBuffers, RunOutputs};
+use crate::sim::run::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
+use crate::sim::track::rails::rails_for;
+
+thread_local! {
+    /// The buffers of a worker thread, kept between realizations and pieces: a realization
+    /// of the default study would otherwise allocate (and fault in) ~20 MB.
+    static WORKSPACE: RefCell<Workspace> = RefCell::new(Workspace::default());
+}
+
+#[derive(Default)]
+struct Workspace {
+    rails: Option<RailSamples>,
+    run: RunBuffers,
+    periodograms: Option<Periodograms>,
+}
+
+/// The periodograms kept in `slot`, planned again when the record length changes.
+fn fitted(slot: &mut Option<Periodograms>, n: usize, dt: f64) -> &mut Periodograms {
+    if !slot.as_ref().is_some_and(|p| p.fits(n, dt)) {
+        *slot = Some(Periodograms::new(n, dt));
+    }
+    slot.as_mut().expect("just made")
+}
+
+/// The measures of every realization of one speed × variant, and the track details; stops
+/// between realizations (and inside a run) once `cancel` is set.
+pub fn measures(
+    plan: &Plan,
+    variant: &VariantPlan,
+    speed: &SpeedPlan,
+    cancel: &Cancel,
+) -> Result<(Vec<Measures>, TrackDetails), SimError> {
+    WORKSPACE.with(|w| measures_in(plan, variant, speed, cancel, &mut w.borrow_mut()))
+}
+
+fn measures_in(
+    plan: &Plan,
+    variant: &VariantPlan,
+    speed: &SpeedPlan,
+    cancel: &Cancel,
+    work: &mut Workspace,
+) -> Result<(Vec<Measures>, TrackDetails), SimError> {
+    let study = &plan.study;
+    let model = &variant.model;
+    let simulator = variant
+        .simulator
+        .as_ref()
+        .expect("a time-method plan discretizes every variant");
+    let grid = &speed.grid;
+    let weightings = plan.weightings();
+    let s = model.params.geometry.s;
+    let mut track = TrackDetails::of(&study.request.track, speed.weights.as_ref(), s);
+    let mut out = Vec::with_capacity(study.request.realizations as usize);
+    let Workspace {
+        rails,
+        run,
+        periodograms,
+    } = work;
+    let rails = rails.get_or_insert_with(|| RailSamples {
+        eta: DMatrix::zeros(0, 0),
+    });
+    let periodograms = fitted(periodograms, grid.samples, grid.dt);
+    for r in 0..study.request.realizations {
+        cancel.check()?;
+        let variance = rails_for(study, model, grid, speed.weights.as_ref(), r, rails);
+        let record = simulator.run(rails, grid.warmup_steps, grid.samples, run, cancel)?;
+        let mut m = measure_record(
+            model,
+            (&record, grid.dt),
+            weightings,
+            &speed.skeleton.f_hz,
+            periodograms,
+        );
+        m.track_variance_m2 = variance;
+        if variance.is_some() {
+            m.track_psd = Some(rail_psd(rails, speed, &speed.skeleton.f_hz, periodograms));
+        }
+        out.push(m);
+    }
+    let generated = || out.iter().filter_map(|m| m.track_variance_m2);
+    if generated().next().is_some() {
+        track.generated_variance_mm2 =
+            Some(generated().sum::<f64>() / generated().count() as f64 * 1e6);
+    }
+    Ok((out, track))
+}
+
+/// PSD of the leading wheel's left rail over the record, on the spectra's bins.
+fn rail_psd(
+    rails: &RailSamples,
+    speed: &SpeedPlan,
+    centres: &[f64],
+    periodograms: &mut Periodograms,
+) -> Vec<f64> {
+    let grid = &speed.grid;
+    let record = (grid.warmup_steps..grid.warmup_steps + grid.samples).map(|k| rails.eta[(0, k)]);
+    let g = periodograms.hann_of(record);
+    spectra::bin_periodogram_on(g, grid.samples, grid.dt, centres)
+}
+
+/// Reduce the recorded outputs of one realization to its measures.
+fn measure_record(
+    model: &Model,
+    (y, dt): (&RunOutputs, f64),
+    w: &Weightings,
+    centres: &[f64],
+    periodograms: &mut Periodograms,
+) -> Measures {
+    let n = y.count;
+    let row = |k: usize| y.row(k);
+    let processes = (0..y.outputs())
+        .map(|o| ProcessStats::from(&max_stats_of_sum(row(o), y.sum(o), dt)))
+        .collect();
+    let floor = model.output_indices(OutputKind::FloorAcceleration);
+    let mut m = Measures::new(n as f64 * dt, processes);
+    for (p, k) in floor.enumerate() {
+        let g = periodograms.plain(row(k));
+        debug_assert_eq!(g.len(), w.freqs.len());
+        m.smoothness_ms[p] = ind::weighted_mean_square(&w.smoothness, g, &w.freqs);
+        m.sperling_ms[p] = ind::weighted_mean_square(&w.sperling, g, &w.freqs);
+        m.iso_rms[p] = ind::weighted_mean_square(&w.iso, g, &w.freqs).sqrt();
+        let gh = periodograms.hann(row(k));
+        m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
+    }
+    if let Some(ab) = model.central.absorber {
+        let currents = model.output_indices(OutputKind::Current);
+        let velocities = model.output_indices(OutputKind::CentralVelocity);
+        for (a, (i, w)) in currents.zip(velocities).enumerate().take(4) {
+            let (i, w) = (row(i), row(w));
+            let i2 = i.iter().map(|x| x * x).sum::<f64>() / i.len() as f64;
+            let iw = i.iter().zip(w.iter()).map(|(x, v)| x * v).sum::<f64>() / i.len() as f64;
+            m.set_absorber(a, &ab, i2, iw);
+        }
+    }
+    m
+}

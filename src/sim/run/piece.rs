@@ -1,0 +1,196 @@
+//! One piece of a study (one speed × variant): simulate or evaluate spectrally, then turn the
+//! responses into the indicators of docs/model.md §5, each checked against its limit.
+//!
+//! Both methods reduce every realization to the same [`Measures`] (means, maxima statistics,
+//! weighted mean squares), so the indicators are computed by one piece of code, the
+//! [`registry`], whichever method produced them.
+
+use std::collections::BTreeMap;
+
+use crate::sim::cancel::Cancel;
+use crate::sim::car::model::{Model, OutputKind};
+use crate::sim::car::vehicle::Variant;
+use crate::sim::design::job::Design;
+use crate::sim::error::{InputError, SimError};
+use crate::sim::indicators::measures::{
+    Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails,
+};
+use crate::sim::indicators::registry::{self, INDICATORS};
+use crate::sim::indicators::spectra::{self, Spectra};
+use crate::sim::run::plan::Plan;
+use crate::sim::study::{Method, Study, TrackSpec};
+
+/// Compute piece `index` of `study` (docs/model.md §4–5), compiling a plan for it alone. To
+/// run several pieces of one study, compile the [`Plan`] once and call [`Plan::run_piece`].
+pub fn run_piece(study: &Study, index: usize) -> Result<PieceResult, SimError> {
+    Plan::new(study.clone()).run_piece(index)
+}
+
+impl Plan {
+    /// Compute piece `index` (docs/model.md §4–5).
+    pub fn run_piece(&self, index: usize) -> Result<PieceResult, SimError> {
+        self.run_piece_until(index, Cancel::never())
+    }
+
+    /// [`Plan::run_piece`], stopped with [`SimError::Cancelled`] soon after `cancel` is set.
+    pub fn run_piece_until(&self, index: usize, cancel: &Cancel) -> Result<PieceResult, SimError> {
+        let spec = self.piece(index)?;
+        if let (Some(start), Some(design)) = (spec.start, &self.study.design) {
+            return design_piece(self, design, index, start, cancel);
+        }
+        if let Some(case) = spec.case {
+            // A sweep case is a plain study of its own vehicle: its models are its own, the
+            // track weights those of this plan (the same at every case).
+            let plain = self.case(case);
+            let mut result = plain.run_piece_until(index % self.study.pieces_per_case(), cancel)?;
+            result.index = index;
+            result.parameters = Some(self.study.cases[case].0.to_json());
+            return Ok(result);
+        }
+        let variant = self.variant(spec.variant)?;
+        let speed = self.speed(spec.speed_kmh);
+        let (measures, track) = match self.study.request.method {
+            Method::Time => {
+                crate::sim::methods::time_piece::measures(self, variant, speed, cancel)?
+            }
+            Method::Spectral => {
+                crate::sim::methods::spectral_piece::measures(self, variant, speed, cancel)?
+            }
+        };
+        let model = &variant.model;
+        let limits = &self.study.request.limits;
+        let indicators = INDICATORS
+            .iter()
+            .filter(|i| i.applies_to(model))
+            .map(|i| (i.name.to_string(), i.evaluate(model, &measures, limits)))
+            .collect();
+        let mut details = details(&self.study, model, &measures, track);
+        let skeleton = speed.skeleton_for(model.params.geometry.s);
+        details.spectra = pooled_spectra(skeleton, &measures);
+        Ok(PieceResult {
+            index,
+            speed_kmh: spec.speed_kmh,
+            variant: spec.variant,
+            method: self.study.request.method,
+            indicators,
+            details,
+            parameters: None,
+            design: None,
+        })
+    }
+}
+
+/// A start of an optimisation or calibration: its search, reported with the indicators of
+/// its best point at the highest design speed.
+fn design_piece(
+    plan: &Plan,
+    design: &Design,
+    index: usize,
+    start: usize,
+    cancel: &Cancel,
+) -> Result<PieceResult, SimError> {
+    let run = crate::sim::design::job::run_start(plan, design, start, cancel)?;
+    let top = run.pieces.last().cloned().ok_or_else(|| {
+        InputError::new(
+            "optimize",
+            format!(
+                "start {start} found no point that can be simulated: {}",
+                run.best.error.clone().unwrap_or_default()
+            ),
+        )
+    })?;
+    Ok(PieceResult {
+        index,
+        design: Some(Box::new(run)),
+        ..top
+    })
+}
+
+fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len() as f64
+}
+
+fn details(study: &Study, model: &Model, ms: &[Measures], track: TrackDetails) -> PieceDetails {
+    let mut processes = BTreeMap::new();
+    let mut flags = Vec::new();
+    for (k, o) in model.outputs.iter().enumerate() {
+        if matches!(o.kind, OutputKind::Current | OutputKind::CentralVelocity)
+            && model.variant == Variant::Spring
+        {
+            continue;
+        }
+        let all: Vec<&ProcessStats> = ms.iter().map(|m| &m.processes[k]).collect();
+        let stats = mean_stats(&all);
+        if !stats.formula_valid {
+            flags.push(format!(
+                "{}: f_e·t_p ≤ e^0.5, the maximum formula (eq. 11) is meaningless; the observed maximum (time method) or 3·S_q (spectral method) is reported",
+                o.name
+            ));
+        }
+        processes.insert(o.name.clone(), stats);
+    }
+    // The mean over realizations of each wheel's unloading, summed in realization order.
+    let wheels = ms
+        .first()
+        .map_or(0, |m| registry::wheel_unloading(model, m).count());
+    let wheel_unloading: Vec<f64> = (0..wheels)
+        .map(|w| {
+            let of = |m| {
+                registry::wheel_unloading(model, m)
+                    .nth(w)
+                    .expect("every wheel")
+            };
+            ms.iter().map(of).sum::<f64>() / ms.len() as f64
+        })
+        .collect();
+    if wheel_unloading.iter().any(|&u| u > 1.0) {
+        flags.push(
+            "wheel_unloading > 1: a wheel would lift off; the linear model no longer holds there"
+                .into(),
+        );
+    }
+    if !matches!(study.request.track, TrackSpec::Random { .. }) {
+        flags.push(
+            "deterministic input: eq. 11 assumes a Gaussian process, compare H with the observed maximum in `processes`".into(),
+        );
+    }
+    PieceDetails {
+        realizations: ms.len() as u32,
+        record_s: ms.first().map_or(0.0, |m| m.duration_s),
+        track,
+        processes,
+        wheel_unloading,
+        flags,
+        spectra: Spectra::default(),
+    }
+}
+
+/// The spectra skeleton completed with the mean PSDs over realizations (read in place: the
+/// realizations' curves are not copied).
+fn pooled_spectra(mut s: Spectra, ms: &[Measures]) -> Spectra {
+    s.floor_psd = (0..2)
+        .map(|p| spectra::mean_curve(ms.iter().map(|m| m.floor_psd[p].as_slice())))
+        .collect();
+    let rails = ms.iter().filter_map(|m| m.track_psd.as_deref());
+    s.track_generated = rails
+        .clone()
+        .next()
+        .is_some()
+        .then(|| spectra::mean_curve(rails));
+    s
+}
+
+fn mean_stats(all: &[&ProcessStats]) -> ProcessStats {
+    let avg = |f: fn(&ProcessStats) -> f64| mean(&all.iter().map(|s| f(s)).collect::<Vec<_>>());
+    let observed = || all.iter().filter_map(|s| s.observed_max);
+    ProcessStats {
+        s_q: avg(|s| s.s_q),
+        f_e_hz: avg(|s| s.f_e_hz),
+        expected_max: avg(|s| s.expected_max),
+        observed_max: observed()
+            .next()
+            .is_some()
+            .then(|| observed().sum::<f64>() / observed().count() as f64),
+        formula_valid: all.iter().all(|s| s.formula_valid),
+    }
+}

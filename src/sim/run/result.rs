@@ -1,0 +1,399 @@
+//! The result of a whole study, assembled from its pieces (docs/model.md §5–6): allowable speed
+//! per variant, the comparison between variants as the paper reports it, the power curve.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::sim::car::modal::{ModalTable, modal_analysis};
+use crate::sim::car::model::Model;
+use crate::sim::car::vehicle::Variant;
+use crate::sim::design::job::{Calibration, Evaluation, Optimum};
+use crate::sim::indicators::measures::PieceResult;
+use crate::sim::indicators::registry::{self, governs_speed};
+use crate::sim::indicators::{AllowableSpeed, SpeedBound, allowable_speed};
+use crate::sim::study::{Limits, Study, TrackSpec};
+
+/// Every piece done so far plus what is derived from them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct StudyResult {
+    /// True while some pieces are still missing: derived values cover the pieces done.
+    pub partial: bool,
+    pub pieces_total: usize,
+    pub pieces_done: usize,
+    /// The limits every indicator was checked against.
+    pub limits: Limits,
+    pub design_speed_kmh: f64,
+    pub pieces: Vec<PieceResult>,
+    /// Allowable speed [v] per variant (docs/model.md §5).
+    pub allowable_speed: BTreeMap<Variant, SpeedVerdict>,
+    /// Percent change of each indicator, electromechanical against spring, per speed.
+    pub comparison: Vec<Comparison>,
+    /// Average power harvested by the absorbers against speed (eq. 1).
+    pub power_curve: Vec<PowerPoint>,
+    /// Natural frequencies, partial frequencies, damping ratios and resonant speeds per
+    /// variant (docs/model.md §6); of the unswept vehicle in a sweep.
+    pub modal: BTreeMap<Variant, ModalTable>,
+    /// A sweep: per case, its parameters and what is derived from its pieces. The study-wide
+    /// `allowable_speed`, `comparison` and `power_curve` are then empty: they belong to a car,
+    /// and each case is another car.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cases: Vec<CaseResult>,
+    /// An optimisation or calibration: the best point over the starts done so far (the best
+    /// feasible one, or the least infeasible one marked so) with its full indicator table.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimum: Option<Optimum>,
+    /// A calibration: fitted values, the residual of every target, parameters at a bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<Calibration>,
+    /// Every evaluation of an optimisation or calibration, start by start, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub evaluations: Vec<Evaluation>,
+}
+
+/// One case of a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct CaseResult {
+    pub case: usize,
+    #[schema(value_type = Object)]
+    pub parameters: serde_json::Map<String, serde_json::Value>,
+    pub pieces_done: usize,
+    pub allowable_speed: BTreeMap<Variant, SpeedVerdict>,
+    pub comparison: Vec<Comparison>,
+    pub power_curve: Vec<PowerPoint>,
+}
+
+/// [v] and whether it reaches the design speed: [v] ≥ v_k.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct SpeedVerdict {
+    /// None when even the lowest studied speed fails.
+    pub speed_kmh: Option<f64>,
+    /// `interpolated`, `at_least_highest_studied` or `below_lowest_studied`.
+    #[schema(value_type = String)]
+    pub bound: SpeedBound,
+    /// The indicator that sets [v].
+    pub limited_by: Option<String>,
+    pub meets_design_speed: bool,
+}
+
+/// (electromechanical − spring)/spring·100 for every indicator both variants have.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Comparison {
+    pub speed_kmh: f64,
+    pub percent_change: BTreeMap<String, f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct PowerPoint {
+    pub speed_kmh: f64,
+    /// Mean power in the load resistances of the four absorbers, W.
+    pub power_w: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_w: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_w: Option<f64>,
+}
+
+/// Assemble the result from the pieces finished so far (any subset, in any order).
+pub fn assemble(study: &Study, pieces: &[PieceResult]) -> StudyResult {
+    assemble_with(study, pieces, modal_tables(study))
+}
+
+/// [`assemble`] with modal tables computed before (they depend on the study alone).
+pub fn assemble_with(
+    study: &Study,
+    pieces: &[PieceResult],
+    modal: BTreeMap<Variant, ModalTable>,
+) -> StudyResult {
+    let mut pieces = pieces.to_vec();
+    pieces.sort_by_key(|p| p.index);
+    pieces.dedup_by_key(|p| p.index);
+    let total = study.pieces().len();
+    let sweep = !study.cases.is_empty() || study.design.is_some();
+    let (optimum, calibration, evaluations) = match &study.design {
+        Some(d) => {
+            let runs: Vec<_> = pieces.iter().filter_map(|p| p.design.as_deref()).collect();
+            crate::sim::design::job::assemble(d, &runs)
+        }
+        None => (None, None, Vec::new()),
+    };
+    let whole: &[PieceResult] = if sweep { &[] } else { &pieces };
+    StudyResult {
+        partial: pieces.len() < total,
+        pieces_total: total,
+        pieces_done: pieces.len(),
+        limits: study.request.limits.clone(),
+        design_speed_kmh: study.request.design_speed_kmh,
+        allowable_speed: if sweep {
+            BTreeMap::new()
+        } else {
+            verdicts(study, whole)
+        },
+        comparison: comparison(whole),
+        power_curve: power_curve(whole),
+        modal,
+        cases: case_results(study, &pieces),
+        optimum,
+        calibration,
+        evaluations,
+        pieces,
+    }
+}
+
+fn verdicts(study: &Study, pieces: &[PieceResult]) -> BTreeMap<Variant, SpeedVerdict> {
+    study
+        .variants
+        .iter()
+        .map(|&v| (v, verdict(study, &of_variant(pieces, v))))
+        .collect()
+}
+
+/// Per sweep case, the derived values of its pieces (done so far).
+fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
+    let per_case = study.pieces_per_case();
+    study
+        .cases
+        .iter()
+        .enumerate()
+        .map(|(k, (case, _))| {
+            let mine: Vec<PieceResult> = pieces
+                .iter()
+                .filter(|p| p.index / per_case == k)
+                .cloned()
+                .collect();
+            CaseResult {
+                case: k,
+                parameters: case.to_json(),
+                pieces_done: mine.len(),
+                allowable_speed: verdicts(study, &mine),
+                comparison: comparison(&mine),
+                power_curve: power_curve(&mine),
+            }
+        })
+        .collect()
+}
+
+/// Modal tables of the study's variants; a variant whose model cannot be analysed has failed
+/// its pieces already, with the reason, so it is left out here.
+pub fn modal_tables(study: &Study) -> BTreeMap<Variant, ModalTable> {
+    let peaks: Vec<f64> = match &study.request.track {
+        TrackSpec::Random {
+            components,
+            spectrum,
+            ..
+        } if spectrum.standard().is_none() => components
+            .iter()
+            .map(|c| c.omega_rad_m)
+            .filter(|&w| w > 0.0)
+            .collect(),
+        _ => Vec::new(),
+    };
+    study
+        .variants
+        .iter()
+        .filter_map(|&v| {
+            let model = Model::new(&study.vehicle, v).ok()?;
+            Some((v, modal_analysis(&model, &peaks).ok()?))
+        })
+        .collect()
+}
+
+fn of_variant(pieces: &[PieceResult], v: Variant) -> Vec<&PieceResult> {
+    let mut out: Vec<&PieceResult> = pieces.iter().filter(|p| p.variant == v).collect();
+    out.sort_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh));
+    out
+}
+
+fn verdict(study: &Study, pieces: &[&PieceResult]) -> SpeedVerdict {
+    let speeds: Vec<f64> = pieces.iter().map(|p| p.speed_kmh).collect();
+    let ratios: Vec<Vec<(String, f64)>> = pieces
+        .iter()
+        .map(|p| {
+            p.indicators
+                .iter()
+                .filter(|(name, _)| governs_speed(name))
+                .filter_map(|(name, c)| c.ratio().map(|r| (name.clone(), r)))
+                .collect()
+        })
+        .collect();
+    let AllowableSpeed {
+        speed_kmh,
+        bound,
+        limited_by,
+    } = allowable_speed(&speeds, &ratios);
+    SpeedVerdict {
+        meets_design_speed: speed_kmh.is_some_and(|v| v >= study.request.design_speed_kmh),
+        speed_kmh,
+        bound,
+        limited_by,
+    }
+}
+
+fn comparison(pieces: &[PieceResult]) -> Vec<Comparison> {
+    let spring = of_variant(pieces, Variant::Spring);
+    let em = of_variant(pieces, Variant::Electromechanical);
+    let mut out = Vec::new();
+    for s in &spring {
+        let Some(e) = em.iter().find(|e| e.speed_kmh == s.speed_kmh) else {
+            continue;
+        };
+        let percent_change = s
+            .indicators
+            .iter()
+            .filter_map(|(name, base)| {
+                let other = e.indicators.get(name)?;
+                (base.value != 0.0).then(|| {
+                    (
+                        name.clone(),
+                        (other.value - base.value) / base.value * 100.0,
+                    )
+                })
+            })
+            .collect();
+        out.push(Comparison {
+            speed_kmh: s.speed_kmh,
+            percent_change,
+        });
+    }
+    out
+}
+
+fn power_curve(pieces: &[PieceResult]) -> Vec<PowerPoint> {
+    of_variant(pieces, Variant::Electromechanical)
+        .iter()
+        .filter_map(|p| {
+            let c = p.indicators.get(registry::POWER_TOTAL)?;
+            Some(PowerPoint {
+                speed_kmh: p.speed_kmh,
+                power_w: c.value,
+                min_w: c.min,
+                max_w: c.max,
+            })
+        })
+        .collect()
+}
+
+/// RFC 4180 CSV: one row per piece (speed × variant, of each case in a sweep), a column per
+/// swept parameter path, an indicator per column with its unit in the header, then whether
+/// every indicator passed and which failed.
+pub fn results_csv(result: &StudyResult) -> String {
+    let mut names: Vec<(String, String)> = Vec::new();
+    for p in &result.pieces {
+        for (name, c) in &p.indicators {
+            if !names.iter().any(|(n, _)| n == name) {
+                names.push((name.clone(), c.unit.clone()));
+            }
+        }
+    }
+    names.sort();
+    let mut paths: Vec<String> = Vec::new();
+    for p in &result.pieces {
+        for path in p.parameters.iter().flat_map(|m| m.keys()) {
+            if !paths.contains(path) {
+                paths.push(path.clone());
+            }
+        }
+    }
+    let mut header = vec!["speed_kmh".to_string(), "variant".to_string()];
+    header.extend(paths.iter().cloned());
+    header.extend(names.iter().map(|(n, u)| format!("{n} ({u})")));
+    header.extend(["all_pass".to_string(), "failed".to_string()]);
+    let mut out = csv_writer();
+    write_row(&mut out, &header);
+    for p in &result.pieces {
+        let mut row = vec![number(p.speed_kmh), p.variant.name().to_string()];
+        row.extend(paths.iter().map(|path| {
+            p.parameters
+                .as_ref()
+                .and_then(|m| m.get(path))
+                .and_then(serde_json::Value::as_f64)
+                .map_or(String::new(), number)
+        }));
+        row.extend(names.iter().map(|(n, _)| {
+            p.indicators
+                .get(n)
+                .map_or(String::new(), |c| number(c.value))
+        }));
+        let failed: Vec<&str> = p
+            .indicators
+            .iter()
+            .filter(|(_, c)| c.pass == Some(false))
+            .map(|(n, _)| n.as_str())
+            .collect();
+        row.push(failed.is_empty().to_string());
+        row.push(failed.join(" "));
+        write_row(&mut out, &row);
+    }
+    finish(out)
+}
+
+/// The power curve as CSV: speed_kmh, power_w (and the spread over realizations).
+pub fn power_csv(result: &StudyResult) -> String {
+    let mut out = csv_writer();
+    write_row(
+        &mut out,
+        &["speed_kmh", "power_w", "min_w", "max_w"].map(String::from),
+    );
+    for p in &result.power_curve {
+        let opt = |x: Option<f64>| x.map_or(String::new(), number);
+        write_row(
+            &mut out,
+            &[
+                number(p.speed_kmh),
+                number(p.power_w),
+                opt(p.min_w),
+                opt(p.max_w),
+            ],
+        );
+    }
+    finish(out)
+}
+
+/// Shortest text that reads back as the same f64 (as the JSON does).
+fn number(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        String::new()
+    }
+}
+
+/// RFC 4180: CRLF after every record, fields quoted only where they must be.
+fn csv_writer() -> csv::Writer<Vec<u8>> {
+    csv::WriterBuilder::new()
+        .terminator(csv::Terminator::CRLF)
+        .from_writer(Vec::new())
+}
+
+fn write_row(out: &mut csv::Writer<Vec<u8>>, fields: &[String]) {
+    out.write_record(fields)
+        .expect("writing to memory cannot fail");
+}
+
+fn finish(out: csv::Writer<Vec<u8>>) -> String {
+    let bytes = out.into_inner().expect("writing to memory cannot fail");
+    String::from_utf8(bytes).expect("the fields are UTF-8")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(fields: &[&str]) -> String {
+        let mut out = csv_writer();
+        write_row(
+            &mut out,
+            &fields.iter().map(|f| f.to_string()).collect::<Vec<_>>(),
+        );
+        finish(out)
+    }
+
+    #[test]
+    fn csv_quotes_what_needs_quoting() {
+        assert_eq!(line(&["plain", "b c"]), "plain,b c\r\n");
+        assert_eq!(line(&["a,b"]), "\"a,b\"\r\n");
+        assert_eq!(line(&["say \"x\""]), "\"say \"\"x\"\"\"\r\n");
+        assert_eq!(line(&["x", ""]), "x,\r\n");
+    }
+}

@@ -1,0 +1,214 @@
+//! The eight rail inputs of a run on the time grid (docs/model.md §1, §3): every wheel reads the
+//! same rail profile at its own position, so the wheelset delays come from geometry alone.
+
+use nalgebra::DMatrix;
+
+use crate::sim::car::model::{Model, N_RAIL};
+use crate::sim::methods::grid::RunGrid;
+use crate::sim::methods::integrate::RailSamples;
+use crate::sim::study::{Study, TrackSpec};
+use crate::sim::track::random::TrackWeights;
+use crate::sim::track::{
+    BumpProfile, HarmonicProfile, Rail, RailDraw, RailPair, RailProfile, SampledRails,
+    TrackSynthesizer,
+};
+
+/// Distance of each wheelset behind the leading one, m.
+pub fn wheel_offsets(model: &Model) -> [f64; 4] {
+    model.wheelset_x.map(|x| model.wheelset_x[0] - x)
+}
+
+/// Sample every wheel's rail at its position into `out` (its matrix reused when it has the
+/// right shape): the leading wheelset is at `x_lead0 + v·t`.
+pub fn sample(
+    model: &Model,
+    grid: &RunGrid,
+    profile: &dyn RailProfile,
+    x_lead0: f64,
+    out: &mut RailSamples,
+) {
+    let offsets = wheel_offsets(model);
+    let eta = shaped(out, grid.steps());
+    for k in 0..eta.ncols() {
+        for w in 0..N_RAIL {
+            let rail = if w % 2 == 0 { Rail::Left } else { Rail::Right };
+            let x = x_lead0 + grid.v * grid.dt * k as f64 - offsets[w / 2];
+            eta[(w, k)] = profile.height(rail, x);
+        }
+    }
+}
+
+/// The matrix of `out` with N_RAIL rows and `steps + 1` columns, kept if it has that shape
+/// (its elements are then stale: the callers write every one).
+fn shaped(out: &mut RailSamples, steps: usize) -> &mut DMatrix<f64> {
+    if out.eta.shape() != (N_RAIL, steps + 1) {
+        out.eta = DMatrix::zeros(N_RAIL, steps + 1);
+    }
+    &mut out.eta
+}
+
+/// Rails generated one sample per time step, the leading wheelset over sample `behind` at
+/// t = 0: each wheel reads them at a fixed fractional offset, so the linear interpolation
+/// weights are computed once per wheel rather than once per sample.
+fn on_grid(
+    model: &Model,
+    grid: &RunGrid,
+    (left, right): (&[f64], &[f64]),
+    behind: usize,
+    out: &mut RailSamples,
+) {
+    let dx = grid.v * grid.dt;
+    let steps = grid.steps();
+    let eta = shaped(out, steps);
+    let offsets = wheel_offsets(model);
+    // Wheel w reads its rail from sample i0 on, at the fraction `frac` past each sample.
+    let taps: [(&[f64], f64); N_RAIL] = std::array::from_fn(|w| {
+        let t = behind as f64 - offsets[w / 2] / dx;
+        let (i0, frac) = (t.floor() as usize, t - t.floor());
+        let rail = if w % 2 == 0 { left } else { right };
+        (&rail[i0..i0 + steps + 2], frac)
+    });
+    // Column k holds the eight rails at t_k: written in memory order, one column at a time.
+    for (k, column) in eta.as_mut_slice().chunks_exact_mut(N_RAIL).enumerate() {
+        for (e, (window, frac)) in column.iter_mut().zip(&taps) {
+            let (a, b) = (window[k], window[k + 1]);
+            *e = a + frac * (b - a);
+        }
+    }
+}
+
+/// The synthesizer of a worker thread and the rail pair it draws into.
+struct Synthesis {
+    synth: TrackSynthesizer,
+    pair: RailPair,
+}
+
+thread_local! {
+    /// FFT plans and rail buffers per worker thread: planning costs as much as the synthesis
+    /// itself, and the results do not depend on whether a plan or a buffer is fresh.
+    static SYNTHESIZER: std::cell::RefCell<Synthesis> = std::cell::RefCell::new(Synthesis {
+        synth: TrackSynthesizer::new(),
+        pair: RailPair { left: Vec::new(), right: Vec::new() },
+    });
+}
+
+/// Sliding-summation weights c_0..c_M for the random track of the study at speed v.
+pub fn random_weights(study: &Study, v: f64) -> Option<TrackWeights> {
+    SYNTHESIZER.with(|s| {
+        TrackWeights::new(
+            &mut s.borrow_mut().synth,
+            &study.request.track,
+            v,
+            study.request.dt_s,
+        )
+    })
+}
+
+/// Rail inputs of realization `r` into `out` (a buffer kept between realizations) and, for
+/// the random track, the sample variance of the generated irregularity (m², both rails) over
+/// the stretch the car runs on.
+pub fn rails_for(
+    study: &Study,
+    model: &Model,
+    grid: &RunGrid,
+    weights: Option<&TrackWeights>,
+    realization: u32,
+    out: &mut RailSamples,
+) -> Option<f64> {
+    let g = &model.params.geometry;
+    let wheelbase = 2.0 * (g.l + g.a);
+    match (&study.request.track, weights) {
+        (
+            TrackSpec::Random {
+                coherence, mean_mm, ..
+            },
+            Some(w),
+        ) => {
+            let dx = grid.v * grid.dt;
+            let behind = (wheelbase / dx).ceil() as usize + 1;
+            let n = grid.steps() + behind + 2;
+            let draw = RailDraw {
+                coherence: *coherence,
+                eta_mean: mean_mm * 1e-3,
+                seed: study.request.seed,
+                stream_base: stream_base(grid.v, realization),
+            };
+            SYNTHESIZER.with(|s| {
+                let Synthesis { synth, pair } = &mut *s.borrow_mut();
+                match w.c_roll() {
+                    None => synth.rails_into(&w.c, n, draw, pair),
+                    Some(roll) => synth.rolled_rails_into((&w.c, roll), g.s, n, draw, pair),
+                }
+                on_grid(model, grid, (&pair.left, &pair.right), behind, out);
+                Some((sample_variance(&pair.left) + sample_variance(&pair.right)) / 2.0)
+            })
+        }
+        (
+            TrackSpec::Harmonic {
+                amplitude_m,
+                wavelength_m,
+                right_phase_rad,
+            },
+            _,
+        ) => {
+            let p = HarmonicProfile {
+                amplitude_m: *amplitude_m,
+                wavelength_m: *wavelength_m,
+                right_phase_rad: *right_phase_rad,
+            };
+            sample(model, grid, &p, wheelbase, out);
+            None
+        }
+        (
+            TrackSpec::Bump {
+                height_m,
+                length_m,
+                start_m,
+            },
+            _,
+        ) => {
+            // By default the leading wheelset meets the bump as the record starts.
+            let record_start = wheelbase + grid.v * grid.dt * grid.warmup_steps as f64;
+            let p = BumpProfile {
+                height_m: *height_m,
+                length_m: *length_m,
+                start_m: start_m.unwrap_or(record_start),
+            };
+            sample(model, grid, &p, wheelbase, out);
+            None
+        }
+        (
+            TrackSpec::Measured {
+                spacing_m,
+                left_m,
+                right_m,
+                start_m,
+            },
+            _,
+        ) => {
+            let p = SampledRails {
+                x0_m: 0.0,
+                dx_m: *spacing_m,
+                left: left_m,
+                right: right_m,
+            };
+            sample(model, grid, &p, start_m.unwrap_or(wheelbase), out);
+            None
+        }
+        (TrackSpec::Random { .. }, None) => unreachable!("random track without weights"),
+    }
+}
+
+/// Noise stream of a realization: depends on the speed and the realization only, so both
+/// variants run on the same irregularity (as the paper compares them) and adding a speed to a
+/// study leaves the other speeds' tracks unchanged.
+fn stream_base(v: f64, realization: u32) -> u64 {
+    let mm_per_s = (v * 1000.0).round() as u64;
+    (mm_per_s << 24) | realization as u64
+}
+
+fn sample_variance(x: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n
+}
