@@ -25,7 +25,7 @@ use std::f64::consts::PI;
 use std::io::Write;
 use std::process::{Command, Stdio};
 
-use metrodyn::sim::vehicle::VehicleParams;
+use metrodyn::sim::car::vehicle::VehicleParams;
 use nalgebra::{Complex, DMatrix, DVector, Schur};
 use serde_json::{Value, json};
 
