@@ -42,7 +42,12 @@ pub fn run(nodes: &[Vec<String>], ws: &mut Workspace) -> Result<(), String> {
                 "{POSTGRES_VAR} is not set: CI runs this block on PostgreSQL"
             ));
         }
-        eprintln!("skipped: the several-node example needs {POSTGRES_VAR} (a PostgreSQL server)");
+        // Straight to stderr: the harness captures eprintln! of a passing test, and the skip
+        // must show in a plain `cargo test` run (as in tests/service/postgres.rs).
+        let line = format!(
+            "SKIPPED the several-node example of the docs: {POSTGRES_VAR} is unset (a PostgreSQL server's URL runs it)\n"
+        );
+        let _ = std::io::Write::write_all(&mut std::io::stderr(), line.as_bytes());
         return Ok(());
     };
     let server = server.trim_end_matches('/').to_string();
