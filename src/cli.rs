@@ -86,11 +86,9 @@ pub fn main(cli: Cli) -> ExitCode {
         }),
         Command::Modes { study, json } => report(modes(study.as_ref(), json)),
         Command::Validate { threads } => {
-            let text = crate::validate::report(threads.unwrap_or_else(default_threads));
-            let failed = text
-                .as_ref()
-                .is_ok_and(|t| !t.trim_end().ends_with(" 0 failed"));
-            let code = report(text);
+            let outcome = crate::validate::report(threads.unwrap_or_else(default_threads));
+            let failed = outcome.as_ref().is_ok_and(|r| !r.passed());
+            let code = report(outcome.map(crate::validate::Report::into_text));
             if failed { ExitCode::FAILURE } else { code }
         }
         Command::Serve(args) => {

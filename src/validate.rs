@@ -14,39 +14,81 @@ use crate::sim::checks::{self, Check};
 use crate::sim::run::batch::run_all;
 use crate::sim::{Plan, StudyResult, assemble, parse_study};
 
+/// The validation report: its text and what its checks found. Pass or fail is decided from
+/// the checks' values, before the text is written, never read back from the text.
+#[derive(Clone, Debug)]
+pub struct Report {
+    text: String,
+    checks: usize,
+    failed: usize,
+}
+
+impl Report {
+    /// The report as `metrodyn validate` prints it, the outcome dropped.
+    pub fn into_text(self) -> String {
+        self.text
+    }
+
+    /// How many checks of docs/model.md §8 the report ran.
+    pub fn checks(&self) -> usize {
+        self.checks
+    }
+
+    /// How many of them failed.
+    pub fn failed(&self) -> usize {
+        self.failed
+    }
+
+    /// Every check passed.
+    pub fn passed(&self) -> bool {
+        self.failed == 0
+    }
+}
+
 /// Build the whole report (about a minute of CPU on one core; parallel where it can be).
-pub fn report(threads: usize) -> Result<String, String> {
+pub fn report(threads: usize) -> Result<Report, String> {
     let mut out = String::new();
-    let mut checks_out: Vec<Check> = Vec::new();
     table3(&mut out)?;
     let paper = study("{}", threads)?;
     let spectral = study(r#"{"method":"spectral"}"#, threads)?;
     comparison(&mut out, &paper, &spectral);
     sensitivity(&mut out, threads)?;
-    checks_out.push(checks::weights_against_direct_quadrature());
-    checks_out.push(checks::harmonic_against_transfer_function());
-    checks_out.push(checks::exact_against_runge_kutta());
-    checks_out.extend(checks::spectral_against_time(120));
-    checks_out.extend(checks::power_balance_checks());
-    checks_out.push(checks::table3());
-    checks_out.push(checks::em_lowers_ride_indicators(
-        &paper,
-        "time method, `{}`",
-    ));
-    checks_out.push(checks::em_lowers_ride_indicators(
-        &spectral,
-        "spectral method",
-    ));
+    let checks = model_checks(&paper, &spectral);
+    let failed = checks.iter().filter(|c| !c.pass).count();
     let _ = writeln!(
         out,
         "\n## Checks of docs/model.md §8 (figure ≤ tolerance)\n"
     );
-    for c in &checks_out {
+    for c in &checks {
         let _ = writeln!(out, "{c}");
     }
-    let failed = checks_out.iter().filter(|c| !c.pass).count();
-    let _ = writeln!(out, "\n{} checks, {failed} failed", checks_out.len());
-    Ok(out)
+    let _ = writeln!(out, "\n{} checks, {failed} failed", checks.len());
+    Ok(Report {
+        text: out,
+        checks: checks.len(),
+        failed,
+    })
+}
+
+/// Every check of docs/model.md §8, the ride-indicator one on both methods' paper study.
+fn model_checks(paper: &StudyResult, spectral: &StudyResult) -> Vec<Check> {
+    let mut checks = vec![
+        checks::weights_against_direct_quadrature(),
+        checks::harmonic_against_transfer_function(),
+        checks::exact_against_runge_kutta(),
+    ];
+    checks.extend(checks::spectral_against_time(120));
+    checks.extend(checks::power_balance_checks());
+    checks.push(checks::table3());
+    checks.push(checks::em_lowers_ride_indicators(
+        paper,
+        "time method, `{}`",
+    ));
+    checks.push(checks::em_lowers_ride_indicators(
+        spectral,
+        "spectral method",
+    ));
+    checks
 }
 
 fn study(doc: &str, threads: usize) -> Result<StudyResult, String> {
@@ -139,7 +181,29 @@ fn range(x: &[f64]) -> (f64, f64) {
     (lo, hi)
 }
 
+/// The paper's study beside the paper: the variants compared speed by speed, the paper's
+/// claims against both methods, and where the model differs.
 fn comparison(out: &mut String, time: &StudyResult, spectral: &StudyResult) {
+    speed_table(out, time);
+    let header = ["model, time", "model, spectral"].map(String::from);
+    claim_row(out, "claim of the paper (40–100 km/h)", "paper", header);
+    claimed_reductions(out, time, spectral);
+    claimed_figures(out, time, spectral);
+    let _ = writeln!(
+        out,
+        "\nWhere they differ (docs/model.md §7): with Table 2 as printed and S² = 13.01 mm² the \
+         electromechanical variant is better in C, z'' and k_dc at every speed, with reductions \
+         of the paper's size from about 60 km/h and smaller at 40 km/h; but the absorber power is \
+         hundreds of watts and peaks near 70 km/h instead of rising to 189 W, k_db is far above \
+         0.35 and the wheel unloading passes 1 (the wheel would lift; the linear model no longer \
+         holds), so the allowable speed is below 40 km/h. The first component of Table 2 \
+         (α_1 = 1 rad/m, 69.7 % of the variance) puts much energy at short wavelengths; the \
+         sensitivity table below shows what a narrower one does. The code is not tuned to the paper."
+    );
+}
+
+/// Electromechanical against spring at each speed of the time method's paper study.
+fn speed_table(out: &mut String, time: &StudyResult) {
     let _ = writeln!(
         out,
         "\n## The paper's study `{{}}` (time method, seed 1): electromechanical against spring\n"
@@ -175,11 +239,10 @@ fn comparison(out: &mut String, time: &StudyResult, spectral: &StudyResult) {
         out,
         "(kdc %: the weakest of the four reductions; unload: largest wheel unloading, electromechanical)\n"
     );
-    let _ = writeln!(
-        out,
-        "{:<44} {:>20} {:>20} {:>20}",
-        "claim of the paper (40–100 km/h)", "paper", "model, time", "model, spectral"
-    );
+}
+
+/// The paper's claimed reductions against the range of each method's reductions.
+fn claimed_reductions(out: &mut String, time: &StudyResult, spectral: &StudyResult) {
     let claims: [(&str, &[&str], &str); 4] = [
         ("C1 lower by", &["C1"], "9.2–15.6 %"),
         ("C2 lower by", &["C2"], "13.3–14.5 %"),
@@ -200,30 +263,20 @@ fn comparison(out: &mut String, time: &StudyResult, spectral: &StudyResult) {
             let (lo, hi) = range(&all);
             format!("{:.1}–{:.1} %", -hi, -lo)
         };
-        let _ = writeln!(
-            out,
-            "{what:<44} {paper:>20} {:>20} {:>20}",
-            show(time),
-            show(spectral)
-        );
+        claim_row(out, what, paper, [show(time), show(spectral)]);
     }
-    let p = |r: &StudyResult, s| value(r, s, Variant::Electromechanical, "power_total");
-    let _ = writeln!(
-        out,
-        "{:<44} {:>20} {:>20.0} {:>20.0}",
-        "absorber power at 60 km/h, W",
-        "46",
-        p(time, 60.0),
-        p(spectral, 60.0)
-    );
-    let _ = writeln!(
-        out,
-        "{:<44} {:>20} {:>20.0} {:>20.0}",
-        "absorber power at 100 km/h, W",
-        "189",
-        p(time, 100.0),
-        p(spectral, 100.0)
-    );
+}
+
+/// The paper's absorber power, largest k_db and allowable speed against each method's.
+fn claimed_figures(out: &mut String, time: &StudyResult, spectral: &StudyResult) {
+    let power = |s: f64| {
+        move |r: &StudyResult| {
+            format!(
+                "{:.0}",
+                value(r, s, Variant::Electromechanical, "power_total")
+            )
+        }
+    };
     let kdb = |r: &StudyResult| {
         format!(
             "{:.2} / {:.2}",
@@ -231,14 +284,6 @@ fn comparison(out: &mut String, time: &StudyResult, spectral: &StudyResult) {
             max_kdb(r, Variant::Electromechanical)
         )
     };
-    let _ = writeln!(
-        out,
-        "{:<44} {:>20} {:>20} {:>20}",
-        "largest k_db (spring / electromechanical)",
-        "≤ 0.35",
-        kdb(time),
-        kdb(spectral)
-    );
     let speed = |r: &StudyResult| {
         r.allowable_speed
             .values()
@@ -249,25 +294,37 @@ fn comparison(out: &mut String, time: &StudyResult, spectral: &StudyResult) {
             .collect::<Vec<_>>()
             .join(" / ")
     };
-    let _ = writeln!(
+    let (p60, p100) = (power(60.0), power(100.0));
+    claim_row(
         out,
-        "{:<44} {:>20} {:>20} {:>20}",
+        "absorber power at 60 km/h, W",
+        "46",
+        [p60(time), p60(spectral)],
+    );
+    claim_row(
+        out,
+        "absorber power at 100 km/h, W",
+        "189",
+        [p100(time), p100(spectral)],
+    );
+    claim_row(
+        out,
+        "largest k_db (spring / electromechanical)",
+        "≤ 0.35",
+        [kdb(time), kdb(spectral)],
+    );
+    claim_row(
+        out,
         "allowable speed [v], km/h (spr / em)",
         "≥ 100",
-        speed(time),
-        speed(spectral)
+        [speed(time), speed(spectral)],
     );
-    let _ = writeln!(
-        out,
-        "\nWhere they differ (docs/model.md §7): with Table 2 as printed and S² = 13.01 mm² the \
-         electromechanical variant is better in C, z'' and k_dc at every speed, with reductions \
-         of the paper's size from about 60 km/h and smaller at 40 km/h; but the absorber power is \
-         hundreds of watts and peaks near 70 km/h instead of rising to 189 W, k_db is far above \
-         0.35 and the wheel unloading passes 1 (the wheel would lift; the linear model no longer \
-         holds), so the allowable speed is below 40 km/h. The first component of Table 2 \
-         (α_1 = 1 rad/m, 69.7 % of the variance) puts much energy at short wavelengths; the \
-         sensitivity table below shows what a narrower one does. The code is not tuned to the paper."
-    );
+}
+
+/// One row of the claims table: what the paper claims, its figure, the time and the spectral
+/// method's.
+fn claim_row(out: &mut String, what: &str, paper: &str, [time, spectral]: [String; 2]) {
+    let _ = writeln!(out, "{what:<44} {paper:>20} {time:>20} {spectral:>20}");
 }
 
 fn sensitivity(out: &mut String, threads: usize) -> Result<(), String> {

@@ -115,8 +115,6 @@ pub fn rails_for(
     realization: u32,
     out: &mut RailSamples,
 ) -> Option<f64> {
-    let g = &model.params.geometry;
-    let wheelbase = 2.0 * (g.l + g.a);
     match (&study.request.track, weights) {
         (
             TrackSpec::Random {
@@ -124,49 +122,68 @@ pub fn rails_for(
             },
             Some(w),
         ) => {
-            let dx = grid.v * grid.dt;
-            let behind = (wheelbase / dx).ceil() as usize + 1;
-            let n = grid.steps() + behind + 2;
             let draw = RailDraw {
                 coherence: *coherence,
                 eta_mean: mean_mm * 1e-3,
                 seed: study.request.seed,
                 stream_base: stream_base(grid.v, realization),
             };
-            SYNTHESIZER.with(|s| {
-                let Synthesis { synth, pair } = &mut *s.borrow_mut();
-                match w.c_roll() {
-                    None => synth.rails_into(&w.c, n, draw, pair),
-                    Some(roll) => synth.rolled_rails_into((&w.c, roll), g.s, n, draw, pair),
-                }
-                on_grid(model, grid, (&pair.left, &pair.right), behind, out);
-                Some((sample_variance(&pair.left) + sample_variance(&pair.right)) / 2.0)
-            })
+            Some(random_rails(model, grid, w, draw, out))
         }
-        (
-            TrackSpec::Harmonic {
-                amplitude_m,
-                wavelength_m,
-                right_phase_rad,
-            },
-            _,
-        ) => {
+        (TrackSpec::Random { .. }, None) => unreachable!("random track without weights"),
+        (track, _) => {
+            deterministic_rails(model, grid, track, out);
+            None
+        }
+    }
+}
+
+/// Synthesize a random rail pair long enough for the whole car and put it on the grid; the
+/// sample variance of the irregularity (m², both rails) is returned.
+fn random_rails(
+    model: &Model,
+    grid: &RunGrid,
+    w: &TrackWeights,
+    draw: RailDraw,
+    out: &mut RailSamples,
+) -> f64 {
+    let g = &model.params.geometry;
+    let dx = grid.v * grid.dt;
+    let behind = (wheelbase(model) / dx).ceil() as usize + 1;
+    let n = grid.steps() + behind + 2;
+    SYNTHESIZER.with(|s| {
+        let Synthesis { synth, pair } = &mut *s.borrow_mut();
+        match w.c_roll() {
+            None => synth.rails_into(&w.c, n, draw, pair),
+            Some(roll) => synth.rolled_rails_into((&w.c, roll), g.s, n, draw, pair),
+        }
+        on_grid(model, grid, (&pair.left, &pair.right), behind, out);
+        (sample_variance(&pair.left) + sample_variance(&pair.right)) / 2.0
+    })
+}
+
+/// Sample a harmonic, bump or measured track (a profile read at each wheel's position) into
+/// `out`; the leading wheelset starts one wheelbase in unless the study says otherwise.
+fn deterministic_rails(model: &Model, grid: &RunGrid, track: &TrackSpec, out: &mut RailSamples) {
+    let wheelbase = wheelbase(model);
+    match track {
+        TrackSpec::Harmonic {
+            amplitude_m,
+            wavelength_m,
+            right_phase_rad,
+        } => {
             let p = HarmonicProfile {
                 amplitude_m: *amplitude_m,
                 wavelength_m: *wavelength_m,
                 right_phase_rad: *right_phase_rad,
             };
             sample(model, grid, &p, wheelbase, out);
-            None
         }
-        (
-            TrackSpec::Bump {
-                height_m,
-                length_m,
-                start_m,
-            },
-            _,
-        ) => {
+        TrackSpec::Bump {
+            height_m,
+            length_m,
+            start_m,
+        } => {
             // By default the leading wheelset meets the bump as the record starts.
             let record_start = wheelbase + grid.v * grid.dt * grid.warmup_steps as f64;
             let p = BumpProfile {
@@ -175,17 +192,13 @@ pub fn rails_for(
                 start_m: start_m.unwrap_or(record_start),
             };
             sample(model, grid, &p, wheelbase, out);
-            None
         }
-        (
-            TrackSpec::Measured {
-                spacing_m,
-                left_m,
-                right_m,
-                start_m,
-            },
-            _,
-        ) => {
+        TrackSpec::Measured {
+            spacing_m,
+            left_m,
+            right_m,
+            start_m,
+        } => {
             let p = SampledRails {
                 x0_m: 0.0,
                 dx_m: *spacing_m,
@@ -193,10 +206,15 @@ pub fn rails_for(
                 right: right_m,
             };
             sample(model, grid, &p, start_m.unwrap_or(wheelbase), out);
-            None
         }
-        (TrackSpec::Random { .. }, None) => unreachable!("random track without weights"),
+        TrackSpec::Random { .. } => unreachable!("a random track is synthesized, not sampled"),
     }
+}
+
+/// Distance from the leading wheelset to the trailing one, m.
+fn wheelbase(model: &Model) -> f64 {
+    let g = &model.params.geometry;
+    2.0 * (g.l + g.a)
 }
 
 /// Noise stream of a realization: depends on the speed and the realization only, so both

@@ -1,0 +1,121 @@
+//! The model's outputs (docs/model.md §5): what each one measures and its definition as a
+//! linear functional of the coordinates, their derivatives, the absorber currents and the
+//! rails, written once from the element rows.
+
+use nalgebra::DVector;
+
+use super::elements::ElementRows;
+use super::{N_DOF, N_RAIL, dof};
+use crate::sim::car::vehicle::{Central, VehicleParams};
+
+/// What an output measures, for labelling and for the indicators that read it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputKind {
+    FloorAcceleration,
+    CouplerDisplacement,
+    CentralForce,
+    AxleBoxForce,
+    WheelForce,
+    Current,
+    CentralVelocity,
+}
+
+/// One output as a linear functional of displacements, velocities, accelerations, absorber
+/// currents and rail inputs. Defined kinematically once; the state-space and the
+/// frequency-domain forms are both derived from it.
+#[derive(Clone, Debug)]
+pub struct OutputDef {
+    pub name: String,
+    pub kind: OutputKind,
+    pub q: DVector<f64>,
+    pub v: DVector<f64>,
+    pub acc: DVector<f64>,
+    pub current: [f64; 4],
+    pub eta: [f64; N_RAIL],
+    pub deta: [f64; N_RAIL],
+}
+
+impl OutputDef {
+    fn new(name: String, kind: OutputKind) -> Self {
+        Self {
+            name,
+            kind,
+            q: DVector::zeros(N_DOF),
+            v: DVector::zeros(N_DOF),
+            acc: DVector::zeros(N_DOF),
+            current: [0.0; 4],
+            eta: [0.0; N_RAIL],
+            deta: [0.0; N_RAIL],
+        }
+    }
+}
+
+const SIDE_NAMES: [&str; 2] = ["L", "R"];
+
+/// The outputs the indicators need (docs/model.md §5), in a fixed order.
+pub(super) fn output_defs(
+    rows: &ElementRows,
+    p: &VehicleParams,
+    central: &Central,
+) -> Vec<OutputDef> {
+    let g = &p.geometry;
+    let mut out = Vec::new();
+    for (n, x) in [g.l, -g.l].into_iter().enumerate() {
+        let mut o = OutputDef::new(
+            format!("floor_acc_{}", n + 1),
+            OutputKind::FloorAcceleration,
+        );
+        o.acc[dof::BODY_Z] = 1.0;
+        o.acc[dof::BODY_PITCH] = x;
+        out.push(o);
+    }
+    for (name, x) in [("front", g.l_c), ("rear", -g.l_c)] {
+        let mut o = OutputDef::new(format!("coupler_{name}"), OutputKind::CouplerDisplacement);
+        o.q[dof::BODY_Z] = 1.0;
+        o.q[dof::BODY_PITCH] = x;
+        out.push(o);
+    }
+    let label = |k: usize| format!("{}{}", k / 2 + 1, SIDE_NAMES[k % 2]);
+    for (k, r) in rows.central.iter().enumerate() {
+        let mut o = OutputDef::new(
+            format!("central_force_{}", label(k)),
+            OutputKind::CentralForce,
+        );
+        o.q = r * central.k2;
+        o.v = r * central.c2;
+        if let Some(ab) = central.absorber {
+            o.current[k] = ab.k_e;
+        }
+        out.push(o);
+    }
+    for (k, r) in rows.axle.iter().enumerate() {
+        let mut o = OutputDef::new(format!("axle_force_{}", label(k)), OutputKind::AxleBoxForce);
+        o.q = r * p.primary.k1;
+        o.v = r * p.primary.c1;
+        out.push(o);
+    }
+    for (k, r) in rows.wheel.iter().enumerate() {
+        // Dynamic force in the support under the wheel: k3·d3 + c3·ḋ3, d3 = r·q − η.
+        let ts = &p.track_support;
+        let mut o = OutputDef::new(format!("wheel_force_{}", label(k)), OutputKind::WheelForce);
+        o.q = r * ts.k3;
+        o.v = r * ts.c3;
+        o.eta[k] = -ts.k3;
+        o.deta[k] = -ts.c3;
+        out.push(o);
+    }
+    for (k, r) in rows.central.iter().enumerate() {
+        let mut o = OutputDef::new(format!("current_{}", label(k)), OutputKind::Current);
+        if central.absorber.is_some() {
+            o.current[k] = 1.0;
+        }
+        out.push(o);
+        let mut w = OutputDef::new(
+            format!("central_velocity_{}", label(k)),
+            OutputKind::CentralVelocity,
+        );
+        w.v = r.clone();
+        out.push(w);
+    }
+    out
+}
