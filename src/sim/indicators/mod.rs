@@ -13,9 +13,9 @@
 //! k = 0..=N/2, folded so that `2·Σ G_k·Δf` over a band is exactly the mean
 //! square in that band (see [`periodogram`]).
 //!
-//! By concept: [`maxima`] (eq. 11–13), [`psd`] (periodograms and weighted band mean
-//! squares), [`smoothness`] (C, eq. 2–3), [`sperling`] and [`iso2631`] (the additions),
-//! [`limits`] (checks against limits and [v]); their items are re-exported here.
+//! By concept: `maxima` (eq. 11–13), `psd` (periodograms and weighted band mean
+//! squares), `smoothness` (C, eq. 2–3), `sperling` and `iso2631` (the additions),
+//! `limits` (checks against limits and [v]); their items are re-exported here.
 
 mod iso2631;
 mod limits;

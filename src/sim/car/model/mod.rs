@@ -3,9 +3,9 @@
 //! Every spring-damper element is described once by its kinematic row `r` (the element's
 //! extension is `d = r·q`, minus the rail for a wheel), so that K = Σ k·rrᵀ, C = Σ c·rrᵀ and
 //! every force output come from the same rows: no matrix entry is typed in by hand. The rows
-//! and the matrices they sum to are in [`elements`], the outputs in [`outputs`], the
-//! first-order form in [`state_space`] and the second-order frequency response in
-//! [`frequency_response`]; this module assembles them into a [`Model`].
+//! and the matrices they sum to are in `elements`, the outputs in `outputs`, the
+//! first-order form in `state_space` and the second-order frequency response in
+//! `frequency_response`; this module assembles them into a [`Model`].
 
 mod elements;
 mod frequency_response;

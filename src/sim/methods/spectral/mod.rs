@@ -7,8 +7,8 @@
 //! coherence γ. The moments m0 = ∫G_y dω, m2 = ∫ω²G_y dω (Rice: f_e = sqrt(m2/m0)/2π), the
 //! cross moments and band mean squares under a weighting filter follow by quadrature.
 //!
-//! The ω grid and its error are in [`grid`], the transfer function at one frequency in
-//! [`response`], the response PSDs and their integrals in [`statistics`]; this module checks
+//! The ω grid and its error are in `grid`, the transfer function at one frequency in
+//! `response`, the response PSDs and their integrals in `statistics`; this module checks
 //! the rails' input and integrates over the grid.
 
 mod grid;
