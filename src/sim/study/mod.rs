@@ -8,8 +8,8 @@
 //! ([`Study::case_study`], [`Study::evaluation_study`]); its parts are read through getters.
 //!
 //! The rooms: [`request`] (the document and its defaults), [`bounds`] (the limits of its
-//! values), [`strict`] (JSON with every key once), [`de`] (serde with errors that say their
-//! kind), [`parse`] (document → study), [`check`] (the value checks), [`resolve`] (vehicle,
+//! values), [`strict`] (JSON with every key once), `de` (serde with errors that say their
+//! kind), `parse` (document → study), `check` (the value checks), `resolve` (vehicle,
 //! sweep cases, design), [`pieces`] (the units of work), [`stored`] (the storage form).
 
 pub mod bounds;

@@ -1,6 +1,6 @@
 //! The study document as a user writes it (docs/model.md §4): every field optional, `{}` is
 //! the paper's study. A plain serde type, and the OpenAPI schema of `POST /v1/studies`; what
-//! its values may be is decided by [`super::check`], not here.
+//! its values may be is decided by `check`, not here.
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
