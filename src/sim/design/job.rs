@@ -323,9 +323,23 @@ fn calibrate_start(start: &Start, targets: &[Target]) -> Result<DesignRun, SimEr
         from.as_deref(),
         budget(design, k),
     )?;
-    let residuals = targets
+    let residuals = residuals_at_fit(targets, &fit.residuals);
+    let at_bound = bounds_hit(design, &fit.x);
+    let best = Trial {
+        x: fit.x.clone(),
+        outcome: Outcome {
+            objective: fit.cost,
+            violation: 0.0,
+        },
+    };
+    finish(start, &best, evaluations, residuals, at_bound)
+}
+
+/// Each target beside the model's value at the fit (`relative` is the fit's residual).
+fn residuals_at_fit(targets: &[Target], relative: &[f64]) -> Vec<Residual> {
+    targets
         .iter()
-        .zip(&fit.residuals)
+        .zip(relative)
         .map(|(t, r)| Residual {
             indicator: t.indicator.clone(),
             speed_kmh: t.speed_kmh,
@@ -333,12 +347,16 @@ fn calibrate_start(start: &Start, targets: &[Target]) -> Result<DesignRun, SimEr
             model: t.value * (1.0 + r),
             relative: *r,
         })
-        .collect();
-    // A bound of a sub-interval (1-D starts) is not a bound of the problem.
-    let at_bound = design
+        .collect()
+}
+
+/// The parameters that end on a bound of the problem. A bound of a sub-interval (1-D
+/// starts) is not a bound of the problem, so the design's own bounds are compared.
+fn bounds_hit(design: &Design, x: &[f64]) -> Vec<BoundHit> {
+    design
         .paths
         .iter()
-        .zip(&fit.x)
+        .zip(x)
         .enumerate()
         .filter_map(|(i, (p, &x))| {
             let b = if x <= design.bounds.lo[i] {
@@ -353,15 +371,7 @@ fn calibrate_start(start: &Start, targets: &[Target]) -> Result<DesignRun, SimEr
                 bound: b.into(),
             })
         })
-        .collect();
-    let best = Trial {
-        x: fit.x.clone(),
-        outcome: Outcome {
-            objective: fit.cost,
-            violation: 0.0,
-        },
-    };
-    finish(start, &best, evaluations, residuals, at_bound)
+        .collect()
 }
 
 /// The optimum of a design study over the starts done so far.

@@ -1,0 +1,411 @@
+//! The house's rules, read from the source (docs/architecture.md, "Floors"):
+//!
+//! - the top-level modules of `src/` import each other in no circle (an import is any
+//!   `crate::NAME` path in code, in a `use` line or inline, comments and strings aside);
+//! - `sim/`, the physics, imports nothing from outside `sim/`, and no crate of the service
+//!   (no runtime, database, HTTP or logging);
+//! - no file under `src/` holds more than 500 lines of code (blank lines, comments and
+//!   `#[cfg(test)]` modules aside), and no function spans more than 80 lines.
+//!
+//! The source is read as text by a small lexer that knows comments, strings, raw strings and
+//! character literals: enough for this crate's code, which `rustc` has already accepted.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+const MAX_FILE_CODE_LINES: usize = 500;
+const MAX_FUNCTION_LINES: usize = 80;
+/// Crates of the service that the physics must not use (ARCHITECTURE: "no tokio, no sqlx, no
+/// HTTP, no global state, no printing").
+const NOT_IN_SIM: [&str; 8] = [
+    "tokio",
+    "sqlx",
+    "axum",
+    "tower",
+    "tower_http",
+    "hyper",
+    "reqwest",
+    "tracing",
+];
+
+/// One source file: its path under `src/` and its text with comments blanked out and string
+/// contents emptied (line breaks kept, so line numbers still hold).
+struct Source {
+    path: String,
+    code: String,
+}
+
+fn sources() -> Vec<Source> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    collect(&root, &mut files);
+    files.sort();
+    files
+        .into_iter()
+        .map(|file| {
+            let text = std::fs::read_to_string(&file).unwrap();
+            let path = file
+                .strip_prefix(&root)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            Source {
+                path,
+                code: blank_comments_and_strings(&text),
+            }
+        })
+        .collect()
+}
+
+fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            collect(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// `text` with every comment replaced by spaces and every string or character literal by an
+/// empty one (`""`, `' '`), line breaks kept.
+fn blank_comments_and_strings(text: &str) -> String {
+    let b: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    // Keeps line breaks of skipped text, so that line numbers still hold.
+    let skip = |from: usize, to: usize, out: &mut String| {
+        out.extend(b[from..to].iter().filter(|&&c| c == '\n'));
+    };
+    while i < b.len() {
+        let rest = |k: usize| b.get(i + k).copied().unwrap_or('\0');
+        if b[i] == '/' && rest(1) == '/' {
+            let end = (i..b.len()).find(|&k| b[k] == '\n').unwrap_or(b.len());
+            i = end;
+        } else if b[i] == '/' && rest(1) == '*' {
+            let (mut depth, mut k) = (1, i + 2);
+            while k < b.len() && depth > 0 {
+                if b[k] == '/' && b.get(k + 1) == Some(&'*') {
+                    depth += 1;
+                    k += 1;
+                } else if b[k] == '*' && b.get(k + 1) == Some(&'/') {
+                    depth -= 1;
+                    k += 1;
+                }
+                k += 1;
+            }
+            skip(i, k, &mut out);
+            i = k;
+        } else if let Some(end) = raw_string_end(&b, i) {
+            out.push_str("\"\"");
+            skip(i, end, &mut out);
+            i = end;
+        } else if b[i] == '"' {
+            let mut k = i + 1;
+            while k < b.len() && b[k] != '"' {
+                k += if b[k] == '\\' { 2 } else { 1 };
+            }
+            out.push_str("\"\"");
+            skip(i, k + 1, &mut out);
+            i = k + 1;
+        } else if let Some(end) = char_literal_end(&b, i) {
+            out.push_str("' '");
+            i = end;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    out
+}
+
+/// The end of a raw string `r"…"`, `r#"…"#` or `br#"…"#` starting at `i`.
+fn raw_string_end(b: &[char], i: usize) -> Option<usize> {
+    if i > 0 && (b[i - 1].is_alphanumeric() || b[i - 1] == '_') {
+        return None;
+    }
+    let mut k = i + usize::from(b[i] == 'b');
+    if b.get(k) != Some(&'r') {
+        return None;
+    }
+    k += 1;
+    let hashes = b[k..].iter().take_while(|&&c| c == '#').count();
+    k += hashes;
+    if b.get(k) != Some(&'"') {
+        return None;
+    }
+    let close: Vec<char> = std::iter::once('"')
+        .chain(std::iter::repeat_n('#', hashes))
+        .collect();
+    (k + 1..b.len())
+        .find(|&e| b[e..].starts_with(&close))
+        .map(|e| e + close.len())
+}
+
+/// The end of a character literal (`'x'`, `'\n'`, `'\u{1F600}'`) starting at `i`; `None` for
+/// a lifetime (`'a`).
+fn char_literal_end(b: &[char], i: usize) -> Option<usize> {
+    if b[i] != '\'' {
+        return None;
+    }
+    if b.get(i + 1) == Some(&'\\') {
+        return (i + 2..b.len()).find(|&k| b[k] == '\'').map(|k| k + 1);
+    }
+    (b.get(i + 2) == Some(&'\'')).then_some(i + 3)
+}
+
+/// The top-level module a file belongs to (`sim/car/model.rs` → `sim`); `None` for the crate
+/// root.
+fn top_module(path: &str) -> Option<&str> {
+    let first = path.split('/').next().unwrap();
+    let name = first.strip_suffix(".rs").unwrap_or(first);
+    (!matches!(name, "lib" | "main")).then_some(name)
+}
+
+/// The names `crate::NAME` and `crate::{NAME, …}` that `code` reaches.
+fn crate_paths(code: &str) -> BTreeSet<String> {
+    let mut names = BTreeSet::new();
+    for (at, _) in code.match_indices("crate::") {
+        if at > 0 && code[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_') {
+            continue; // `metrodyn_crate::`, not ours
+        }
+        let rest = &code[at + "crate::".len()..];
+        if let Some(group) = rest.strip_prefix('{') {
+            names.extend(group_heads(group));
+        } else {
+            names.insert(ident(rest).to_string());
+        }
+    }
+    names.retain(|n| !n.is_empty());
+    names
+}
+
+/// The first segment of each path of a `{a::b, c, d::{…}}` group (after its `{`).
+fn group_heads(group: &str) -> Vec<String> {
+    let mut heads = Vec::new();
+    let (mut depth, mut start) = (0, true);
+    for (k, c) in group.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' if depth == 0 => break,
+            '}' => depth -= 1,
+            ',' if depth == 0 => start = true,
+            c if start && (c.is_alphanumeric() || c == '_') => {
+                heads.push(ident(&group[k..]).to_string());
+                start = false;
+            }
+            _ => {}
+        }
+    }
+    heads
+}
+
+fn ident(s: &str) -> &str {
+    let end = s
+        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .unwrap_or(s.len());
+    &s[..end]
+}
+
+/// Who imports whom among the top-level modules.
+fn module_graph(sources: &[Source]) -> BTreeMap<String, BTreeSet<String>> {
+    let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for s in sources {
+        let Some(from) = top_module(&s.path) else {
+            continue;
+        };
+        let to = graph.entry(from.to_string()).or_default();
+        to.extend(crate_paths(&s.code).into_iter().filter(|n| n != from));
+    }
+    graph
+}
+
+/// A circle of the graph, if it has one (depth-first search; the circle's modules in order).
+fn find_circle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
+    fn visit(
+        node: &str,
+        graph: &BTreeMap<String, BTreeSet<String>>,
+        path: &mut Vec<String>,
+        done: &mut BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(at) = path.iter().position(|n| n == node) {
+            let mut circle = path[at..].to_vec();
+            circle.push(node.to_string());
+            return Some(circle);
+        }
+        if !done.insert(node.to_string()) {
+            return None;
+        }
+        path.push(node.to_string());
+        for next in graph.get(node).into_iter().flatten() {
+            if let Some(circle) = visit(next, graph, path, done) {
+                return Some(circle);
+            }
+        }
+        path.pop();
+        None
+    }
+    let mut done = BTreeSet::new();
+    graph
+        .keys()
+        .find_map(|node| visit(node, graph, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn the_top_level_modules_import_each_other_in_no_circle() {
+    let graph = module_graph(&sources());
+    assert!(
+        graph.contains_key("sim") && graph["api"].contains("sim"),
+        "{graph:?}"
+    );
+    if let Some(circle) = find_circle(&graph) {
+        panic!("import circle: {}", circle.join(" → "));
+    }
+}
+
+#[test]
+fn the_physics_imports_nothing_from_outside_it() {
+    let mut found = Vec::new();
+    for s in sources()
+        .iter()
+        .filter(|s| top_module(&s.path) == Some("sim"))
+    {
+        for name in crate_paths(&s.code).into_iter().filter(|n| n != "sim") {
+            found.push(format!("{}: crate::{name}", s.path));
+        }
+        for line in s.code.lines() {
+            let words = line.split(|c: char| !(c.is_alphanumeric() || c == '_'));
+            let uses_service = |w: &str| line.contains(&format!("{w}::"));
+            for w in words.filter(|w| NOT_IN_SIM.contains(w) && uses_service(w)) {
+                found.push(format!("{}: {w}", s.path));
+            }
+        }
+    }
+    assert!(found.is_empty(), "sim/ reaches outside itself: {found:#?}");
+}
+
+/// The code lines of a file: not blank once comments are gone, and outside `#[cfg(test)]`
+/// modules.
+fn code_lines(code: &str) -> usize {
+    let lines: Vec<&str> = code.lines().collect();
+    let mut count = 0;
+    let mut k = 0;
+    while k < lines.len() {
+        let line = lines[k].trim();
+        if line.starts_with("#[cfg(test)]") && starts_module(lines.get(k + 1)) {
+            k = block_end(&lines, k + 1) + 1;
+            continue;
+        }
+        count += usize::from(!line.is_empty());
+        k += 1;
+    }
+    count
+}
+
+fn starts_module(line: Option<&&str>) -> bool {
+    line.is_some_and(|l| {
+        let l = l.trim_start();
+        let l = l.strip_prefix("pub ").unwrap_or(l);
+        l.starts_with("mod ") && l.ends_with('{')
+    })
+}
+
+/// The line where the block opened on line `from` closes (braces counted; strings are empty).
+fn block_end(lines: &[&str], from: usize) -> usize {
+    let mut depth = 0i64;
+    let mut opened = false;
+    for (k, line) in lines.iter().enumerate().skip(from) {
+        for c in line.chars() {
+            match c {
+                '{' => {
+                    depth += 1;
+                    opened = true;
+                }
+                '}' => depth -= 1,
+                _ => {}
+            }
+        }
+        if opened && depth <= 0 {
+            return k;
+        }
+    }
+    lines.len() - 1
+}
+
+#[test]
+fn no_file_holds_more_than_500_lines_of_code() {
+    let over: Vec<String> = sources()
+        .iter()
+        .map(|s| (s.path.clone(), code_lines(&s.code)))
+        .filter(|(_, n)| *n > MAX_FILE_CODE_LINES)
+        .map(|(path, n)| format!("src/{path}: {n} lines of code"))
+        .collect();
+    assert!(over.is_empty(), "over {MAX_FILE_CODE_LINES}: {over:#?}");
+}
+
+/// Each function with a body: its name, first line and the number of lines it spans.
+fn functions(code: &str) -> Vec<(String, usize, usize)> {
+    let lines: Vec<&str> = code.lines().collect();
+    let mut found = Vec::new();
+    for (k, line) in lines.iter().enumerate() {
+        let Some(at) = find_fn(line) else { continue };
+        let name = ident(&line[at + 3..]).to_string();
+        // The body opens at the first `{` or the declaration ends at a `;` (a trait item).
+        let opens = (k..lines.len()).find(|&j| {
+            let text = if j == k { &line[at..] } else { lines[j] };
+            text.contains('{') || text.trim_end().ends_with(';')
+        });
+        let Some(open) = opens.filter(|&j| lines[j].contains('{')) else {
+            continue;
+        };
+        let end = block_end(&lines, open);
+        found.push((name, k + 1, end - k + 1));
+    }
+    found
+}
+
+/// Where `fn NAME` starts on a line (a keyword, not part of a word).
+fn find_fn(line: &str) -> Option<usize> {
+    line.match_indices("fn ").map(|(at, _)| at).find(|&at| {
+        let before = line[..at].chars().next_back();
+        !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
+            && line[at + 3..].starts_with(|c: char| c.is_alphabetic() || c == '_')
+    })
+}
+
+#[test]
+fn no_function_spans_more_than_80_lines() {
+    let mut over = Vec::new();
+    for s in sources() {
+        for (name, line, span) in functions(&s.code) {
+            if span > MAX_FUNCTION_LINES {
+                over.push(format!("src/{}:{line} {name}: {span} lines", s.path));
+            }
+        }
+    }
+    assert!(over.is_empty(), "over {MAX_FUNCTION_LINES}: {over:#?}");
+}
+
+#[test]
+fn the_lexer_sees_through_comments_strings_and_literals() {
+    let code = blank_comments_and_strings(
+        "let a = \"crate::api // x\"; // crate::store\n/* crate::auth\n */ let c = '{';\n\
+         let r = r#\"crate::worker\"#; let l: &'static str = x; crate::sim::Study",
+    );
+    assert_eq!(crate_paths(&code), BTreeSet::from(["sim".to_string()]));
+    assert_eq!(code.lines().count(), 4, "{code}");
+    let grouped = crate_paths("use crate::{sim::{self, Study}, store::Store, http};");
+    let expected = ["http", "sim", "store"].map(String::from);
+    assert_eq!(grouped, BTreeSet::from(expected));
+    let body = "fn f() {\n    if x {\n    }\n}\nfn g();\n#[cfg(test)]\nmod t {\n fn h() {}\n}\n";
+    let fns = functions(body);
+    assert_eq!(fns[0], ("f".to_string(), 1, 4));
+    assert_eq!(fns.len(), 2, "{fns:?}");
+    assert_eq!(code_lines(body), 5);
+    let circle = BTreeMap::from([
+        ("a".to_string(), BTreeSet::from(["b".to_string()])),
+        ("b".to_string(), BTreeSet::from(["a".to_string()])),
+    ]);
+    assert_eq!(find_circle(&circle).unwrap(), ["a", "b", "a"]);
+}
