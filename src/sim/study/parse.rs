@@ -5,6 +5,7 @@
 use serde_json::Value;
 
 use super::{Study, StudyRequest, de, strict};
+use crate::sim::car::vehicle::VehicleParams;
 use crate::sim::error::{InputError, InputKind};
 use crate::sim::track::catalogue::SpectrumName;
 
@@ -19,6 +20,10 @@ pub fn parse_study(json: &[u8]) -> Result<Study, InputError> {
 pub(super) fn read_request(json: &[u8]) -> Result<StudyRequest, InputError> {
     let mut value = strict::parse(json)?;
     let lists = objects_where_expected(&value, "");
+    let in_vehicle = match &lists {
+        Err(e) if e.field.starts_with("vehicle") => unknown_in_vehicle(&value),
+        _ => None,
+    };
     default_track_kind(&mut value);
     let spectrum = known_spectrum(&value);
     default_design_method(&mut value);
@@ -28,6 +33,9 @@ pub(super) fn read_request(json: &[u8]) -> Result<StudyRequest, InputError> {
         // the checks before serde come next, as they came first before keys were told apart.
         Err(e) if e.kind == InputKind::UnknownField => Err(e),
         read => {
+            if let Some(unknown) = in_vehicle {
+                return Err(unknown);
+            }
             lists?;
             spectrum?;
             read
@@ -124,6 +132,20 @@ fn objects_where_expected(value: &Value, path: &str) -> Result<(), InputError> {
     }
 }
 
+/// A key that a full parameter object (`vehicle` without `preset`) does not have, which
+/// serde meets only when the vehicle is resolved, after the walk has refused a list in it:
+/// there too an unknown key is reported as unknown whatever its value. Asked only when the
+/// walk refused something under `vehicle`.
+fn unknown_in_vehicle(doc: &Value) -> Option<InputError> {
+    let vehicle = doc.get("vehicle").filter(|v| v.get("preset").is_none())?;
+    match de::read::<VehicleParams>(vehicle.clone()) {
+        Err((path, e)) => {
+            Some(e.at(&path).within("vehicle")).filter(|e| e.kind == InputKind::UnknownField)
+        }
+        Ok(_) => None,
+    }
+}
+
 /// Keys of the vehicle the walk leaves alone: the free-form provenance of a full parameter
 /// object, and any key beside a preset but `preset` and `overrides`, which
 /// [`super::resolve`] reports as an unknown field whatever its value.
@@ -185,6 +207,27 @@ mod tests {
         ] {
             assert_eq!(refused(doc).kind, kind, "{doc}");
         }
+    }
+
+    #[test]
+    fn an_unknown_key_of_a_full_vehicle_is_unknown_whatever_its_value() {
+        let preset = crate::sim::car::vehicle::PRESET_81_717;
+        let with = |value: &str| {
+            let mut vehicle: Value = serde_json::from_str(preset).unwrap();
+            vehicle["foo"] = serde_json::from_str(value).unwrap();
+            refused(&serde_json::json!({ "vehicle": vehicle }).to_string())
+        };
+        let scalar = with("1");
+        assert_eq!(scalar.kind, InputKind::UnknownField, "{scalar:?}");
+        assert_eq!(scalar.field, "vehicle.foo", "{scalar:?}");
+        assert_eq!(with("[1]"), scalar);
+        assert_eq!(with(r#"{"bar": [1]}"#), scalar);
+        // A list where a known object belongs is still refused as a list.
+        let mut vehicle: Value = serde_json::from_str(preset).unwrap();
+        vehicle["body"] = serde_json::json!([1, 2]);
+        let list = refused(&serde_json::json!({ "vehicle": vehicle }).to_string());
+        assert_eq!(list.field, "vehicle.body", "{list:?}");
+        assert_eq!(list.kind, InputKind::BadValue, "{list:?}");
     }
 
     #[test]
