@@ -173,7 +173,7 @@ mod tests {
 
     /// A tolerance below what rounding allows still gives the integral (the loop stops at
     /// the interval limit or when nothing is left to refine; the FRA variances, which once
-    /// looped for ever, are checked in `track_catalogue`).
+    /// looped for ever, are checked in `track::catalogue`).
     #[test]
     fn adaptive_quadrature_ends_when_the_tolerance_is_below_rounding() {
         let f = |x: f64| 1.0 / (1.0 + x * x);

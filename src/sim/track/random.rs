@@ -2,7 +2,7 @@
 //!
 //! - the paper's eq. 5 (`"spectrum": "paper-table-2"`, the default): each rail has the PSD G,
 //!   the right rail coherent with the left by γ;
-//! - a standard spectrum of [`track_catalogue`](crate::sim::track_catalogue): a vertical profile z
+//! - a standard spectrum of [`catalogue`](crate::sim::track::catalogue): a vertical profile z
 //!   and a track roll angle θ, independent, under the rails η_L = z + s·θ and η_R = z − s·θ, so
 //!   S_LL = S_RR = S_z + s²S_θ and S_LR = S_z − s²S_θ (s the car's half contact spacing).
 //!

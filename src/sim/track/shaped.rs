@@ -1,5 +1,5 @@
 //! Sliding-summation weights c_j of eq. 7 for a PSD given as a function: the standard spectra
-//! of `sim::track_catalogue`, whose rational forms are not the Gaussians of eq. 5.
+//! of `sim::track::catalogue`, whose rational forms are not the Gaussians of eq. 5.
 //!
 //! c_j = ω_c^{-1/2} ∫_0^{ω_c} s(ω)·cos(jΔtω) dω with s = sqrt(G), for all j at once by the
 //! trapezoid rule on ω_k = k·ω_c/K (a DCT-I, one real FFT) and its first Euler–Maclaurin
