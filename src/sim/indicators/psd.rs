@@ -2,9 +2,8 @@
 //! from them (docs/model.md §5): two-sided, on the grid `f_k = k/(N·Δt)`, folded so that
 //! Parseval holds exactly over any band.
 
-use realfft::RealFftPlanner;
-
 use super::mean;
+use crate::sim::numeric::fft::FftPlans;
 
 /// Two-sided periodogram of the whole record, mean removed, no window
 /// (docs/model.md §5, the G_j of eq. 2); returns (f_k, G_k) for k = 0..=N/2 with
@@ -37,10 +36,11 @@ fn real_spectrum(q: &[f64]) -> Vec<realfft::num_complex::Complex<f64>> {
     let mean = mean(q);
     let mut input: Vec<f64> = q.iter().map(|x| x - mean).collect();
     // Plans are cached per thread: planning costs more than the transform at these sizes.
+    // Per length (`FftPlans`), so that the bits do not depend on the records seen before.
     thread_local! {
-        static PLANNER: std::cell::RefCell<RealFftPlanner<f64>> = std::cell::RefCell::new(RealFftPlanner::new());
+        static PLANS: std::cell::RefCell<FftPlans> = std::cell::RefCell::new(FftPlans::default());
     }
-    let fft = PLANNER.with(|p| p.borrow_mut().plan_fft_forward(q.len()));
+    let fft = PLANS.with(|p| p.borrow_mut().forward(q.len()));
     let mut spectrum = fft.make_output_vec();
     fft.process(&mut input, &mut spectrum)
         .expect("buffers come from the plan, so their lengths match");

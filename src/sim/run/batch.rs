@@ -48,3 +48,52 @@ pub fn run_all(
 pub fn default_threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::study::Study;
+
+    /// The pieces of `study` run in `order` one after another on a new thread (so with
+    /// thread-local FFT plans and buffers of its own) from a new plan, as JSON by piece index.
+    fn run_in_order(study: &Study, order: Vec<usize>) -> Vec<String> {
+        let study = study.clone();
+        std::thread::spawn(move || {
+            let plan = Plan::new(study);
+            let mut out: Vec<(usize, String)> = order
+                .into_iter()
+                .map(|k| {
+                    (
+                        k,
+                        serde_json::to_string(&plan.run_piece(k).unwrap()).unwrap(),
+                    )
+                })
+                .collect();
+            out.sort();
+            out.into_iter().map(|(_, json)| json).collect()
+        })
+        .join()
+        .unwrap()
+    }
+
+    #[test]
+    fn a_piece_gives_the_same_bits_whatever_its_thread_ran_before() {
+        // A standard spectrum: the FFT lengths of its weights change with the speed, so a
+        // thread that ran other speeds first has planned other lengths (`numeric::fft`).
+        let request = serde_json::from_value(serde_json::json!({
+            "track": {"kind": "random", "spectrum": "fra-4"},
+            "speeds_kmh": [40, 60, 80],
+            "realizations": 1,
+            "samples": 4096,
+            "warmup_s": 1.0,
+        }))
+        .unwrap();
+        let study = Study::new(request).unwrap();
+        let n = study.pieces().len();
+        let forward = run_in_order(&study, (0..n).collect());
+        let backward = run_in_order(&study, (0..n).rev().collect());
+        for (k, (f, b)) in forward.iter().zip(&backward).enumerate() {
+            assert!(f == b, "piece {k} differs with the order the pieces ran in");
+        }
+    }
+}

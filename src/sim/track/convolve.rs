@@ -3,7 +3,9 @@
 use std::sync::Arc;
 
 use realfft::num_complex::Complex;
-use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use realfft::{ComplexToReal, RealToComplex};
+
+use crate::sim::numeric::fft::FftPlans;
 
 use super::TrackSynthesizer;
 use super::weights::smooth_at_least;
@@ -30,7 +32,7 @@ struct Block {
 }
 
 impl Convolver {
-    pub(super) fn new(planner: &mut RealFftPlanner<f64>, c: &[f64], input_len: usize) -> Self {
+    pub(super) fn new(plans: &mut FftPlans, c: &[f64], input_len: usize) -> Self {
         assert!(!c.is_empty(), "at least one weight c_0 is needed");
         let half = c.len() - 1;
         let taps = 2 * half + 1;
@@ -38,8 +40,8 @@ impl Convolver {
         // shorter input needs only one block.
         let block = smooth_even((8 * taps).max(1 << 15));
         let n_fft = block.min(smooth_even(input_len.max(taps + 1)));
-        let fwd = planner.plan_fft_forward(n_fft);
-        let inv = planner.plan_fft_inverse(n_fft);
+        let fwd = plans.forward(n_fft);
+        let inv = plans.inverse(n_fft);
         let mut h = vec![0.0; n_fft];
         for (k, hk) in h.iter_mut().take(taps).enumerate() {
             *hk = c[k.abs_diff(half)] / n_fft as f64;

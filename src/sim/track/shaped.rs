@@ -14,7 +14,7 @@
 
 use std::f64::consts::PI;
 
-use realfft::RealFftPlanner;
+use crate::sim::numeric::fft::FftPlans;
 
 use super::weights::{dct1, smooth_at_least};
 use super::{assert_speed, assert_step};
@@ -27,7 +27,7 @@ const MAX_GRID: usize = 1 << 22;
 /// Weights c_0..=c_m of eq. 7 for the one-sided PSD `g` (m²·s/rad at ω in rad/s), which
 /// varies on no scale finer than `scale` rad/s; ω_c = π/Δt.
 pub(super) fn shaped_weights(
-    planner: &mut RealFftPlanner<f64>,
+    plans: &mut FftPlans,
     g: &dyn Fn(f64) -> f64,
     scale: f64,
     dt: f64,
@@ -43,7 +43,7 @@ pub(super) fn shaped_weights(
     let h = omega_c / k as f64;
     let s = |w: f64| g(w).max(0.0).sqrt();
     let samples: Vec<f64> = (0..=k).map(|i| s(i as f64 * h)).collect();
-    let dct = dct1(planner, &samples, k, m);
+    let dct = dct1(plans, &samples, k, m);
     // One-sided differences a tenth of a step long: s′ to second order, s‴ to first.
     let d = 0.1 * h;
     let at = |x0: f64, dir: f64| -> [f64; 4] { [0.0, 1.0, 2.0, 3.0].map(|k| s(x0 + dir * k * d)) };
@@ -91,7 +91,7 @@ mod tests {
             (&kinked as &dyn Fn(f64) -> f64, 0.3),
             (&smooth as &dyn Fn(f64) -> f64, 0.5),
         ] {
-            let c = shaped_weights(&mut RealFftPlanner::new(), g, scale, dt, m);
+            let c = shaped_weights(&mut FftPlans::default(), g, scale, dt, m);
             assert_eq!(c.len(), m + 1);
             let c0 = c[0].abs();
             for j in [0usize, 1, 7, 100, 1000, 4800] {

@@ -1,10 +1,9 @@
 //! Both rails of eq. 6 and the synthesizer that keeps its FFT plans between calls.
 
-use realfft::RealFftPlanner;
-
 use super::convolve::Convolver;
 use super::weights::WeightPlan;
 use super::{GaussianNoise, SampledProfile, TrackPsd};
+use crate::sim::numeric::fft::FftPlans;
 
 /// Left and right rail irregularity at one sample per time step (spacing
 /// v·Δt along the track), docs/model.md §3.
@@ -68,7 +67,8 @@ pub struct RailDraw {
 /// synthesizer per worker thread reuses them across speeds and seeds. The
 /// results are identical either way.
 pub struct TrackSynthesizer {
-    planner: RealFftPlanner<f64>,
+    /// Planned per length, so that a result does not depend on the pieces run before.
+    plans: FftPlans,
     /// The convolvers of the last two weights and lengths: the realizations of a piece share
     /// them (a filter spectrum is one FFT of the whole block length); two, because a standard
     /// spectrum draws its vertical profile and its roll angle with their own weights.
@@ -95,7 +95,7 @@ impl TrackSynthesizer {
     /// A synthesizer with no plans yet.
     pub fn new() -> Self {
         Self {
-            planner: RealFftPlanner::new(),
+            plans: FftPlans::default(),
             last: Vec::with_capacity(KEPT_CONVOLVERS),
             noise: Vec::new(),
             other: Vec::new(),
@@ -105,7 +105,7 @@ impl TrackSynthesizer {
     /// As [`sliding_weights`] (eq. 7).
     pub fn weights(&mut self, psd: &TrackPsd, v: f64, dt: f64, m: usize) -> Vec<f64> {
         let plan = WeightPlan::new(psd, v, dt, m);
-        let mut c = plan.broad_weights(&mut self.planner);
+        let mut c = plan.broad_weights(&mut self.plans);
         plan.add_narrow_weights(&mut c);
         c
     }
@@ -119,7 +119,7 @@ impl TrackSynthesizer {
         dt: f64,
         m: usize,
     ) -> Vec<f64> {
-        super::shaped::shaped_weights(&mut self.planner, g, scale, dt, m)
+        super::shaped::shaped_weights(&mut self.plans, g, scale, dt, m)
     }
 
     /// Rails of a track given as vertical profile z and roll angle θ, independent processes
@@ -177,7 +177,7 @@ impl TrackSynthesizer {
 
     /// As [`convolve_fft`] (eq. 6).
     pub fn convolve(&mut self, c: &[f64], eps: &[f64]) -> Vec<f64> {
-        Convolver::new(&mut self.planner, c, eps.len()).apply(eps)
+        Convolver::new(&mut self.plans, c, eps.len()).apply(eps)
     }
 
     /// The convolver for weights `c` and inputs of `len`, planned again only when they change.
@@ -192,7 +192,7 @@ impl TrackSynthesizer {
                 if self.last.len() == KEPT_CONVOLVERS {
                     self.last.remove(0);
                 }
-                let conv = Convolver::new(&mut self.planner, c, len);
+                let conv = Convolver::new(&mut self.plans, c, len);
                 self.last.push((c.to_vec(), len, conv));
                 self.last.len() - 1
             }
@@ -277,8 +277,8 @@ mod tests {
     use std::f64::consts::PI;
     use std::sync::Arc;
 
-    use realfft::RealToComplex;
     use realfft::num_complex::Complex;
+    use realfft::{RealFftPlanner, RealToComplex};
 
     use crate::sim::track::convolve::smooth_even;
 

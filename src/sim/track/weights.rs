@@ -31,7 +31,7 @@
 
 use std::f64::consts::PI;
 
-use realfft::RealFftPlanner;
+use crate::sim::numeric::fft::FftPlans;
 
 use super::peaks::{PanelRule, add_cosine_sums, refine};
 use super::psd::{EXP_CUTOFF, Peak, peaks_at, sum_peaks};
@@ -103,19 +103,19 @@ impl WeightPlan {
         self.omega_c.sqrt().recip()
     }
 
-    pub(super) fn broad_weights(&self, planner: &mut RealFftPlanner<f64>) -> Vec<f64> {
+    pub(super) fn broad_weights(&self, plans: &mut FftPlans) -> Vec<f64> {
         if self.broad.is_empty() {
             return vec![0.0; self.m + 1];
         }
         let mut k = self.start_grid();
-        let mut coarse = self.broad_trapezoid(planner, k);
+        let mut coarse = self.broad_trapezoid(plans, k);
         if self.bound_is_sharp() {
             return coarse;
         }
         let tol = 1e-13 * self.scale * self.norm();
         while 2 * k <= MAX_GRID {
             k *= 2;
-            let fine = self.broad_trapezoid(planner, k);
+            let fine = self.broad_trapezoid(plans, k);
             let change = coarse
                 .iter()
                 .zip(&fine)
@@ -168,7 +168,7 @@ impl WeightPlan {
 
     /// Trapezoid rule on ω_k = k·ω_c/K for all j ≤ M via a DCT-I, with the
     /// Euler–Maclaurin correction at ω_c.
-    pub(super) fn broad_trapezoid(&self, planner: &mut RealFftPlanner<f64>, k: usize) -> Vec<f64> {
+    pub(super) fn broad_trapezoid(&self, plans: &mut FftPlans, k: usize) -> Vec<f64> {
         let h = self.omega_c / k as f64;
         let reach = self
             .broad
@@ -179,7 +179,7 @@ impl WeightPlan {
         let samples: Vec<f64> = (0..=last)
             .map(|i| sum_peaks(&self.broad, i as f64 * h).sqrt())
             .collect();
-        let dct = dct1(planner, &samples, k, self.m);
+        let dct = dct1(plans, &samples, k, self.m);
         let end = self.end_derivatives();
         let norm = self.norm();
         dct.iter()
@@ -355,14 +355,9 @@ pub(super) fn sqrt_series(g: &[f64; 6]) -> [f64; 6] {
 
 /// DCT-I of `samples` (zero beyond its end) on a grid of K intervals:
 /// X_j = x_0 + (−1)^j x_K + 2·Σ_{k=1}^{K−1} x_k cos(πjk/K), for j = 0..=m.
-pub(super) fn dct1(
-    planner: &mut RealFftPlanner<f64>,
-    samples: &[f64],
-    k: usize,
-    m: usize,
-) -> Vec<f64> {
+pub(super) fn dct1(plans: &mut FftPlans, samples: &[f64], k: usize, m: usize) -> Vec<f64> {
     let n = 2 * k;
-    let fft = planner.plan_fft_forward(n);
+    let fft = plans.forward(n);
     let mut input = vec![0.0; n];
     for (i, &x) in samples.iter().enumerate().take(k + 1) {
         input[i] = x;
@@ -482,7 +477,7 @@ mod tests {
         assert_eq!(plan.broad.len(), 1);
         assert!(!plan.bound_is_sharp());
         let k = plan.start_grid();
-        let mut c = plan.broad_trapezoid(&mut RealFftPlanner::new(), k);
+        let mut c = plan.broad_trapezoid(&mut FftPlans::default(), k);
         plan.add_narrow_weights(&mut c);
         let js = [0, 1, 10, 100, 999, 1000];
         let direct = sliding_weights_direct(&psd, v, dt, &js);
