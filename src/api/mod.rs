@@ -7,6 +7,7 @@
 
 pub mod audit;
 pub mod body;
+pub mod caching;
 pub mod dashboard;
 pub mod events;
 pub mod keys;
@@ -115,10 +116,6 @@ fn routes() -> (OpenApiRouter<AppState>, OpenApiRouter<AppState>) {
         .routes(routes!(studies::get_study))
         .routes(routes!(studies::cancel_study))
         .routes(routes!(keys::ticket))
-        .routes(routes!(reports::results))
-        .routes(routes!(reports::power))
-        .routes(routes!(plots::plot))
-        .routes(routes!(plots::report_page))
         .routes(routes!(meta::presets))
         .routes(routes!(meta::preset_by_name))
         .routes(routes!(meta::limits))
@@ -128,9 +125,21 @@ fn routes() -> (OpenApiRouter<AppState>, OpenApiRouter<AppState>) {
         .routes(routes!(meta::metrics))
         .routes(routes!(keys::create_key, keys::list_keys))
         .routes(routes!(keys::revoke_key))
-        .routes(routes!(audit::list_audit));
+        .routes(routes!(audit::list_audit))
+        .merge(cached_routes());
     let streaming = OpenApiRouter::new().routes(routes!(events::events));
     (timed, streaming)
+}
+
+/// The reads of a study's figures, which an ended study answers with an `ETag` (and a 304 to
+/// a matching `If-None-Match`: [`caching`]).
+fn cached_routes() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(reports::results))
+        .routes(routes!(reports::power))
+        .routes(routes!(plots::plot))
+        .routes(routes!(plots::report_page))
+        .layer(middleware::from_fn(caching::conditional))
 }
 
 /// The OpenAPI document the server serves at `/openapi.json`.

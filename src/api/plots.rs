@@ -15,9 +15,9 @@ use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
 use utoipa::{IntoParams, IntoResponses};
 use uuid::Uuid;
 
-use super::AppState;
 use super::reports::served;
 use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
+use super::{AppState, caching};
 use crate::auth::Caller;
 use crate::derived::Figure;
 use crate::http::problem::{ApiError, Problem, StudyErrors};
@@ -116,11 +116,14 @@ pub enum PlotErrors {
 /// trace and residual charts of design studies.
 #[utoipa::path(
     get, path = "/v1/studies/{id}/plots/{plot}", tag = "results",
-    params(PlotPath, PlotParams),
+    params(PlotPath, PlotParams, caching::Conditional),
     responses(
         (status = 200, description = "The chart (of the pieces done so far while the study \
-            runs)", content((String = "image/svg+xml",
+            runs)", headers(("ETag" = String, description = "A strong tag of these bytes, once the study has ended (then they never change)"),
+                ("Cache-Control" = String, description = "`private, no-cache` once the study has ended (revalidate with `If-None-Match`), `no-store` while it runs")), content((String = "image/svg+xml",
                 example = json!("<svg width=\"760\" height=\"440\" …>…</svg>")))),
+        (status = 304, description = "Not modified: `If-None-Match` names the current `ETag` of the ended study's figure (no body)",
+            headers(("ETag" = String, description = "The current tag"), ("Cache-Control" = String, description = "`private, no-cache`"))),
         PlotErrors,
     )
 )]
@@ -140,9 +143,9 @@ pub async fn plot(
         find_progress(&state, &caller, id).await?;
         return Err(unknown_plot(&plot));
     }
-    let (request, result) = match served(&state, &caller, id, DerivedPart::Results).await? {
-        Figure::Live(live) => (live.study.request().clone(), live.result),
-        stored => (stored_request(&state, id).await?, stored.result()?),
+    let (request, result, ended) = match served(&state, &caller, id, DerivedPart::Results).await? {
+        Figure::Live(live) => (live.study.request().clone(), live.result, false),
+        stored => (stored_request(&state, id).await?, stored.result()?, true),
     };
     let query = ChartQuery {
         indicator: params.indicator,
@@ -152,7 +155,12 @@ pub async fn plot(
     };
     let data = report::chart(&request, &result, name, &query).map_err(|e| plot_error(&plot, e))?;
     let svg = report::chart_svg(&data).map_err(|e| ApiError::Internal(e.to_string()))?;
-    Ok(with_type(svg, SVG))
+    let response = with_type(svg, SVG);
+    Ok(if ended {
+        caching::ended(response)
+    } else {
+        response
+    })
 }
 
 /// The request of a final study (its result is stored; which charts apply depends on it).
@@ -238,10 +246,14 @@ fn unknown_plot(file: &str) -> ApiError {
 /// it works offline and prints with a page per section.
 #[utoipa::path(
     get, path = "/v1/studies/{id}/report", tag = "results",
-    params(StudyPath),
+    params(StudyPath, caching::Conditional),
     responses(
-        (status = 200, description = "The report page", content((String = "text/html",
+        (status = 200, description = "The report page", headers(("ETag" = String, description = "A strong tag of these bytes, once the study has ended (then they never change)"),
+                ("Cache-Control" = String, description = "`private, no-cache` once the study has ended (revalidate with `If-None-Match`), `no-store` while it runs")), content((String = "text/html",
             example = json!("<!DOCTYPE html>\n<html lang=\"en\">…</html>")))),
+        (status = 304, description = "Not modified: `If-None-Match` names the current `ETag` of the ended study's figure (no body)",
+            headers(("ETag" = String, description = "The current tag"), ("Cache-Control" = String, description = "`private, no-cache`"))),
+
         StudyErrors,
         (status = 409, description = "The study was accepted by an earlier version and no \
             longer validates", body = Problem, content_type = "application/problem+json"),
@@ -253,11 +265,12 @@ pub async fn report_page(
     Path(StudyPath { id }): Path<StudyPath>,
 ) -> Result<Response, ApiError> {
     let id = parse_study_id(&id)?;
-    let page = match served(&state, &caller, id, DerivedPart::Report).await? {
-        Figure::Stored(page) => page,
-        Figure::Live(live) => live.report_page()?,
-    };
-    Ok(with_type(page, HTML))
+    Ok(
+        match served(&state, &caller, id, DerivedPart::Report).await? {
+            Figure::Stored(page) => caching::ended(with_type(page, HTML)),
+            Figure::Live(live) => with_type(live.report_page()?, HTML),
+        },
+    )
 }
 
 fn with_type(body: String, content_type: &'static str) -> Response {

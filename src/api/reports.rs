@@ -13,8 +13,8 @@ use serde::Deserialize;
 use utoipa::IntoParams;
 use uuid::Uuid;
 
-use super::AppState;
 use super::studies::{StudyPath, find_progress, not_found, parse_study_id, query_error};
+use super::{AppState, caching};
 use crate::auth::Caller;
 use crate::derived::{self, DeriveError, Figure};
 use crate::http::problem::{ApiError, ReportErrors};
@@ -54,14 +54,18 @@ enum ReportFormat {
 /// curve, the comparison between variants and the modal frequencies.
 #[utoipa::path(
     get, path = "/v1/studies/{id}/results", tag = "results",
-    params(StudyPath, ReportParams),
+    params(StudyPath, ReportParams, caching::Conditional),
     responses(
-        (status = 200, description = "The results (partial while the study runs)", content(
+        (status = 200, description = "The results (partial while the study runs)",
+            headers(("ETag" = String, description = "A strong tag of these bytes, once the study has ended (then they never change)"),
+                ("Cache-Control" = String, description = "`private, no-cache` once the study has ended (revalidate with `If-None-Match`), `no-store` while it runs")), content(
             (StudyResult = "application/json", example = json!({
                 "partial": true, "pieces_total": 14, "pieces_done": 0, "pieces": [],
                 "allowable_speed": {}, "comparison": null, "power_curve": null, "modal": null})),
             (String = "text/csv", example = json!("speed_kmh,variant,C1,...\r\n")),
         )),
+        (status = 304, description = "Not modified: `If-None-Match` names the current `ETag` of the ended study's figure (no body)",
+            headers(("ETag" = String, description = "The current tag"), ("Cache-Control" = String, description = "`private, no-cache`"))),
         ReportErrors,
     )
 )]
@@ -75,22 +79,31 @@ pub async fn results(
     let format = negotiate(params, &headers)?;
     let id = parse_study_id(&id)?;
     let served = served(&state, &caller, id, DerivedPart::Results).await?;
-    Ok(match (format, served) {
+    let ended = matches!(served, Figure::Stored(_));
+    let response = match (format, served) {
         (Format::Json, Figure::Stored(body)) => json_body(body),
         (Format::Json, Figure::Live(live)) => Json(live.result).into_response(),
         (Format::Csv, served) => csv(sim::results_csv(&served.result()?), id, "results"),
+    };
+    Ok(if ended {
+        caching::ended(response)
+    } else {
+        response
     })
 }
 
 /// The average absorber power against speed (electromechanical variant).
 #[utoipa::path(
     get, path = "/v1/studies/{id}/power", tag = "results",
-    params(StudyPath, ReportParams),
+    params(StudyPath, ReportParams, caching::Conditional),
     responses(
-        (status = 200, description = "The power curve", content(
+        (status = 200, description = "The power curve", headers(("ETag" = String, description = "A strong tag of these bytes, once the study has ended (then they never change)"),
+                ("Cache-Control" = String, description = "`private, no-cache` once the study has ended (revalidate with `If-None-Match`), `no-store` while it runs")), content(
             (PowerReport = "application/json"),
             (String = "text/csv", example = json!("speed_kmh,power_w\r\n40,41.2\r\n")),
         )),
+        (status = 304, description = "Not modified: `If-None-Match` names the current `ETag` of the ended study's figure (no body)",
+            headers(("ETag" = String, description = "The current tag"), ("Cache-Control" = String, description = "`private, no-cache`"))),
         ReportErrors,
     )
 )]
@@ -105,14 +118,18 @@ pub async fn power(
     let id = parse_study_id(&id)?;
     Ok(match format {
         Format::Json => match served(&state, &caller, id, DerivedPart::Power).await? {
-            Figure::Stored(body) => json_body(body),
+            Figure::Stored(body) => caching::ended(json_body(body)),
             Figure::Live(live) => Json(derived::power_report(&live.result)).into_response(),
         },
         Format::Csv => {
-            let result = served(&state, &caller, id, DerivedPart::Results)
-                .await?
-                .result()?;
-            csv(sim::power_csv(&result), id, "power")
+            let served = served(&state, &caller, id, DerivedPart::Results).await?;
+            let ended = matches!(served, Figure::Stored(_));
+            let response = csv(sim::power_csv(&served.result()?), id, "power");
+            if ended {
+                caching::ended(response)
+            } else {
+                response
+            }
         }
     })
 }

@@ -10,6 +10,7 @@
 //! Where a new test goes:
 //! - `studies`: submitting, reading and listing studies; idempotency; pagination.
 //! - `results`: results and power curve as JSON and CSV, compared with the simulator.
+//! - `caching`: `ETag`, `Cache-Control` and 304 on the reads of an ended study.
 //! - `errors`: bad input and every other error answer (RFC 9457 problem details).
 //! - `lifecycle`: cancellation, server-sent events, fairness, failing and panicking pieces.
 //! - `store`: the queue itself (leases, fencing, giving up, racing claims), without HTTP.
@@ -33,6 +34,7 @@
 mod audit;
 mod auth;
 mod backends;
+mod caching;
 mod cluster;
 mod design_plots;
 mod designs;
