@@ -2,8 +2,8 @@
 //! several-node shape of docs/operations.md), run for real on a fresh database of the server
 //! `METRODYN_TEST_POSTGRES` names: each line as written but for its database and its address
 //! (a free port on loopback), then a study submitted to the HTTP node must be run by the
-//! workers. Without that server the block is skipped, visibly, except in CI (`CI` set),
-//! where it fails.
+//! workers. Without that server the block is skipped, visibly, except in CI (`CI` set, as
+//! `tests/service/skip.rs` reads it), where it fails.
 
 use std::time::{Duration, Instant};
 
@@ -13,6 +13,8 @@ use crate::shell::{Server, Workspace, spawn_node, stdout};
 
 #[path = "../service/pg_admin.rs"]
 mod pg_admin;
+#[path = "../service/skip.rs"]
+mod skip;
 
 const POSTGRES_VAR: &str = "METRODYN_TEST_POSTGRES";
 
@@ -37,17 +39,15 @@ impl Drop for Database {
 
 pub fn run(nodes: &[Vec<String>], ws: &mut Workspace) -> Result<(), String> {
     let Some(server) = std::env::var(POSTGRES_VAR).ok().filter(|u| !u.is_empty()) else {
-        if std::env::var_os("CI").is_some() {
+        if skip::in_ci() {
             return Err(format!(
                 "{POSTGRES_VAR} is not set: CI runs this block on PostgreSQL"
             ));
         }
-        // Straight to stderr: the harness captures eprintln! of a passing test, and the skip
-        // must show in a plain `cargo test` run (as in tests/service/postgres.rs).
-        let line = format!(
-            "SKIPPED the several-node example of the docs: {POSTGRES_VAR} is unset (a PostgreSQL server's URL runs it)\n"
+        skip::report_skipped(
+            "the several-node example of the docs",
+            &format!("{POSTGRES_VAR} is unset (a PostgreSQL server's URL runs it)"),
         );
-        let _ = std::io::Write::write_all(&mut std::io::stderr(), line.as_bytes());
         return Ok(());
     };
     let server = server.trim_end_matches('/').to_string();

@@ -49,6 +49,7 @@ mod plots;
 mod postgres;
 mod recovery;
 mod results;
+mod skip;
 mod spectra;
 mod store;
 mod studies;

@@ -19,10 +19,10 @@
 //! A named server that does not answer is treated the same way (a skip outside CI, a failure
 //! in it), so that a laptop whose PostgreSQL is stopped still runs the rest of the suite.
 
-use std::io::Write;
 use std::time::Duration;
 
 use crate::pg_admin::on_own_runtime;
+use crate::skip::{in_ci, report_skipped};
 use crate::support::{POSTGRES_VAR, postgres_server};
 
 /// The address a local PostgreSQL listens on by default; only mentioned, never used.
@@ -54,14 +54,7 @@ pub fn skip_or_fail(what: &str, reason: &str) {
     if in_ci() {
         panic!("{test} needs PostgreSQL, which CI always has: {reason}");
     }
-    let line = format!("SKIPPED {test}: {reason}\n");
-    // One write of the whole line, so that parallel tests do not interleave within it.
-    let _ = std::io::stderr().write_all(line.as_bytes());
-}
-
-/// `CI` set to anything but empty, `0` or `false` (GitHub, GitLab and most others set `true`).
-pub fn in_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !matches!(v.trim(), "" | "0" | "false"))
+    report_skipped(&test, reason);
 }
 
 /// The test's path, which the harness gives the thread it runs on; `what` where it runs on

@@ -142,7 +142,8 @@ fn read(text: &str) -> Result<Row, StoredError> {
         };
     }
     let value = with_keys_added_since_format_2(value);
-    let stored: Stored = serde_json::from_value(value.clone()).map_err(unreadable)?;
+    // Read from the borrowed tree: a measured profile's millions of samples are not copied.
+    let stored = Stored::deserialize(&value).map_err(unreadable)?;
     // What serde filled in from a default, or read in a form it would not write, shows as
     // a difference between the row and the row written again.
     let again = serde_json::to_value(&stored).expect("a stored study serializes");
