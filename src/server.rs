@@ -386,6 +386,10 @@ fn operations_router(state: AppState) -> Router {
         .route("/readyz", get(meta::readyz))
         .route("/metrics", get(meta::metrics))
         .with_state(state)
+        // A 503 of `/readyz` is problem details, as on an HTTP node.
+        .layer(axum::middleware::from_fn(
+            crate::http::problem::finish_problems,
+        ))
 }
 
 /// `/metrics` alone on its own listener, until the server shuts down.

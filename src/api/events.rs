@@ -5,7 +5,7 @@
 //! workers of other processes sharing the database. It sends a `progress` event whenever
 //! the status or the counts change, then one `end` event once the study is final, and
 //! closes. It also closes when the server shuts down, so that graceful shutdown never waits
-//! on an open stream.
+//! on an open stream. While the database does not answer it stays open and polls on.
 
 use std::convert::Infallible;
 
@@ -82,6 +82,11 @@ fn progress(
             match state.store.progress(record.id).await {
                 Ok(Some(next)) => record = next,
                 Ok(None) => break,
+                // The database is restarting: the stream stays open (its keep-alive goes on)
+                // and the next poll reads the study again.
+                Err(e) if e.is_unreachable() => {
+                    tracing::debug!(error = %e, "events: the database does not answer");
+                }
                 Err(e) => {
                     tracing::warn!(error = %e, "events: reading the study failed");
                     break;

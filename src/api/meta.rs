@@ -102,15 +102,14 @@ pub async fn healthz() -> Json<Health> {
         (status = 200, description = "Ready", body = Health,
             example = json!({"status": "ready"})),
         (status = 503, description = "The database does not answer", body = Problem,
-            content_type = "application/problem+json"),
+            content_type = "application/problem+json",
+            headers(("Retry-After" = u64, description = "Seconds to wait"))),
     )
 )]
 pub async fn readyz(State(state): State<AppState>) -> Result<Json<Health>, ApiError> {
-    state
-        .store
-        .ping()
-        .await
-        .map_err(|e| ApiError::Unavailable(format!("the database does not answer: {e}")))?;
+    state.store.ping().await.map_err(|e| {
+        ApiError::DatabaseUnavailable(format!("the database does not answer ({e})"))
+    })?;
     Ok(Json(Health {
         status: "ready".into(),
     }))

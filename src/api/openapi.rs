@@ -28,7 +28,43 @@ pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenAp
     limits(&mut schemas["Limits"]);
     track(&mut schemas["TrackSpec"]);
     component(&mut schemas["PsdComponent"]);
+    database_unavailable(&mut value);
     serde_json::from_value(value).expect("the tightened document is still OpenAPI")
+}
+
+/// The name of the shared 503 answer in `components.responses`.
+const UNAVAILABLE: &str = "DatabaseUnavailable";
+
+/// The 503 of every operation that reads or writes the database: each `/v1` route (the
+/// authentication alone reads the keys) and `/metrics`. One shared answer; an operation that
+/// documents its own 503 (the full queue of a submission, readiness) keeps it.
+fn database_unavailable(doc: &mut Value) {
+    let answer = json!({
+        "description": "The database does not answer (down, restarting, unreachable): retry \
+            after `Retry-After` seconds. Nothing was changed, or (a submission whose answer \
+            was lost) a retry with the same `Idempotency-Key` returns the study it made",
+        "headers": {"Retry-After": {"description": "Seconds to wait",
+            "schema": {"type": "integer", "format": "int64", "minimum": 0}}},
+        "content": {crate::http::problem::PROBLEM_JSON:
+            {"schema": {"$ref": "#/components/schemas/Problem"}}},
+    });
+    doc["components"]["responses"][UNAVAILABLE] = answer;
+    let Some(paths) = doc["paths"].as_object_mut() else {
+        return;
+    };
+    let reference = json!({"$ref": format!("#/components/responses/{UNAVAILABLE}")});
+    for (path, item) in paths {
+        if !(path.starts_with("/v1/") || path == "/metrics") {
+            continue;
+        }
+        let Some(item) = item.as_object_mut() else {
+            continue;
+        };
+        let answers = item.values_mut().filter_map(|op| op.get_mut("responses"));
+        for op in answers.filter_map(Value::as_object_mut) {
+            op.entry("503").or_insert_with(|| reference.clone());
+        }
+    }
 }
 
 /// Merge the keys of `extra` into the schema object `schema`.

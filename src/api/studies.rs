@@ -59,7 +59,10 @@ const MAX_PAGE: u32 = 100;
             `queued_pieces`, named in the problem) is exhausted: retry after `Retry-After` \
             seconds", body = Problem, content_type = "application/problem+json",
             headers(("Retry-After" = u64, description = "Seconds to wait"))),
-        (status = 503, description = "Queue full: retry after `Retry-After` seconds",
+        (status = 503, description = "Queue full, or the database does not answer \
+            (`database-unavailable`): retry after `Retry-After` seconds, with the same \
+            `Idempotency-Key` (a submission whose answer was lost is then returned, not made \
+            twice)",
             body = Problem, content_type = "application/problem+json",
             headers(("Retry-After" = u64, description = "Seconds to wait"))),
     )

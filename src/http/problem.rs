@@ -152,8 +152,10 @@ pub enum ApiError {
     BodyTooLarge { limit: usize },
     #[error("request timed out")]
     Timeout { seconds: u64 },
-    #[error("service unavailable: {0}")]
-    Unavailable(String),
+    /// The database does not answer (down, restarting, unreachable): retry after
+    /// [`DATABASE_RETRY_AFTER_S`].
+    #[error("the database is unavailable: {0}")]
+    DatabaseUnavailable(String),
     #[error("not authenticated: {0:?}")]
     Unauthorized(Unauthorized),
     #[error("the key lacks the {needed:?} scope")]
@@ -189,9 +191,9 @@ impl ApiError {
             ApiError::NotAcceptable => StatusCode::NOT_ACCEPTABLE,
             ApiError::BodyTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::UriTooLong { .. } => StatusCode::URI_TOO_LONG,
-            ApiError::QueueFull { .. } | ApiError::Timeout { .. } | ApiError::Unavailable(_) => {
-                StatusCode::SERVICE_UNAVAILABLE
-            }
+            ApiError::QueueFull { .. }
+            | ApiError::Timeout { .. }
+            | ApiError::DatabaseUnavailable(_) => StatusCode::SERVICE_UNAVAILABLE,
             ApiError::Unauthorized(_) => StatusCode::UNAUTHORIZED,
             ApiError::Forbidden { .. } => StatusCode::FORBIDDEN,
             ApiError::QuotaExceeded { .. } => StatusCode::TOO_MANY_REQUESTS,
@@ -358,7 +360,11 @@ impl ApiError {
                 "The request timed out",
                 format!("no answer within {seconds} s; retry later"),
             ),
-            ApiError::Unavailable(detail) => ("unavailable", "Unavailable", detail.clone()),
+            ApiError::DatabaseUnavailable(detail) => (
+                "database-unavailable",
+                "The database is unavailable",
+                format!("{detail}; retry in {DATABASE_RETRY_AFTER_S} s"),
+            ),
             ApiError::CorruptStudy { id, reason } => (
                 "corrupt-study",
                 "A stored study cannot be read",
@@ -421,8 +427,16 @@ fn field_named(field: &str, reason: &str) -> Vec<FieldError> {
     }]
 }
 
+/// Seconds a client is told to wait when the database does not answer: a restart of the
+/// server takes a few.
+pub const DATABASE_RETRY_AFTER_S: u64 = 3;
+
 impl From<StoreError> for ApiError {
     fn from(e: StoreError) -> ApiError {
+        if e.is_unreachable() {
+            tracing::warn!(error = %e, "the database does not answer");
+            return ApiError::DatabaseUnavailable(format!("the database does not answer ({e})"));
+        }
         ApiError::Internal(e.to_string())
     }
 }
@@ -436,12 +450,16 @@ impl IntoResponse for ApiError {
             tracing::error!(study = %id, %reason, "a stored study cannot be read");
         }
         let mut response = self.status().into_response();
-        if let ApiError::QueueFull { retry_after_s, .. }
-        | ApiError::QuotaExceeded { retry_after_s, .. } = self
-        {
+        let retry_after = match &self {
+            ApiError::QueueFull { retry_after_s, .. }
+            | ApiError::QuotaExceeded { retry_after_s, .. } => Some(*retry_after_s),
+            ApiError::DatabaseUnavailable(_) => Some(DATABASE_RETRY_AFTER_S),
+            _ => None,
+        };
+        if let Some(seconds) = retry_after {
             response
                 .headers_mut()
-                .insert(header::RETRY_AFTER, HeaderValue::from(retry_after_s));
+                .insert(header::RETRY_AFTER, HeaderValue::from(seconds));
         }
         if let Some(challenge) = self.challenge().and_then(|c| HeaderValue::try_from(c).ok()) {
             response

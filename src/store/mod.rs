@@ -25,6 +25,7 @@ pub mod keys;
 mod location;
 mod migrations;
 pub mod postgres;
+mod reach;
 mod rows;
 pub mod sqlite;
 mod tenant;
@@ -323,7 +324,8 @@ pub trait Store: KeyStore + Send + Sync + 'static {
     /// Extend a lease; `false` when the claim was lost.
     fn heartbeat(&self, key: ClaimKey, lease: Duration) -> StoreFuture<'_, bool>;
     /// Save a finished piece; `false` when the claim was lost (the result is dropped and the
-    /// refusal counted).
+    /// refusal counted). Saving again what this attempt already saved (the answer of the
+    /// first save was lost with its connection) is `true` and counts nothing.
     fn complete(
         &self,
         key: ClaimKey,

@@ -14,6 +14,7 @@
 
 mod doorbell;
 mod node;
+mod persist;
 mod piece;
 mod plans;
 mod takeover;
@@ -136,14 +137,24 @@ impl Pool {
     }
 }
 
+/// The pause after a claim found the database unreachable.
+const RECLAIM_PAUSE: Duration = Duration::from_millis(200);
+
+/// Claim and run pieces until the pool stops. A database that does not answer never ends the
+/// loop: the worker waits a poll and claims again.
 fn worker_loop(context: &Context, owner: &str) {
     let config = &context.config;
+    // A claim whose answer was lost may have taken a piece this thread never heard of.
+    let mut orphan = false;
     loop {
         // Read the bell before the stop flag: `stop` sets the flag, then rings, so a stop
         // after this read either shows in the flag or cuts the wait below short.
         let rung = context.bell.rung();
         if context.stop.load(Ordering::SeqCst) {
             return;
+        }
+        if orphan {
+            orphan = !release_own_leases(context, owner);
         }
         let claim = context
             .runtime
@@ -152,9 +163,39 @@ fn worker_loop(context: &Context, owner: &str) {
             Ok(Some(claim)) => piece::run(context, claim),
             Ok(None) => context.bell.wait(rung, config.idle_poll),
             Err(e) => {
-                tracing::error!(error = %e, "claiming a piece failed");
-                std::thread::sleep(config.idle_poll);
+                // The claim already waited out the pool's acquire timeout: look again soon,
+                // so that a server back up is used at once.
+                let pause = if e.is_unreachable() {
+                    tracing::warn!(error = %e, "the database does not answer; claiming again soon");
+                    orphan = true;
+                    RECLAIM_PAUSE.min(config.idle_poll)
+                } else {
+                    tracing::error!(error = %e, "claiming a piece failed");
+                    config.idle_poll
+                };
+                std::thread::sleep(pause);
             }
         }
+    }
+}
+
+/// End the leases this worker thread holds: between two pieces it holds none it knows of,
+/// so any is a claim whose commit reached the database while its answer was lost. Its piece
+/// is claimed again at once instead of when the lease expires. Whether the store answered.
+fn release_own_leases(context: &Context, owner: &str) -> bool {
+    let owners = [owner.to_string()];
+    match context
+        .runtime
+        .block_on(context.store.expire_leases_of(&owners))
+    {
+        Ok(0) => true,
+        Ok(released) => {
+            tracing::info!(
+                released,
+                "released the lease of a claim whose answer was lost"
+            );
+            true
+        }
+        Err(_) => false,
     }
 }

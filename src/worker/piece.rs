@@ -8,6 +8,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use super::Context;
+use super::persist::until_answered;
 use crate::derived;
 use crate::sim::{Cancel, InputError, PieceResult, Plan, SimError};
 use crate::store::{Claim, ClaimKey, Failure, FailureKind, Store};
@@ -46,13 +47,17 @@ pub(super) fn run(context: &Context, claim: Claim) {
         Outcome::Done {
             result_json,
             sim_seconds,
-        } => context
-            .runtime
-            .block_on(context.store.complete(key, result_json, sim_seconds)),
+        } => until_answered(context, "saving a piece", || {
+            context
+                .store
+                .complete(key, result_json.clone(), sim_seconds)
+        }),
         Outcome::Failed(failure) => {
             tracing::warn!(study = %key.study_id, piece = key.index, detail = %failure.detail,
                 "piece failed; failing its study");
-            context.runtime.block_on(context.store.fail(key, failure))
+            until_answered(context, "failing a piece", || {
+                context.store.fail(key, failure.clone())
+            })
         }
     };
     match saved {
@@ -92,8 +97,10 @@ fn compiled(context: &Context, claim: &Claim) -> Result<Arc<Plan>, InputError> {
 fn finish_if_last(context: &Context, key: ClaimKey, plan: &Plan) {
     let id = key.study_id;
     let store = context.store.as_ref();
-    let finished = derived::after_piece(store, id, &plan.study);
-    if let Err(e) = context.runtime.block_on(finished) {
+    let finished = until_answered(context, "deriving the figures", || {
+        derived::after_piece(store, id, &plan.study)
+    });
+    if let Err(e) = finished {
         tracing::warn!(study = %id, error = %e, "deriving or storing the figures failed");
     }
 }

@@ -17,6 +17,7 @@
 //! - `recovery`: the real `metrodyn serve` binary killed with SIGKILL and restarted, and two
 //!   processes on one database.
 //! - `cluster`: HTTP-only nodes and `metrodyn worker` processes on one PostgreSQL database.
+//! - `outage`: those nodes while their PostgreSQL server restarts (a private one, `pg_cluster`).
 //! - `backends`: the nested run of the whole suite on PostgreSQL.
 //! - `postgres`: whether there is a server; without one, a failure in CI, a visible skip elsewhere.
 //! - `load`: many simultaneous clients, the bounded queue.
@@ -43,7 +44,9 @@ mod errors;
 mod lifecycle;
 mod load;
 mod nodes;
+mod outage;
 mod pg_admin;
+mod pg_cluster;
 mod planted;
 mod plots;
 mod postgres;

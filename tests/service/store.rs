@@ -78,9 +78,11 @@ async fn a_claim_whose_lease_expired_is_taken_over_and_the_old_attempt_is_fenced
             .await
             .unwrap()
     );
-    // Saving twice is refused: one result row per piece.
+    // Saving again with the same attempt (a worker whose first save committed but whose
+    // answer was lost with the database) changes nothing and is no refusal: one result row
+    // per piece, the first, counted once.
     assert!(
-        !store
+        store
             .complete(fresh.key, "{\"r\": 3}".into(), 1.0)
             .await
             .unwrap()
@@ -89,6 +91,9 @@ async fn a_claim_whose_lease_expired_is_taken_over_and_the_old_attempt_is_fenced
     let record = store.study(id).await.unwrap().unwrap();
     assert_eq!(record.status, StudyStatus::Succeeded);
     assert_eq!(record.pieces_done, 1);
+    assert_eq!(refused(store, Refusal::LeaseLost).await, 1);
+    // The stale attempt is still refused, and counted.
+    assert!(!store.complete(stale.key, "{}".into(), 1.0).await.unwrap());
     assert_eq!(refused(store, Refusal::LeaseLost).await, 2);
 }
 

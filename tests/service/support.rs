@@ -479,6 +479,7 @@ enum DatabaseKind {
         server: String,
         name: String,
     },
+    Private,
 }
 
 impl TestDatabase {
@@ -492,16 +493,32 @@ impl TestDatabase {
                     kind: DatabaseKind::Sqlite { _dir: dir },
                 }
             }
-            Backend::Postgres => {
-                let server = postgres_server()
-                    .unwrap_or_else(|| panic!("{BACKEND_VAR}=postgres needs {POSTGRES_VAR}"));
-                let name = format!("metrodyn_test_{}", uuid::Uuid::now_v7().simple());
-                admin(&server, format!("CREATE DATABASE {name}"));
-                TestDatabase {
-                    url: format!("{server}/{name}"),
-                    kind: DatabaseKind::Postgres { server, name },
-                }
-            }
+            Backend::Postgres => TestDatabase::postgres_on(
+                &postgres_server()
+                    .unwrap_or_else(|| panic!("{BACKEND_VAR}=postgres needs {POSTGRES_VAR}")),
+            ),
+        }
+    }
+
+    /// A fresh database on the PostgreSQL server `server` (a URL without a database name).
+    fn postgres_on(server: &str) -> TestDatabase {
+        let name = format!("metrodyn_test_{}", uuid::Uuid::now_v7().simple());
+        admin(server, format!("CREATE DATABASE {name}"));
+        TestDatabase {
+            url: format!("{server}/{name}"),
+            kind: DatabaseKind::Postgres {
+                server: server.to_string(),
+                name,
+            },
+        }
+    }
+
+    /// The `postgres` database of a server of the test's own, which goes away with it (and
+    /// may be down when this is dropped): nothing to remove.
+    pub fn of_private_server(server: &str) -> TestDatabase {
+        TestDatabase {
+            url: format!("{server}/postgres"),
+            kind: DatabaseKind::Private,
         }
     }
 

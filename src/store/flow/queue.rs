@@ -118,9 +118,9 @@ impl<B: Backend> SqlStore<B> {
             key.attempt
         ];
         if tx.execute(sql.complete_piece, piece).await? != 1 {
-            refuse::<B>(&mut tx, key).await?;
+            let refused = refuse::<B>(&mut tx, key, "done").await?;
             tx.commit().await?;
-            return Ok(false);
+            return Ok(!refused);
         }
         // Under the study's lock, concurrent completions of one study count in turn. A
         // cancelled study keeps the pieces that were already running, but stays cancelled.
@@ -131,10 +131,8 @@ impl<B: Backend> SqlStore<B> {
 
     pub(super) async fn fail_impl(&self, key: ClaimKey, failure: Failure) -> StoreResult<bool> {
         let mut tx = self.begin_write().await?;
-        let failed = fail_in::<B>(&mut tx, key, &failure).await?;
-        if !failed {
-            refuse::<B>(&mut tx, key).await?;
-        }
+        let failed = fail_in::<B>(&mut tx, key, &failure).await?
+            || !refuse::<B>(&mut tx, key, "failed").await?;
         tx.commit().await?;
         Ok(failed)
     }
@@ -222,16 +220,26 @@ async fn fail_in<B: Backend>(
     Ok(true)
 }
 
-/// Count a refused write of `key`, by why it was refused.
-async fn refuse<B: Backend>(conn: &mut Connection<B>, key: ClaimKey) -> StoreResult<()> {
+/// Why a write of `key` (setting the piece to `status`) matched no running piece: counted as
+/// refused (`true`), or not at all (`false`) when this very attempt already wrote it so.
+/// That is an earlier run of the same write whose commit reached the database while its
+/// answer was lost with the connection; the worker wrote again once the database answered.
+async fn refuse<B: Backend>(
+    conn: &mut Connection<B>,
+    key: ClaimKey,
+    status: &str,
+) -> StoreResult<bool> {
     let sql = &B::SQL.queue;
-    let status: Option<(String,)> = conn
+    let row: Option<(String, i64)> = conn
         .fetch_optional(sql.piece_status, args![key.study_id, key.index])
         .await?;
-    let reason = match status.as_ref().map(|(s,)| s.as_str()) {
-        Some("cancelled") => Refusal::Cancelled,
+    let reason = match row.as_ref().map(|(s, attempt)| (s.as_str(), *attempt)) {
+        Some((now, attempt)) if now == status && attempt == i64::from(key.attempt) => {
+            return Ok(false);
+        }
+        Some(("cancelled", _)) => Refusal::Cancelled,
         _ => Refusal::LeaseLost,
     };
     conn.execute(COUNT_REFUSAL, args![reason.as_str()]).await?;
-    Ok(())
+    Ok(true)
 }

@@ -37,8 +37,11 @@ use super::{StoreFuture, StoreResult};
 /// Connections per node: one per worker thread at most is busy at a time, plus the
 /// heartbeats and the API's reads; the listener has its own.
 const CONNECTIONS: u32 = 12;
-/// How long a request waits for a free connection before it fails (rather than hangs).
-const ACQUIRE_TIMEOUT: Duration = Duration::from_secs(10);
+/// How long an operation waits for a connection before it fails rather than hangs: a free
+/// one, or a new one while the server is down (connects refused are retried with backoff
+/// until then). Well below the 10 s within which a client must get its 503 during an outage;
+/// the connect itself is bounded by it too.
+const ACQUIRE_TIMEOUT: Duration = Duration::from_secs(3);
 
 /// The store on a PostgreSQL server.
 pub type PostgresStore = SqlStore<PostgresBackend>;
@@ -54,18 +57,27 @@ impl Backend for PostgresBackend {
     const SQL: &'static Sql = &sql::SQL;
 
     fn work_notifications(&self) -> StoreFuture<'_, Option<BoxStream<'static, ()>>> {
-        Box::pin(async move { Ok(Some(notify::work(&self.url).await?)) })
+        Box::pin(async move {
+            // One connection of its own, reconnected by the listener after an outage.
+            let pool = pool_options(1).connect(&self.url).await?;
+            Ok(Some(notify::work(pool).await?))
+        })
     }
+}
+
+/// A pool whose connections are tested before use (one left from before a restart of the
+/// server is dropped, not handed out) and never waited for longer than [`ACQUIRE_TIMEOUT`].
+fn pool_options(connections: u32) -> PgPoolOptions {
+    PgPoolOptions::new()
+        .max_connections(connections)
+        .acquire_timeout(ACQUIRE_TIMEOUT)
+        .test_before_acquire(true)
 }
 
 impl SqlStore<PostgresBackend> {
     /// Connect to `url` and migrate the database.
     pub async fn open(url: &str) -> StoreResult<PostgresStore> {
-        let pool = PgPoolOptions::new()
-            .max_connections(CONNECTIONS)
-            .acquire_timeout(ACQUIRE_TIMEOUT)
-            .connect(url)
-            .await?;
+        let pool = pool_options(CONNECTIONS).connect(url).await?;
         crate::store::migrations::postgres().run(&pool).await?;
         let url = url.to_string();
         // One pool for reads and writes: the server runs writers side by side.

@@ -3,6 +3,7 @@
 use std::time::Duration;
 
 use futures::stream::BoxStream;
+use sqlx::PgPool;
 use sqlx::postgres::PgListener;
 
 use crate::store::StoreResult;
@@ -13,14 +14,22 @@ const RETRY: Duration = Duration::from_secs(1);
 
 /// Yields on every notification, and also after a reconnect or an error: a notification may
 /// have been missed then, and a needless look for work costs one query.
-pub(super) async fn work(url: &str) -> StoreResult<BoxStream<'static, ()>> {
-    let mut listener = PgListener::connect(url).await?;
+///
+/// The listener reconnects (and listens again) on its own after the server went away, on
+/// `pool`, whose acquire timeout bounds each try. It reconnects lazily, on the call after the
+/// one that found the connection lost, so that a server still down costs one refused
+/// connect per [`RETRY`] rather than a tight loop of them.
+pub(super) async fn work(pool: PgPool) -> StoreResult<BoxStream<'static, ()>> {
+    let mut listener = PgListener::connect_with(&pool).await?;
+    listener.eager_reconnect(false);
     listener.listen(work_channel!()).await?;
     Ok(Box::pin(async_stream::stream! {
         loop {
             match listener.try_recv().await {
                 Ok(Some(_)) => {}
-                Ok(None) => tracing::warn!("work notifications: reconnected to the database"),
+                Ok(None) => {
+                    tracing::warn!("work notifications: the connection was lost; reconnecting");
+                }
                 Err(e) => {
                     tracing::warn!(error = %e, "work notifications: listening failed");
                     tokio::time::sleep(RETRY).await;

@@ -192,7 +192,7 @@ const QUEUE: QueueSql = QueueSql {
                  WHERE id = $2::uuid AND status IN ('queued', 'running')",
     drop_queued: "UPDATE pieces SET status = 'cancelled' \
                   WHERE study_id = $1::uuid AND status = 'queued'",
-    piece_status: "SELECT status FROM pieces WHERE study_id = $1::uuid AND idx = $2",
+    piece_status: "SELECT status, attempt::int8 FROM pieces WHERE study_id = $1::uuid AND idx = $2",
     // The pieces are locked in (study, idx) order, the order a cancel locks them in.
     expire_owners: "UPDATE pieces SET lease_expires = '-infinity' WHERE (study_id, idx) IN \
                     (SELECT study_id, idx FROM pieces WHERE status = 'running' \

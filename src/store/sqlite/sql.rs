@@ -199,7 +199,7 @@ const QUEUE: QueueSql = QueueSql {
     ),
     drop_queued: "UPDATE pieces SET status = 'cancelled' \
                   WHERE study_id = $1 AND status = 'queued'",
-    piece_status: "SELECT status FROM pieces WHERE study_id = $1 AND idx = $2",
+    piece_status: "SELECT status, attempt FROM pieces WHERE study_id = $1 AND idx = $2",
     expire_owners: "UPDATE pieces SET lease_expires = 0 WHERE status = 'running' \
                     AND lease_owner IN (SELECT value FROM json_each($1))",
     simulation_seconds: "SELECT CAST(COALESCE(SUM(sim_seconds), 0) AS REAL) \
