@@ -99,6 +99,8 @@ fn get(node: &Node, path: &str) -> RequestBuilder {
 /// ready, and a study progressed.
 struct Figures {
     down: Duration,
+    /// The slowest answer of a node while the server was down.
+    slowest: Duration,
     accepting: Duration,
     ready: Duration,
     progress: Duration,
@@ -159,7 +161,7 @@ impl Service {
         assert!(running < total, "the batch ended before the outage");
         let stopped = Instant::now();
         server.stop(mode);
-        let refused = self.while_down(&batch[0]).await;
+        let (slowest, refused) = self.while_down(&batch[0]).await;
         let back = Instant::now();
         server.start_again();
         let down = stopped.elapsed();
@@ -188,6 +190,7 @@ impl Service {
         self.resubmit(refused).await;
         Figures {
             down,
+            slowest,
             accepting,
             ready,
             progress,
@@ -196,13 +199,15 @@ impl Service {
 
     /// Every node while the server is down: alive, not ready, and the HTTP nodes answer a
     /// read and a submission with 503 and `Retry-After`, each within [`ANSWER_WITHIN`]. All
-    /// at once, as clients would. The submissions refused, to be sent again.
-    async fn while_down(&self, id: &str) -> Vec<(usize, Value, String)> {
+    /// at once, as clients would. The slowest answer, and the submissions refused, to be sent
+    /// again.
+    async fn while_down(&self, id: &str) -> (Duration, Vec<(usize, Value, String)>) {
         let probes = self.nodes().map(|node| async move {
             let (health, ready) =
                 futures::join!(send(get(node, "/healthz")), send(get(node, "/readyz")));
             assert_eq!(health.status, 200, "{}/healthz: {}", node.base, health.body);
             assert_unavailable(&ready, &format!("{}/readyz", node.base));
+            health.took.max(ready.took)
         });
         let requests = self.http.iter().enumerate().map(|(n, node)| async move {
             let doc = study(10_000 + n as u64);
@@ -213,10 +218,12 @@ impl Service {
             );
             assert_unavailable(&read, &format!("GET {}/v1/studies/{id}", node.base));
             assert_unavailable(&post, &format!("POST {}/v1/studies", node.base));
-            (n, doc, key)
+            (read.took.max(post.took), (n, doc, key))
         });
-        let (_, refused) = futures::join!(join_all(probes), join_all(requests));
-        refused
+        let (probed, requested) = futures::join!(join_all(probes), join_all(requests));
+        let (took, refused): (Vec<_>, Vec<_>) = requested.into_iter().unzip();
+        let slowest = probed.into_iter().chain(took).max().expect("answers");
+        (slowest, refused)
     }
 
     /// Send the refused submissions again, each with its key, to the node that refused it.
@@ -333,10 +340,11 @@ fn report(figures: &[(&str, Figures)], studies: usize) {
     let mut text = String::new();
     for (mode, f) in figures {
         text.push_str(&format!(
-            "OUTAGE pg_ctl stop -m {mode}: database down {:.1} s; from its start: accepting \
-             connections in {:.2} s, every node ready in {:.2} s, first study progress in \
-             {:.2} s\n",
+            "OUTAGE pg_ctl stop -m {mode}: database down {:.1} s (slowest answer meanwhile \
+             {:.2} s); from its start: accepting connections in {:.2} s, every node ready in \
+             {:.2} s, first study progress in {:.2} s\n",
             f.down.as_secs_f64(),
+            f.slowest.as_secs_f64(),
             f.accepting.as_secs_f64(),
             f.ready.as_secs_f64(),
             f.progress.as_secs_f64()
