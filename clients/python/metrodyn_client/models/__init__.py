@@ -1,0 +1,177 @@
+"""Contains all the data models used in inputs/outputs"""
+
+from .audit_item import AuditItem
+from .audit_page import AuditPage
+from .bound_hit import BoundHit
+from .bounded_parameter import BoundedParameter
+from .calibrate_spec import CalibrateSpec
+from .calibration import Calibration
+from .calibration_fitted import CalibrationFitted
+from .case_result import CaseResult
+from .case_result_allowable_speed import CaseResultAllowableSpeed
+from .case_result_parameters import CaseResultParameters
+from .comparison import Comparison
+from .comparison_percent_change import ComparisonPercentChange
+from .created_key import CreatedKey
+from .damped_mode import DampedMode
+from .design_run import DesignRun
+from .design_run_pieces_item import DesignRunPiecesItem
+from .evaluation import Evaluation
+from .evaluation_parameters import EvaluationParameters
+from .field_error import FieldError
+from .health import Health
+from .key_list import KeyList
+from .key_quotas import KeyQuotas
+from .key_resource import KeyResource
+from .kind_frequency import KindFrequency
+from .limits import Limits
+from .limits_keyword import LimitsKeyword
+from .links import Links
+from .method import Method
+from .modal_table import ModalTable
+from .mode_kind import ModeKind
+from .natural_mode import NaturalMode
+from .new_key_body import NewKeyBody
+from .objective_type_0 import ObjectiveType0
+from .objective_type_1 import ObjectiveType1
+from .optimize_spec import OptimizeSpec
+from .optimum import Optimum
+from .optimum_parameters import OptimumParameters
+from .optimum_pieces_item import OptimumPiecesItem
+from .partial_frequency import PartialFrequency
+from .piece_details import PieceDetails
+from .piece_details_processes import PieceDetailsProcesses
+from .piece_result import PieceResult
+from .piece_result_indicators import PieceResultIndicators
+from .piece_result_parameters_type_0 import PieceResultParametersType0
+from .plot_plot import PlotPlot
+from .power_format import PowerFormat
+from .power_point import PowerPoint
+from .power_report import PowerReport
+from .preset_by_name_response_200 import PresetByNameResponse200
+from .preset_summary import PresetSummary
+from .problem import Problem
+from .progress import Progress
+from .psd_component import PsdComponent
+from .residual import Residual
+from .resonant_speed import ResonantSpeed
+from .results_format import ResultsFormat
+from .scope import Scope
+from .spectra import Spectra
+from .spectral_psd import SpectralPsd
+from .spectrum_info import SpectrumInfo
+from .spectrum_info_parameters import SpectrumInfoParameters
+from .spectrum_name import SpectrumName
+from .speed_verdict import SpeedVerdict
+from .study_event import StudyEvent
+from .study_page import StudyPage
+from .study_request import StudyRequest
+from .study_request_vehicle import StudyRequestVehicle
+from .study_resource import StudyResource
+from .study_result import StudyResult
+from .study_result_allowable_speed import StudyResultAllowableSpeed
+from .study_result_modal import StudyResultModal
+from .study_status import StudyStatus
+from .sweep_spec import SweepSpec
+from .swept_parameter import SweptParameter
+from .target import Target
+from .ticket import Ticket
+from .track_details import TrackDetails
+from .track_spec_type_0 import TrackSpecType0
+from .track_spec_type_0_kind import TrackSpecType0Kind
+from .track_spec_type_1 import TrackSpecType1
+from .track_spec_type_1_kind import TrackSpecType1Kind
+from .track_spec_type_2 import TrackSpecType2
+from .track_spec_type_2_kind import TrackSpecType2Kind
+from .track_spec_type_3 import TrackSpecType3
+from .track_spec_type_3_kind import TrackSpecType3Kind
+from .variant import Variant
+
+__all__ = (
+    "AuditItem",
+    "AuditPage",
+    "BoundedParameter",
+    "BoundHit",
+    "CalibrateSpec",
+    "Calibration",
+    "CalibrationFitted",
+    "CaseResult",
+    "CaseResultAllowableSpeed",
+    "CaseResultParameters",
+    "Comparison",
+    "ComparisonPercentChange",
+    "CreatedKey",
+    "DampedMode",
+    "DesignRun",
+    "DesignRunPiecesItem",
+    "Evaluation",
+    "EvaluationParameters",
+    "FieldError",
+    "Health",
+    "KeyList",
+    "KeyQuotas",
+    "KeyResource",
+    "KindFrequency",
+    "Limits",
+    "LimitsKeyword",
+    "Links",
+    "Method",
+    "ModalTable",
+    "ModeKind",
+    "NaturalMode",
+    "NewKeyBody",
+    "ObjectiveType0",
+    "ObjectiveType1",
+    "OptimizeSpec",
+    "Optimum",
+    "OptimumParameters",
+    "OptimumPiecesItem",
+    "PartialFrequency",
+    "PieceDetails",
+    "PieceDetailsProcesses",
+    "PieceResult",
+    "PieceResultIndicators",
+    "PieceResultParametersType0",
+    "PlotPlot",
+    "PowerFormat",
+    "PowerPoint",
+    "PowerReport",
+    "PresetByNameResponse200",
+    "PresetSummary",
+    "Problem",
+    "Progress",
+    "PsdComponent",
+    "Residual",
+    "ResonantSpeed",
+    "ResultsFormat",
+    "Scope",
+    "Spectra",
+    "SpectralPsd",
+    "SpectrumInfo",
+    "SpectrumInfoParameters",
+    "SpectrumName",
+    "SpeedVerdict",
+    "StudyEvent",
+    "StudyPage",
+    "StudyRequest",
+    "StudyRequestVehicle",
+    "StudyResource",
+    "StudyResult",
+    "StudyResultAllowableSpeed",
+    "StudyResultModal",
+    "StudyStatus",
+    "SweepSpec",
+    "SweptParameter",
+    "Target",
+    "Ticket",
+    "TrackDetails",
+    "TrackSpecType0",
+    "TrackSpecType0Kind",
+    "TrackSpecType1",
+    "TrackSpecType1Kind",
+    "TrackSpecType2",
+    "TrackSpecType2Kind",
+    "TrackSpecType3",
+    "TrackSpecType3Kind",
+    "Variant",
+)

@@ -1,0 +1,122 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+if TYPE_CHECKING:
+    from ..models.piece_details_processes import PieceDetailsProcesses
+    from ..models.spectra import Spectra
+    from ..models.track_details import TrackDetails
+
+
+T = TypeVar("T", bound="PieceDetails")
+
+
+@_attrs_define
+class PieceDetails:
+    """Details of a piece beside its indicators.
+
+    Attributes:
+        flags (list[str]): Conditions a reader must know about (wheel lift, meaningless maximum formula, …).
+        processes (PieceDetailsProcesses): Statistics of every response process (mean over realizations), by output
+            name.
+        realizations (int):
+        record_s (float):
+        spectra (Spectra):
+        track (TrackDetails): The irregularity a piece ran on; for the random track the generated variance is reported
+            beside the target (docs/model.md §3).
+        wheel_unloading (list[float]): Wheel unloading H(ΔF)/P of each wheel 1L … 4R.
+    """
+
+    flags: list[str]
+    processes: PieceDetailsProcesses
+    realizations: int
+    record_s: float
+    spectra: Spectra
+    track: TrackDetails
+    wheel_unloading: list[float]
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        flags = self.flags
+
+        processes = self.processes.to_dict()
+
+        realizations = self.realizations
+
+        record_s = self.record_s
+
+        spectra = self.spectra.to_dict()
+
+        track = self.track.to_dict()
+
+        wheel_unloading = self.wheel_unloading
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "flags": flags,
+                "processes": processes,
+                "realizations": realizations,
+                "record_s": record_s,
+                "spectra": spectra,
+                "track": track,
+                "wheel_unloading": wheel_unloading,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.piece_details_processes import PieceDetailsProcesses  # noqa: PLC0415
+        from ..models.spectra import Spectra  # noqa: PLC0415
+        from ..models.track_details import TrackDetails  # noqa: PLC0415
+
+        d = dict(src_dict)
+        flags = cast(list[str], d.pop("flags"))
+
+        processes = PieceDetailsProcesses.from_dict(d.pop("processes"))
+
+        realizations = d.pop("realizations")
+
+        record_s = d.pop("record_s")
+
+        spectra = Spectra.from_dict(d.pop("spectra"))
+
+        track = TrackDetails.from_dict(d.pop("track"))
+
+        wheel_unloading = cast(list[float], d.pop("wheel_unloading"))
+
+        piece_details = cls(
+            flags=flags,
+            processes=processes,
+            realizations=realizations,
+            record_s=record_s,
+            spectra=spectra,
+            track=track,
+            wheel_unloading=wheel_unloading,
+        )
+
+        piece_details.additional_properties = d
+        return piece_details
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

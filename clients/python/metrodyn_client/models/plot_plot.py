@@ -1,0 +1,19 @@
+from enum import StrEnum
+
+
+class PlotPlot(StrEnum):
+    ACCELERATION_SVG = "acceleration.svg"
+    COUPLER_SVG = "coupler.svg"
+    FLOOR_PSD_SVG = "floor-psd.svg"
+    HEATMAP_SVG = "heatmap.svg"
+    KDB_SVG = "kdb.svg"
+    KDC_SVG = "kdc.svg"
+    POWER_SVG = "power.svg"
+    RESIDUALS_SVG = "residuals.svg"
+    SMOOTHNESS_SVG = "smoothness.svg"
+    SWEEP_SVG = "sweep.svg"
+    TRACE_SVG = "trace.svg"
+    TRACK_PSD_SVG = "track-psd.svg"
+
+    def __str__(self) -> str:
+        return str(self.value)
