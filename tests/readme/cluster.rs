@@ -10,11 +10,10 @@ use std::time::{Duration, Instant};
 use serde_json::Value;
 
 use crate::shell::{Server, Workspace, spawn_node, stdout};
+use crate::skip;
 
 #[path = "../service/pg_admin.rs"]
 mod pg_admin;
-#[path = "../service/skip.rs"]
-mod skip;
 
 const POSTGRES_VAR: &str = "METRODYN_TEST_POSTGRES";
 

@@ -6,8 +6,9 @@
 //!   them) and must show the page's lines in order; `sh` blocks run as scripts (a line that
 //!   starts a server, a benchmark or a container is checked instead, and nodes on PostgreSQL
 //!   are started for real on `METRODYN_TEST_POSTGRES`); `json` blocks are study
-//!   documents the CLI must read; `python` blocks run with `python3` and print the `text`
-//!   block after them. A block of another kind fails, so that nothing goes unchecked.
+//!   documents the CLI must read; `python` blocks run with `python3` and `js` blocks with
+//!   `node`, and print the `text` block after them (`clients.rs`: those that use a client
+//!   need it installed). A block of another kind fails, so that nothing goes unchecked.
 //! - The study document under "Every default" (docs/study.md) is
 //!   `metrodyn run --print-defaults`, and runs.
 //! - The validation report (docs/validation.md) is what `metrodyn validate` prints, and passes.
@@ -19,6 +20,7 @@
 //! are rewritten instead of compared when `UPDATE_DOCS=1` is set; the sessions are compared
 //! only (a failure prints the actual output to paste).
 
+mod clients;
 mod cluster;
 mod markdown;
 mod page;
@@ -26,6 +28,8 @@ mod reference_vehicle;
 mod script;
 mod session;
 mod shell;
+#[path = "../service/skip.rs"]
+mod skip;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -112,7 +116,9 @@ macro_rules! page_runs {
 
 page_runs! {
     the_readme_runs_as_written => "README.md",
+    api_policy_runs_as_written => "docs/api-policy.md",
     architecture_runs_as_written => "docs/architecture.md",
+    clients_run_as_written => "docs/clients.md",
     designs_run_as_written => "docs/designs.md",
     index_runs_as_written => "docs/index.md",
     model_runs_as_written => "docs/model.md",

@@ -1,8 +1,8 @@
 //! One page's examples, run in order in one workspace, each block by its kind.
 
 use crate::markdown::{Block, block_after, blocks};
-use crate::shell::{Workspace, stdout, tool_present};
-use crate::{VALIDATE_MARKER, read, script, session};
+use crate::shell::Workspace;
+use crate::{VALIDATE_MARKER, clients, read, script, session};
 
 /// Run every example of the page at `path` (relative to the repository); panics with every
 /// difference found.
@@ -21,10 +21,11 @@ pub fn run_page(path: &str) {
             "console" => session::run(&block.body, &mut ws),
             "sh" => script::run(&block.body, &mut ws),
             "json" => study_document(block, &ws),
-            "python" => python(block, after, &mut ws),
+            "python" => clients::python(block, after, &mut ws),
+            "js" => clients::node(block, after, &mut ws),
             // Output: compared by the block before it, or the validation report, which
             // `the_validation_report_is_what_validate_prints` compares.
-            "text" if before.is_some_and(|b| b.kind == "python") => Ok(()),
+            "text" if before.is_some_and(|b| matches!(b.kind.as_str(), "python" | "js")) => Ok(()),
             "text" if validate_report.as_ref() == Some(&block.range) => Ok(()),
             "text" => Err("output of nothing that runs: no test checks it".into()),
             other => Err(format!("a block of kind {other:?}, which no test runs")),
@@ -47,17 +48,4 @@ fn study_document(block: &Block, ws: &Workspace) -> Result<(), String> {
     } else {
         Err(String::from_utf8_lossy(&out.stderr).into_owned())
     }
-}
-
-/// A Python example: it runs with python3, and prints the `text` block that follows it.
-fn python(block: &Block, after: Option<&Block>, ws: &mut Workspace) -> Result<(), String> {
-    tool_present("python3");
-    let source = ws.localize(&block.body);
-    std::fs::write(ws.file("example.py"), source).unwrap();
-    let output = stdout(ws.run("python3", &["example.py"]), "python3 example.py");
-    let shown = after
-        .filter(|b| b.kind == "text")
-        .ok_or("a python block must be followed by the text block of what it prints")?;
-    let lines: Vec<String> = shown.body.lines().map(str::to_string).collect();
-    session::shown_in(&lines, &output).map_err(|e| format!("{e}\nactual output:\n{output}"))
 }

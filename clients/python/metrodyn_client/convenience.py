@@ -132,7 +132,8 @@ class Metrodyn:
         return self._text(kwargs)
 
     def plot(self, study_id: str, name: str, **params: Any) -> str:
-        """One chart as SVG text (`name` and `params` as in docs/results.md)."""
+        """One chart as SVG text: `name` as in docs/results.md (`smoothness.svg`), `params` as the
+        generated `metrodyn_client.api.results.plot.sync_detailed` takes them (`speed_kmh=80`)."""
         response = plot_route.sync_detailed(study_id, name, client=self.client, **params)
         _raise_for_problem(response)
         return response.content.decode()
