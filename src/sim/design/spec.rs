@@ -138,14 +138,21 @@ fn default_variant() -> Variant {
 }
 
 /// Indicator names of a piece of `variant` (docs/model.md §5); a test holds this list to what
-/// a piece reports.
+/// a piece reports by the spectral method. The windowed EN 12299 terms are not among them: a
+/// spectral piece or a record shorter than 5 s lacks them, so a design cannot be judged by them.
 pub fn indicator_names(variant: Variant) -> Vec<String> {
     let mut n: Vec<String> = ["C1", "C2", "zdd1", "zdd2", "coupler_front", "coupler_rear"]
         .map(String::from)
         .to_vec();
     n.extend((1..=4).map(|k| format!("kdc{k}")));
     n.extend((1..=8).map(|k| format!("kdb{k}")));
-    n.extend((1..=2).flat_map(|k| [format!("sperling_wz{k}"), format!("iso2631_awz{k}")]));
+    n.extend((1..=2).flat_map(|k| {
+        [
+            format!("sperling_wz{k}"),
+            format!("iso2631_awz{k}"),
+            format!("en12299_awz{k}"),
+        ]
+    }));
     n.push("wheel_unloading".into());
     if variant == Variant::Electromechanical {
         n.extend(["power_total", "copper_loss_total", "mechanical_power_total"].map(String::from));

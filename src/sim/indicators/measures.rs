@@ -9,7 +9,7 @@ use utoipa::ToSchema;
 
 use crate::sim::car::vehicle::{Absorber, Variant};
 use crate::sim::indicators::spectra::Spectra;
-use crate::sim::indicators::{Checked, MaxStats};
+use crate::sim::indicators::{Checked, ComfortTerms, MaxStats};
 use crate::sim::study::{Method, TrackSpec};
 use crate::sim::track::random::TrackWeights;
 
@@ -49,6 +49,9 @@ pub struct Measures {
     /// Sperling-weighted mean squares, m²/s⁴, and ISO 2631 Wk-weighted r.m.s., m/s².
     pub sperling_ms: [f64; 2],
     pub iso_rms: [f64; 2],
+    /// EN 12299 vertical comfort at both pivots: Wb-weighted r.m.s. (always), continuous
+    /// comfort and the vertical term of N_MV (time method, a record of at least one 5 s block).
+    pub en12299: [ComfortTerms; 2],
     /// Per absorber: power in the load R_n·i², copper loss R_a·i², mechanical k_e·i·w (W).
     pub load_w: [f64; 4],
     pub copper_w: [f64; 4],
@@ -70,6 +73,7 @@ impl Measures {
             smoothness_ms: [0.0; 2],
             sperling_ms: [0.0; 2],
             iso_rms: [0.0; 2],
+            en12299: [ComfortTerms::default(); 2],
             load_w: [0.0; 4],
             copper_w: [0.0; 4],
             mechanical_w: [0.0; 4],
@@ -102,6 +106,24 @@ pub struct PieceDetails {
     pub flags: Vec<String>,
     /// Floor acceleration and track PSDs for plots (mean over realizations).
     pub spectra: Spectra,
+    /// EN 12299 vertical comfort beside its indicators (absent in results stored before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub en12299: Option<ComfortDetails>,
+}
+
+/// What the EN 12299 indicators of a piece rest on, and the comfort class of the vertical
+/// term of N_MV (docs/model.md §5).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ComfortDetails {
+    /// Length of the running window and of the blocks, s.
+    pub block_s: f64,
+    /// Whole 5 s blocks in each realization's record; 0 by the spectral method, or when the
+    /// record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
+    pub blocks: usize,
+    /// The comfort class of the vertical term of N_MV above pivots 1 and 2 (`en12299_nmv_z1`,
+    /// `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
+    /// `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent.
+    pub nmv_vertical_class: Vec<Option<String>>,
 }
 
 /// The irregularity a piece ran on; for the random track the generated variance is reported

@@ -5,7 +5,8 @@
 //! force, a displacement) and gets back the statistics the paper reports:
 //! the mean absolute maximum H (eq. 11–13), the smoothness coefficient C
 //! (eq. 2–3), and, clearly labelled as additions the paper lacks, Sperling's
-//! ride index Wz and the ISO 2631-1 Wk-weighted r.m.s. acceleration. The last
+//! ride index Wz, the ISO 2631-1 Wk-weighted r.m.s. acceleration and the vertical ride
+//! comfort of EN 12299 (Wb-weighted r.m.s., continuous comfort, the vertical term of N_MV). The last
 //! part checks indicators against their limits and finds the allowable
 //! speed [v].
 //!
@@ -14,9 +15,11 @@
 //! square in that band (see [`periodogram`]).
 //!
 //! By concept: `maxima` (eq. 11–13), `psd` (periodograms and weighted band mean
-//! squares), `smoothness` (C, eq. 2–3), `sperling` and `iso2631` (the additions),
+//! squares), `smoothness` (C, eq. 2–3), `sperling`, `iso2631` and `en12299` (the additions,
+//! the two weightings of ISO 8041 in `weighting`),
 //! `limits` (checks against limits and [v]); their items are re-exported here.
 
+mod en12299;
 pub mod finite;
 mod iso2631;
 mod limits;
@@ -27,7 +30,11 @@ pub mod registry;
 mod smoothness;
 pub mod spectra;
 mod sperling;
+mod weighting;
 
+pub use en12299::{
+    BLOCK_S, ComfortTerms, block_samples, comfort_class, comfort_terms, en12299_wb,
+};
 pub use iso2631::{iso2631_weighted_rms, iso2631_wk};
 pub use limits::{AllowableSpeed, Checked, SpeedBound, allowable_speed, check, mean_min_max};
 pub use maxima::{LANES, MaxStats, expected_max, lane_sum, max_stats, max_stats_of_sum};
@@ -37,6 +44,7 @@ pub use smoothness::{
     ROOT_INDEX, SMOOTHNESS_ALPHA, SMOOTHNESS_BAND_HZ, smoothness_coefficient, smoothness_filter,
 };
 pub use sperling::{SPERLING_BAND_HZ, sperling_weight, sperling_wz};
+pub use weighting::{WB, WK, Weighting};
 
 /// Mean of a record (NaN when empty).
 fn mean(q: &[f64]) -> f64 {

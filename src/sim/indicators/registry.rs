@@ -17,6 +17,9 @@ pub enum Family {
     Sperling,
     /// ISO 2631 Wk-weighted r.m.s. (an addition the paper lacks).
     Iso2631,
+    /// EN 12299 vertical comfort (an addition the paper lacks): the Wb-weighted r.m.s., the
+    /// largest continuous comfort and the vertical term of the mean comfort N_MV.
+    En12299,
     /// H of the floor acceleration over the pivots (Table 1).
     Acceleration,
     /// k_dc of the central sets, eq. 8.
@@ -69,6 +72,8 @@ enum How {
     Smoothness(usize),
     Sperling(usize),
     Iso2631(usize),
+    /// An EN 12299 term at pivot p.
+    En12299(usize, Comfort),
     /// H of the n-th output of a kind, divided by a static load (or 1).
     Maximum(OutputKind, usize, Scale),
     /// The largest wheel unloading over the eight wheels.
@@ -77,6 +82,28 @@ enum How {
     PowerTotal(fn(&Measures) -> &[f64; 4]),
     /// Load power of absorber a.
     PowerOf(usize),
+}
+
+/// Which EN 12299 term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Comfort {
+    /// r.m.s. of the Wb-weighted acceleration.
+    Awz,
+    /// The largest r.m.s. over a running 5 s window (time method, a record of 5 s or more).
+    CcMax,
+    /// The vertical term 6·a_ZP95 of N_MV, not N_MV itself (which adds the lateral and
+    /// longitudinal terms this vertical model lacks); time method, at least one 5 s block.
+    NmvVertical,
+}
+
+impl Comfort {
+    fn of(self, t: &super::ComfortTerms) -> Option<f64> {
+        match self {
+            Comfort::Awz => Some(t.awz),
+            Comfort::CcMax => t.cc_max,
+            Comfort::NmvVertical => t.nmv,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -116,6 +143,15 @@ impl Indicator {
             || model.central.absorber.is_some()
     }
 
+    /// Whether the measures `ms` give this indicator: the percentile terms of EN 12299 need a
+    /// time history of at least one 5 s block (see the piece's flags for why one is absent).
+    pub fn available(&self, ms: &[Measures]) -> bool {
+        match self.how {
+            How::En12299(p, term) => ms.iter().all(|m| term.of(&m.en12299[p]).is_some()),
+            _ => true,
+        }
+    }
+
     /// The indicator over the realizations `ms`, checked against its limit: the mean with
     /// min/max when there are several, C pooled by eq. 2.
     pub fn evaluate(&self, model: &Model, ms: &[Measures], limits: &Limits) -> Checked {
@@ -151,6 +187,7 @@ impl Indicator {
             How::Smoothness(_) => unreachable!("C is pooled, not averaged"),
             How::Sperling(p) => sperling_wz(m.sperling_ms[p]),
             How::Iso2631(p) => m.iso_rms[p],
+            How::En12299(p, term) => term.of(&m.en12299[p]).unwrap_or(f64::NAN),
             How::Maximum(kind, n, scale) => maximum(
                 kind,
                 n,
@@ -196,7 +233,7 @@ use How as H;
 use OutputKind as K;
 
 /// Every indicator, in the order of the paper's Table 1, then the additions.
-pub static INDICATORS: [Indicator; 30] = [
+pub static INDICATORS: [Indicator; 36] = [
     ind(
         "C1",
         "1",
@@ -407,6 +444,57 @@ pub static INDICATORS: [Indicator; 30] = [
         Limit::None,
         H::Iso2631(1),
     ),
+    ind(
+        "en12299_awz1",
+        "m/s^2",
+        F::En12299,
+        Limit::None,
+        H::En12299(0, Comfort::Awz),
+    ),
+    ind(
+        "en12299_awz2",
+        "m/s^2",
+        F::En12299,
+        Limit::None,
+        H::En12299(1, Comfort::Awz),
+    ),
+    ind(
+        "en12299_cc_z1_max",
+        "m/s^2",
+        F::En12299,
+        Limit::None,
+        H::En12299(0, Comfort::CcMax),
+    ),
+    ind(
+        "en12299_cc_z2_max",
+        "m/s^2",
+        F::En12299,
+        Limit::None,
+        H::En12299(1, Comfort::CcMax),
+    ),
+    // The vertical term of N_MV (6·a_ZP95), not the mean comfort itself.
+    ind(
+        "en12299_nmv_z1",
+        "1",
+        F::En12299,
+        Limit::None,
+        H::En12299(0, Comfort::NmvVertical),
+    ),
+    ind(
+        "en12299_nmv_z2",
+        "1",
+        F::En12299,
+        Limit::None,
+        H::En12299(1, Comfort::NmvVertical),
+    ),
+];
+
+/// The EN 12299 indicators over 5 s windows: they need a weighted time history of 5 s or more.
+pub const EN12299_WINDOWED: [&str; 4] = [
+    "en12299_cc_z1_max",
+    "en12299_cc_z2_max",
+    "en12299_nmv_z1",
+    "en12299_nmv_z2",
 ];
 
 /// The indicator called `name`.

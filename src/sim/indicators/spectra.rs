@@ -10,7 +10,7 @@ use utoipa::ToSchema;
 use std::sync::Arc;
 
 use realfft::num_complex::Complex;
-use realfft::{RealFftPlanner, RealToComplex};
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 
 use crate::sim::indicators::{periodogram, unpaired_bin_factor};
 
@@ -112,6 +112,11 @@ pub struct Periodograms {
     spectrum: Vec<Complex<f64>>,
     scratch: Vec<Complex<f64>>,
     g: Vec<f64>,
+    /// The inverse transform of [`Periodograms::weighted`] and its buffers.
+    inverse: Arc<dyn ComplexToReal<f64>>,
+    weighted_spectrum: Vec<Complex<f64>>,
+    inverse_scratch: Vec<Complex<f64>>,
+    history: Vec<f64>,
 }
 
 impl std::fmt::Debug for Periodograms {
@@ -126,6 +131,8 @@ impl Periodograms {
     /// For records of `n ≥ 1` samples every `dt` seconds.
     pub fn new(n: usize, dt: f64) -> Periodograms {
         let fft = RealFftPlanner::new().plan_fft_forward(n);
+        // A planner of its own, so the forward plan is that of a fresh planner too.
+        let inverse = RealFftPlanner::new().plan_fft_inverse(n);
         let hann: Vec<f64> = (0..n)
             .map(|k| 0.5 - 0.5 * (2.0 * PI * k as f64 / n as f64).cos())
             .collect();
@@ -135,6 +142,10 @@ impl Periodograms {
             spectrum: fft.make_output_vec(),
             scratch: fft.make_scratch_vec(),
             g: vec![0.0; n / 2 + 1],
+            weighted_spectrum: inverse.make_input_vec(),
+            inverse_scratch: inverse.make_scratch_vec(),
+            history: inverse.make_output_vec(),
+            inverse,
             n,
             dt,
             fft,
@@ -155,6 +166,32 @@ impl Periodograms {
             *x = v - record_mean;
         }
         self.transform(1.0)
+    }
+
+    /// The record of the last [`Periodograms::plain`] (mean removed) weighted in frequency by
+    /// `response` (a complex gain per bin k = 0..=N/2) and taken back to time: the circular
+    /// convolution with the filter, i.e. its periodic steady state over the record, with no
+    /// start-up transient. Parseval holds exactly: its mean square is `2·Σ|H_k|²·G_k·Δf`.
+    pub fn weighted(&mut self, response: &[Complex<f64>]) -> &[f64] {
+        debug_assert_eq!(response.len(), self.spectrum.len());
+        let scale = 1.0 / self.n as f64;
+        let bins = self.weighted_spectrum.iter_mut().zip(&self.spectrum);
+        for ((y, x), h) in bins.zip(response) {
+            *y = x * h * scale;
+        }
+        // A real record's DC and (even N) Nyquist bins are real.
+        self.weighted_spectrum[0].im = 0.0;
+        if self.n.is_multiple_of(2) {
+            self.weighted_spectrum[self.n / 2].im = 0.0;
+        }
+        self.inverse
+            .process_with_scratch(
+                &mut self.weighted_spectrum,
+                &mut self.history,
+                &mut self.inverse_scratch,
+            )
+            .expect("buffers come from the plan and the end bins are real");
+        &self.history
     }
 
     /// The Hann-windowed periodogram of [`hann_periodogram`].

@@ -74,6 +74,10 @@ fn from_spectra(model: &Model, s: &ResponseSpectra, t_p: f64, band: (f64, f64)) 
         m.iso_rms[p] = s
             .band_mean_square(y, (0.0, f64::INFINITY), &ind::iso2631_wk)
             .sqrt();
+        // Without a time history there are no 5 s windows: the percentile terms stay absent.
+        m.en12299[p].awz = s
+            .band_mean_square(y, (0.0, f64::INFINITY), &ind::en12299_wb)
+            .sqrt();
     }
     if let Some(ab) = model.central.absorber {
         let currents = model.output_indices(OutputKind::Current);

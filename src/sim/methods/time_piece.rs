@@ -26,6 +26,8 @@ struct Workspace {
     rails: Option<RailSamples>,
     run: RunBuffers,
     periodograms: Option<Periodograms>,
+    /// The r.m.s. of the 5 s blocks of a weighted record (EN 12299).
+    blocks: Vec<f64>,
 }
 
 /// The periodograms kept in `slot`, planned again when the record length changes.
@@ -69,6 +71,7 @@ fn measures_in(
         rails,
         run,
         periodograms,
+        blocks,
     } = work;
     let rails = rails.get_or_insert_with(|| RailSamples {
         eta: DMatrix::zeros(0, 0),
@@ -83,7 +86,7 @@ fn measures_in(
             (&record, grid.dt),
             weightings,
             &speed.skeleton.f_hz,
-            periodograms,
+            (periodograms, blocks),
         );
         m.track_variance_m2 = variance;
         if variance.is_some() {
@@ -118,7 +121,7 @@ fn measure_record(
     (y, dt): (&RunOutputs, f64),
     w: &Weightings,
     centres: &[f64],
-    periodograms: &mut Periodograms,
+    (periodograms, blocks): (&mut Periodograms, &mut Vec<f64>),
 ) -> Measures {
     let n = y.count;
     let row = |k: usize| y.row(k);
@@ -133,6 +136,9 @@ fn measure_record(
         m.smoothness_ms[p] = ind::weighted_mean_square(&w.smoothness, g, &w.freqs);
         m.sperling_ms[p] = ind::weighted_mean_square(&w.sperling, g, &w.freqs);
         m.iso_rms[p] = ind::weighted_mean_square(&w.iso, g, &w.freqs).sqrt();
+        // EN 12299 needs the weighted time history (its 5 s windows), not only its spectrum.
+        let weighted = periodograms.weighted(&w.en12299);
+        m.en12299[p] = ind::comfort_terms(weighted, dt, blocks);
         let gh = periodograms.hann(row(k));
         m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
     }

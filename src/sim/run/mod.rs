@@ -3,6 +3,7 @@
 //! pieces.
 
 pub mod batch;
+mod comfort;
 pub mod piece;
 pub mod plan;
 pub mod result;

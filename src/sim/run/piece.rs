@@ -17,6 +17,7 @@ use crate::sim::indicators::measures::{
 };
 use crate::sim::indicators::registry::{self, INDICATORS};
 use crate::sim::indicators::spectra::{self, Spectra};
+use crate::sim::run::comfort;
 use crate::sim::run::plan::Plan;
 use crate::sim::study::{Method, Study, TrackSpec};
 
@@ -61,10 +62,11 @@ impl Plan {
         let limits = &self.study.request().limits;
         let indicators = INDICATORS
             .iter()
-            .filter(|i| i.applies_to(model))
+            .filter(|i| i.applies_to(model) && i.available(&measures))
             .map(|i| (i.name.to_string(), i.evaluate(model, &measures, limits)))
             .collect();
         let mut details = details(&self.study, model, &measures, track);
+        comfort::describe(&mut details, &indicators, &measures, self.study.request());
         let skeleton = speed.skeleton_for(model.params.geometry.s);
         details.spectra = pooled_spectra(skeleton, &measures);
         Ok(PieceResult {
@@ -162,6 +164,7 @@ fn details(study: &Study, model: &Model, ms: &[Measures], track: TrackDetails) -
         wheel_unloading,
         flags,
         spectra: Spectra::default(),
+        en12299: None,
     }
 }
 

@@ -1,0 +1,121 @@
+//! What a piece says beside its EN 12299 indicators (docs/model.md §5): the blocks they rest
+//! on, the comfort class of the vertical term of N_MV, and, as a flag, why the windowed terms
+//! are absent when they are.
+
+use std::collections::BTreeMap;
+
+use crate::sim::indicators::measures::{ComfortDetails, Measures, PieceDetails};
+use crate::sim::indicators::registry::EN12299_WINDOWED;
+use crate::sim::indicators::{BLOCK_S, Checked, comfort_class};
+use crate::sim::study::{Method, StudyRequest};
+
+/// Complete `details` with the EN 12299 details of a piece whose indicators are `indicators`.
+pub fn describe(
+    details: &mut PieceDetails,
+    indicators: &BTreeMap<String, Checked>,
+    ms: &[Measures],
+    request: &StudyRequest,
+) {
+    let class = |name: &str| {
+        indicators
+            .get(name)
+            .map(|c| comfort_class(c.value).to_string())
+    };
+    let blocks = ms.first().map_or(0, |m| m.en12299[0].blocks);
+    details.en12299 = Some(ComfortDetails {
+        block_s: BLOCK_S,
+        blocks,
+        nmv_vertical_class: vec![class("en12299_nmv_z1"), class("en12299_nmv_z2")],
+    });
+    let absent: Vec<&str> = EN12299_WINDOWED
+        .into_iter()
+        .filter(|n| !indicators.contains_key(*n))
+        .collect();
+    if absent.is_empty() {
+        return;
+    }
+    let why = match request.method {
+        Method::Spectral => {
+            "they need the weighted time history (running 5 s windows, the 95th percentile of 5 s blocks): the time method gives them, the spectral method only en12299_awz1/2".to_string()
+        }
+        Method::Time => format!(
+            "the record ({} s after warm-up) is shorter than one {BLOCK_S} s block; samples·dt_s ≥ {BLOCK_S} s gives them",
+            request.samples as f64 * request.dt_s
+        ),
+    };
+    details
+        .flags
+        .push(format!("{} absent: {why}", absent.join(", ")));
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::sim::indicators::en12299_wb;
+    use crate::sim::{Plan, parse_study};
+
+    /// A harmonic track at 72 km/h (20 m/s) whose wavelength puts the excitation on a bin of
+    /// the 16.384 s record (k whole periods): after the 10 s warm-up the body response is a
+    /// sine at that frequency, so the Wb-weighted r.m.s. over the unweighted one (S_q of the
+    /// floor acceleration) is |Wb| there, both variants, both pivots.
+    ///
+    /// Tolerance 1e-6: on a bin, the circular weighting of a periodic record is exact, so
+    /// what is left is the transient of the slowest body mode after the warm-up
+    /// (e^{−ζωt} with ζω ≳ 1 s⁻¹ over 10 s: below 1e-4 of the amplitude, and it enters the
+    /// ratio only through its share of the mean square) and rounding. The windowed terms of
+    /// a sine over 5 s windows that are not whole periods differ from its r.m.s. by at most
+    /// 1/(2ωT) ≈ 1 % at 1.46 Hz: the continuous comfort and the N_MV term (over 6) within 2 %.
+    #[test]
+    fn weighted_over_unweighted_rms_of_a_harmonic_response_is_wb() {
+        let record_s = 16.384;
+        for k in [24.0, 100.0, 200.0] {
+            let f = k / record_s;
+            let doc = format!(
+                r#"{{"speeds_kmh":[72],"samples":16384,"warmup_s":10,
+                "track":{{"kind":"harmonic","amplitude_m":0.001,"wavelength_m":{}}}}}"#,
+                20.0 / f
+            );
+            let plan = Plan::new(parse_study(doc.as_bytes()).unwrap());
+            for index in 0..plan.pieces().len() {
+                let piece = plan.run_piece(index).unwrap();
+                for p in 1..=2 {
+                    let awz = piece.indicators[&format!("en12299_awz{p}")].value;
+                    let s_q = piece.details.processes[&format!("floor_acc_{p}")].s_q;
+                    let ratio = awz / s_q;
+                    let wb = en12299_wb(f);
+                    assert!(
+                        (ratio / wb - 1.0).abs() < 1e-6,
+                        "{f} Hz, piece {index}, pivot {p}: {ratio} against |Wb| = {wb}"
+                    );
+                    let cc = piece.indicators[&format!("en12299_cc_z{p}_max")].value;
+                    let nmv = piece.indicators[&format!("en12299_nmv_z{p}")].value;
+                    assert!((cc / awz - 1.0).abs() < 0.02, "{cc} against {awz}");
+                    assert!((nmv / (6.0 * awz) - 1.0).abs() < 0.02, "{nmv} against {awz}");
+                }
+                let details = piece.details.en12299.as_ref().unwrap();
+                assert_eq!(details.blocks, 3);
+            }
+        }
+    }
+
+    /// A record shorter than one 5 s block has the Wb-weighted r.m.s. but no windowed terms,
+    /// and a flag names them with the reason; the spectral method names its own reason.
+    #[test]
+    fn windowed_terms_are_absent_with_a_reason() {
+        let cases = [
+            (r#"{"speeds_kmh":[60],"samples":4096}"#, "shorter than one 5 s block"),
+            (r#"{"speeds_kmh":[60],"method":"spectral"}"#, "the spectral method only"),
+        ];
+        for (doc, reason) in cases {
+            let plan = Plan::new(parse_study(doc.as_bytes()).unwrap());
+            let piece = plan.run_piece(0).unwrap();
+            assert!(piece.indicators["en12299_awz1"].value > 0.0);
+            for name in super::EN12299_WINDOWED {
+                assert!(!piece.indicators.contains_key(name), "{doc}: {name}");
+            }
+            let flag = piece.details.flags.iter().find(|f| f.contains(reason));
+            assert!(flag.is_some_and(|f| f.starts_with("en12299_cc_z1_max, ")), "{doc}");
+            let details = piece.details.en12299.unwrap();
+            assert_eq!((details.blocks, details.nmv_vertical_class), (0, vec![None, None]));
+        }
+    }
+}
