@@ -74,6 +74,11 @@ pub fn render(input: &ReportInput) -> Result<String, DrawError> {
             wide(&sections::comparison(input.result)),
         ),
         ("modal", "Modal analysis", sections::modal(input.result)),
+        (
+            "comfort",
+            "Ride comfort (EN 12299, vertical)",
+            sections::comfort(input.result),
+        ),
         ("flags", "Flags", sections::flags(input.result)),
         ("plots", "Plots", plots(input, false)?),
     ];
@@ -311,6 +316,7 @@ mod tests {
             "modal",
             "plots",
             "inputs",
+            "comfort",
             "flags",
         ] {
             assert!(by_id(&doc, id).has_tag_name("section"), "{id}");

@@ -285,3 +285,47 @@ pub fn flags(result: &StudyResult) -> String {
     let header = ["speed", "variant", "flags"].map(String::from);
     table(None, &header, &rows)
 }
+
+/// EN 12299 vertical comfort per piece: the vertical term of N_MV above each pivot with its
+/// comfort class, and the 5 s blocks it rests on (the values are in the indicator table too).
+pub fn comfort(result: &StudyResult) -> String {
+    let rows: Vec<Vec<Cell>> = columns(result)
+        .into_iter()
+        .filter_map(|p| {
+            let c = p.details.en12299.as_ref()?;
+            let term = |k: usize| {
+                let value = p.indicators.get(&format!("en12299_nmv_z{}", k + 1));
+                match (value, c.nmv_vertical_class.get(k).cloned().flatten()) {
+                    (Some(v), Some(class)) => format!("{} ({class})", num(v.value)),
+                    _ => "–".to_string(),
+                }
+            };
+            Some(vec![
+                Cell::plain(format!("{} km/h", num(p.speed_kmh))),
+                Cell::plain(curve_label(p.variant)),
+                Cell::plain(c.blocks.to_string()),
+                Cell::plain(term(0)),
+                Cell::plain(term(1)),
+            ])
+        })
+        .collect();
+    if rows.is_empty() {
+        return "<p>No piece reports the EN 12299 terms.</p>\n".to_string();
+    }
+    let header = [
+        "speed",
+        "variant",
+        "5 s blocks",
+        "N_MV vertical term, pivot 1",
+        "N_MV vertical term, pivot 2",
+    ]
+    .map(String::from);
+    format!(
+        "<p>EN 12299, vertical: 6 × the 95th percentile of the r.m.s. of the Wb-weighted floor \
+         acceleration over consecutive 5 s blocks — the vertical term of the mean comfort N_MV, \
+         not N_MV itself — with its comfort class (&lt; 1 very comfortable, 1–2 comfortable, \
+         2–4 medium, 4–5 uncomfortable, ≥ 5 very uncomfortable); – where the record gave no \
+         whole block (the flags say why).</p>\n{}",
+        table(Some("comfort-table"), &header, &rows)
+    )
+}

@@ -32,9 +32,7 @@ pub mod spectra;
 mod sperling;
 mod weighting;
 
-pub use en12299::{
-    BLOCK_S, ComfortTerms, block_samples, comfort_class, comfort_terms, en12299_wb,
-};
+pub use en12299::{BLOCK_S, ComfortTerms, block_samples, comfort_class, comfort_terms, en12299_wb};
 pub use iso2631::{iso2631_weighted_rms, iso2631_wk};
 pub use limits::{AllowableSpeed, Checked, SpeedBound, allowable_speed, check, mean_min_max};
 pub use maxima::{LANES, MaxStats, expected_max, lane_sum, max_stats, max_stats_of_sum};

@@ -70,8 +70,7 @@ impl Weighting {
         let high_pass = Complex::from(-(w / w1).powi(2)) / second_order(w, w1, self.q1);
         let low_pass = second_order(w, w2, self.q2).inv();
         let transition = Complex::new(1.0, w / w3) / second_order(w, w4, self.q4);
-        let step =
-            second_order(w, w5, self.q5) / second_order(w, w6, self.q6) * (w5 / w6).powi(2);
+        let step = second_order(w, w5, self.q5) / second_order(w, w6, self.q6) * (w5 / w6).powi(2);
         high_pass * low_pass * transition * step * self.k
     }
 }
@@ -101,10 +100,15 @@ mod tests {
 
     #[test]
     fn wb_follows_the_iso_8041_formula() {
-        let freqs = [0.1, 0.4, 0.5, 1.0, 2.0, 2.5, 4.0, 6.3, 10.0, 16.0, 31.5, 80.0, 100.0];
+        let freqs = [
+            0.1, 0.4, 0.5, 1.0, 2.0, 2.5, 4.0, 6.3, 10.0, 16.0, 31.5, 80.0, 100.0,
+        ];
         for f in freqs {
             let (got, want) = (WB.gain(f), wb_by_hand(f));
-            assert!((got - want).abs() <= 1e-12 * want, "Wb({f}) = {got}, formula {want}");
+            assert!(
+                (got - want).abs() <= 1e-12 * want,
+                "Wb({f}) = {got}, formula {want}"
+            );
         }
         // The shape the standard intends: cut at 0.4 Hz, near unity (K = 1.024 lifts the
         // step's plateau) from the step up to the transition, falling above.
@@ -120,7 +124,11 @@ mod tests {
             for k in 0..200 {
                 let f = 0.05 * 1.05_f64.powi(k);
                 let (z, g) = (w.response(f), w.gain(f));
-                assert!((z.norm() - g).abs() <= 1e-12 * g, "{f}: {} vs {g}", z.norm());
+                assert!(
+                    (z.norm() - g).abs() <= 1e-12 * g,
+                    "{f}: {} vs {g}",
+                    z.norm()
+                );
             }
         }
         // Causal, minimum phase: at 1 Hz the band-pass leads (the 0.4 Hz high-pass dominates).

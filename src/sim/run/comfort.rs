@@ -89,7 +89,10 @@ mod tests {
                     let cc = piece.indicators[&format!("en12299_cc_z{p}_max")].value;
                     let nmv = piece.indicators[&format!("en12299_nmv_z{p}")].value;
                     assert!((cc / awz - 1.0).abs() < 0.02, "{cc} against {awz}");
-                    assert!((nmv / (6.0 * awz) - 1.0).abs() < 0.02, "{nmv} against {awz}");
+                    assert!(
+                        (nmv / (6.0 * awz) - 1.0).abs() < 0.02,
+                        "{nmv} against {awz}"
+                    );
                 }
                 let details = piece.details.en12299.as_ref().unwrap();
                 assert_eq!(details.blocks, 3);
@@ -102,8 +105,14 @@ mod tests {
     #[test]
     fn windowed_terms_are_absent_with_a_reason() {
         let cases = [
-            (r#"{"speeds_kmh":[60],"samples":4096}"#, "shorter than one 5 s block"),
-            (r#"{"speeds_kmh":[60],"method":"spectral"}"#, "the spectral method only"),
+            (
+                r#"{"speeds_kmh":[60],"samples":4096}"#,
+                "shorter than one 5 s block",
+            ),
+            (
+                r#"{"speeds_kmh":[60],"method":"spectral"}"#,
+                "the spectral method only",
+            ),
         ];
         for (doc, reason) in cases {
             let plan = Plan::new(parse_study(doc.as_bytes()).unwrap());
@@ -113,9 +122,15 @@ mod tests {
                 assert!(!piece.indicators.contains_key(name), "{doc}: {name}");
             }
             let flag = piece.details.flags.iter().find(|f| f.contains(reason));
-            assert!(flag.is_some_and(|f| f.starts_with("en12299_cc_z1_max, ")), "{doc}");
+            assert!(
+                flag.is_some_and(|f| f.starts_with("en12299_cc_z1_max, ")),
+                "{doc}"
+            );
             let details = piece.details.en12299.unwrap();
-            assert_eq!((details.blocks, details.nmv_vertical_class), (0, vec![None, None]));
+            assert_eq!(
+                (details.blocks, details.nmv_vertical_class),
+                (0, vec![None, None])
+            );
         }
     }
 }
