@@ -58,10 +58,10 @@ mod tests {
     /// sine at that frequency, so the Wb-weighted r.m.s. over the unweighted one (S_q of the
     /// floor acceleration) is |Wb| there, both variants, both pivots.
     ///
-    /// Tolerance 1e-6: on a bin, the circular weighting of a periodic record is exact, so
-    /// what is left is the transient of the slowest body mode after the warm-up
-    /// (e^{−ζωt} with ζω ≳ 1 s⁻¹ over 10 s: below 1e-4 of the amplitude, and it enters the
-    /// ratio only through its share of the mean square) and rounding. The windowed terms of
+    /// Tolerance 1e-9: on a bin, the circular weighting of a periodic record is exact, so
+    /// what is left is what remains of the start-up transient after the 10 s warm-up (its
+    /// slowest mode, the spring car's body on its dampers, decays by e^{−ζωt}) and rounding;
+    /// measured, at most 1.4e-11 (spring) and 1e-14 (electromechanical). The windowed terms of
     /// a sine over 5 s windows that are not whole periods differ from its r.m.s. by at most
     /// 1/(2ωT) ≈ 1 % at 1.46 Hz: the continuous comfort and the N_MV term (over 6) within 2 %.
     #[test]
@@ -83,7 +83,7 @@ mod tests {
                     let ratio = awz / s_q;
                     let wb = en12299_wb(f);
                     assert!(
-                        (ratio / wb - 1.0).abs() < 1e-6,
+                        (ratio / wb - 1.0).abs() < 1e-9,
                         "{f} Hz, piece {index}, pivot {p}: {ratio} against |Wb| = {wb}"
                     );
                     let cc = piece.indicators[&format!("en12299_cc_z{p}_max")].value;
