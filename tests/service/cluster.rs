@@ -113,12 +113,24 @@ async fn a_cancel_on_one_node_ends_the_piece_running_on_a_worker_process() {
         cancelled["progress"]["pieces_running"], 0,
         "the lease ended with the cancel"
     );
-    // The worker finishes its computation, and the store refuses it.
-    let metrics = worker
-        .wait_until_text("/metrics", "refused", |m| {
-            m.contains("metrodyn_refused_writes_total{reason=\"cancelled\"} 1")
-        })
-        .await;
+    // The worker either finishes its computation and the store refuses the write, or its
+    // next lease renewal finds the lease gone first and stops the run (on a loaded machine
+    // the run outlasts the renewal period); both leave nothing stored. Its one thread is
+    // free again only once it is done with the piece: a second study that succeeds says so.
+    let next = b.submit(&crate::support::small_study()).await;
+    b.wait_until(&format!("/v1/studies/{next}"), "the next study", |s| {
+        s["status"] == "succeeded"
+    })
+    .await;
+    let metrics = worker.get_text("/metrics").await;
+    let refused = metrics
+        .lines()
+        .find_map(|l| l.strip_prefix("metrodyn_refused_writes_total{reason=\"cancelled\"} "))
+        .map_or(0, |n| n.trim().parse::<u64>().expect("a count"));
+    assert!(
+        refused <= 1,
+        "one piece, at most one refused write: {metrics}"
+    );
     assert!(metrics.contains("metrodyn_workers 1"), "{metrics}");
     let results = b.get(&format!("/v1/studies/{id}/results")).await;
     assert_eq!(
