@@ -40,6 +40,7 @@ fn start() -> Fixture {
         // Open, as the README's loopback service is: no key exists.
         insecure_open: false,
         metrics_bind: None,
+        webhooks: Default::default(),
     };
     // The server on its own thread and runtime, as in production (and as the service tests
     // run it): its future holds database connections that are not `Send` across awaits.
@@ -60,6 +61,7 @@ fn start() -> Fixture {
     });
     let base = format!("http://{}", addr_rx.recv().expect("the server's address"));
     let runtime = Runtime::new().expect("runtime");
+    metrodyn::notify::install_crypto();
     let client = reqwest::Client::builder()
         .no_proxy()
         .build()

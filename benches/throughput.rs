@@ -414,6 +414,7 @@ struct Reader {
 
 impl Reader {
     fn new(base: String) -> Reader {
+        metrodyn::notify::install_crypto();
         let client = reqwest::Client::builder()
             .no_proxy()
             .timeout(Duration::from_secs(60))

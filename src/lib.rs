@@ -14,6 +14,7 @@ pub mod cli;
 pub mod derived;
 pub mod http;
 pub mod logging;
+pub mod notify;
 pub mod readable_json;
 pub mod report;
 pub mod server;

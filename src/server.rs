@@ -25,6 +25,7 @@ use tokio::sync::watch;
 use tokio::task::JoinHandle;
 
 use crate::api::{self, ApiSettings, AppState, meta};
+use crate::notify::{Allowed, DeliverySettings, Destinations, SystemResolver, deliver};
 use crate::store::{self, Location, Store, StoreError, TenantQuota};
 use crate::worker::{
     self, Doorbell, NodeId, Pool, Runner, WorkerConfig, ring_on_notifications,
@@ -77,6 +78,40 @@ pub struct ServeArgs {
     /// Default per-tenant burst of submissions (a key can set its own).
     #[arg(long, env = "METRODYN_QUOTA_BURST", default_value_t = 20)]
     pub quota_burst: u32,
+    #[command(flatten)]
+    pub webhooks: WebhookArgs,
+}
+
+/// How this node delivers webhooks (docs/webhooks.md); the same on `serve` and `worker`.
+#[derive(Debug, clap::Args)]
+pub struct WebhookArgs {
+    /// A host name, address or network (`10.0.0.0/8`) webhooks may go to although it is
+    /// loopback, private, link-local or metadata, and over plain http (repeat, or
+    /// comma-separate in the environment). None: https to public addresses only.
+    #[arg(
+        long = "webhook-allow",
+        env = "METRODYN_WEBHOOK_ALLOW",
+        value_delimiter = ','
+    )]
+    pub allow: Vec<Allowed>,
+    /// The first retry of a delivery waits up to this (milliseconds; each one after up to
+    /// twice the one before, capped at an hour, for 24 hours). Tests shorten it.
+    #[arg(
+        long = "webhook-retry-base-ms",
+        env = "METRODYN_WEBHOOK_RETRY_BASE_MS",
+        default_value_t = 5000
+    )]
+    pub retry_base_ms: u64,
+}
+
+impl WebhookArgs {
+    fn settings(&self) -> DeliverySettings {
+        DeliverySettings {
+            destinations: Destinations::new(self.allow.clone(), Arc::new(SystemResolver)),
+            retry_base: Duration::from_millis(self.retry_base_ms),
+            ..DeliverySettings::default()
+        }
+    }
 }
 
 #[derive(Debug, clap::Args)]
@@ -90,6 +125,8 @@ pub struct WorkerArgs {
     /// Serve `/healthz`, `/readyz` and `/metrics` on this address (none: no HTTP at all).
     #[arg(long, env = "METRODYN_BIND")]
     pub bind: Option<String>,
+    #[command(flatten)]
+    pub webhooks: WebhookArgs,
 }
 
 /// Everything the server needs, with defaults for tests and embedding.
@@ -102,6 +139,8 @@ pub struct ServerConfig {
     pub insecure_open: bool,
     /// A second address serving only `/metrics`, open.
     pub metrics_bind: Option<String>,
+    /// How this node delivers webhooks.
+    pub webhooks: DeliverySettings,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -123,6 +162,7 @@ impl ServeArgs {
         let workers = self
             .workers
             .map_or_else(worker::default_workers, usize::from);
+        let webhooks = self.webhooks.settings();
         ServerConfig {
             api: ApiSettings {
                 max_body_bytes: self.max_body_bytes,
@@ -135,10 +175,12 @@ impl ServeArgs {
                     per_minute: self.quota_per_minute,
                     burst: self.quota_burst,
                 },
+                webhooks: webhooks.destinations.clone(),
                 ..ApiSettings::default()
             },
             insecure_open: self.insecure_open,
             metrics_bind: self.metrics_bind.clone(),
+            webhooks,
             ..node_config(&self.database, workers)
         }
     }
@@ -149,7 +191,10 @@ impl WorkerArgs {
         let workers = self
             .workers
             .map_or_else(worker::default_workers, usize::from);
-        node_config(&self.database, workers)
+        ServerConfig {
+            webhooks: self.webhooks.settings(),
+            ..node_config(&self.database, workers)
+        }
     }
 }
 
@@ -166,6 +211,7 @@ fn node_config(database: &Location, workers: usize) -> ServerConfig {
         },
         insecure_open: false,
         metrics_bind: None,
+        webhooks: DeliverySettings::default(),
     }
 }
 
@@ -226,6 +272,8 @@ struct Node {
     bell: Arc<Doorbell>,
     pool: Pool,
     notifications: Option<JoinHandle<()>>,
+    /// The delivery of webhooks, and what stops it.
+    deliveries: (JoinHandle<()>, watch::Sender<bool>),
 }
 
 impl Node {
@@ -259,12 +307,20 @@ impl Node {
             Arc::clone(&bell),
             id.clone(),
         )?;
+        let (stop_deliveries, stopped) = watch::channel(false);
+        let deliveries = deliver::spawn(
+            Arc::clone(&store),
+            config.webhooks.clone(),
+            id.to_string(),
+            stopped,
+        );
         Ok(Node {
             id,
             store,
             bell,
             pool,
             notifications,
+            deliveries: (deliveries, stop_deliveries),
         })
     }
 
@@ -282,6 +338,10 @@ impl Node {
         if let Some(notifications) = self.notifications {
             notifications.abort();
         }
+        // An attempt in flight is left to its lease: another node sends it again.
+        let (deliveries, stop_deliveries) = self.deliveries;
+        let _ = stop_deliveries.send(true);
+        let _ = deliveries.await;
         let pool = self.pool;
         pool.stop();
         if tokio::task::spawn_blocking(move || pool.join())

@@ -17,6 +17,7 @@ pub mod plots;
 pub mod reports;
 pub mod security;
 pub mod studies;
+pub mod webhooks;
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -35,6 +36,7 @@ use utoipa_swagger_ui::SwaggerUi;
 
 use crate::auth::{Authenticator, authenticate};
 use crate::http::problem::{self, ApiError};
+use crate::notify::Destinations;
 use crate::store::{Store, TenantQuota};
 use crate::worker::Doorbell;
 
@@ -64,6 +66,8 @@ pub struct ApiSettings {
     pub metrics_open: bool,
     /// A tenant's quotas where its key sets none.
     pub tenant_quota: TenantQuota,
+    /// Where a study's webhook may go (checked at submission).
+    pub webhooks: Destinations,
 }
 
 impl Default for ApiSettings {
@@ -83,6 +87,7 @@ impl Default for ApiSettings {
                 per_minute: 60,
                 burst: 20,
             },
+            webhooks: Destinations::default(),
         }
     }
 }
@@ -115,6 +120,8 @@ fn routes() -> (OpenApiRouter<AppState>, OpenApiRouter<AppState>) {
         .routes(routes!(studies::submit, studies::list_studies))
         .routes(routes!(studies::get_study))
         .routes(routes!(studies::cancel_study))
+        .routes(routes!(webhooks::deliveries))
+        .routes(routes!(webhooks::redeliver))
         .routes(routes!(keys::ticket))
         .routes(routes!(meta::presets))
         .routes(routes!(meta::preset_by_name))

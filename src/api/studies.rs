@@ -12,12 +12,12 @@ use serde::Deserialize;
 use utoipa::IntoParams;
 use uuid::Uuid;
 
-use super::{AppState, body};
+use super::{AppState, body, webhooks};
 use crate::auth::Caller;
 use crate::derived;
 use crate::http::problem::{ApiError, Problem, StudyErrors};
 use crate::http::resource::{StudyPage, StudyResource, study_path};
-use crate::sim::{self, StudyRequest};
+use crate::sim;
 use crate::store::{CancelOutcome, ListQuery, NewStudy, StudyRecord, StudyStatus, SubmitOutcome};
 
 pub const IDEMPOTENCY_KEY: &str = "idempotency-key";
@@ -33,7 +33,7 @@ const MAX_PAGE: u32 = 100;
 /// before it is stored; the answer comes once the study is durably queued.
 #[utoipa::path(
     post, path = "/v1/studies", tag = "studies",
-    request_body(content = StudyRequest, content_type = "application/json",
+    request_body(content = webhooks::Submission, content_type = "application/json",
         example = json!({"speeds_kmh": [60, 80], "samples": 4096, "warmup_s": 1})),
     params(("Idempotency-Key" = Option<String>, Header, min_length = 1, max_length = 255,
         pattern = "^[!-~]+$",
@@ -73,8 +73,14 @@ pub async fn submit(
     let body = body.map_err(|e| ApiError::from_body(e, state.settings.max_body_bytes))?;
     body::require_json(&headers)?;
     let idempotency_key = idempotency_key(&headers)?;
-    // One parse, the strict reader included; its error's kind decides 400 or 422.
-    let study = sim::parse_study(&body).map_err(ApiError::from_input)?;
+    // `notify` is the service's (api/webhooks.rs), the rest the study's: one parse of it,
+    // the strict reader included, whose error's kind decides 400 or 422.
+    let (document, notify) = webhooks::split_notify(&body);
+    let study = sim::parse_study(&document).map_err(ApiError::from_input)?;
+    let notify = match &notify {
+        Some(notify) => Some(webhooks::target(&state, notify).await?),
+        None => None,
+    };
     // Stored typed (docs: `Study::to_stored`), so that no reader validates it again.
     let request_json = study.to_stored();
     let pieces_total = u32::try_from(study.pieces().len())
@@ -86,6 +92,7 @@ pub async fn submit(
         max_active_pieces: state.settings.max_active_pieces,
         tenant: caller.tenant().into(),
         quota: caller.quota(&state.settings.tenant_quota),
+        notify: notify.clone(),
     };
     match state.store.submit(new).await? {
         SubmitOutcome::Created(record) => {
@@ -93,7 +100,12 @@ pub async fn submit(
             derived::store_modal_soon(Arc::clone(&state.store), record.id, study);
             let detail = format!("{} pieces", record.pieces_total);
             audit(&state, &caller, "study.submit", &record, detail).await;
-            accepted(StudyResource::from_record(&record)?, false)
+            let resource = StudyResource {
+                // The one answer that shows the secret.
+                notify: notify.as_ref().map(webhooks::resource),
+                ..StudyResource::from_record(&record)?
+            };
+            accepted(resource, false)
         }
         SubmitOutcome::Replayed(record) => {
             audit(&state, &caller, "study.submit", &record, "replayed".into()).await;

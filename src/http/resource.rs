@@ -44,7 +44,25 @@ pub struct StudyResource {
     /// The request with every default filled in (left out of listings and events).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub request: Option<StudyRequest>,
+    /// Where the study's events go (docs/webhooks.md); only in the answer to the POST that
+    /// named it, the one answer that carries its `secret`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub notify: Option<NotifyResource>,
     pub links: Links,
+}
+
+/// A study's webhook as its submission named it, with the secret its events are signed with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({
+    "url": "https://hooks.example.com/metrodyn",
+    "events": ["study.succeeded", "study.failed", "study.cancelled"],
+    "secret": "whsec_MfKQ9r8GKYqrTwjUPD8ILPZIo2LaLaSwYhm6Hl4P5Ys="
+}))]
+pub struct NotifyResource {
+    pub url: String,
+    pub events: Vec<String>,
+    /// `whsec_` + base64 of the signing key (Standard Webhooks). Shown once: keep it.
+    pub secret: String,
 }
 
 /// Pieces (one speed × variant each) done, running, and in all.
@@ -150,6 +168,7 @@ impl StudyResource {
                 .as_ref()
                 .map(|f| failure_problem(f, record.id)),
             request,
+            notify: None,
             links: Links::of(record.id),
         })
     }

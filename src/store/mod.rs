@@ -29,6 +29,7 @@ mod rows;
 pub mod sqlite;
 mod tenant;
 mod timestamp;
+pub mod webhooks;
 
 pub use keys::{
     AuditEntry, AuditQuery, AuditRecord, CreateKeyOutcome, KeyCredential, KeyQuotas, KeyRecord,
@@ -39,6 +40,7 @@ pub use postgres::PostgresStore;
 pub use sqlite::SqliteStore;
 pub use tenant::Tenant;
 pub use timestamp::{Timestamp, TimestampError};
+pub use webhooks::{NewTarget, WebhookStore};
 
 /// The tenant of studies submitted while the service is open (no key exists).
 pub const DEFAULT_TENANT: &str = "default";
@@ -137,6 +139,8 @@ pub struct NewStudy {
     pub tenant: Tenant,
     /// The tenant's quotas; `None` (the open mode) checks only the global queue bound.
     pub quota: Option<TenantQuota>,
+    /// Where the study's events go (its webhook), stored in the same transaction.
+    pub notify: Option<NewTarget>,
 }
 
 /// The limits on one tenant's submissions, resolved from its key and the server defaults.
@@ -296,7 +300,7 @@ pub async fn open(location: &Location) -> StoreResult<Arc<dyn Store>> {
 }
 
 /// The operations of the service on its database; every query lives in an implementation.
-pub trait Store: KeyStore + Send + Sync + 'static {
+pub trait Store: KeyStore + WebhookStore + Send + Sync + 'static {
     /// Enqueue a study and its pieces atomically, or explain why not.
     fn submit(&self, new: NewStudy) -> StoreFuture<'_, SubmitOutcome>;
     fn study(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>>;

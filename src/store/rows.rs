@@ -57,6 +57,8 @@ macro_rules! from_row {
     };
 }
 
+pub(super) use from_row;
+
 from_row!(StudyRow {
     id,
     tenant,

@@ -26,6 +26,7 @@
 //! - `auth`: API keys, bearer authentication, scopes, `/v1/keys`, the start-up modes.
 //! - `tenants`: isolation between tenants, per-tenant idempotency, quotas, fairness.
 //! - `audit`: the audit log of submits, cancels and key changes.
+//! - `webhooks`: deliveries to receivers in the test, retries, redelivery, safe destinations.
 //!
 //! Shared helpers (`spawn_app`, polling with deadlines, direct simulator runs, a gate that
 //! holds pieces in place) live in `support`; rows planted as an earlier version left them, on
@@ -55,3 +56,4 @@ mod store;
 mod studies;
 mod support;
 mod tenants;
+mod webhooks;

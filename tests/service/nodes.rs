@@ -22,6 +22,16 @@ impl Node {
         start(&["serve", "--workers", &workers.to_string()], database)
     }
 
+    /// `metrodyn serve` with `workers` threads and more flags.
+    pub fn serve_with(database: &TestDatabase, workers: u16, flags: &[&str]) -> Node {
+        let workers = workers.to_string();
+        let args: Vec<&str> = ["serve", "--workers", &workers]
+            .into_iter()
+            .chain(flags.iter().copied())
+            .collect();
+        start(&args, database)
+    }
+
     /// `metrodyn worker` with its operations routes on a free port.
     pub fn worker(database: &TestDatabase, workers: u16) -> Node {
         start(&["worker", "--workers", &workers.to_string()], database)
@@ -73,7 +83,8 @@ impl Node {
         reply.text().await.expect("body")
     }
 
-    pub async fn submit(&self, study: &Value) -> String {
+    /// Submit and return the answer (the study, and what only the answer shows).
+    pub async fn submit_returning(&self, study: &Value) -> Value {
         let reply = client()
             .post(format!("{}/v1/studies", self.base))
             .header("content-type", "application/json")
@@ -82,7 +93,11 @@ impl Node {
             .await
             .unwrap();
         assert_eq!(reply.status(), 202);
-        let study: Value = reply.json().await.unwrap();
+        reply.json().await.unwrap()
+    }
+
+    pub async fn submit(&self, study: &Value) -> String {
+        let study = self.submit_returning(study).await;
         study["id"].as_str().unwrap().to_string()
     }
 

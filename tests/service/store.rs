@@ -29,6 +29,7 @@ fn new_study(pieces: u32) -> NewStudy {
         max_active_pieces: 100,
         tenant: metrodyn::store::DEFAULT_TENANT.into(),
         quota: None,
+        notify: None,
     }
 }
 

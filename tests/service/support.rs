@@ -13,6 +13,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use crate::pg_admin::admin;
+use metrodyn::notify::{DeliverySettings, Destinations, SystemResolver};
 use metrodyn::server::{ServerConfig, run};
 use metrodyn::sim::{self, PieceResult, SimError, Study};
 use metrodyn::store::{Location, TenantQuota};
@@ -81,7 +82,9 @@ pub fn spawn_app_with(options: AppOptions) -> TestApp {
         },
         insecure_open: false,
         metrics_bind: None,
+        webhooks: test_webhooks(),
     };
+    config.api.webhooks = config.webhooks.destinations.clone();
     if let Some(quota) = options.tenant_quota {
         config.api.tenant_quota = quota;
     }
@@ -114,6 +117,18 @@ pub fn spawn_app_with(options: AppOptions) -> TestApp {
         stop: Some(stop),
         thread: Some(thread),
         test_db: database,
+    }
+}
+
+/// Webhooks of a test server: to 127.0.0.1 alone (its receivers listen there), retried
+/// after tens of milliseconds rather than seconds.
+fn test_webhooks() -> DeliverySettings {
+    let allow = vec!["127.0.0.1".parse().expect("an address")];
+    DeliverySettings {
+        destinations: Destinations::new(allow, Arc::new(SystemResolver)),
+        retry_base: Duration::from_millis(50),
+        poll: Duration::from_millis(50),
+        ..DeliverySettings::default()
     }
 }
 
@@ -163,6 +178,7 @@ pub fn gated_app(options: AppOptions) -> (Arc<Gate>, TestApp) {
 
 /// A client that never goes through a proxy (traffic stays on loopback).
 pub fn client() -> reqwest::Client {
+    metrodyn::notify::install_crypto();
     reqwest::Client::builder()
         .no_proxy()
         .timeout(Duration::from_secs(60))

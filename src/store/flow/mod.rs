@@ -21,7 +21,9 @@ mod queue;
 mod retry;
 mod sql;
 mod studies;
+mod webhooks;
 
+use super::webhooks::{AttemptReport, DeliveryRecord, DueDelivery, WebhookStore};
 use super::{
     AuditEntry, AuditQuery, AuditRecord, CancelOutcome, Claim, ClaimKey, CreateKeyOutcome, Derived,
     DerivedPart, Failure, KeyCredential, KeyRecord, KeyStore, ListQuery, NewKey, NewStudy,
@@ -29,7 +31,7 @@ use super::{
 };
 pub use conn::Conn;
 use retry::retrying;
-pub use sql::{DerivedSql, KeySql, QueueSql, Sql, StudySql};
+pub use sql::{DerivedSql, KeySql, QueueSql, Sql, StudySql, WebhookSql};
 
 /// A database the store runs on: its dialect, and what only it can do.
 pub trait Backend: Clone + Send + Sync + 'static {
@@ -180,5 +182,28 @@ impl<B: Backend> KeyStore for SqlStore<B> {
     }
     fn shared_secret<'a>(&'a self, name: &'a str, fresh: String) -> StoreFuture<'a, String> {
         Box::pin(self.shared_secret_impl(name, fresh))
+    }
+}
+
+impl<B: Backend> WebhookStore for SqlStore<B> {
+    fn claim_delivery<'a>(
+        &'a self,
+        owner: &'a str,
+        lease: Duration,
+    ) -> StoreFuture<'a, Option<DueDelivery>> {
+        Box::pin(retrying("claim delivery", move || {
+            self.claim_delivery_impl(owner, lease)
+        }))
+    }
+    fn finish_attempt(&self, report: AttemptReport) -> StoreFuture<'_, bool> {
+        Box::pin(retrying("finish attempt", move || {
+            self.finish_attempt_impl(report.clone())
+        }))
+    }
+    fn deliveries(&self, study: Uuid) -> StoreFuture<'_, Vec<DeliveryRecord>> {
+        Box::pin(self.deliveries_impl(study))
+    }
+    fn redeliver<'a>(&'a self, study: Uuid, delivery: &'a str) -> StoreFuture<'a, bool> {
+        Box::pin(self.redeliver_impl(study, delivery))
     }
 }

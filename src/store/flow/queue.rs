@@ -12,6 +12,7 @@ use uuid::Uuid;
 
 use super::conn::{Conn, args};
 use super::studies::active_pieces;
+use super::webhooks::enqueue_event;
 use super::{Backend, Connection, SqlStore};
 use crate::store::rows::{
     CandidateRow, failure_json, gave_up, millis, parse_status, refusals, to_u64,
@@ -125,6 +126,8 @@ impl<B: Backend> SqlStore<B> {
         // Under the study's lock, concurrent completions of one study count in turn. A
         // cancelled study keeps the pieces that were already running, but stays cancelled.
         tx.execute(sql.count_done, args![key.study_id]).await?;
+        // Its end, or a piece done: written with the change it announces.
+        enqueue_event::<B>(&mut tx, key.study_id).await?;
         tx.commit().await?;
         Ok(true)
     }
@@ -216,8 +219,14 @@ async fn fail_in<B: Backend>(
         return Ok(false);
     }
     let error = failure_json(failure)?;
-    conn.execute(sql.fail_study, args![&error, key.study_id])
-        .await?;
+    // A study that another piece failed first is announced once, by that piece.
+    if conn
+        .execute(sql.fail_study, args![&error, key.study_id])
+        .await?
+        == 1
+    {
+        enqueue_event::<B>(conn, key.study_id).await?;
+    }
     conn.execute(sql.drop_queued, args![key.study_id]).await?;
     Ok(true)
 }

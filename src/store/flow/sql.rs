@@ -24,6 +24,7 @@ pub struct Sql {
     pub derived: DerivedSql,
     pub queue: QueueSql,
     pub keys: KeySql,
+    pub webhooks: WebhookSql,
 }
 
 /// Submitting, reading, listing and cancelling studies.
@@ -138,4 +139,34 @@ pub struct KeySql {
     pub insert_audit: &'static str,
     /// `$1` before (a sequence number, or `NULL`), `$2` limit → `AuditRow`s, newest first.
     pub audit: &'static str,
+}
+
+/// The outbox of webhooks. Milliseconds are since the epoch on the database's clock.
+pub struct WebhookSql {
+    /// `$1` study id, `$2` url, `$3` events (`,a,b,`), `$4` secret: the study's target.
+    pub insert_target: &'static str,
+    /// `$1` study id: a pending delivery, due now, of the event of the study's status
+    /// (`running`: `study.progress` keyed by its pieces done; a final status: `study.<status>`)
+    /// if its target names that event and no such event is stored yet.
+    pub enqueue: &'static str,
+    /// → `(id,)` of the pending delivery due first whose lease (if any) ran out, locked,
+    /// passing over those another transaction holds.
+    pub due: &'static str,
+    /// `$1` owner, `$2` lease in milliseconds, `$3` id: one more attempt, leased.
+    pub take: &'static str,
+    /// `$1` id → a `DueRow`: the delivery with its target and the clock.
+    pub claimed: &'static str,
+    /// `$1` id, `$2` attempt, `$3` outcome, `$4` response code, `$5` latency ms, `$6` error,
+    /// `$7` milliseconds until the next attempt (or `NULL`): the attempt logged at now.
+    pub log_attempt: &'static str,
+    /// `$1` status, `$2` milliseconds until the next attempt (or `NULL`), `$3` id, `$4`
+    /// attempt, `$5` owner: the delivery settled and its lease ended, if the lease is still
+    /// that attempt's.
+    pub finish: &'static str,
+    /// `$1` study id → `DeliveryRow`s, oldest first.
+    pub list: &'static str,
+    /// `$1` study id → `AttemptRow`s of its deliveries, by delivery and attempt.
+    pub attempts: &'static str,
+    /// `$1` study id, `$2` id: pending again, due now, its retry window starting now.
+    pub redeliver: &'static str,
 }

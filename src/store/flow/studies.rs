@@ -3,6 +3,7 @@
 use uuid::Uuid;
 
 use super::conn::{Conn, args};
+use super::webhooks;
 use super::{Backend, Connection, SqlStore};
 use crate::store::bucket::{self, Admission, Bucket};
 use crate::store::rows::{StudyRow, over_bound, parse_id, replay, sha256_hex, to_u64};
@@ -125,6 +126,7 @@ impl<B: Backend> SqlStore<B> {
         }
         tx.execute(sql.cancel, args![id]).await?;
         tx.execute(sql.cancel_pieces, args![id]).await?;
+        webhooks::enqueue_event::<B>(&mut tx, id).await?;
         let record = fetch_study::<B>(&mut tx, id).await?;
         tx.commit().await?;
         record
@@ -216,5 +218,8 @@ async fn insert_study<B: Backend>(
     conn.execute(sql.insert, study).await?;
     conn.execute(sql.insert_pieces, args![id, new.pieces_total])
         .await?;
+    if let Some(target) = &new.notify {
+        webhooks::insert_target::<B>(conn, id, target).await?;
+    }
     Ok(())
 }

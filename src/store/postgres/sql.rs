@@ -6,7 +6,7 @@
 //! failures and cancels of one study on different nodes wait for each other instead of
 //! deadlocking.
 
-use crate::store::flow::{DerivedSql, KeySql, QueueSql, Sql, StudySql};
+use crate::store::flow::{DerivedSql, KeySql, QueueSql, Sql, StudySql, WebhookSql};
 
 /// A timestamp column as the SQLite backend stores it: RFC 3339, UTC, milliseconds.
 macro_rules! rfc3339 {
@@ -83,6 +83,7 @@ pub(super) const SQL: Sql = Sql {
     derived: DERIVED,
     queue: QUEUE,
     keys: KEYS,
+    webhooks: WEBHOOKS,
 };
 
 const STUDIES: StudySql = StudySql {
@@ -220,5 +221,93 @@ const KEYS: KeySql = KeySql {
         rfc3339!("at"),
         " AS at, key_id, key_name, tenant, action, target, client, detail \
          FROM audit_log WHERE ($1::int8 IS NULL OR seq < $1) ORDER BY seq DESC LIMIT $2"
+    ),
+};
+
+/// Now in milliseconds since the epoch, on the server's clock.
+macro_rules! now_ms {
+    () => {
+        "(extract(epoch FROM clock_timestamp()) * 1000)::int8"
+    };
+}
+
+const WEBHOOKS: WebhookSql = WebhookSql {
+    insert_target: "INSERT INTO webhook_targets (study_id, url, events, secret) \
+                    VALUES ($1::uuid, $2, $3, $4)",
+    enqueue: concat!(
+        "INSERT INTO webhook_deliveries (id, study_id, event_type, event_key, pieces_done, \
+         pieces_total, status, created_at, window_start_ms, next_attempt_ms) \
+         SELECT 'msg_' || replace(gen_random_uuid()::text, '-', ''), e.id, e.kind, \
+         CASE WHEN e.kind = 'study.progress' THEN e.kind || ':' || e.pieces_done \
+              ELSE e.kind END, \
+         e.pieces_done, e.pieces_total, 'pending', clock_timestamp(), ",
+        now_ms!(),
+        ", ",
+        now_ms!(),
+        " FROM (SELECT id, pieces_done, pieces_total, \
+                CASE WHEN status = 'running' THEN 'study.progress' \
+                     ELSE 'study.' || status END AS kind \
+                FROM studies WHERE id = $1::uuid AND status <> 'queued') e \
+         JOIN webhook_targets w ON w.study_id = e.id \
+         WHERE w.events LIKE '%,' || e.kind || ',%' \
+         ON CONFLICT (study_id, event_key) DO NOTHING"
+    ),
+    due: concat!(
+        "SELECT id FROM webhook_deliveries WHERE status = 'pending' AND next_attempt_ms <= ",
+        now_ms!(),
+        " AND (lease_expires IS NULL OR lease_expires < ",
+        now_ms!(),
+        ") ORDER BY next_attempt_ms, id LIMIT 1 FOR UPDATE SKIP LOCKED"
+    ),
+    take: concat!(
+        "UPDATE webhook_deliveries SET attempts = attempts + 1, lease_owner = $1, \
+         lease_expires = ",
+        now_ms!(),
+        " + $2::int8 WHERE id = $3"
+    ),
+    claimed: concat!(
+        "SELECT d.id, d.study_id::text AS study_id, d.event_type, d.pieces_done, \
+         d.pieces_total, d.attempts, ",
+        rfc3339!("d.created_at"),
+        " AS created_at, w.url, w.secret, ",
+        now_ms!(),
+        " AS now_ms, d.window_start_ms \
+         FROM webhook_deliveries d JOIN webhook_targets w ON w.study_id = d.study_id \
+         WHERE d.id = $1"
+    ),
+    log_attempt: "INSERT INTO webhook_attempts (delivery_id, attempt, at, outcome, \
+                  response_code, latency_ms, error, next_attempt_at) \
+                  VALUES ($1, $2, clock_timestamp(), $3, $4, $5, $6, \
+                  clock_timestamp() + $7::int8 * interval '1 millisecond') \
+                  ON CONFLICT (delivery_id, attempt) DO NOTHING",
+    finish: concat!(
+        "UPDATE webhook_deliveries SET status = $1, next_attempt_ms = ",
+        now_ms!(),
+        " + $2::int8, lease_owner = NULL, lease_expires = NULL \
+         WHERE id = $3 AND attempts = $4 AND lease_owner = $5"
+    ),
+    list: concat!(
+        "SELECT id, event_type, status, attempts, ",
+        rfc3339!("created_at"),
+        " AS created_at, CASE WHEN status = 'pending' THEN ",
+        rfc3339!("to_timestamp(next_attempt_ms / 1000.0)"),
+        " END AS next_attempt_at \
+         FROM webhook_deliveries WHERE study_id = $1::uuid ORDER BY webhook_deliveries.created_at, id"
+    ),
+    attempts: concat!(
+        "SELECT a.delivery_id, a.attempt, ",
+        rfc3339!("a.at"),
+        " AS at, a.outcome, a.response_code, a.latency_ms, a.error, ",
+        rfc3339!("a.next_attempt_at"),
+        " AS next_attempt_at \
+         FROM webhook_attempts a JOIN webhook_deliveries d ON d.id = a.delivery_id \
+         WHERE d.study_id = $1::uuid ORDER BY a.delivery_id, a.attempt"
+    ),
+    redeliver: concat!(
+        "UPDATE webhook_deliveries SET status = 'pending', next_attempt_ms = ",
+        now_ms!(),
+        ", window_start_ms = ",
+        now_ms!(),
+        " WHERE study_id = $1::uuid AND id = $2"
     ),
 };

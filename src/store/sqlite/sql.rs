@@ -4,7 +4,7 @@
 //! so that one statement's timestamps agree. Lease ends are integers, milliseconds since the
 //! epoch. No statement locks: `BEGIN IMMEDIATE` holds the write lock for the transaction.
 
-use crate::store::flow::{DerivedSql, KeySql, QueueSql, Sql, StudySql};
+use crate::store::flow::{DerivedSql, KeySql, QueueSql, Sql, StudySql, WebhookSql};
 
 /// Now as stored: RFC 3339, UTC, milliseconds.
 macro_rules! now {
@@ -72,6 +72,7 @@ pub(super) const SQL: Sql = Sql {
     derived: DERIVED,
     queue: QUEUE,
     keys: KEYS,
+    webhooks: WEBHOOKS,
 };
 
 const STUDIES: StudySql = StudySql {
@@ -236,4 +237,94 @@ const KEYS: KeySql = KeySql {
     ),
     audit: "SELECT seq, at, key_id, key_name, tenant, action, target, client, detail \
             FROM audit_log WHERE ($1 IS NULL OR seq < $1) ORDER BY seq DESC LIMIT $2",
+};
+
+/// Milliseconds since the epoch as text: RFC 3339, UTC, milliseconds.
+macro_rules! ms_text {
+    ($ms:literal) => {
+        concat!(
+            "strftime('%Y-%m-%dT%H:%M:%fZ', (",
+            $ms,
+            ") / 1000.0, 'unixepoch')"
+        )
+    };
+}
+
+const WEBHOOKS: WebhookSql = WebhookSql {
+    insert_target: "INSERT INTO webhook_targets (study_id, url, events, secret) \
+                    VALUES ($1, $2, $3, $4)",
+    enqueue: concat!(
+        "INSERT INTO webhook_deliveries (id, study_id, event_type, event_key, pieces_done, \
+         pieces_total, status, created_at, window_start_ms, next_attempt_ms) \
+         SELECT 'msg_' || lower(hex(randomblob(16))), e.id, e.kind, \
+         CASE WHEN e.kind = 'study.progress' THEN e.kind || ':' || e.pieces_done \
+              ELSE e.kind END, \
+         e.pieces_done, e.pieces_total, 'pending', ",
+        now!(),
+        ", ",
+        now_ms!(),
+        ", ",
+        now_ms!(),
+        " FROM (SELECT id, pieces_done, pieces_total, \
+                CASE WHEN status = 'running' THEN 'study.progress' \
+                     ELSE 'study.' || status END AS kind \
+                FROM studies WHERE id = $1 AND status <> 'queued') e \
+         JOIN webhook_targets w ON w.study_id = e.id \
+         WHERE w.events LIKE '%,' || e.kind || ',%' \
+         ON CONFLICT (study_id, event_key) DO NOTHING"
+    ),
+    due: concat!(
+        "SELECT id FROM webhook_deliveries WHERE status = 'pending' AND next_attempt_ms <= ",
+        now_ms!(),
+        " AND (lease_expires IS NULL OR lease_expires < ",
+        now_ms!(),
+        ") ORDER BY next_attempt_ms, id LIMIT 1"
+    ),
+    take: concat!(
+        "UPDATE webhook_deliveries SET attempts = attempts + 1, lease_owner = $1, \
+         lease_expires = ",
+        lease_end!("$2"),
+        " WHERE id = $3"
+    ),
+    claimed: concat!(
+        "SELECT d.id, d.study_id, d.event_type, d.pieces_done, d.pieces_total, d.attempts, \
+         d.created_at, w.url, w.secret, ",
+        now_ms!(),
+        " AS now_ms, d.window_start_ms \
+         FROM webhook_deliveries d JOIN webhook_targets w ON w.study_id = d.study_id \
+         WHERE d.id = $1"
+    ),
+    log_attempt: concat!(
+        "INSERT INTO webhook_attempts (delivery_id, attempt, at, outcome, response_code, \
+         latency_ms, error, next_attempt_at) VALUES ($1, $2, ",
+        now!(),
+        ", $3, $4, $5, $6, CASE WHEN $7 IS NULL THEN NULL ELSE ",
+        ms_text!("unixepoch('subsec') * 1000 + $7"),
+        " END) ON CONFLICT (delivery_id, attempt) DO NOTHING"
+    ),
+    finish: concat!(
+        "UPDATE webhook_deliveries SET status = $1, next_attempt_ms = \
+         CASE WHEN $2 IS NULL THEN NULL ELSE ",
+        lease_end!("$2"),
+        " END, lease_owner = NULL, lease_expires = NULL \
+         WHERE id = $3 AND attempts = $4 AND lease_owner = $5"
+    ),
+    list: concat!(
+        "SELECT id, event_type, status, attempts, created_at, \
+         CASE WHEN status = 'pending' THEN ",
+        ms_text!("next_attempt_ms"),
+        " END AS next_attempt_at \
+         FROM webhook_deliveries WHERE study_id = $1 ORDER BY created_at, id"
+    ),
+    attempts: "SELECT a.delivery_id, a.attempt, a.at, a.outcome, a.response_code, \
+               a.latency_ms, a.error, a.next_attempt_at \
+               FROM webhook_attempts a JOIN webhook_deliveries d ON d.id = a.delivery_id \
+               WHERE d.study_id = $1 ORDER BY a.delivery_id, a.attempt",
+    redeliver: concat!(
+        "UPDATE webhook_deliveries SET status = 'pending', next_attempt_ms = ",
+        now_ms!(),
+        ", window_start_ms = ",
+        now_ms!(),
+        " WHERE study_id = $1 AND id = $2"
+    ),
 };
