@@ -25,10 +25,24 @@ pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenAp
     let mut value = serde_json::to_value(&doc).expect("an OpenAPI document serializes");
     let schemas = &mut value["components"]["schemas"];
     study_request(&mut schemas["StudyRequest"]["properties"]);
+    schemas["Submission"] = submission(&schemas["StudyRequest"]);
     limits(&mut schemas["Limits"]);
     track(&mut schemas["TrackSpec"]);
     component(&mut schemas["PsdComponent"]);
     serde_json::from_value(value).expect("the tightened document is still OpenAPI")
+}
+
+/// The body of `POST /v1/studies`: the study document, bounds and all, and the `notify` that
+/// the API takes off it (docs/webhooks.md). Derived from the document's schema rather than
+/// composed with `allOf`, which its `additionalProperties: false` would make unsatisfiable.
+fn submission(study: &Value) -> Value {
+    let mut body = study.clone();
+    body["properties"]["notify"] = json!({"$ref": "#/components/schemas/NotifyRequest"});
+    body["description"] = Value::from(
+        "The study document (docs/model.md §4) and, beside it, the webhook of the study \
+         (`notify`, docs/webhooks.md); every field is optional. Unknown fields are errors.",
+    );
+    body
 }
 
 /// Merge the keys of `extra` into the schema object `schema`.

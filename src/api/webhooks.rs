@@ -67,12 +67,12 @@ pub fn resource(target: &NewTarget) -> NotifyResource {
     }
 }
 
-/// A study document with the webhook it may name (the body of `POST /v1/studies`).
+/// The body of `POST /v1/studies` in the OpenAPI document: its name, and the `notify` schema
+/// it brings in; the schema itself is the study document's with `notify` beside its fields,
+/// written by `openapi::with_limits`.
 #[derive(ToSchema)]
 #[allow(dead_code)]
 pub struct Submission {
-    #[schema(inline)]
-    #[serde(flatten)]
     study: StudyRequest,
     notify: Option<NotifyRequest>,
 }
@@ -81,6 +81,7 @@ pub struct Submission {
 /// secret they are signed with, once.
 #[derive(ToSchema)]
 #[allow(dead_code)]
+#[serde(deny_unknown_fields)]
 #[schema(example = json!({"url": "https://hooks.example.com/metrodyn",
     "events": ["study.succeeded", "study.failed"]}))]
 pub struct NotifyRequest {
@@ -88,7 +89,7 @@ pub struct NotifyRequest {
     /// private or metadata address unless the operator allows it.
     #[schema(max_length = 2048, format = "uri")]
     url: String,
-    /// Default: `study.succeeded`, `study.failed`, `study.cancelled`.
+    /// Default (absent or `null`): `study.succeeded`, `study.failed`, `study.cancelled`.
     #[schema(min_items = 1)]
     events: Option<Vec<EventType>>,
 }

@@ -41,7 +41,7 @@ pub fn parse(value: &Value) -> Result<Notify, InputError> {
         None => return Err(InputError::new("notify.url", "is required")),
     };
     let events = match object.get("events") {
-        None => DEFAULT_EVENTS.map(String::from).to_vec(),
+        None | Some(Value::Null) => DEFAULT_EVENTS.map(String::from).to_vec(),
         Some(Value::Array(items)) => events(items)?,
         Some(_) => {
             return Err(InputError::new(

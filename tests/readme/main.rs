@@ -123,6 +123,7 @@ page_runs! {
     security_runs_as_written => "docs/security.md",
     study_runs_as_written => "docs/study.md",
     validation_runs_as_written => "docs/validation.md",
+    webhooks_run_as_written => "docs/webhooks.md",
 }
 
 // ---------------------------------------------------------------------------
