@@ -105,6 +105,28 @@ fn time_domain_run_whole_car_baseline(b: divan::Bencher, variant: Variant) {
     });
 }
 
+/// One controlled run (the whole car, the four resistances set by a law after every step)
+/// beside one passive run of the same car on the same rails and kept buffers: the passive
+/// electromechanical variant is the baseline (docs/control.md §4; issue 18 asks ≤ 3×).
+#[divan::bench(args = ["electromechanical", "sky", "on-off"])]
+fn controlled_run_beside_passive(b: divan::Bencher, variant: &str) {
+    let study = parse_study(
+        br#"{"speeds_kmh":[70],"variants":["electromechanical"],"control_laws":[
+        {"name":"sky","law":"skyhook","c_sky_n_s_m":60000,"r_min_ohm":1,"r_max_ohm":2000},
+        {"name":"on-off","law":"skyhook-on-off","r_min_ohm":1,"r_max_ohm":2000}]}"#,
+    )
+    .unwrap();
+    let plan = sim::Plan::new(study);
+    let compiled = plan.variant(Variant::parse(variant).unwrap()).unwrap();
+    let simulator = compiled.simulator.as_ref().unwrap();
+    let rails = random_input(STEPS);
+    let mut buffers = RunBuffers::default();
+    b.bench_local(|| {
+        let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
+        divan::black_box(y.unwrap().y.len());
+    });
+}
+
 /// Baseline: classical RK4 (one substep per sample) of the same model and input.
 #[divan::bench(args = [Variant::Electromechanical], sample_count = 10)]
 fn runge_kutta_baseline(b: divan::Bencher, variant: Variant) {

@@ -148,6 +148,14 @@ fn bad_studies_exit_2_naming_the_field() {
         (r#"{"colour":"red"}"#, "colour"),
         (r#"{"speeds_kmh":[]}"#, "speeds_kmh"),
         ("{", "malformed JSON"),
+        (
+            r#"{"control_laws":[{"name":"sky","law":"skyhook","c_sky_n_s_m":1,"r_min_ohm":9,"r_max_ohm":1}]}"#,
+            "control_laws[0].r_max_ohm",
+        ),
+        (
+            r#"{"method":"spectral","control_laws":[{"name":"on","law":"skyhook-on-off","r_min_ohm":1,"r_max_ohm":9}]}"#,
+            "the spectral method is linear",
+        ),
     ];
     for (doc, field) in cases {
         let o = metrodyn(&["run", "-"], Some(doc));
@@ -442,4 +450,31 @@ fn run_takes_a_standard_track_spectrum() {
     );
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("track.components"));
+}
+
+/// A controlled variant runs from the command line beside the passive car, with the
+/// indicators of both and its own (docs/control.md).
+#[test]
+fn run_takes_control_laws() {
+    let doc = r#"{"speeds_kmh":[80],"samples":4096,"warmup_s":1,"variants":["electromechanical"],
+        "control_laws":[{"name":"on-off","law":"skyhook-on-off","r_min_ohm":1,"r_max_ohm":2000}]}"#;
+    let out = metrodyn(&["run", "-"], Some(doc));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+    let (passive, controlled) = (&v["pieces"][0], &v["pieces"][1]);
+    assert_eq!(controlled["variant"], "on-off");
+    let smoother = controlled["indicators"]["C1"]["value"].as_f64().unwrap();
+    assert!(smoother < passive["indicators"]["C1"]["value"].as_f64().unwrap());
+    assert!(
+        controlled["indicators"]["rn_share_at_min"]["value"]
+            .as_f64()
+            .unwrap()
+            > 0.1
+    );
+    let csv = stdout(&metrodyn(&["run", "-", "--csv"], Some(doc)));
+    assert!(csv.contains("\r\n80,on-off,"), "{csv}");
 }

@@ -184,6 +184,9 @@ where
         Some(Variant::Electromechanical) => chart
             .draw_series(DashedLineSeries::new(points, 8, 5, style))
             .map(drop),
+        Some(Variant::Controlled(_)) => chart
+            .draw_series(DashedLineSeries::new(points, 2, 4, style))
+            .map(drop),
         _ => chart.draw_series(LineSeries::new(points, style)).map(drop),
     }
     .map_err(text)?;
@@ -226,6 +229,9 @@ where
             .map(drop),
         Some(Variant::Electromechanical) => chart
             .draw_series(points.map(|p| TriangleMarker::new(p, 5, style)))
+            .map(drop),
+        Some(Variant::Controlled(_)) => chart
+            .draw_series(points.map(|p| Cross::new(p, 4, colour.stroke_width(2))))
             .map(drop),
         None => Ok(()),
     }
@@ -298,6 +304,7 @@ fn sample(
     let line = colour.stroke_width(2);
     let segments: &[(i32, i32)] = match variant {
         Some(Variant::Electromechanical) => &[(2, 9), (15, 24)],
+        Some(Variant::Controlled(_)) => &[(2, 4), (8, 10), (14, 16), (20, 22)],
         _ => &[(2, 24)],
     };
     for &(a, b) in segments {
@@ -308,6 +315,7 @@ fn sample(
     match variant.filter(|_| marked) {
         Some(Variant::Spring) => area.draw(&Circle::new((13, y), 4, fill)),
         Some(Variant::Electromechanical) => area.draw(&TriangleMarker::new((12, y), 5, fill)),
+        Some(Variant::Controlled(_)) => area.draw(&Cross::new((13, y), 4, colour.stroke_width(2))),
         None => Ok(()),
     }
     .map_err(text)

@@ -148,7 +148,13 @@ fn wide(html: &str) -> String {
 /// The study as it was run: every default filled in.
 fn inputs(request: &StudyRequest, limits: &Limits) -> String {
     let list = |xs: &[f64]| xs.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ");
-    let variants: Vec<&str> = request.variants.iter().map(|v| v.name()).collect();
+    let controlled = request.control_laws.iter().map(|l| l.name.as_str());
+    let variants: Vec<&str> = request
+        .variants
+        .iter()
+        .map(|v| v.name())
+        .chain(controlled)
+        .collect();
     let rows: Vec<Vec<Cell>> = [
         ("vehicle", vehicle(&request.vehicle)),
         ("variants", variants.join(", ")),

@@ -113,10 +113,11 @@ fn case_label(piece: &PieceResult) -> String {
     format!(" · {}", values.join(", "))
 }
 
-fn short_variant(v: Variant) -> &'static str {
+fn short_variant(v: Variant) -> String {
     match v {
-        Variant::Spring => "spr. (1)",
-        Variant::Electromechanical => "e-m (2)",
+        Variant::Spring => "spr. (1)".into(),
+        Variant::Electromechanical => "e-m (2)".into(),
+        Variant::Controlled(name) => format!("{} (ctl.)", name.as_str()),
     }
 }
 

@@ -9,6 +9,7 @@
 //! - [`indicators`]: what a piece measures and the indicators of dynamic quality with their
 //!   limits;
 //! - [`run`]: a study compiled once into a [`Plan`], its pieces, batches and the study result;
+//! - [`control`]: the semi-active control laws of the absorbers and the controlled step;
 //! - [`design`]: sweeps, optimisation and calibration; [`numeric`]: quadrature and erf;
 //!   [`checks`]: the model checks of docs/model.md §8.
 //!
@@ -21,6 +22,7 @@
 pub mod cancel;
 pub mod car;
 pub mod checks;
+pub mod control;
 pub mod design;
 pub mod error;
 pub mod indicators;

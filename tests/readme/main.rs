@@ -113,6 +113,7 @@ macro_rules! page_runs {
 page_runs! {
     the_readme_runs_as_written => "README.md",
     architecture_runs_as_written => "docs/architecture.md",
+    control_runs_as_written => "docs/control.md",
     designs_run_as_written => "docs/designs.md",
     index_runs_as_written => "docs/index.md",
     model_runs_as_written => "docs/model.md",

@@ -97,7 +97,8 @@ async fn a_sweep_is_charted_against_its_parameter_per_speed_with_the_limit() {
     assert_eq!(plot.series.len(), 4, "two speeds × two variants");
     for series in &plot.series {
         let speed: f64 = series.label.split(' ').next().unwrap().parse().unwrap();
-        let variant = series.variant.unwrap().name();
+        let variant = series.variant.unwrap();
+        let variant = variant.name();
         let expected = json_points(&results, "C1", |p| {
             p["speed_kmh"] == speed && p["variant"] == variant
         });

@@ -36,6 +36,7 @@ mod auth;
 mod backends;
 mod caching;
 mod cluster;
+mod control;
 mod design_plots;
 mod designs;
 mod docs;

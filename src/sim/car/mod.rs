@@ -5,4 +5,5 @@
 pub mod mirror;
 pub mod modal;
 pub mod model;
+pub mod variant;
 pub mod vehicle;

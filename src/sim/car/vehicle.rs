@@ -10,38 +10,7 @@ use crate::sim::error::{InputError, non_negative, positive};
 pub const PRESET_81_717: &str = include_str!("metro-81-717.json");
 pub const PRESET_NAMES: [&str; 1] = ["metro-81-717"];
 
-/// Suspension variant of the central stage (docs/model.md §2).
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    PartialEq,
-    Eq,
-    Hash,
-    PartialOrd,
-    Ord,
-    Serialize,
-    Deserialize,
-    utoipa::ToSchema,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum Variant {
-    /// Coil springs k2 with hydraulic dampers c2.
-    Spring,
-    /// Spring k2 in parallel with a permanent-magnet DC machine (the paper's Fig. 1).
-    Electromechanical,
-}
-
-impl Variant {
-    pub const ALL: [Variant; 2] = [Variant::Spring, Variant::Electromechanical];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Variant::Spring => "spring",
-            Variant::Electromechanical => "electromechanical",
-        }
-    }
-}
+pub use super::variant::{ControlName, Variant};
 
 /// Geometry in metres: pivots at x = ±l, wheelsets at ±l ± a, springs at y = ±b1 (primary),
 /// ±b2 (central), wheels at ±s, couplers at x = ±l_c.
@@ -211,7 +180,7 @@ impl VehicleParams {
         Ok(params)
     }
 
-    /// The central stage of `variant`.
+    /// The central stage of `variant` (a controlled one's with the passive R_n).
     pub fn central(&self, variant: Variant) -> Central {
         match variant {
             Variant::Spring => Central {
@@ -219,7 +188,8 @@ impl VehicleParams {
                 c2: self.variants.spring.c2,
                 absorber: None,
             },
-            Variant::Electromechanical => {
+            // A controlled variant is the electromechanical car; its law sets R_n in time.
+            Variant::Electromechanical | Variant::Controlled(_) => {
                 let em = &self.variants.electromechanical;
                 Central {
                     k2: em.k2,

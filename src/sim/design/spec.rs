@@ -147,7 +147,7 @@ pub fn indicator_names(variant: Variant) -> Vec<String> {
     n.extend((1..=8).map(|k| format!("kdb{k}")));
     n.extend((1..=2).flat_map(|k| [format!("sperling_wz{k}"), format!("iso2631_awz{k}")]));
     n.push("wheel_unloading".into());
-    if variant == Variant::Electromechanical {
+    if variant.has_absorbers() {
         n.extend(["power_total", "copper_loss_total", "mechanical_power_total"].map(String::from));
         n.extend(["1L", "1R", "2L", "2R"].map(|s| format!("power_{s}")));
     }

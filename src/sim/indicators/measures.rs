@@ -8,6 +8,7 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use crate::sim::car::vehicle::{Absorber, Variant};
+use crate::sim::indicators::control::ControlMeasures;
 use crate::sim::indicators::spectra::Spectra;
 use crate::sim::indicators::{Checked, MaxStats};
 use crate::sim::study::{Method, TrackSpec};
@@ -59,6 +60,8 @@ pub struct Measures {
     pub floor_psd: [Vec<f64>; 2],
     /// PSD of the generated left rail on the spectra's bins, m²/Hz (time method, random track).
     pub track_psd: Option<Vec<f64>>,
+    /// A controlled variant: where its load resistances sat (docs/control.md).
+    pub control: Option<ControlMeasures>,
 }
 
 impl Measures {
@@ -76,6 +79,7 @@ impl Measures {
             track_variance_m2: None,
             floor_psd: [Vec::new(), Vec::new()],
             track_psd: None,
+            control: None,
         }
     }
 

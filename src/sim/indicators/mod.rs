@@ -17,6 +17,7 @@
 //! squares), `smoothness` (C, eq. 2–3), `sperling` and `iso2631` (the additions),
 //! `limits` (checks against limits and [v]); their items are re-exported here.
 
+pub mod control;
 pub mod finite;
 mod iso2631;
 mod limits;

@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::sim::cancel::Cancel;
 use crate::sim::car::mirror::MirrorSplit;
 use crate::sim::car::model::{Model, N_RAIL, StateSpace, StaticSolver};
+use crate::sim::control::ControlledStepper;
 use crate::sim::error::SimError;
 use crate::sim::indicators;
 pub use crate::sim::methods::discretization::Discretization;
@@ -151,6 +152,8 @@ pub struct RunBuffers {
     y: Vec<f64>,
     /// Per output, [`LANES`] running sums of its samples.
     sums: Vec<f64>,
+    /// A controlled run: per absorber, the load resistance held from each sample (Ω).
+    resistance: Vec<f64>,
 }
 
 /// The outputs of a run: column o of `count` samples is output o.
@@ -158,6 +161,9 @@ pub struct RunOutputs<'b> {
     pub y: &'b [f64],
     pub count: usize,
     sums: &'b [f64],
+    /// A controlled run: absorber j's resistance over the step from sample k at
+    /// `[j·count + k]`.
+    pub resistance: Option<&'b [f64]>,
 }
 
 impl RunOutputs<'_> {
@@ -190,18 +196,49 @@ const N_INPUT: usize = 2 * N_RAIL;
 /// state is scattered into it (with 256 samples it did not, and the run was 7 % slower).
 const BLOCK: usize = 64;
 
-/// The step of a run: the two mirror halves of a symmetric car, or the whole car.
+/// The step of a run: the two mirror halves of a symmetric car, the whole car, or the whole
+/// car with its load resistances set by a control law.
 #[derive(Debug)]
 enum Stepper {
     Halves(MirrorSplit),
     Whole(StepKernel),
+    Controlled(Box<ControlledStepper>),
 }
 
 impl Stepper {
+    /// Step from x0 through the record, handing each sample's state (in one or two parts) and
+    /// inputs to `sink`; a controlled run's resistances go to `resistance` (absorber-major).
+    fn run(
+        &self,
+        (x0, record, cancel): (&[f64], (usize, usize), &Cancel),
+        inputs: impl FnMut(usize, &mut [f64]),
+        mut sink: impl FnMut(usize, [&[f64]; 2], &[f64]),
+        resistance: &mut [f64],
+    ) -> Result<(), SimError> {
+        match self {
+            Stepper::Halves(split) => split.run(x0, record, cancel, inputs, sink),
+            Stepper::Whole(kernel) => {
+                let whole = |k: usize, x: &[f64], u: &[f64]| sink(k, [x, &[]], u);
+                kernel.run(x0, record, cancel, inputs, whole)
+            }
+            Stepper::Controlled(stepper) => {
+                let count = record.1;
+                let keep = |k: usize, x: &[f64], u: &[f64], r: &[f64; 4]| {
+                    for (j, &r) in r.iter().enumerate() {
+                        resistance[j * count + k] = r;
+                    }
+                    sink(k, [x, &[]], u)
+                };
+                stepper.run(x0, record, cancel, inputs, keep)
+            }
+        }
+    }
+
     fn ns(&self) -> usize {
         match self {
             Stepper::Halves(split) => split.n_states(),
             Stepper::Whole(kernel) => kernel.ns,
+            Stepper::Controlled(stepper) => stepper.n_states(),
         }
     }
 }
@@ -227,12 +264,17 @@ impl Simulator {
         Simulator::with(model, disc.dt, stepper)
     }
 
+    /// The simulator of a controlled variant: `model` assembled at the law's r_min.
+    pub fn controlled(model: &Model, dt: f64, stepper: ControlledStepper) -> Simulator {
+        Simulator::with(model, dt, Stepper::Controlled(Box::new(stepper)))
+    }
+
     fn with(model: &Model, dt: f64, stepper: Stepper) -> Simulator {
         let ss = &model.ss;
         // The outputs read the states the run steps: the halves' where it steps halves.
         let c = match &stepper {
             Stepper::Halves(split) => split.rows_of_halves(&ss.c),
-            Stepper::Whole(_) => ss.c.clone(),
+            Stepper::Whole(_) | Stepper::Controlled(_) => ss.c.clone(),
         };
         Simulator {
             dt,
@@ -265,7 +307,13 @@ impl Simulator {
     ) -> Result<RunOutputs<'b>, SimError> {
         rails.check_record(first, count);
         let eta0: [f64; N_RAIL] = std::array::from_fn(|w| rails.eta[(w, 0)]);
-        let RunBuffers { x0, block, y, sums } = buffers;
+        let RunBuffers {
+            x0,
+            block,
+            y,
+            sums,
+            resistance,
+        } = buffers;
         let ns = self.stepper.ns();
         x0.resize(ns, 0.0);
         self.statics.solve(&eta0, x0)?;
@@ -280,7 +328,7 @@ impl Simulator {
         let mut before: [f64; N_RAIL] =
             std::array::from_fn(|w| inputs.slope(first.saturating_sub(1), w));
         let write_inputs = |k: usize, u: &mut [f64]| inputs.step_into(k, u);
-        let mut sink = |k: usize, parts: [&[f64]; 2], u: &[f64]| {
+        let sink = |k: usize, parts: [&[f64]; 2], u: &[f64]| {
             let b = k % BLOCK;
             let (states, rails_part) = block.split_at_mut(ns * BLOCK);
             let mut rows = states.chunks_exact_mut(BLOCK);
@@ -305,13 +353,10 @@ impl Simulator {
             }
         };
         let record = (first, count);
-        match &self.stepper {
-            Stepper::Halves(split) => split.run(x0, record, cancel, write_inputs, sink)?,
-            Stepper::Whole(kernel) => {
-                let whole = |k: usize, x: &[f64], u: &[f64]| sink(k, [x, &[]], u);
-                kernel.run(x0, record, cancel, write_inputs, whole)?
-            }
-        }
+        let controlled = matches!(self.stepper, Stepper::Controlled(_));
+        resistance.resize(if controlled { 4 * count } else { 0 }, 0.0);
+        let run = (x0.as_slice(), record, cancel);
+        self.stepper.run(run, write_inputs, sink, resistance)?;
         // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
         if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
             return Err(SimError::NonFinite {
@@ -322,6 +367,7 @@ impl Simulator {
             y: &y[..count * n_out],
             count,
             sums,
+            resistance: controlled.then_some(&resistance[..]),
         })
     }
 }

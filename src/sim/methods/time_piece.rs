@@ -8,6 +8,7 @@ use nalgebra::DMatrix;
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, OutputKind};
 use crate::sim::error::SimError;
+use crate::sim::indicators::control::ControlMeasures;
 use crate::sim::indicators::measures::{Measures, ProcessStats, TrackDetails};
 use crate::sim::indicators::spectra::{self, Periodograms};
 use crate::sim::indicators::{self as ind, max_stats_of_sum};
@@ -78,8 +79,9 @@ fn measures_in(
         cancel.check()?;
         let variance = rails_for(study, model, grid, speed.weights.as_ref(), r, rails);
         let record = simulator.run(rails, grid.warmup_steps, grid.samples, run, cancel)?;
+        let bounds = variant.law.as_ref().map(|l| (l.r_min_ohm, l.r_max_ohm));
         let mut m = measure_record(
-            model,
+            (model, bounds),
             (&record, grid.dt),
             weightings,
             &speed.skeleton.f_hz,
@@ -112,9 +114,10 @@ fn rail_psd(
     spectra::bin_periodogram_on(g, grid.samples, grid.dt, centres)
 }
 
-/// Reduce the recorded outputs of one realization to its measures.
+/// Reduce the recorded outputs of one realization to its measures; `bounds` are a
+/// controlled variant's [r_min, r_max].
 fn measure_record(
-    model: &Model,
+    (model, bounds): (&Model, Option<(f64, f64)>),
     (y, dt): (&RunOutputs, f64),
     w: &Weightings,
     centres: &[f64],
@@ -141,10 +144,32 @@ fn measure_record(
         let velocities = model.output_indices(OutputKind::CentralVelocity);
         for (a, (i, w)) in currents.zip(velocities).enumerate().take(4) {
             let (i, w) = (row(i), row(w));
-            let i2 = i.iter().map(|x| x * x).sum::<f64>() / i.len() as f64;
+            let mean_i2 = i.iter().map(|x| x * x).sum::<f64>() / i.len() as f64;
             let iw = i.iter().zip(w.iter()).map(|(x, v)| x * v).sum::<f64>() / i.len() as f64;
-            m.set_absorber(a, &ab, i2, iw);
+            m.set_absorber(a, &ab, mean_i2, iw);
+            if let (Some(r), Some((r_min, _))) = (y.resistance, bounds) {
+                let r = &r[a * n..(a + 1) * n];
+                m.load_w[a] = load_power(r_min, r, i, mean_i2);
+            }
         }
     }
+    if let (Some(r), Some(bounds)) = (y.resistance, bounds) {
+        m.control = Some(ControlMeasures::of(r, n, dt, bounds));
+    }
     m
+}
+
+/// The mean power in a controlled absorber's load: what the step's circuit dissipates in it
+/// (docs/control.md §1), r_min·i² and, over the step from sample k, ΔR_k·i_{k+1}·i (the held
+/// v is implicit in the new current), ∫i by the trapezoid. With ΔR = 0 it is the passive
+/// car's R_n·E[i²]. R_n(t)·i(t)² is not what the scheme dissipates: after a switch to a large
+/// R_n (L_a/(R_a + R_n) far below the step) the sample before it would be counted at the new
+/// resistance, and the power of an on-off law doubled at 1 ms.
+fn load_power(r_min: f64, r: &[f64], i: &[f64], mean_i2: f64) -> f64 {
+    let held: f64 = r
+        .iter()
+        .zip(i.windows(2))
+        .map(|(r, i)| (r - r_min) * i[1] * (i[0] + i[1]) / 2.0)
+        .sum();
+    r_min * mean_i2 + held / i.len() as f64
 }

@@ -10,8 +10,10 @@ use std::collections::BTreeMap;
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, OutputKind};
 use crate::sim::car::vehicle::Variant;
+use crate::sim::control::LawKind;
 use crate::sim::design::job::Design;
 use crate::sim::error::{InputError, SimError};
+use crate::sim::indicators::control;
 use crate::sim::indicators::measures::{
     Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails,
 };
@@ -59,11 +61,15 @@ impl Plan {
         };
         let model = &variant.model;
         let limits = &self.study.request().limits;
-        let indicators = INDICATORS
+        let mut indicators: BTreeMap<String, _> = INDICATORS
             .iter()
             .filter(|i| i.applies_to(model))
             .map(|i| (i.name.to_string(), i.evaluate(model, &measures, limits)))
             .collect();
+        if let Some(law) = &variant.law {
+            let on_off = law.law == LawKind::SkyhookOnOff;
+            indicators.extend(control::indicators(&measures, on_off));
+        }
         let mut details = details(&self.study, model, &measures, track);
         let skeleton = speed.skeleton_for(model.params.geometry.s);
         details.spectra = pooled_spectra(skeleton, &measures);

@@ -17,6 +17,7 @@ use std::sync::{Arc, OnceLock};
 
 use crate::sim::car::model::{Model, max_real_eigenvalue};
 use crate::sim::car::vehicle::Variant;
+use crate::sim::control::{ControlLawSpec, ControlledStepper, LawBounds};
 use crate::sim::error::{InputError, SimError};
 use crate::sim::indicators::spectra::{self, Spectra};
 use crate::sim::indicators::{self as ind, smoothness_filter, sperling_weight};
@@ -57,6 +58,8 @@ impl std::fmt::Debug for Plan {
 pub struct VariantPlan {
     pub model: Model,
     pub simulator: Option<Simulator>,
+    /// A controlled variant's law (its model is assembled at the law's r_min).
+    pub law: Option<ControlLawSpec>,
 }
 
 /// One speed: its grid, the random track's weights c_j of eq. 7 and the plot skeleton.
@@ -167,19 +170,62 @@ impl Plan {
 
 impl VariantPlan {
     fn new(study: &Study, variant: Variant) -> Result<VariantPlan, SimError> {
-        let model = Model::new(study.vehicle(), variant)?;
-        let growth = max_real_eigenvalue(&model.ss.a)?;
-        if growth > 0.0 {
-            return Err(SimError::Unstable {
-                max_real_part: growth,
-            });
+        if let Variant::Controlled(name) = variant {
+            let spec = study
+                .control_law(name)
+                .expect("a study's controlled variant has a law");
+            return VariantPlan::controlled(study, variant, spec);
         }
+        let model = stable(Model::new(study.vehicle(), variant)?)?;
         let simulator = match study.request().method {
             Method::Time => Some(Simulator::new(&model, study.request().dt_s)?),
             Method::Spectral => None,
         };
-        Ok(VariantPlan { model, simulator })
+        Ok(VariantPlan {
+            model,
+            simulator,
+            law: None,
+        })
     }
+
+    /// The electromechanical car assembled at the law's r_min (the A_ref of its step,
+    /// docs/control.md §1), stepped whole with the law setting R_n after every step.
+    fn controlled(
+        study: &Study,
+        variant: Variant,
+        spec: &ControlLawSpec,
+    ) -> Result<VariantPlan, SimError> {
+        // A sweep case's car may have lost what the law needs (L_a = 0).
+        spec.check_car(study.vehicle())?;
+        let mut central = study.vehicle().central(variant);
+        let ab = central
+            .absorber
+            .as_mut()
+            .expect("the electromechanical car");
+        ab.r_n = spec.r_min_ohm;
+        let bounds = LawBounds::new(ab, spec.r_min_ohm, spec.r_max_ohm);
+        let model = stable(Model::with_central(study.vehicle(), variant, central)?)?;
+        let dt = study.request().dt_s;
+        let lag_s = spec.sensor_lag_ms * 1e-3;
+        let stepper = ControlledStepper::new(&model, dt, spec.law(), bounds, lag_s)?;
+        let simulator = Some(Simulator::controlled(&model, dt, stepper));
+        Ok(VariantPlan {
+            model,
+            simulator,
+            law: Some(spec.clone()),
+        })
+    }
+}
+
+/// The model, checked to have no growing mode.
+fn stable(model: Model) -> Result<Model, SimError> {
+    let growth = max_real_eigenvalue(&model.ss.a)?;
+    if growth > 0.0 {
+        return Err(SimError::Unstable {
+            max_real_part: growth,
+        });
+    }
+    Ok(model)
 }
 
 impl SpeedPlan {

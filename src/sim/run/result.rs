@@ -174,8 +174,9 @@ fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
         .collect()
 }
 
-/// Modal tables of the study's variants; a variant whose model cannot be analysed has failed
-/// its pieces already, with the reason, so it is left out here.
+/// Modal tables of the study's built-in variants; a variant whose model cannot be analysed
+/// has failed its pieces already, with the reason, so it is left out here. A controlled
+/// variant has no modes of its own (docs/control.md §3): it is left out too.
 pub fn modal_tables(study: &Study) -> BTreeMap<Variant, ModalTable> {
     let peaks: Vec<f64> = match &study.request().track {
         TrackSpec::Random {
@@ -192,6 +193,7 @@ pub fn modal_tables(study: &Study) -> BTreeMap<Variant, ModalTable> {
     study
         .variants()
         .iter()
+        .filter(|v| !matches!(v, Variant::Controlled(_)))
         .filter_map(|&v| {
             let model = Model::new(study.vehicle(), v).ok()?;
             Some((v, modal_analysis(&model, &peaks).ok()?))

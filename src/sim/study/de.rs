@@ -342,7 +342,7 @@ mod tests {
             r#"{"samples": -1}"#,
             r#"{"samples": 1.5}"#,
             r#"{"band_hz": [1, 2, 3]}"#,
-            r#"{"variants": ["hydraulic"]}"#,
+            r#"{"variants": ["Hydraulic"]}"#,
             r#"{"method": {"time": 1, "spectral": 2}}"#,
             r#"{"track": {"kind": "bump", "height_m": "high", "length_m": 1}}"#,
             r#"{"limits": {"kdx": 1}}"#,

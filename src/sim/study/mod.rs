@@ -14,6 +14,7 @@
 
 pub mod bounds;
 mod check;
+mod controls;
 mod de;
 mod parse;
 pub mod pieces;
@@ -28,7 +29,8 @@ pub use pieces::PieceSpec;
 pub use request::{Limits, Method, SpectralPsd, StudyRequest, TrackSpec};
 pub use stored::{STORED_FORMAT, StoredError, upgrade_format_1};
 
-use crate::sim::car::vehicle::{Variant, VehicleParams};
+use crate::sim::car::vehicle::{ControlName, Variant, VehicleParams};
+use crate::sim::control::ControlLawSpec;
 use crate::sim::design::spec::Design;
 use crate::sim::design::sweep::Case;
 use crate::sim::error::InputError;
@@ -55,7 +57,9 @@ impl Study {
     pub fn new(request: StudyRequest) -> Result<Study, InputError> {
         let vehicle =
             resolve::resolve_vehicle(&request.vehicle).map_err(|e| e.within("vehicle"))?;
-        let (variants, speeds_kmh) = check::values(&request)?;
+        let (mut variants, speeds_kmh) = check::values(&request)?;
+        variants.extend(controls::controlled_variants(&request, &vehicle)?);
+        variants.sort();
         let cases = match &request.sweep {
             Some(sweep) => resolve::sweep_cases(sweep, &vehicle)?,
             None => Vec::new(),
@@ -88,9 +92,17 @@ impl Study {
         &self.speeds_kmh
     }
 
-    /// The suspension variants, sorted.
+    /// The suspension variants, sorted: the built-in ones, then the controlled ones by name.
     pub fn variants(&self) -> &[Variant] {
         &self.variants
+    }
+
+    /// The control law of a controlled variant.
+    pub fn control_law(&self, name: ControlName) -> Option<&ControlLawSpec> {
+        self.request
+            .control_laws
+            .iter()
+            .find(|s| s.name == name.as_str())
     }
 
     /// The sweep's cases (empty without a sweep), each with its validated vehicle.

@@ -57,9 +57,10 @@ fn default_design_method(value: &mut Value) {
 /// The lists of the document (paths without their `[k]` indices); everywhere else an array
 /// is refused, because serde would read it as a struct field by field
 /// (`[{"preset": …}, ["spring"], [60]]` as a whole study).
-const LISTS: [&str; 13] = [
+const LISTS: [&str; 14] = [
     "speeds_kmh",
     "variants",
+    "control_laws",
     "band_hz",
     "track.components",
     "track.left_m",

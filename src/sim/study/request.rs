@@ -7,6 +7,7 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use crate::sim::car::vehicle::Variant;
+use crate::sim::control::ControlLawSpec;
 use crate::sim::design::spec::{CalibrateSpec, OptimizeSpec};
 use crate::sim::design::sweep::SweepSpec;
 use crate::sim::track::PsdComponent;
@@ -24,6 +25,10 @@ pub struct StudyRequest {
     /// Suspension variants to simulate (default both).
     #[serde(default = "default_variants")]
     pub variants: Vec<Variant>,
+    /// Semi-active variants (docs/control.md): each entry adds one, the electromechanical car
+    /// with its load resistance set by a control law at every step (time method only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub control_laws: Vec<ControlLawSpec>,
     /// Running speeds, km/h (default 40, 50, …, 100).
     #[serde(default = "default_speeds")]
     pub speeds_kmh: Vec<f64>,

@@ -75,8 +75,17 @@ pub struct StaticLoads {
 
 impl Model {
     pub fn new(params: &VehicleParams, variant: Variant) -> Result<Model, SimError> {
+        Model::with_central(params, variant, params.central(variant))
+    }
+
+    /// The car of `variant` with the central stage `central` (a controlled variant's, with
+    /// the absorbers at the resistance its step is built around).
+    pub fn with_central(
+        params: &VehicleParams,
+        variant: Variant,
+        central: Central,
+    ) -> Result<Model, SimError> {
         params.validate()?;
-        let central = params.central(variant);
         let rows = ElementRows::new(params);
         let mass = mass_diagonal(params);
         let (stiffness, damping) = assemble_kc(&rows, params, &central);
