@@ -24,15 +24,25 @@ pub struct LawBounds {
     pub r_a: f64,
     pub r_min: f64,
     pub r_max: f64,
+    /// The damping at r_max and at r_min, once (a law reads them at every step).
+    c_min: f64,
+    c_max: f64,
 }
 
 impl LawBounds {
     pub fn new(ab: &Absorber, r_min: f64, r_max: f64) -> LawBounds {
+        LawBounds::of(ab.k_e, ab.r_a, r_min, r_max)
+    }
+
+    fn of(k_e: f64, r_a: f64, r_min: f64, r_max: f64) -> LawBounds {
+        let damping = |r: f64| k_e * k_e / (r_a + r);
         LawBounds {
-            k_e: ab.k_e,
-            r_a: ab.r_a,
+            k_e,
+            r_a,
             r_min,
             r_max,
+            c_min: damping(r_max),
+            c_max: damping(r_min),
         }
     }
 
@@ -73,7 +83,7 @@ impl Law {
                 if wanted * v_rel <= 0.0 {
                     return b.r_max;
                 }
-                let c = (wanted / v_rel).clamp(b.damping(b.r_max), b.damping(b.r_min));
+                let c = (wanted / v_rel).clamp(b.c_min, b.c_max);
                 (b.k_e * b.k_e / c - b.r_a).clamp(b.r_min, b.r_max)
             }
         }
@@ -89,6 +99,8 @@ mod tests {
         r_a: 10.0,
         r_min: 10.0,
         r_max: 1000.0,
+        c_min: 2000.0 * 2000.0 / 1010.0,
+        c_max: 2000.0 * 2000.0 / 20.0,
     };
 
     fn sensed(v_body: f64, v_bogie: f64) -> Sensed {

@@ -194,8 +194,11 @@ impl Held<'_> {
             .solve(&free)
             .expect("I + Γ_E·diag(ΔR ≥ 0)/L_a is regular");
         let v = -extra.component_mul(&currents) / self.l_a;
-        for (s, row) in x.iter_mut().enumerate() {
-            *row += (0..4).map(|j| self.gamma_e[(s, j)] * v[j]).sum::<f64>();
+        // Column by column over contiguous slices: the compiler vectorizes each.
+        for (column, &vj) in self.gamma_e.as_slice().chunks_exact(x.len()).zip(v.iter()) {
+            for (row, &g) in x.iter_mut().zip(column) {
+                *row += g * vj;
+            }
         }
     }
 }
