@@ -119,6 +119,7 @@ page_runs! {
     api_policy_runs_as_written => "docs/api-policy.md",
     architecture_runs_as_written => "docs/architecture.md",
     clients_run_as_written => "docs/clients.md",
+    control_runs_as_written => "docs/control.md",
     designs_run_as_written => "docs/designs.md",
     index_runs_as_written => "docs/index.md",
     model_runs_as_written => "docs/model.md",

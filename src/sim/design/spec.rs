@@ -154,7 +154,7 @@ pub fn indicator_names(variant: Variant) -> Vec<String> {
         ]
     }));
     n.push("wheel_unloading".into());
-    if variant == Variant::Electromechanical {
+    if variant.has_absorbers() {
         n.extend(["power_total", "copper_loss_total", "mechanical_power_total"].map(String::from));
         n.extend(["1L", "1R", "2L", "2R"].map(|s| format!("power_{s}")));
     }

@@ -19,6 +19,7 @@
 //! the two weightings of ISO 8041 in `weighting`),
 //! `limits` (checks against limits and [v]); their items are re-exported here.
 
+pub mod control;
 mod en12299;
 pub mod finite;
 mod iso2631;
