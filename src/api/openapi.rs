@@ -25,6 +25,7 @@ pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenAp
     let mut value = serde_json::to_value(&doc).expect("an OpenAPI document serializes");
     let schemas = &mut value["components"]["schemas"];
     study_request(&mut schemas["StudyRequest"]["properties"]);
+    built_in_variants_in(schemas);
     schemas["Submission"] = submission(&schemas["StudyRequest"]);
     limits(&mut schemas["Limits"]);
     track(&mut schemas["TrackSpec"]);
@@ -68,12 +69,37 @@ fn database_unavailable(doc: &mut Value) {
     }
 }
 
+/// The inputs that name a variant (`variants`, and the `variant` of an optimisation or a
+/// calibration) take the two built-in ones, as released: a controlled variant is named by
+/// its `control_laws` entry, never in `variants`. The answers' `variant` (the `Variant`
+/// schema) may also be a control law's name. `control_laws` is nullable by `oneOf`, the form
+/// in which an optional input with required fields of its own reads as an addition
+/// (docs/api-policy.md).
+fn built_in_variants_in(schemas: &mut Value) {
+    let names = crate::sim::car::vehicle::Variant::ALL.map(|v| v.name().to_string());
+    schemas["BuiltInVariant"] = json!({"type": "string", "enum": names,
+        "description": "A built-in suspension variant of the central stage (docs/model.md §2)."});
+    let reference = json!({"$ref": "#/components/schemas/BuiltInVariant"});
+    schemas["StudyRequest"]["properties"]["variants"]["items"] = reference.clone();
+    for spec in ["OptimizeSpec", "CalibrateSpec"] {
+        schemas[spec]["properties"]["variant"] = reference.clone();
+    }
+    let laws = &mut schemas["StudyRequest"]["properties"]["control_laws"];
+    let description = laws["description"].take();
+    laws.as_object_mut()
+        .expect("an object")
+        .remove("description");
+    *laws = json!({"description": description, "oneOf": [laws.take(), {"type": "null"}]});
+}
+
 /// The body of `POST /v1/studies`: the study document, bounds and all, and the `notify` that
 /// the API takes off it (docs/webhooks.md). Derived from the document's schema rather than
 /// composed with `allOf`, which its `additionalProperties: false` would make unsatisfiable.
 fn submission(study: &Value) -> Value {
     let mut body = study.clone();
-    body["properties"]["notify"] = json!({"$ref": "#/components/schemas/NotifyRequest"});
+    // Nullable by `oneOf`, like an `Option` the generator writes (docs/api-policy.md).
+    body["properties"]["notify"] =
+        json!({"oneOf": [{"$ref": "#/components/schemas/NotifyRequest"}, {"type": "null"}]});
     body["description"] = Value::from(
         "The study document (docs/model.md §4) and, beside it, the webhook of the study \
          (`notify`, docs/webhooks.md); every field is optional. Unknown fields are errors.",

@@ -39,7 +39,8 @@ pub fn split_notify(body: &[u8]) -> (Cow<'_, [u8]>, Option<Value>) {
         return (Cow::Borrowed(body), None);
     };
     let rest = serde_json::to_vec(&Value::Object(document)).expect("a JSON value prints");
-    (Cow::Owned(rest), Some(notify))
+    // `"notify": null` is the same as no `notify` (the document's schema is nullable).
+    (Cow::Owned(rest), Some(notify).filter(|n| !n.is_null()))
 }
 
 /// The study's webhook target: `notify` read, its URL checked as a destination (resolved

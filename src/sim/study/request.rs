@@ -27,7 +27,11 @@ pub struct StudyRequest {
     pub variants: Vec<Variant>,
     /// Semi-active variants (docs/control.md): each entry adds one, the electromechanical car
     /// with its load resistance set by a control law at every step (time method only).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "null_as_empty"
+    )]
     pub control_laws: Vec<ControlLawSpec>,
     /// Running speeds, km/h (default 40, 50, …, 100).
     #[serde(default = "default_speeds")]
@@ -207,6 +211,15 @@ fn default_variants() -> Vec<Variant> {
 fn default_speeds() -> Vec<f64> {
     (4..=10).map(|k| 10.0 * k as f64).collect()
 }
+/// `null` for a list is the list left out (the OpenAPI document says the field is nullable).
+fn null_as_empty<'de, D, T>(deserializer: D) -> Result<Vec<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    Ok(Option::<Vec<T>>::deserialize(deserializer)?.unwrap_or_default())
+}
+
 fn default_seed() -> u64 {
     1
 }
