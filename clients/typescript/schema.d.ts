@@ -221,6 +221,46 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/v1/studies/{id}/deliveries": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * The study's webhook deliveries and every attempt (status, response code, latency, error,
+         *     next try).
+         */
+        get: operations["deliveries"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/v1/studies/{id}/deliveries/{delivery_id}/redeliver": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Queue a delivery again, due now, with a fresh retry window and the same `webhook-id`
+         *     (a receiver that already has it can tell).
+         */
+        post: operations["redeliver"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/v1/studies/{id}/events": {
         parameters: {
             query?: never;
@@ -364,6 +404,24 @@ export interface paths {
 export type webhooks = Record<string, never>;
 export interface components {
     schemas: {
+        /** @description One attempt to deliver. */
+        Attempt: {
+            at: string;
+            /** Format: int32 */
+            attempt: number;
+            error?: string | null;
+            /** Format: int64 */
+            latency_ms: number;
+            /** @description When the retry this attempt scheduled is due. */
+            next_attempt_at?: string | null;
+            /** @description `delivered`, `retry`, `failed` or `gone`. */
+            outcome: string;
+            /**
+             * Format: int32
+             * @description The receiver's HTTP status (none: no answer, e.g. a timeout or a refused connection).
+             */
+            response_code?: number | null;
+        };
         /**
          * @description One entry of the audit log.
          * @example {
@@ -425,6 +483,11 @@ export interface components {
             path: string;
         };
         /**
+         * @description A built-in suspension variant of the central stage (docs/model.md §2).
+         * @enum {string}
+         */
+        BuiltInVariant: "spring" | "electromechanical";
+        /**
          * @description `"calibrate"` of a study document.
          * @example {
          *       "parameters": [
@@ -459,7 +522,7 @@ export interface components {
             starts?: number;
             /** @description 1–50 targets; the fit minimises Σ ((model − value)/value)². */
             targets: components["schemas"]["Target"][];
-            variant?: components["schemas"]["Variant"];
+            variant?: components["schemas"]["BuiltInVariant"];
         };
         /** @description The calibration: fitted values, every target's residual, parameters that ended at a bound. */
         Calibration: {
@@ -483,6 +546,28 @@ export interface components {
             pieces_done: number;
             power_curve: components["schemas"]["PowerPoint"][];
         };
+        /**
+         * @description What the EN 12299 indicators of a piece rest on, and the comfort class of the vertical
+         *     term of N_MV (docs/model.md §5).
+         */
+        ComfortDetails: {
+            /**
+             * Format: double
+             * @description Length of the running window and of the blocks, s.
+             */
+            block_s: number;
+            /**
+             * @description Whole 5 s blocks in each realization's record; 0 by the spectral method, or when the
+             *     record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
+             */
+            blocks: number;
+            /**
+             * @description The comfort class of the vertical term of N_MV above pivots 1 and 2 (`en12299_nmv_z1`,
+             *     `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
+             *     `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent.
+             */
+            nmv_vertical_class: (string | null)[];
+        };
         /** @description (electromechanical − spring)/spring·100 for every indicator both variants have. */
         Comparison: {
             percent_change: {
@@ -490,6 +575,52 @@ export interface components {
             };
             /** Format: double */
             speed_kmh: number;
+        };
+        /**
+         * @description One controlled variant: the electromechanical car (its preset and overrides) with R_n(t)
+         *     set by `law` from the velocities it measures, held over each time step.
+         * @example {
+         *       "c_sky_n_s_m": 40000,
+         *       "law": "skyhook",
+         *       "name": "sky",
+         *       "r_max_ohm": 2000,
+         *       "r_min_ohm": 5
+         *     }
+         */
+        ControlLawSpec: {
+            /**
+             * Format: double
+             * @description Blend of the two in [0, 1]: 1 is skyhook, 0 groundhook (`hybrid`).
+             */
+            alpha?: number | null;
+            /**
+             * Format: double
+             * @description Groundhook gain, N·s/m (`groundhook`, `hybrid`).
+             */
+            c_ground_n_s_m?: number | null;
+            /**
+             * Format: double
+             * @description Skyhook gain, N·s/m (`skyhook`, `hybrid`).
+             */
+            c_sky_n_s_m?: number | null;
+            law: components["schemas"]["LawKind"];
+            /** @description The variant's name: `[a-z0-9-]{1,32}`, unique, neither `spring` nor `electromechanical`. */
+            name: string;
+            /**
+             * Format: double
+             * @description Highest load resistance, Ω (smallest damping).
+             */
+            r_max_ohm: number;
+            /**
+             * Format: double
+             * @description Lowest load resistance the law may set, Ω (largest damping).
+             */
+            r_min_ohm: number;
+            /**
+             * Format: double
+             * @description Time constant of a first-order lag on the measured velocities, ms (default 0).
+             */
+            sensor_lag_ms?: number;
         };
         /** @description The key just made, with its token: shown this once, never again. */
         CreatedKey: {
@@ -530,6 +661,26 @@ export interface components {
              */
             share: number;
         };
+        /** @description One event's delivery with every attempt, as `GET /v1/studies/{id}/deliveries` shows it. */
+        Delivery: {
+            /** Format: int32 */
+            attempts: number;
+            /** @description When the event happened (RFC 3339). */
+            created_at: string;
+            /** @description `study.succeeded`, `study.failed`, `study.cancelled` or `study.progress`. */
+            event_type: string;
+            /** @description The `webhook-id` header: the same on every attempt. */
+            id: string;
+            /** @description Its attempts, first first. */
+            log: components["schemas"]["Attempt"][];
+            next_attempt_at?: string | null;
+            /** @description `pending` (due at `next_attempt_at`), `delivered`, `failed` or `gone` (a 410). */
+            status: string;
+        };
+        /** @description A study's deliveries, oldest first. */
+        DeliveryPage: {
+            items: components["schemas"]["Delivery"][];
+        };
         /** @description What one start (one piece) found. */
         DesignRun: {
             at_bound?: components["schemas"]["BoundHit"][];
@@ -562,6 +713,8 @@ export interface components {
              */
             violation?: number | null;
         };
+        /** @enum {string} */
+        EventType: "study.succeeded" | "study.failed" | "study.cancelled" | "study.progress";
         /**
          * @example {
          *       "field": "speeds_kmh[2]",
@@ -647,6 +800,11 @@ export interface components {
              */
             modes: number;
         };
+        /**
+         * @description The laws (field `law`).
+         * @enum {string}
+         */
+        LawKind: "skyhook-on-off" | "skyhook" | "groundhook" | "hybrid";
         /** @description Permissible values (Table 1, eq. 15); every one may be overridden. */
         Limits: {
             /**
@@ -770,6 +928,45 @@ export interface components {
             tenant?: string | null;
         };
         /**
+         * @description Where the study's events go (docs/webhooks.md). The answer to the POST carries the
+         *     secret they are signed with, once.
+         * @example {
+         *       "events": [
+         *         "study.succeeded",
+         *         "study.failed"
+         *       ],
+         *       "url": "https://hooks.example.com/metrodyn"
+         *     }
+         */
+        NotifyRequest: {
+            /** @description Default (absent or `null`): `study.succeeded`, `study.failed`, `study.cancelled`. */
+            events?: components["schemas"]["EventType"][] | null;
+            /**
+             * Format: uri
+             * @description `https`, or `http` to a host the operator allows; never to a loopback, link-local,
+             *     private or metadata address unless the operator allows it.
+             */
+            url: string;
+        };
+        /**
+         * @description A study's webhook as its submission named it, with the secret its events are signed with.
+         * @example {
+         *       "events": [
+         *         "study.succeeded",
+         *         "study.failed",
+         *         "study.cancelled"
+         *       ],
+         *       "secret": "whsec_MfKQ9r8GKYqrTwjUPD8ILPZIo2LaLaSwYhm6Hl4P5Ys=",
+         *       "url": "https://hooks.example.com/metrodyn"
+         *     }
+         */
+        NotifyResource: {
+            events: string[];
+            /** @description `whsec_` + base64 of the signing key (Standard Webhooks). Shown once: keep it. */
+            secret: string;
+            url: string;
+        };
+        /**
          * @description `{"maximize": "power_total"}` or `{"minimize": "C1"}`: an indicator, averaged over the
          *     design speeds.
          */
@@ -818,8 +1015,7 @@ export interface components {
              *     of the indicators whose limits must hold.
              */
             subject_to?: components["schemas"]["SubjectTo"];
-            /** @description The variant evaluated (default electromechanical). */
-            variant?: components["schemas"]["Variant"];
+            variant?: components["schemas"]["BuiltInVariant"];
         };
         /** @description The optimum of a design study over the starts done so far. */
         Optimum: {
@@ -850,6 +1046,7 @@ export interface components {
         };
         /** @description Details of a piece beside its indicators. */
         PieceDetails: {
+            en12299?: components["schemas"]["ComfortDetails"] | null;
             /** @description Conditions a reader must know about (wheel lift, meaningless maximum formula, …). */
             flags: string[];
             /** @description Statistics of every response process (mean over realizations), by output name. */
@@ -1157,6 +1354,11 @@ export interface components {
             band_hz?: number[];
             calibrate?: components["schemas"]["CalibrateSpec"] | null;
             /**
+             * @description Semi-active variants (docs/control.md): each entry adds one, the electromechanical car
+             *     with its load resistance set by a control law at every step (time method only).
+             */
+            control_laws?: components["schemas"]["ControlLawSpec"][] | null;
+            /**
              * Format: double
              * @description Design speed v_k, km/h (default 90).
              */
@@ -1189,7 +1391,7 @@ export interface components {
             /** @description Track input (default: the paper's random irregularity). */
             track?: components["schemas"]["TrackSpec"];
             /** @description Suspension variants to simulate (default both). */
-            variants?: components["schemas"]["Variant"][];
+            variants?: components["schemas"]["BuiltInVariant"][];
             /** @description `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object. */
             vehicle?: Record<string, never>;
             /**
@@ -1232,6 +1434,7 @@ export interface components {
             /** Format: uuid */
             id: string;
             links: components["schemas"]["Links"];
+            notify?: components["schemas"]["NotifyResource"] | null;
             progress: components["schemas"]["Progress"];
             request?: components["schemas"]["StudyRequest"] | null;
             started_at?: string | null;
@@ -1281,6 +1484,75 @@ export interface components {
         StudyStatus: "queued" | "running" | "succeeded" | "failed" | "cancelled";
         /** @description `"limits"`: every indicator with a Table 1 limit; or a list of indicator names. */
         SubjectTo: components["schemas"]["LimitsKeyword"] | string[];
+        /**
+         * @description The study document (docs/model.md §4) and, beside it, the webhook of the study (`notify`, docs/webhooks.md); every field is optional. Unknown fields are errors.
+         * @example {
+         *       "seed": 7,
+         *       "speeds_kmh": [
+         *         40,
+         *         70,
+         *         100
+         *       ],
+         *       "vehicle": {
+         *         "overrides": {
+         *           "body.mass": 30000
+         *         },
+         *         "preset": "metro-81-717"
+         *       }
+         *     }
+         */
+        Submission: {
+            /** @description Frequency band of the smoothness coefficient [f_n, f_v], Hz (default [0.5, 40]). */
+            band_hz?: number[];
+            calibrate?: components["schemas"]["CalibrateSpec"] | null;
+            /**
+             * @description Semi-active variants (docs/control.md): each entry adds one, the electromechanical car
+             *     with its load resistance set by a control law at every step (time method only).
+             */
+            control_laws?: components["schemas"]["ControlLawSpec"][] | null;
+            /**
+             * Format: double
+             * @description Design speed v_k, km/h (default 90).
+             */
+            design_speed_kmh?: number;
+            /**
+             * Format: double
+             * @description Time step, s (default 0.001).
+             */
+            dt_s?: number;
+            /** @description Permissible values (Table 1 defaults). */
+            limits?: components["schemas"]["Limits"];
+            /** @description `time` (default, as the paper) or `spectral` (expected values from the transfer function). */
+            method?: components["schemas"]["Method"];
+            notify?: components["schemas"]["NotifyRequest"] | null;
+            optimize?: components["schemas"]["OptimizeSpec"] | null;
+            /**
+             * Format: int32
+             * @description Realizations per speed (C pooled by eq. 2, other indicators mean with min/max).
+             */
+            realizations?: number;
+            /** @description Recorded samples per realization (default 32768 = 2^15). */
+            samples?: number;
+            /**
+             * Format: int64
+             * @description Seed of the random irregularities; the same seed gives the same bytes.
+             */
+            seed?: number;
+            /** @description Running speeds, km/h (default 40, 50, …, 100). */
+            speeds_kmh?: number[];
+            sweep?: components["schemas"]["SweepSpec"] | null;
+            /** @description Track input (default: the paper's random irregularity). */
+            track?: components["schemas"]["TrackSpec"];
+            /** @description Suspension variants to simulate (default both). */
+            variants?: components["schemas"]["BuiltInVariant"][];
+            /** @description `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object. */
+            vehicle?: Record<string, never>;
+            /**
+             * Format: double
+             * @description Simulated time before the record starts, s (default 5).
+             */
+            warmup_s?: number;
+        };
         /**
          * @description The sweep of a study document.
          * @example {
@@ -1457,12 +1729,24 @@ export interface components {
             start_m?: number | null;
         };
         /**
-         * @description Suspension variant of the central stage (docs/model.md §2).
-         * @enum {string}
+         * @description Suspension variant: `spring`, `electromechanical`, or the name of one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
+         * @example electromechanical
          */
-        Variant: "spring" | "electromechanical";
+        Variant: string;
     };
-    responses: never;
+    responses: {
+        /** @description The database does not answer (down, restarting, unreachable): retry after `Retry-After` seconds. Nothing was changed, or (a submission whose answer was lost) a retry with the same `Idempotency-Key` returns the study it made */
+        DatabaseUnavailable: {
+            headers: {
+                /** @description Seconds to wait */
+                "Retry-After"?: number;
+                [name: string]: unknown;
+            };
+            content: {
+                "application/problem+json": components["schemas"]["Problem"];
+            };
+        };
+    };
     parameters: never;
     requestBodies: never;
     headers: never;
@@ -1509,6 +1793,7 @@ export interface operations {
                     "text/plain": string;
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     readyz: {
@@ -1537,6 +1822,8 @@ export interface operations {
             /** @description The database does not answer */
             503: {
                 headers: {
+                    /** @description Seconds to wait */
+                    "Retry-After"?: number;
                     [name: string]: unknown;
                 };
                 content: {
@@ -1601,6 +1888,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     list_keys: {
@@ -1639,6 +1927,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     create_key: {
@@ -1708,6 +1997,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     revoke_key: {
@@ -1761,6 +2051,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     limits: {
@@ -1809,6 +2100,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     presets: {
@@ -1847,6 +2139,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     preset_by_name: {
@@ -1908,6 +2201,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     list_studies: {
@@ -1971,6 +2265,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     submit: {
@@ -1998,7 +2293,7 @@ export interface operations {
                  *       "warmup_s": 1
                  *     }
                  */
-                "application/json": components["schemas"]["StudyRequest"];
+                "application/json": components["schemas"]["Submission"];
             };
         };
         responses: {
@@ -2089,7 +2384,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
-            /** @description Queue full: retry after `Retry-After` seconds */
+            /** @description Queue full, or the database does not answer (`database-unavailable`): retry after `Retry-After` seconds, with the same `Idempotency-Key` (a submission whose answer was lost is then returned, not made twice) */
             503: {
                 headers: {
                     /** @description Seconds to wait */
@@ -2153,6 +2448,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     cancel_study: {
@@ -2215,6 +2511,118 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
+        };
+    };
+    deliveries: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /**
+                 * @description Study id (UUID v7, as `POST /v1/studies` answered).
+                 * @example 019a2b3c-4d5e-7f60-8a9b-0c1d2e3f4a5b
+                 */
+                id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description The deliveries, oldest first */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["DeliveryPage"];
+                };
+            };
+            /** @description No key, an unknown or a revoked key (with `WWW-Authenticate`) */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description The key lacks the scope this route needs */
+            403: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description No such study */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            503: components["responses"]["DatabaseUnavailable"];
+        };
+    };
+    redeliver: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /**
+                 * @description Study id.
+                 * @example 019a2b3c-4d5e-7f60-8a9b-0c1d2e3f4a5b
+                 */
+                id: string;
+                /**
+                 * @description The delivery's id (its `webhook-id`).
+                 * @example msg_5f0c2d7a9e314b6c8d1f2a3b4c5d6e7f
+                 */
+                delivery_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Queued */
+            202: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description No key, an unknown or a revoked key (with `WWW-Authenticate`) */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description The key lacks the scope this route needs */
+            403: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description No such study, or no such delivery of it */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     events: {
@@ -2268,6 +2676,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     plot: {
@@ -2407,6 +2816,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     power: {
@@ -2519,6 +2929,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     report_page: {
@@ -2606,6 +3017,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     results: {
@@ -2727,6 +3139,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     ticket: {
@@ -2780,6 +3193,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
     track_spectra: {
@@ -2834,6 +3248,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            503: components["responses"]["DatabaseUnavailable"];
         };
     };
 }

@@ -1,29 +1,37 @@
 """Contains all the data models used in inputs/outputs"""
 
+from .attempt import Attempt
 from .audit_item import AuditItem
 from .audit_page import AuditPage
 from .bound_hit import BoundHit
 from .bounded_parameter import BoundedParameter
+from .built_in_variant import BuiltInVariant
 from .calibrate_spec import CalibrateSpec
 from .calibration import Calibration
 from .calibration_fitted import CalibrationFitted
 from .case_result import CaseResult
 from .case_result_allowable_speed import CaseResultAllowableSpeed
 from .case_result_parameters import CaseResultParameters
+from .comfort_details import ComfortDetails
 from .comparison import Comparison
 from .comparison_percent_change import ComparisonPercentChange
+from .control_law_spec import ControlLawSpec
 from .created_key import CreatedKey
 from .damped_mode import DampedMode
+from .delivery import Delivery
+from .delivery_page import DeliveryPage
 from .design_run import DesignRun
 from .design_run_pieces_item import DesignRunPiecesItem
 from .evaluation import Evaluation
 from .evaluation_parameters import EvaluationParameters
+from .event_type import EventType
 from .field_error import FieldError
 from .health import Health
 from .key_list import KeyList
 from .key_quotas import KeyQuotas
 from .key_resource import KeyResource
 from .kind_frequency import KindFrequency
+from .law_kind import LawKind
 from .limits import Limits
 from .limits_keyword import LimitsKeyword
 from .links import Links
@@ -32,6 +40,8 @@ from .modal_table import ModalTable
 from .mode_kind import ModeKind
 from .natural_mode import NaturalMode
 from .new_key_body import NewKeyBody
+from .notify_request import NotifyRequest
+from .notify_resource import NotifyResource
 from .objective_type_0 import ObjectiveType0
 from .objective_type_1 import ObjectiveType1
 from .optimize_spec import OptimizeSpec
@@ -72,6 +82,8 @@ from .study_result import StudyResult
 from .study_result_allowable_speed import StudyResultAllowableSpeed
 from .study_result_modal import StudyResultModal
 from .study_status import StudyStatus
+from .submission import Submission
+from .submission_vehicle import SubmissionVehicle
 from .sweep_spec import SweepSpec
 from .swept_parameter import SweptParameter
 from .target import Target
@@ -85,33 +97,40 @@ from .track_spec_type_2 import TrackSpecType2
 from .track_spec_type_2_kind import TrackSpecType2Kind
 from .track_spec_type_3 import TrackSpecType3
 from .track_spec_type_3_kind import TrackSpecType3Kind
-from .variant import Variant
 
 __all__ = (
+    "Attempt",
     "AuditItem",
     "AuditPage",
     "BoundedParameter",
     "BoundHit",
+    "BuiltInVariant",
     "CalibrateSpec",
     "Calibration",
     "CalibrationFitted",
     "CaseResult",
     "CaseResultAllowableSpeed",
     "CaseResultParameters",
+    "ComfortDetails",
     "Comparison",
     "ComparisonPercentChange",
+    "ControlLawSpec",
     "CreatedKey",
     "DampedMode",
+    "Delivery",
+    "DeliveryPage",
     "DesignRun",
     "DesignRunPiecesItem",
     "Evaluation",
     "EvaluationParameters",
+    "EventType",
     "FieldError",
     "Health",
     "KeyList",
     "KeyQuotas",
     "KeyResource",
     "KindFrequency",
+    "LawKind",
     "Limits",
     "LimitsKeyword",
     "Links",
@@ -120,6 +139,8 @@ __all__ = (
     "ModeKind",
     "NaturalMode",
     "NewKeyBody",
+    "NotifyRequest",
+    "NotifyResource",
     "ObjectiveType0",
     "ObjectiveType1",
     "OptimizeSpec",
@@ -160,6 +181,8 @@ __all__ = (
     "StudyResultAllowableSpeed",
     "StudyResultModal",
     "StudyStatus",
+    "Submission",
+    "SubmissionVehicle",
     "SweepSpec",
     "SweptParameter",
     "Target",
@@ -173,5 +196,4 @@ __all__ = (
     "TrackSpecType2Kind",
     "TrackSpecType3",
     "TrackSpecType3Kind",
-    "Variant",
 )

@@ -6,8 +6,6 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-from ..models.variant import Variant
-
 if TYPE_CHECKING:
     from ..models.damped_mode import DampedMode
     from ..models.kind_frequency import KindFrequency
@@ -31,7 +29,8 @@ class ModalTable:
         natural (list[NaturalMode]): The 17 undamped natural modes, ascending in frequency.
         partial (list[PartialFrequency]): Partial frequencies of the 17 coordinates, in coordinate order.
         resonant_speeds (list[ResonantSpeed]): Every body mode against every spectral peak with ω_j > 0.
-        variant (Variant): Suspension variant of the central stage (docs/model.md §2).
+        variant (str): Suspension variant: `spring`, `electromechanical`, or the name of one of the study's
+            `control_laws` (`[a-z0-9-]{1,32}`).
     """
 
     by_kind: list[KindFrequency]
@@ -39,7 +38,7 @@ class ModalTable:
     natural: list[NaturalMode]
     partial: list[PartialFrequency]
     resonant_speeds: list[ResonantSpeed]
-    variant: Variant
+    variant: str
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -68,7 +67,7 @@ class ModalTable:
             resonant_speeds_item = resonant_speeds_item_data.to_dict()
             resonant_speeds.append(resonant_speeds_item)
 
-        variant = self.variant.value
+        variant = self.variant
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -129,7 +128,7 @@ class ModalTable:
 
             resonant_speeds.append(resonant_speeds_item)
 
-        variant = Variant(d.pop("variant"))
+        variant = d.pop("variant")
 
         modal_table = cls(
             by_kind=by_kind,

@@ -6,7 +6,10 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 if TYPE_CHECKING:
+    from ..models.comfort_details import ComfortDetails
     from ..models.piece_details_processes import PieceDetailsProcesses
     from ..models.spectra import Spectra
     from ..models.track_details import TrackDetails
@@ -29,6 +32,7 @@ class PieceDetails:
         track (TrackDetails): The irregularity a piece ran on; for the random track the generated variance is reported
             beside the target (docs/model.md §3).
         wheel_unloading (list[float]): Wheel unloading H(ΔF)/P of each wheel 1L … 4R.
+        en12299 (ComfortDetails | None | Unset):
     """
 
     flags: list[str]
@@ -38,9 +42,12 @@ class PieceDetails:
     spectra: Spectra
     track: TrackDetails
     wheel_unloading: list[float]
+    en12299: ComfortDetails | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.comfort_details import ComfortDetails  # noqa: PLC0415
+
         flags = self.flags
 
         processes = self.processes.to_dict()
@@ -55,6 +62,14 @@ class PieceDetails:
 
         wheel_unloading = self.wheel_unloading
 
+        en12299: dict[str, Any] | None | Unset
+        if isinstance(self.en12299, Unset):
+            en12299 = UNSET
+        elif isinstance(self.en12299, ComfortDetails):
+            en12299 = self.en12299.to_dict()
+        else:
+            en12299 = self.en12299
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -68,11 +83,14 @@ class PieceDetails:
                 "wheel_unloading": wheel_unloading,
             }
         )
+        if en12299 is not UNSET:
+            field_dict["en12299"] = en12299
 
         return field_dict
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.comfort_details import ComfortDetails  # noqa: PLC0415
         from ..models.piece_details_processes import PieceDetailsProcesses  # noqa: PLC0415
         from ..models.spectra import Spectra  # noqa: PLC0415
         from ..models.track_details import TrackDetails  # noqa: PLC0415
@@ -92,6 +110,23 @@ class PieceDetails:
 
         wheel_unloading = cast(list[float], d.pop("wheel_unloading"))
 
+        def _parse_en12299(data: object) -> ComfortDetails | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                en12299_type_0 = ComfortDetails.from_dict(data)
+
+                return en12299_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(ComfortDetails | None | Unset, data)
+
+        en12299 = _parse_en12299(d.pop("en12299", UNSET))
+
         piece_details = cls(
             flags=flags,
             processes=processes,
@@ -100,6 +135,7 @@ class PieceDetails:
             spectra=spectra,
             track=track,
             wheel_unloading=wheel_unloading,
+            en12299=en12299,
         )
 
         piece_details.additional_properties = d

@@ -7,7 +7,6 @@ from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 from ..models.method import Method
-from ..models.variant import Variant
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -31,7 +30,8 @@ class PieceResult:
             limit.
         method (Method):
         speed_kmh (float):
-        variant (Variant): Suspension variant of the central stage (docs/model.md §2).
+        variant (str): Suspension variant: `spring`, `electromechanical`, or the name of one of the study's
+            `control_laws` (`[a-z0-9-]{1,32}`).
         design (DesignRun | None | Unset):
         parameters (None | PieceResultParametersType0 | Unset): The swept parameters of this piece's case, `{"<path>":
             value, …}` (sweeps only).
@@ -42,7 +42,7 @@ class PieceResult:
     indicators: PieceResultIndicators
     method: Method
     speed_kmh: float
-    variant: Variant
+    variant: str
     design: DesignRun | None | Unset = UNSET
     parameters: None | PieceResultParametersType0 | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -61,7 +61,7 @@ class PieceResult:
 
         speed_kmh = self.speed_kmh
 
-        variant = self.variant.value
+        variant = self.variant
 
         design: dict[str, Any] | None | Unset
         if isinstance(self.design, Unset):
@@ -116,7 +116,7 @@ class PieceResult:
 
         speed_kmh = d.pop("speed_kmh")
 
-        variant = Variant(d.pop("variant"))
+        variant = d.pop("variant")
 
         def _parse_design(data: object) -> DesignRun | None | Unset:
             if data is None:

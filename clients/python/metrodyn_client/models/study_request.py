@@ -5,12 +5,13 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
+from ..models.built_in_variant import BuiltInVariant
 from ..models.method import Method
-from ..models.variant import Variant
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.calibrate_spec import CalibrateSpec
+    from ..models.control_law_spec import ControlLawSpec
     from ..models.limits import Limits
     from ..models.optimize_spec import OptimizeSpec
     from ..models.study_request_vehicle import StudyRequestVehicle
@@ -35,6 +36,9 @@ class StudyRequest:
     Attributes:
         band_hz (list[float] | Unset): Frequency band of the smoothness coefficient [f_n, f_v], Hz (default [0.5, 40]).
         calibrate (CalibrateSpec | None | Unset):
+        control_laws (list[ControlLawSpec] | None | Unset): Semi-active variants (docs/control.md): each entry adds one,
+            the electromechanical car
+            with its load resistance set by a control law at every step (time method only).
         design_speed_kmh (float | Unset): Design speed v_k, km/h (default 90).
         dt_s (float | Unset): Time step, s (default 0.001).
         limits (Limits | Unset): Permissible values (Table 1, eq. 15); every one may be overridden.
@@ -47,7 +51,7 @@ class StudyRequest:
         sweep (None | SweepSpec | Unset):
         track (TrackSpecType0 | TrackSpecType1 | TrackSpecType2 | TrackSpecType3 | Unset): Track input (docs/model.md
             §3), tagged by `kind`.
-        variants (list[Variant] | Unset): Suspension variants to simulate (default both).
+        variants (list[BuiltInVariant] | Unset): Suspension variants to simulate (default both).
         vehicle (StudyRequestVehicle | Unset): `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full
             parameter object.
         warmup_s (float | Unset): Simulated time before the record starts, s (default 5).
@@ -55,6 +59,7 @@ class StudyRequest:
 
     band_hz: list[float] | Unset = UNSET
     calibrate: CalibrateSpec | None | Unset = UNSET
+    control_laws: list[ControlLawSpec] | None | Unset = UNSET
     design_speed_kmh: float | Unset = UNSET
     dt_s: float | Unset = UNSET
     limits: Limits | Unset = UNSET
@@ -66,7 +71,7 @@ class StudyRequest:
     speeds_kmh: list[float] | Unset = UNSET
     sweep: None | SweepSpec | Unset = UNSET
     track: TrackSpecType0 | TrackSpecType1 | TrackSpecType2 | TrackSpecType3 | Unset = UNSET
-    variants: list[Variant] | Unset = UNSET
+    variants: list[BuiltInVariant] | Unset = UNSET
     vehicle: StudyRequestVehicle | Unset = UNSET
     warmup_s: float | Unset = UNSET
 
@@ -89,6 +94,18 @@ class StudyRequest:
             calibrate = self.calibrate.to_dict()
         else:
             calibrate = self.calibrate
+
+        control_laws: list[dict[str, Any]] | None | Unset
+        if isinstance(self.control_laws, Unset):
+            control_laws = UNSET
+        elif isinstance(self.control_laws, list):
+            control_laws = []
+            for control_laws_type_0_item_data in self.control_laws:
+                control_laws_type_0_item = control_laws_type_0_item_data.to_dict()
+                control_laws.append(control_laws_type_0_item)
+
+        else:
+            control_laws = self.control_laws
 
         design_speed_kmh = self.design_speed_kmh
 
@@ -160,6 +177,8 @@ class StudyRequest:
             field_dict["band_hz"] = band_hz
         if calibrate is not UNSET:
             field_dict["calibrate"] = calibrate
+        if control_laws is not UNSET:
+            field_dict["control_laws"] = control_laws
         if design_speed_kmh is not UNSET:
             field_dict["design_speed_kmh"] = design_speed_kmh
         if dt_s is not UNSET:
@@ -194,6 +213,7 @@ class StudyRequest:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.calibrate_spec import CalibrateSpec  # noqa: PLC0415
+        from ..models.control_law_spec import ControlLawSpec  # noqa: PLC0415
         from ..models.limits import Limits  # noqa: PLC0415
         from ..models.optimize_spec import OptimizeSpec  # noqa: PLC0415
         from ..models.study_request_vehicle import StudyRequestVehicle  # noqa: PLC0415
@@ -222,6 +242,28 @@ class StudyRequest:
             return cast(CalibrateSpec | None | Unset, data)
 
         calibrate = _parse_calibrate(d.pop("calibrate", UNSET))
+
+        def _parse_control_laws(data: object) -> list[ControlLawSpec] | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                control_laws_type_0 = []
+                _control_laws_type_0 = data
+                for control_laws_type_0_item_data in _control_laws_type_0:
+                    control_laws_type_0_item = ControlLawSpec.from_dict(control_laws_type_0_item_data)
+
+                    control_laws_type_0.append(control_laws_type_0_item)
+
+                return control_laws_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[ControlLawSpec] | None | Unset, data)
+
+        control_laws = _parse_control_laws(d.pop("control_laws", UNSET))
 
         design_speed_kmh = d.pop("design_speed_kmh", UNSET)
 
@@ -319,11 +361,11 @@ class StudyRequest:
         track = _parse_track(d.pop("track", UNSET))
 
         _variants = d.pop("variants", UNSET)
-        variants: list[Variant] | Unset = UNSET
+        variants: list[BuiltInVariant] | Unset = UNSET
         if _variants is not UNSET:
             variants = []
             for variants_item_data in _variants:
-                variants_item = Variant(variants_item_data)
+                variants_item = BuiltInVariant(variants_item_data)
 
                 variants.append(variants_item)
 
@@ -339,6 +381,7 @@ class StudyRequest:
         study_request = cls(
             band_hz=band_hz,
             calibrate=calibrate,
+            control_laws=control_laws,
             design_speed_kmh=design_speed_kmh,
             dt_s=dt_s,
             limits=limits,

@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.links import Links
+    from ..models.notify_resource import NotifyResource
     from ..models.problem import Problem
     from ..models.progress import Progress
     from ..models.study_request import StudyRequest
@@ -49,6 +50,7 @@ class StudyResource:
         status (StudyStatus): Lifecycle of a study. `succeeded`, `failed` and `cancelled` are final.
         error (None | Problem | Unset):
         finished_at (None | str | Unset):
+        notify (None | NotifyResource | Unset):
         request (None | StudyRequest | Unset):
         started_at (None | str | Unset):
     """
@@ -61,11 +63,13 @@ class StudyResource:
     status: StudyStatus
     error: None | Problem | Unset = UNSET
     finished_at: None | str | Unset = UNSET
+    notify: None | NotifyResource | Unset = UNSET
     request: None | StudyRequest | Unset = UNSET
     started_at: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.notify_resource import NotifyResource  # noqa: PLC0415
         from ..models.problem import Problem  # noqa: PLC0415
         from ..models.study_request import StudyRequest  # noqa: PLC0415
 
@@ -94,6 +98,14 @@ class StudyResource:
             finished_at = UNSET
         else:
             finished_at = self.finished_at
+
+        notify: dict[str, Any] | None | Unset
+        if isinstance(self.notify, Unset):
+            notify = UNSET
+        elif isinstance(self.notify, NotifyResource):
+            notify = self.notify.to_dict()
+        else:
+            notify = self.notify
 
         request: dict[str, Any] | None | Unset
         if isinstance(self.request, Unset):
@@ -125,6 +137,8 @@ class StudyResource:
             field_dict["error"] = error
         if finished_at is not UNSET:
             field_dict["finished_at"] = finished_at
+        if notify is not UNSET:
+            field_dict["notify"] = notify
         if request is not UNSET:
             field_dict["request"] = request
         if started_at is not UNSET:
@@ -135,6 +149,7 @@ class StudyResource:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.links import Links  # noqa: PLC0415
+        from ..models.notify_resource import NotifyResource  # noqa: PLC0415
         from ..models.problem import Problem  # noqa: PLC0415
         from ..models.progress import Progress  # noqa: PLC0415
         from ..models.study_request import StudyRequest  # noqa: PLC0415
@@ -178,6 +193,23 @@ class StudyResource:
 
         finished_at = _parse_finished_at(d.pop("finished_at", UNSET))
 
+        def _parse_notify(data: object) -> None | NotifyResource | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                notify_type_0 = NotifyResource.from_dict(data)
+
+                return notify_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | NotifyResource | Unset, data)
+
+        notify = _parse_notify(d.pop("notify", UNSET))
+
         def _parse_request(data: object) -> None | StudyRequest | Unset:
             if data is None:
                 return data
@@ -213,6 +245,7 @@ class StudyResource:
             status=status,
             error=error,
             finished_at=finished_at,
+            notify=notify,
             request=request,
             started_at=started_at,
         )

@@ -8,7 +8,6 @@ from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.plot_plot import PlotPlot
 from ...models.problem import Problem
-from ...models.variant import Variant
 from ...types import UNSET, Response, Unset
 
 
@@ -18,7 +17,7 @@ def _get_kwargs(
     *,
     speed_kmh: float | Unset = UNSET,
     indicator: str | Unset = UNSET,
-    variant: Variant | Unset = UNSET,
+    variant: str | Unset = UNSET,
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> dict[str, Any]:
@@ -32,11 +31,7 @@ def _get_kwargs(
 
     params["indicator"] = indicator
 
-    json_variant: str | Unset = UNSET
-    if not isinstance(variant, Unset):
-        json_variant = variant.value
-
-    params["variant"] = json_variant
+    params["variant"] = variant
 
     params["parameter"] = parameter
 
@@ -85,6 +80,11 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
         return response_409
 
+    if response.status_code == 503:
+        response_503 = Problem.from_dict(response.json())
+
+        return response_503
+
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -107,7 +107,7 @@ def sync_detailed(
     client: AuthenticatedClient | Client,
     speed_kmh: float | Unset = UNSET,
     indicator: str | Unset = UNSET,
-    variant: Variant | Unset = UNSET,
+    variant: str | Unset = UNSET,
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> Response[Any | Problem]:
@@ -119,7 +119,8 @@ def sync_detailed(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (Variant | Unset): Suspension variant of the central stage (docs/model.md §2).
+        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+            one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
 
@@ -155,7 +156,7 @@ def sync(
     client: AuthenticatedClient | Client,
     speed_kmh: float | Unset = UNSET,
     indicator: str | Unset = UNSET,
-    variant: Variant | Unset = UNSET,
+    variant: str | Unset = UNSET,
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> Any | Problem | None:
@@ -167,7 +168,8 @@ def sync(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (Variant | Unset): Suspension variant of the central stage (docs/model.md §2).
+        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+            one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
 
@@ -198,7 +200,7 @@ async def asyncio_detailed(
     client: AuthenticatedClient | Client,
     speed_kmh: float | Unset = UNSET,
     indicator: str | Unset = UNSET,
-    variant: Variant | Unset = UNSET,
+    variant: str | Unset = UNSET,
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> Response[Any | Problem]:
@@ -210,7 +212,8 @@ async def asyncio_detailed(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (Variant | Unset): Suspension variant of the central stage (docs/model.md §2).
+        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+            one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
 
@@ -244,7 +247,7 @@ async def asyncio(
     client: AuthenticatedClient | Client,
     speed_kmh: float | Unset = UNSET,
     indicator: str | Unset = UNSET,
-    variant: Variant | Unset = UNSET,
+    variant: str | Unset = UNSET,
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> Any | Problem | None:
@@ -256,7 +259,8 @@ async def asyncio(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (Variant | Unset): Suspension variant of the central stage (docs/model.md §2).
+        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+            one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
 

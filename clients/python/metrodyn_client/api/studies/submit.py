@@ -6,14 +6,14 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.problem import Problem
-from ...models.study_request import StudyRequest
 from ...models.study_resource import StudyResource
+from ...models.submission import Submission
 from ...types import UNSET, Response, Unset
 
 
 def _get_kwargs(
     *,
-    body: StudyRequest,
+    body: Submission,
     idempotency_key: None | str | Unset = UNSET,
 ) -> dict[str, Any]:
     headers: dict[str, Any] = {}
@@ -106,7 +106,7 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
-    body: StudyRequest,
+    body: Submission,
     idempotency_key: None | str | Unset = UNSET,
 ) -> Response[Problem | StudyResource]:
     """Submit a study.
@@ -117,9 +117,10 @@ def sync_detailed(
 
     Args:
         idempotency_key (None | str | Unset):
-        body (StudyRequest): The study document (docs/model.md §4); every field is optional.
-            Unknown fields are errors. Example: {'seed': 7, 'speeds_kmh': [40, 70, 100], 'vehicle':
-            {'overrides': {'body.mass': 30000}, 'preset': 'metro-81-717'}}.
+        body (Submission): The study document (docs/model.md §4) and, beside it, the webhook of
+            the study (`notify`, docs/webhooks.md); every field is optional. Unknown fields are
+            errors. Example: {'seed': 7, 'speeds_kmh': [40, 70, 100], 'vehicle': {'overrides':
+            {'body.mass': 30000}, 'preset': 'metro-81-717'}}.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -144,7 +145,7 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient | Client,
-    body: StudyRequest,
+    body: Submission,
     idempotency_key: None | str | Unset = UNSET,
 ) -> Problem | StudyResource | None:
     """Submit a study.
@@ -155,9 +156,10 @@ def sync(
 
     Args:
         idempotency_key (None | str | Unset):
-        body (StudyRequest): The study document (docs/model.md §4); every field is optional.
-            Unknown fields are errors. Example: {'seed': 7, 'speeds_kmh': [40, 70, 100], 'vehicle':
-            {'overrides': {'body.mass': 30000}, 'preset': 'metro-81-717'}}.
+        body (Submission): The study document (docs/model.md §4) and, beside it, the webhook of
+            the study (`notify`, docs/webhooks.md); every field is optional. Unknown fields are
+            errors. Example: {'seed': 7, 'speeds_kmh': [40, 70, 100], 'vehicle': {'overrides':
+            {'body.mass': 30000}, 'preset': 'metro-81-717'}}.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -177,7 +179,7 @@ def sync(
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
-    body: StudyRequest,
+    body: Submission,
     idempotency_key: None | str | Unset = UNSET,
 ) -> Response[Problem | StudyResource]:
     """Submit a study.
@@ -188,9 +190,10 @@ async def asyncio_detailed(
 
     Args:
         idempotency_key (None | str | Unset):
-        body (StudyRequest): The study document (docs/model.md §4); every field is optional.
-            Unknown fields are errors. Example: {'seed': 7, 'speeds_kmh': [40, 70, 100], 'vehicle':
-            {'overrides': {'body.mass': 30000}, 'preset': 'metro-81-717'}}.
+        body (Submission): The study document (docs/model.md §4) and, beside it, the webhook of
+            the study (`notify`, docs/webhooks.md); every field is optional. Unknown fields are
+            errors. Example: {'seed': 7, 'speeds_kmh': [40, 70, 100], 'vehicle': {'overrides':
+            {'body.mass': 30000}, 'preset': 'metro-81-717'}}.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -213,7 +216,7 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient | Client,
-    body: StudyRequest,
+    body: Submission,
     idempotency_key: None | str | Unset = UNSET,
 ) -> Problem | StudyResource | None:
     """Submit a study.
@@ -224,9 +227,10 @@ async def asyncio(
 
     Args:
         idempotency_key (None | str | Unset):
-        body (StudyRequest): The study document (docs/model.md §4); every field is optional.
-            Unknown fields are errors. Example: {'seed': 7, 'speeds_kmh': [40, 70, 100], 'vehicle':
-            {'overrides': {'body.mass': 30000}, 'preset': 'metro-81-717'}}.
+        body (Submission): The study document (docs/model.md §4) and, beside it, the webhook of
+            the study (`notify`, docs/webhooks.md); every field is optional. Unknown fields are
+            errors. Example: {'seed': 7, 'speeds_kmh': [40, 70, 100], 'vehicle': {'overrides':
+            {'body.mass': 30000}, 'preset': 'metro-81-717'}}.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -1,7 +1,7 @@
 from enum import StrEnum
 
 
-class Variant(StrEnum):
+class BuiltInVariant(StrEnum):
     ELECTROMECHANICAL = "electromechanical"
     SPRING = "spring"
 

@@ -1,0 +1,98 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+T = TypeVar("T", bound="ComfortDetails")
+
+
+@_attrs_define
+class ComfortDetails:
+    """What the EN 12299 indicators of a piece rest on, and the comfort class of the vertical
+    term of N_MV (docs/model.md §5).
+
+        Attributes:
+            block_s (float): Length of the running window and of the blocks, s.
+            blocks (int): Whole 5 s blocks in each realization's record; 0 by the spectral method, or when the
+                record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
+            nmv_vertical_class (list[None | str]): The comfort class of the vertical term of N_MV above pivots 1 and 2
+                (`en12299_nmv_z1`,
+                `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
+                `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent.
+    """
+
+    block_s: float
+    blocks: int
+    nmv_vertical_class: list[None | str]
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        block_s = self.block_s
+
+        blocks = self.blocks
+
+        nmv_vertical_class = []
+        for nmv_vertical_class_item_data in self.nmv_vertical_class:
+            nmv_vertical_class_item: None | str
+            nmv_vertical_class_item = nmv_vertical_class_item_data
+            nmv_vertical_class.append(nmv_vertical_class_item)
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "block_s": block_s,
+                "blocks": blocks,
+                "nmv_vertical_class": nmv_vertical_class,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        block_s = d.pop("block_s")
+
+        blocks = d.pop("blocks")
+
+        nmv_vertical_class = []
+        _nmv_vertical_class = d.pop("nmv_vertical_class")
+        for nmv_vertical_class_item_data in _nmv_vertical_class:
+
+            def _parse_nmv_vertical_class_item(data: object) -> None | str:
+                if data is None:
+                    return data
+                return cast(None | str, data)
+
+            nmv_vertical_class_item = _parse_nmv_vertical_class_item(nmv_vertical_class_item_data)
+
+            nmv_vertical_class.append(nmv_vertical_class_item)
+
+        comfort_details = cls(
+            block_s=block_s,
+            blocks=blocks,
+            nmv_vertical_class=nmv_vertical_class,
+        )
+
+        comfort_details.additional_properties = d
+        return comfort_details
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties
