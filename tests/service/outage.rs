@@ -51,6 +51,9 @@ fn private_server(test: &str) -> Option<PgCluster> {
 fn study(k: u64) -> Value {
     let mut doc = small_study();
     doc["seed"] = json!(1000 + k);
+    // Pieces of a few hundred milliseconds, not a few: the batch must still be running when
+    // the server stops, however fast this machine submits and runs them.
+    doc["realizations"] = json!(32);
     doc
 }
 
