@@ -12,7 +12,9 @@ use utoipa::openapi::{ContentBuilder, OpenApi, RefOr, ResponseBuilder};
 use utoipa::{Modify, ToSchema};
 
 use super::AppState;
+use super::webhooks::{self, NotifyRequest};
 use crate::http::problem::{ApiError, PROBLEM_JSON, Problem};
+use crate::http::resource::NotifyResource;
 use std::sync::Arc;
 
 use super::studies::{StudyPath, find_study, parse_study_id};
@@ -26,7 +28,8 @@ use crate::store::{KeyQuotas, KeyRecord, RevokeOutcome, Scope};
     "id": "3f9c2a7b1d04e685", "name": "team-a-ci", "tenant": "team-a",
     "scopes": ["submit", "read"],
     "quotas": {"max_queued_pieces": null, "submissions_per_minute": 30, "submission_burst": null},
-    "created_at": "2026-10-01T09:30:00.123Z", "last_used_at": null, "revoked_at": null
+    "created_at": "2026-10-01T09:30:00.123Z", "last_used_at": null, "revoked_at": null,
+    "notify": {"url": "https://hooks.example.com/metrodyn", "events": ["study.succeeded"]}
 }))]
 pub struct KeyResource {
     /// The public part of the token (`mdk_<id>_…`).
@@ -41,6 +44,10 @@ pub struct KeyResource {
     /// Updated at most once a minute.
     pub last_used_at: Option<String>,
     pub revoked_at: Option<String>,
+    /// The webhook of the studies submitted with this key that name no `notify` (its url
+    /// and events; the secret was shown once, when the key was made).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub notify: Option<NotifyResource>,
 }
 
 /// A new key.
@@ -66,6 +73,11 @@ pub struct NewKeyBody {
     #[serde(default, deserialize_with = "up_to_2_31")]
     #[schema(minimum = 1, maximum = 2147483647_u64)]
     pub submission_burst: Option<u32>,
+    /// The default webhook of the studies submitted with this key that name none; checked
+    /// as a study's `notify` is (docs/webhooks.md). Its secret is in the answer, once.
+    #[serde(default)]
+    #[schema(value_type = Option<NotifyRequest>)]
+    pub notify: Option<serde_json::Value>,
 }
 
 /// A quota as a whole number. JSON Schema counts `30.0` as the integer 30 (and schemathesis
@@ -106,6 +118,10 @@ pub struct CreatedKey {
     pub key: KeyResource,
     /// `mdk_…`: send as `Authorization: Bearer <token>`.
     pub token: String,
+    /// The key's default webhook with its `secret`, which signs the deliveries of every
+    /// study that takes it: shown this once.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub notify: Option<NotifyResource>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
@@ -161,6 +177,9 @@ pub async fn ticket(
             content_type = "application/problem+json"),
         (status = 415, description = "The body is not `application/json`", body = Problem,
             content_type = "application/problem+json"),
+        (status = 422, description = "A bad `notify` (its field named: `notify.url`, \
+            `notify.events[0]`), or a destination the service refuses", body = Problem,
+            content_type = "application/problem+json"),
     )
 )]
 pub async fn create_key(
@@ -171,6 +190,10 @@ pub async fn create_key(
 ) -> Result<Response, ApiError> {
     let body = body.map_err(|e| ApiError::from_body(e, state.settings.max_body_bytes))?;
     let body: NewKeyBody = super::body::object(&headers, &body)?;
+    let notify = match &body.notify {
+        Some(notify) => Some(webhooks::checked(&state, notify).await?),
+        None => None,
+    };
     let request = KeyRequest {
         name: body.name,
         tenant: body.tenant,
@@ -180,12 +203,14 @@ pub async fn create_key(
             submissions_per_minute: body.submissions_per_minute,
             submission_burst: body.submission_burst,
         },
+        notify,
     };
     let (record, token) = keys::issue(state.store.as_ref(), request)
         .await
         .map_err(key_error)?;
     audit(&state, &caller, "key.create", &record).await;
     let created = CreatedKey {
+        notify: record.notify.as_ref().map(|n| webhooks::resource(n, true)),
         key: KeyResource::from(record),
         token: token.expose().to_string(),
     };
@@ -266,6 +291,7 @@ impl From<KeyRecord> for KeyResource {
             created_at: k.created_at,
             last_used_at: k.last_used_at,
             revoked_at: k.revoked_at,
+            notify: k.notify.as_ref().map(|n| webhooks::resource(n, false)),
         }
     }
 }

@@ -80,9 +80,10 @@ pub async fn submit(
     // the strict reader included, whose error's kind decides 400 or 422.
     let (document, notify) = webhooks::split_notify(&body);
     let study = sim::parse_study(&document).map_err(ApiError::from_input)?;
-    let notify = match &notify {
-        Some(notify) => Some(webhooks::target(&state, notify).await?),
-        None => None,
+    // A study's own `notify` wins over its key's default.
+    let (notify, own) = match &notify {
+        Some(notify) => (Some(webhooks::target(&state, notify).await?), true),
+        None => (webhooks::key_default(&state, &caller).await?, false),
     };
     // Stored typed (docs: `Study::to_stored`), so that no reader validates it again.
     let request_json = study.to_stored();
@@ -104,8 +105,8 @@ pub async fn submit(
             let detail = format!("{} pieces", record.pieces_total);
             audit(&state, &caller, "study.submit", &record, detail).await;
             let resource = StudyResource {
-                // The one answer that shows the secret.
-                notify: notify.as_ref().map(webhooks::resource),
+                // The one answer that shows a study's own secret; a key's came with the key.
+                notify: notify.as_ref().map(|n| webhooks::resource(n, own)),
                 ..StudyResource::from_record(&record)?
             };
             accepted(resource, false)

@@ -19,7 +19,7 @@ use super::studies::{find_progress, parse_study_id};
 use crate::auth::Caller;
 use crate::http::problem::{ApiError, Problem};
 use crate::http::resource::NotifyResource;
-use crate::notify::{Refusal, sign, target};
+use crate::notify::{Notify, sign, target};
 use crate::sim::{InputError, StudyRequest};
 use crate::store::NewTarget;
 use crate::store::webhooks::DeliveryRecord;
@@ -42,16 +42,27 @@ pub fn split_notify(body: &[u8]) -> (Cow<'_, [u8]>, Option<Value>) {
     (Cow::Owned(rest), Some(notify))
 }
 
-/// The study's webhook target: `notify` read, its URL checked as a destination (resolved
-/// now; the delivering node checks it again), and a fresh secret.
-pub async fn target(state: &AppState, notify: &Value) -> Result<NewTarget, ApiError> {
+/// `notify` read (a study's, or a key's default), its URL checked as a destination (resolved
+/// now; the node that delivers checks it again). An error names the field (`notify.url`).
+pub async fn checked(state: &AppState, notify: &Value) -> Result<Notify, ApiError> {
     let notify = target::parse(notify).map_err(ApiError::from_input)?;
-    if let Err(refusal) = state.settings.webhooks.check(&notify.url).await {
-        let reason = match refusal {
-            Refusal::Refused(why) | Refusal::Unresolved(why) => why,
-        };
-        return Err(ApiError::from_input(InputError::new("notify.url", reason)));
+    check_destination(state, &notify.url).await?;
+    Ok(notify)
+}
+
+async fn check_destination(state: &AppState, url: &str) -> Result<(), ApiError> {
+    match state.settings.webhooks.check(url).await {
+        Ok(_) => Ok(()),
+        Err(refusal) => {
+            let reason = refusal.reason().to_string();
+            Err(ApiError::from_input(InputError::new("notify.url", reason)))
+        }
     }
+}
+
+/// The study's own webhook target: `notify` checked, and a fresh secret.
+pub async fn target(state: &AppState, notify: &Value) -> Result<NewTarget, ApiError> {
+    let notify = checked(state, notify).await?;
     Ok(NewTarget {
         url: notify.url,
         events: notify.events,
@@ -59,11 +70,23 @@ pub async fn target(state: &AppState, notify: &Value) -> Result<NewTarget, ApiEr
     })
 }
 
-pub fn resource(target: &NewTarget) -> NotifyResource {
+/// The target of a study that names no `notify`: its key's default, if the key has one,
+/// with the key's secret. Its destination is checked again now: the allow-list may have
+/// changed since the key was made (or the command line made it, without one).
+pub async fn key_default(state: &AppState, caller: &Caller) -> Result<Option<NewTarget>, ApiError> {
+    let Some(notify) = caller.key.as_ref().and_then(|k| k.notify.clone()) else {
+        return Ok(None);
+    };
+    check_destination(state, &notify.url).await?;
+    Ok(Some(notify))
+}
+
+/// A target as an answer shows it: with its secret only where it was just made.
+pub fn resource(target: &NewTarget, with_secret: bool) -> NotifyResource {
     NotifyResource {
         url: target.url.clone(),
         events: target.events.clone(),
-        secret: target.secret.clone(),
+        secret: with_secret.then(|| target.secret.clone()),
     }
 }
 
@@ -77,8 +100,8 @@ pub struct Submission {
     notify: Option<NotifyRequest>,
 }
 
-/// Where the study's events go (docs/webhooks.md). The answer to the POST carries the
-/// secret they are signed with, once.
+/// Where the study's events go (docs/webhooks.md), or, on a key, those of its studies that
+/// name none. The answer to the POST carries the secret they are signed with, once.
 #[derive(ToSchema)]
 #[allow(dead_code)]
 #[serde(deny_unknown_fields)]

@@ -6,6 +6,9 @@ use std::process::ExitCode;
 use clap::{Args, Subcommand};
 
 use super::keys::{self, KeyRequest};
+use crate::notify::Notify;
+use crate::notify::destination::check_form;
+use crate::notify::target;
 use crate::store::{self, AuditEntry, KeyQuotas, KeyRecord, Location, RevokeOutcome, Scope, Store};
 
 #[derive(Debug, Args)]
@@ -47,6 +50,15 @@ pub enum KeysCommand {
         /// The tenant's burst of submissions with this key.
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         submission_burst: Option<u32>,
+        /// The default webhook of the studies submitted with this key that name no `notify`
+        /// (docs/webhooks.md). Checked here as a URL only (https, or http); the service
+        /// checks the destination against its allow-list when a study uses it. Its secret
+        /// is printed once.
+        #[arg(long, value_name = "URL")]
+        notify_url: Option<String>,
+        /// An event of that webhook (repeat for more; default: the study's end).
+        #[arg(long = "notify-event", value_name = "EVENT", requires = "notify_url")]
+        notify_events: Vec<String>,
     },
     /// List the keys (never their tokens).
     List {
@@ -115,8 +127,14 @@ async fn execute(store: &dyn Store, command: KeysCommand) -> Result<String, Stri
             max_queued_pieces,
             submissions_per_minute,
             submission_burst,
+            notify_url,
+            notify_events,
             ..
         } => {
+            let notify = match notify_url {
+                Some(url) => Some(notify(url, notify_events)?),
+                None => None,
+            };
             let request = KeyRequest {
                 name,
                 tenant,
@@ -126,19 +144,13 @@ async fn execute(store: &dyn Store, command: KeysCommand) -> Result<String, Stri
                     submissions_per_minute,
                     submission_burst,
                 },
+                notify,
             };
             let (key, token) = keys::issue(store, request)
                 .await
                 .map_err(|e| e.to_string())?;
             audit(store, "key.create", &key).await?;
-            Ok(format!(
-                "created key {} (tenant {}, scopes {}); the token below is shown only \
-                 this once:\n{}\n",
-                key.name,
-                key.tenant,
-                Scope::join(&key.scopes),
-                token.expose()
-            ))
+            Ok(created(&key, token.expose()))
         }
         KeysCommand::List { .. } => {
             let keys = store.keys().await.map_err(|e| e.to_string())?;
@@ -160,6 +172,37 @@ async fn execute(store: &dyn Store, command: KeysCommand) -> Result<String, Stri
     }
 }
 
+/// The key's webhook as the API would read it (the same field names in errors), its URL
+/// checked for its form only: the command line knows no allow-list.
+fn notify(url: String, events: Vec<String>) -> Result<Notify, String> {
+    let mut value = serde_json::json!({ "url": url });
+    if !events.is_empty() {
+        value["events"] = serde_json::json!(events);
+    }
+    let notify = target::parse(&value).map_err(|e| e.to_string())?;
+    check_form(&notify.url).map_err(|reason| format!("notify.url: {reason}"))?;
+    Ok(notify)
+}
+
+fn created(key: &KeyRecord, token: &str) -> String {
+    let mut out = format!(
+        "created key {} (tenant {}, scopes {})",
+        key.name,
+        key.tenant,
+        Scope::join(&key.scopes)
+    );
+    if let Some(n) = &key.notify {
+        out += &format!(
+            "; webhook of its studies that name none: {} ({}), signed with the secret {} \
+             (shown only this once)",
+            n.url,
+            n.events.join(","),
+            n.secret
+        );
+    }
+    out + &format!("; the token below is shown only this once:\n{token}\n")
+}
+
 async fn audit(store: &dyn Store, action: &str, key: &KeyRecord) -> Result<(), String> {
     let entry = AuditEntry {
         key_id: None,
@@ -175,18 +218,24 @@ async fn audit(store: &dyn Store, action: &str, key: &KeyRecord) -> Result<(), S
 
 fn table(keys: &[KeyRecord]) -> String {
     let mut out = format!(
-        "{:<24} {:<16} {:<18} {:<24} {:<24} {:<24}\n",
-        "name", "tenant", "scopes", "created", "last used", "revoked"
+        "{:<24} {:<16} {:<18} {:<24} {:<24} {:<24} {}\n",
+        "name", "tenant", "scopes", "created", "last used", "revoked", "notify"
     );
     for k in keys {
         out += &format!(
-            "{:<24} {:<16} {:<18} {:<24} {:<24} {:<24}\n",
+            "{:<24} {:<16} {:<18} {:<24} {:<24} {:<24} {}\n",
             k.name,
             k.tenant,
             Scope::join(&k.scopes),
             k.created_at,
             k.last_used_at.as_deref().unwrap_or("-"),
             k.revoked_at.as_deref().unwrap_or("-"),
+            // Never the secret: it was shown once, at creation.
+            k.notify.as_ref().map_or("-".into(), |n| format!(
+                "{} ({})",
+                n.url,
+                n.events.join(",")
+            )),
         );
     }
     out

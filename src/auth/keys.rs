@@ -2,7 +2,10 @@
 //! check names the same way and both store only the hash.
 
 use super::token::Token;
-use crate::store::{CreateKeyOutcome, KeyQuotas, KeyRecord, KeyStore, NewKey, Scope, StoreError};
+use crate::notify::{Notify, sign};
+use crate::store::{
+    CreateKeyOutcome, KeyQuotas, KeyRecord, KeyStore, NewKey, NewTarget, Scope, StoreError,
+};
 
 /// Longest key or tenant name.
 pub const MAX_NAME: usize = 64;
@@ -15,6 +18,9 @@ pub struct KeyRequest {
     pub tenant: Option<String>,
     pub scopes: Vec<Scope>,
     pub quotas: KeyQuotas,
+    /// The default webhook of the key's studies, already read and checked by the caller
+    /// (the API against its allow-list, the command line as a URL only).
+    pub notify: Option<Notify>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -52,9 +58,15 @@ pub async fn issue(
         token_hash: token.hash(),
         scopes: request.scopes,
         quotas: request.quotas,
+        // The secret is made here, once: the creator sees it in the answer, never again.
+        notify: request.notify.map(|n| NewTarget {
+            url: n.url,
+            events: n.events,
+            secret: sign::new_secret(),
+        }),
     };
     match store.create_key(new).await? {
-        CreateKeyOutcome::Created(record) => Ok((record, token)),
+        CreateKeyOutcome::Created(record) => Ok((*record, token)),
         CreateKeyOutcome::NameTaken => Err(KeyError::NameTaken(request.name)),
     }
 }

@@ -51,7 +51,7 @@ pub struct StudyResource {
     pub links: Links,
 }
 
-/// A study's webhook as its submission named it, with the secret its events are signed with.
+/// A study's webhook as its submission named it (or its key's default), or a key's default.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[schema(example = json!({
     "url": "https://hooks.example.com/metrodyn",
@@ -61,8 +61,11 @@ pub struct StudyResource {
 pub struct NotifyResource {
     pub url: String,
     pub events: Vec<String>,
-    /// `whsec_` + base64 of the signing key (Standard Webhooks). Shown once: keep it.
-    pub secret: String,
+    /// `whsec_` + base64 of the signing key (Standard Webhooks). Shown once, in the answer
+    /// to the POST that made it: keep it. Absent elsewhere (a key's listing, and a study that
+    /// took its key's default, whose secret came with the key).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub secret: Option<String>,
 }
 
 /// Pieces (one speed × variant each) done, running, and in all.

@@ -151,6 +151,30 @@ fn forbidden_v6(ip: Ipv6Addr) -> Option<&'static str> {
     })
 }
 
+/// The form of a destination, without resolving it (what `metrodyn keys create` can check:
+/// it has no allow-list, so the node that uses the URL checks the rest): an absolute
+/// `https` or `http` URL, at most [`MAX_URL_LEN`] long, with a host and a port and no
+/// credentials. The reason names what is wrong.
+pub fn check_form(url: &str) -> Result<(Url, u16), String> {
+    if url.len() > MAX_URL_LEN {
+        return Err(format!("longer than {MAX_URL_LEN} characters"));
+    }
+    let parsed = Url::parse(url).map_err(|e| format!("not an absolute URL ({e})"))?;
+    if !matches!(parsed.scheme(), "https" | "http") {
+        return Err("the scheme must be https (or http to a host the operator allows)".into());
+    }
+    if !parsed.username().is_empty() || parsed.password().is_some() {
+        return Err("credentials in the URL are refused: the signature authenticates".into());
+    }
+    let Some(port) = parsed.port_or_known_default() else {
+        return Err("no port".into());
+    };
+    if parsed.host().is_none() {
+        return Err("no host".into());
+    }
+    Ok((parsed, port))
+}
+
 /// Why a destination is refused.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Refusal {
@@ -206,26 +230,7 @@ impl Destinations {
     /// Check `url`: its form, its scheme, and every address its host resolves to.
     pub async fn check(&self, url: &str) -> Result<Checked, Refusal> {
         let refused = |r: String| Err(Refusal::Refused(r));
-        if url.len() > MAX_URL_LEN {
-            return refused(format!("longer than {MAX_URL_LEN} characters"));
-        }
-        let parsed = match Url::parse(url) {
-            Ok(parsed) => parsed,
-            Err(e) => return refused(format!("not an absolute URL ({e})")),
-        };
-        if !matches!(parsed.scheme(), "https" | "http") {
-            return refused(
-                "the scheme must be https (or http to a host the operator allows)".into(),
-            );
-        }
-        if !parsed.username().is_empty() || parsed.password().is_some() {
-            return refused(
-                "credentials in the URL are refused: the signature authenticates".into(),
-            );
-        }
-        let Some(port) = parsed.port_or_known_default() else {
-            return refused("no port".into());
-        };
+        let (parsed, port) = check_form(url).map_err(Refusal::Refused)?;
         let (name, ips) = match parsed.host() {
             Some(url::Host::Domain(name)) => {
                 let name = name.to_ascii_lowercase();

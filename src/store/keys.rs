@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::StoreFuture;
+use super::webhooks::NewTarget;
 
 /// What a key may do. `admin` implies the others and sees every tenant.
 #[derive(
@@ -91,6 +92,8 @@ pub struct NewKey {
     pub token_hash: String,
     pub scopes: Vec<Scope>,
     pub quotas: KeyQuotas,
+    /// The key's default webhook, its secret generated with the key.
+    pub notify: Option<NewTarget>,
 }
 
 /// A key as stored, without its hash.
@@ -104,6 +107,9 @@ pub struct KeyRecord {
     pub created_at: String,
     pub last_used_at: Option<String>,
     pub revoked_at: Option<String>,
+    /// The webhook of the studies submitted with this key that name none (with its secret:
+    /// it signs their deliveries; listings show only the url and events).
+    pub notify: Option<NewTarget>,
 }
 
 /// A key with the hash its token must match.
@@ -115,7 +121,7 @@ pub struct KeyCredential {
 
 #[derive(Clone, Debug)]
 pub enum CreateKeyOutcome {
-    Created(KeyRecord),
+    Created(Box<KeyRecord>),
     /// Names are unique (they are what `revoke` and the audit log name).
     NameTaken,
 }

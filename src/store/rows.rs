@@ -8,8 +8,8 @@ use uuid::Uuid;
 
 use super::{
     AuditEntry, AuditRecord, ClaimKey, Failure, FailureKind, KeyCredential, KeyQuotas, KeyRecord,
-    NewStudy, Scope, StoreError, StoreResult, StudyRecord, StudyStatus, SubmitOutcome, Tenant,
-    Timestamp,
+    NewStudy, NewTarget, Scope, StoreError, StoreResult, StudyRecord, StudyStatus, SubmitOutcome,
+    Tenant, Timestamp,
 };
 
 /// A study with its running-piece count. Timestamps are RFC 3339 text on both backends.
@@ -213,6 +213,9 @@ pub(super) struct KeyRow {
     pub created_at: String,
     pub last_used_at: Option<String>,
     pub revoked_at: Option<String>,
+    pub notify_url: Option<String>,
+    pub notify_events: Option<String>,
+    pub notify_secret: Option<String>,
 }
 
 from_row!(KeyRow {
@@ -227,6 +230,9 @@ from_row!(KeyRow {
     created_at,
     last_used_at,
     revoked_at,
+    notify_url,
+    notify_events,
+    notify_secret,
 });
 
 /// An audit log entry as both backends read it.
@@ -259,6 +265,20 @@ impl KeyRow {
         let scopes = Scope::parse_list(&self.scopes)
             .map_err(|e| StoreError::Corrupt(format!("scopes of key {}: {e}", self.name)))?;
         let count = |v: Option<i64>| v.map(|n| u32::try_from(n).unwrap_or(u32::MAX));
+        let notify = match (self.notify_url, self.notify_events, self.notify_secret) {
+            (Some(url), Some(events), Some(secret)) => Some(NewTarget {
+                url,
+                events: stored_events(&events),
+                secret,
+            }),
+            (None, None, None) => None,
+            _ => {
+                let name = &self.name;
+                return Err(StoreError::Corrupt(format!(
+                    "notify of key {name} is partial"
+                )));
+            }
+        };
         Ok(KeyCredential {
             token_hash: self.token_hash,
             record: KeyRecord {
@@ -274,6 +294,7 @@ impl KeyRow {
                 created_at: self.created_at,
                 last_used_at: self.last_used_at,
                 revoked_at: self.revoked_at,
+                notify,
             },
         })
     }
@@ -295,6 +316,14 @@ impl AuditRow {
             },
         }
     }
+}
+
+/// The events of a target as stored (`,a,b,`), one by one.
+pub(super) fn stored_events(text: &str) -> Vec<String> {
+    text.split(',')
+        .filter(|e| !e.is_empty())
+        .map(String::from)
+        .collect()
 }
 
 pub(super) fn clamp_i64(n: u64) -> i64 {

@@ -42,6 +42,7 @@ mod design_plots;
 mod designs;
 mod docs;
 mod errors;
+mod key_notify;
 mod lifecycle;
 mod load;
 mod nodes;

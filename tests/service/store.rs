@@ -235,6 +235,7 @@ fn new_key(name: &str) -> metrodyn::store::NewKey {
         token_hash: "ab".repeat(32),
         scopes: vec![metrodyn::store::Scope::Read],
         quotas: Default::default(),
+        notify: None,
     }
 }
 
@@ -252,7 +253,7 @@ async fn keys_are_stored_by_hash_unique_by_name_and_revoked_not_deleted() {
     ));
     let found = store.key_credential(&key.id).await.unwrap().expect("by id");
     assert_eq!(found.token_hash, "ab".repeat(32));
-    assert_eq!(found.record, key);
+    assert_eq!(found.record, *key);
     assert!(matches!(
         store.revoke_key("ci").await.unwrap(),
         RevokeOutcome::Revoked(_)

@@ -262,19 +262,24 @@ impl TestApp {
 
     /// `metrodyn keys ARGS --database <this app's>`; its standard output (asserting success).
     pub fn keys(&self, args: &[&str]) -> String {
-        let out = Command::new(env!("CARGO_BIN_EXE_metrodyn"))
-            .arg("keys")
-            .args(args)
-            .arg("--database")
-            .arg(self.test_db.url())
-            .output()
-            .expect("metrodyn keys runs");
+        let out = self.keys_output(args);
         assert!(
             out.status.success(),
             "metrodyn keys {args:?}: {}",
             String::from_utf8_lossy(&out.stderr)
         );
         String::from_utf8(out.stdout).expect("UTF-8")
+    }
+
+    /// `metrodyn keys ARGS --database <this app's>` as it ended, success or not.
+    pub fn keys_output(&self, args: &[&str]) -> std::process::Output {
+        Command::new(env!("CARGO_BIN_EXE_metrodyn"))
+            .arg("keys")
+            .args(args)
+            .arg("--database")
+            .arg(self.test_db.url())
+            .output()
+            .expect("metrodyn keys runs")
     }
 
     /// A request with `Authorization: Bearer <token>`.

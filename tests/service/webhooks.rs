@@ -104,7 +104,7 @@ fn with_notify(notify: Value) -> Value {
     study
 }
 
-fn header<'a>(r: &'a Received, name: &str) -> &'a str {
+pub fn header<'a>(r: &'a Received, name: &str) -> &'a str {
     r.headers
         .get(name)
         .and_then(|v| v.to_str().ok())
@@ -366,7 +366,7 @@ async fn a_delivery_due_when_the_server_is_killed_is_sent_after_its_restart() {
     assert!(page["items"][0]["attempts"].as_u64() >= Some(2), "{page}");
 }
 
-const VERIFY: &str = r#"
+pub const VERIFY: &str = r#"
 import json, sys
 from standardwebhooks.webhooks import Webhook, WebhookVerificationError
 case = json.load(sys.stdin)
@@ -383,17 +383,7 @@ print("verified")
 
 #[tokio::test]
 async fn the_signature_verifies_with_the_standardwebhooks_package() {
-    let python = std::process::Command::new("python3")
-        .args(["-c", "import standardwebhooks"])
-        .output();
-    if !python.is_ok_and(|o| o.status.success()) {
-        let reason =
-            "python3 with the standardwebhooks package (pip install standardwebhooks==1.4.2)";
-        assert!(!in_ci(), "CI needs {reason}");
-        report_skipped(
-            "the_signature_verifies_with_the_standardwebhooks_package",
-            reason,
-        );
+    if !has_standardwebhooks("the_signature_verifies_with_the_standardwebhooks_package") {
         return;
     }
     let receiver = Receiver::start(&[200]).await;
@@ -401,17 +391,36 @@ async fn the_signature_verifies_with_the_standardwebhooks_package() {
     let (id, secret) = submit(&app, json!({"url": receiver.url()})).await;
     app.wait_succeeded(&id).await;
     let got = receiver.wait_for(1).await;
+    assert_verifies(&got[0], &secret);
+}
+
+/// The delivery verifies with `secret` by the `standardwebhooks` package (VERIFY).
+pub fn assert_verifies(got: &Received, secret: &str) {
     let headers: serde_json::Map<String, Value> =
         ["webhook-id", "webhook-timestamp", "webhook-signature"]
             .iter()
-            .map(|h| (h.to_string(), Value::from(header(&got[0], h))))
+            .map(|h| (h.to_string(), Value::from(header(got, h))))
             .collect();
-    let case = json!({"secret": secret, "body": got[0].body, "headers": headers});
+    let case = json!({"secret": secret, "body": got.body, "headers": headers});
     let out = run_python(VERIFY, &case.to_string());
     assert_eq!(out.trim(), "verified");
 }
 
-fn run_python(script: &str, input: &str) -> String {
+/// Whether python3 has `standardwebhooks` (CI must); a test without it reports itself skipped.
+pub fn has_standardwebhooks(test: &str) -> bool {
+    let python = std::process::Command::new("python3")
+        .args(["-c", "import standardwebhooks"])
+        .output();
+    if python.is_ok_and(|o| o.status.success()) {
+        return true;
+    }
+    let reason = "python3 with the standardwebhooks package (pip install standardwebhooks==1.4.2)";
+    assert!(!in_ci(), "CI needs {reason}");
+    report_skipped(test, reason);
+    false
+}
+
+pub fn run_python(script: &str, input: &str) -> String {
     use std::io::Write;
     let mut child = std::process::Command::new("python3")
         .args(["-c", script])

@@ -19,6 +19,8 @@ impl<B: Backend> SqlStore<B> {
         let sql = &B::SQL.keys;
         let scopes = Scope::join(&new.scopes);
         let q = new.quotas;
+        let notify = new.notify.as_ref();
+        let events = notify.map(|n| super::webhooks::stored_events(&n.events));
         let key = args![
             &new.id,
             &new.name,
@@ -28,6 +30,9 @@ impl<B: Backend> SqlStore<B> {
             q.max_queued_pieces.map(clamp_i64),
             q.submissions_per_minute,
             q.submission_burst,
+            notify.map(|n| n.url.as_str()),
+            &events,
+            notify.map(|n| n.secret.as_str()),
         ];
         let mut tx = self.begin_write().await?;
         // Names are unique: the insert tells a taken one without an error.
@@ -37,7 +42,7 @@ impl<B: Backend> SqlStore<B> {
         let created = key_by::<B>(&mut tx, sql.by_id, &new.id).await?;
         tx.commit().await?;
         let created = created.ok_or_else(|| StoreError::Corrupt("key not stored".into()))?;
-        Ok(CreateKeyOutcome::Created(created.record))
+        Ok(CreateKeyOutcome::Created(Box::new(created.record)))
     }
 
     pub(super) async fn keys_impl(&self) -> StoreResult<Vec<KeyRecord>> {

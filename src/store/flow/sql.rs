@@ -119,8 +119,9 @@ pub struct QueueSql {
 /// API keys, the audit log and the secrets the nodes share.
 pub struct KeySql {
     /// `$1` id, `$2` name, `$3` tenant, `$4` token hash, `$5` scopes, `$6` max queued
-    /// pieces, `$7` submissions per minute, `$8` burst: a key created now, or nothing
-    /// (no error) when the name is taken.
+    /// pieces, `$7` submissions per minute, `$8` burst, `$9` notify url, `$10` notify events
+    /// (`,a,b,`), `$11` notify secret: a key created now, or nothing (no error) when the name
+    /// is taken.
     pub insert: &'static str,
     /// `$1` id → a `KeyRow`.
     pub by_id: &'static str,

@@ -121,7 +121,7 @@ impl AttemptRow {
 }
 
 /// The events a target names, as stored: comma-delimited with a comma at each end.
-fn stored_events(events: &[String]) -> String {
+pub(super) fn stored_events(events: &[String]) -> String {
     format!(",{},", events.join(","))
 }
 

@@ -69,7 +69,7 @@ macro_rules! select_key {
             rfc3339!("last_used_at"),
             " AS last_used_at, ",
             rfc3339!("revoked_at"),
-            " AS revoked_at FROM api_keys ",
+            " AS revoked_at, notify_url, notify_events, notify_secret FROM api_keys ",
             $rest
         )
     };
@@ -205,8 +205,9 @@ const QUEUE: QueueSql = QueueSql {
 
 const KEYS: KeySql = KeySql {
     insert: "INSERT INTO api_keys (id, name, tenant, token_hash, scopes, max_queued_pieces, \
-             submissions_per_minute, submission_burst, created_at) \
-             VALUES ($1, $2, $3, $4, $5, $6, $7, $8, now()) ON CONFLICT (name) DO NOTHING",
+             submissions_per_minute, submission_burst, notify_url, notify_events, \
+             notify_secret, created_at) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, \
+             now()) ON CONFLICT (name) DO NOTHING",
     by_id: select_key!("WHERE id = $1"),
     by_name: select_key!("WHERE name = $1"),
     by_name_locked: select_key!("WHERE name = $1 FOR UPDATE"),

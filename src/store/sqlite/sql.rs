@@ -57,8 +57,8 @@ macro_rules! select_key {
     ($rest:literal) => {
         concat!(
             "SELECT id, name, tenant, token_hash, scopes, max_queued_pieces, \
-             submissions_per_minute, submission_burst, created_at, last_used_at, revoked_at \
-             FROM api_keys ",
+             submissions_per_minute, submission_burst, created_at, last_used_at, revoked_at, \
+             notify_url, notify_events, notify_secret FROM api_keys ",
             $rest
         )
     };
@@ -210,8 +210,8 @@ const QUEUE: QueueSql = QueueSql {
 const KEYS: KeySql = KeySql {
     insert: concat!(
         "INSERT INTO api_keys (id, name, tenant, token_hash, scopes, max_queued_pieces, \
-         submissions_per_minute, submission_burst, created_at) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, ",
+         submissions_per_minute, submission_burst, notify_url, notify_events, notify_secret, \
+         created_at) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, ",
         now!(),
         ") ON CONFLICT (name) DO NOTHING"
     ),
