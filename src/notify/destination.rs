@@ -295,6 +295,23 @@ impl Destinations {
 mod tests {
     use super::*;
 
+    #[test]
+    fn the_form_alone_is_checked_without_resolving() {
+        // A loopback or private host passes the form: the allow-list decides, later.
+        for ok in ["https://hooks.example.com/m", "http://10.0.0.1:9000/h"] {
+            assert!(check_form(ok).is_ok(), "{ok}");
+        }
+        for bad in [
+            "ftp://a.test/",
+            "not a url",
+            "https://u:p@a.test/",
+            "data:text/plain,x",
+        ] {
+            assert!(check_form(bad).is_err(), "{bad}");
+        }
+        assert!(check_form(&format!("https://{}/", "a".repeat(MAX_URL_LEN))).is_err());
+    }
+
     /// Names resolve to what the test says, and nothing is ever connected to.
     struct Stub(Vec<(&'static str, IpAddr)>);
 
