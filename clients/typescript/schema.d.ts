@@ -625,6 +625,7 @@ export interface components {
         /** @description The key just made, with its token: shown this once, never again. */
         CreatedKey: {
             key: components["schemas"]["KeyResource"];
+            notify?: components["schemas"]["NotifyResource"] | null;
             /** @description `mdk_…`: send as `Authorization: Bearer <token>`. */
             token: string;
         };
@@ -762,6 +763,12 @@ export interface components {
          *       "id": "3f9c2a7b1d04e685",
          *       "last_used_at": null,
          *       "name": "team-a-ci",
+         *       "notify": {
+         *         "events": [
+         *           "study.succeeded"
+         *         ],
+         *         "url": "https://hooks.example.com/metrodyn"
+         *       },
          *       "quotas": {
          *         "max_queued_pieces": null,
          *         "submission_burst": null,
@@ -782,6 +789,7 @@ export interface components {
             /** @description Updated at most once a minute. */
             last_used_at?: string | null;
             name: string;
+            notify?: components["schemas"]["NotifyResource"] | null;
             /** @description `null`: the server's default. */
             quotas: components["schemas"]["KeyQuotas"];
             revoked_at?: string | null;
@@ -919,6 +927,7 @@ export interface components {
             max_queued_pieces?: number | null;
             /** @description Unique; letters, digits, `.`, `_`, `-`, at most 64. */
             name: string;
+            notify?: components["schemas"]["NotifyRequest"] | null;
             scopes: components["schemas"]["Scope"][];
             /** Format: int32 */
             submission_burst?: number | null;
@@ -928,8 +937,8 @@ export interface components {
             tenant?: string | null;
         };
         /**
-         * @description Where the study's events go (docs/webhooks.md). The answer to the POST carries the
-         *     secret they are signed with, once.
+         * @description Where the study's events go (docs/webhooks.md), or, on a key, those of its studies that
+         *     name none. The answer to the POST carries the secret they are signed with, once.
          * @example {
          *       "events": [
          *         "study.succeeded",
@@ -949,7 +958,7 @@ export interface components {
             url: string;
         };
         /**
-         * @description A study's webhook as its submission named it, with the secret its events are signed with.
+         * @description A study's webhook as its submission named it (or its key's default), or a key's default.
          * @example {
          *       "events": [
          *         "study.succeeded",
@@ -962,8 +971,12 @@ export interface components {
          */
         NotifyResource: {
             events: string[];
-            /** @description `whsec_` + base64 of the signing key (Standard Webhooks). Shown once: keep it. */
-            secret: string;
+            /**
+             * @description `whsec_` + base64 of the signing key (Standard Webhooks). Shown once, in the answer
+             *     to the POST that made it: keep it. Absent elsewhere (a key's listing, and a study that
+             *     took its key's default, whose secret came with the key).
+             */
+            secret?: string | null;
             url: string;
         };
         /**
@@ -1990,6 +2003,15 @@ export interface operations {
             };
             /** @description The body is not `application/json` */
             415: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description A bad `notify` (its field named: `notify.url`, `notify.events[0]`), or a destination the service refuses */
+            422: {
                 headers: {
                     [name: string]: unknown;
                 };

@@ -11,6 +11,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.key_quotas import KeyQuotas
+    from ..models.notify_resource import NotifyResource
 
 
 T = TypeVar("T", bound="KeyResource")
@@ -22,8 +23,9 @@ class KeyResource:
 
     Example:
         {'created_at': '2026-10-01T09:30:00.123Z', 'id': '3f9c2a7b1d04e685', 'last_used_at': None, 'name': 'team-a-ci',
-            'quotas': {'max_queued_pieces': None, 'submission_burst': None, 'submissions_per_minute': 30}, 'revoked_at':
-            None, 'scopes': ['submit', 'read'], 'tenant': 'team-a'}
+            'notify': {'events': ['study.succeeded'], 'url': 'https://hooks.example.com/metrodyn'}, 'quotas':
+            {'max_queued_pieces': None, 'submission_burst': None, 'submissions_per_minute': 30}, 'revoked_at': None,
+            'scopes': ['submit', 'read'], 'tenant': 'team-a'}
 
     Attributes:
         created_at (str):
@@ -33,6 +35,7 @@ class KeyResource:
         scopes (list[Scope]):
         tenant (str): The team whose studies the key submits and sees.
         last_used_at (None | str | Unset): Updated at most once a minute.
+        notify (None | NotifyResource | Unset):
         revoked_at (None | str | Unset):
     """
 
@@ -43,10 +46,13 @@ class KeyResource:
     scopes: list[Scope]
     tenant: str
     last_used_at: None | str | Unset = UNSET
+    notify: None | NotifyResource | Unset = UNSET
     revoked_at: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.notify_resource import NotifyResource  # noqa: PLC0415
+
         created_at = self.created_at
 
         id = self.id
@@ -68,6 +74,14 @@ class KeyResource:
         else:
             last_used_at = self.last_used_at
 
+        notify: dict[str, Any] | None | Unset
+        if isinstance(self.notify, Unset):
+            notify = UNSET
+        elif isinstance(self.notify, NotifyResource):
+            notify = self.notify.to_dict()
+        else:
+            notify = self.notify
+
         revoked_at: None | str | Unset
         if isinstance(self.revoked_at, Unset):
             revoked_at = UNSET
@@ -88,6 +102,8 @@ class KeyResource:
         )
         if last_used_at is not UNSET:
             field_dict["last_used_at"] = last_used_at
+        if notify is not UNSET:
+            field_dict["notify"] = notify
         if revoked_at is not UNSET:
             field_dict["revoked_at"] = revoked_at
 
@@ -96,6 +112,7 @@ class KeyResource:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.key_quotas import KeyQuotas  # noqa: PLC0415
+        from ..models.notify_resource import NotifyResource  # noqa: PLC0415
 
         d = dict(src_dict)
         created_at = d.pop("created_at")
@@ -124,6 +141,23 @@ class KeyResource:
 
         last_used_at = _parse_last_used_at(d.pop("last_used_at", UNSET))
 
+        def _parse_notify(data: object) -> None | NotifyResource | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                notify_type_0 = NotifyResource.from_dict(data)
+
+                return notify_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | NotifyResource | Unset, data)
+
+        notify = _parse_notify(d.pop("notify", UNSET))
+
         def _parse_revoked_at(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -141,6 +175,7 @@ class KeyResource:
             scopes=scopes,
             tenant=tenant,
             last_used_at=last_used_at,
+            notify=notify,
             revoked_at=revoked_at,
         )
 

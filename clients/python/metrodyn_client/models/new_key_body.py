@@ -1,12 +1,16 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
 from ..models.scope import Scope
 from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.notify_request import NotifyRequest
+
 
 T = TypeVar("T", bound="NewKeyBody")
 
@@ -22,6 +26,7 @@ class NewKeyBody:
         name (str): Unique; letters, digits, `.`, `_`, `-`, at most 64.
         scopes (list[Scope]):
         max_queued_pieces (int | None | Unset):
+        notify (None | NotifyRequest | Unset):
         submission_burst (int | None | Unset):
         submissions_per_minute (int | None | Unset):
         tenant (None | str | Unset): Default: the name.
@@ -30,11 +35,14 @@ class NewKeyBody:
     name: str
     scopes: list[Scope]
     max_queued_pieces: int | None | Unset = UNSET
+    notify: None | NotifyRequest | Unset = UNSET
     submission_burst: int | None | Unset = UNSET
     submissions_per_minute: int | None | Unset = UNSET
     tenant: None | str | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.notify_request import NotifyRequest  # noqa: PLC0415
+
         name = self.name
 
         scopes = []
@@ -47,6 +55,14 @@ class NewKeyBody:
             max_queued_pieces = UNSET
         else:
             max_queued_pieces = self.max_queued_pieces
+
+        notify: dict[str, Any] | None | Unset
+        if isinstance(self.notify, Unset):
+            notify = UNSET
+        elif isinstance(self.notify, NotifyRequest):
+            notify = self.notify.to_dict()
+        else:
+            notify = self.notify
 
         submission_burst: int | None | Unset
         if isinstance(self.submission_burst, Unset):
@@ -76,6 +92,8 @@ class NewKeyBody:
         )
         if max_queued_pieces is not UNSET:
             field_dict["max_queued_pieces"] = max_queued_pieces
+        if notify is not UNSET:
+            field_dict["notify"] = notify
         if submission_burst is not UNSET:
             field_dict["submission_burst"] = submission_burst
         if submissions_per_minute is not UNSET:
@@ -87,6 +105,8 @@ class NewKeyBody:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.notify_request import NotifyRequest  # noqa: PLC0415
+
         d = dict(src_dict)
         name = d.pop("name")
 
@@ -105,6 +125,23 @@ class NewKeyBody:
             return cast(int | None | Unset, data)
 
         max_queued_pieces = _parse_max_queued_pieces(d.pop("max_queued_pieces", UNSET))
+
+        def _parse_notify(data: object) -> None | NotifyRequest | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                notify_type_0 = NotifyRequest.from_dict(data)
+
+                return notify_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | NotifyRequest | Unset, data)
+
+        notify = _parse_notify(d.pop("notify", UNSET))
 
         def _parse_submission_burst(data: object) -> int | None | Unset:
             if data is None:
@@ -137,6 +174,7 @@ class NewKeyBody:
             name=name,
             scopes=scopes,
             max_queued_pieces=max_queued_pieces,
+            notify=notify,
             submission_burst=submission_burst,
             submissions_per_minute=submissions_per_minute,
             tenant=tenant,

@@ -13,8 +13,8 @@ T = TypeVar("T", bound="NotifyRequest")
 
 @_attrs_define
 class NotifyRequest:
-    """Where the study's events go (docs/webhooks.md). The answer to the POST carries the
-    secret they are signed with, once.
+    """Where the study's events go (docs/webhooks.md), or, on a key, those of its studies that
+    name none. The answer to the POST carries the secret they are signed with, once.
 
         Example:
             {'events': ['study.succeeded', 'study.failed'], 'url': 'https://hooks.example.com/metrodyn'}

@@ -6,12 +6,14 @@ from typing import Any, TypeVar, cast
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 T = TypeVar("T", bound="NotifyResource")
 
 
 @_attrs_define
 class NotifyResource:
-    """A study's webhook as its submission named it, with the secret its events are signed with.
+    """A study's webhook as its submission named it (or its key's default), or a key's default.
 
     Example:
         {'events': ['study.succeeded', 'study.failed', 'study.cancelled'], 'secret':
@@ -19,31 +21,38 @@ class NotifyResource:
 
     Attributes:
         events (list[str]):
-        secret (str): `whsec_` + base64 of the signing key (Standard Webhooks). Shown once: keep it.
         url (str):
+        secret (None | str | Unset): `whsec_` + base64 of the signing key (Standard Webhooks). Shown once, in the answer
+            to the POST that made it: keep it. Absent elsewhere (a key's listing, and a study that
+            took its key's default, whose secret came with the key).
     """
 
     events: list[str]
-    secret: str
     url: str
+    secret: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         events = self.events
 
-        secret = self.secret
-
         url = self.url
+
+        secret: None | str | Unset
+        if isinstance(self.secret, Unset):
+            secret = UNSET
+        else:
+            secret = self.secret
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
             {
                 "events": events,
-                "secret": secret,
                 "url": url,
             }
         )
+        if secret is not UNSET:
+            field_dict["secret"] = secret
 
         return field_dict
 
@@ -52,14 +61,21 @@ class NotifyResource:
         d = dict(src_dict)
         events = cast(list[str], d.pop("events"))
 
-        secret = d.pop("secret")
-
         url = d.pop("url")
+
+        def _parse_secret(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        secret = _parse_secret(d.pop("secret", UNSET))
 
         notify_resource = cls(
             events=events,
-            secret=secret,
             url=url,
+            secret=secret,
         )
 
         notify_resource.additional_properties = d
