@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{Checked, check, mean_min_max};
+use super::{Checked, check_over_realizations};
 use crate::sim::indicators::measures::Measures;
 
 /// The load resistance of one realization's record, per absorber.
@@ -65,14 +65,10 @@ pub fn indicators(ms: &[Measures], on_off: bool) -> BTreeMap<String, Checked> {
         ));
     }
     for (name, values, unit) in rows {
-        let (mean, lo, hi) = mean_min_max(&values);
-        let c = check(mean, unit, None);
-        let c = if values.len() > 1 {
-            c.with_range(lo, hi)
-        } else {
-            c
-        };
-        out.insert(name.to_string(), c);
+        out.insert(
+            name.to_string(),
+            check_over_realizations(&values, unit, None),
+        );
     }
     out
 }

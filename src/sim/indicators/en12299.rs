@@ -42,7 +42,7 @@ pub fn block_samples(dt: f64) -> usize {
 /// allocate).
 pub fn comfort_terms(y: &[f64], dt: f64, blocks: &mut Vec<f64>) -> ComfortTerms {
     let window = block_samples(dt);
-    let awz = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
+    let awz = rms(y);
     blocks.clear();
     blocks.extend(y.chunks_exact(window).map(rms));
     let nmv = (!blocks.is_empty()).then(|| {

@@ -66,6 +66,18 @@ pub fn mean_min_max(values: &[f64]) -> (f64, f64, f64) {
     (mean(values), min, max)
 }
 
+/// An indicator over realizations checked against `limit`: the mean, with the min/max range
+/// when there are several ([`mean_min_max`]).
+pub fn check_over_realizations(values: &[f64], unit: &str, limit: Option<f64>) -> Checked {
+    let (mean, lo, hi) = mean_min_max(values);
+    let c = check(mean, unit, limit);
+    if values.len() > 1 {
+        c.with_range(lo, hi)
+    } else {
+        c
+    }
+}
+
 /// Allowable speed [v] (docs/model.md §5) and how it was bounded.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AllowableSpeed {

@@ -35,7 +35,10 @@ mod weighting;
 
 pub use en12299::{BLOCK_S, ComfortTerms, block_samples, comfort_class, comfort_terms, en12299_wb};
 pub use iso2631::{iso2631_weighted_rms, iso2631_wk};
-pub use limits::{AllowableSpeed, Checked, SpeedBound, allowable_speed, check, mean_min_max};
+pub use limits::{
+    AllowableSpeed, Checked, SpeedBound, allowable_speed, check, check_over_realizations,
+    mean_min_max,
+};
 pub use maxima::{LANES, MaxStats, expected_max, lane_sum, max_stats, max_stats_of_sum};
 pub(crate) use psd::unpaired_bin_factor;
 pub use psd::{band_weights, periodogram, weighted_band_mean_square, weighted_mean_square};

@@ -3,7 +3,7 @@
 //! study result, the CSV, the plots, the report and the checks all read this table rather
 //! than spelling the names themselves.
 
-use super::{Checked, check, mean_min_max, smoothness_coefficient, sperling_wz};
+use super::{Checked, check, check_over_realizations, smoothness_coefficient, sperling_wz};
 use crate::sim::car::model::{G, Model, OutputKind};
 use crate::sim::indicators::measures::Measures;
 use crate::sim::study::Limits;
@@ -166,13 +166,7 @@ impl Indicator {
             );
         }
         let values: Vec<f64> = ms.iter().map(|m| self.of_realization(model, m)).collect();
-        let (mean, lo, hi) = mean_min_max(&values);
-        let c = check(mean, self.unit, limit);
-        if values.len() > 1 {
-            c.with_range(lo, hi)
-        } else {
-            c
-        }
+        check_over_realizations(&values, self.unit, limit)
     }
 
     fn of_realization(&self, model: &Model, m: &Measures) -> f64 {
