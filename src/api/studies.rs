@@ -97,6 +97,7 @@ pub async fn submit(
         tenant: caller.tenant().into(),
         quota: caller.quota(&state.settings.tenant_quota),
         notify: notify.clone(),
+        notify_own: own,
     };
     match state.store.submit(new).await? {
         SubmitOutcome::Created(record) => {
@@ -113,7 +114,15 @@ pub async fn submit(
         }
         SubmitOutcome::Replayed(record) => {
             audit(&state, &caller, "study.submit", &record, "replayed".into()).await;
-            accepted(StudyResource::from_record(&record)?, true)
+            // The same answer as the first time, whose loss is why a client retries: a
+            // study's own secret again (the same url and events, or the key would have been
+            // a conflict), a key's default without its secret.
+            let stored = state.store.target(record.id).await?;
+            let resource = StudyResource {
+                notify: stored.as_ref().map(|n| webhooks::resource(n, own)),
+                ..StudyResource::from_record(&record)?
+            };
+            accepted(resource, true)
         }
         SubmitOutcome::KeyConflict { existing } => Err(ApiError::IdempotencyConflict { existing }),
         SubmitOutcome::QueueFull { active_pieces } => Err(ApiError::QueueFull {

@@ -142,6 +142,9 @@ pub struct NewStudy {
     pub quota: Option<TenantQuota>,
     /// Where the study's events go (its webhook), stored in the same transaction.
     pub notify: Option<NewTarget>,
+    /// Whether `notify` is the request's own (its url and events are then part of what a
+    /// retry with the same idempotency key must repeat), not its key's default.
+    pub notify_own: bool,
 }
 
 /// The limits on one tenant's submissions, resolved from its key and the server defaults.

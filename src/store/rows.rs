@@ -151,6 +151,28 @@ pub(super) fn to_u64(v: i64) -> u64 {
     u64::try_from(v).unwrap_or(0)
 }
 
+/// What a retry with the same idempotency key must repeat to be the same request: the study
+/// document and, when the request names its own `notify`, its url and events (a secret is
+/// drawn anew each time, and a key's default is the key's, not the request's). Without a
+/// `notify` the hash is that of the document alone, as it was before webhooks.
+pub(super) fn request_hash(new: &super::NewStudy) -> String {
+    match new.notify.as_ref().filter(|_| new.notify_own) {
+        Some(t) => {
+            // The events as a set: their order asks nothing.
+            let mut events = t.events.clone();
+            events.sort();
+            let asked = format!(
+                "{}\0notify\0{}\0{}",
+                new.request_json,
+                t.url,
+                events.join(",")
+            );
+            sha256_hex(&asked)
+        }
+        None => sha256_hex(&new.request_json),
+    }
+}
+
 pub(super) fn sha256_hex(text: &str) -> String {
     Sha256::digest(text.as_bytes())
         .iter()

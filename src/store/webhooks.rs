@@ -139,6 +139,8 @@ pub trait WebhookStore: Send + Sync {
     /// Log an attempt and settle its delivery; `false` when the lease was lost meanwhile
     /// (the attempt is logged, the delivery left to whoever holds it).
     fn finish_attempt(&self, report: AttemptReport) -> StoreFuture<'_, bool>;
+    /// Where the study's events go, secret and all (for the replay of its submission).
+    fn target(&self, study: Uuid) -> StoreFuture<'_, Option<NewTarget>>;
     /// The study's deliveries, oldest first, with their attempts.
     fn deliveries(&self, study: Uuid) -> StoreFuture<'_, Vec<DeliveryRecord>>;
     /// Queue a delivery of the study again, due now, with a fresh retry window; `false`

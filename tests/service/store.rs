@@ -30,6 +30,7 @@ fn new_study(pieces: u32) -> NewStudy {
         tenant: metrodyn::store::DEFAULT_TENANT.into(),
         quota: None,
         notify: None,
+        notify_own: false,
     }
 }
 

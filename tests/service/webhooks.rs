@@ -273,6 +273,44 @@ async fn progress_and_cancel_events_are_sent_as_asked() {
 }
 
 #[tokio::test]
+async fn a_retried_submission_replays_its_secret_and_a_changed_notify_is_a_conflict() {
+    let app = spawn_app();
+    let receiver = Receiver::start(&[200]).await;
+    let url = receiver.url();
+    let events = json!(["study.succeeded", "study.failed"]);
+    let first = app
+        .submit_with_key(
+            &with_notify(json!({"url": url, "events": events})),
+            "hook-1",
+        )
+        .await;
+    assert_eq!(first.status, 202, "{}", first.text);
+    let first = first.json();
+    // The answer was lost: the retry gets the same study, and the secret it needs to check
+    // the signatures, again. The events' order asks nothing.
+    let again = json!({"url": url, "events": ["study.failed", "study.succeeded"]});
+    let replay = app.submit_with_key(&with_notify(again), "hook-1").await;
+    assert_eq!(replay.status, 202, "{}", replay.text);
+    let replay = replay.json();
+    assert_eq!(replay["id"], first["id"]);
+    assert_eq!(replay["notify"]["secret"], first["notify"]["secret"]);
+    assert_eq!(replay["notify"]["url"], json!(url));
+    // Another destination, other events, or none at all is another request under the key.
+    for notify in [
+        Some(json!({"url": format!("{url}/other"), "events": events})),
+        Some(json!({"url": url, "events": ["study.succeeded"]})),
+        None,
+    ] {
+        let study = match notify {
+            Some(n) => with_notify(n),
+            None => small_study(),
+        };
+        let reply = app.submit_with_key(&study, "hook-1").await;
+        assert_eq!(reply.status, 409, "{}", reply.text);
+    }
+}
+
+#[tokio::test]
 async fn destinations_outside_the_allow_list_are_refused_at_submission() {
     let app = spawn_app();
     let receiver = Receiver::start(&[200]).await;

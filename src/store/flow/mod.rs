@@ -23,7 +23,7 @@ mod sql;
 mod studies;
 mod webhooks;
 
-use super::webhooks::{AttemptReport, DeliveryRecord, DueDelivery, WebhookStore};
+use super::webhooks::{AttemptReport, DeliveryRecord, DueDelivery, NewTarget, WebhookStore};
 use super::{
     AuditEntry, AuditQuery, AuditRecord, CancelOutcome, Claim, ClaimKey, CreateKeyOutcome, Derived,
     DerivedPart, Failure, KeyCredential, KeyRecord, KeyStore, ListQuery, NewKey, NewStudy,
@@ -199,6 +199,9 @@ impl<B: Backend> WebhookStore for SqlStore<B> {
         Box::pin(retrying("finish attempt", move || {
             self.finish_attempt_impl(report.clone())
         }))
+    }
+    fn target(&self, study: Uuid) -> StoreFuture<'_, Option<NewTarget>> {
+        Box::pin(self.target_impl(study))
     }
     fn deliveries(&self, study: Uuid) -> StoreFuture<'_, Vec<DeliveryRecord>> {
         Box::pin(self.deliveries_impl(study))

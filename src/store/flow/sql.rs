@@ -146,6 +146,8 @@ pub struct KeySql {
 pub struct WebhookSql {
     /// `$1` study id, `$2` url, `$3` events (`,a,b,`), `$4` secret: the study's target.
     pub insert_target: &'static str,
+    /// `$1` study id → `(url, events, secret)` of its target.
+    pub target: &'static str,
     /// `$1` study id: a pending delivery, due now, of the event of the study's status
     /// (`running`: `study.progress` keyed by its pieces done; a final status: `study.<status>`)
     /// if its target names that event and no such event is stored yet.

@@ -6,7 +6,7 @@ use super::conn::{Conn, args};
 use super::webhooks;
 use super::{Backend, Connection, SqlStore};
 use crate::store::bucket::{self, Admission, Bucket};
-use crate::store::rows::{StudyRow, over_bound, parse_id, replay, sha256_hex, to_u64};
+use crate::store::rows::{StudyRow, over_bound, parse_id, replay, request_hash, to_u64};
 use crate::store::{
     CancelOutcome, Derived, DerivedPart, ListQuery, NewStudy, StoreError, StoreResult, StudyRecord,
     StudyStatus, SubmitOutcome, Tenant, TenantQuota,
@@ -23,7 +23,7 @@ impl<B: Backend> SqlStore<B> {
     /// idempotency key, then the tenant's quotas, then the queue bound, then the study.
     pub(super) async fn submit_impl(&self, new: NewStudy) -> StoreResult<SubmitOutcome> {
         let sql = &B::SQL.studies;
-        let hash = sha256_hex(&new.request_json);
+        let hash = request_hash(&new);
         let mut tx = self.begin_write().await?;
         if let Some(lock) = sql.lock_submissions {
             tx.execute(lock, &[]).await?;

@@ -196,6 +196,21 @@ impl<B: Backend> SqlStore<B> {
         Ok(settled)
     }
 
+    pub(super) async fn target_impl(&self, study: Uuid) -> StoreResult<Option<NewTarget>> {
+        let mut conn = self.reader.acquire().await?;
+        let sql = B::SQL.webhooks.target;
+        let row: Option<(String, String, String)> = conn.fetch_optional(sql, args![study]).await?;
+        Ok(row.map(|(url, events, secret)| NewTarget {
+            url,
+            events: events
+                .split(',')
+                .filter(|e| !e.is_empty())
+                .map(String::from)
+                .collect(),
+            secret,
+        }))
+    }
+
     pub(super) async fn deliveries_impl(&self, study: Uuid) -> StoreResult<Vec<DeliveryRecord>> {
         let sql = &B::SQL.webhooks;
         let mut conn = self.reader.acquire().await?;

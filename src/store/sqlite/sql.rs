@@ -253,6 +253,7 @@ macro_rules! ms_text {
 const WEBHOOKS: WebhookSql = WebhookSql {
     insert_target: "INSERT INTO webhook_targets (study_id, url, events, secret) \
                     VALUES ($1, $2, $3, $4)",
+    target: "SELECT url, events, secret FROM webhook_targets WHERE study_id = $1",
     enqueue: concat!(
         "INSERT INTO webhook_deliveries (id, study_id, event_type, event_key, pieces_done, \
          pieces_total, status, created_at, window_start_ms, next_attempt_ms) \
