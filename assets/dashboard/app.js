@@ -47,6 +47,8 @@ document.addEventListener('DOMContentLoaded', () => {
     findStudy($('#find-id').value.trim());
   });
   $('#study-rows').addEventListener('click', openWithTicket);
+  setupLaws(); // laws.js
+  setupView(); // view.js
   showTrackKind();
   showKeyState();
   start();
@@ -370,6 +372,8 @@ function buildRequest(form) {
   }
 
   request.method = form.querySelector('input[name="method"]:checked').value;
+  const laws = readLaws(errors);
+  if (laws !== null) request.control_laws = laws;
   const sweep = readSweep(errors);
   if (sweep !== null) request.sweep = sweep;
   readNumber($('#realizations'), 'realizations', errors, (v) => { request.realizations = v; });
@@ -414,19 +418,19 @@ function showProblem(problem, response) {
 
 // The API names fields by path (`speeds_kmh[1]`, `track.amplitude_m`,
 // `sweep.parameters[1].values[2]`, `vehicle.overrides.body.mass`); the error goes to the
-// closest field of the form that holds that path, else above the form.
+// closest field of the form that holds that path and is shown, else above the form.
 function showFieldError(field, reason) {
   const form = $('#study-form');
   let path = field;
   let holder = null;
   while (path !== '' && holder === null) {
     holder = form.querySelector(`[data-field="${CSS.escape(path)}"]`);
-    if (holder === null || holder.closest('fieldset[disabled]')) {
+    if (holder === null || holder.closest('fieldset[disabled], [hidden]')) {
       holder = null;
       path = parentPath(path);
     }
   }
-  const slot = holder ? $('.error', holder) : $('#form-error');
+  const slot = holder ? own(holder, '.error')[0] ?? $('.error', holder) : $('#form-error');
   // The exact path is worth showing when it says more than the field does (`speeds_kmh[1]`).
   const named = field !== '' && !(holder && field === path);
   const text = named ? `${field}: ${reason}` : reason;
@@ -434,10 +438,17 @@ function showFieldError(field, reason) {
   slot.hidden = false;
   if (holder) {
     holder.classList.add('invalid');
-    for (const control of holder.querySelectorAll('input, select')) {
+    for (const control of own(holder, 'input, select')) {
       control.setAttribute('aria-invalid', 'true');
     }
   }
+}
+
+// The elements of a field that are its own, not those of a field within it (a law of the
+// `control_laws` fieldset, a swept parameter of `sweep`).
+function own(holder, selector) {
+  return [...holder.querySelectorAll(selector)]
+    .filter((element) => element.parentElement.closest('[data-field]') === holder);
 }
 
 // `a.b[2]` → `a.b` → `a` → ''.
@@ -540,6 +551,7 @@ function render(row, study) {
   bar.setAttribute('aria-label', `study ${shortId(study.id)}: ${percent} % done`);
   $('.count', row).textContent =
     `${done}/${total} pieces${running > 0 ? `, ${running} running` : ''} (${percent} %)`;
+  viewUpdated(study); // view.js
 }
 
 // ---- live progress ----------------------------------------------------------------------

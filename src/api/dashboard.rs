@@ -7,19 +7,39 @@
 //! not served here (a CDN script, an inline script), which keeps the page self-contained
 //! by construction rather than by review.
 
+use std::sync::LazyLock;
+
 use axum::Router;
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 
 use super::AppState;
+use crate::report;
+use crate::sim::parse_study;
 
 const INDEX_HTML: &str = include_str!("../../assets/dashboard/index.html");
 const APP_CSS: &str = include_str!("../../assets/dashboard/app.css");
 const APP_JS: &str = include_str!("../../assets/dashboard/app.js");
+/// The control-law editor of the form and the study view; they share app.js's scope.
+const LAWS_JS: &str = include_str!("../../assets/dashboard/laws.js");
+const VIEW_JS: &str = include_str!("../../assets/dashboard/view.js");
 /// Browsers ask for `/favicon.ico` on every page (the reports too); a 404 there would be a
 /// console error on each of them.
 const FAVICON_SVG: &str = include_str!("../../assets/dashboard/favicon.svg");
+
+/// The page with the charts of a plain study's report (the paper's study stands for every
+/// plain one) written into the study view's `data-charts`: the view shows what the report
+/// shows, and a chart added to the report appears there without a change to the script.
+static PAGE: LazyLock<String> = LazyLock::new(|| {
+    let plain = parse_study(b"{}").expect("the paper's study is valid");
+    let charts = report::applicable(plain.request()).join(" ");
+    INDEX_HTML.replacen(
+        "data-charts=\"\"",
+        &format!("data-charts=\"{charts}\""),
+        1,
+    )
+});
 
 /// `data:` images are only the inline SVG icons of the stylesheet.
 const CSP: &str = "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; \
@@ -31,11 +51,13 @@ pub fn routes() -> Router<AppState> {
         .route("/", get(index))
         .route("/assets/app.css", get(css))
         .route("/assets/app.js", get(js))
+        .route("/assets/laws.js", get(laws_js))
+        .route("/assets/view.js", get(view_js))
         .route("/favicon.ico", get(favicon))
 }
 
 async fn index() -> Response {
-    let mut response = asset("text/html; charset=utf-8", INDEX_HTML);
+    let mut response = asset("text/html; charset=utf-8", &PAGE);
     response.headers_mut().insert(
         header::CONTENT_SECURITY_POLICY,
         HeaderValue::from_static(CSP),
@@ -49,6 +71,14 @@ async fn css() -> Response {
 
 async fn js() -> Response {
     asset("text/javascript; charset=utf-8", APP_JS)
+}
+
+async fn laws_js() -> Response {
+    asset("text/javascript; charset=utf-8", LAWS_JS)
+}
+
+async fn view_js() -> Response {
+    asset("text/javascript; charset=utf-8", VIEW_JS)
 }
 
 async fn favicon() -> Response {
@@ -76,7 +106,12 @@ mod tests {
     /// Every local asset the page names is one this module serves.
     #[test]
     fn the_page_links_only_served_assets() {
-        for needle in ["href=\"/assets/app.css\"", "src=\"/assets/app.js\""] {
+        for needle in [
+            "href=\"/assets/app.css\"",
+            "src=\"/assets/laws.js\"",
+            "src=\"/assets/view.js\"",
+            "src=\"/assets/app.js\"",
+        ] {
             assert!(INDEX_HTML.contains(needle), "index.html lacks {needle}");
         }
     }
@@ -88,10 +123,27 @@ mod tests {
             ("index.html", INDEX_HTML),
             ("app.css", APP_CSS),
             ("app.js", APP_JS),
+            ("laws.js", LAWS_JS),
+            ("view.js", VIEW_JS),
         ] {
             for scheme in ["http://", "https://", "//cdn"] {
                 assert!(!text.contains(scheme), "{name} refers to {scheme}…");
             }
         }
+    }
+
+    /// The study view is told charts the plot route serves, the indicator charts among them
+    /// (that they are the report's own, the browser test compares with a report).
+    #[test]
+    fn the_page_names_the_charts_of_a_plain_report() {
+        let charts = PAGE
+            .split("data-charts=\"")
+            .nth(1)
+            .and_then(|rest| rest.split('"').next())
+            .expect("the page has a data-charts attribute");
+        let names: Vec<&str> = charts.split(' ').collect();
+        assert!(names.contains(&"smoothness") && names.contains(&"power"), "{names:?}");
+        let known = report::all_plot_names();
+        assert!(names.iter().all(|n| known.contains(n)), "{names:?}");
     }
 }

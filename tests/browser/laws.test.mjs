@@ -1,0 +1,209 @@
+// A control law through the dashboard (issue 18): added to a study in the form, refused beside
+// its field when the API refuses it, and compared with the passive variants in the study view.
+// Same set-up as dashboard.test.mjs (the real binary, Debian's Chromium); the tests run in
+// order on one page, each where the previous one left it. Screenshots go to target/browser/.
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdir, mkdtemp, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+import { openPage, rowSucceeded } from './browser.mjs';
+import { startServer } from './server.mjs';
+
+const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const SHOTS = join(ROOT, 'target/browser');
+const STUDY_MS = 120_000;
+
+let server;
+let context;
+let page;
+let scratch;
+let pageErrors;
+
+before(async () => {
+  scratch = await mkdtemp(join(tmpdir(), 'metrodyn-laws-'));
+  await mkdir(SHOTS, { recursive: true });
+  server = await startServer({ root: ROOT, databaseDir: scratch });
+  ({ context, page, errors: pageErrors } = await openPage(join(scratch, 'profile'), {
+    // The studies this test refuses on purpose are answered 422: those lines are expected.
+    expected: (message) => /status of 422\b/.test(message.text())
+      && new URL(message.location().url).pathname === '/v1/studies',
+    failureAllowed: (request) => request.url().endsWith('/events'),
+  }));
+});
+
+after(async () => {
+  await context?.close();
+  await server?.stop();
+  if (scratch) await rm(scratch, { recursive: true, force: true });
+});
+
+function assertNoPageErrors() {
+  assert.deepEqual(pageErrors, [], `the page reported errors:\n${pageErrors.join('\n')}`);
+}
+
+const law = () => page.locator('#control-laws > li').first();
+const row = () => page.locator('#study-rows tr').first();
+
+// Every control shown in `scope` has a label (an accessible name).
+async function assertLabelled(scope) {
+  for (const control of await scope.locator('input, select').all()) {
+    if (!(await control.isVisible())) continue;
+    const name = await control.evaluate((el) => el.labels?.[0]?.textContent.trim() ?? '');
+    assert.notEqual(name, '', `a control has no label: ${await control.evaluate((el) => el.outerHTML)}`);
+  }
+}
+
+test('a law added in the form shows the parameters its law takes', async () => {
+  await page.goto(server.url);
+  await page.locator('#preset option[value="metro-81-717"]').waitFor({ state: 'attached' });
+  await page.getByRole('button', { name: 'Add a control law' }).click();
+  await law().waitFor({ state: 'visible' });
+  assert.equal(await law().locator('legend').textContent(), 'Control law 1');
+  const kind = law().getByLabel('Law', { exact: true });
+  assert.equal(await kind.inputValue(), 'skyhook');
+  assert.equal(await law().getByLabel('Name of the variant').inputValue(), 'skyhook');
+
+  const shown = async () => Promise.all(
+    ['Skyhook gain', 'Groundhook gain', 'Blend α'].map((label) => law().getByLabel(label).isVisible()),
+  );
+  assert.deepEqual(await shown(), [true, false, false]);
+  await kind.selectOption('hybrid');
+  assert.deepEqual(await shown(), [true, true, true]);
+  assert.equal(await law().getByLabel('Name of the variant').inputValue(), 'hybrid');
+  await kind.selectOption('skyhook-on-off');
+  assert.deepEqual(await shown(), [false, false, false]);
+  await kind.selectOption('groundhook');
+  assert.deepEqual(await shown(), [false, true, false]);
+  await assertLabelled(law());
+
+  // A second law is numbered, named apart, and removable; the first keeps its place.
+  await page.getByRole('button', { name: 'Add a control law' }).click();
+  const second = page.locator('#control-laws > li').nth(1);
+  assert.equal(await second.locator('legend').textContent(), 'Control law 2');
+  await second.getByLabel('Law', { exact: true }).selectOption('groundhook');
+  assert.equal(await second.getByLabel('Name of the variant').inputValue(), 'groundhook-2');
+  assert.equal(await second.getByLabel('R_max, Ω').getAttribute('id'), 'law-1-r-max-ohm');
+  await second.getByRole('button', { name: 'Remove this law' }).click();
+  assert.equal(await page.locator('#control-laws > li').count(), 1);
+
+  // The spectral method cannot run a law: the form says so beside the laws.
+  const notice = page.locator('#laws-method');
+  assert.equal(await notice.isVisible(), false);
+  await page.getByRole('radio', { name: /spectral/ }).check();
+  assert.match(await notice.textContent(), /need the time method/);
+  assert.equal(await notice.isVisible(), true);
+  assertNoPageErrors();
+});
+
+test("a law the API refuses shows the API's error beside its field", async () => {
+  // The spectral method with a law: the API's reason lands beside the laws.
+  await page.getByLabel('Speeds, km/h').fill('80');
+  await page.getByRole('button', { name: 'Submit study' }).click();
+  const lawsError = page.locator('#laws-error');
+  await lawsError.waitFor({ state: 'visible' });
+  assert.match(await lawsError.textContent(), /spectral method is linear.*time method/);
+
+  // An inverted resistance range: the API names control_laws[0].r_max_ohm.
+  await page.getByRole('radio', { name: /time domain/ }).check();
+  assert.equal(await page.locator('#laws-method').isVisible(), false);
+  await law().getByLabel('Law', { exact: true }).selectOption('skyhook');
+  await law().getByLabel('R_min, Ω').fill('50');
+  await law().getByLabel('R_max, Ω').fill('20');
+  await page.getByRole('button', { name: 'Submit study' }).click();
+  const error = page.locator('#law-0-r-max-ohm-error');
+  await error.waitFor({ state: 'visible' });
+  assert.match(await error.textContent(), /^20 Ω is below r_min_ohm = 50 Ω: the range of R_n is inverted$/);
+  assert.equal(await law().getByLabel('R_max, Ω').getAttribute('aria-invalid'), 'true');
+  const described = await law().getByLabel('R_max, Ω').getAttribute('aria-describedby');
+  assert.ok(described.split(' ').includes('law-0-r-max-ohm-error'), described);
+  assert.equal(await lawsError.isVisible(), false, 'the error of the previous attempt stayed');
+  assert.equal(await page.locator('#form-error').isVisible(), false);
+  assert.equal(await page.locator('#study-rows tr').count(), 0);
+  await page.screenshot({ path: join(SHOTS, 'dashboard-law.png'), fullPage: true });
+  assertNoPageErrors();
+});
+
+test('a study with a skyhook law runs and its view compares every variant', { timeout: STUDY_MS }, async () => {
+  // Small: one speed, a short record, so that the three pieces end in seconds.
+  await law().getByLabel('Name of the variant').fill('sky');
+  await law().getByLabel('Skyhook gain').fill('60000');
+  await law().getByLabel('R_min, Ω').fill('1');
+  await law().getByLabel('R_max, Ω').fill('2000');
+  await page.getByText('Record length').click();
+  await page.getByLabel('Samples per realization').fill('8192');
+  await page.getByLabel('Warm-up, s').fill('2');
+  await page.getByLabel('Seed').fill('7');
+  await page.getByRole('button', { name: 'Submit study' }).click();
+  await page.locator('#submit-status').filter({ hasText: 'queued' }).waitFor();
+  await rowSucceeded(page, STUDY_MS - 20_000);
+  assert.match(await row().locator('.count').textContent(), /^3\/3 pieces/);
+
+  await row().getByRole('button', { name: 'View' }).click();
+  const view = page.locator('#study-view');
+  const table = view.locator('table#comparison');
+  await table.waitFor({ state: 'visible' });
+  assert.match(await view.locator('#view-status').textContent(), /^succeeded: 3 of 3 pieces/);
+  assert.equal(await table.locator('caption').textContent(), 'Every variant at 80 km/h');
+  const head = await table.locator('thead th').allTextContents();
+  assert.deepEqual(head, ['indicator', 'unit', 'limit', 'spring', 'electromechanical', 'sky (skyhook)']);
+
+  // The view shows the API's numbers: each cell's tooltip is the value of the results.
+  const results = await (await page.request.get(
+    await row().locator('a.json').evaluate((a) => a.href),
+  )).json();
+  const piece = (variant) => results.pieces.find((p) => p.variant === variant);
+  const value = (indicator, variant) => table
+    .locator(`tr[data-indicator="${indicator}"] td[data-variant="${variant}"]`);
+  const harvested = piece('sky').indicators.harvested_fraction.value;
+  assert.ok(harvested > 0 && harvested < 1, `harvested fraction ${harvested}`);
+  assert.equal(Number(await value('harvested_fraction', 'sky').getAttribute('title')), harvested);
+  // Shown to four significant digits.
+  assert.equal(await value('harvested_fraction', 'sky').textContent(),
+    String(Number(harvested.toPrecision(4))));
+  assert.equal(await value('harvested_fraction', 'spring').textContent(), '–');
+  assert.equal(await value('harvested_fraction', 'electromechanical').textContent(), '–');
+  for (const indicator of ['rn_mean_ohm', 'rn_share_at_min', 'rn_share_at_max', 'en12299_awz1',
+    'en12299_nmv_z1', 'power_total', 'C1']) {
+    assert.equal(
+      Number(await value(indicator, 'sky').getAttribute('title')),
+      piece('sky').indicators[indicator].value,
+      indicator,
+    );
+  }
+  for (const variant of ['spring', 'electromechanical']) {
+    assert.equal(
+      Number(await value('en12299_awz1', variant).getAttribute('title')),
+      piece(variant).indicators.en12299_awz1.value,
+    );
+  }
+  // The switchings are an on-off law's: a skyhook row has none, so the row is absent.
+  assert.equal(await table.locator('tr[data-indicator="rn_switchings_per_s"]').count(), 0);
+  assert.match(await value('en12299_nmv_z1', 'sky').textContent(),
+    / \((very comfortable|comfortable|medium|uncomfortable|very uncomfortable)\)$/);
+
+  // The report's charts, in the report's order, each an image the browser drew.
+  const report = await (await page.request.get(
+    await row().locator('a.report').evaluate((a) => a.href),
+  )).text();
+  const reportCharts = [...report.matchAll(/<figure class="plot" data-plot="([^"]+)"/g)]
+    .map((m) => m[1]);
+  assert.ok(reportCharts.includes('power'), `the report's charts: ${reportCharts}`);
+  const charts = view.locator('#view-charts figure.chart');
+  const names = await charts.evaluateAll((figures) => figures.map((f) => f.dataset.plot));
+  assert.deepEqual(names, reportCharts);
+  await page.waitForFunction(
+    () => [...document.querySelectorAll('#view-charts img')].every((i) => i.complete),
+  );
+  for (const image of await charts.locator('img').all()) {
+    assert.ok(await image.evaluate((i) => i.naturalWidth > 0), await image.getAttribute('src'));
+  }
+  const power = await page.request.get(
+    await view.locator('figure[data-plot="power"] img').evaluate((i) => i.src),
+  );
+  assert.match(await power.text(), /sky \(controlled\)/);
+  await view.screenshot({ path: join(SHOTS, 'dashboard-comparison.png') });
+  assertNoPageErrors();
+});
