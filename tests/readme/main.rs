@@ -72,6 +72,37 @@ fn generated_block(path: &str, marker: &str, want: &str) {
     );
 }
 
+/// Files a page's examples write that the repository keeps, as (page, the file its examples
+/// write, where it is committed): a chart the README embeds. Compared byte for byte, since the
+/// studies that draw them have fixed seeds (a change of the drawing shows here too), and
+/// rewritten with UPDATE_DOCS=1.
+const KEPT_OUTPUTS: &[(&str, &str, &str)] = &[(
+    "README.md",
+    "comparison.svg",
+    "docs/screenshots/comparison.svg",
+)];
+
+/// Compare (or rewrite) the files that the examples of `page` wrote in `dir` and the
+/// repository keeps; what differs, or nothing.
+fn kept_outputs(page: &str, dir: &Path) -> String {
+    let mut failures = String::new();
+    for (_, written, committed) in KEPT_OUTPUTS.iter().filter(|k| k.0 == page) {
+        let Ok(new) = std::fs::read(dir.join(written)) else {
+            failures += &format!("{page}: its examples wrote no {written}, which {committed} is\n");
+            continue;
+        };
+        if updating() {
+            std::fs::write(repo_file(committed), new).unwrap();
+        } else if std::fs::read(repo_file(committed)).ok() != Some(new) {
+            failures += &format!(
+                "{committed} is not the {written} that the examples of {page} write \
+                 (UPDATE_DOCS=1 cargo test --test readme rewrites it)\n"
+            );
+        }
+    }
+    failures
+}
+
 fn metrodyn(args: &[&str], dir: &Path) -> Output {
     Command::new(BIN)
         .args(args)

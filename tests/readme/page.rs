@@ -34,6 +34,7 @@ pub fn run_page(path: &str) {
             failures += &format!("{path}:{}: a `{}` block:\n{e}\n\n", block.line, block.kind);
         }
     }
+    failures += &crate::kept_outputs(path, ws.dir());
     assert!(failures.is_empty(), "{failures}");
 }
 
