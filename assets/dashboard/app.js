@@ -99,7 +99,10 @@ async function api(url, options = {}) {
   const headers = { Accept: 'application/json', ...(options.headers ?? {}) };
   const key = storedKey();
   if (key !== null) headers.Authorization = `Bearer ${key}`;
-  const response = await fetch(url, { ...options, headers });
+  // `no-cache`: always asked again (an ended study's answer is revalidated by its tag). After
+  // Back from a report Chromium would otherwise serve the page's reads from its cache as they
+  // were, stale: the list of studies before the last one was submitted.
+  const response = await fetch(url, { cache: 'no-cache', ...options, headers });
   if (response.status === 401) {
     const problem = await response.clone().json().catch(() => null);
     if (key !== null) sessionStorage.removeItem(KEY_ITEM);

@@ -1,6 +1,7 @@
 // The dashboard against a keyed service (issue 8): with no key it asks for one; with a key
 // it submits, follows the progress (the event stream read with fetch, carrying the key)
-// and opens the report (with a ticket); another team's study is not found.
+// and opens the report and the study view's charts (with a ticket); another team's study is
+// not found.
 //
 // Run: `cargo build && node --test tests/browser/`. The tests run in order on one page.
 import { after, before, test } from 'node:test';
@@ -116,6 +117,23 @@ test('with a key a study is submitted, followed live and its report opened', { t
   await page.waitForURL(/\/report\?ticket=/, { waitUntil: 'load' });
   assert.match(await page.title(), /^metrodyn report/);
   await page.goBack();
+  assertNoPageErrors();
+});
+
+test('with a key the study view loads the results, and its charts with a ticket', async () => {
+  // Back from the report, the list is the current one (not the cached empty list).
+  await row().getByRole('button', { name: 'View' }).click();
+  await page.locator('#comparison tbody tr').first().waitFor({ state: 'visible' });
+  const images = page.locator('#view-charts img');
+  assert.ok((await images.count()) > 0, 'the view shows no chart');
+  await page.waitForFunction(
+    () => [...document.querySelectorAll('#view-charts img')].every((i) => i.complete),
+  );
+  for (const image of await images.all()) {
+    const src = await image.getAttribute('src');
+    assert.match(src, /\/plots\/[a-z-]+\.svg\?ticket=/);
+    assert.ok(await image.evaluate((i) => i.naturalWidth > 0), `${src} did not load`);
+  }
   assertNoPageErrors();
 });
 
