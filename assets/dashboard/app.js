@@ -251,23 +251,29 @@ function addParameter() {
 function numberParameters() {
   const items = [...document.querySelectorAll('#sweep-parameters > li')];
   items.forEach((item, k) => {
-    const base = `sweep.parameters[${k}]`;
-    item.dataset.field = base;
-    for (const holder of item.querySelectorAll('.field[data-role]')) {
-      const { role } = holder.dataset;
-      const id = `sweep-${k}-${role}`;
-      const control = $('input, select', holder);
-      const error = $('.error', holder);
-      holder.dataset.field = `${base}.${role}`;
-      control.id = id;
-      $('label', holder).htmlFor = id;
-      error.id = `${id}-error`;
-      control.setAttribute('aria-describedby', error.id);
-    }
+    numberFields(item, `sweep.parameters[${k}]`, `sweep-${k}`);
     for (const radio of item.querySelectorAll('.sweep-mode input')) radio.name = `sweep-mode-${k}`;
     $('.sweep-mode legend', item).textContent = `Values of parameter ${k + 1}`;
   });
   $('#add-parameter').hidden = items.length >= MAX_SWEPT;
+}
+
+// The fields of a list item (a swept parameter, a control law) named by its position: the
+// item and each `.field[data-role]` get the path the API's errors name (`base`, `base.role`),
+// each control the id `prefix-role`, tied to its label and its error slot.
+function numberFields(item, base, prefix) {
+  item.dataset.field = base;
+  for (const holder of item.querySelectorAll('.field[data-role]')) {
+    const { role } = holder.dataset;
+    const id = `${prefix}-${role.replaceAll('_', '-')}`;
+    const control = $('input, select', holder);
+    const error = $('.error', holder);
+    holder.dataset.field = `${base}.${role}`;
+    control.id = id;
+    $('label', holder).htmlFor = id;
+    error.id = `${id}-error`;
+    control.setAttribute('aria-describedby', error.id);
+  }
 }
 
 function modeOf(item) {

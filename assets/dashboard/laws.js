@@ -1,9 +1,9 @@
 // The control-law editor of the study form: one block per law, sent as the study's
 // `control_laws` (each entry a variant: the electromechanical car with R_n(t) set by the law).
 // A classic script sharing the page's scope with app.js, whose helpers it uses ($,
-// readNumber) and which calls setupLaws() and readLaws(). As for the rest of the form, the
-// rules on the values are the API's: its errors (`control_laws[0].r_max_ohm`) are shown
-// beside the field they name, through the data-field paths set here.
+// numberFields, readNumber) and which calls setupLaws() and readLaws(). As for the rest of
+// the form, the rules on the values are the API's: its errors (`control_laws[0].r_max_ohm`)
+// are shown beside the field they name, through the data-field paths set here.
 'use strict';
 
 // What each law does, shown under its selector (the API's definitions, docs/control.md).
@@ -51,22 +51,13 @@ function addLaw() {
 // Ids, labels, legends and the field paths the API's errors name follow each law's position.
 function numberLaws() {
   lawItems().forEach((item, k) => {
-    const base = `control_laws[${k}]`;
-    item.dataset.field = base;
+    numberFields(item, `control_laws[${k}]`, `law-${k}`); // app.js
     $('legend', item).textContent = `Control law ${k + 1}`;
-    for (const holder of item.querySelectorAll('.field[data-role]')) {
-      const { role } = holder.dataset;
-      const id = `law-${k}-${role.replaceAll('_', '-')}`;
-      const control = $('input, select', holder);
-      const error = $('.error', holder);
-      holder.dataset.field = `${base}.${role}`;
-      control.id = id;
-      $('label', holder).htmlFor = id;
-      error.id = `${id}-error`;
-      const rule = role === 'law' ? ` ${id}-rule` : '';
-      control.setAttribute('aria-describedby', `${error.id}${rule}`);
-    }
-    $('.law-rule', item).id = `law-${k}-law-rule`;
+    // The law's selector is described by its rule too.
+    const rule = $('.law-rule', item);
+    rule.id = `law-${k}-law-rule`;
+    const kind = $('.law-kind', item);
+    kind.setAttribute('aria-describedby', `${kind.getAttribute('aria-describedby')} ${rule.id}`);
   });
   showLawMethod();
 }

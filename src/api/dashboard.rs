@@ -34,11 +34,7 @@ const FAVICON_SVG: &str = include_str!("../../assets/dashboard/favicon.svg");
 static PAGE: LazyLock<String> = LazyLock::new(|| {
     let plain = parse_study(b"{}").expect("the paper's study is valid");
     let charts = report::applicable(plain.request()).join(" ");
-    INDEX_HTML.replacen(
-        "data-charts=\"\"",
-        &format!("data-charts=\"{charts}\""),
-        1,
-    )
+    INDEX_HTML.replacen("data-charts=\"\"", &format!("data-charts=\"{charts}\""), 1)
 });
 
 /// `data:` images are only the inline SVG icons of the stylesheet.
@@ -142,7 +138,10 @@ mod tests {
             .and_then(|rest| rest.split('"').next())
             .expect("the page has a data-charts attribute");
         let names: Vec<&str> = charts.split(' ').collect();
-        assert!(names.contains(&"smoothness") && names.contains(&"power"), "{names:?}");
+        assert!(
+            names.contains(&"smoothness") && names.contains(&"power"),
+            "{names:?}"
+        );
         let known = report::all_plot_names();
         assert!(names.iter().all(|n| known.contains(n)), "{names:?}");
     }

@@ -7,53 +7,32 @@
 // the previous one left the dashboard, as a user would.
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { copyFile, mkdir, mkdtemp, rm } from 'node:fs/promises';
-import { tmpdir } from 'node:os';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { copyFile, mkdir } from 'node:fs/promises';
+import { join } from 'node:path';
 
-import { openPage, rowSucceeded, seenStatuses, watchStatuses } from './browser.mjs';
-import { startServer } from './server.mjs';
+import {
+  ROOT, SHOTS, assertLabelled, isRejectedStudy, openDashboard, rowSucceeded, seenStatuses,
+  submitShortRecord, watchStatuses,
+} from './browser.mjs';
 
-const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
-const SHOTS = join(ROOT, 'target/browser');
 const DOCS_SHOTS = join(ROOT, 'docs/screenshots');
 const STUDY_MS = 120_000;
 
+let session;
 let server;
-let context;
 let page;
-let scratch;
-// Everything the page reported that is an error; each test ends by asserting none.
-let pageErrors;
 
+// The invalid studies this test submits on purpose are answered 422: those console lines
+// are expected, nothing else.
 before(async () => {
-  scratch = await mkdtemp(join(tmpdir(), 'metrodyn-browser-'));
-  await mkdir(SHOTS, { recursive: true });
-  server = await startServer({ root: ROOT, databaseDir: scratch });
-  // A closed event stream counts as failed when its study ends; nothing else may fail.
-  ({ context, page, errors: pageErrors } = await openPage(join(scratch, 'profile'), {
-    expected: expectedRejection,
-    failureAllowed: (request) => request.url().endsWith('/events'),
-  }));
+  session = await openDashboard({ prefix: 'metrodyn-browser-', expected: isRejectedStudy });
+  ({ server, page } = session);
 });
 
-after(async () => {
-  await context?.close();
-  await server?.stop();
-  if (scratch) await rm(scratch, { recursive: true, force: true });
-});
+after(() => session?.close());
 
-// Chromium logs every 4xx answer to fetch() as a console error. The one invalid study this
-// test submits on purpose is answered 422; that one line is expected, nothing else.
-function expectedRejection(message) {
-  const { url } = message.location();
-  return /status of 422\b/.test(message.text()) && new URL(url).pathname === '/v1/studies';
-}
-
-function assertNoPageErrors() {
-  assert.deepEqual(pageErrors, [], `the page reported errors:\n${pageErrors.join('\n')}`);
-}
+// Each test ends by asserting that the page reported no error.
+const assertNoPageErrors = () => session.assertNoErrors();
 
 const row = () => page.locator('#study-rows tr').first();
 
@@ -64,12 +43,7 @@ test('the dashboard loads its presets and an empty study list', async () => {
   await page.locator('#preset option[value="metro-81-717"]').waitFor({ state: 'attached' });
   await page.locator('#no-studies').waitFor({ state: 'visible' });
   // Every control of the form has a label (accessible name).
-  for (const control of await page.locator('#study-form input, #study-form select').all()) {
-    if (!(await control.isVisible())) continue;
-    const name = await control.evaluate((el) => el.labels?.[0]?.textContent.trim() ?? '');
-    const html = await control.evaluate((el) => el.outerHTML);
-    assert.notEqual(name, '', `a control has no label: ${html}`);
-  }
+  await assertLabelled(page.locator('#study-form'));
   assertNoPageErrors();
 });
 
@@ -80,13 +54,7 @@ test(LIVE, { timeout: STUDY_MS }, async (t) => {
 
   // A small study of the time method, so that it shows running pieces but ends in seconds.
   await page.getByLabel('Speeds, km/h').fill('40, 50, 60, 70, 80, 90, 100');
-  await page.getByText('Record length').click();
-  await page.getByLabel('Samples per realization').fill('8192');
-  await page.getByLabel('Warm-up, s').fill('2');
-  await page.getByLabel('Seed').fill('7');
-  await page.getByRole('button', { name: 'Submit study' }).click();
-
-  await page.locator('#submit-status').filter({ hasText: 'queued' }).waitFor();
+  await submitShortRecord(page, '7');
   await rowSucceeded(page, STUDY_MS - 10_000);
   const statuses = await seenStatuses(page);
   t.diagnostic(`statuses shown: ${statuses.join(' → ')}`);

@@ -11,7 +11,9 @@ import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-import { openPage, rowSucceeded, seenStatuses, watchStatuses } from './browser.mjs';
+import {
+  openPage, rowSucceeded, seenStatuses, submitShortRecord, watchStatuses,
+} from './browser.mjs';
 import { createKey, startServer } from './server.mjs';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
@@ -94,11 +96,7 @@ test('with a key a study is submitted, followed live and its report opened', { t
 
   await watchStatuses(page);
   await page.getByLabel('Speeds, km/h').fill('40, 60, 80, 100');
-  await page.getByText('Record length').click();
-  await page.getByLabel('Samples per realization').fill('8192');
-  await page.getByLabel('Warm-up, s').fill('2');
-  await page.getByRole('button', { name: 'Submit study' }).click();
-  await page.locator('#submit-status').filter({ hasText: 'queued' }).waitFor();
+  await submitShortRecord(page);
   await rowSucceeded(page, STUDY_MS - 10_000);
   const statuses = await seenStatuses(page);
   t.diagnostic(`statuses shown: ${statuses.join(' → ')}`);

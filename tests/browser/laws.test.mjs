@@ -2,62 +2,23 @@
 // its field when the API refuses it, and compared with the passive variants in the study view.
 // Same set-up as dashboard.test.mjs (the real binary, Debian's Chromium); the tests run in
 // order on one page, each where the previous one left it. Screenshots go to target/browser/.
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdir, mkdtemp, rm } from 'node:fs/promises';
-import { tmpdir } from 'node:os';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
 
-import { openPage, rowSucceeded } from './browser.mjs';
-import { startServer } from './server.mjs';
+import {
+  SHOTS, assertLabelled, isRejectedStudy, rowSucceeded, submitShortRecord, useDashboard,
+} from './browser.mjs';
 
-const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
-const SHOTS = join(ROOT, 'target/browser');
 const STUDY_MS = 120_000;
-
-let server;
-let context;
-let page;
-let scratch;
-let pageErrors;
-
-before(async () => {
-  scratch = await mkdtemp(join(tmpdir(), 'metrodyn-laws-'));
-  await mkdir(SHOTS, { recursive: true });
-  server = await startServer({ root: ROOT, databaseDir: scratch });
-  ({ context, page, errors: pageErrors } = await openPage(join(scratch, 'profile'), {
-    // The studies this test refuses on purpose are answered 422: those lines are expected.
-    expected: (message) => /status of 422\b/.test(message.text())
-      && new URL(message.location().url).pathname === '/v1/studies',
-    failureAllowed: (request) => request.url().endsWith('/events'),
-  }));
-});
-
-after(async () => {
-  await context?.close();
-  await server?.stop();
-  if (scratch) await rm(scratch, { recursive: true, force: true });
-});
-
-function assertNoPageErrors() {
-  assert.deepEqual(pageErrors, [], `the page reported errors:\n${pageErrors.join('\n')}`);
-}
-
-const law = () => page.locator('#control-laws > li').first();
-const row = () => page.locator('#study-rows tr').first();
-
-// Every control shown in `scope` has a label (an accessible name).
-async function assertLabelled(scope) {
-  for (const control of await scope.locator('input, select').all()) {
-    if (!(await control.isVisible())) continue;
-    const name = await control.evaluate((el) => el.labels?.[0]?.textContent.trim() ?? '');
-    assert.notEqual(name, '', `a control has no label: ${await control.evaluate((el) => el.outerHTML)}`);
-  }
-}
+// The studies this test has refused on purpose are answered 422: those lines are expected.
+const dash = useDashboard({ prefix: 'metrodyn-laws-', expected: isRejectedStudy });
+const law = () => dash.page.locator('#control-laws > li').first();
+const row = () => dash.page.locator('#study-rows tr').first();
 
 test('a law added in the form shows the parameters its law takes', async () => {
-  await page.goto(server.url);
+  const { page } = dash;
+  await page.goto(dash.server.url);
   await page.locator('#preset option[value="metro-81-717"]').waitFor({ state: 'attached' });
   await page.getByRole('button', { name: 'Add a control law' }).click();
   await law().waitFor({ state: 'visible' });
@@ -95,10 +56,11 @@ test('a law added in the form shows the parameters its law takes', async () => {
   await page.getByRole('radio', { name: /spectral/ }).check();
   assert.match(await notice.textContent(), /need the time method/);
   assert.equal(await notice.isVisible(), true);
-  assertNoPageErrors();
+  dash.assertNoErrors();
 });
 
 test("a law the API refuses shows the API's error beside its field", async () => {
+  const { page } = dash;
   // The spectral method with a law: the API's reason lands beside the laws.
   await page.getByLabel('Speeds, km/h').fill('80');
   await page.getByRole('button', { name: 'Submit study' }).click();
@@ -123,21 +85,17 @@ test("a law the API refuses shows the API's error beside its field", async () =>
   assert.equal(await page.locator('#form-error').isVisible(), false);
   assert.equal(await page.locator('#study-rows tr').count(), 0);
   await page.screenshot({ path: join(SHOTS, 'dashboard-law.png'), fullPage: true });
-  assertNoPageErrors();
+  dash.assertNoErrors();
 });
 
 test('a study with a skyhook law runs and its view compares every variant', { timeout: STUDY_MS }, async () => {
+  const { page } = dash;
   // Small: one speed, a short record, so that the three pieces end in seconds.
   await law().getByLabel('Name of the variant').fill('sky');
   await law().getByLabel('Skyhook gain').fill('60000');
   await law().getByLabel('R_min, Ω').fill('1');
   await law().getByLabel('R_max, Ω').fill('2000');
-  await page.getByText('Record length').click();
-  await page.getByLabel('Samples per realization').fill('8192');
-  await page.getByLabel('Warm-up, s').fill('2');
-  await page.getByLabel('Seed').fill('7');
-  await page.getByRole('button', { name: 'Submit study' }).click();
-  await page.locator('#submit-status').filter({ hasText: 'queued' }).waitFor();
+  await submitShortRecord(page, '7');
   await rowSucceeded(page, STUDY_MS - 20_000);
   assert.match(await row().locator('.count').textContent(), /^3\/3 pieces/);
 
@@ -205,5 +163,5 @@ test('a study with a skyhook law runs and its view compares every variant', { ti
   );
   assert.match(await power.text(), /sky \(controlled\)/);
   await view.screenshot({ path: join(SHOTS, 'dashboard-comparison.png') });
-  assertNoPageErrors();
+  dash.assertNoErrors();
 });
