@@ -1,8 +1,8 @@
 // The study view of the dashboard: one study's results, every variant side by side (spring,
 // electromechanical, each control law) at a chosen speed, then the charts of its report.
-// A classic script sharing the page's scope with app.js, whose helpers it uses ($, getJson,
-// storedKey, shortId) and which calls setupView() and viewUpdated(). Values reach the page as
-// text only; the charts are the SVG routes, as images.
+// A classic script sharing the page's scope with app.js, whose helpers and state it uses ($,
+// getJson, storedKey, shortId; FINAL, rows) and which calls setupView() and viewUpdated().
+// Values reach the page as text only; the charts are the SVG routes, as images.
 'use strict';
 
 // What a designer compares first, in this order; the other indicators follow as the API
@@ -56,6 +56,8 @@ async function openView(id) {
       : (await getJson(`/v1/studies/${encodeURIComponent(id)}/ticket`)).ticket;
     shown = { study, result, ticket };
     showStudy();
+    // The study ended while this loaded (its row says so): load its final results.
+    if (!FINAL.has(study.status) && FINAL.has(rows.get(id)?.dataset.status)) openView(id);
   } catch (error) {
     if (error.status === 401) return; // the key prompt says what to do
     $('#view-status').textContent = '';

@@ -88,7 +88,7 @@ test("a law the API refuses shows the API's error beside its field", async () =>
   dash.assertNoErrors();
 });
 
-test('a study with a skyhook law runs and its view compares every variant', { timeout: STUDY_MS }, async () => {
+test('a study with a skyhook law runs and its view compares every variant', { timeout: STUDY_MS }, async (t) => {
   const { page } = dash;
   // Small: one speed, a short record, so that the three pieces end in seconds.
   await law().getByLabel('Name of the variant').fill('sky');
@@ -96,14 +96,22 @@ test('a study with a skyhook law runs and its view compares every variant', { ti
   await law().getByLabel('R_min, Ω').fill('1');
   await law().getByLabel('R_max, Ω').fill('2000');
   await submitShortRecord(page, '7');
-  await rowSucceeded(page, STUDY_MS - 20_000);
-  assert.match(await row().locator('.count').textContent(), /^3\/3 pieces/);
-
+  // Opened at once, the view shows the study as it is, and loads again when it ends.
+  await page.evaluate(() => {
+    const status = document.querySelector('#view-status');
+    window.viewStatuses = [];
+    new MutationObserver(() => window.viewStatuses.push(status.textContent))
+      .observe(status, { childList: true, characterData: true, subtree: true });
+  });
   await row().getByRole('button', { name: 'View' }).click();
   const view = page.locator('#study-view');
+  const status = view.locator('#view-status');
+  await rowSucceeded(page, STUDY_MS - 20_000);
+  assert.match(await row().locator('.count').textContent(), /^3\/3 pieces/);
+  await status.filter({ hasText: /^succeeded: 3 of 3 pieces/ }).waitFor();
+  t.diagnostic(`the view said: ${(await page.evaluate(() => window.viewStatuses)).join(' → ')}`);
   const table = view.locator('table#comparison');
   await table.waitFor({ state: 'visible' });
-  assert.match(await view.locator('#view-status').textContent(), /^succeeded: 3 of 3 pieces/);
   assert.equal(await table.locator('caption').textContent(), 'Every variant at 80 km/h');
   const head = await table.locator('thead th').allTextContents();
   assert.deepEqual(head, ['indicator', 'unit', 'limit', 'spring', 'electromechanical', 'sky (skyhook)']);
