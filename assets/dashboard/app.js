@@ -47,6 +47,8 @@ document.addEventListener('DOMContentLoaded', () => {
     findStudy($('#find-id').value.trim());
   });
   $('#study-rows').addEventListener('click', openWithTicket);
+  setupLaws(); // laws.js
+  setupView(); // view.js
   showTrackKind();
   showKeyState();
   start();
@@ -97,7 +99,10 @@ async function api(url, options = {}) {
   const headers = { Accept: 'application/json', ...(options.headers ?? {}) };
   const key = storedKey();
   if (key !== null) headers.Authorization = `Bearer ${key}`;
-  const response = await fetch(url, { ...options, headers });
+  // `no-cache`: always asked again (an ended study's answer is revalidated by its tag). After
+  // Back from a report Chromium would otherwise serve the page's reads from its cache as they
+  // were, stale: the list of studies before the last one was submitted.
+  const response = await fetch(url, { cache: 'no-cache', ...options, headers });
   if (response.status === 401) {
     const problem = await response.clone().json().catch(() => null);
     if (key !== null) sessionStorage.removeItem(KEY_ITEM);
@@ -246,23 +251,29 @@ function addParameter() {
 function numberParameters() {
   const items = [...document.querySelectorAll('#sweep-parameters > li')];
   items.forEach((item, k) => {
-    const base = `sweep.parameters[${k}]`;
-    item.dataset.field = base;
-    for (const holder of item.querySelectorAll('.field[data-role]')) {
-      const { role } = holder.dataset;
-      const id = `sweep-${k}-${role}`;
-      const control = $('input, select', holder);
-      const error = $('.error', holder);
-      holder.dataset.field = `${base}.${role}`;
-      control.id = id;
-      $('label', holder).htmlFor = id;
-      error.id = `${id}-error`;
-      control.setAttribute('aria-describedby', error.id);
-    }
+    numberFields(item, `sweep.parameters[${k}]`, `sweep-${k}`);
     for (const radio of item.querySelectorAll('.sweep-mode input')) radio.name = `sweep-mode-${k}`;
     $('.sweep-mode legend', item).textContent = `Values of parameter ${k + 1}`;
   });
   $('#add-parameter').hidden = items.length >= MAX_SWEPT;
+}
+
+// The fields of a list item (a swept parameter, a control law) named by its position: the
+// item and each `.field[data-role]` get the path the API's errors name (`base`, `base.role`),
+// each control the id `prefix-role`, tied to its label and its error slot.
+function numberFields(item, base, prefix) {
+  item.dataset.field = base;
+  for (const holder of item.querySelectorAll('.field[data-role]')) {
+    const { role } = holder.dataset;
+    const id = `${prefix}-${role.replaceAll('_', '-')}`;
+    const control = $('input, select', holder);
+    const error = $('.error', holder);
+    holder.dataset.field = `${base}.${role}`;
+    control.id = id;
+    $('label', holder).htmlFor = id;
+    error.id = `${id}-error`;
+    control.setAttribute('aria-describedby', error.id);
+  }
 }
 
 function modeOf(item) {
@@ -370,6 +381,8 @@ function buildRequest(form) {
   }
 
   request.method = form.querySelector('input[name="method"]:checked').value;
+  const laws = readLaws(errors);
+  if (laws !== null) request.control_laws = laws;
   const sweep = readSweep(errors);
   if (sweep !== null) request.sweep = sweep;
   readNumber($('#realizations'), 'realizations', errors, (v) => { request.realizations = v; });
@@ -414,19 +427,19 @@ function showProblem(problem, response) {
 
 // The API names fields by path (`speeds_kmh[1]`, `track.amplitude_m`,
 // `sweep.parameters[1].values[2]`, `vehicle.overrides.body.mass`); the error goes to the
-// closest field of the form that holds that path, else above the form.
+// closest field of the form that holds that path and is shown, else above the form.
 function showFieldError(field, reason) {
   const form = $('#study-form');
   let path = field;
   let holder = null;
   while (path !== '' && holder === null) {
     holder = form.querySelector(`[data-field="${CSS.escape(path)}"]`);
-    if (holder === null || holder.closest('fieldset[disabled]')) {
+    if (holder === null || holder.closest('fieldset[disabled], [hidden]')) {
       holder = null;
       path = parentPath(path);
     }
   }
-  const slot = holder ? $('.error', holder) : $('#form-error');
+  const slot = holder ? own(holder, '.error')[0] ?? $('.error', holder) : $('#form-error');
   // The exact path is worth showing when it says more than the field does (`speeds_kmh[1]`).
   const named = field !== '' && !(holder && field === path);
   const text = named ? `${field}: ${reason}` : reason;
@@ -434,10 +447,17 @@ function showFieldError(field, reason) {
   slot.hidden = false;
   if (holder) {
     holder.classList.add('invalid');
-    for (const control of holder.querySelectorAll('input, select')) {
+    for (const control of own(holder, 'input, select')) {
       control.setAttribute('aria-invalid', 'true');
     }
   }
+}
+
+// The elements of a field that are its own, not those of a field within it (a law of the
+// `control_laws` fieldset, a swept parameter of `sweep`).
+function own(holder, selector) {
+  return [...holder.querySelectorAll(selector)]
+    .filter((element) => element.parentElement.closest('[data-field]') === holder);
 }
 
 // `a.b[2]` → `a.b` → `a` → ''.
@@ -540,6 +560,7 @@ function render(row, study) {
   bar.setAttribute('aria-label', `study ${shortId(study.id)}: ${percent} % done`);
   $('.count', row).textContent =
     `${done}/${total} pieces${running > 0 ? `, ${running} running` : ''} (${percent} %)`;
+  viewUpdated(study); // view.js
 }
 
 // ---- live progress ----------------------------------------------------------------------

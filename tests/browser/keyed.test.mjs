@@ -1,6 +1,7 @@
 // The dashboard against a keyed service (issue 8): with no key it asks for one; with a key
 // it submits, follows the progress (the event stream read with fetch, carrying the key)
-// and opens the report (with a ticket); another team's study is not found.
+// and opens the report and the study view's charts (with a ticket); another team's study is
+// not found.
 //
 // Run: `cargo build && node --test tests/browser/`. The tests run in order on one page.
 import { after, before, test } from 'node:test';
@@ -10,7 +11,9 @@ import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-import { openPage, rowSucceeded, seenStatuses, watchStatuses } from './browser.mjs';
+import {
+  openPage, rowSucceeded, seenStatuses, submitShortRecord, watchStatuses,
+} from './browser.mjs';
 import { createKey, startServer } from './server.mjs';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
@@ -93,11 +96,7 @@ test('with a key a study is submitted, followed live and its report opened', { t
 
   await watchStatuses(page);
   await page.getByLabel('Speeds, km/h').fill('40, 60, 80, 100');
-  await page.getByText('Record length').click();
-  await page.getByLabel('Samples per realization').fill('8192');
-  await page.getByLabel('Warm-up, s').fill('2');
-  await page.getByRole('button', { name: 'Submit study' }).click();
-  await page.locator('#submit-status').filter({ hasText: 'queued' }).waitFor();
+  await submitShortRecord(page);
   await rowSucceeded(page, STUDY_MS - 10_000);
   const statuses = await seenStatuses(page);
   t.diagnostic(`statuses shown: ${statuses.join(' → ')}`);
@@ -116,6 +115,23 @@ test('with a key a study is submitted, followed live and its report opened', { t
   await page.waitForURL(/\/report\?ticket=/, { waitUntil: 'load' });
   assert.match(await page.title(), /^metrodyn report/);
   await page.goBack();
+  assertNoPageErrors();
+});
+
+test('with a key the study view loads the results, and its charts with a ticket', async () => {
+  // Back from the report, the list is the current one (not the cached empty list).
+  await row().getByRole('button', { name: 'View' }).click();
+  await page.locator('#comparison tbody tr').first().waitFor({ state: 'visible' });
+  const images = page.locator('#view-charts img');
+  assert.ok((await images.count()) > 0, 'the view shows no chart');
+  await page.waitForFunction(
+    () => [...document.querySelectorAll('#view-charts img')].every((i) => i.complete),
+  );
+  for (const image of await images.all()) {
+    const src = await image.getAttribute('src');
+    assert.match(src, /\/plots\/[a-z-]+\.svg\?ticket=/);
+    assert.ok(await image.evaluate((i) => i.naturalWidth > 0), `${src} did not load`);
+  }
   assertNoPageErrors();
 });
 
