@@ -542,6 +542,9 @@ export interface components {
             };
             case: number;
             comparison: components["schemas"]["Comparison"][];
+            linear_limits?: {
+                [key: string]: components["schemas"]["LinearBreach"][];
+            };
             parameters: Record<string, never>;
             pieces_done: number;
             power_curve: components["schemas"]["PowerPoint"][];
@@ -854,6 +857,45 @@ export interface components {
         };
         /** @enum {string} */
         LimitsKeyword: "limits" | "none";
+        /**
+         * @description One way the linear model stops holding for a variant.
+         * @example {
+         *       "at_speed_kmh": 100,
+         *       "element": "contact.law",
+         *       "indicator": "wheel_unloading",
+         *       "largest": 1.21,
+         *       "reason": "the expected largest dynamic wheel force passes the static wheel load (ΔF/P > 1): a real wheel leaves the rail, the linear contact pulls it back",
+         *       "speeds_kmh": [
+         *         90,
+         *         100
+         *       ],
+         *       "threshold": 1
+         *     }
+         */
+        LinearBreach: {
+            /** Format: double */
+            at_speed_kmh: number;
+            /**
+             * @description The vehicle parameter (dotted path, as in `vehicle.overrides`) of the nonlinear element
+             *     that would answer it.
+             */
+            element: string;
+            /** @description The indicator that passes its physical bound. */
+            indicator: string;
+            /**
+             * Format: double
+             * @description The largest value of the indicator over those speeds, and its speed.
+             */
+            largest: number;
+            reason: string;
+            /** @description The studied speeds where the indicator passes the bound, ascending, km/h. */
+            speeds_kmh: number[];
+            /**
+             * Format: double
+             * @description The bound: past it the linear model is not physics.
+             */
+            threshold: number;
+        };
         /**
          * @description Where the related resources are.
          * @example {
@@ -1474,6 +1516,14 @@ export interface components {
             evaluations?: components["schemas"]["Evaluation"][];
             /** @description The limits every indicator was checked against. */
             limits: components["schemas"]["Limits"];
+            /**
+             * @description Per variant, where its linear answer stops being physics (a wheel that would leave the
+             *     rail), at which speeds, and the nonlinear element that would answer it; a variant whose
+             *     answer holds at every studied speed is absent.
+             */
+            linear_limits?: {
+                [key: string]: components["schemas"]["LinearBreach"][];
+            };
             /**
              * @description Natural frequencies, partial frequencies, damping ratios and resonant speeds per
              *     variant (docs/model.md §6); of the unswept vehicle in a sweep.

@@ -79,6 +79,11 @@ pub fn render(input: &ReportInput) -> Result<String, DrawError> {
             "Ride comfort (EN 12299, vertical)",
             sections::comfort(input.result),
         ),
+        (
+            "linear-limits",
+            "Where the linear model stops",
+            sections::linear_limits(input.result),
+        ),
         ("flags", "Flags", sections::flags(input.result)),
         ("plots", "Plots", plots(input, false)?),
     ];

@@ -330,3 +330,45 @@ pub fn comfort(result: &StudyResult) -> String {
         table(Some("comfort-table"), &header, &rows)
     )
 }
+
+/// Where the linear answer stops being physics, per variant (docs/model.md §5): the speeds,
+/// the largest value, and the nonlinear element that would answer it.
+pub fn linear_limits(result: &StudyResult) -> String {
+    let rows: Vec<Vec<Cell>> = result
+        .linear_limits
+        .iter()
+        .flat_map(|(&v, breaches)| breaches.iter().map(move |b| (v, b)))
+        .map(|(v, b)| {
+            let speeds: Vec<String> = b.speeds_kmh.iter().map(|&s| num(s)).collect();
+            vec![
+                Cell::plain(curve_label(v)),
+                Cell::plain(format!("{} km/h", speeds.join(", "))).class("fail"),
+                Cell::plain(format!(
+                    "{} > {} ({} at {} km/h)",
+                    b.indicator,
+                    num(b.threshold),
+                    num(b.largest),
+                    num(b.at_speed_kmh)
+                )),
+                Cell::plain(format!("{}: {}", b.element, b.reason)),
+            ]
+        })
+        .collect();
+    if rows.is_empty() {
+        return "<p>At every studied speed the linear model holds: no wheel's expected largest \
+                dynamic force passes its static load.</p>\n"
+            .to_string();
+    }
+    let header = [
+        "variant",
+        "speeds",
+        "what passes",
+        "the element that answers it",
+    ];
+    format!(
+        "<p>The linear model stops being physics at these speeds: its contact pulls back a \
+         wheel that would leave the rail, so the indicators there are not what the car \
+         does.</p>\n{}",
+        table(None, &header.map(String::from), &rows)
+    )
+}

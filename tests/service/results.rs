@@ -197,6 +197,50 @@ async fn the_default_study_gives_what_the_simulator_gives() {
     assert_eq!(read_csv(&csv.text).1.len(), 14);
 }
 
+/// Where a wheel would lift, the result and the report page say the linear model stops there,
+/// at those speeds, naming the element that answers it; a gentle track says nothing.
+#[tokio::test]
+async fn the_speeds_where_a_wheel_would_lift_are_stated_in_the_result_and_the_report() {
+    let app = spawn_app();
+    let id = finished(&app, &small_study()).await;
+    let result = app.get(&format!("/v1/studies/{id}/results")).await.json();
+    let pieces = result["pieces"].as_array().unwrap();
+    for variant in ["spring", "electromechanical"] {
+        let lifting: Vec<f64> = pieces
+            .iter()
+            .filter(|p| p["variant"] == variant)
+            .filter(|p| {
+                p["indicators"]["wheel_unloading"]["value"]
+                    .as_f64()
+                    .unwrap()
+                    > 1.0
+            })
+            .map(|p| p["speed_kmh"].as_f64().unwrap())
+            .collect();
+        assert!(
+            !lifting.is_empty(),
+            "the paper's track lifts a wheel at 80 km/h"
+        );
+        let breach = &result["linear_limits"][variant][0];
+        assert_eq!(breach["indicator"], "wheel_unloading");
+        assert_eq!(breach["element"], "contact.law");
+        assert_eq!(breach["speeds_kmh"], json!(lifting));
+    }
+    let page = app.get(&format!("/v1/studies/{id}/report")).await.text;
+    let section = &page[page.find("id=\"linear-limits\"").expect("the section")..];
+    let section = &section[..section.find("</section>").unwrap()];
+    assert!(
+        section.contains("contact.law") && section.contains("80 km/h"),
+        "{section}"
+    );
+
+    let gentle = json!({"speeds_kmh": [60], "samples": 4096,
+        "track": {"kind": "harmonic", "amplitude_m": 0.0005, "wavelength_m": 20}});
+    let id = finished(&app, &gentle).await;
+    let result = app.get(&format!("/v1/studies/{id}/results")).await.json();
+    assert_eq!(result["linear_limits"], json!({}));
+}
+
 #[tokio::test]
 async fn results_are_what_metrodyn_run_prints() {
     let app = spawn_app();

@@ -7,3 +7,4 @@ mod comfort;
 pub mod piece;
 pub mod plan;
 pub mod result;
+pub mod validity;

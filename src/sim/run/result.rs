@@ -15,6 +15,8 @@ use crate::sim::indicators::registry::{self, governs_speed};
 use crate::sim::indicators::{AllowableSpeed, SpeedBound, allowable_speed};
 use crate::sim::study::{Limits, Study, TrackSpec};
 
+use super::validity::{LinearBreach, linear_limits};
+
 /// Every piece done so far plus what is derived from them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct StudyResult {
@@ -35,6 +37,11 @@ pub struct StudyResult {
     /// Natural frequencies, partial frequencies, damping ratios and resonant speeds per
     /// variant (docs/model.md §6); of the unswept vehicle in a sweep.
     pub modal: BTreeMap<Variant, ModalTable>,
+    /// Per variant, where its linear answer stops being physics (a wheel that would leave the
+    /// rail), at which speeds, and the nonlinear element that would answer it; a variant whose
+    /// answer holds at every studied speed is absent.
+    #[serde(default)]
+    pub linear_limits: BTreeMap<Variant, Vec<LinearBreach>>,
     /// A sweep: per case, its parameters and what is derived from its pieces. The study-wide
     /// `allowable_speed`, `comparison` and `power_curve` are then empty: they belong to a car,
     /// and each case is another car.
@@ -62,6 +69,8 @@ pub struct CaseResult {
     pub allowable_speed: BTreeMap<Variant, SpeedVerdict>,
     pub comparison: Vec<Comparison>,
     pub power_curve: Vec<PowerPoint>,
+    #[serde(default)]
+    pub linear_limits: BTreeMap<Variant, Vec<LinearBreach>>,
 }
 
 /// [v] and whether it reaches the design speed: [v] ≥ v_k.
@@ -132,6 +141,7 @@ pub fn assemble_with(
         },
         comparison: comparison(whole),
         power_curve: power_curve(whole),
+        linear_limits: linear_limits(whole),
         modal,
         cases: case_results(study, &pieces),
         optimum,
@@ -169,6 +179,7 @@ fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
                 allowable_speed: verdicts(study, &mine),
                 comparison: comparison(&mine),
                 power_curve: power_curve(&mine),
+                linear_limits: linear_limits(&mine),
             }
         })
         .collect()

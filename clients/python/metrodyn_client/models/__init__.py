@@ -11,6 +11,7 @@ from .calibration import Calibration
 from .calibration_fitted import CalibrationFitted
 from .case_result import CaseResult
 from .case_result_allowable_speed import CaseResultAllowableSpeed
+from .case_result_linear_limits import CaseResultLinearLimits
 from .case_result_parameters import CaseResultParameters
 from .comfort_details import ComfortDetails
 from .comparison import Comparison
@@ -34,6 +35,7 @@ from .kind_frequency import KindFrequency
 from .law_kind import LawKind
 from .limits import Limits
 from .limits_keyword import LimitsKeyword
+from .linear_breach import LinearBreach
 from .links import Links
 from .method import Method
 from .modal_table import ModalTable
@@ -80,6 +82,7 @@ from .study_request_vehicle import StudyRequestVehicle
 from .study_resource import StudyResource
 from .study_result import StudyResult
 from .study_result_allowable_speed import StudyResultAllowableSpeed
+from .study_result_linear_limits import StudyResultLinearLimits
 from .study_result_modal import StudyResultModal
 from .study_status import StudyStatus
 from .submission import Submission
@@ -110,6 +113,7 @@ __all__ = (
     "CalibrationFitted",
     "CaseResult",
     "CaseResultAllowableSpeed",
+    "CaseResultLinearLimits",
     "CaseResultParameters",
     "ComfortDetails",
     "Comparison",
@@ -133,6 +137,7 @@ __all__ = (
     "LawKind",
     "Limits",
     "LimitsKeyword",
+    "LinearBreach",
     "Links",
     "Method",
     "ModalTable",
@@ -179,6 +184,7 @@ __all__ = (
     "StudyResource",
     "StudyResult",
     "StudyResultAllowableSpeed",
+    "StudyResultLinearLimits",
     "StudyResultModal",
     "StudyStatus",
     "Submission",

@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from ..models.piece_result import PieceResult
     from ..models.power_point import PowerPoint
     from ..models.study_result_allowable_speed import StudyResultAllowableSpeed
+    from ..models.study_result_linear_limits import StudyResultLinearLimits
     from ..models.study_result_modal import StudyResultModal
 
 
@@ -47,6 +48,10 @@ class StudyResult:
             and each case is another car.
         evaluations (list[Evaluation] | Unset): Every evaluation of an optimisation or calibration, start by start, in
             order.
+        linear_limits (StudyResultLinearLimits | Unset): Per variant, where its linear answer stops being physics (a
+            wheel that would leave the
+            rail), at which speeds, and the nonlinear element that would answer it; a variant whose
+            answer holds at every studied speed is absent.
         optimum (None | Optimum | Unset):
     """
 
@@ -63,6 +68,7 @@ class StudyResult:
     calibration: Calibration | None | Unset = UNSET
     cases: list[CaseResult] | Unset = UNSET
     evaluations: list[Evaluation] | Unset = UNSET
+    linear_limits: StudyResultLinearLimits | Unset = UNSET
     optimum: None | Optimum | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -121,6 +127,10 @@ class StudyResult:
                 evaluations_item = evaluations_item_data.to_dict()
                 evaluations.append(evaluations_item)
 
+        linear_limits: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.linear_limits, Unset):
+            linear_limits = self.linear_limits.to_dict()
+
         optimum: dict[str, Any] | None | Unset
         if isinstance(self.optimum, Unset):
             optimum = UNSET
@@ -151,6 +161,8 @@ class StudyResult:
             field_dict["cases"] = cases
         if evaluations is not UNSET:
             field_dict["evaluations"] = evaluations
+        if linear_limits is not UNSET:
+            field_dict["linear_limits"] = linear_limits
         if optimum is not UNSET:
             field_dict["optimum"] = optimum
 
@@ -167,6 +179,7 @@ class StudyResult:
         from ..models.piece_result import PieceResult  # noqa: PLC0415
         from ..models.power_point import PowerPoint  # noqa: PLC0415
         from ..models.study_result_allowable_speed import StudyResultAllowableSpeed  # noqa: PLC0415
+        from ..models.study_result_linear_limits import StudyResultLinearLimits  # noqa: PLC0415
         from ..models.study_result_modal import StudyResultModal  # noqa: PLC0415
 
         d = dict(src_dict)
@@ -240,6 +253,13 @@ class StudyResult:
 
                 evaluations.append(evaluations_item)
 
+        _linear_limits = d.pop("linear_limits", UNSET)
+        linear_limits: StudyResultLinearLimits | Unset
+        if isinstance(_linear_limits, Unset):
+            linear_limits = UNSET
+        else:
+            linear_limits = StudyResultLinearLimits.from_dict(_linear_limits)
+
         def _parse_optimum(data: object) -> None | Optimum | Unset:
             if data is None:
                 return data
@@ -271,6 +291,7 @@ class StudyResult:
             calibration=calibration,
             cases=cases,
             evaluations=evaluations,
+            linear_limits=linear_limits,
             optimum=optimum,
         )
 
