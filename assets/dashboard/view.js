@@ -74,6 +74,9 @@ function showStudy() {
   $('#view-results').hidden = speeds.length === 0 || design !== undefined;
   if ($('#view-results').hidden) return;
   $('#view-allowable').textContent = allowable(result);
+  const linear = linearLimits(result);
+  $('#view-linear').textContent = linear;
+  $('#view-linear').hidden = linear === '';
   const select = $('#view-speed');
   select.replaceChildren(...speeds.map((v) => new Option(String(v), String(v))));
   select.value = String(speeds.includes(result.design_speed_kmh) ? result.design_speed_kmh
@@ -99,6 +102,16 @@ function allowable(result) {
     return `${variant}: ${speed}${verdict.limited_by ? ` (${verdict.limited_by})` : ''}`;
   });
   return parts.length === 0 ? '' : `Allowable speed: ${parts.join(' · ')}.`;
+}
+
+// Where the linear model stops being physics (docs/results.md): `spring at 60, 80 km/h
+// (wheel_unloading 1.48 > 1: a wheel would lift; contact.law answers it) · …`.
+function linearLimits(result) {
+  const parts = Object.entries(result.linear_limits ?? {}).flatMap(([variant, breaches]) =>
+    breaches.map((b) => `${variant} at ${b.speeds_kmh.join(', ')} km/h (${b.indicator} `
+      + `${short(b.largest)} > ${b.threshold}: ${b.reason}; ${b.element} answers it)`));
+  return parts.length === 0 ? ''
+    : `Where the linear model stops: ${parts.join(' · ')}.`;
 }
 
 // The comparison at one speed: an indicator per row, a variant per column.

@@ -145,6 +145,14 @@ test('a study with a skyhook law runs and its view compares every variant', { ti
       piece(variant).indicators.en12299_awz1.value,
     );
   }
+  // Where a wheel would lift, the view says the linear model stops, as the result does.
+  const linear = view.locator('#view-linear');
+  const breaches = Object.entries(results.linear_limits);
+  assert.equal(await linear.isVisible(), breaches.length > 0);
+  for (const [variant, [breach]] of breaches) {
+    assert.match(await linear.textContent(),
+      new RegExp(`${variant} at ${breach.speeds_kmh.join(', ')} km/h .*${breach.element}`));
+  }
   // The switchings are an on-off law's: a skyhook row has none, so the row is absent.
   assert.equal(await table.locator('tr[data-indicator="rn_switchings_per_s"]').count(), 0);
   assert.match(await value('en12299_nmv_z1', 'sky').textContent(),
