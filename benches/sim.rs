@@ -198,3 +198,44 @@ fn full_default_study(b: divan::Bencher, threads: usize) {
         divan::black_box(batch::run_all(&plan, threads, &|_, _, _| {}).unwrap())
     });
 }
+
+/// One nonlinear run (docs/nonlinear.md §4) beside the linear run of the same car on the
+/// same rails and kept buffers: `linear` steps the mirror halves, `linear-whole` the whole car
+/// (what the nonlinear step is built on), `hertz` adds Hertz contact (Newton on the eight
+/// wheels every step), `stops` bump stops on both stages with the linear contact that can
+/// lift (solved only for what is engaged).
+#[divan::bench(args = ["linear", "linear-whole", "hertz", "stops"])]
+fn nonlinear_run_beside_linear(b: divan::Bencher, car: &str) {
+    let mut params = VehicleParams::preset("metro-81-717").unwrap();
+    let stop = |clearance: f64| metrodyn::sim::car::nonlinear::Stop {
+        clearance_up_m: Some(clearance),
+        clearance_down_m: Some(clearance),
+        k_n_m: Some(2e7),
+        k3_n_m3: None,
+    };
+    let law = match car {
+        "hertz" => Some(metrodyn::sim::car::nonlinear::ContactLaw::Hertz),
+        "stops" => Some(metrodyn::sim::car::nonlinear::ContactLaw::Linear),
+        _ => None,
+    };
+    params.contact = law.map(|law| metrodyn::sim::car::nonlinear::Contact { law, c_h: None });
+    if car == "stops" {
+        params.stops = Some(metrodyn::sim::car::nonlinear::Stops {
+            central: Some(stop(0.01)),
+            primary: Some(stop(0.004)),
+        });
+    }
+    let m = Model::new(&params, Variant::Electromechanical).unwrap();
+    let simulator = if car == "linear-whole" {
+        Simulator::whole(&m, &Discretization::new(&m.ss, DT).unwrap())
+    } else {
+        Simulator::new(&m, DT).unwrap()
+    };
+    assert_eq!(simulator.is_nonlinear(), matches!(car, "hertz" | "stops"));
+    let rails = random_input(STEPS);
+    let mut buffers = RunBuffers::default();
+    b.bench_local(|| {
+        let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
+        divan::black_box(y.unwrap().y.len());
+    });
+}

@@ -47,6 +47,7 @@ mod key_notify;
 mod lifecycle;
 mod load;
 mod nodes;
+mod nonlinear;
 mod outage;
 mod pg_admin;
 mod pg_cluster;

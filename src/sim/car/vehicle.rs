@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use super::nonlinear::{self, Contact, ContactLaw, OPTIONAL_PATHS, Stops};
 use crate::sim::error::{InputError, non_negative, positive};
 
 /// The built-in preset: the paper's car (docs/reference-vehicle.md is generated from it).
@@ -77,6 +78,9 @@ pub struct ElectromechanicalCentral {
     pub r_a: f64,
     pub l_a: f64,
     pub r_n: f64,
+    /// Current limit of the machine, A (docs/nonlinear.md §1): off when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub i_max_a: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -101,6 +105,12 @@ pub struct VehicleParams {
     pub primary: Primary,
     pub track_support: TrackSupport,
     pub variants: Variants,
+    /// Wheel–rail contact that can lift (docs/nonlinear.md): off when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact: Option<Contact>,
+    /// Bump stops of the central and the primary sets: off when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stops: Option<Stops>,
     /// Provenance of the values (free-form, kept so a preset round-trips).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sources: Option<Value>,
@@ -154,8 +164,20 @@ impl VehicleParams {
             apply_override(&mut doc, path, value)
                 .map_err(|e| InputError::new(format!("overrides.{path}"), e))?;
         }
-        let params: VehicleParams =
-            serde_json::from_value(doc).map_err(|e| InputError::new("overrides", e.to_string()))?;
+        if doc.get("contact").is_some_and(|c| c.get("law").is_none()) {
+            return Err(InputError::new(
+                "overrides.contact.law",
+                "a contact needs its law, `linear` or `hertz`",
+            ));
+        }
+        // The path of a value serde refuses (`contact.law` = "herz") names the override.
+        let params: VehicleParams = serde_path_to_error::deserialize(doc).map_err(|e| {
+            let field = match e.path().to_string() {
+                p if p == "." => "overrides".to_string(),
+                p => format!("overrides.{p}"),
+            };
+            InputError::new(field, e.into_inner().to_string())
+        })?;
         params.validate()?;
         Ok(params)
     }
@@ -234,7 +256,54 @@ impl VehicleParams {
             ));
         }
         self.validate_bodies()?;
-        self.validate_springs()
+        self.validate_springs()?;
+        self.validate_nonlinear()
+    }
+
+    fn validate_nonlinear(&self) -> Result<(), InputError> {
+        if let Some(contact) = &self.contact {
+            nonlinear::check_contact(contact)?;
+        }
+        if let Some(stops) = &self.stops {
+            nonlinear::check_stops(stops)?;
+        }
+        let em = &self.variants.electromechanical;
+        if let Some(i_max) = em.i_max_a {
+            nonlinear::check_current_limit(i_max, em.l_a)?;
+        }
+        Ok(())
+    }
+
+    /// The nonlinear elements `variant` has, by the field that switches each on (empty for
+    /// the linear car): `contact`, `stops.central`, `stops.primary`,
+    /// `variants.electromechanical.i_max_a` (absorbers only).
+    pub fn nonlinear_elements(&self, variant: Variant) -> Vec<&'static str> {
+        let stops = self.stops.as_ref();
+        let current = variant.has_absorbers() && self.variants.electromechanical.i_max_a.is_some();
+        [
+            ("contact", self.contact.is_some()),
+            ("stops.central", stops.is_some_and(|s| s.central.is_some())),
+            ("stops.primary", stops.is_some_and(|s| s.primary.is_some())),
+            ("variants.electromechanical.i_max_a", current),
+        ]
+        .into_iter()
+        .filter_map(|(name, on)| on.then_some(name))
+        .collect()
+    }
+
+    /// The Hertz constant of the contact (N/m^1.5), given or by default the one whose tangent
+    /// at the static wheel load is k3; `None` unless the law is `hertz`.
+    pub fn hertz_constant(&self, wheel_load: f64) -> Option<f64> {
+        let contact = self
+            .contact
+            .as_ref()
+            .filter(|c| c.law == ContactLaw::Hertz)?;
+        let k3 = self.track_support.k3;
+        Some(
+            contact
+                .c_h
+                .unwrap_or_else(|| nonlinear::hertz_constant(k3, wheel_load)),
+        )
     }
 
     fn validate_bodies(&self) -> Result<(), InputError> {
@@ -296,19 +365,31 @@ fn preset_value(name: &str) -> Result<Value, InputError> {
 /// Replace the number at a dotted path; only existing numeric parameters can be overridden, so
 /// a typo is an error rather than a silently ignored field.
 fn apply_override(doc: &mut Value, path: &str, value: &Value) -> Result<(), String> {
+    // The optional parameters (the nonlinear elements) may be absent from the preset: their
+    // groups are made as the path goes, and `contact.law` takes a string.
+    let optional = OPTIONAL_PATHS.iter().find(|(p, _)| *p == path);
     let mut node = doc;
     for key in path.split('.') {
         if matches!(key, "sources" | "fit" | "name" | "description") {
             return Err("is metadata, not a parameter".into());
         }
+        if optional.is_some() && node.get(key).is_none() {
+            if let Some(group) = node.as_object_mut() {
+                group.insert(key.to_string(), Value::Object(Default::default()));
+            }
+        }
         node = node
             .get_mut(key)
             .ok_or_else(|| format!("no parameter {path:?} in the preset"))?;
     }
-    if !node.is_number() {
+    let textual = optional.is_some_and(|(_, text)| *text);
+    if textual {
+        if !value.is_string() {
+            return Err(format!("must be a string, got {value}"));
+        }
+    } else if !(node.is_number() || optional.is_some()) {
         return Err(format!("{path:?} is a group of parameters, not a number"));
-    }
-    if !value.is_number() {
+    } else if !value.is_number() {
         return Err(format!("must be a number, got {value}"));
     }
     *node = value.clone();

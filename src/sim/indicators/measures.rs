@@ -9,6 +9,7 @@ use utoipa::ToSchema;
 
 use crate::sim::car::vehicle::{Absorber, Variant};
 use crate::sim::indicators::control::ControlMeasures;
+use crate::sim::indicators::nonlinear::NonlinearMeasures;
 use crate::sim::indicators::spectra::Spectra;
 use crate::sim::indicators::{Checked, ComfortTerms, MaxStats};
 use crate::sim::study::{Method, TrackSpec};
@@ -65,6 +66,8 @@ pub struct Measures {
     pub track_psd: Option<Vec<f64>>,
     /// A controlled variant: where its load resistances sat (docs/control.md).
     pub control: Option<ControlMeasures>,
+    /// A nonlinear car: what its elements did (docs/nonlinear.md §3).
+    pub nonlinear: Option<NonlinearMeasures>,
 }
 
 impl Measures {
@@ -84,6 +87,7 @@ impl Measures {
             floor_psd: [Vec::new(), Vec::new()],
             track_psd: None,
             control: None,
+            nonlinear: None,
         }
     }
 

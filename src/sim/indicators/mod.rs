@@ -26,6 +26,7 @@ mod iso2631;
 mod limits;
 mod maxima;
 pub mod measures;
+pub mod nonlinear;
 mod psd;
 pub mod registry;
 mod smoothness;

@@ -10,6 +10,7 @@ use crate::sim::control::ControlledStepper;
 use crate::sim::error::SimError;
 use crate::sim::indicators;
 pub use crate::sim::methods::discretization::Discretization;
+use crate::sim::methods::nonlinear::{self, ElementRecord, NonlinearStepper};
 use crate::sim::methods::step_kernel::StepKernel;
 #[cfg(target_arch = "x86_64")]
 use crate::sim::methods::step_kernel::has_avx512;
@@ -154,6 +155,8 @@ pub struct RunBuffers {
     sums: Vec<f64>,
     /// A controlled run: per absorber, the load resistance held from each sample (Ω).
     resistance: Vec<f64>,
+    /// A nonlinear run: what the record saw of the elements.
+    elements: ElementRecord,
 }
 
 /// The outputs of a run: column o of `count` samples is output o.
@@ -164,6 +167,8 @@ pub struct RunOutputs<'b> {
     /// A controlled run: absorber j's resistance over the step from sample k at
     /// `[j·count + k]`.
     pub resistance: Option<&'b [f64]>,
+    /// A nonlinear run: what the record saw of its elements (docs/nonlinear.md §3).
+    pub elements: Option<&'b ElementRecord>,
 }
 
 impl RunOutputs<'_> {
@@ -196,24 +201,26 @@ const N_INPUT: usize = 2 * N_RAIL;
 /// state is scattered into it (with 256 samples it did not, and the run was 7 % slower).
 const BLOCK: usize = 64;
 
-/// The step of a run: the two mirror halves of a symmetric car, the whole car, or the whole
-/// car with its load resistances set by a control law.
+/// The step of a run: the two mirror halves of a symmetric car, the whole car, the whole
+/// car with its load resistances set by a control law, or with its nonlinear elements.
 #[derive(Debug)]
 enum Stepper {
     Halves(MirrorSplit),
     Whole(StepKernel),
     Controlled(Box<ControlledStepper>),
+    Nonlinear(Box<NonlinearStepper>),
 }
 
 impl Stepper {
     /// Step from x0 through the record, handing each sample's state (in one or two parts) and
-    /// inputs to `sink`; a controlled run's resistances go to `resistance` (absorber-major).
+    /// inputs to `sink`; a controlled run's resistances go to `resistance` (absorber-major), a
+    /// nonlinear run's element forces to the sink as the second part, what it saw to `seen`.
     fn run(
         &self,
         (x0, record, cancel): (&[f64], (usize, usize), &Cancel),
         inputs: impl FnMut(usize, &mut [f64]),
         mut sink: impl FnMut(usize, [&[f64]; 2], &[f64]),
-        resistance: &mut [f64],
+        (resistance, seen): (&mut [f64], &mut ElementRecord),
     ) -> Result<(), SimError> {
         match self {
             Stepper::Halves(split) => split.run(x0, record, cancel, inputs, sink),
@@ -231,6 +238,11 @@ impl Stepper {
                 };
                 stepper.run(x0, record, cancel, inputs, keep)
             }
+            Stepper::Nonlinear(stepper) => {
+                let with_forces = |k: usize, x: &[f64], w: &[f64], u: &[f64]| sink(k, [x, w], u);
+                let x0 = &x0[..stepper.n_states()];
+                stepper.run(x0, record, cancel, inputs, with_forces, seen)
+            }
         }
     }
 
@@ -239,6 +251,8 @@ impl Stepper {
             Stepper::Halves(split) => split.n_states(),
             Stepper::Whole(kernel) => kernel.ns,
             Stepper::Controlled(stepper) => stepper.n_states(),
+            // The element forces are read by the outputs as states past the car's.
+            Stepper::Nonlinear(stepper) => stepper.n_states() + stepper.elements().len(),
         }
     }
 }
@@ -248,6 +262,13 @@ impl Simulator {
     /// symmetric (every car the parameters can describe is; see [`MirrorSplit`]): only what it
     /// steps is discretized, the whole car (a 54 × 54 exponential) only where it cannot split.
     pub fn new(model: &Model, dt: f64) -> Result<Simulator, SimError> {
+        if let Some(stepper) = nonlinear::stepper_of(model, dt)? {
+            return Ok(Simulator::with(
+                model,
+                dt,
+                Stepper::Nonlinear(Box::new(stepper)),
+            ));
+        }
         let stepper = match MirrorSplit::new(&model.ss, dt) {
             Some(split) => Stepper::Halves(split),
             None => {
@@ -275,6 +296,15 @@ impl Simulator {
         let c = match &stepper {
             Stepper::Halves(split) => split.rows_of_halves(&ss.c),
             Stepper::Whole(_) | Stepper::Controlled(_) => ss.c.clone(),
+            Stepper::Nonlinear(stepper) => {
+                let forces = nonlinear::output_rows(model, stepper.elements());
+                let mut c =
+                    ss.c.clone()
+                        .resize_horizontally(ss.n_states() + forces.ncols(), 0.0);
+                c.columns_mut(ss.n_states(), forces.ncols())
+                    .copy_from(&forces);
+                c
+            }
         };
         Simulator {
             dt,
@@ -282,6 +312,11 @@ impl Simulator {
             rows: SparseRows::new(&c, &ss.d_eta, &ss.d_deta),
             statics: StaticSolver::new(model),
         }
+    }
+
+    /// Whether the run holds nonlinear elements (docs/nonlinear.md).
+    pub fn is_nonlinear(&self) -> bool {
+        matches!(self.stepper, Stepper::Nonlinear(_))
     }
 
     /// Whether the run steps the car's mirror halves.
@@ -313,6 +348,7 @@ impl Simulator {
             y,
             sums,
             resistance,
+            elements,
         } = buffers;
         let ns = self.stepper.ns();
         x0.resize(ns, 0.0);
@@ -356,7 +392,8 @@ impl Simulator {
         let controlled = matches!(self.stepper, Stepper::Controlled(_));
         resistance.resize(if controlled { 4 * count } else { 0 }, 0.0);
         let run = (x0.as_slice(), record, cancel);
-        self.stepper.run(run, write_inputs, sink, resistance)?;
+        self.stepper
+            .run(run, write_inputs, sink, (resistance, elements))?;
         // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
         if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
             return Err(SimError::NonFinite {
@@ -368,6 +405,7 @@ impl Simulator {
             count,
             sums,
             resistance: controlled.then_some(&resistance[..]),
+            elements: self.is_nonlinear().then_some(&*elements),
         })
     }
 }

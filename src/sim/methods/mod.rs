@@ -5,6 +5,7 @@
 pub mod discretization;
 pub mod grid;
 pub mod integrate;
+pub mod nonlinear;
 pub mod spectral;
 pub(crate) mod spectral_piece;
 pub mod step_kernel;

@@ -10,6 +10,7 @@ use crate::sim::car::model::{Model, OutputKind};
 use crate::sim::error::SimError;
 use crate::sim::indicators::control::ControlMeasures;
 use crate::sim::indicators::measures::{Measures, ProcessStats, TrackDetails};
+use crate::sim::indicators::nonlinear::NonlinearMeasures;
 use crate::sim::indicators::spectra::{self, Periodograms};
 use crate::sim::indicators::{self as ind, max_stats_of_sum};
 use crate::sim::methods::integrate::{RailSamples, RunBuffers, RunOutputs};
@@ -162,6 +163,7 @@ fn measure_record(
     if let (Some(r), Some(bounds)) = (y.resistance, bounds) {
         m.control = Some(ControlMeasures::of(r, n, dt, bounds));
     }
+    m.nonlinear = y.elements.map(|e| NonlinearMeasures::of(e, dt));
     m
 }
 

@@ -13,12 +13,12 @@ use crate::sim::car::vehicle::Variant;
 use crate::sim::control::LawKind;
 use crate::sim::design::job::Design;
 use crate::sim::error::{InputError, SimError};
-use crate::sim::indicators::control;
 use crate::sim::indicators::measures::{
     Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails,
 };
 use crate::sim::indicators::registry::{self, INDICATORS};
 use crate::sim::indicators::spectra::{self, Spectra};
+use crate::sim::indicators::{control, nonlinear};
 use crate::sim::run::comfort;
 use crate::sim::run::plan::Plan;
 use crate::sim::study::{Method, Study, TrackSpec};
@@ -71,6 +71,7 @@ impl Plan {
             let on_off = law.law == LawKind::SkyhookOnOff;
             indicators.extend(control::indicators(&measures, on_off));
         }
+        indicators.extend(nonlinear::indicators(&measures));
         let mut details = details(&self.study, model, &measures, track);
         comfort::describe(&mut details, &indicators, &measures, self.study.request());
         let skeleton = speed.skeleton_for(model.params.geometry.s);

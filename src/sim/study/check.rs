@@ -59,6 +59,38 @@ impl Study {
                 "the spectral method needs the random track (`track.kind` = `random`)",
             ));
         }
+        self.check_nonlinear()
+    }
+
+    /// A car with nonlinear elements (docs/nonlinear.md) needs the time method, and is not
+    /// yet integrated with a control law; a sweep's cases are checked as its car is.
+    fn check_nonlinear(&self) -> Result<(), InputError> {
+        let cars = std::iter::once(&self.vehicle).chain(self.cases.iter().map(|(_, v)| v));
+        for car in cars {
+            for &variant in &self.variants {
+                let elements = car.nonlinear_elements(variant);
+                if elements.is_empty() {
+                    continue;
+                }
+                let named = elements.join(", ");
+                if self.request.method == Method::Spectral {
+                    return Err(InputError::new(
+                        "method",
+                        format!(
+                            "the spectral method is linear, and the car's {named} is not (a                              wheel that lifts, a stop that closes, a current that saturates                              have no transfer function): a nonlinear car needs the time                              method (`method`: `time`)"
+                        ),
+                    ));
+                }
+                if matches!(variant, Variant::Controlled(_)) {
+                    return Err(InputError::new(
+                        "control_laws",
+                        format!(
+                            "a control law is not integrated together with nonlinear elements                              (the car's {named}): the nonlinear step holds the element forces                              implicitly, the controlled step the load resistances, and the two                              are not solved together yet; run the controlled variants on the                              linear car"
+                        ),
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 

@@ -1,0 +1,343 @@
+//! The laws of the nonlinear elements (docs/nonlinear.md §1–2), each written as its deviation
+//! from the linear element the model already holds: the force the step adds, its potential,
+//! and the mean force over a step that makes the step conserve energy.
+//!
+//! An element acts along one coordinate s (the extension of its set, or of a wheel's support
+//! less the rail: s = r·q − η, from the static position). Its deviation force w(s) is the true
+//! force less the linear one, and derives from a potential, w = −W'. Over a step from s = a to
+//! s = b the step holds the discrete gradient w̄(a, b) = −(W(b) − W(a))/(b − a): whatever the
+//! linear car does over the step, the held force then does the work −ΔW exactly, so the
+//! energy of the linear car plus Σ W is conserved (the linear step is exact).
+
+/// Q(p) of a penetration p ≥ 0 (its potential) and its derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Spring {
+    /// Q = ½k·p² + ¼k3·p⁴ (a linear contact: k3 = 0; a stop, optionally progressive).
+    Polynomial { k: f64, k3: f64 },
+    /// Q = 2/5·C_H·p^{5/2} (Hertz).
+    Hertz { c_h: f64 },
+}
+
+impl Spring {
+    fn q(&self, p: f64) -> f64 {
+        match *self {
+            Spring::Polynomial { k, k3 } => 0.5 * k * p * p + 0.25 * k3 * p.powi(4),
+            Spring::Hertz { c_h } => 0.4 * c_h * p * p * p.sqrt(),
+        }
+    }
+
+    /// The force Q'(p).
+    fn force(&self, p: f64) -> f64 {
+        match *self {
+            Spring::Polynomial { k, k3 } => k * p + k3 * p.powi(3),
+            Spring::Hertz { c_h } => c_h * p * p.sqrt(),
+        }
+    }
+
+    /// Q''(p).
+    fn stiffness(&self, p: f64) -> f64 {
+        match *self {
+            Spring::Polynomial { k, k3 } => k + 3.0 * k3 * p * p,
+            Spring::Hertz { c_h } => 1.5 * c_h * p.sqrt(),
+        }
+    }
+
+    /// (Q(y) − Q(x))/(y − x) for x, y ≥ 0, written without the difference of nearly equal
+    /// numbers (Q(x) at x = y).
+    fn secant(&self, x: f64, y: f64) -> f64 {
+        match *self {
+            Spring::Polynomial { k, k3 } => {
+                0.5 * k * (x + y) + 0.25 * k3 * (x + y) * (x * x + y * y)
+            }
+            Spring::Hertz { c_h } => {
+                let (a, b) = (x.sqrt(), y.sqrt());
+                if a + b == 0.0 {
+                    return 0.0;
+                }
+                let sum = a.powi(4) + a.powi(3) * b + a * a * b * b + a * b.powi(3) + b.powi(4);
+                0.4 * c_h * sum / (a + b)
+            }
+        }
+    }
+
+    /// The mean of Q'(p⁺) over the penetration from x to y (either may be negative: no
+    /// contact), that is (Q(y⁺) − Q(x⁺))/(y − x), and its derivative in y.
+    fn mean_force(&self, x: f64, y: f64) -> (f64, f64) {
+        let (xp, yp) = (x.max(0.0), y.max(0.0));
+        if x >= 0.0 && y >= 0.0 {
+            let mean = self.secant(xp, yp);
+            let gap = y - x;
+            let slope = if gap.abs() <= 1e-6 * x.abs().max(y.abs()) {
+                0.5 * self.stiffness(0.5 * (xp + yp))
+            } else {
+                (self.force(yp) - mean) / gap
+            };
+            return (mean, slope);
+        }
+        if x <= 0.0 && y <= 0.0 {
+            return (0.0, 0.0);
+        }
+        // One end out of contact: Q of it is 0, and the difference has no cancellation.
+        let gap = y - x;
+        let mean = (self.q(yp) - self.q(xp)) / gap;
+        let slope = (if y > 0.0 { self.force(yp) } else { 0.0 } - mean) / gap;
+        (mean, slope)
+    }
+}
+
+/// An element's law as the deviation from the linear element of the model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ElementLaw {
+    /// A wheel on its support that can lift: compression p = δ0 − s, contact force Q'(p⁺),
+    /// static load `load` = Q'(δ0); the model's linear support k3, c3 is taken away.
+    Contact {
+        spring: SpringLaw,
+        delta0: f64,
+        load: f64,
+        k3: f64,
+        /// The support's damping c3, which acts only while the wheel is on the rail.
+        c3: f64,
+    },
+    /// A bump stop beyond the clearances, on top of the set's own spring.
+    Stop { up: f64, down: f64, k: f64, k3: f64 },
+}
+
+/// The contact spring: linear (k3) or Hertz (C_H).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SpringLaw {
+    Linear,
+    Hertz { c_h: f64 },
+}
+
+impl ElementLaw {
+    /// The contact of a wheel of static load `load` on the support k3, c3.
+    pub fn contact(spring: SpringLaw, load: f64, k3: f64, c3: f64) -> ElementLaw {
+        let delta0 = match spring {
+            SpringLaw::Linear => load / k3,
+            SpringLaw::Hertz { c_h } => (load / c_h).powf(2.0 / 3.0),
+        };
+        ElementLaw::Contact {
+            spring,
+            delta0,
+            load,
+            k3,
+            c3,
+        }
+    }
+
+    fn spring(&self) -> Spring {
+        match *self {
+            ElementLaw::Contact { spring, k3, .. } => match spring {
+                SpringLaw::Linear => Spring::Polynomial { k: k3, k3: 0.0 },
+                SpringLaw::Hertz { c_h } => Spring::Hertz { c_h },
+            },
+            ElementLaw::Stop { k, k3, .. } => Spring::Polynomial { k, k3 },
+        }
+    }
+
+    /// A force of the element's size, N: the tolerance of the step's Newton is relative to it.
+    pub fn force_scale(&self) -> f64 {
+        match *self {
+            ElementLaw::Contact { load, .. } => load,
+            // The force of a millimetre into the stop.
+            ElementLaw::Stop { k, k3, .. } => k * 1e-3 + k3 * 1e-9,
+        }
+    }
+
+    /// Whether the deviation is nil over the whole step from a to b (both ends where the
+    /// element is its linear self): the step then need not solve for it.
+    pub fn free(&self, a: f64, b: f64) -> bool {
+        match *self {
+            ElementLaw::Contact {
+                spring: SpringLaw::Linear,
+                delta0,
+                ..
+            } => a < delta0 && b < delta0,
+            ElementLaw::Contact { .. } => false,
+            ElementLaw::Stop { up, down, .. } => {
+                let inside = |s: f64| s <= up && s >= -down;
+                inside(a) && inside(b)
+            }
+        }
+    }
+
+    /// Whether the element is engaged at s: the wheel off the rail, the stop closed.
+    pub fn engaged(&self, s: f64) -> bool {
+        match *self {
+            ElementLaw::Contact { delta0, .. } => s >= delta0,
+            ElementLaw::Stop { up, down, .. } => s > up || s < -down,
+        }
+    }
+
+    /// The deviation held over a step of `h` from a to b (the discrete gradient of the
+    /// potential, and for a contact the support's damping taken away for the share of the
+    /// step off the rail), with its derivative in b.
+    pub fn held(&self, a: f64, b: f64, h: f64) -> (f64, f64) {
+        if self.free(a, b) {
+            return (0.0, 0.0);
+        }
+        let spring = self.spring();
+        match *self {
+            ElementLaw::Contact {
+                delta0,
+                load,
+                k3,
+                c3,
+                ..
+            } => {
+                // p = δ0 − s: the mean force over p, the same over s; its slope in s is −.
+                let (mean, slope) = spring.mean_force(delta0 - a, delta0 - b);
+                let (pa, pb) = (delta0 - a, delta0 - b);
+                let on_rail = if pa > 0.0 && pb > 0.0 {
+                    1.0
+                } else if pa <= 0.0 && pb <= 0.0 {
+                    0.0
+                } else {
+                    pa.max(pb) / (pa.abs() + pb.abs())
+                };
+                let off = c3 * (1.0 - on_rail) / h;
+                let force = mean - load + k3 * 0.5 * (a + b) + off * (b - a);
+                (force, -slope + 0.5 * k3 + off)
+            }
+            ElementLaw::Stop { up, down, .. } => {
+                let (up_mean, up_slope) = spring.mean_force(a - up, b - up);
+                let (down_mean, down_slope) = spring.mean_force(-down - a, -down - b);
+                (down_mean - up_mean, -down_slope - up_slope)
+            }
+        }
+    }
+
+    /// The deviation force at s, moving at `rate` (ṡ).
+    pub fn force(&self, s: f64, rate: f64) -> f64 {
+        let spring = self.spring();
+        match *self {
+            ElementLaw::Contact {
+                delta0,
+                load,
+                k3,
+                c3,
+                ..
+            } => {
+                let p = delta0 - s;
+                let lifted = if p <= 0.0 { c3 * rate } else { 0.0 };
+                spring.force(p.max(0.0)) - load + k3 * s + lifted
+            }
+            ElementLaw::Stop { up, down, .. } => {
+                spring.force((-down - s).max(0.0)) - spring.force((s - up).max(0.0))
+            }
+        }
+    }
+
+    /// The element's own force at s, N: a wheel's contact force, a stop's force (0 open).
+    pub fn element_force(&self, s: f64) -> f64 {
+        let spring = self.spring();
+        match *self {
+            ElementLaw::Contact { delta0, .. } => spring.force((delta0 - s).max(0.0)),
+            ElementLaw::Stop { up, down, .. } => {
+                spring.force((-down - s).max(0.0)) + spring.force((s - up).max(0.0))
+            }
+        }
+    }
+
+    /// The deviation's potential W(s), W(0) = 0: the element's stored energy less the linear
+    /// element's ½k3·s² (a contact's includes the static load's P·s: the coordinates are
+    /// measured from the static position, where gravity and the preload cancel).
+    pub fn potential(&self, s: f64) -> f64 {
+        let spring = self.spring();
+        match *self {
+            ElementLaw::Contact {
+                delta0, load, k3, ..
+            } => spring.q((delta0 - s).max(0.0)) - spring.q(delta0) + load * s - 0.5 * k3 * s * s,
+            ElementLaw::Stop { up, down, .. } => {
+                spring.q((s - up).max(0.0)) + spring.q((-down - s).max(0.0))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn laws() -> [ElementLaw; 3] {
+        let (load, k3) = (66_955.0, 65.1e6);
+        let c_h = crate::sim::car::nonlinear::hertz_constant(k3, load);
+        [
+            ElementLaw::contact(SpringLaw::Hertz { c_h }, load, k3, 0.0),
+            ElementLaw::contact(SpringLaw::Linear, load, k3, 0.0),
+            ElementLaw::Stop {
+                up: 0.01,
+                down: 0.02,
+                k: 5e6,
+                k3: 3e10,
+            },
+        ]
+    }
+
+    /// The held force is the discrete gradient of the potential, and the point force its
+    /// negative derivative, on both sides of every kink (contact lost, stop closed).
+    #[test]
+    fn the_held_force_is_the_discrete_gradient_of_the_potential() {
+        let pairs = [
+            (-3e-4, 2e-4),
+            (1e-3, 1.9e-3),
+            (1.2e-3, 2.5e-3),
+            (0.009, 0.013),
+            (-0.025, -0.015),
+            (0.011, 0.0115),
+            (2e-3, 2e-3 + 1e-9),
+        ];
+        for law in laws() {
+            for (a, b) in pairs {
+                let (held, _) = law.held(a, b, 1e-3);
+                let want = -(law.potential(b) - law.potential(a)) / (b - a);
+                // The differences of the potential round: a hundredth of a newton absolutely.
+                let scale = law.force(a, 0.0).abs() + law.force(b, 0.0).abs() + 1e4;
+                assert!(
+                    (held - want).abs() <= 1e-6 * scale,
+                    "{law:?} [{a}, {b}]: {held} vs {want}"
+                );
+                let h = 1e-7;
+                let derivative = -(law.potential(a + h) - law.potential(a - h)) / (2.0 * h);
+                assert!(
+                    (law.force(a, 0.0) - derivative).abs() <= 1e-4 * scale,
+                    "{law:?} at {a}: {} vs {derivative}",
+                    law.force(a, 0.0)
+                );
+            }
+        }
+    }
+
+    /// The Newton slope is the derivative of the held force in its end b.
+    #[test]
+    fn the_slope_is_the_derivative_of_the_held_force() {
+        for law in laws() {
+            for (a, b) in [
+                (-3e-4, 2e-4),
+                (1e-3, 1.9e-3),
+                (0.009, 0.013),
+                (1e-3, 1.00001e-3),
+            ] {
+                let (_, slope) = law.held(a, b, 1e-3);
+                let h = 1e-10;
+                let fd = (law.held(a, b + h, 1e-3).0 - law.held(a, b - h, 1e-3).0) / (2.0 * h);
+                assert!(
+                    (slope - fd).abs() <= 1e-3 * fd.abs() + 1e-3,
+                    "{law:?} [{a}, {b}]: {slope} vs {fd}"
+                );
+            }
+        }
+    }
+
+    /// Where the element is its linear self the deviation is exactly nil; Hertz at the static
+    /// point has the linear tangent (its deviation is of second order).
+    #[test]
+    fn the_deviation_vanishes_where_the_element_is_linear() {
+        let [hertz, linear, stop] = laws();
+        assert_eq!(linear.held(-1e-3, 5e-4, 1e-3), (0.0, 0.0));
+        assert_eq!(stop.held(-0.015, 0.009, 1e-3), (0.0, 0.0));
+        let small = hertz.force(1e-6, 0.0);
+        assert!(small.abs() < 1e-3 * 65.1e6 * 1e-6, "{small}");
+        assert!(hertz.force(0.0, 0.0).abs() < 1e-9);
+    }
+}

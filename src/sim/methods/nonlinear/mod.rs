@@ -1,0 +1,131 @@
+//! The nonlinear car in the time method (docs/nonlinear.md): the elements' laws as deviations
+//! from the linear car ([`laws`]), the implicit step that holds them ([`stepper`]), and here
+//! the elements of a car built from its parameters, with the rows by which the outputs read
+//! their forces.
+
+pub mod laws;
+pub mod stepper;
+
+#[cfg(test)]
+mod tests;
+
+use nalgebra::{DMatrix, DVector};
+
+pub use laws::{ElementLaw, SpringLaw};
+pub use stepper::{CurrentLimit, Element, ElementRecord, Group, NonlinearStepper};
+
+use crate::sim::car::model::{Model, N_DOF, OutputKind};
+use crate::sim::car::nonlinear::{ContactLaw, Stop};
+use crate::sim::error::SimError;
+
+/// The nonlinear step of `model` for steps of `dt`, or `None` for a linear car (none of its
+/// elements is on, docs/nonlinear.md §1).
+pub fn stepper_of(model: &Model, dt: f64) -> Result<Option<NonlinearStepper>, SimError> {
+    let elements = elements_of(model)?;
+    let limit = current_limit(model);
+    if elements.is_empty() && limit.is_none() {
+        return Ok(None);
+    }
+    NonlinearStepper::new(&model.ss, &model.mass, dt, elements, limit).map(Some)
+}
+
+fn sparse(row: &DVector<f64>) -> Vec<(usize, f64)> {
+    (0..N_DOF)
+        .filter(|&i| row[i] != 0.0)
+        .map(|i| (i, row[i]))
+        .collect()
+}
+
+/// The car's nonlinear elements: the wheels' contacts, then the central and the primary stops.
+fn elements_of(model: &Model) -> Result<Vec<Element>, SimError> {
+    let p = &model.params;
+    let mut out = Vec::new();
+    if let Some(contact) = &p.contact {
+        let load = model.static_loads().wheel;
+        let spring = match contact.law {
+            ContactLaw::Linear => SpringLaw::Linear,
+            ContactLaw::Hertz => SpringLaw::Hertz {
+                c_h: p.hertz_constant(load).expect("a hertz contact"),
+            },
+        };
+        let (k3, c3) = (p.track_support.k3, p.track_support.c3);
+        for (w, row) in model.wheel_rows.iter().enumerate() {
+            out.push(Element {
+                row: sparse(row),
+                rail: Some(w),
+                law: ElementLaw::contact(spring, load, k3, c3),
+                group: Group::Wheel(w),
+            });
+        }
+    }
+    let stops = p.stops.as_ref();
+    let groups: [(_, _, fn(usize) -> Group, _); 2] = [
+        (
+            stops.and_then(|s| s.central.as_ref()),
+            &model.central_rows,
+            Group::CentralStop,
+            "stops.central",
+        ),
+        (
+            stops.and_then(|s| s.primary.as_ref()),
+            &model.axle_rows,
+            Group::PrimaryStop,
+            "stops.primary",
+        ),
+    ];
+    for (stop, rows, group, field) in groups {
+        let Some(stop) = stop else { continue };
+        let law = stop_law(stop, field)?;
+        for (j, row) in rows.iter().enumerate() {
+            out.push(Element {
+                row: sparse(row),
+                rail: None,
+                law,
+                group: group(j),
+            });
+        }
+    }
+    Ok(out)
+}
+
+fn stop_law(stop: &Stop, field: &str) -> Result<ElementLaw, SimError> {
+    let s = stop.law(field)?;
+    Ok(ElementLaw::Stop {
+        up: s.clearance_up,
+        down: s.clearance_down,
+        k: s.k,
+        k3: s.k3,
+    })
+}
+
+fn current_limit(model: &Model) -> Option<CurrentLimit> {
+    let i_max = model.params.variants.electromechanical.i_max_a?;
+    (model.central.absorber.is_some() && model.ss.n_current == 4).then_some(CurrentLimit {
+        i_max,
+        first_current: 2 * N_DOF,
+    })
+}
+
+/// D_W: how each output reads the elements' deviation forces w (n_out × n_e). An element
+/// force enters the accelerations as M⁻¹·r_e·w_e; the force of its own set (or wheel) is the
+/// linear one less w_e (the outputs count the force the set transmits, positive in
+/// compression of the rail or pushing the bodies apart: −(force along the row)).
+pub fn output_rows(model: &Model, elements: &[Element]) -> DMatrix<f64> {
+    let mut d = DMatrix::zeros(model.outputs.len(), elements.len());
+    for (e, el) in elements.iter().enumerate() {
+        let own = match el.group {
+            Group::Wheel(w) => model.output_of(OutputKind::WheelForce, w),
+            Group::CentralStop(j) => model.output_of(OutputKind::CentralForce, j),
+            Group::PrimaryStop(j) => model.output_of(OutputKind::AxleBoxForce, j),
+        };
+        for (o, def) in model.outputs.iter().enumerate() {
+            let acc: f64 = el
+                .row
+                .iter()
+                .map(|&(i, c)| def.acc[i] * c / model.mass[i])
+                .sum();
+            d[(o, e)] = acc - if own == Some(o) { 1.0 } else { 0.0 };
+        }
+    }
+    d
+}

@@ -1,0 +1,445 @@
+//! The step of the nonlinear car (docs/nonlinear.md §2): the linear car's exact step with the
+//! elements' deviation forces, and the current limit's correction, held over the step and
+//! solved implicitly.
+//!
+//! With the deviation forces w̄ (one per element, along its kinematic row r_e: generalized
+//! force r_e·w̄_e) and the current corrections v (on the rows of the four currents, as the
+//! controlled step's, docs/control.md §1) held over a step,
+//! x_{k+1} = Φ·x_k + Γ·u_k + Γ_H·[w̄; v], Γ_H = ∫₀^h e^{A·s} ds·B_H by the same augmented
+//! exponential. w̄_e is the discrete gradient of the element's potential between its
+//! coordinate at k and at k+1 ([`ElementLaw::held`]), so the step solves, by Newton on the few
+//! coordinates y = R·x_{k+1} of the engaged elements, y = y_free + G·[w̄; v] with
+//! G = R·Γ_H; a current past its limit is held at the limit (v solved for), the others have
+//! v = 0. An element whose deviation is nil over the step (a wheel on the rail of a linear
+//! contact, an open stop) takes no part: with nothing engaged the step is the linear one.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::laws::ElementLaw;
+use crate::sim::cancel::Cancel;
+use crate::sim::car::model::{N_DOF, N_RAIL, StateSpace};
+use crate::sim::error::SimError;
+use crate::sim::methods::discretization::Discretization;
+use crate::sim::methods::step_kernel::{StepKernel, each_step};
+
+/// What an element is, for what a run reports of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// The contact of wheel w (1L, 1R, …, 4R).
+    Wheel(usize),
+    /// The bump stop of central set j (1L, 1R, 2L, 2R).
+    CentralStop(usize),
+    /// The bump stop of axle-box set j (1L, …, 4R).
+    PrimaryStop(usize),
+}
+
+/// One nonlinear element: its coordinate s = r·q − η (η the rail under a wheel), its law.
+#[derive(Clone, Debug)]
+pub struct Element {
+    /// The kinematic row over q, as (coordinate, coefficient).
+    pub row: Vec<(usize, f64)>,
+    /// The rail under a wheel, as its index in η.
+    pub rail: Option<usize>,
+    pub law: ElementLaw,
+    pub group: Group,
+}
+
+impl Element {
+    fn at(&self, x: &[f64], eta: &[f64]) -> f64 {
+        let q: f64 = self.row.iter().map(|&(i, c)| c * x[i]).sum();
+        q - self.rail.map_or(0.0, |w| eta[w])
+    }
+
+    /// ṡ from the velocities of x (they follow the coordinates) and the rails' slopes.
+    fn rate(&self, x: &[f64], slopes: &[f64]) -> f64 {
+        let v: f64 = self.row.iter().map(|&(i, c)| c * x[N_DOF + i]).sum();
+        v - self.rail.map_or(0.0, |w| slopes[w])
+    }
+}
+
+/// The current limit of the four absorbers, A, and the index of their first current state.
+#[derive(Clone, Copy, Debug)]
+pub struct CurrentLimit {
+    pub i_max: f64,
+    pub first_current: usize,
+}
+
+/// What a run's record saw of the elements: per element the samples engaged (off the rail,
+/// stop closed), the engagements, the largest force of the element itself; per absorber the
+/// samples its current was at the limit.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ElementRecord {
+    pub groups: Vec<Group>,
+    pub engaged: Vec<usize>,
+    pub engagements: Vec<usize>,
+    pub max_force: Vec<f64>,
+    pub at_limit: [usize; 4],
+    /// Samples of the record.
+    pub samples: usize,
+    /// Whether the car has a current limit.
+    pub limited: bool,
+}
+
+/// Most unknowns of a step: 8 wheels, 12 stops and 4 currents.
+const MAX_UNKNOWNS: usize = 24;
+/// Newton iterations before a step is declared unsolvable, and rounds of its active set.
+const MAX_NEWTON: usize = 60;
+const MAX_ROUNDS: usize = 8;
+
+/// The whole car's step with the nonlinear elements held implicitly.
+#[derive(Debug)]
+pub struct NonlinearStepper {
+    kernel: StepKernel,
+    dt: f64,
+    elements: Vec<Element>,
+    limit: Option<CurrentLimit>,
+    /// Γ_H: ns × m, the response of the state to a unit of each unknown held over the step.
+    gamma_h: DMatrix<f64>,
+    /// G = R·Γ_H, m × m, row-major.
+    g: Vec<f64>,
+    /// A force (or current rate) of the size each unknown has, for Newton's tolerance.
+    scale: Vec<f64>,
+}
+
+/// Inputs of a step of the whole car: η and δ of each rail.
+const N_INPUT: usize = 2 * N_RAIL;
+
+impl NonlinearStepper {
+    /// The stepper of the car `ss` (of masses `mass`) with `elements` and a current `limit`.
+    pub fn new(
+        ss: &StateSpace,
+        mass: &DVector<f64>,
+        dt: f64,
+        elements: Vec<Element>,
+        limit: Option<CurrentLimit>,
+    ) -> Result<NonlinearStepper, SimError> {
+        let disc = Discretization::new(ss, dt)?;
+        let ns = ss.n_states();
+        let (ne, nc) = (elements.len(), if limit.is_some() { 4 } else { 0 });
+        let m = ne + nc;
+        assert!(m <= MAX_UNKNOWNS, "{m} unknowns: at most {MAX_UNKNOWNS}");
+        let mut b_held = DMatrix::zeros(ns, m);
+        for (e, el) in elements.iter().enumerate() {
+            for &(i, c) in &el.row {
+                b_held[(N_DOF + i, e)] = c / mass[i];
+            }
+        }
+        if let Some(l) = limit {
+            for j in 0..4 {
+                b_held[(l.first_current + j, ne + j)] = 1.0;
+            }
+        }
+        // Γ_H by the same augmented exponential: the unknowns enter as inputs held over a step.
+        let held = StateSpace {
+            b_eta: b_held,
+            b_deta: DMatrix::zeros(ns, m),
+            ..ss.clone()
+        };
+        let gamma_h = Discretization::new(&held, dt)?
+            .gamma
+            .columns(0, m)
+            .into_owned();
+        let read = |r: usize, x: &[f64]| match elements.get(r) {
+            Some(el) => el.row.iter().map(|&(i, c)| c * x[i]).sum(),
+            None => x[limit.expect("a current unknown").first_current + r - ne],
+        };
+        let mut g = vec![0.0; m * m];
+        for c in 0..m {
+            let column = gamma_h.column(c);
+            for r in 0..m {
+                g[r * m + c] = read(r, column.as_slice());
+            }
+        }
+        let scale = (0..m)
+            .map(|r| match elements.get(r) {
+                Some(el) => el.law.force_scale(),
+                None => limit.map_or(1.0, |l| l.i_max / dt),
+            })
+            .collect();
+        Ok(NonlinearStepper {
+            kernel: StepKernel::new(&disc.phi, &disc.gamma),
+            dt,
+            elements,
+            limit,
+            gamma_h,
+            g,
+            scale,
+        })
+    }
+
+    pub fn n_states(&self) -> usize {
+        self.kernel.ns
+    }
+
+    pub fn elements(&self) -> &[Element] {
+        &self.elements
+    }
+
+    fn unknowns(&self) -> usize {
+        self.scale.len()
+    }
+
+    /// Advance from `x0` as [`StepKernel::run`] does, handing `sink(k − first, x_k, w_k, u_k)`
+    /// the deviation forces at each sample (for the outputs), and keeping in `record` what the
+    /// record saw of the elements.
+    pub fn run(
+        &self,
+        x0: &[f64],
+        (first, count): (usize, usize),
+        cancel: &Cancel,
+        mut inputs: impl FnMut(usize, &mut [f64]),
+        mut sink: impl FnMut(usize, &[f64], &[f64], &[f64]),
+        record: &mut ElementRecord,
+    ) -> Result<(), SimError> {
+        let (ns, ne) = (self.kernel.ns, self.elements.len());
+        let mut z = vec![0.0; ns + N_INPUT];
+        z[..ns].copy_from_slice(x0);
+        let (mut s, mut forces) = (vec![0.0; ne], vec![0.0; ne]);
+        let mut g = vec![0.0; self.unknowns()];
+        record.start(&self.elements, self.limit.is_some(), count);
+        let mut was = vec![false; ne];
+        let mut failed = None;
+        each_step(first + count, cancel, |k, last| {
+            if failed.is_some() {
+                return;
+            }
+            inputs(k, &mut z[ns..]);
+            let (x, u) = z.split_at(ns);
+            let (eta, slopes) = u.split_at(N_RAIL);
+            for (e, el) in self.elements.iter().enumerate() {
+                s[e] = el.at(x, eta);
+                forces[e] = el.law.force(s[e], el.rate(x, slopes));
+            }
+            if k >= first {
+                record.sample(&self.elements, &s, &mut was, k == first);
+                if let Some(l) = self.limit {
+                    record.currents(&x[l.first_current..l.first_current + 4], l.i_max);
+                }
+                sink(k - first, x, &forces, u);
+            }
+            if !last {
+                if let Err(e) = self.step(&mut z, &s, &mut g) {
+                    failed = Some(e);
+                }
+            }
+        })?;
+        failed.map_or(Ok(()), Err)
+    }
+
+    /// z[..ns] ← the state after one step from the element coordinates `s` (at k).
+    fn step(&self, z: &mut [f64], s: &[f64], g: &mut [f64]) -> Result<(), SimError> {
+        let ns = self.kernel.ns;
+        // η_{k+1} = η_k + h·δ_k: the rails at the step's end, from its inputs.
+        let eta_next: [f64; N_RAIL] =
+            std::array::from_fn(|w| z[ns + w] + self.dt * z[ns + N_RAIL + w]);
+        self.kernel.step(z);
+        let x = &mut z[..ns];
+        let m = self.unknowns();
+        let mut y_free = [0.0; MAX_UNKNOWNS];
+        for (e, el) in self.elements.iter().enumerate() {
+            y_free[e] = el.at(x, &eta_next);
+        }
+        if let Some(l) = self.limit {
+            let ne = self.elements.len();
+            y_free[ne..m].copy_from_slice(&x[l.first_current..l.first_current + 4]);
+        }
+        self.solve(s, &y_free[..m], g)?;
+        for (c, &gc) in g.iter().enumerate() {
+            if gc != 0.0 {
+                for (xi, &h) in x.iter_mut().zip(self.gamma_h.column(c).iter()) {
+                    *xi += h * gc;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The held unknowns g of a step from `s`, the free prediction `y_free`: the engaged
+    /// elements and the limited currents found by rounds, each solved by Newton.
+    fn solve(&self, s: &[f64], y_free: &[f64], g: &mut [f64]) -> Result<(), SimError> {
+        let (m, ne) = (g.len(), self.elements.len());
+        let mut active = [false; MAX_UNKNOWNS];
+        let mut sign = [0.0; MAX_UNKNOWNS];
+        g.fill(0.0);
+        let mut y = [0.0; MAX_UNKNOWNS];
+        y[..m].copy_from_slice(y_free);
+        for _ in 0..MAX_ROUNDS {
+            let mut changed = false;
+            for (e, el) in self.elements.iter().enumerate() {
+                if !active[e] && !el.law.free(s[e], y[e]) {
+                    (active[e], changed) = (true, true);
+                }
+            }
+            if let Some(l) = self.limit {
+                for r in ne..m {
+                    if !active[r] && y[r].abs() > l.i_max {
+                        (active[r], sign[r], changed) = (true, y[r].signum(), true);
+                    } else if active[r] && g[r] * sign[r] > 0.0 {
+                        // The correction would push the current outwards: within the limit.
+                        (active[r], g[r], changed) = (false, 0.0, true);
+                    }
+                }
+            }
+            if !changed {
+                return Ok(());
+            }
+            let limit = self.limit.map_or(0.0, |l| l.i_max);
+            self.newton(s, y_free, (&active[..m], &sign[..m], limit), g)?;
+            self.predict(y_free, g, &mut y[..m]);
+        }
+        Ok(())
+    }
+
+    /// y = y_free + G·g.
+    fn predict(&self, y_free: &[f64], g: &[f64], y: &mut [f64]) {
+        let m = g.len();
+        for r in 0..m {
+            let row = &self.g[r * m..(r + 1) * m];
+            y[r] = y_free[r] + row.iter().zip(g).map(|(a, b)| a * b).sum::<f64>();
+        }
+    }
+
+    /// Newton on the active unknowns: an element's g_e = w̄_e(s_e, y_e), a limited current's
+    /// y_r = ±i_max, with y = y_free + G·g.
+    fn newton(
+        &self,
+        s: &[f64],
+        y_free: &[f64],
+        (active, sign, i_max): (&[bool], &[f64], f64),
+        g: &mut [f64],
+    ) -> Result<(), SimError> {
+        let (m, ne) = (g.len(), self.elements.len());
+        let index: Vec<usize> = (0..m).filter(|&r| active[r]).collect();
+        let n = index.len();
+        let mut y = [0.0; MAX_UNKNOWNS];
+        let mut jac = [0.0; MAX_UNKNOWNS * MAX_UNKNOWNS];
+        let mut rhs = [0.0; MAX_UNKNOWNS];
+        for _ in 0..MAX_NEWTON {
+            self.predict(y_free, g, &mut y[..m]);
+            for (a, &r) in index.iter().enumerate() {
+                let row = &self.g[r * m..(r + 1) * m];
+                let (residual, slope) = if r < ne {
+                    let (held, slope) = self.elements[r].law.held(s[r], y[r], self.dt);
+                    (g[r] - held, slope)
+                } else {
+                    (y[r] - sign[r] * i_max, f64::NAN)
+                };
+                rhs[a] = -residual;
+                for (b, &c) in index.iter().enumerate() {
+                    jac[a * n + b] = if r < ne {
+                        f64::from(u8::from(r == c)) - slope * row[c]
+                    } else {
+                        row[c]
+                    };
+                }
+            }
+            solve_dense(&mut jac[..n * n], &mut rhs[..n], n)?;
+            let mut converged = true;
+            for (a, &r) in index.iter().enumerate() {
+                g[r] += rhs[a];
+                converged &= rhs[a].abs() <= 1e-13 * self.scale[r] + 1e-12 * g[r].abs();
+            }
+            if converged {
+                return Ok(());
+            }
+        }
+        Err(SimError::NonFinite {
+            what: "the nonlinear step (Newton on the element forces did not converge)".into(),
+        })
+    }
+}
+
+/// Solve a·x = b in place (b ← x) by Gaussian elimination with partial pivoting, a row-major
+/// n × n: the step's systems are at most 24 unknowns, solved without allocating.
+fn solve_dense(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), SimError> {
+    for col in 0..n {
+        let pivot = (col..n)
+            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
+            .expect("a column");
+        if a[pivot * n + col] == 0.0 || !a[pivot * n + col].is_finite() {
+            return Err(SimError::Singular {
+                what: "the nonlinear step's Newton matrix".into(),
+            });
+        }
+        if pivot != col {
+            for k in 0..n {
+                a.swap(col * n + k, pivot * n + k);
+            }
+            b.swap(col, pivot);
+        }
+        let d = a[col * n + col];
+        for r in col + 1..n {
+            let f = a[r * n + col] / d;
+            if f != 0.0 {
+                for k in col..n {
+                    a[r * n + k] -= f * a[col * n + k];
+                }
+                b[r] -= f * b[col];
+            }
+        }
+    }
+    for r in (0..n).rev() {
+        let tail: f64 = (r + 1..n).map(|k| a[r * n + k] * b[k]).sum();
+        b[r] = (b[r] - tail) / a[r * n + r];
+    }
+    Ok(())
+}
+
+impl ElementRecord {
+    fn start(&mut self, elements: &[Element], limited: bool, count: usize) {
+        let n = elements.len();
+        self.groups = elements.iter().map(|e| e.group).collect();
+        self.engaged = vec![0; n];
+        self.engagements = vec![0; n];
+        self.max_force = vec![0.0; n];
+        self.at_limit = [0; 4];
+        self.samples = count;
+        self.limited = limited;
+    }
+
+    /// One sample of the record; an element engaged at its first sample counts as engaging.
+    fn sample(&mut self, elements: &[Element], s: &[f64], was: &mut [bool], first: bool) {
+        for (e, el) in elements.iter().enumerate() {
+            let now = el.law.engaged(s[e]);
+            if now {
+                self.engaged[e] += 1;
+                if first || !was[e] {
+                    self.engagements[e] += 1;
+                }
+            }
+            was[e] = now;
+            let f = el.law.element_force(s[e]);
+            self.max_force[e] = self.max_force[e].max(f);
+        }
+    }
+
+    fn currents(&mut self, i: &[f64], i_max: f64) {
+        for (n, &c) in self.at_limit.iter_mut().zip(i) {
+            // The step holds a limited current at the limit to Newton's tolerance.
+            if c.abs() >= i_max * (1.0 - 1e-9) {
+                *n += 1;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_dense_solve_solves() {
+        let a0 = [4.0, 1.0, 0.0, 2.0, 0.0, 3.0, 1.0, 1.0, 5.0];
+        let x = [1.0, -2.0, 0.5];
+        let mut b: Vec<f64> = (0..3)
+            .map(|r| (0..3).map(|c| a0[r * 3 + c] * x[c]).sum())
+            .collect();
+        let mut a = a0;
+        solve_dense(&mut a, &mut b, 3).unwrap();
+        for (u, v) in b.iter().zip(x) {
+            assert!((u - v).abs() < 1e-14, "{u} vs {v}");
+        }
+        let mut singular = [1.0, 2.0, 2.0, 4.0];
+        assert!(solve_dense(&mut singular, &mut [1.0, 1.0], 2).is_err());
+    }
+}
