@@ -123,6 +123,7 @@ page_runs! {
     designs_run_as_written => "docs/designs.md",
     index_runs_as_written => "docs/index.md",
     model_runs_as_written => "docs/model.md",
+    nonlinear_runs_as_written => "docs/nonlinear.md",
     operations_run_as_written => "docs/operations.md",
     performance_runs_as_written => "docs/performance.md",
     reference_vehicle_runs_as_written => "docs/reference-vehicle.md",

@@ -373,10 +373,11 @@ fn apply_override(doc: &mut Value, path: &str, value: &Value) -> Result<(), Stri
         if matches!(key, "sources" | "fit" | "name" | "description") {
             return Err("is metadata, not a parameter".into());
         }
-        if optional.is_some() && node.get(key).is_none() {
-            if let Some(group) = node.as_object_mut() {
-                group.insert(key.to_string(), Value::Object(Default::default()));
-            }
+        if optional.is_some()
+            && node.get(key).is_none()
+            && let Some(group) = node.as_object_mut()
+        {
+            group.insert(key.to_string(), Value::Object(Default::default()));
         }
         node = node
             .get_mut(key)

@@ -50,6 +50,9 @@ impl NonlinearMeasures {
     }
 }
 
+/// A group of stops' (closings, largest force) in a realization's measures.
+type StopsOf = fn(&NonlinearMeasures) -> Option<(f64, f64)>;
+
 /// Wheel labels in element order.
 const WHEELS: [&str; 8] = ["1L", "1R", "2L", "2R", "3L", "3R", "4L", "4R"];
 
@@ -72,7 +75,7 @@ pub fn indicators(ms: &[Measures]) -> BTreeMap<String, Checked> {
             put(format!("lifts_{label}"), "1", &|m| wheel(m).1);
         }
     }
-    let groups: [(&str, fn(&NonlinearMeasures) -> Option<(f64, f64)>); 2] = [
+    let groups: [(&str, StopsOf); 2] = [
         ("central", |m| m.central_stops),
         ("primary", |m| m.primary_stops),
     ];

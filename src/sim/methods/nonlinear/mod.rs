@@ -36,6 +36,9 @@ fn sparse(row: &DVector<f64>) -> Vec<(usize, f64)> {
         .collect()
 }
 
+/// The group of a stop by its set's index.
+type GroupOf = fn(usize) -> Group;
+
 /// The car's nonlinear elements: the wheels' contacts, then the central and the primary stops.
 fn elements_of(model: &Model) -> Result<Vec<Element>, SimError> {
     let p = &model.params;
@@ -59,7 +62,7 @@ fn elements_of(model: &Model) -> Result<Vec<Element>, SimError> {
         }
     }
     let stops = p.stops.as_ref();
-    let groups: [(_, _, fn(usize) -> Group, _); 2] = [
+    let groups: [(_, _, GroupOf, _); 2] = [
         (
             stops.and_then(|s| s.central.as_ref()),
             &model.central_rows,

@@ -217,10 +217,8 @@ impl NonlinearStepper {
                 }
                 sink(k - first, x, &forces, u);
             }
-            if !last {
-                if let Err(e) = self.step(&mut z, &s, &mut g) {
-                    failed = Some(e);
-                }
+            if !last && let Err(e) = self.step(&mut z, &s, &mut g) {
+                failed = Some(e);
             }
         })?;
         failed.map_or(Ok(()), Err)
