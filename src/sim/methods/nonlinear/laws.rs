@@ -169,6 +169,20 @@ impl ElementLaw {
         }
     }
 
+    /// A contact's δ0, static load, linear k3 and damping c3 (zeros for a stop).
+    fn contact_terms(&self) -> (f64, f64, f64, f64) {
+        match *self {
+            ElementLaw::Contact {
+                delta0,
+                load,
+                k3,
+                c3,
+                ..
+            } => (delta0, load, k3, c3),
+            ElementLaw::Stop { .. } => (0.0, 0.0, 0.0, 0.0),
+        }
+    }
+
     /// The deviation held over a step of `h` from a to b (the discrete gradient of the
     /// potential, and for a contact the support's damping taken away for the share of the
     /// step off the rail), with its derivative in b.
@@ -178,13 +192,8 @@ impl ElementLaw {
         }
         let spring = self.spring();
         match *self {
-            ElementLaw::Contact {
-                delta0,
-                load,
-                k3,
-                c3,
-                ..
-            } => {
+            ElementLaw::Contact { .. } => {
+                let (delta0, load, k3, c3) = self.contact_terms();
                 // p = δ0 − s: the mean force over p, the same over s; its slope in s is −.
                 let (mean, slope) = spring.mean_force(delta0 - a, delta0 - b);
                 let (pa, pb) = (delta0 - a, delta0 - b);
@@ -211,13 +220,8 @@ impl ElementLaw {
     pub fn force(&self, s: f64, rate: f64) -> f64 {
         let spring = self.spring();
         match *self {
-            ElementLaw::Contact {
-                delta0,
-                load,
-                k3,
-                c3,
-                ..
-            } => {
+            ElementLaw::Contact { .. } => {
+                let (delta0, load, k3, c3) = self.contact_terms();
                 let p = delta0 - s;
                 let lifted = if p <= 0.0 { c3 * rate } else { 0.0 };
                 spring.force(p.max(0.0)) - load + k3 * s + lifted
