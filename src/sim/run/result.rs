@@ -141,7 +141,7 @@ pub fn assemble_with(
         },
         comparison: comparison(whole),
         power_curve: power_curve(whole),
-        linear_limits: linear_limits(whole),
+        linear_limits: linear_limits(study.vehicle(), whole),
         modal,
         cases: case_results(study, &pieces),
         optimum,
@@ -179,7 +179,7 @@ fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
                 allowable_speed: verdicts(study, &mine),
                 comparison: comparison(&mine),
                 power_curve: power_curve(&mine),
-                linear_limits: linear_limits(&mine),
+                linear_limits: linear_limits(study.vehicle(), &mine),
             }
         })
         .collect()

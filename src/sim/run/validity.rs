@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::sim::car::vehicle::Variant;
+use crate::sim::car::vehicle::{Variant, VehicleParams};
 use crate::sim::indicators::measures::PieceResult;
 
 /// ΔF/P at which the wheel leaves the rail: the dynamic force takes the whole static load.
@@ -39,9 +39,16 @@ pub struct LinearBreach {
 }
 
 /// Per variant, where its linear answer stops holding; variants whose answer holds at every
-/// studied speed are left out.
-pub fn linear_limits(pieces: &[PieceResult]) -> BTreeMap<Variant, Vec<LinearBreach>> {
+/// studied speed are left out. A car whose contact can lift (`contact`, docs/nonlinear.md)
+/// answers it already: nothing is said of it.
+pub fn linear_limits(
+    vehicle: &VehicleParams,
+    pieces: &[PieceResult],
+) -> BTreeMap<Variant, Vec<LinearBreach>> {
     let mut out: BTreeMap<Variant, Vec<LinearBreach>> = BTreeMap::new();
+    if vehicle.contact.is_some() {
+        return out;
+    }
     let variants: Vec<Variant> = pieces.iter().map(|p| p.variant).collect();
     for v in variants {
         if out.contains_key(&v) {
@@ -76,7 +83,8 @@ fn wheel_lift(pieces: &[PieceResult], v: Variant) -> Option<LinearBreach> {
         at_speed_kmh,
         element: "contact.law".into(),
         reason: "the expected largest dynamic wheel force passes the static wheel load \
-                 (ΔF/P > 1): a real wheel leaves the rail, the linear contact pulls it back"
+                 (ΔF/P > 1): a real wheel leaves the rail, the linear contact pulls it back; \
+                 `contact.law` = `hertz` lets it lift (docs/nonlinear.md)"
             .into(),
     })
 }
@@ -100,7 +108,7 @@ mod tests {
         let base: Vec<PieceResult> = (0..2).map(|k| run_piece(&study, k).unwrap()).collect();
         let (spring, em) = (&base[0], &base[1]);
         assert!(
-            linear_limits(&base).is_empty(),
+            linear_limits(study.vehicle(), &base).is_empty(),
             "a gentle track lifts no wheel"
         );
         let at = |p: &PieceResult, speed: f64, value: f64| {
@@ -116,7 +124,13 @@ mod tests {
             at(em, 80.0, 1.0),
             at(em, 100.0, 1.2),
         ];
-        let limits = linear_limits(&pieces);
+        let limits = linear_limits(study.vehicle(), &pieces);
+        let mut lifting = study.vehicle().clone();
+        lifting.contact = serde_json::from_value(serde_json::json!({"law": "hertz"})).unwrap();
+        assert!(
+            linear_limits(&lifting, &pieces).is_empty(),
+            "a contact that lifts answers it"
+        );
         let spring = &limits[&Variant::Spring][0];
         assert_eq!(spring.speeds_kmh, vec![80.0, 100.0]);
         assert_eq!((spring.largest, spring.at_speed_kmh), (1.3, 100.0));
