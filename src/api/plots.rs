@@ -39,7 +39,11 @@ pub struct PlotPath {
     #[param(example = "019a2b3c-4d5e-7f60-8a9b-0c1d2e3f4a5b")]
     pub id: String,
     /// The chart, `NAME.svg`. Plain studies: each indicator group against speed (both
-    /// variants, the limit as a line), the floor-acceleration PSD or the track PSD. Sweeps:
+    /// variants, the limit as a line), the floor-acceleration PSD or the track PSD. Plain
+    /// studies of several variants and sweeps: `trade-off` (the harvested power against a ride
+    /// indicator at the design speed, a point per variant and case, the non-dominated ones
+    /// joined). Plain studies by the time method with a record of 5 s or more: `comfort` (the
+    /// continuous comfort C_Cz(t) above pivot 1 of each variant at the design speed). Sweeps:
     /// `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
     /// a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
     /// Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:
@@ -76,12 +80,16 @@ impl utoipa::ToSchema for PlotFile {}
 pub struct PlotParams {
     /// Speed, km/h, of the spectra charts (`floor-psd`, `track-psd`), of the `heatmap` and of
     /// the `sweep` chart of a sweep over several parameters: one of the study's speeds with
-    /// results (default the highest; another speed is 404). The other charts ignore it.
+    /// results (default the highest; another speed is 404). Of the `trade-off` and `comfort`
+    /// charts likewise, their default the design speed (or the studied speed nearest it, the
+    /// higher of two as near). The other charts ignore it.
     #[param(minimum = 1, maximum = 400, example = 80)]
     pub speed_kmh: Option<f64>,
     /// The indicator of the `sweep` and `heatmap` charts (default: the harvested power
     /// `power_total` when the electromechanical variant is studied, else `C1`); one the
-    /// study's variants report. The other charts ignore it.
+    /// study's variants report. The ride of the `trade-off` chart (default `en12299_awz1`;
+    /// `C1`, `C2`, the Sperling, ISO 2631 and EN 12299 terms, `zdd1`, `zdd2`). The other charts
+    /// ignore it.
     #[param(example = "C1")]
     pub indicator: Option<String>,
     /// The variant of the `heatmap` (default electromechanical when studied); the other
@@ -112,7 +120,8 @@ pub enum PlotErrors {
     Stale(Problem),
 }
 
-/// One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
+/// One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
+/// harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
 /// trace and residual charts of design studies.
 #[utoipa::path(
     get, path = "/v1/studies/{id}/plots/{plot}", tag = "results",

@@ -13,6 +13,7 @@
 
 use serde::Serialize;
 
+use super::compare_plots;
 use super::plots::{
     Draw, LimitLine, PLOT_NAMES, PlotData, PlotError, Series, all_plot_names, axis_label,
     curve_label, short, spectra_speed,
@@ -120,15 +121,19 @@ pub fn kind_of(request: &StudyRequest) -> StudyKind {
 
 /// The charts that apply to a study, in report order. A sweep's cases are different cars and a
 /// design study's pieces are its starts: the charts against speed would mix them, so they
-/// apply to plain studies only; the track is the same for every case of a sweep.
+/// apply to plain studies only; the track is the same for every case of a sweep. The
+/// comparison of the variants at the design speed ([`compare_plots`]) applies to plain
+/// studies and sweeps, as far as its conditions hold.
 pub fn applicable(request: &StudyRequest) -> Vec<&'static str> {
-    match kind_of(request) {
+    let mut names = match kind_of(request) {
         StudyKind::Plain => PLOT_NAMES.to_vec(),
         StudyKind::Sweep { parameters: 2 } => vec!["sweep", "heatmap", "track-psd"],
         StudyKind::Sweep { .. } => vec!["sweep", "track-psd"],
         StudyKind::Optimize => vec!["trace"],
         StudyKind::Calibrate => vec!["residuals", "trace"],
-    }
+    };
+    names.extend(compare_plots::applicable(request, kind_of(request)));
+    names
 }
 
 /// The indicator the sweep charts show by default: the optimisation objective, else the
@@ -167,6 +172,8 @@ pub fn chart(
         "heatmap" => heat_map(request, result, query).map(Chart::Heat),
         "trace" => Ok(Chart::Lines(trace(request, result))),
         "residuals" => Ok(Chart::Bars(residuals(result))),
+        "trade-off" => compare_plots::trade_off(request, result, query).map(Chart::Lines),
+        "comfort" => compare_plots::comfort(request, result, query).map(Chart::Lines),
         _ => super::plots::plot_data(result, name, query.speed_kmh).map(Chart::Lines),
     }
 }
@@ -341,6 +348,7 @@ fn sweep_chart(
         log_log: false,
         series,
         limit: limit_line(result, &indicator),
+        labels: Vec::new(),
     })
 }
 
@@ -497,6 +505,7 @@ fn trace(request: &StudyRequest, result: &StudyResult) -> PlotData {
         log_log: false,
         series,
         limit: None,
+        labels: Vec::new(),
     }
 }
 
@@ -788,7 +797,7 @@ mod tests {
             err,
             PlotError::NotApplicable {
                 plot: "heatmap".into(),
-                applicable: vec!["sweep".into(), "track-psd".into()]
+                applicable: vec!["sweep".into(), "track-psd".into(), "trade-off".into()]
             }
         );
         assert!(matches!(

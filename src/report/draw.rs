@@ -14,7 +14,7 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::plots::{Draw, LimitLine, PlotData, Series, curve_label};
+use super::plots::{Draw, LimitLine, PlotData, PointLabel, Series, curve_label};
 use crate::sim::car::vehicle::Variant;
 
 const SPEED_AXIS: &str = super::plots::SPEED_AXIS;
@@ -122,10 +122,29 @@ where
     for (series, &colour) in plot.series.iter().zip(colours) {
         curve(&mut chart, series, colour, log.then_some(floor))?;
     }
+    point_labels(&mut chart, &plot.labels)?;
     match &plot.limit {
         Some(limit) => limit_line(&mut chart, limit),
         None => Ok(()),
     }
+}
+
+/// Each label above and right of its point, clear of the marker.
+fn point_labels<'a, 'b: 'a, X, Y>(
+    chart: &mut Chart<'a, 'b, X, Y>,
+    labels: &[PointLabel],
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let style = TextStyle::from((FONT, 12)).pos(Pos::new(HPos::Left, VPos::Bottom));
+    chart
+        .draw_series(labels.iter().map(|l| {
+            EmptyElement::at((l.x, l.y)) + Text::new(l.text.clone(), (6, -5), style.clone())
+        }))
+        .map(drop)
+        .map_err(text)
 }
 
 /// Tick labels: `60`, `0.25`; powers of ten on log axes (plotters' default prints float
@@ -141,11 +160,12 @@ fn tick(v: f64, log: bool) -> String {
 type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
 
 /// Curves of one indicator (or one pivot) share a colour whatever the variant, which sets
-/// line and marker instead.
+/// line and marker instead; a series labelled by its variant alone (one per variant, as in
+/// the trade-off and comfort charts) has a colour of its own.
 fn colours(plot: &PlotData) -> Vec<RGBColor> {
     let key = |s: &Series| match s.variant {
-        Some(v) => s.label.replace(&curve_label(v), ""),
-        None => s.label.clone(),
+        Some(v) if s.label != curve_label(v) => s.label.replace(&curve_label(v), ""),
+        _ => s.label.clone(),
     };
     let mut keys: Vec<String> = Vec::new();
     plot.series
@@ -174,7 +194,7 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    if series.draw != Draw::Curve {
+    if matches!(series.draw, Draw::Points | Draw::Dots | Draw::Crosses) {
         return markers(chart, series, colour);
     }
     let style = colour.stroke_width(2);
@@ -190,9 +210,9 @@ where
         _ => chart.draw_series(LineSeries::new(points, style)).map(drop),
     }
     .map_err(text)?;
-    match floor {
-        None => markers(chart, series, colour),
-        Some(_) => Ok(()),
+    match (floor, series.draw) {
+        (None, Draw::Curve) => markers(chart, series, colour),
+        _ => Ok(()),
     }
 }
 
@@ -221,7 +241,7 @@ where
                 .map(drop)
                 .map_err(text);
         }
-        Draw::Curve => {}
+        Draw::Curve | Draw::Line | Draw::Points => {}
     }
     match series.variant {
         Some(Variant::Spring) => chart
@@ -273,6 +293,8 @@ fn legend(area: &Area, plot: &PlotData, colours: &[RGBColor]) -> Result<(), Stri
         let y = row(i);
         match series.draw {
             Draw::Curve => sample(area, y, colour, series.variant, !plot.log_log)?,
+            Draw::Line => sample(area, y, colour, series.variant, false)?,
+            Draw::Points => mark(area, y, colour, series.variant)?,
             Draw::Dots => area
                 .draw(&Circle::new((13, y), 3, colour.filled()))
                 .map_err(text)?,
@@ -311,12 +333,21 @@ fn sample(
         area.draw(&PathElement::new(vec![(a, y), (b, y)], line))
             .map_err(text)?;
     }
-    let fill = colour.filled();
     match variant.filter(|_| marked) {
+        Some(v) => mark(area, y, colour, Some(v)),
+        None => Ok(()),
+    }
+}
+
+/// The variant's marker in a legend row: a circle (spring), a triangle (electromechanical),
+/// a cross (controlled).
+fn mark(area: &Area, y: i32, colour: RGBColor, variant: Option<Variant>) -> Result<(), String> {
+    let fill = colour.filled();
+    match variant {
         Some(Variant::Spring) => area.draw(&Circle::new((13, y), 4, fill)),
         Some(Variant::Electromechanical) => area.draw(&TriangleMarker::new((12, y), 5, fill)),
         Some(Variant::Controlled(_)) => area.draw(&Cross::new((13, y), 4, colour.stroke_width(2))),
-        None => Ok(()),
+        None => area.draw(&Circle::new((13, y), 3, fill)),
     }
     .map_err(text)
 }

@@ -39,7 +39,7 @@ const CSS: &str = include_str!("report.css");
 /// Names the layout of the page. Final studies' pages are stored (by the service that
 /// derives them); one stored by a version with another layout (before the design section, say) lacks this mark
 /// and is derived again on its next read. Change it whenever the page gains or loses content.
-const GENERATOR: &str = "metrodyn report 2 (design section)";
+const GENERATOR: &str = "metrodyn report 3 (trade-off and comfort charts)";
 
 /// Whether a stored page has this version's layout.
 pub fn is_current(page: &str) -> bool {
@@ -334,7 +334,10 @@ mod tests {
             .filter(|n| n.children().any(|c| c.has_tag_name("svg")))
             .filter_map(|n| n.attribute("data-plot"))
             .collect();
-        assert_eq!(figures, PLOT_NAMES);
+        // Two variants: their trade-off too; a 4 s record has no 5 s window, so no comfort.
+        let mut expected = PLOT_NAMES.to_vec();
+        expected.push("trade-off");
+        assert_eq!(figures, expected);
         assert!(!html.contains("http://") && !html.contains("https://"));
         assert!(!html.contains("Partial results"));
         assert!(is_current(&html));

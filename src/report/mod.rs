@@ -6,6 +6,8 @@
 //!   with the results number for number.
 //! - [`draw`]: that plot data drawn with plotters' SVG backend (text stays `<text>`: no font
 //!   files are read).
+//! - [`compare_plots`]: the variants compared at the design speed (harvested power against the
+//!   ride, the continuous comfort C_Cz(t)), drawn by [`draw`] too.
 //! - [`design_plots`] and [`draw_design`]: the same for sweeps, optimisations and
 //!   calibrations (indicator against a swept parameter, heat map, trace, residuals).
 //! - [`html`]: the report page, with the plots inline (its tables in `sections`, escaping
@@ -13,6 +15,7 @@
 //!
 //! Pure functions of their inputs: the API fetches the study and hands it over.
 
+pub mod compare_plots;
 pub mod design_plots;
 mod design_section;
 pub mod draw;
@@ -22,6 +25,7 @@ mod markup;
 pub mod plots;
 mod sections;
 
+pub use compare_plots::{COMPARE_PLOT_NAMES, pareto_front};
 pub use design_plots::{Chart, ChartQuery, applicable, chart};
 pub use draw::svg;
 pub use draw_design::chart_svg;

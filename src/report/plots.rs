@@ -12,6 +12,8 @@ use crate::sim::car::vehicle::Variant;
 use crate::sim::indicators::registry::{self, Family, Limit};
 use crate::sim::{PieceResult, StudyResult};
 
+pub use super::compare_plots::COMPARE_PLOT_NAMES;
+
 /// The charts of design studies, in the order the report shows them.
 pub const DESIGN_PLOT_NAMES: [&str; 4] = ["sweep", "heatmap", "trace", "residuals"];
 
@@ -19,6 +21,7 @@ pub const DESIGN_PLOT_NAMES: [&str; 4] = ["sweep", "heatmap", "trace", "residual
 pub fn all_plot_names() -> Vec<&'static str> {
     PLOT_NAMES
         .iter()
+        .chain(&COMPARE_PLOT_NAMES)
         .chain(&DESIGN_PLOT_NAMES)
         .copied()
         .collect()
@@ -47,6 +50,17 @@ pub struct PlotData {
     pub log_log: bool,
     pub series: Vec<Series>,
     pub limit: Option<LimitLine>,
+    /// Text written beside points (the variants of the trade-off chart).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub labels: Vec<PointLabel>,
+}
+
+/// A text at a point of the chart, in the chart's units.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PointLabel {
+    pub x: f64,
+    pub y: f64,
+    pub text: String,
 }
 
 /// One curve: points in the chart's units, ascending in x.
@@ -60,11 +74,14 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
-/// A curve through the points (marked by the variant), or the points alone.
+/// A curve through the points marked by the variant, the variant's line without marks (a
+/// dense time series), the variant's marks alone, or plain dots or crosses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Draw {
     Curve,
+    Line,
+    Points,
     Dots,
     Crosses,
 }
@@ -220,6 +237,7 @@ fn indicator_plot(result: &StudyResult, group: &Group) -> PlotData {
             value,
             label: format!("permissible [{}] = {}", group.symbol, short(value)),
         }),
+        labels: Vec::new(),
     }
 }
 
@@ -306,11 +324,12 @@ pub(crate) fn spectra_speed(
 }
 
 /// Speeds come from the request's JSON numbers; a tolerance spares `80` vs `80.0000001`.
-fn same_speed(a: f64, b: f64) -> bool {
+pub(crate) fn same_speed(a: f64, b: f64) -> bool {
     (a - b).abs() < 1e-6
 }
 
-fn at_speed(result: &StudyResult, speed: Option<f64>) -> Vec<&PieceResult> {
+/// The pieces at `speed` (none before it is chosen), in variant order.
+pub(crate) fn at_speed(result: &StudyResult, speed: Option<f64>) -> Vec<&PieceResult> {
     let Some(v) = speed else { return Vec::new() };
     let mut pieces: Vec<&PieceResult> = result
         .pieces
@@ -393,6 +412,7 @@ fn spectrum_plot(name: &str, title: String, y_label: &str, series: Vec<Series>) 
         log_log: true,
         series,
         limit: None,
+        labels: Vec::new(),
     }
 }
 

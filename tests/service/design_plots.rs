@@ -26,7 +26,7 @@ fn two_parameter_sweep() -> Value {
             {"path": KE, "from": 1600, "to": 3400, "steps": 3}]}})
 }
 
-fn texts(svg: &str) -> Vec<String> {
+pub(crate) fn texts(svg: &str) -> Vec<String> {
     xml(svg)
         .descendants()
         .filter(|n| n.has_tag_name("text"))
@@ -36,7 +36,7 @@ fn texts(svg: &str) -> Vec<String> {
 }
 
 /// The served SVG is the drawing of the chart data of these results; returns the data.
-async fn served_chart(
+pub(crate) async fn served_chart(
     app: &TestApp,
     id: &str,
     study: &Value,

@@ -23,6 +23,7 @@
 //! - `load`: many simultaneous clients, the bounded queue.
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
 //! - `design_plots`: their charts (sweep, heat map, trace, residuals) and report section.
+//! - `compare_plots`: the variants compared at the design speed (trade-off, comfort).
 //! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics.
 //! - `auth`: API keys, bearer authentication, scopes, `/v1/keys`, the start-up modes.
 //! - `tenants`: isolation between tenants, per-tenant idempotency, quotas, fairness.
@@ -38,6 +39,7 @@ mod auth;
 mod backends;
 mod caching;
 mod cluster;
+mod compare_plots;
 mod control;
 mod design_plots;
 mod designs;

@@ -32,16 +32,33 @@ pub struct ComfortTerms {
     pub blocks: usize,
 }
 
+/// Spacing of the continuous comfort C_Cz(t) a piece keeps (the windows ending every 0.5 s:
+/// a curve a reader can follow, a hundredth of the samples of a 1 ms record at most).
+pub const SERIES_STEP_S: f64 = 0.5;
+
 /// Samples in a 5 s window at step `dt` (rounded: 5 s to within dt/2).
 pub fn block_samples(dt: f64) -> usize {
     (BLOCK_S / dt).round().max(1.0) as usize
 }
 
+/// Samples between two values of the kept C_Cz(t) at step `dt` (0.5 s to within dt/2).
+pub fn series_samples(dt: f64) -> usize {
+    (SERIES_STEP_S / dt).round().max(1.0) as usize
+}
+
 /// The EN 12299 terms of a weighted record `y` (mean zero) sampled every `dt`; `blocks`
 /// is scratch for the block r.m.s. values (kept by the caller so a realization does not
-/// allocate).
-pub fn comfort_terms(y: &[f64], dt: f64, blocks: &mut Vec<f64>) -> ComfortTerms {
+/// allocate). With `series`, it is cleared and receives C_Cz(t), the r.m.s. of the window
+/// ending at every [`series_samples`]-th sample from the first whole window on; the same
+/// pass over the record gives the largest one.
+pub fn comfort_terms(
+    y: &[f64],
+    dt: f64,
+    blocks: &mut Vec<f64>,
+    mut series: Option<&mut Vec<f64>>,
+) -> ComfortTerms {
     let window = block_samples(dt);
+    let every = series_samples(dt);
     let awz = rms(y);
     blocks.clear();
     blocks.extend(y.chunks_exact(window).map(rms));
@@ -49,9 +66,21 @@ pub fn comfort_terms(y: &[f64], dt: f64, blocks: &mut Vec<f64>) -> ComfortTerms 
         blocks.sort_by(f64::total_cmp);
         NMV_FACTOR * percentile_of_sorted(blocks, PERCENTILE)
     });
+    if let Some(s) = series.as_deref_mut() {
+        s.clear();
+    }
+    let mut largest: Option<f64> = None;
+    sliding_sums(y, window, |end, sum| {
+        largest = Some(largest.map_or(sum, |l| l.max(sum)));
+        if let Some(s) = series.as_deref_mut()
+            && (end + 1 - window).is_multiple_of(every)
+        {
+            s.push(window_rms(sum, window));
+        }
+    });
     ComfortTerms {
         awz,
-        cc_max: running_rms_max(y, window),
+        cc_max: largest.map(|sum| window_rms(sum, window)),
         nmv,
         blocks: blocks.len(),
     }
@@ -61,15 +90,21 @@ fn rms(y: &[f64]) -> f64 {
     (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt()
 }
 
-/// The largest r.m.s. of `window` consecutive samples over every window inside `y`, or None
-/// when `y` is shorter than one window. The sum of squares slides by one sample; it is
-/// summed afresh every window length so that rounding cannot accumulate over a long record.
-pub fn running_rms_max(y: &[f64], window: usize) -> Option<f64> {
+/// The r.m.s. of a window from its sum of squares (a sliding sum can round below zero).
+fn window_rms(sum: f64, window: usize) -> f64 {
+    (sum.max(0.0) / window as f64).sqrt()
+}
+
+/// `visit(end, sum)` with the sum of squares of the `window` samples ending at `end`, for
+/// every window inside `y` in order (none when `y` is shorter than one window). The sum
+/// slides by one sample; it is summed afresh every window length so that rounding cannot
+/// accumulate over a long record.
+fn sliding_sums(y: &[f64], window: usize, mut visit: impl FnMut(usize, f64)) {
     if window == 0 || y.len() < window {
-        return None;
+        return;
     }
     let mut sum: f64 = y[..window].iter().map(|v| v * v).sum();
-    let mut largest = sum;
+    visit(window - 1, sum);
     for end in window..y.len() {
         let start = end + 1 - window;
         sum = if start.is_multiple_of(window) {
@@ -77,9 +112,8 @@ pub fn running_rms_max(y: &[f64], window: usize) -> Option<f64> {
         } else {
             sum + y[end] * y[end] - y[start - 1] * y[start - 1]
         };
-        largest = largest.max(sum);
+        visit(end, sum);
     }
-    Some((largest.max(0.0) / window as f64).sqrt())
 }
 
 /// The p-quantile of ascending `sorted` by linear interpolation between order statistics at
@@ -109,6 +143,16 @@ pub fn comfort_class(n_mv: f64) -> &'static str {
 mod tests {
     use super::*;
 
+    /// The largest r.m.s. of `window` consecutive samples over every window inside `y`, or None
+    /// when `y` is shorter than one window.
+    fn running_rms_max(y: &[f64], window: usize) -> Option<f64> {
+        let mut largest: Option<f64> = None;
+        sliding_sums(y, window, |_, sum| {
+            largest = Some(largest.map_or(sum, |l| l.max(sum)))
+        });
+        largest.map(|sum| window_rms(sum, window))
+    }
+
     #[test]
     fn running_rms_finds_the_loudest_window() {
         // 2 s of 1, 5 s of 3, 3 s of 1 at dt = 0.01: the largest 5 s window is the loud one.
@@ -132,12 +176,35 @@ mod tests {
             y.extend([l, -l, l, -l, l]);
         }
         y.extend([9.0, 9.0]); // a partial block: not a block
-        let t = comfort_terms(&y, dt, &mut Vec::new());
+        let t = comfort_terms(&y, dt, &mut Vec::new(), None);
         assert_eq!(t.blocks, 6);
         // Rank 0.95·5 = 4.75: 5 + 0.75·(6 − 5).
         assert!((t.nmv.unwrap() - 6.0 * 5.75).abs() < 1e-12);
-        let short = comfort_terms(&y[..4], dt, &mut Vec::new());
+        let short = comfort_terms(&y[..4], dt, &mut Vec::new(), None);
         assert_eq!((short.blocks, short.nmv, short.cc_max), (0, None, None));
+    }
+
+    /// The kept series is the r.m.s. of the window ending at every 0.5 s, from the first whole
+    /// window on, each summed directly; its largest value is at most the largest of all.
+    #[test]
+    fn the_series_is_the_running_rms_every_half_second() {
+        let dt = 0.01;
+        let y: Vec<f64> = (0..1234).map(|k| (k as f64 * 0.37).sin() * (1.0 + k as f64 / 500.0)).collect();
+        let (window, every) = (block_samples(dt), series_samples(dt));
+        assert_eq!((window, every), (500, 50));
+        let mut series = vec![7.0];
+        let t = comfort_terms(&y, dt, &mut Vec::new(), Some(&mut series));
+        assert_eq!(series.len(), (y.len() - window) / every + 1);
+        for (k, &c) in series.iter().enumerate() {
+            let start = k * every;
+            let direct = rms(&y[start..start + window]);
+            assert!((c / direct - 1.0).abs() < 1e-12, "window {k}: {c} against {direct}");
+        }
+        let top = series.iter().copied().fold(0.0, f64::max);
+        assert!(top <= t.cc_max.unwrap());
+        assert_eq!(t.cc_max, running_rms_max(&y, window));
+        comfort_terms(&y[..window - 1], dt, &mut Vec::new(), Some(&mut series));
+        assert!(series.is_empty(), "no whole window, no value");
     }
 
     #[test]

@@ -65,6 +65,8 @@ pub struct Measures {
     pub track_psd: Option<Vec<f64>>,
     /// A controlled variant: where its load resistances sat (docs/control.md).
     pub control: Option<ControlMeasures>,
+    /// C_Cz(t) of this record (time method: the first realization only, a record of 5 s or more).
+    pub continuous_comfort: Option<ContinuousComfort>,
 }
 
 impl Measures {
@@ -84,6 +86,7 @@ impl Measures {
             floor_psd: [Vec::new(), Vec::new()],
             track_psd: None,
             control: None,
+            continuous_comfort: None,
         }
     }
 
@@ -128,6 +131,34 @@ pub struct ComfortDetails {
     /// `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
     /// `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent.
     pub nmv_vertical_class: Vec<Option<String>>,
+    /// The continuous comfort C_Cz(t) of the first realization (time method, a record of 5 s
+    /// or more; absent otherwise, and in results stored before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub continuous_comfort: Option<ContinuousComfort>,
+}
+
+/// The continuous comfort C_Cz(t) of EN 12299, vertical: the r.m.s. of the Wb-weighted floor
+/// acceleration over the 5 s window ending at t, every `step_s` from the first whole window
+/// on, of the first realization (every variant at a speed runs on its rails: the curves of a
+/// study's variants are one ride). Value k is at t = `start_s` + k·`step_s`, from the
+/// record's start (the end of the warm-up).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ContinuousComfort {
+    /// Time of the first value: the end of the first whole window, s.
+    pub start_s: f64,
+    /// Time between two values, s (0.5, to within the time step).
+    pub step_s: f64,
+    /// C_Cz(t) above pivot 1 (the body point of `zdd1`), m/s².
+    pub cc_z1: Vec<f64>,
+    /// C_Cz(t) above pivot 2 (the body point of `zdd2`), m/s².
+    pub cc_z2: Vec<f64>,
+}
+
+impl ContinuousComfort {
+    /// The times of the values, s from the record's start.
+    pub fn times(&self) -> impl Iterator<Item = f64> + '_ {
+        (0..self.cc_z1.len()).map(|k| self.start_s + k as f64 * self.step_s)
+    }
 }
 
 /// The irregularity a piece ran on; for the random track the generated variance is reported

@@ -33,7 +33,10 @@ pub mod spectra;
 mod sperling;
 mod weighting;
 
-pub use en12299::{BLOCK_S, ComfortTerms, block_samples, comfort_class, comfort_terms, en12299_wb};
+pub use en12299::{
+    BLOCK_S, ComfortTerms, SERIES_STEP_S, block_samples, comfort_class, comfort_terms, en12299_wb,
+    series_samples,
+};
 pub use iso2631::{iso2631_weighted_rms, iso2631_wk};
 pub use limits::{
     AllowableSpeed, Checked, SpeedBound, allowable_speed, check, check_over_realizations,

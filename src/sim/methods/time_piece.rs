@@ -9,7 +9,7 @@ use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, OutputKind};
 use crate::sim::error::SimError;
 use crate::sim::indicators::control::ControlMeasures;
-use crate::sim::indicators::measures::{Measures, ProcessStats, TrackDetails};
+use crate::sim::indicators::measures::{ContinuousComfort, Measures, ProcessStats, TrackDetails};
 use crate::sim::indicators::spectra::{self, Periodograms};
 use crate::sim::indicators::{self as ind, max_stats_of_sum};
 use crate::sim::methods::integrate::{RailSamples, RunBuffers, RunOutputs};
@@ -89,6 +89,7 @@ fn measures_in(
             weightings,
             &speed.skeleton.f_hz,
             (periodograms, blocks),
+            r == 0,
         );
         m.track_variance_m2 = variance;
         if variance.is_some() {
@@ -118,13 +119,15 @@ fn rail_psd(
 }
 
 /// Reduce the recorded outputs of one realization to its measures; `bounds` are a
-/// controlled variant's [r_min, r_max].
+/// controlled variant's [r_min, r_max]. The `first` realization keeps its C_Cz(t) too (the
+/// others would only allocate it).
 fn measure_record(
     (model, bounds): (&Model, Option<(f64, f64)>),
     (y, dt): (&RunOutputs, f64),
     w: &Weightings,
     centres: &[f64],
     (periodograms, blocks): (&mut Periodograms, &mut Vec<f64>),
+    first: bool,
 ) -> Measures {
     let n = y.count;
     let row = |k: usize| y.row(k);
@@ -133,6 +136,7 @@ fn measure_record(
         .collect();
     let floor = model.output_indices(OutputKind::FloorAcceleration);
     let mut m = Measures::new(n as f64 * dt, processes);
+    let mut series: [Vec<f64>; 2] = Default::default();
     for (p, k) in floor.enumerate() {
         let g = periodograms.plain(row(k));
         debug_assert_eq!(g.len(), w.freqs.len());
@@ -141,10 +145,12 @@ fn measure_record(
         m.iso_rms[p] = ind::weighted_mean_square(&w.iso, g, &w.freqs).sqrt();
         // EN 12299 needs the weighted time history (its 5 s windows), not only its spectrum.
         let weighted = periodograms.weighted(&w.en12299);
-        m.en12299[p] = ind::comfort_terms(weighted, dt, blocks);
+        let kept = first.then(|| &mut series[p]);
+        m.en12299[p] = ind::comfort_terms(weighted, dt, blocks, kept);
         let gh = periodograms.hann(row(k));
         m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
     }
+    m.continuous_comfort = continuous_comfort(series, dt);
     if let Some(ab) = model.central.absorber {
         let currents = model.output_indices(OutputKind::Current);
         let velocities = model.output_indices(OutputKind::CentralVelocity);
@@ -163,6 +169,16 @@ fn measure_record(
         m.control = Some(ControlMeasures::of(r, n, dt, bounds));
     }
     m
+}
+
+/// The series of both pivots as the piece keeps them; none without a whole 5 s window.
+fn continuous_comfort([cc_z1, cc_z2]: [Vec<f64>; 2], dt: f64) -> Option<ContinuousComfort> {
+    (!cc_z1.is_empty()).then(|| ContinuousComfort {
+        start_s: ind::block_samples(dt) as f64 * dt,
+        step_s: ind::series_samples(dt) as f64 * dt,
+        cc_z1,
+        cc_z2,
+    })
 }
 
 /// The mean power in a controlled absorber's load: what the step's circuit dissipates in it

@@ -26,6 +26,7 @@ pub fn describe(
         block_s: BLOCK_S,
         blocks,
         nmv_vertical_class: vec![class("en12299_nmv_z1"), class("en12299_nmv_z2")],
+        continuous_comfort: ms.first().and_then(|m| m.continuous_comfort.clone()),
     });
     let absent: Vec<&str> = EN12299_WINDOWED
         .into_iter()
@@ -97,6 +98,41 @@ mod tests {
                 let details = piece.details.en12299.as_ref().unwrap();
                 assert_eq!(details.blocks, 3);
             }
+        }
+    }
+
+    /// C_Cz(t) is kept of the first realization, every 0.5 s from the end of the first 5 s
+    /// window: a second realization leaves it as it was, its largest value is at most the
+    /// largest continuous comfort of that realization (which looks at every window), and
+    /// neither the spectral method nor a record shorter than 5 s has one.
+    #[test]
+    fn the_continuous_comfort_is_the_first_realizations() {
+        let series = |realizations: u32| {
+            let doc = format!(
+                r#"{{"speeds_kmh":[80],"variants":["spring"],"samples":7000,"warmup_s":1,"realizations":{realizations}}}"#
+            );
+            let plan = Plan::new(parse_study(doc.as_bytes()).unwrap());
+            let piece = plan.run_piece(0).unwrap();
+            let details = piece.details.en12299.unwrap();
+            (details.continuous_comfort.unwrap(), piece.indicators)
+        };
+        let (one, indicators) = series(1);
+        assert_eq!((one.start_s, one.step_s), (5.0, 0.5));
+        assert_eq!((one.cc_z1.len(), one.cc_z2.len()), (5, 5), "5, 5.5, …, 7 s");
+        for (cc, name) in [(&one.cc_z1, "en12299_cc_z1_max"), (&one.cc_z2, "en12299_cc_z2_max")] {
+            let top = cc.iter().copied().fold(0.0, f64::max);
+            let largest = indicators[name].value;
+            assert!(top > 0.0 && top <= largest, "{name}: {top} against {largest}");
+        }
+        let (two, _) = series(2);
+        assert_eq!(two, one);
+        for doc in [
+            r#"{"speeds_kmh":[80],"method":"spectral"}"#,
+            r#"{"speeds_kmh":[80],"samples":4096}"#,
+        ] {
+            let plan = Plan::new(parse_study(doc.as_bytes()).unwrap());
+            let details = plan.run_piece(0).unwrap().details.en12299.unwrap();
+            assert_eq!(details.continuous_comfort, None, "{doc}");
         }
     }
 
