@@ -286,7 +286,8 @@ export interface paths {
             cookie?: never;
         };
         /**
-         * One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
+         * One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
+         *     harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
          *     trace and residual charts of design studies.
          */
         get: operations["plot"];
@@ -561,6 +562,7 @@ export interface components {
              *     record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
              */
             blocks: number;
+            continuous_comfort?: components["schemas"]["ContinuousComfort"] | null;
             /**
              * @description The comfort class of the vertical term of N_MV above pivots 1 and 2 (`en12299_nmv_z1`,
              *     `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
@@ -575,6 +577,29 @@ export interface components {
             };
             /** Format: double */
             speed_kmh: number;
+        };
+        /**
+         * @description The continuous comfort C_Cz(t) of EN 12299, vertical: the r.m.s. of the Wb-weighted floor
+         *     acceleration over the 5 s window ending at t, every `step_s` from the first whole window
+         *     on, of the first realization (every variant at a speed runs on its rails: the curves of a
+         *     study's variants are one ride). Value k is at t = `start_s` + k·`step_s`, from the
+         *     record's start (the end of the warm-up).
+         */
+        ContinuousComfort: {
+            /** @description C_Cz(t) above pivot 1 (the body point of `zdd1`), m/s². */
+            cc_z1: number[];
+            /** @description C_Cz(t) above pivot 2 (the body point of `zdd2`), m/s². */
+            cc_z2: number[];
+            /**
+             * Format: double
+             * @description Time of the first value: the end of the first whole window, s.
+             */
+            start_s: number;
+            /**
+             * Format: double
+             * @description Time between two values, s (0.5, to within the time step).
+             */
+            step_s: number;
         };
         /**
          * @description One controlled variant: the electromechanical car (its preset and overrides) with R_n(t)
@@ -2707,14 +2732,18 @@ export interface operations {
                 /**
                  * @description Speed, km/h, of the spectra charts (`floor-psd`, `track-psd`), of the `heatmap` and of
                  *     the `sweep` chart of a sweep over several parameters: one of the study's speeds with
-                 *     results (default the highest; another speed is 404). The other charts ignore it.
+                 *     results (default the highest; another speed is 404). Of the `trade-off` and `comfort`
+                 *     charts likewise, their default the design speed (or the studied speed nearest it, the
+                 *     higher of two as near). The other charts ignore it.
                  * @example 80
                  */
                 speed_kmh?: number;
                 /**
                  * @description The indicator of the `sweep` and `heatmap` charts (default: the harvested power
                  *     `power_total` when the electromechanical variant is studied, else `C1`); one the
-                 *     study's variants report. The other charts ignore it.
+                 *     study's variants report. The ride of the `trade-off` chart (default `en12299_awz1`;
+                 *     `C1`, `C2`, the Sperling, ISO 2631 and EN 12299 terms, `zdd1`, `zdd2`). The other charts
+                 *     ignore it.
                  * @example C1
                  */
                 indicator?: string;
@@ -2746,7 +2775,11 @@ export interface operations {
                 id: string;
                 /**
                  * @description The chart, `NAME.svg`. Plain studies: each indicator group against speed (both
-                 *     variants, the limit as a line), the floor-acceleration PSD or the track PSD. Sweeps:
+                 *     variants, the limit as a line), the floor-acceleration PSD or the track PSD. Plain
+                 *     studies of several variants and sweeps: `trade-off` (the harvested power against a ride
+                 *     indicator at the design speed, a point per variant and case, the non-dominated ones
+                 *     joined). Plain studies by the time method with a record of 5 s or more: `comfort` (the
+                 *     continuous comfort C_Cz(t) above pivot 1 of each variant at the design speed). Sweeps:
                  *     `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
                  *     a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
                  *     Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:
@@ -2754,7 +2787,7 @@ export interface operations {
                  *     to the study is 404, naming those that do.
                  * @example smoothness.svg
                  */
-                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
+                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "trade-off.svg" | "comfort.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
             };
             cookie?: never;
         };
@@ -2787,7 +2820,7 @@ export interface operations {
             };
             /**
              * @description `speed_kmh` is not a number or out of range, `indicator` is not an indicator of the
-             *     study's variants, `variant` is not one of the study's, `parameter` is not swept, or an
+             *     study's variants (of the `trade-off`: not a ride indicator the study reports), `variant` is not one of the study's, `parameter` is not swept, or an
              *     unknown query parameter
              */
             400: {

@@ -106,7 +106,7 @@ pub struct PlotParams {
 #[derive(IntoResponses)]
 pub enum PlotErrors {
     /// `speed_kmh` is not a number or out of range, `indicator` is not an indicator of the
-    /// study's variants, `variant` is not one of the study's, `parameter` is not swept, or an
+    /// study's variants (of the `trade-off`: not a ride indicator the study reports), `variant` is not one of the study's, `parameter` is not swept, or an
     /// unknown query parameter
     #[response(status = 400, content_type = "application/problem+json")]
     BadQuery(Problem),
@@ -196,7 +196,7 @@ fn plot_error(file: &str, e: PlotError) -> ApiError {
             what: format!("a chart at this speed_kmh ({e})"),
             field: "speed_kmh",
         },
-        PlotError::BadIndicator { .. } => ApiError::BadParameter {
+        PlotError::BadIndicator { .. } | PlotError::NotARide { .. } => ApiError::BadParameter {
             field: "indicator".into(),
             reason: e.to_string(),
         },

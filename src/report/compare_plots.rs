@@ -129,9 +129,9 @@ fn ride_of(request: &StudyRequest, asked: Option<&str>) -> Result<&'static str, 
         .iter()
         .find(|k| **k == name)
         .copied()
-        .ok_or_else(|| PlotError::BadIndicator {
+        .ok_or_else(|| PlotError::NotARide {
             asked: name.to_string(),
-            known: known.join(", "),
+            rides: known.iter().map(|k| k.to_string()).collect(),
         })
 }
 
@@ -468,16 +468,20 @@ mod tests {
         assert_eq!(ride_of(request, None), Ok("en12299_awz1"));
         assert_eq!(ride_of(request, Some("en12299_nmv_z1")), Ok("en12299_nmv_z1"));
         let err = ride_of(request, Some("kdc1")).unwrap_err();
-        assert!(
-            matches!(&err, PlotError::BadIndicator { asked, known }
-                if asked == "kdc1" && known.starts_with("C1, C2, zdd1, zdd2") && !known.contains("power")),
-            "{err:?}"
-        );
+        let PlotError::NotARide { asked, rides } = &err else {
+            panic!("{err:?}")
+        };
+        assert_eq!(asked, "kdc1");
+        assert_eq!(rides[..4], ["C1", "C2", "zdd1", "zdd2"]);
+        assert_eq!(rides.len(), 14, "{rides:?}");
+        assert!(!rides.iter().any(|r| r.starts_with("power") || r.starts_with("kd")));
         let spectral = parse_study(br#"{"method": "spectral"}"#).unwrap();
-        assert!(matches!(
-            ride_of(spectral.request(), Some("en12299_cc_z1_max")),
-            Err(PlotError::BadIndicator { .. })
-        ));
+        let Err(PlotError::NotARide { rides, .. }) =
+            ride_of(spectral.request(), Some("en12299_cc_z1_max"))
+        else {
+            panic!("the spectral method has no windowed terms")
+        };
+        assert_eq!(rides.len(), 10, "{rides:?}");
     }
 
     #[test]

@@ -106,6 +106,8 @@ pub enum PlotError {
     },
     #[error("{asked:?} is not an indicator of the variants charted; known: {known}")]
     BadIndicator { asked: String, known: String },
+    #[error("{asked:?} is not a ride indicator this study reports (the trade-off's y axis); those it reports: {}", rides.join(", "))]
+    NotARide { asked: String, rides: Vec<String> },
     #[error("{asked:?} is not swept by this study; swept: {}", swept.join(", "))]
     BadParameter { asked: String, swept: Vec<String> },
     #[error("the study has no variant {0:?}; its variants: {1:?}")]

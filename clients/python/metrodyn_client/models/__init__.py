@@ -15,6 +15,7 @@ from .case_result_parameters import CaseResultParameters
 from .comfort_details import ComfortDetails
 from .comparison import Comparison
 from .comparison_percent_change import ComparisonPercentChange
+from .continuous_comfort import ContinuousComfort
 from .control_law_spec import ControlLawSpec
 from .created_key import CreatedKey
 from .damped_mode import DampedMode
@@ -114,6 +115,7 @@ __all__ = (
     "ComfortDetails",
     "Comparison",
     "ComparisonPercentChange",
+    "ContinuousComfort",
     "ControlLawSpec",
     "CreatedKey",
     "DampedMode",

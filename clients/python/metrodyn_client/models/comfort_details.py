@@ -1,10 +1,16 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.continuous_comfort import ContinuousComfort
+
 
 T = TypeVar("T", bound="ComfortDetails")
 
@@ -22,14 +28,18 @@ class ComfortDetails:
                 (`en12299_nmv_z1`,
                 `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
                 `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent.
+            continuous_comfort (ContinuousComfort | None | Unset):
     """
 
     block_s: float
     blocks: int
     nmv_vertical_class: list[None | str]
+    continuous_comfort: ContinuousComfort | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.continuous_comfort import ContinuousComfort  # noqa: PLC0415
+
         block_s = self.block_s
 
         blocks = self.blocks
@@ -40,6 +50,14 @@ class ComfortDetails:
             nmv_vertical_class_item = nmv_vertical_class_item_data
             nmv_vertical_class.append(nmv_vertical_class_item)
 
+        continuous_comfort: dict[str, Any] | None | Unset
+        if isinstance(self.continuous_comfort, Unset):
+            continuous_comfort = UNSET
+        elif isinstance(self.continuous_comfort, ContinuousComfort):
+            continuous_comfort = self.continuous_comfort.to_dict()
+        else:
+            continuous_comfort = self.continuous_comfort
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -49,11 +67,15 @@ class ComfortDetails:
                 "nmv_vertical_class": nmv_vertical_class,
             }
         )
+        if continuous_comfort is not UNSET:
+            field_dict["continuous_comfort"] = continuous_comfort
 
         return field_dict
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.continuous_comfort import ContinuousComfort  # noqa: PLC0415
+
         d = dict(src_dict)
         block_s = d.pop("block_s")
 
@@ -72,10 +94,28 @@ class ComfortDetails:
 
             nmv_vertical_class.append(nmv_vertical_class_item)
 
+        def _parse_continuous_comfort(data: object) -> ContinuousComfort | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                continuous_comfort_type_0 = ContinuousComfort.from_dict(data)
+
+                return continuous_comfort_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(ContinuousComfort | None | Unset, data)
+
+        continuous_comfort = _parse_continuous_comfort(d.pop("continuous_comfort", UNSET))
+
         comfort_details = cls(
             block_s=block_s,
             blocks=blocks,
             nmv_vertical_class=nmv_vertical_class,
+            continuous_comfort=continuous_comfort,
         )
 
         comfort_details.additional_properties = d

@@ -3,6 +3,7 @@ from enum import StrEnum
 
 class PlotPlot(StrEnum):
     ACCELERATION_SVG = "acceleration.svg"
+    COMFORT_SVG = "comfort.svg"
     COUPLER_SVG = "coupler.svg"
     FLOOR_PSD_SVG = "floor-psd.svg"
     HEATMAP_SVG = "heatmap.svg"
@@ -14,6 +15,7 @@ class PlotPlot(StrEnum):
     SWEEP_SVG = "sweep.svg"
     TRACE_SVG = "trace.svg"
     TRACK_PSD_SVG = "track-psd.svg"
+    TRADE_OFF_SVG = "trade-off.svg"
 
     def __str__(self) -> str:
         return str(self.value)

@@ -111,7 +111,8 @@ def sync_detailed(
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> Response[Any | Problem]:
-    """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
+    """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
+    harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
     trace and residual charts of design studies.
 
     Args:
@@ -160,7 +161,8 @@ def sync(
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> Any | Problem | None:
-    """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
+    """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
+    harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
     trace and residual charts of design studies.
 
     Args:
@@ -204,7 +206,8 @@ async def asyncio_detailed(
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> Response[Any | Problem]:
-    """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
+    """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
+    harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
     trace and residual charts of design studies.
 
     Args:
@@ -251,7 +254,8 @@ async def asyncio(
     parameter: str | Unset = UNSET,
     if_none_match: None | str | Unset = UNSET,
 ) -> Any | Problem | None:
-    """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
+    """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
+    harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
     trace and residual charts of design studies.
 
     Args:
