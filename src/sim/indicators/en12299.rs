@@ -55,7 +55,7 @@ pub fn comfort_terms(
     y: &[f64],
     dt: f64,
     blocks: &mut Vec<f64>,
-    mut series: Option<&mut Vec<f64>>,
+    series: Option<&mut Vec<f64>>,
 ) -> ComfortTerms {
     let window = block_samples(dt);
     let every = series_samples(dt);
@@ -66,21 +66,9 @@ pub fn comfort_terms(
         blocks.sort_by(f64::total_cmp);
         NMV_FACTOR * percentile_of_sorted(blocks, PERCENTILE)
     });
-    if let Some(s) = series.as_deref_mut() {
-        s.clear();
-    }
-    let mut largest: Option<f64> = None;
-    sliding_sums(y, window, |end, sum| {
-        largest = Some(largest.map_or(sum, |l| l.max(sum)));
-        if let Some(s) = series.as_deref_mut()
-            && (end + 1 - window).is_multiple_of(every)
-        {
-            s.push(window_rms(sum, window));
-        }
-    });
     ComfortTerms {
         awz,
-        cc_max: largest.map(|sum| window_rms(sum, window)),
+        cc_max: running_windows(y, window, every, series),
         nmv,
         blocks: blocks.len(),
     }
@@ -95,16 +83,31 @@ fn window_rms(sum: f64, window: usize) -> f64 {
     (sum.max(0.0) / window as f64).sqrt()
 }
 
-/// `visit(end, sum)` with the sum of squares of the `window` samples ending at `end`, for
-/// every window inside `y` in order (none when `y` is shorter than one window). The sum
-/// slides by one sample; it is summed afresh every window length so that rounding cannot
-/// accumulate over a long record.
-fn sliding_sums(y: &[f64], window: usize, mut visit: impl FnMut(usize, f64)) {
+/// The largest r.m.s. of `window` consecutive samples over every window inside `y` (None
+/// when `y` is shorter than one window); with `series`, which it clears, also the r.m.s. of
+/// the window ending at every `every`-th sample from the first whole window on. The sum of
+/// squares slides by one sample; it is summed afresh every window length so that rounding
+/// cannot accumulate over a long record. One loop for both, written out rather than through
+/// a callback: it runs over every sample of every realization.
+fn running_windows(
+    y: &[f64],
+    window: usize,
+    every: usize,
+    mut series: Option<&mut Vec<f64>>,
+) -> Option<f64> {
+    if let Some(s) = series.as_deref_mut() {
+        s.clear();
+    }
     if window == 0 || y.len() < window {
-        return;
+        return None;
     }
     let mut sum: f64 = y[..window].iter().map(|v| v * v).sum();
-    visit(window - 1, sum);
+    let mut largest = sum;
+    if let Some(s) = series.as_deref_mut() {
+        s.push(window_rms(sum, window));
+    }
+    // Samples slid since the last value kept (a count, not a division per sample).
+    let mut since = 0;
     for end in window..y.len() {
         let start = end + 1 - window;
         sum = if start.is_multiple_of(window) {
@@ -112,8 +115,16 @@ fn sliding_sums(y: &[f64], window: usize, mut visit: impl FnMut(usize, f64)) {
         } else {
             sum + y[end] * y[end] - y[start - 1] * y[start - 1]
         };
-        visit(end, sum);
+        largest = largest.max(sum);
+        since += 1;
+        if since == every
+            && let Some(s) = series.as_deref_mut()
+        {
+            s.push(window_rms(sum, window));
+            since = 0;
+        }
     }
+    Some(window_rms(largest, window))
 }
 
 /// The p-quantile of ascending `sorted` by linear interpolation between order statistics at
@@ -143,14 +154,8 @@ pub fn comfort_class(n_mv: f64) -> &'static str {
 mod tests {
     use super::*;
 
-    /// The largest r.m.s. of `window` consecutive samples over every window inside `y`, or None
-    /// when `y` is shorter than one window.
     fn running_rms_max(y: &[f64], window: usize) -> Option<f64> {
-        let mut largest: Option<f64> = None;
-        sliding_sums(y, window, |_, sum| {
-            largest = Some(largest.map_or(sum, |l| l.max(sum)))
-        });
-        largest.map(|sum| window_rms(sum, window))
+        running_windows(y, window, 1, None)
     }
 
     #[test]
