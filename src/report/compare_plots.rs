@@ -13,7 +13,7 @@
 //! (the higher of two as near: the more demanding), and the title says which; `speed_kmh`
 //! asks for another speed with results.
 
-use super::design_plots::{ChartQuery, StudyKind, short_names};
+use super::design_plots::{ChartQuery, StudyKind, short_names, swept_paths};
 use super::plots::{
     Draw, PlotData, PlotError, PointLabel, Series, at_speed, axis_label, curve_label, same_speed,
     short, spectra_speed,
@@ -140,12 +140,16 @@ fn ride_of(request: &StudyRequest, asked: Option<&str>) -> Result<&'static str, 
 /// that are not finite are never on the front.
 pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
     let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
-    let beats = |q: &(f64, f64), p: &(f64, f64)| {
-        q.0 >= p.0 && q.1 <= p.1 && (q.0 > p.0 || q.1 < p.1)
-    };
+    let beats =
+        |q: &(f64, f64), p: &(f64, f64)| q.0 >= p.0 && q.1 <= p.1 && (q.0 > p.0 || q.1 < p.1);
     let mut front: Vec<usize> = (0..points.len())
         .filter(|&i| finite(&points[i]))
-        .filter(|&i| !points.iter().filter(|q| finite(q)).any(|q| beats(q, &points[i])))
+        .filter(|&i| {
+            !points
+                .iter()
+                .filter(|q| finite(q))
+                .any(|q| beats(q, &points[i]))
+        })
         .collect();
     front.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0).then(a.cmp(&b)));
     front
@@ -171,12 +175,13 @@ fn power_of(piece: &PieceResult) -> Option<f64> {
 /// The points of the pieces at the chart's speed, in variant (then case) order. A variant
 /// whose cases all give one point (a sweep of another variant's law) is that one point,
 /// labelled by its name; else each point is labelled by its case's swept values.
-fn trade_points(request: &StudyRequest, result: &StudyResult, ride: &str, kmh: f64) -> Vec<TradePoint> {
-    let paths: Vec<String> = request
-        .sweep
-        .iter()
-        .flat_map(|s| s.parameters.iter().map(|p| p.path.clone()))
-        .collect();
+fn trade_points(
+    request: &StudyRequest,
+    result: &StudyResult,
+    ride: &str,
+    kmh: f64,
+) -> Vec<TradePoint> {
+    let paths = swept_paths(request);
     let names = short_names(&paths);
     let case_label = |p: &PieceResult| {
         let values: Vec<String> = paths
@@ -209,9 +214,13 @@ fn trade_points(request: &StudyRequest, result: &StudyResult, ride: &str, kmh: f
                 })
             })
             .collect();
-        if mine.windows(2).all(|w| (w[0].x, w[0].y) == (w[1].x, w[1].y)) {
+        if mine
+            .windows(2)
+            .all(|w| (w[0].x, w[0].y) == (w[1].x, w[1].y))
+        {
             mine.truncate(1);
-            mine.iter_mut().for_each(|p| p.label = variant.name().to_string());
+            mine.iter_mut()
+                .for_each(|p| p.label = variant.name().to_string());
         }
         out.extend(mine);
     }
@@ -306,26 +315,21 @@ pub fn comfort(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{Plan, assemble, parse_study};
+    use crate::report::design_plots::tests::run;
+    use crate::sim::{assemble, parse_study};
     use serde_json::json;
-
-    fn run(doc: serde_json::Value) -> (StudyRequest, StudyResult) {
-        let plan = Plan::new(parse_study(doc.to_string().as_bytes()).unwrap());
-        let pieces: Vec<PieceResult> = (0..plan.pieces().len())
-            .map(|k| plan.run_piece(k).unwrap())
-            .collect();
-        (plan.study.request().clone(), assemble(&plan.study, &pieces))
-    }
 
     /// Spring, electromechanical and a skyhook law at 80 km/h, the design speed; a 6 s
     /// record (one 5 s window and two more values of C_Cz), one realization.
     fn three_variants() -> &'static (StudyRequest, StudyResult) {
         static R: std::sync::OnceLock<(StudyRequest, StudyResult)> = std::sync::OnceLock::new();
         R.get_or_init(|| {
-            run(json!({"speeds_kmh": [80], "design_speed_kmh": 80, "samples": 6000,
+            run(
+                json!({"speeds_kmh": [80], "design_speed_kmh": 80, "samples": 6000,
                 "warmup_s": 1, "realizations": 1,
                 "control_laws": [{"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000,
-                    "r_min_ohm": 1, "r_max_ohm": 2000}]}))
+                    "r_min_ohm": 1, "r_max_ohm": 2000}]}),
+            )
         })
     }
 
@@ -374,11 +378,19 @@ mod tests {
         for ride in ["en12299_awz1", "C1"] {
             let indicator = (ride != DEFAULT_RIDE).then_some(ride);
             let plot = trade_off(request, result, &query(indicator, None)).unwrap();
-            assert_eq!(plot.title, format!("Harvested power against {ride} at 80 km/h (design speed)"));
+            assert_eq!(
+                plot.title,
+                format!("Harvested power against {ride} at 80 km/h (design speed)")
+            );
             let labels: Vec<&str> = plot.series.iter().map(|s| s.label.as_str()).collect();
             assert_eq!(
                 labels,
-                ["spring (1)", "electromechanical (2)", "sky (controlled)", "non-dominated (Pareto front)"]
+                [
+                    "spring (1)",
+                    "electromechanical (2)",
+                    "sky (controlled)",
+                    "non-dominated (Pareto front)"
+                ]
             );
             let mut all = Vec::new();
             for series in &plot.series[..3] {
@@ -388,18 +400,29 @@ mod tests {
                     Variant::Spring => 0.0,
                     _ => piece.indicators["power_total"].value,
                 };
-                assert_eq!(series.points, [(power, piece.indicators[ride].value)], "{ride}");
+                assert_eq!(
+                    series.points,
+                    [(power, piece.indicators[ride].value)],
+                    "{ride}"
+                );
                 assert_eq!(series.draw, Draw::Points);
                 all.push(series.points[0]);
             }
             assert!(all[1].0 > 0.0 && all[2].0 > 0.0, "the absorbers harvest");
             let front: Vec<(f64, f64)> = pareto_front(&all).iter().map(|&i| all[i]).collect();
             assert_eq!(plot.series[3].points, front);
-            let texts: Vec<(&str, (f64, f64))> =
-                plot.labels.iter().map(|l| (l.text.as_str(), (l.x, l.y))).collect();
+            let texts: Vec<(&str, (f64, f64))> = plot
+                .labels
+                .iter()
+                .map(|l| (l.text.as_str(), (l.x, l.y)))
+                .collect();
             assert_eq!(
                 texts,
-                [("spring", all[0]), ("electromechanical", all[1]), ("sky", all[2])]
+                [
+                    ("spring", all[0]),
+                    ("electromechanical", all[1]),
+                    ("sky", all[2])
+                ]
             );
             assert_eq!(plot.x_label, "harvested power (power_total), W");
         }
@@ -412,11 +435,21 @@ mod tests {
         let (request, result) = three_variants();
         let plot = comfort(request, result, &ChartQuery::default()).unwrap();
         assert_eq!(plot.series.len(), 3);
-        assert_eq!(plot.title, "Continuous comfort, pivot 1, at 80 km/h (design speed)");
+        assert_eq!(
+            plot.title,
+            "Continuous comfort, pivot 1, at 80 km/h (design speed)"
+        );
         for (series, piece) in plot.series.iter().zip(&result.pieces) {
             assert_eq!(series.variant, Some(piece.variant));
             assert_eq!(series.label, curve_label(piece.variant));
-            let cc = piece.details.en12299.as_ref().unwrap().continuous_comfort.as_ref().unwrap();
+            let cc = piece
+                .details
+                .en12299
+                .as_ref()
+                .unwrap()
+                .continuous_comfort
+                .as_ref()
+                .unwrap();
             // 6 s of record: the windows ending at 5, 5.5 and 6 s.
             let times: Vec<f64> = series.points.iter().map(|p| p.0).collect();
             assert_eq!(times, [5.0, 5.5, 6.0]);
@@ -466,7 +499,10 @@ mod tests {
     fn the_ride_is_a_ride_indicator_the_method_gives() {
         let (request, _) = three_variants();
         assert_eq!(ride_of(request, None), Ok("en12299_awz1"));
-        assert_eq!(ride_of(request, Some("en12299_nmv_z1")), Ok("en12299_nmv_z1"));
+        assert_eq!(
+            ride_of(request, Some("en12299_nmv_z1")),
+            Ok("en12299_nmv_z1")
+        );
         let err = ride_of(request, Some("kdc1")).unwrap_err();
         let PlotError::NotARide { asked, rides } = &err else {
             panic!("{err:?}")
@@ -474,7 +510,11 @@ mod tests {
         assert_eq!(asked, "kdc1");
         assert_eq!(rides[..4], ["C1", "C2", "zdd1", "zdd2"]);
         assert_eq!(rides.len(), 14, "{rides:?}");
-        assert!(!rides.iter().any(|r| r.starts_with("power") || r.starts_with("kd")));
+        assert!(
+            !rides
+                .iter()
+                .any(|r| r.starts_with("power") || r.starts_with("kd"))
+        );
         let spectral = parse_study(br#"{"method": "spectral"}"#).unwrap();
         let Err(PlotError::NotARide { rides, .. }) =
             ride_of(spectral.request(), Some("en12299_cc_z1_max"))
@@ -494,7 +534,11 @@ mod tests {
         // The spring car is the same in both cases: one point.
         assert_eq!(
             texts,
-            ["spring", "electromechanical, r_n = 30", "electromechanical, r_n = 270"]
+            [
+                "spring",
+                "electromechanical, r_n = 30",
+                "electromechanical, r_n = 270"
+            ]
         );
         let em: Vec<(f64, f64)> = result
             .pieces
@@ -516,7 +560,11 @@ mod tests {
         assert_eq!(names(json!({})), ["trade-off", "comfort"]);
         assert_eq!(names(json!({"variants": ["spring"]})), ["comfort"]);
         assert_eq!(names(json!({"method": "spectral"})), ["trade-off"]);
-        assert_eq!(names(json!({"samples": 4096})), ["trade-off"], "a 4 s record");
+        assert_eq!(
+            names(json!({"samples": 4096})),
+            ["trade-off"],
+            "a 4 s record"
+        );
         let sweep = json!({"variants": ["electromechanical"], "method": "spectral",
             "sweep": {"parameters": [{"path": "variants.electromechanical.r_n", "values": [30, 270]}]}});
         assert_eq!(names(sweep), ["trade-off"]);

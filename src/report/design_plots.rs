@@ -211,7 +211,7 @@ fn indicator_of(
 }
 
 /// The swept paths in sweep order.
-fn swept_paths(request: &StudyRequest) -> Vec<String> {
+pub(crate) fn swept_paths(request: &StudyRequest) -> Vec<String> {
     request
         .sweep
         .iter()
@@ -549,12 +549,13 @@ fn residuals(result: &StudyResult) -> BarChart {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::sim::{Plan, assemble, parse_study};
     use serde_json::json;
 
-    fn run(doc: serde_json::Value) -> (StudyRequest, StudyResult) {
+    /// `doc` run piece by piece and assembled: its request and result.
+    pub(crate) fn run(doc: serde_json::Value) -> (StudyRequest, StudyResult) {
         let plan = Plan::new(parse_study(doc.to_string().as_bytes()).unwrap());
         let pieces: Vec<PieceResult> = (0..plan.pieces().len())
             .map(|k| plan.run_piece(k).unwrap())

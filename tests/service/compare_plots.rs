@@ -61,7 +61,9 @@ async fn the_trade_off_is_the_power_and_ride_of_every_variant() {
             assert_eq!(series.label, label);
             let p = piece(&results, variant);
             // The spring car harvests nothing and has no power: it is a point at 0 W.
-            let power = p["indicators"]["power_total"]["value"].as_f64().unwrap_or(0.0);
+            let power = p["indicators"]["power_total"]["value"]
+                .as_f64()
+                .unwrap_or(0.0);
             let value = p["indicators"][ride]["value"].as_f64().unwrap();
             assert_eq!(series.points, [(power, value)], "{ride}: {variant}");
             points.push((power, value));
@@ -70,9 +72,8 @@ async fn the_trade_off_is_the_power_and_ride_of_every_variant() {
         let front = &plot.series[3];
         assert_eq!(front.label, "non-dominated (Pareto front)");
         // Every point off the front is beaten by one on it, and none on it is beaten.
-        let beats = |q: &(f64, f64), p: &(f64, f64)| {
-            q.0 >= p.0 && q.1 <= p.1 && (q.0 > p.0 || q.1 < p.1)
-        };
+        let beats =
+            |q: &(f64, f64), p: &(f64, f64)| q.0 >= p.0 && q.1 <= p.1 && (q.0 > p.0 || q.1 < p.1);
         for p in &points {
             let beaten = points.iter().any(|q| beats(q, p));
             assert_eq!(front.points.contains(p), !beaten, "{p:?}");
@@ -105,13 +106,24 @@ async fn the_comfort_is_the_continuous_comfort_of_every_variant() {
     let study = three_variants();
     let (id, results) = finished(&app, &study).await;
     let plot = lines(
-        served_chart(&app, &id, &study, &results, "comfort", ChartQuery::default()).await,
+        served_chart(
+            &app,
+            &id,
+            &study,
+            &results,
+            "comfort",
+            ChartQuery::default(),
+        )
+        .await,
     );
     assert_eq!(plot.series.len(), 3);
     for (series, (variant, label)) in plot.series.iter().zip(VARIANTS) {
         assert_eq!(series.label, label);
         let cc = &piece(&results, variant)["details"]["en12299"]["continuous_comfort"];
-        let (start, step) = (cc["start_s"].as_f64().unwrap(), cc["step_s"].as_f64().unwrap());
+        let (start, step) = (
+            cc["start_s"].as_f64().unwrap(),
+            cc["step_s"].as_f64().unwrap(),
+        );
         assert_eq!((start, step), (5.0, 0.5));
         let expected: Vec<(f64, f64)> = cc["cc_z1"]
             .as_array()
@@ -123,7 +135,9 @@ async fn the_comfort_is_the_continuous_comfort_of_every_variant() {
         assert_eq!(expected.len(), 3, "the windows ending at 5, 5.5 and 6 s");
         assert_eq!(series.points, expected, "{variant}");
     }
-    let svg = app.get(&format!("/v1/studies/{id}/plots/comfort.svg")).await;
+    let svg = app
+        .get(&format!("/v1/studies/{id}/plots/comfort.svg"))
+        .await;
     let t = texts(&svg.text);
     for (_, label) in VARIANTS {
         assert!(t.iter().any(|x| x == label), "legend: {label}: {t:?}");
@@ -133,9 +147,9 @@ async fn the_comfort_is_the_continuous_comfort_of_every_variant() {
     let report = app.get(&format!("/v1/studies/{id}/report")).await;
     for name in ["trade-off", "comfort"] {
         assert!(
-            report
-                .text
-                .contains(&format!("<figure class=\"plot\" data-plot=\"{name}\">\n<svg")),
+            report.text.contains(&format!(
+                "<figure class=\"plot\" data-plot=\"{name}\">\n<svg"
+            )),
             "no {name} in the report"
         );
     }
@@ -154,8 +168,13 @@ async fn the_charts_that_do_not_apply_are_404s_naming_those_that_do() {
         .assert_problem(404, Some("plot"));
     let detail = problem["detail"].as_str().unwrap();
     assert!(detail.contains("does not apply"), "{detail}");
-    assert!(detail.contains("comfort.svg") && !detail.contains("trade-off.svg,"), "{detail}");
-    let comfort = app.get(&format!("/v1/studies/{id}/plots/comfort.svg")).await;
+    assert!(
+        detail.contains("comfort.svg") && !detail.contains("trade-off.svg,"),
+        "{detail}"
+    );
+    let comfort = app
+        .get(&format!("/v1/studies/{id}/plots/comfort.svg"))
+        .await;
     assert_eq!(comfort.status, 200);
     // The spectral method has no time history: no comfort, but a trade-off.
     let spectral = json!({"speeds_kmh": [80], "method": "spectral"});
@@ -165,12 +184,21 @@ async fn the_charts_that_do_not_apply_are_404s_naming_those_that_do() {
         .await
         .assert_problem(404, Some("plot"));
     assert!(
-        problem["detail"].as_str().unwrap().contains("trade-off.svg"),
+        problem["detail"]
+            .as_str()
+            .unwrap()
+            .contains("trade-off.svg"),
         "{problem}"
     );
-    let trade_off = app.get(&format!("/v1/studies/{id}/plots/trade-off.svg")).await;
+    let trade_off = app
+        .get(&format!("/v1/studies/{id}/plots/trade-off.svg"))
+        .await;
     assert_eq!(trade_off.status, 200);
-    assert!(trade_off.text.contains("(nearest the design speed 90 km/h)"));
+    assert!(
+        trade_off
+            .text
+            .contains("(nearest the design speed 90 km/h)")
+    );
     // Nor has a record shorter than one 5 s window.
     let short = json!({"speeds_kmh": [80], "samples": 4096, "warmup_s": 1, "realizations": 1});
     let (id, _) = finished(&app, &short).await;

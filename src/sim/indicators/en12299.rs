@@ -194,7 +194,9 @@ mod tests {
     #[test]
     fn the_series_is_the_running_rms_every_half_second() {
         let dt = 0.01;
-        let y: Vec<f64> = (0..1234).map(|k| (k as f64 * 0.37).sin() * (1.0 + k as f64 / 500.0)).collect();
+        let y: Vec<f64> = (0..1234)
+            .map(|k| (k as f64 * 0.37).sin() * (1.0 + k as f64 / 500.0))
+            .collect();
         let (window, every) = (block_samples(dt), series_samples(dt));
         assert_eq!((window, every), (500, 50));
         let mut series = vec![7.0];
@@ -203,7 +205,10 @@ mod tests {
         for (k, &c) in series.iter().enumerate() {
             let start = k * every;
             let direct = rms(&y[start..start + window]);
-            assert!((c / direct - 1.0).abs() < 1e-12, "window {k}: {c} against {direct}");
+            assert!(
+                (c / direct - 1.0).abs() < 1e-12,
+                "window {k}: {c} against {direct}"
+            );
         }
         let top = series.iter().copied().fold(0.0, f64::max);
         assert!(top <= t.cc_max.unwrap());

@@ -119,10 +119,16 @@ mod tests {
         let (one, indicators) = series(1);
         assert_eq!((one.start_s, one.step_s), (5.0, 0.5));
         assert_eq!((one.cc_z1.len(), one.cc_z2.len()), (5, 5), "5, 5.5, …, 7 s");
-        for (cc, name) in [(&one.cc_z1, "en12299_cc_z1_max"), (&one.cc_z2, "en12299_cc_z2_max")] {
+        for (cc, name) in [
+            (&one.cc_z1, "en12299_cc_z1_max"),
+            (&one.cc_z2, "en12299_cc_z2_max"),
+        ] {
             let top = cc.iter().copied().fold(0.0, f64::max);
             let largest = indicators[name].value;
-            assert!(top > 0.0 && top <= largest, "{name}: {top} against {largest}");
+            assert!(
+                top > 0.0 && top <= largest,
+                "{name}: {top} against {largest}"
+            );
         }
         let (two, _) = series(2);
         assert_eq!(two, one);
