@@ -549,13 +549,13 @@ fn residuals(result: &StudyResult) -> BarChart {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+pub mod tests {
     use super::*;
     use crate::sim::{Plan, assemble, parse_study};
     use serde_json::json;
 
     /// `doc` run piece by piece and assembled: its request and result.
-    pub(crate) fn run(doc: serde_json::Value) -> (StudyRequest, StudyResult) {
+    pub fn run(doc: serde_json::Value) -> (StudyRequest, StudyResult) {
         let plan = Plan::new(parse_study(doc.to_string().as_bytes()).unwrap());
         let pieces: Vec<PieceResult> = (0..plan.pieces().len())
             .map(|k| plan.run_piece(k).unwrap())
