@@ -36,16 +36,16 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
         .flat_map(|s| s.parameters.iter().map(|p| p.path.clone()))
         .collect();
     let names = short_names(&paths);
+    let variants = request.variants_run();
     let mut header = vec!["case".to_string()];
     header.extend(names.iter().cloned());
     header.push("pieces done".into());
     header.extend(
-        request
-            .variants
+        variants
             .iter()
             .map(|v| format!("[v] {}, km/h", curve_label(*v))),
     );
-    let per_case = request.speeds_kmh.len() * request.variants.len();
+    let per_case = request.speeds_kmh.len() * variants.len();
     let rows: Vec<Vec<Cell>> = result
         .cases
         .iter()
@@ -54,8 +54,7 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
             row.extend(value_cells(&paths, &c.parameters));
             row.push(Cell::plain(format!("{} of {per_case}", c.pieces_done)));
             row.extend(
-                request
-                    .variants
+                variants
                     .iter()
                     .map(|v| match c.allowable_speed.get(v) {
                         Some(verdict) if c.pieces_done > 0 => {

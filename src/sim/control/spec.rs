@@ -23,7 +23,7 @@ pub enum LawKind {
 }
 
 impl LawKind {
-    fn name(self) -> &'static str {
+    pub fn name(self) -> &'static str {
         match self {
             LawKind::SkyhookOnOff => "skyhook-on-off",
             LawKind::Skyhook => "skyhook",
@@ -170,7 +170,30 @@ impl ControlLawSpec {
         }
     }
 
-    /// A number of the entry by field name (a design parameter `control_laws.<name>.<field>`).
+    /// The numbers an entry may have, by field name: what a design parameter
+    /// `control_laws.<name>.<field>` may set.
+    pub const NUMERIC_FIELDS: [&str; 6] = [
+        "c_sky_n_s_m",
+        "c_ground_n_s_m",
+        "alpha",
+        "r_min_ohm",
+        "r_max_ohm",
+        "sensor_lag_ms",
+    ];
+
+    /// The numbers this entry's law takes, in the order of [`Self::NUMERIC_FIELDS`].
+    pub fn numeric_fields(&self) -> Vec<&'static str> {
+        let [sky, ground, alpha] = self.law.takes();
+        let takes = [sky, ground, alpha, true, true, true];
+        Self::NUMERIC_FIELDS
+            .into_iter()
+            .zip(takes)
+            .filter_map(|(field, t)| t.then_some(field))
+            .collect()
+    }
+
+    /// A number of the entry by field name (a design parameter `control_laws.<name>.<field>`);
+    /// `None` for a field its law does not take (a checked entry has every one it takes).
     pub fn field_mut(&mut self, field: &str) -> Option<&mut f64> {
         match field {
             "r_min_ohm" => Some(&mut self.r_min_ohm),

@@ -30,16 +30,12 @@ pub use crate::sim::indicators::measures::{BoundHit, DesignRun, Evaluation, Resi
 use crate::sim::run::plan::Plan;
 use crate::sim::study::Study;
 
-/// The plain study one evaluation runs: the case vehicle at the design speeds, one variant.
+/// The plain study one evaluation runs: the point's car and control laws at the design
+/// speeds, one variant.
 fn evaluation_study(study: &Study, design: &Design, x: &[f64]) -> Result<Study, InputError> {
-    let vehicle = study.vehicle().with_overrides(
-        design
-            .paths
-            .iter()
-            .map(String::as_str)
-            .zip(x.iter().copied()),
-    )?;
-    Ok(study.evaluation_study(design, vehicle))
+    let values = design.paths.iter().map(String::as_str).zip(x.iter().copied());
+    let point = study.base_point().with(values)?;
+    Ok(study.evaluation_study(design, point))
 }
 
 /// The pieces of one point, on a plan that shares the study's track weights.
@@ -494,6 +490,15 @@ mod tests {
             let reported: Vec<String> = r.pieces[0].indicators.keys().cloned().collect();
             assert_eq!(indicator_names(v), reported, "{v:?}");
         }
+        // A controlled variant runs by the time method; 4096 samples are under 5 s, so the
+        // windowed EN 12299 terms are absent as they are from a spectral piece.
+        let r = run(json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 4096,
+            "warmup_s": 1, "control_laws": [{"name": "sky", "law": "skyhook",
+            "c_sky_n_s_m": 60000, "r_min_ohm": 1, "r_max_ohm": 2000}]}));
+        let sky = Variant::parse("sky").unwrap();
+        let piece = r.pieces.iter().find(|p| p.variant == sky).unwrap();
+        let reported: Vec<String> = piece.indicators.keys().cloned().collect();
+        assert_eq!(indicator_names(sky), reported);
     }
 
     #[test]

@@ -1,6 +1,8 @@
-//! Design studies (issue 10): sweeps of vehicle parameters, optimisation and calibration.
+//! Design studies (issue 10): sweeps of vehicle and control-law parameters, optimisation and
+//! calibration.
 //!
-//! - [`sweep`]: the sweep specification → the Cartesian product of override cases.
+//! - [`point`]: a design point, the car and the control laws with values set by path.
+//! - [`sweep`]: the sweep specification → the Cartesian product of cases.
 //! - [`optimize`]: a bounded derivative-free minimiser with constraints (1–4 parameters).
 //! - [`least_squares`]: bounded Levenberg–Marquardt for calibration on relative deviations.
 //! - [`spec`]: what an optimisation or a calibration asks for, checked into a design.
@@ -12,5 +14,6 @@
 pub mod job;
 pub mod least_squares;
 pub mod optimize;
+pub mod point;
 pub mod spec;
 pub mod sweep;

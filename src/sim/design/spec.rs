@@ -1,12 +1,13 @@
 //! The specification of a design study (issue 10 §2–3): what `optimize` and `calibrate` ask
-//! for, checked against the study's vehicle into a [`Design`]. The study parser reads it; the
-//! job that runs the starts ([`super::job`]) uses the checked design.
+//! for, checked against the study's vehicle and control laws into a [`Design`]. The study
+//! parser reads it; the job that runs the starts ([`super::job`]) uses the checked design.
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::optimize::Bounds;
-use crate::sim::car::vehicle::{Variant, VehicleParams};
+use super::point::{Point, law_path};
+use crate::sim::car::vehicle::Variant;
 use crate::sim::error::InputError;
 
 pub const MAX_EVALUATIONS: usize = 2000;
@@ -17,7 +18,8 @@ pub const MAX_STARTS: usize = 16;
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"path": "variants.electromechanical.r_n", "min": 10, "max": 400}))]
 pub struct BoundedParameter {
-    /// A numeric vehicle parameter by dotted path, as in `vehicle.overrides`.
+    /// A numeric vehicle parameter by dotted path, as in `vehicle.overrides`, or a number of
+    /// one of the study's control laws, `control_laws.<name>.<field>`.
     pub path: String,
     pub min: f64,
     pub max: f64,
@@ -92,7 +94,9 @@ pub struct OptimizeSpec {
     /// Independent searches, one piece each (default 4).
     #[serde(default = "default_starts")]
     pub starts: usize,
-    /// The variant evaluated (default electromechanical).
+    /// The variant evaluated: a built-in one or one of the study's `control_laws` (default
+    /// the law that the parameters' `control_laws.<name>.…` paths name, else
+    /// electromechanical).
     #[serde(default = "default_variant")]
     pub variant: Variant,
 }
@@ -123,6 +127,7 @@ pub struct CalibrateSpec {
     pub max_evaluations: usize,
     #[serde(default = "default_starts")]
     pub starts: usize,
+    /// The variant evaluated, as for `optimize`.
     #[serde(default = "default_variant")]
     pub variant: Variant,
 }
@@ -137,9 +142,11 @@ fn default_variant() -> Variant {
     Variant::Electromechanical
 }
 
-/// Indicator names of a piece of `variant` (docs/model.md §5); a test holds this list to what
-/// a piece reports by the spectral method. The windowed EN 12299 terms are not among them: a
-/// spectral piece or a record shorter than 5 s lacks them, so a design cannot be judged by them.
+/// Indicator names of a piece of `variant` (docs/model.md §5, docs/control.md §3); a test
+/// holds this list to what a piece reports by the spectral method (a controlled variant: by
+/// the time method). The windowed EN 12299 terms are not among them: a spectral piece or a
+/// record shorter than 5 s lacks them, so a design cannot be judged by them; nor is the
+/// switching rate, which only an on-off law reports.
 pub fn indicator_names(variant: Variant) -> Vec<String> {
     let mut n: Vec<String> = ["C1", "C2", "zdd1", "zdd2", "coupler_front", "coupler_rear"]
         .map(String::from)
@@ -157,6 +164,12 @@ pub fn indicator_names(variant: Variant) -> Vec<String> {
     if variant.has_absorbers() {
         n.extend(["power_total", "copper_loss_total", "mechanical_power_total"].map(String::from));
         n.extend(["1L", "1R", "2L", "2R"].map(|s| format!("power_{s}")));
+    }
+    if let Variant::Controlled(_) = variant {
+        use crate::sim::indicators::control::{
+            HARVESTED_FRACTION, RN_MEAN, RN_SHARE_MAX, RN_SHARE_MIN,
+        };
+        n.extend([HARVESTED_FRACTION, RN_MEAN, RN_SHARE_MIN, RN_SHARE_MAX].map(String::from));
     }
     n.sort();
     n
@@ -186,10 +199,11 @@ pub enum DesignKind {
     },
 }
 
-/// Checks an `optimize` spec against the study's vehicle; errors relative to `optimize`.
+/// Checks an `optimize` spec against the study's vehicle and control laws; errors relative
+/// to `optimize`.
 pub fn optimize_design(
     spec: &OptimizeSpec,
-    vehicle: &VehicleParams,
+    base: &Point,
     study_speeds: &[f64],
 ) -> Result<Design, InputError> {
     let names = indicator_names(spec.variant);
@@ -215,7 +229,7 @@ pub fn optimize_design(
     design(
         kind,
         &spec.parameters,
-        vehicle,
+        base,
         speeds,
         spec.variant,
         spec.max_evaluations,
@@ -224,10 +238,7 @@ pub fn optimize_design(
 }
 
 /// Checks a `calibrate` spec; the design speeds are those of its targets.
-pub fn calibrate_design(
-    spec: &CalibrateSpec,
-    vehicle: &VehicleParams,
-) -> Result<Design, InputError> {
+pub fn calibrate_design(spec: &CalibrateSpec, base: &Point) -> Result<Design, InputError> {
     let names = indicator_names(spec.variant);
     if spec.targets.is_empty() || spec.targets.len() > 50 {
         return Err(InputError::new("targets", "must list 1–50 targets"));
@@ -259,12 +270,51 @@ pub fn calibrate_design(
     design(
         kind,
         &spec.parameters,
-        vehicle,
+        base,
         speeds,
         spec.variant,
         spec.max_evaluations,
         spec.starts,
     )
+}
+
+/// The variant evaluated is a built-in one or one of the study's control laws.
+fn evaluated(variant: Variant, base: &Point) -> Result<(), InputError> {
+    let Variant::Controlled(name) = variant else {
+        return Ok(());
+    };
+    if base.laws.iter().any(|l| l.name == name.as_str()) {
+        return Ok(());
+    }
+    let names: Vec<&str> = base.laws.iter().map(|l| l.name.as_str()).collect();
+    Err(InputError::new(
+        "variant",
+        format!(
+            "unknown variant {:?}; the variants are `spring`, `electromechanical` and those \
+             control_laws name{}",
+            name.as_str(),
+            match names.is_empty() {
+                true => " (the study has none)".to_string(),
+                false => format!(" ({})", names.join(", ")),
+            }
+        ),
+    ))
+}
+
+/// A law's parameter acts on that law's variant only: any other would evaluate a car the
+/// parameter does not change.
+fn acts_on(path: &str, variant: Variant) -> Result<(), InputError> {
+    match law_path(path) {
+        Some((name, _)) if variant.name() != name => Err(InputError::new(
+            "path",
+            format!(
+                "{path} sets the control law {name:?}, which the variant evaluated, {:?}, does \
+                 not run; name it as the design's `variant`",
+                variant.name()
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 fn known(names: &[String], name: &str) -> Result<(), InputError> {
@@ -303,7 +353,7 @@ fn checked_speeds(s: &[f64]) -> Result<Vec<f64>, InputError> {
 fn design(
     kind: DesignKind,
     parameters: &[BoundedParameter],
-    vehicle: &VehicleParams,
+    base: &Point,
     speeds_kmh: Vec<f64>,
     variant: Variant,
     max_evaluations: usize,
@@ -312,6 +362,7 @@ fn design(
     if parameters.is_empty() || parameters.len() > 4 {
         return Err(InputError::new("parameters", "must list 1–4 parameters"));
     }
+    evaluated(variant, base)?;
     let (mut lo, mut hi, mut paths) = (Vec::new(), Vec::new(), Vec::new());
     for (k, p) in parameters.iter().enumerate() {
         let within = |e: InputError| e.within(&format!("parameters[{k}]"));
@@ -325,15 +376,14 @@ fn design(
             )));
         }
         for (field, v) in [("min", p.min), ("max", p.max)] {
-            vehicle
-                .with_overrides([(p.path.as_str(), v)])
-                .map_err(|e| {
-                    within(InputError::new(
-                        if e.field == "path" { "path" } else { field },
-                        e.reason,
-                    ))
-                })?;
+            base.with([(p.path.as_str(), v)]).map_err(|e| {
+                within(InputError::new(
+                    if e.field == "path" { "path" } else { field },
+                    e.reason,
+                ))
+            })?;
         }
+        acts_on(&p.path, variant).map_err(within)?;
         lo.push(p.min);
         hi.push(p.max);
         paths.push(p.path.clone());

@@ -1,11 +1,12 @@
 //! Parameter sweeps: `"sweep": {"parameters": [{"path": …, "values": […]}, {"path": …,
 //! "from": …, "to": …, "steps": N}]}` → the Cartesian product of cases, each a set of
-//! dotted-path overrides of the vehicle (the paths of `vehicle.overrides`).
+//! values by path: of the vehicle (the paths of `vehicle.overrides`) or of the study's
+//! control laws (`control_laws.<name>.<field>`), a [`Point`] each.
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::sim::car::vehicle::VehicleParams;
+use super::point::Point;
 use crate::sim::error::InputError;
 
 /// At most this many swept parameters (a heat map shows two; four is already 10⁴ cases).
@@ -33,7 +34,8 @@ pub struct SweepSpec {
 #[schema(example = json!({"path": "variants.electromechanical.k_e", "from": 1600, "to": 3400, "steps": 7}))]
 pub struct SweptParameter {
     /// A numeric vehicle parameter by its dotted path, as in `vehicle.overrides`
-    /// (`body.mass`, `variants.electromechanical.r_n`, …).
+    /// (`body.mass`, `variants.electromechanical.r_n`, …), or a number of one of the study's
+    /// control laws, `control_laws.<name>.<field>` (`control_laws.sky.c_sky_n_s_m`).
     pub path: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub values: Option<Vec<f64>>,
@@ -61,9 +63,9 @@ impl Case {
             .collect()
     }
 
-    /// The vehicle of this case.
-    pub fn apply(&self, base: &VehicleParams) -> Result<VehicleParams, InputError> {
-        base.with_overrides(self.parameters.iter().map(|(p, v)| (p.as_str(), *v)))
+    /// The car and control laws of this case.
+    pub fn apply(&self, base: &Point) -> Result<Point, InputError> {
+        base.with(self.parameters.iter().map(|(p, v)| (p.as_str(), *v)))
     }
 }
 
@@ -147,10 +149,11 @@ impl SweptParameter {
     }
 }
 
-/// The cases of a sweep, validated against the study's vehicle: every path must be a numeric
-/// parameter and every value a valid one (a negative mass names its `values[k]`). Errors are
-/// relative to the sweep (`parameters[1].values[2]`).
-pub fn expand(spec: &SweepSpec, vehicle: &VehicleParams) -> Result<Vec<Case>, InputError> {
+/// The cases of a sweep, validated against the study's vehicle and control laws: every path
+/// must be a numeric parameter and every value a valid one (a negative mass, or an r_min_ohm
+/// above the law's r_max_ohm, names its `values[k]`). Errors are relative to the sweep
+/// (`parameters[1].values[2]`).
+pub fn expand(spec: &SweepSpec, base: &Point) -> Result<Vec<Case>, InputError> {
     let n = spec.parameters.len();
     if n == 0 || n > MAX_PARAMETERS {
         return Err(InputError::new(
@@ -169,8 +172,7 @@ pub fn expand(spec: &SweepSpec, vehicle: &VehicleParams) -> Result<Vec<Case>, In
         }
         let values = p.values().map_err(within)?;
         for (k, &v) in values.iter().enumerate() {
-            vehicle
-                .with_overrides([(p.path.as_str(), v)])
+            base.with([(p.path.as_str(), v)])
                 .map_err(|e| {
                     let field = match (e.field.as_str(), &p.values) {
                         ("path", _) => "path".to_string(),
@@ -228,8 +230,14 @@ mod tests {
     use super::*;
     use serde_json::json;
 
+    use crate::sim::car::vehicle::VehicleParams;
+
     fn preset() -> VehicleParams {
         VehicleParams::preset("metro-81-717").unwrap()
+    }
+
+    fn car() -> Point {
+        Point::new(preset(), vec![])
     }
 
     fn spec(v: serde_json::Value) -> SweepSpec {
@@ -241,7 +249,7 @@ mod tests {
         let s = spec(json!({"parameters": [
             {"path": "variants.electromechanical.r_n", "values": [30, 90, 270]},
             {"path": "variants.electromechanical.k_e", "from": 1600, "to": 3400, "steps": 7}]}));
-        let cases = expand(&s, &preset()).unwrap();
+        let cases = expand(&s, &car()).unwrap();
         assert_eq!(cases.len(), 21);
         assert_eq!(
             cases[0].parameters,
@@ -253,7 +261,7 @@ mod tests {
         assert_eq!(cases[1].parameters[1].1, 1900.0);
         assert_eq!(cases[6].parameters[1].1, 3400.0);
         assert_eq!(cases[7].parameters[0].1, 90.0);
-        let v = cases[20].apply(&preset()).unwrap();
+        let v = cases[20].apply(&car()).unwrap().vehicle;
         assert_eq!(
             (
                 v.variants.electromechanical.r_n,
@@ -324,7 +332,7 @@ mod tests {
             ),
         ];
         for (doc, field) in cases {
-            let err = expand(&spec(doc.clone()), &preset()).expect_err(&doc.to_string());
+            let err = expand(&spec(doc.clone()), &car()).expect_err(&doc.to_string());
             assert_eq!(err.field, field, "{doc}: {err}");
         }
         let unknown = serde_json::from_value::<SweepSpec>(
@@ -366,6 +374,73 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_swept_law_case_equals_the_plain_study_with_that_law() {
+        use crate::sim::run_piece;
+        let sky = json!({"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000,
+            "r_min_ohm": 1, "r_max_ohm": 2000});
+        let base = json!({"speeds_kmh": [80], "samples": 4096, "warmup_s": 1,
+            "variants": ["electromechanical"], "control_laws": [sky]});
+        let mut swept = base.clone();
+        // A law path and a vehicle path in one sweep.
+        swept["sweep"] = json!({"parameters": [
+            {"path": "control_laws.sky.c_sky_n_s_m", "values": [20000, 80000]},
+            {"path": "variants.electromechanical.k_e", "values": [2000, 3000]}]});
+        let s = study(swept);
+        assert_eq!((s.cases().len(), s.pieces().len()), (4, 8));
+        // Case 3 is c_sky = 80000, k_e = 3000; its pieces are electromechanical, then sky.
+        let mut plain = base.clone();
+        plain["control_laws"][0]["c_sky_n_s_m"] = json!(80000);
+        plain["vehicle"] = json!({"preset": "metro-81-717",
+            "overrides": {"variants.electromechanical.k_e": 3000}});
+        let p = study(plain);
+        for k in 0..2 {
+            let (a, b) = (run_piece(&s, 6 + k).unwrap(), run_piece(&p, k).unwrap());
+            assert_eq!((a.variant, a.indicators), (b.variant, b.indicators), "piece {k}");
+            assert_eq!(
+                serde_json::Value::Object(a.parameters.unwrap()),
+                json!({"control_laws.sky.c_sky_n_s_m": 80000.0,
+                    "variants.electromechanical.k_e": 3000.0})
+            );
+        }
+        // The gain changes the controlled variant, not the passive one.
+        let (low, high) = (run_piece(&s, 3).unwrap(), run_piece(&s, 7).unwrap());
+        assert_ne!(low.indicators["zdd1"], high.indicators["zdd1"]);
+        let (low, high) = (run_piece(&s, 2).unwrap(), run_piece(&s, 6).unwrap());
+        assert_eq!(low.indicators, high.indicators);
+    }
+
+    #[test]
+    fn bad_law_paths_name_the_field() {
+        let sky = json!({"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000,
+            "r_min_ohm": 1, "r_max_ohm": 2000});
+        let cases = [
+            (json!({"path": "control_laws.skyy.c_sky_n_s_m", "values": [1]}), "parameters[0].path"),
+            (json!({"path": "control_laws.sky.alpha", "values": [0.5]}), "parameters[0].path"),
+            (json!({"path": "control_laws.sky.r_min_ohm", "values": [1, 3000]}), "parameters[0].values[1]"),
+            (json!({"path": "control_laws.sky.r_max_ohm", "from": 0.5, "to": 9, "steps": 3}), "parameters[0].from"),
+            (json!({"path": "control_laws.sky.c_sky_n_s_m", "from": 0, "to": -1, "steps": 2}), "parameters[0].to"),
+        ];
+        let laws = vec![serde_json::from_value(sky).unwrap()];
+        let base = Point::new(preset(), laws);
+        for (p, field) in cases {
+            let doc = json!({"parameters": [p]});
+            let err = expand(&spec(doc.clone()), &base).expect_err(&doc.to_string());
+            assert_eq!(err.field, field, "{doc}: {err}");
+        }
+        // Each value alone is valid, their combination inverts the range.
+        let both = json!({"speeds_kmh": [80], "samples": 4096, "warmup_s": 1,
+            "control_laws": [{"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000,
+                "r_min_ohm": 1, "r_max_ohm": 2000}],
+            "sweep": {"parameters": [{"path": "control_laws.sky.r_min_ohm", "values": [1, 100]},
+                {"path": "control_laws.sky.r_max_ohm", "values": [50, 2000]}]}});
+        let err = crate::sim::parse_study(both.to_string().as_bytes()).unwrap_err();
+        assert!(
+            err.field == "sweep" && err.reason.contains("control_laws.sky.r_max_ohm = 50"),
+            "{err}"
+        );
     }
 
     #[test]

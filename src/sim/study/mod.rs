@@ -31,6 +31,7 @@ pub use stored::{STORED_FORMAT, StoredError, upgrade_format_1};
 
 use crate::sim::car::vehicle::{ControlName, Variant, VehicleParams};
 use crate::sim::control::ControlLawSpec;
+use crate::sim::design::point::Point;
 use crate::sim::design::spec::Design;
 use crate::sim::design::sweep::Case;
 use crate::sim::error::InputError;
@@ -46,8 +47,8 @@ pub struct Study {
     /// Speeds sorted ascending, km/h.
     speeds_kmh: Vec<f64>,
     variants: Vec<Variant>,
-    /// The sweep's cases (empty without a sweep), each with its validated vehicle.
-    cases: Vec<(Case, VehicleParams)>,
+    /// The sweep's cases (empty without a sweep), each with its validated car and laws.
+    cases: Vec<(Case, Point)>,
     /// An optimisation or calibration.
     design: Option<Design>,
 }
@@ -60,11 +61,12 @@ impl Study {
         let (mut variants, speeds_kmh) = check::values(&request)?;
         variants.extend(controls::controlled_variants(&request, &vehicle)?);
         variants.sort();
+        let base = Point::new(vehicle.clone(), request.control_laws.clone());
         let cases = match &request.sweep {
-            Some(sweep) => resolve::sweep_cases(sweep, &vehicle)?,
+            Some(sweep) => resolve::sweep_cases(sweep, &base)?,
             None => Vec::new(),
         };
-        let design = resolve::design_of(&request, &vehicle, &speeds_kmh)?;
+        let design = resolve::design_of(&request, &base, &speeds_kmh)?;
         let study = Study {
             request,
             vehicle,
@@ -105,9 +107,14 @@ impl Study {
             .find(|s| s.name == name.as_str())
     }
 
-    /// The sweep's cases (empty without a sweep), each with its validated vehicle.
-    pub fn cases(&self) -> &[(Case, VehicleParams)] {
+    /// The sweep's cases (empty without a sweep), each with its validated car and laws.
+    pub fn cases(&self) -> &[(Case, Point)] {
         &self.cases
+    }
+
+    /// The study's car and control laws: what a design point changes.
+    pub fn base_point(&self) -> Point {
+        Point::new(self.vehicle.clone(), self.request.control_laws.clone())
     }
 
     /// The optimisation or calibration, if the study is one.
@@ -126,15 +133,17 @@ impl Study {
         (self.request.band_hz[0], self.request.band_hz[1])
     }
 
-    /// The plain study of sweep case `case`: its vehicle, no sweep. A swept piece is the
-    /// piece of this study, so it equals, number for number, the study with the case's
-    /// overrides written by hand.
+    /// The plain study of sweep case `case`: its vehicle and control laws, no sweep. A swept
+    /// piece is the piece of this study, so it equals, number for number, the study with the
+    /// case's overrides and law parameters written by hand.
     pub fn case_study(&self, case: usize) -> Study {
+        let point = &self.cases[case].1;
         let mut request = self.request.clone();
         request.sweep = None;
+        request.control_laws = point.laws.clone();
         Study {
             request,
-            vehicle: self.cases[case].1.clone(),
+            vehicle: point.vehicle.clone(),
             speeds_kmh: self.speeds_kmh.clone(),
             variants: self.variants.clone(),
             cases: Vec::new(),
@@ -142,10 +151,12 @@ impl Study {
         }
     }
 
-    /// The plain study one evaluation of a design runs: `vehicle` (the design point's car,
-    /// validated by its maker) at the design speeds, one variant, no sweep nor design.
-    pub fn evaluation_study(&self, design: &Design, vehicle: VehicleParams) -> Study {
+    /// The plain study one evaluation of a design runs: the design point's car and laws
+    /// (validated by its maker) at the design speeds, one variant, no sweep nor design.
+    pub fn evaluation_study(&self, design: &Design, point: Point) -> Study {
+        let Point { vehicle, laws } = point;
         let mut request = self.request.clone();
+        request.control_laws = laws;
         request.optimize = None;
         request.calibrate = None;
         request.sweep = None;

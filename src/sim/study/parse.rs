@@ -6,6 +6,7 @@ use serde_json::Value;
 
 use super::{Study, StudyRequest, de, strict};
 use crate::sim::car::vehicle::VehicleParams;
+use crate::sim::design::point::law_path;
 use crate::sim::error::{InputError, InputKind};
 use crate::sim::track::catalogue::SpectrumName;
 
@@ -27,6 +28,7 @@ pub(super) fn read_request(json: &[u8]) -> Result<StudyRequest, InputError> {
     default_track_kind(&mut value);
     let spectrum = known_spectrum(&value);
     default_design_method(&mut value);
+    default_design_variant(&mut value);
     let read: Result<StudyRequest, InputError> = de::from_value(value);
     match read {
         // A key the document's types do not have is reported as unknown whatever its value;
@@ -44,13 +46,42 @@ pub(super) fn read_request(json: &[u8]) -> Result<StudyRequest, InputError> {
 }
 
 /// An optimisation or calibration evaluates many points: the spectral method unless the
-/// document names one.
+/// document names one, or has control laws, which only the time method integrates.
 fn default_design_method(value: &mut Value) {
     if let Some(doc) = value.as_object_mut()
         && (doc.contains_key("optimize") || doc.contains_key("calibrate"))
     {
+        let laws = doc
+            .get("control_laws")
+            .and_then(Value::as_array)
+            .is_some_and(|l| !l.is_empty());
+        let method = if laws { "time" } else { "spectral" };
         doc.entry("method")
-            .or_insert_with(|| Value::String("spectral".into()));
+            .or_insert_with(|| Value::String(method.into()));
+    }
+}
+
+/// An optimisation or calibration whose parameters set one control law
+/// (`control_laws.<name>.…`) evaluates that law's variant unless the document names one.
+fn default_design_variant(value: &mut Value) {
+    for key in ["optimize", "calibrate"] {
+        let Some(design) = value.get_mut(key).and_then(Value::as_object_mut) else {
+            continue;
+        };
+        let mut named: Vec<String> = design
+            .get("parameters")
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+            .filter_map(|p| Some(law_path(p.get("path")?.as_str()?)?.0.to_string()))
+            .collect();
+        named.sort();
+        named.dedup();
+        if let [name] = &named[..] {
+            design
+                .entry("variant")
+                .or_insert_with(|| Value::String(name.clone()));
+        }
     }
 }
 

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use crate::sim::car::vehicle::Variant;
+use crate::sim::car::vehicle::{ControlName, Variant};
 use crate::sim::control::ControlLawSpec;
 use crate::sim::design::spec::{CalibrateSpec, OptimizeSpec};
 use crate::sim::design::sweep::SweepSpec;
@@ -78,6 +78,21 @@ pub struct StudyRequest {
     /// relative deviations; method `spectral` unless given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibrate: Option<CalibrateSpec>,
+}
+
+impl StudyRequest {
+    /// The variants the study runs, sorted as its pieces are: those of `variants`, then one
+    /// per control law (an accepted request's law names are valid ones).
+    pub fn variants_run(&self) -> Vec<Variant> {
+        let controlled = self
+            .control_laws
+            .iter()
+            .filter_map(|l| ControlName::new(&l.name).ok())
+            .map(Variant::Controlled);
+        let mut out: Vec<Variant> = self.variants.iter().copied().chain(controlled).collect();
+        out.sort();
+        out
+    }
 }
 
 /// Track input (docs/model.md §3), tagged by `kind`.

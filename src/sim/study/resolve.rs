@@ -6,21 +6,23 @@ use serde_json::Value;
 
 use super::{StudyRequest, de};
 use crate::sim::car::vehicle::VehicleParams;
+use crate::sim::design::point::Point;
 use crate::sim::design::spec::Design;
 use crate::sim::design::sweep::{Case, SweepSpec};
 use crate::sim::error::{InputError, InputKind};
 
-/// The cases of a sweep with the vehicle of each, every one validated (a combination of
-/// values can be invalid where each value alone is not, e.g. a wheelbase longer than l).
+/// The cases of a sweep with the car and control laws of each, every one validated (a
+/// combination of values can be invalid where each value alone is not, e.g. a wheelbase
+/// longer than l, or a law's r_min_ohm above its r_max_ohm).
 pub(super) fn sweep_cases(
     sweep: &SweepSpec,
-    vehicle: &VehicleParams,
-) -> Result<Vec<(Case, VehicleParams)>, InputError> {
-    let cases = crate::sim::design::sweep::expand(sweep, vehicle).map_err(|e| e.within("sweep"))?;
+    base: &Point,
+) -> Result<Vec<(Case, Point)>, InputError> {
+    let cases = crate::sim::design::sweep::expand(sweep, base).map_err(|e| e.within("sweep"))?;
     cases
         .into_iter()
         .map(|case| {
-            let v = case.apply(vehicle).map_err(|e| {
+            let v = case.apply(base).map_err(|e| {
                 let values: Vec<String> = case
                     .parameters
                     .iter()
@@ -29,7 +31,7 @@ pub(super) fn sweep_cases(
                 InputError::new(
                     "sweep",
                     format!(
-                        "the case {} is not a valid car: {}",
+                        "the case {} cannot be run: {}",
                         values.join(", "),
                         e.reason
                     ),
@@ -42,7 +44,7 @@ pub(super) fn sweep_cases(
 
 pub(super) fn design_of(
     request: &StudyRequest,
-    vehicle: &VehicleParams,
+    base: &Point,
     speeds: &[f64],
 ) -> Result<Option<Design>, InputError> {
     use crate::sim::design::spec::{calibrate_design, optimize_design};
@@ -62,12 +64,12 @@ pub(super) fn design_of(
         ));
     }
     if let Some(o) = &request.optimize {
-        return optimize_design(o, vehicle, speeds)
+        return optimize_design(o, base, speeds)
             .map(Some)
             .map_err(|e| e.within("optimize"));
     }
     if let Some(c) = &request.calibrate {
-        return calibrate_design(c, vehicle)
+        return calibrate_design(c, base)
             .map(Some)
             .map_err(|e| e.within("calibrate"));
     }

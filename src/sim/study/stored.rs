@@ -14,6 +14,7 @@ use super::parse::{parse_study, read_request};
 use super::resolve::{design_of, sweep_cases};
 use super::{Study, StudyRequest};
 use crate::sim::car::vehicle::{Variant, VehicleParams};
+use crate::sim::design::point::Point;
 use crate::sim::error::InputError;
 
 /// Version of the stored form of a study ([`Study::to_stored`]).
@@ -87,11 +88,12 @@ impl Study {
         // The cases and the design are not stored: expanding them is cheap, and cannot fail
         // for a study that was valid when stored.
         let derived = |e: InputError| StoredError::Unreadable(e.to_string());
+        let base = Point::new(s.vehicle.clone(), s.request.control_laws.clone());
         let cases = match &s.request.sweep {
-            Some(sweep) => sweep_cases(sweep, &s.vehicle).map_err(derived)?,
+            Some(sweep) => sweep_cases(sweep, &base).map_err(derived)?,
             None => Vec::new(),
         };
-        let design = design_of(&s.request, &s.vehicle, &s.speeds_kmh).map_err(derived)?;
+        let design = design_of(&s.request, &base, &s.speeds_kmh).map_err(derived)?;
         Ok(Study {
             request: s.request,
             vehicle: s.vehicle,
