@@ -69,17 +69,22 @@ fn database_unavailable(doc: &mut Value) {
     }
 }
 
-/// `variants` takes the two built-in variants, as released: a controlled variant is named by
-/// its `control_laws` entry, never in `variants`. The `variant` of an optimisation or a
-/// calibration, and the answers' `variant` (the `Variant` schema), may also be a control
-/// law's name. `control_laws` is nullable by `oneOf`, the form in which an optional input
-/// with required fields of its own reads as an addition (docs/api-policy.md).
+/// The inputs that name a variant (`variants`, and the `variant` of an optimisation or a
+/// calibration) take the two built-in ones, as released: a controlled variant is named by
+/// its `control_laws` entry, never in `variants`, and a design evaluates one by its
+/// `control_law` (the request is echoed in the answers, where a new value of `variant` would
+/// be a new value of an answer's enum). The answers' `variant` (the `Variant` schema) may
+/// also be a control law's name. `control_laws` is nullable by `oneOf`, the form in which an
+/// optional input with required fields of its own reads as an addition (docs/api-policy.md).
 fn built_in_variants_in(schemas: &mut Value) {
     let names = crate::sim::car::vehicle::Variant::ALL.map(|v| v.name().to_string());
     schemas["BuiltInVariant"] = json!({"type": "string", "enum": names,
         "description": "A built-in suspension variant of the central stage (docs/model.md §2)."});
     let reference = json!({"$ref": "#/components/schemas/BuiltInVariant"});
-    schemas["StudyRequest"]["properties"]["variants"]["items"] = reference;
+    schemas["StudyRequest"]["properties"]["variants"]["items"] = reference.clone();
+    for spec in ["OptimizeSpec", "CalibrateSpec"] {
+        schemas[spec]["properties"]["variant"] = reference.clone();
+    }
     let laws = &mut schemas["StudyRequest"]["properties"]["control_laws"];
     let description = laws["description"].take();
     laws.as_object_mut()

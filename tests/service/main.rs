@@ -23,6 +23,7 @@
 //! - `load`: many simultaneous clients, the bounded queue.
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
 //! - `design_plots`: their charts (sweep, heat map, trace, residuals) and report section.
+//! - `design_laws`: design studies over control-law parameters (`control_laws.<name>.<field>`).
 //! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics.
 //! - `auth`: API keys, bearer authentication, scopes, `/v1/keys`, the start-up modes.
 //! - `tenants`: isolation between tenants, per-tenant idempotency, quotas, fairness.
@@ -39,6 +40,7 @@ mod backends;
 mod caching;
 mod cluster;
 mod control;
+mod design_laws;
 mod design_plots;
 mod designs;
 mod docs;

@@ -33,7 +33,11 @@ use crate::sim::study::Study;
 /// The plain study one evaluation runs: the point's car and control laws at the design
 /// speeds, one variant.
 fn evaluation_study(study: &Study, design: &Design, x: &[f64]) -> Result<Study, InputError> {
-    let values = design.paths.iter().map(String::as_str).zip(x.iter().copied());
+    let values = design
+        .paths
+        .iter()
+        .map(String::as_str)
+        .zip(x.iter().copied());
     let point = study.base_point().with(values)?;
     Ok(study.evaluation_study(design, point))
 }
@@ -492,9 +496,11 @@ mod tests {
         }
         // A controlled variant runs by the time method; 4096 samples are under 5 s, so the
         // windowed EN 12299 terms are absent as they are from a spectral piece.
-        let r = run(json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 4096,
+        let r = run(
+            json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 4096,
             "warmup_s": 1, "control_laws": [{"name": "sky", "law": "skyhook",
-            "c_sky_n_s_m": 60000, "r_min_ohm": 1, "r_max_ohm": 2000}]}));
+            "c_sky_n_s_m": 60000, "r_min_ohm": 1, "r_max_ohm": 2000}]}),
+        );
         let sky = Variant::parse("sky").unwrap();
         let piece = r.pieces.iter().find(|p| p.variant == sky).unwrap();
         let reported: Vec<String> = piece.indicators.keys().cloned().collect();
@@ -529,6 +535,54 @@ mod tests {
         assert_eq!(r.evaluations.len(), 120);
         assert_eq!(r.pieces.len(), 4, "four starts");
         assert!(r.evaluations.iter().all(|e| e.error.is_none()));
+    }
+
+    #[test]
+    fn a_law_gain_and_a_vehicle_parameter_are_optimised_together() {
+        let sky = json!({"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000,
+            "r_min_ohm": 1, "r_max_ohm": 2000});
+        let base = json!({"speeds_kmh": [80], "samples": 4096, "warmup_s": 1,
+            "control_laws": [sky]});
+        let mut doc = base.clone();
+        doc["optimize"] = json!({"parameters": [
+                {"path": "control_laws.sky.c_sky_n_s_m", "min": 0, "max": 300000},
+                {"path": "variants.electromechanical.k_e", "min": 1600, "max": 3400}],
+            "objective": {"maximize": "power_total"}, "subject_to": "none",
+            "max_evaluations": 16, "starts": 2});
+        let s = parse_study(doc.to_string().as_bytes()).unwrap();
+        let o = &s.request().optimize.as_ref().unwrap();
+        assert_eq!(
+            o.control_law.as_deref(),
+            Some("sky"),
+            "the law the path names"
+        );
+        assert_eq!(s.request().method, crate::sim::study::Method::Time);
+        let r = run(doc);
+        let optimum = r.optimum.unwrap();
+        let at = |path: &str| optimum.parameters[path].as_f64().unwrap();
+        let (gain, k_e) = (
+            at("control_laws.sky.c_sky_n_s_m"),
+            at("variants.electromechanical.k_e"),
+        );
+        // The optimum's piece is the plain study's sky piece with both values written in.
+        let mut plain = base;
+        plain["control_laws"][0]["c_sky_n_s_m"] = json!(gain);
+        plain["vehicle"] = json!({"preset": "metro-81-717",
+            "overrides": {"variants.electromechanical.k_e": k_e}});
+        let p = run(plain);
+        let piece = &optimum.pieces[0];
+        assert_eq!(piece.variant, Variant::parse("sky").unwrap());
+        let same = p
+            .pieces
+            .iter()
+            .find(|q| q.variant == piece.variant)
+            .unwrap();
+        assert_eq!(piece.indicators, same.indicators);
+        let start = r.evaluations[0].objective.unwrap();
+        assert!(
+            optimum.objective.unwrap() > start,
+            "{optimum:?} against {start}"
+        );
     }
 
     #[test]

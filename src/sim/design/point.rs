@@ -70,10 +70,15 @@ impl Point {
             if set.is_empty() {
                 continue;
             }
-            law.check().and_then(|_| law.check_car(&vehicle)).map_err(|e| {
-                let field = format!("{LAW_PREFIX}{}.{}", law.name, e.field);
-                InputError::new("value", format!("{}: {field}: {}", set.join(", "), e.reason))
-            })?;
+            law.check()
+                .and_then(|_| law.check_car(&vehicle))
+                .map_err(|e| {
+                    let field = format!("{LAW_PREFIX}{}.{}", law.name, e.field);
+                    InputError::new(
+                        "value",
+                        format!("{}: {field}: {}", set.join(", "), e.reason),
+                    )
+                })?;
         }
         Ok(Point { vehicle, laws })
     }
@@ -104,7 +109,11 @@ impl Point {
 fn takes(law: &ControlLawSpec, field: &str) -> String {
     let known = law.numeric_fields().join(", ");
     let what = match ControlLawSpec::NUMERIC_FIELDS.contains(&field) {
-        true => format!("the {} law of {:?} takes no {field}", law.law.name(), law.name),
+        true => format!(
+            "the {} law of {:?} takes no {field}",
+            law.law.name(),
+            law.name
+        ),
         false => format!("{field:?} is not a number of a control law"),
     };
     format!("{what}; its parameters are {known}")
@@ -161,7 +170,9 @@ mod tests {
             assert!(e.reason.contains(reason) && e.reason.contains(path), "{e}");
         }
         let none = Point::new(b.vehicle.clone(), vec![]);
-        let e = none.with([("control_laws.sky.r_min_ohm", 1.0)]).unwrap_err();
+        let e = none
+            .with([("control_laws.sky.r_min_ohm", 1.0)])
+            .unwrap_err();
         assert!(e.reason.contains("no control_laws"), "{e}");
         // A law checked against the point's car: with R_a = 0, r_min must be positive.
         let e = b
@@ -170,15 +181,15 @@ mod tests {
                 ("control_laws.sky.r_min_ohm", 0.0),
             ])
             .unwrap_err();
-        assert!(e.field == "value" && e.reason.contains("short circuit"), "{e}");
+        assert!(
+            e.field == "value" && e.reason.contains("short circuit"),
+            "{e}"
+        );
     }
 
     #[test]
     fn law_paths_are_told_from_vehicle_paths() {
-        assert_eq!(
-            law_path("control_laws.sky.alpha"),
-            Some(("sky", "alpha"))
-        );
+        assert_eq!(law_path("control_laws.sky.alpha"), Some(("sky", "alpha")));
         assert_eq!(law_path("control_laws.sky"), Some(("sky", "")));
         assert_eq!(law_path("variants.electromechanical.r_n"), None);
     }

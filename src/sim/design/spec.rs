@@ -7,7 +7,7 @@ use utoipa::ToSchema;
 
 use super::optimize::Bounds;
 use super::point::{Point, law_path};
-use crate::sim::car::vehicle::Variant;
+use crate::sim::car::vehicle::{ControlName, Variant};
 use crate::sim::error::InputError;
 
 pub const MAX_EVALUATIONS: usize = 2000;
@@ -94,11 +94,15 @@ pub struct OptimizeSpec {
     /// Independent searches, one piece each (default 4).
     #[serde(default = "default_starts")]
     pub starts: usize,
-    /// The variant evaluated: a built-in one or one of the study's `control_laws` (default
-    /// the law that the parameters' `control_laws.<name>.…` paths name, else
-    /// electromechanical).
+    /// The built-in variant evaluated (default electromechanical).
     #[serde(default = "default_variant")]
     pub variant: Variant,
+    /// The name of one of the study's `control_laws`: the electromechanical car under that law
+    /// is evaluated, the law's controlled variant (default: the law the parameters'
+    /// `control_laws.<name>.…` paths name, if they name one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(pattern = "^[a-z0-9-]{1,32}$", example = "sky")]
+    pub control_law: Option<String>,
 }
 
 /// A measured or published figure to match.
@@ -127,9 +131,13 @@ pub struct CalibrateSpec {
     pub max_evaluations: usize,
     #[serde(default = "default_starts")]
     pub starts: usize,
-    /// The variant evaluated, as for `optimize`.
+    /// The built-in variant evaluated (default electromechanical).
     #[serde(default = "default_variant")]
     pub variant: Variant,
+    /// A control law of the study whose variant is evaluated, as for `optimize`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(pattern = "^[a-z0-9-]{1,32}$", example = "sky")]
+    pub control_law: Option<String>,
 }
 
 fn default_evaluations() -> usize {
@@ -206,7 +214,8 @@ pub fn optimize_design(
     base: &Point,
     study_speeds: &[f64],
 ) -> Result<Design, InputError> {
-    let names = indicator_names(spec.variant);
+    let variant = evaluated(spec.variant, spec.control_law.as_deref(), base)?;
+    let names = indicator_names(variant);
     known(&names, spec.objective.indicator()).map_err(|e| e.within("objective"))?;
     let constraints = match &spec.subject_to {
         SubjectTo::Keyword(LimitsKeyword::Limits) => None,
@@ -231,7 +240,7 @@ pub fn optimize_design(
         &spec.parameters,
         base,
         speeds,
-        spec.variant,
+        variant,
         spec.max_evaluations,
         spec.starts,
     )
@@ -239,7 +248,8 @@ pub fn optimize_design(
 
 /// Checks a `calibrate` spec; the design speeds are those of its targets.
 pub fn calibrate_design(spec: &CalibrateSpec, base: &Point) -> Result<Design, InputError> {
-    let names = indicator_names(spec.variant);
+    let variant = evaluated(spec.variant, spec.control_law.as_deref(), base)?;
+    let names = indicator_names(variant);
     if spec.targets.is_empty() || spec.targets.len() > 50 {
         return Err(InputError::new("targets", "must list 1–50 targets"));
     }
@@ -272,33 +282,57 @@ pub fn calibrate_design(spec: &CalibrateSpec, base: &Point) -> Result<Design, In
         &spec.parameters,
         base,
         speeds,
-        spec.variant,
+        variant,
         spec.max_evaluations,
         spec.starts,
     )
 }
 
-/// The variant evaluated is a built-in one or one of the study's control laws.
-fn evaluated(variant: Variant, base: &Point) -> Result<(), InputError> {
-    let Variant::Controlled(name) = variant else {
-        return Ok(());
-    };
-    if base.laws.iter().any(|l| l.name == name.as_str()) {
-        return Ok(());
+/// The variant a design evaluates: the built-in `variant`, or the controlled variant of the
+/// study's law `control_law` (the electromechanical car under it). A controlled variant is
+/// named by `control_law`, never as `variant`, whose values stay the built-in ones: the
+/// request is echoed in every answer, where a new value would break a client's enum.
+fn evaluated(
+    variant: Variant,
+    control_law: Option<&str>,
+    base: &Point,
+) -> Result<Variant, InputError> {
+    if let Variant::Controlled(name) = variant {
+        return Err(InputError::new(
+            "variant",
+            format!(
+                "{:?} is not a built-in variant (`spring`, `electromechanical`); a control \
+                 law's variant is named by `control_law`",
+                name.as_str()
+            ),
+        ));
     }
-    let names: Vec<&str> = base.laws.iter().map(|l| l.name.as_str()).collect();
-    Err(InputError::new(
-        "variant",
-        format!(
-            "unknown variant {:?}; the variants are `spring`, `electromechanical` and those \
-             control_laws name{}",
-            name.as_str(),
-            match names.is_empty() {
-                true => " (the study has none)".to_string(),
-                false => format!(" ({})", names.join(", ")),
-            }
-        ),
-    ))
+    let Some(name) = control_law else {
+        return Ok(variant);
+    };
+    let Some(law) = base.laws.iter().find(|l| l.name == name) else {
+        let names: Vec<&str> = base.laws.iter().map(|l| l.name.as_str()).collect();
+        let have = match names.is_empty() {
+            true => "the study has no control_laws".to_string(),
+            false => format!("the study's control laws are {}", names.join(", ")),
+        };
+        return Err(InputError::new(
+            "control_law",
+            format!("no control law is named {name:?}; {have}"),
+        ));
+    };
+    if variant != Variant::Electromechanical {
+        return Err(InputError::new(
+            "control_law",
+            format!(
+                "a control law sets the electromechanical car's load resistance; `variant` is \
+                 {:?}, which has no absorbers to control",
+                variant.name()
+            ),
+        ));
+    }
+    let name = ControlName::new(&law.name).map_err(|e| InputError::new("control_law", e))?;
+    Ok(Variant::Controlled(name))
 }
 
 /// A law's parameter acts on that law's variant only: any other would evaluate a car the
@@ -309,7 +343,7 @@ fn acts_on(path: &str, variant: Variant) -> Result<(), InputError> {
             "path",
             format!(
                 "{path} sets the control law {name:?}, which the variant evaluated, {:?}, does \
-                 not run; name it as the design's `variant`",
+                 not run; name the law as the design's `control_law`",
                 variant.name()
             ),
         )),
@@ -362,7 +396,6 @@ fn design(
     if parameters.is_empty() || parameters.len() > 4 {
         return Err(InputError::new("parameters", "must list 1–4 parameters"));
     }
-    evaluated(variant, base)?;
     let (mut lo, mut hi, mut paths) = (Vec::new(), Vec::new(), Vec::new());
     for (k, p) in parameters.iter().enumerate() {
         let within = |e: InputError| e.within(&format!("parameters[{k}]"));

@@ -172,17 +172,16 @@ pub fn expand(spec: &SweepSpec, base: &Point) -> Result<Vec<Case>, InputError> {
         }
         let values = p.values().map_err(within)?;
         for (k, &v) in values.iter().enumerate() {
-            base.with([(p.path.as_str(), v)])
-                .map_err(|e| {
-                    let field = match (e.field.as_str(), &p.values) {
-                        ("path", _) => "path".to_string(),
-                        (_, Some(_)) => format!("values[{k}]"),
-                        (_, None) if k == 0 => "from".to_string(),
-                        (_, None) if k + 1 == values.len() => "to".to_string(),
-                        (_, None) => "steps".to_string(),
-                    };
-                    within(InputError::new(field, e.reason))
-                })?;
+            base.with([(p.path.as_str(), v)]).map_err(|e| {
+                let field = match (e.field.as_str(), &p.values) {
+                    ("path", _) => "path".to_string(),
+                    (_, Some(_)) => format!("values[{k}]"),
+                    (_, None) if k == 0 => "from".to_string(),
+                    (_, None) if k + 1 == values.len() => "to".to_string(),
+                    (_, None) => "steps".to_string(),
+                };
+                within(InputError::new(field, e.reason))
+            })?;
         }
         axes.push((p.path.clone(), values));
     }
@@ -398,7 +397,11 @@ mod tests {
         let p = study(plain);
         for k in 0..2 {
             let (a, b) = (run_piece(&s, 6 + k).unwrap(), run_piece(&p, k).unwrap());
-            assert_eq!((a.variant, a.indicators), (b.variant, b.indicators), "piece {k}");
+            assert_eq!(
+                (a.variant, a.indicators),
+                (b.variant, b.indicators),
+                "piece {k}"
+            );
             assert_eq!(
                 serde_json::Value::Object(a.parameters.unwrap()),
                 json!({"control_laws.sky.c_sky_n_s_m": 80000.0,
@@ -417,11 +420,26 @@ mod tests {
         let sky = json!({"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000,
             "r_min_ohm": 1, "r_max_ohm": 2000});
         let cases = [
-            (json!({"path": "control_laws.skyy.c_sky_n_s_m", "values": [1]}), "parameters[0].path"),
-            (json!({"path": "control_laws.sky.alpha", "values": [0.5]}), "parameters[0].path"),
-            (json!({"path": "control_laws.sky.r_min_ohm", "values": [1, 3000]}), "parameters[0].values[1]"),
-            (json!({"path": "control_laws.sky.r_max_ohm", "from": 0.5, "to": 9, "steps": 3}), "parameters[0].from"),
-            (json!({"path": "control_laws.sky.c_sky_n_s_m", "from": 0, "to": -1, "steps": 2}), "parameters[0].to"),
+            (
+                json!({"path": "control_laws.skyy.c_sky_n_s_m", "values": [1]}),
+                "parameters[0].path",
+            ),
+            (
+                json!({"path": "control_laws.sky.alpha", "values": [0.5]}),
+                "parameters[0].path",
+            ),
+            (
+                json!({"path": "control_laws.sky.r_min_ohm", "values": [1, 3000]}),
+                "parameters[0].values[1]",
+            ),
+            (
+                json!({"path": "control_laws.sky.r_max_ohm", "from": 0.5, "to": 9, "steps": 3}),
+                "parameters[0].from",
+            ),
+            (
+                json!({"path": "control_laws.sky.c_sky_n_s_m", "from": 0, "to": -1, "steps": 2}),
+                "parameters[0].to",
+            ),
         ];
         let laws = vec![serde_json::from_value(sky).unwrap()];
         let base = Point::new(preset(), laws);

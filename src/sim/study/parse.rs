@@ -62,12 +62,19 @@ fn default_design_method(value: &mut Value) {
 }
 
 /// An optimisation or calibration whose parameters set one control law
-/// (`control_laws.<name>.…`) evaluates that law's variant unless the document names one.
+/// (`control_laws.<name>.…`) evaluates that law's variant (its `control_law`) unless the
+/// document names a law or a variant other than the electromechanical one.
 fn default_design_variant(value: &mut Value) {
     for key in ["optimize", "calibrate"] {
         let Some(design) = value.get_mut(key).and_then(Value::as_object_mut) else {
             continue;
         };
+        if design
+            .get("variant")
+            .is_some_and(|v| v.as_str() != Some("electromechanical"))
+        {
+            continue;
+        }
         let mut named: Vec<String> = design
             .get("parameters")
             .and_then(Value::as_array)
@@ -79,7 +86,7 @@ fn default_design_variant(value: &mut Value) {
         named.dedup();
         if let [name] = &named[..] {
             design
-                .entry("variant")
+                .entry("control_law")
                 .or_insert_with(|| Value::String(name.clone()));
         }
     }

@@ -66,16 +66,18 @@ pub struct StudyRequest {
     /// Design speed v_k, km/h (default 90).
     #[serde(default = "default_design_speed")]
     pub design_speed_kmh: f64,
-    /// Sweep of vehicle parameters: every case (the Cartesian product of the values) runs at
-    /// every speed and variant, as pieces of this one study.
+    /// Sweep of vehicle and control-law parameters: every case (the Cartesian product of the
+    /// values) runs at every speed and variant, as pieces of this one study.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSpec>,
-    /// Optimisation of vehicle parameters (method `spectral` unless given): the best feasible
-    /// point by Deb's rules, with every evaluation.
+    /// Optimisation of vehicle and control-law parameters (method `spectral` unless given,
+    /// `time` with control laws): the best feasible point by Deb's rules, with every
+    /// evaluation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimize: Option<OptimizeSpec>,
-    /// Calibration of vehicle parameters to measured or published figures (least squares on
-    /// relative deviations; method `spectral` unless given).
+    /// Calibration of vehicle and control-law parameters to measured or published figures
+    /// (least squares on relative deviations; method `spectral` unless given, `time` with
+    /// control laws).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibrate: Option<CalibrateSpec>,
 }

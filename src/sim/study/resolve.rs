@@ -30,11 +30,7 @@ pub(super) fn sweep_cases(
                     .collect();
                 InputError::new(
                     "sweep",
-                    format!(
-                        "the case {} cannot be run: {}",
-                        values.join(", "),
-                        e.reason
-                    ),
+                    format!("the case {} cannot be run: {}", values.join(", "), e.reason),
                 )
             })?;
             Ok((case, v))
