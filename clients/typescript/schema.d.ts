@@ -479,7 +479,10 @@ export interface components {
             max: number;
             /** Format: double */
             min: number;
-            /** @description A numeric vehicle parameter by dotted path, as in `vehicle.overrides`. */
+            /**
+             * @description A numeric vehicle parameter by dotted path, as in `vehicle.overrides`, or a number of
+             *     one of the study's control laws, `control_laws.<name>.<field>`.
+             */
             path: string;
         };
         /**
@@ -517,6 +520,11 @@ export interface components {
          *     }
          */
         CalibrateSpec: {
+            /**
+             * @description A control law of the study whose variant is evaluated, as for `optimize`.
+             * @example sky
+             */
+            control_law?: string | null;
             max_evaluations?: number;
             parameters: components["schemas"]["BoundedParameter"][];
             starts?: number;
@@ -1014,6 +1022,13 @@ export interface components {
          *     }
          */
         OptimizeSpec: {
+            /**
+             * @description The name of one of the study's `control_laws`: the electromechanical car under that law
+             *     is evaluated, the law's controlled variant (default: the law the parameters'
+             *     `control_laws.<name>.…` paths name, if they name one).
+             * @example sky
+             */
+            control_law?: string | null;
             /** @description Evaluations in all, shared by the starts (default 100). */
             max_evaluations?: number;
             objective: components["schemas"]["Objective"];
@@ -1608,7 +1623,8 @@ export interface components {
             from?: number | null;
             /**
              * @description A numeric vehicle parameter by its dotted path, as in `vehicle.overrides`
-             *     (`body.mass`, `variants.electromechanical.r_n`, …).
+             *     (`body.mass`, `variants.electromechanical.r_n`, …), or a number of one of the study's
+             *     control laws, `control_laws.<name>.<field>` (`control_laws.sky.c_sky_n_s_m`).
              */
             path: string;
             /** @description Number of evenly spaced values from `from` to `to`, both included (2–100). */

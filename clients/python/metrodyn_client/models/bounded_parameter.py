@@ -18,7 +18,8 @@ class BoundedParameter:
     Attributes:
         max_ (float):
         min_ (float):
-        path (str): A numeric vehicle parameter by dotted path, as in `vehicle.overrides`.
+        path (str): A numeric vehicle parameter by dotted path, as in `vehicle.overrides`, or a number of
+            one of the study's control laws, `control_laws.<name>.<field>`.
     """
 
     max_: float

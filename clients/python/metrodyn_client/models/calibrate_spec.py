@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
@@ -28,6 +28,8 @@ class CalibrateSpec:
     Attributes:
         parameters (list[BoundedParameter]):
         targets (list[Target]): 1–50 targets; the fit minimises Σ ((model − value)/value)².
+        control_law (None | str | Unset): A control law of the study whose variant is evaluated, as for `optimize`.
+            Example: sky.
         max_evaluations (int | Unset):
         starts (int | Unset):
         variant (BuiltInVariant | Unset): A built-in suspension variant of the central stage (docs/model.md §2).
@@ -35,6 +37,7 @@ class CalibrateSpec:
 
     parameters: list[BoundedParameter]
     targets: list[Target]
+    control_law: None | str | Unset = UNSET
     max_evaluations: int | Unset = UNSET
     starts: int | Unset = UNSET
     variant: BuiltInVariant | Unset = UNSET
@@ -49,6 +52,12 @@ class CalibrateSpec:
         for targets_item_data in self.targets:
             targets_item = targets_item_data.to_dict()
             targets.append(targets_item)
+
+        control_law: None | str | Unset
+        if isinstance(self.control_law, Unset):
+            control_law = UNSET
+        else:
+            control_law = self.control_law
 
         max_evaluations = self.max_evaluations
 
@@ -66,6 +75,8 @@ class CalibrateSpec:
                 "targets": targets,
             }
         )
+        if control_law is not UNSET:
+            field_dict["control_law"] = control_law
         if max_evaluations is not UNSET:
             field_dict["max_evaluations"] = max_evaluations
         if starts is not UNSET:
@@ -95,6 +106,15 @@ class CalibrateSpec:
 
             targets.append(targets_item)
 
+        def _parse_control_law(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        control_law = _parse_control_law(d.pop("control_law", UNSET))
+
         max_evaluations = d.pop("max_evaluations", UNSET)
 
         starts = d.pop("starts", UNSET)
@@ -109,6 +129,7 @@ class CalibrateSpec:
         calibrate_spec = cls(
             parameters=parameters,
             targets=targets,
+            control_law=control_law,
             max_evaluations=max_evaluations,
             starts=starts,
             variant=variant,

@@ -31,6 +31,10 @@ class OptimizeSpec:
             indicator, averaged over the
             design speeds.
         parameters (list[BoundedParameter]): 1–4 parameters with bounds.
+        control_law (None | str | Unset): The name of one of the study's `control_laws`: the electromechanical car under
+            that law
+            is evaluated, the law's controlled variant (default: the law the parameters'
+            `control_laws.<name>.…` paths name, if they name one). Example: sky.
         max_evaluations (int | Unset): Evaluations in all, shared by the starts (default 100).
         speeds_kmh (list[float] | None | Unset): Speeds of every evaluation, km/h (default: the study's).
         starts (int | Unset): Independent searches, one piece each (default 4).
@@ -41,6 +45,7 @@ class OptimizeSpec:
 
     objective: ObjectiveType0 | ObjectiveType1
     parameters: list[BoundedParameter]
+    control_law: None | str | Unset = UNSET
     max_evaluations: int | Unset = UNSET
     speeds_kmh: list[float] | None | Unset = UNSET
     starts: int | Unset = UNSET
@@ -60,6 +65,12 @@ class OptimizeSpec:
         for parameters_item_data in self.parameters:
             parameters_item = parameters_item_data.to_dict()
             parameters.append(parameters_item)
+
+        control_law: None | str | Unset
+        if isinstance(self.control_law, Unset):
+            control_law = UNSET
+        else:
+            control_law = self.control_law
 
         max_evaluations = self.max_evaluations
 
@@ -94,6 +105,8 @@ class OptimizeSpec:
                 "parameters": parameters,
             }
         )
+        if control_law is not UNSET:
+            field_dict["control_law"] = control_law
         if max_evaluations is not UNSET:
             field_dict["max_evaluations"] = max_evaluations
         if speeds_kmh is not UNSET:
@@ -138,6 +151,15 @@ class OptimizeSpec:
             parameters_item = BoundedParameter.from_dict(parameters_item_data)
 
             parameters.append(parameters_item)
+
+        def _parse_control_law(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        control_law = _parse_control_law(d.pop("control_law", UNSET))
 
         max_evaluations = d.pop("max_evaluations", UNSET)
 
@@ -189,6 +211,7 @@ class OptimizeSpec:
         optimize_spec = cls(
             objective=objective,
             parameters=parameters,
+            control_law=control_law,
             max_evaluations=max_evaluations,
             speeds_kmh=speeds_kmh,
             starts=starts,

@@ -19,7 +19,8 @@ class SweptParameter:
 
     Attributes:
         path (str): A numeric vehicle parameter by its dotted path, as in `vehicle.overrides`
-            (`body.mass`, `variants.electromechanical.r_n`, …).
+            (`body.mass`, `variants.electromechanical.r_n`, …), or a number of one of the study's
+            control laws, `control_laws.<name>.<field>` (`control_laws.sky.c_sky_n_s_m`).
         from_ (float | None | Unset):
         steps (int | None | Unset): Number of evenly spaced values from `from` to `to`, both included (2–100).
         to (float | None | Unset):
