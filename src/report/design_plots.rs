@@ -19,6 +19,7 @@ use super::plots::{
 };
 use crate::sim::car::vehicle::Variant;
 use crate::sim::design::job::{Objective, indicator_names};
+use crate::sim::design::point::law_path;
 use crate::sim::indicators::registry;
 use crate::sim::{PieceResult, StudyRequest, StudyResult};
 
@@ -383,8 +384,7 @@ fn heat_map(
             });
         }
         Some(v) => return Err(PlotError::BadVariant(v, request.variants_run())),
-        None if variants.contains(&Variant::Electromechanical) => Variant::Electromechanical,
-        None => variants[0],
+        None => default_map_variant(&swept_paths(request), &variants),
     };
     let paths = swept_paths(request);
     let names = short_names(&paths);
@@ -428,6 +428,21 @@ fn heat_map(
         y_values,
         cells,
     })
+}
+
+/// The variant a heat map shows unless asked: the controlled variant of the first swept law
+/// (the passive ones do not change over a law's parameters), else the electromechanical one,
+/// else the first that reports the indicator.
+fn default_map_variant(paths: &[String], variants: &[Variant]) -> Variant {
+    let law = paths
+        .iter()
+        .filter_map(|p| law_path(p))
+        .find_map(|(name, _)| variants.iter().find(|v| v.name() == name));
+    match law {
+        Some(&v) => v,
+        None if variants.contains(&Variant::Electromechanical) => Variant::Electromechanical,
+        None => variants[0],
+    }
 }
 
 /// No indicator that decides [v] fails its limit in this piece.
@@ -573,6 +588,21 @@ mod tests {
                 json!(["electromechanical"]),
             ))
         })
+    }
+
+    #[test]
+    fn a_law_sweep_maps_the_law_s_variant_by_default() {
+        let (sky, e) = (Variant::parse("sky").unwrap(), Variant::Electromechanical);
+        let paths = |p: [&str; 2]| p.map(String::from).to_vec();
+        let law = paths(["body.mass", "control_laws.sky.r_min_ohm"]);
+        assert_eq!(default_map_variant(&law, &[e, sky]), sky);
+        let car = paths(["body.mass", "variants.electromechanical.r_n"]);
+        assert_eq!(default_map_variant(&car, &[e, sky]), e);
+        // A law that does not report the indicator (not among `variants`) is passed over.
+        assert_eq!(
+            default_map_variant(&law, &[Variant::Spring]),
+            Variant::Spring
+        );
     }
 
     fn lines(c: Chart) -> PlotData {

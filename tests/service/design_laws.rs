@@ -4,6 +4,7 @@
 
 use serde_json::{Value, json};
 
+use crate::results::assert_results_csv;
 use crate::support::{direct_result, spawn_app};
 
 const GAIN: &str = "control_laws.sky.c_sky_n_s_m";
@@ -66,16 +67,14 @@ async fn a_sweep_of_a_law_gain_equals_the_plain_studies_with_that_gain() {
         }
     }
     let csv = app
-        .get(&format!("/v1/studies/{id}/results?format=csv"))
+        .get_accept(&format!("/v1/studies/{id}/results"), "text/csv")
         .await
         .text;
     assert!(
-        csv.lines()
-            .next()
-            .unwrap()
-            .starts_with(&format!("speed_kmh,variant,{GAIN},")),
+        csv.starts_with(&format!("speed_kmh,variant,{GAIN},")),
         "{csv}"
     );
+    assert_results_csv(&csv, &got);
     assert!(csv.contains("\r\n80,sky,120000,"), "{csv}");
     // The sweep chart draws the controlled variant against its gain; the report's design
     // section gives it a column.
