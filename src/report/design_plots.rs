@@ -20,6 +20,7 @@ use super::plots::{
 };
 use crate::sim::car::vehicle::Variant;
 use crate::sim::design::job::{Objective, indicator_names};
+use crate::sim::design::point::law_path;
 use crate::sim::indicators::registry;
 use crate::sim::{PieceResult, StudyRequest, StudyResult};
 
@@ -137,12 +138,12 @@ pub fn applicable(request: &StudyRequest) -> Vec<&'static str> {
 }
 
 /// The indicator the sweep charts show by default: the optimisation objective, else the
-/// harvested power when the electromechanical variant is studied, else the smoothness C1.
+/// harvested power when a variant with absorbers is studied, else the smoothness C1.
 pub fn default_indicator(request: &StudyRequest) -> String {
     if let Some(o) = &request.optimize {
         return o.objective.indicator().to_string();
     }
-    if request.variants.contains(&Variant::Electromechanical) {
+    if request.variants_run().iter().any(Variant::has_absorbers) {
         registry::POWER_TOTAL.to_string()
     } else {
         "C1".to_string()
@@ -188,18 +189,14 @@ fn indicator_of(
         .indicator
         .clone()
         .unwrap_or_else(|| default_indicator(request));
-    let variants: Vec<Variant> = request
-        .variants
+    let run = request.variants_run();
+    let variants: Vec<Variant> = run
         .iter()
         .copied()
         .filter(|&v| indicator_names(v).contains(&name))
         .collect();
     if variants.is_empty() {
-        let mut known: Vec<String> = request
-            .variants
-            .iter()
-            .flat_map(|&v| indicator_names(v))
-            .collect();
+        let mut known: Vec<String> = run.iter().flat_map(|&v| indicator_names(v)).collect();
         known.sort();
         known.dedup();
         return Err(PlotError::BadIndicator {
@@ -388,15 +385,14 @@ fn heat_map(
     let (indicator, variants) = indicator_of(request, query)?;
     let variant = match query.variant {
         Some(v) if variants.contains(&v) => v,
-        Some(v) if request.variants.contains(&v) => {
+        Some(v) if request.variants_run().contains(&v) => {
             return Err(PlotError::BadIndicator {
                 asked: indicator.clone(),
                 known: indicator_names(v).join(", "),
             });
         }
-        Some(v) => return Err(PlotError::BadVariant(v, request.variants.clone())),
-        None if variants.contains(&Variant::Electromechanical) => Variant::Electromechanical,
-        None => variants[0],
+        Some(v) => return Err(PlotError::BadVariant(v, request.variants_run())),
+        None => default_map_variant(&swept_paths(request), &variants),
     };
     let paths = swept_paths(request);
     let names = short_names(&paths);
@@ -440,6 +436,21 @@ fn heat_map(
         y_values,
         cells,
     })
+}
+
+/// The variant a heat map shows unless asked: the controlled variant of the first swept law
+/// (the passive ones do not change over a law's parameters), else the electromechanical one,
+/// else the first that reports the indicator.
+fn default_map_variant(paths: &[String], variants: &[Variant]) -> Variant {
+    let law = paths
+        .iter()
+        .filter_map(|p| law_path(p))
+        .find_map(|(name, _)| variants.iter().find(|v| v.name() == name));
+    match law {
+        Some(&v) => v,
+        None if variants.contains(&Variant::Electromechanical) => Variant::Electromechanical,
+        None => variants[0],
+    }
 }
 
 /// No indicator that decides [v] fails its limit in this piece.
@@ -587,6 +598,21 @@ pub mod tests {
                 json!(["electromechanical"]),
             ))
         })
+    }
+
+    #[test]
+    fn a_law_sweep_maps_the_law_s_variant_by_default() {
+        let (sky, e) = (Variant::parse("sky").unwrap(), Variant::Electromechanical);
+        let paths = |p: [&str; 2]| p.map(String::from).to_vec();
+        let law = paths(["body.mass", "control_laws.sky.r_min_ohm"]);
+        assert_eq!(default_map_variant(&law, &[e, sky]), sky);
+        let car = paths(["body.mass", "variants.electromechanical.r_n"]);
+        assert_eq!(default_map_variant(&car, &[e, sky]), e);
+        // A law that does not report the indicator (not among `variants`) is passed over.
+        assert_eq!(
+            default_map_variant(&law, &[Variant::Spring]),
+            Variant::Spring
+        );
     }
 
     fn lines(c: Chart) -> PlotData {

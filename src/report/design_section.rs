@@ -36,16 +36,16 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
         .flat_map(|s| s.parameters.iter().map(|p| p.path.clone()))
         .collect();
     let names = short_names(&paths);
+    let variants = request.variants_run();
     let mut header = vec!["case".to_string()];
     header.extend(names.iter().cloned());
     header.push("pieces done".into());
     header.extend(
-        request
-            .variants
+        variants
             .iter()
             .map(|v| format!("[v] {}, km/h", curve_label(*v))),
     );
-    let per_case = request.speeds_kmh.len() * request.variants.len();
+    let per_case = request.speeds_kmh.len() * variants.len();
     let rows: Vec<Vec<Cell>> = result
         .cases
         .iter()
@@ -53,22 +53,17 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
             let mut row = vec![Cell::plain((c.case + 1).to_string())];
             row.extend(value_cells(&paths, &c.parameters));
             row.push(Cell::plain(format!("{} of {per_case}", c.pieces_done)));
-            row.extend(
-                request
-                    .variants
-                    .iter()
-                    .map(|v| match c.allowable_speed.get(v) {
-                        Some(verdict) if c.pieces_done > 0 => {
-                            let speed = verdict.speed_kmh.map_or_else(|| "none".to_string(), num);
-                            let (mark, class) = match verdict.meets_design_speed {
-                                true => ("", "pass"),
-                                false => (" ✗", "fail"),
-                            };
-                            Cell::plain(format!("{speed}{mark}")).class(class)
-                        }
-                        _ => Cell::plain("–"),
-                    }),
-            );
+            row.extend(variants.iter().map(|v| match c.allowable_speed.get(v) {
+                Some(verdict) if c.pieces_done > 0 => {
+                    let speed = verdict.speed_kmh.map_or_else(|| "none".to_string(), num);
+                    let (mark, class) = match verdict.meets_design_speed {
+                        true => ("", "pass"),
+                        false => (" ✗", "fail"),
+                    };
+                    Cell::plain(format!("{speed}{mark}")).class(class)
+                }
+                _ => Cell::plain("–"),
+            }));
             row
         })
         .collect();

@@ -24,6 +24,7 @@
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
 //! - `design_plots`: their charts (sweep, heat map, trace, residuals) and report section.
 //! - `compare_plots`: the variants compared at the design speed (trade-off, comfort).
+//! - `design_laws`: design studies over control-law parameters (`control_laws.<name>.<field>`).
 //! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics.
 //! - `auth`: API keys, bearer authentication, scopes, `/v1/keys`, the start-up modes.
 //! - `tenants`: isolation between tenants, per-tenant idempotency, quotas, fairness.
@@ -41,6 +42,7 @@ mod caching;
 mod cluster;
 mod compare_plots;
 mod control;
+mod design_laws;
 mod design_plots;
 mod designs;
 mod docs;

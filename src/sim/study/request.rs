@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use crate::sim::car::vehicle::Variant;
+use crate::sim::car::vehicle::{ControlName, Variant};
 use crate::sim::control::ControlLawSpec;
 use crate::sim::design::spec::{CalibrateSpec, OptimizeSpec};
 use crate::sim::design::sweep::SweepSpec;
@@ -66,18 +66,35 @@ pub struct StudyRequest {
     /// Design speed v_k, km/h (default 90).
     #[serde(default = "default_design_speed")]
     pub design_speed_kmh: f64,
-    /// Sweep of vehicle parameters: every case (the Cartesian product of the values) runs at
-    /// every speed and variant, as pieces of this one study.
+    /// Sweep of vehicle and control-law parameters: every case (the Cartesian product of the
+    /// values) runs at every speed and variant, as pieces of this one study.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSpec>,
-    /// Optimisation of vehicle parameters (method `spectral` unless given): the best feasible
-    /// point by Deb's rules, with every evaluation.
+    /// Optimisation of vehicle and control-law parameters (method `spectral` unless given,
+    /// `time` with control laws): the best feasible point by Deb's rules, with every
+    /// evaluation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimize: Option<OptimizeSpec>,
-    /// Calibration of vehicle parameters to measured or published figures (least squares on
-    /// relative deviations; method `spectral` unless given).
+    /// Calibration of vehicle and control-law parameters to measured or published figures
+    /// (least squares on relative deviations; method `spectral` unless given, `time` with
+    /// control laws).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibrate: Option<CalibrateSpec>,
+}
+
+impl StudyRequest {
+    /// The variants the study runs, sorted as its pieces are: those of `variants`, then one
+    /// per control law (an accepted request's law names are valid ones).
+    pub fn variants_run(&self) -> Vec<Variant> {
+        let controlled = self
+            .control_laws
+            .iter()
+            .filter_map(|l| ControlName::new(&l.name).ok())
+            .map(Variant::Controlled);
+        let mut out: Vec<Variant> = self.variants.iter().copied().chain(controlled).collect();
+        out.sort();
+        out
+    }
 }
 
 /// Track input (docs/model.md §3), tagged by `kind`.
