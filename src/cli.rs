@@ -125,18 +125,20 @@ fn modes(path: Option<&PathBuf>, json: bool) -> Result<String, String> {
         Some(p) => read_input(p)?,
         None => b"{}".to_vec(),
     };
-    let tables = sim::run::result::modal_tables(&parse(&bytes)?);
+    let modal = sim::run::result::modal_tables(&parse(&bytes)?);
     if json {
-        return Ok(serde_json::to_string_pretty(&tables).expect("modal tables serialize") + "\n");
+        // The built-in variants' tables by name, as the results' `modal` has them.
+        let tables = &modal.tables;
+        return Ok(serde_json::to_string_pretty(tables).expect("modal tables serialize") + "\n");
     }
+    let own = modal.tables.iter().map(|(v, t)| (format!("{} variant", v.name()), t));
+    let bounds = modal.bounds.values().flat_map(|b| b.both());
+    let bounding = bounds.map(|t| (t.bound_label().unwrap_or_default(), t));
     let mut out = String::new();
-    for (variant, t) in &tables {
+    for (heading, t) in own.chain(bounding) {
         out += &format!(
-            "# {} variant\n\n{:<18} {:>10} {:>8}\n",
-            variant.name(),
-            "mode",
-            "f (Hz)",
-            "share"
+            "# {heading}\n\n{:<18} {:>10} {:>8}\n",
+            "mode", "f (Hz)", "share"
         );
         for m in &t.natural {
             out += &format!(

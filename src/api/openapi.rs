@@ -25,7 +25,7 @@ pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenAp
     let mut value = serde_json::to_value(&doc).expect("an OpenAPI document serializes");
     let schemas = &mut value["components"]["schemas"];
     study_request(&mut schemas["StudyRequest"]["properties"]);
-    built_in_variants_in(schemas);
+    nullable_control_laws(schemas);
     schemas["Submission"] = submission(&schemas["StudyRequest"]);
     limits(&mut schemas["Limits"]);
     track(&mut schemas["TrackSpec"]);
@@ -69,21 +69,9 @@ fn database_unavailable(doc: &mut Value) {
     }
 }
 
-/// The inputs that name a variant (`variants`, and the `variant` of an optimisation or a
-/// calibration) take the two built-in ones, as released: a controlled variant is named by
-/// its `control_laws` entry, never in `variants`. The answers' `variant` (the `Variant`
-/// schema) may also be a control law's name. `control_laws` is nullable by `oneOf`, the form
-/// in which an optional input with required fields of its own reads as an addition
-/// (docs/api-policy.md).
-fn built_in_variants_in(schemas: &mut Value) {
-    let names = crate::sim::car::vehicle::Variant::ALL.map(|v| v.name().to_string());
-    schemas["BuiltInVariant"] = json!({"type": "string", "enum": names,
-        "description": "A built-in suspension variant of the central stage (docs/model.md §2)."});
-    let reference = json!({"$ref": "#/components/schemas/BuiltInVariant"});
-    schemas["StudyRequest"]["properties"]["variants"]["items"] = reference.clone();
-    for spec in ["OptimizeSpec", "CalibrateSpec"] {
-        schemas[spec]["properties"]["variant"] = reference.clone();
-    }
+/// `control_laws` nullable by `oneOf`, the form in which an optional input with required
+/// fields of its own reads as an addition (docs/api-policy.md).
+fn nullable_control_laws(schemas: &mut Value) {
     let laws = &mut schemas["StudyRequest"]["properties"]["control_laws"];
     let description = laws["description"].take();
     laws.as_object_mut()

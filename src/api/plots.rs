@@ -24,6 +24,7 @@ use crate::http::problem::{ApiError, Problem, StudyErrors};
 use crate::http::resource::stored_study;
 use crate::report::{self, ChartQuery, PlotError, all_plot_names};
 use crate::sim::StudyRequest;
+use crate::sim::car::variant::NAME_PATTERN;
 use crate::sim::car::vehicle::Variant;
 use crate::sim::study::SPEED_RANGE_KMH;
 use crate::store::DerivedPart;
@@ -69,6 +70,26 @@ impl utoipa::PartialSchema for PlotFile {
 
 impl utoipa::ToSchema for PlotFile {}
 
+/// A variant named in a query: a built-in one or a control law's (an input, so wider than
+/// the closed enum an answer's `variant` keeps).
+pub struct VariantName;
+
+impl utoipa::PartialSchema for VariantName {
+    fn schema() -> RefOr<Schema> {
+        ObjectBuilder::new()
+            .schema_type(Type::String)
+            .description(Some(
+                "A suspension variant: `spring`, `electromechanical`, or the name of one of \
+                 the study's `control_laws` (`[a-z0-9-]{1,32}`).",
+            ))
+            .pattern(Some(NAME_PATTERN))
+            .examples(["electromechanical"])
+            .into()
+    }
+}
+
+impl utoipa::ToSchema for VariantName {}
+
 /// Query of the plot route.
 #[derive(Debug, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
@@ -84,9 +105,10 @@ pub struct PlotParams {
     /// study's variants report. The other charts ignore it.
     #[param(example = "C1")]
     pub indicator: Option<String>,
-    /// The variant of the `heatmap` (default electromechanical when studied); the other
-    /// charts ignore it.
-    #[param(value_type = Option<Variant>, example = "electromechanical")]
+    /// The variant of the `heatmap` (default electromechanical when studied): `spring`,
+    /// `electromechanical`, or the name of one of the study's `control_laws`; the other
+    /// charts ignore it (a law's name the study does not declare is refused by every chart).
+    #[param(value_type = Option<VariantName>, example = "electromechanical")]
     pub variant: Option<String>,
     /// The swept path along x of the `sweep` chart (default the first swept); the other
     /// charts ignore it.
@@ -202,16 +224,15 @@ fn plot_error(file: &str, e: PlotError) -> ApiError {
     }
 }
 
-/// `spring` or `electromechanical`, parsed here so that a bad value names its field.
+/// `spring`, `electromechanical` or a control law's name, parsed here so that a bad value
+/// names its field; whether the study has it is the chart's to say.
 fn parse_variant(text: Option<&str>) -> Result<Option<Variant>, ApiError> {
     let Some(text) = text else { return Ok(None) };
-    Variant::ALL
-        .into_iter()
-        .find(|v| v.name() == text)
+    Variant::parse(text)
         .map(Some)
-        .ok_or_else(|| ApiError::BadParameter {
+        .map_err(|reason| ApiError::BadParameter {
             field: "variant".into(),
-            reason: format!("{text:?}: one of spring, electromechanical"),
+            reason: format!("{text:?}: {reason}"),
         })
 }
 

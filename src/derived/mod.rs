@@ -5,8 +5,8 @@
 //! result, the power curve and the report page are derived when the study is final, by
 //! [`finish`] and only there: the worker that completes the last piece calls it
 //! ([`after_piece`]), and so does the first read of a study that ended otherwise (cancelled,
-//! failed) or was stored by a version without these figures or with a report of another
-//! layout ([`figure`]). The bytes served are the same either way.
+//! failed) or was stored by a version without these figures, with a report of another
+//! layout or a result of an earlier form ([`figure`]). The bytes served are the same either way.
 
 pub mod modal;
 
@@ -94,7 +94,7 @@ pub async fn figure(
 ) -> Result<Figure, DeriveError> {
     if status.is_final()
         && let Some(body) = store.derived(id, part).await?
-        && (part != DerivedPart::Report || report::html::is_current(&body))
+        && is_current(part, &body)
     {
         return Ok(Figure::Stored(body));
     }
@@ -111,6 +111,17 @@ pub async fn figure(
         study,
         result,
     })))
+}
+
+/// Whether a stored figure has this version's form: a report page of this layout, a result
+/// with the fields of this version (one stored before `control_law` may name a law in a
+/// piece's `variant`, which the released answer does not allow). Another is derived again.
+fn is_current(part: DerivedPart, body: &str) -> bool {
+    match part {
+        DerivedPart::Report => report::html::is_current(body),
+        DerivedPart::Results => crate::sim::run::result::is_current_json(body),
+        DerivedPart::Modal | DerivedPart::Power => true,
+    }
 }
 
 /// After a worker completed a piece of study `id` (whose document it holds): if that ended

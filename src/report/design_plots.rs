@@ -132,12 +132,12 @@ pub fn applicable(request: &StudyRequest) -> Vec<&'static str> {
 }
 
 /// The indicator the sweep charts show by default: the optimisation objective, else the
-/// harvested power when the electromechanical variant is studied, else the smoothness C1.
+/// harvested power when a variant with absorbers is studied, else the smoothness C1.
 pub fn default_indicator(request: &StudyRequest) -> String {
     if let Some(o) = &request.optimize {
         return o.objective.indicator().to_string();
     }
-    if request.variants.contains(&Variant::Electromechanical) {
+    if request.every_variant().iter().any(Variant::has_absorbers) {
         registry::POWER_TOTAL.to_string()
     } else {
         "C1".to_string()
@@ -162,6 +162,12 @@ pub fn chart(
             applicable: fits.iter().map(|s| s.to_string()).collect(),
         });
     }
+    // A law's name is a variant only of the study that declares it, whichever the chart.
+    if let Some(v @ Variant::Controlled(_)) = query.variant
+        && !request.every_variant().contains(&v)
+    {
+        return Err(PlotError::BadVariant(v, request.every_variant()));
+    }
     match name {
         "sweep" => sweep_chart(request, result, query).map(Chart::Lines),
         "heatmap" => heat_map(request, result, query).map(Chart::Heat),
@@ -181,18 +187,14 @@ fn indicator_of(
         .indicator
         .clone()
         .unwrap_or_else(|| default_indicator(request));
-    let variants: Vec<Variant> = request
-        .variants
+    let every = request.every_variant();
+    let variants: Vec<Variant> = every
         .iter()
         .copied()
         .filter(|&v| indicator_names(v).contains(&name))
         .collect();
     if variants.is_empty() {
-        let mut known: Vec<String> = request
-            .variants
-            .iter()
-            .flat_map(|&v| indicator_names(v))
-            .collect();
+        let mut known: Vec<String> = every.iter().flat_map(|&v| indicator_names(v)).collect();
         known.sort();
         known.dedup();
         return Err(PlotError::BadIndicator {
@@ -380,13 +382,13 @@ fn heat_map(
     let (indicator, variants) = indicator_of(request, query)?;
     let variant = match query.variant {
         Some(v) if variants.contains(&v) => v,
-        Some(v) if request.variants.contains(&v) => {
+        Some(v) if request.every_variant().contains(&v) => {
             return Err(PlotError::BadIndicator {
                 asked: indicator.clone(),
                 known: indicator_names(v).join(", "),
             });
         }
-        Some(v) => return Err(PlotError::BadVariant(v, request.variants.clone())),
+        Some(v) => return Err(PlotError::BadVariant(v, request.every_variant())),
         None if variants.contains(&Variant::Electromechanical) => Variant::Electromechanical,
         None => variants[0],
     };

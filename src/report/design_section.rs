@@ -39,13 +39,13 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
     let mut header = vec!["case".to_string()];
     header.extend(names.iter().cloned());
     header.push("pieces done".into());
+    let variants = request.every_variant();
     header.extend(
-        request
-            .variants
+        variants
             .iter()
             .map(|v| format!("[v] {}, km/h", curve_label(*v))),
     );
-    let per_case = request.speeds_kmh.len() * request.variants.len();
+    let per_case = request.speeds_kmh.len() * variants.len();
     let rows: Vec<Vec<Cell>> = result
         .cases
         .iter()
@@ -54,10 +54,9 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
             row.extend(value_cells(&paths, &c.parameters));
             row.push(Cell::plain(format!("{} of {per_case}", c.pieces_done)));
             row.extend(
-                request
-                    .variants
+                variants
                     .iter()
-                    .map(|v| match c.allowable_speed.get(v) {
+                    .map(|&v| match c.verdict(v) {
                         Some(verdict) if c.pieces_done > 0 => {
                             let speed = verdict.speed_kmh.map_or_else(|| "none".to_string(), num);
                             let (mark, class) = match verdict.meets_design_speed {

@@ -3,9 +3,10 @@
 //! Built without plotters' `ttf` feature, so text is measured by its naive estimate and
 //! written as `<text>` elements: no font file or font configuration is ever read, and the
 //! viewer's own sans-serif renders the labels. Spring curves are solid with circles,
-//! electromechanical ones dashed with triangles (the paper's curves 1 and 2); the colour
-//! tells the indicators apart; the permissible value is a red line; the legend has a
-//! panel of its own at the right.
+//! electromechanical ones dashed with triangles (the paper's curves 1 and 2), each controlled
+//! variant dashed and marked in a way of its own ([`super::looks`]); the colour tells the
+//! indicators apart; the permissible value is a red line; the legend has a panel of its own
+//! at the right.
 
 use std::ops::Range;
 
@@ -14,8 +15,8 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::looks::{Look, looks, mark, sample_segments};
 use super::plots::{Draw, LimitLine, PlotData, Series, curve_label};
-use crate::sim::car::vehicle::Variant;
 
 const SPEED_AXIS: &str = super::plots::SPEED_AXIS;
 
@@ -68,14 +69,14 @@ fn draw(out: &mut String, plot: &PlotData) -> Result<(), String> {
     // The legend gets its own panel: inside the chart it would hide curves or the limit
     // (k_db has 17 entries).
     let (chart_area, legend_area) = titled.split_horizontally(WIDTH - LEGEND_WIDTH);
-    let colours = colours(plot);
+    let pens = pens(plot);
     let (x, y) = ranges(plot);
     if plot.log_log {
-        chart(&chart_area, plot, &colours, x.log_scale(), y.log_scale())?;
+        chart(&chart_area, plot, &pens, x.log_scale(), y.log_scale())?;
     } else {
-        chart(&chart_area, plot, &colours, x, y)?;
+        chart(&chart_area, plot, &pens, x, y)?;
     }
-    legend(&legend_area, plot, &colours)?;
+    legend(&legend_area, plot, &pens)?;
     if plot.series.is_empty() {
         let (w, h) = chart_area.dim_in_pixel();
         let style = TextStyle::from((FONT, 16)).pos(Pos::new(HPos::Center, VPos::Center));
@@ -93,7 +94,7 @@ fn text(e: impl std::fmt::Display) -> String {
 }
 
 /// Axes, curves and limit on linear or logarithmic coordinates.
-fn chart<X, Y>(area: &Area, plot: &PlotData, colours: &[RGBColor], x: X, y: Y) -> Result<(), String>
+fn chart<X, Y>(area: &Area, plot: &PlotData, pens: &[Pen], x: X, y: Y) -> Result<(), String>
 where
     X: AsRangedCoord<Value = f64>,
     Y: AsRangedCoord<Value = f64>,
@@ -119,8 +120,8 @@ where
         .draw()
         .map_err(text)?;
     let floor = chart.y_range().start;
-    for (series, &colour) in plot.series.iter().zip(colours) {
-        curve(&mut chart, series, colour, log.then_some(floor))?;
+    for (series, &pen) in plot.series.iter().zip(pens) {
+        curve(&mut chart, series, pen, log.then_some(floor))?;
     }
     match &plot.limit {
         Some(limit) => limit_line(&mut chart, limit),
@@ -139,6 +140,21 @@ fn tick(v: f64, log: bool) -> String {
 }
 
 type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
+
+/// The colour and the look of a curve.
+#[derive(Clone, Copy)]
+struct Pen {
+    colour: RGBColor,
+    look: Look,
+}
+
+fn pens(plot: &PlotData) -> Vec<Pen> {
+    colours(plot)
+        .into_iter()
+        .zip(looks(plot))
+        .map(|(colour, look)| Pen { colour, look })
+        .collect()
+}
 
 /// Curves of one indicator (or one pivot) share a colour whatever the variant, which sets
 /// line and marker instead.
@@ -167,7 +183,7 @@ fn colours(plot: &PlotData) -> Vec<RGBColor> {
 fn curve<'a, 'b: 'a, X, Y>(
     chart: &mut Chart<'a, 'b, X, Y>,
     series: &Series,
-    colour: RGBColor,
+    pen: Pen,
     floor: Option<f64>,
 ) -> Result<(), String>
 where
@@ -175,23 +191,20 @@ where
     Y: Ranged<ValueType = f64>,
 {
     if series.draw != Draw::Curve {
-        return markers(chart, series, colour);
+        return markers(chart, series, pen);
     }
-    let style = colour.stroke_width(2);
+    let style = pen.colour.stroke_width(2);
     let lowest = floor.unwrap_or(f64::NEG_INFINITY);
     let points = series.points.iter().map(|&(x, y)| (x, y.max(lowest)));
-    match series.variant {
-        Some(Variant::Electromechanical) => chart
-            .draw_series(DashedLineSeries::new(points, 8, 5, style))
+    match pen.look.dash {
+        Some((on, off)) => chart
+            .draw_series(DashedLineSeries::new(points, on, off, style))
             .map(drop),
-        Some(Variant::Controlled(_)) => chart
-            .draw_series(DashedLineSeries::new(points, 2, 4, style))
-            .map(drop),
-        _ => chart.draw_series(LineSeries::new(points, style)).map(drop),
+        None => chart.draw_series(LineSeries::new(points, style)).map(drop),
     }
     .map_err(text)?;
     match floor {
-        None => markers(chart, series, colour),
+        None => markers(chart, series, pen),
         Some(_) => Ok(()),
     }
 }
@@ -200,13 +213,13 @@ where
 fn markers<'a, 'b: 'a, X, Y>(
     chart: &mut Chart<'a, 'b, X, Y>,
     series: &Series,
-    colour: RGBColor,
+    pen: Pen,
 ) -> Result<(), String>
 where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    let style = colour.filled();
+    let style = pen.colour.filled();
     let points = series.points.iter().copied();
     match series.draw {
         Draw::Dots => {
@@ -217,25 +230,19 @@ where
         }
         Draw::Crosses => {
             return chart
-                .draw_series(points.map(|p| Cross::new(p, 4, colour.stroke_width(2))))
+                .draw_series(points.map(|p| Cross::new(p, 4, pen.colour.stroke_width(2))))
                 .map(drop)
                 .map_err(text);
         }
         Draw::Curve => {}
     }
-    match series.variant {
-        Some(Variant::Spring) => chart
-            .draw_series(points.map(|p| Circle::new(p, 4, style)))
-            .map(drop),
-        Some(Variant::Electromechanical) => chart
-            .draw_series(points.map(|p| TriangleMarker::new(p, 5, style)))
-            .map(drop),
-        Some(Variant::Controlled(_)) => chart
-            .draw_series(points.map(|p| Cross::new(p, 4, colour.stroke_width(2))))
-            .map(drop),
-        None => Ok(()),
-    }
-    .map_err(text)
+    let Some(marker) = pen.look.marker else {
+        return Ok(());
+    };
+    let area = chart.plotting_area();
+    points
+        .filter(|&(x, y)| x.is_finite() && y.is_finite())
+        .try_for_each(|p| mark(area, p, marker, pen.colour))
 }
 
 /// A horizontal line across the chart at the limit, labelled above its right end.
@@ -266,13 +273,14 @@ where
 }
 
 /// One row per curve (line sample with the variant's marker) and one for the limit.
-fn legend(area: &Area, plot: &PlotData, colours: &[RGBColor]) -> Result<(), String> {
+fn legend(area: &Area, plot: &PlotData, pens: &[Pen]) -> Result<(), String> {
     let style = TextStyle::from((FONT, 12)).pos(Pos::new(HPos::Left, VPos::Center));
     let row = |i: usize| 24 + 17 * i as i32;
-    for (i, (series, &colour)) in plot.series.iter().zip(colours).enumerate() {
+    for (i, (series, &pen)) in plot.series.iter().zip(pens).enumerate() {
         let y = row(i);
+        let colour = pen.colour;
         match series.draw {
-            Draw::Curve => sample(area, y, colour, series.variant, !plot.log_log)?,
+            Draw::Curve => sample(area, y, pen, !plot.log_log)?,
             Draw::Dots => area
                 .draw(&Circle::new((13, y), 3, colour.filled()))
                 .map_err(text)?,
@@ -285,40 +293,29 @@ fn legend(area: &Area, plot: &PlotData, colours: &[RGBColor]) -> Result<(), Stri
     }
     if let Some(limit) = &plot.limit {
         let y = row(plot.series.len());
-        sample(area, y, LIMIT_COLOUR, None, false)?;
+        let plain = Look {
+            dash: None,
+            marker: None,
+        };
+        sample(area, y, Pen { colour: LIMIT_COLOUR, look: plain }, false)?;
         area.draw_text(&limit.label, &style, (30, y))
             .map_err(text)?;
     }
     Ok(())
 }
 
-/// The line sample of a legend row: dashed with a triangle for the electromechanical
-/// variant, solid with a circle for the spring one, plain for the rest.
-fn sample(
-    area: &Area,
-    y: i32,
-    colour: RGBColor,
-    variant: Option<Variant>,
-    marked: bool,
-) -> Result<(), String> {
-    let line = colour.stroke_width(2);
-    let segments: &[(i32, i32)] = match variant {
-        Some(Variant::Electromechanical) => &[(2, 9), (15, 24)],
-        Some(Variant::Controlled(_)) => &[(2, 4), (8, 10), (14, 16), (20, 22)],
-        _ => &[(2, 24)],
-    };
-    for &(a, b) in segments {
+/// The line sample of a legend row: the curve's dash and, on charts that mark their points,
+/// its marker.
+fn sample(area: &Area, y: i32, pen: Pen, marked: bool) -> Result<(), String> {
+    let line = pen.colour.stroke_width(2);
+    for (a, b) in sample_segments(pen.look.dash) {
         area.draw(&PathElement::new(vec![(a, y), (b, y)], line))
             .map_err(text)?;
     }
-    let fill = colour.filled();
-    match variant.filter(|_| marked) {
-        Some(Variant::Spring) => area.draw(&Circle::new((13, y), 4, fill)),
-        Some(Variant::Electromechanical) => area.draw(&TriangleMarker::new((12, y), 5, fill)),
-        Some(Variant::Controlled(_)) => area.draw(&Cross::new((13, y), 4, colour.stroke_width(2))),
+    match pen.look.marker.filter(|_| marked) {
+        Some(marker) => mark(area, (13, y), marker, pen.colour),
         None => Ok(()),
     }
-    .map_err(text)
 }
 
 /// The ranges shown: every point and the limit, with a margin; speeds padded by 5 km/h.

@@ -5,7 +5,7 @@
 //!   from a [`StudyResult`](crate::sim::StudyResult) and nothing else, so tests compare it
 //!   with the results number for number.
 //! - [`draw`]: that plot data drawn with plotters' SVG backend (text stays `<text>`: no font
-//!   files are read).
+//!   files are read); `looks`, the line and marker of each variant's curves.
 //! - [`design_plots`] and [`draw_design`]: the same for sweeps, optimisations and
 //!   calibrations (indicator against a swept parameter, heat map, trace, residuals).
 //! - [`html`]: the report page, with the plots inline (its tables in `sections`, escaping
@@ -18,6 +18,7 @@ mod design_section;
 pub mod draw;
 pub mod draw_design;
 pub mod html;
+mod looks;
 mod markup;
 pub mod plots;
 mod sections;

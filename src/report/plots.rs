@@ -91,8 +91,14 @@ pub enum PlotError {
     BadIndicator { asked: String, known: String },
     #[error("{asked:?} is not swept by this study; swept: {}", swept.join(", "))]
     BadParameter { asked: String, swept: Vec<String> },
-    #[error("the study has no variant {0:?}; its variants: {1:?}")]
+    #[error("the study has no variant {:?}; its variants: {}", .0.name(), names(.1))]
     BadVariant(Variant, Vec<Variant>),
+}
+
+/// The variants' names, `spring, sky`.
+fn names(variants: &[Variant]) -> String {
+    let names: Vec<&str> = variants.iter().map(Variant::name).collect();
+    names.join(", ")
 }
 
 /// The data of plot `name`; `speed_kmh` picks the speed of the spectra charts (default the

@@ -14,8 +14,7 @@ use crate::sim::{PieceResult, StudyResult};
 /// [v] per variant and whether it reaches the design speed.
 pub fn allowable_speed(result: &StudyResult) -> String {
     let rows: Vec<Vec<Cell>> = result
-        .allowable_speed
-        .iter()
+        .verdicts()
         .map(|(variant, v)| {
             let (meets, class) = if v.meets_design_speed {
                 ("yes", "pass")
@@ -23,7 +22,7 @@ pub fn allowable_speed(result: &StudyResult) -> String {
                 ("no", "fail")
             };
             vec![
-                Cell::plain(curve_label(*variant)),
+                Cell::plain(curve_label(variant)),
                 Cell::plain(v.speed_kmh.map_or_else(|| "none".to_string(), num)),
                 Cell::plain(snake_words(&v.bound)),
                 Cell::plain(v.limited_by.as_deref().unwrap_or("–")),
@@ -187,18 +186,28 @@ pub fn comparison(result: &StudyResult) -> String {
     )
 }
 
-/// Natural frequencies per kind of motion, damping ratios and resonant speeds per variant.
+/// Natural frequencies per kind of motion, damping ratios and resonant speeds per variant;
+/// for a controlled variant, of the two passive cars that bound it.
 pub fn modal(result: &StudyResult) -> String {
-    if result.modal.is_empty() {
+    let tables = modal_tables(result);
+    if tables.is_empty() {
         return "<p>No modal analysis: the model of no variant could be analysed.</p>\n"
             .to_string();
     }
-    let mut out = "<h3>Natural frequencies by kind of motion, Hz (Table 3)</h3>\n".to_string();
-    out.push_str(&by_kind(result));
-    for (variant, modal) in &result.modal {
+    let mut out = String::new();
+    if !result.controlled_modal.is_empty() {
+        out.push_str(
+            "<p>A controlled variant has no modes of its own: its law moves R_n in time. \
+             Shown for it are the two passive electromechanical cars that bound it, with R_n \
+             at the law's r_min and at its r_max.</p>\n",
+        );
+    }
+    out.push_str("<h3>Natural frequencies by kind of motion, Hz (Table 3)</h3>\n");
+    out.push_str(&by_kind(&tables));
+    for modal in tables {
         out.push_str(&format!(
             "<h3>Damped modes: {}</h3>\n",
-            esc(&curve_label(*variant))
+            esc(&modal_label(modal))
         ));
         out.push_str(&damped(modal));
         out.push_str(&resonant(modal));
@@ -206,10 +215,23 @@ pub fn modal(result: &StudyResult) -> String {
     out
 }
 
-fn by_kind(result: &StudyResult) -> String {
-    let tables: Vec<&ModalTable> = result.modal.values().collect();
+/// The tables in the order shown: the built-in variants', then each controlled variant's
+/// bounding cars, r_min first.
+fn modal_tables(result: &StudyResult) -> Vec<&ModalTable> {
+    let bounds = result.controlled_modal.values().flat_map(|b| b.both());
+    result.modal.values().chain(bounds).collect()
+}
+
+/// `spring (1)`, or a bounding car's `sky at R_n = r_min = 1 Ω`.
+fn modal_label(table: &ModalTable) -> String {
+    table
+        .bound_label()
+        .unwrap_or_else(|| curve_label(table.variant))
+}
+
+fn by_kind(tables: &[&ModalTable]) -> String {
     let mut header = vec!["kind".to_string()];
-    header.extend(tables.iter().map(|t| curve_label(t.variant)));
+    header.extend(tables.iter().map(|t| modal_label(t)));
     let kinds = tables[0].by_kind.iter().map(|k| k.kind);
     let rows: Vec<Vec<Cell>> = kinds
         .map(|kind| {

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::sim::car::model::{Model, N_DOF, dof};
+use crate::sim::car::variant::ControlName;
 use crate::sim::car::vehicle::Variant;
 use crate::sim::error::{InputError, SimError};
 
@@ -170,10 +171,24 @@ pub struct ResonantSpeed {
     pub speed_as_printed_kmh: f64,
 }
 
-/// The modal analysis of one variant (docs/model.md §6).
+/// The modal analysis of one variant (docs/model.md §6), or of one of the two passive cars
+/// that bound a controlled variant (docs/control.md §3): then `variant` is
+/// `electromechanical`, and `control_law`, `bound` and `r_n_ohm` say which.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ModalTable {
+    /// The built-in variant of the car analysed (never a controlled one: a control law's
+    /// resistance moves in time, so its car has no modes of its own).
     pub variant: Variant,
+    /// The load resistance R_n of the car analysed, Ω (the cars with absorbers).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub r_n_ohm: Option<f64>,
+    /// A bounding car: the control law it bounds (its entry's `name` in `control_laws`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<ControlName>)]
+    pub control_law: Option<ControlName>,
+    /// A bounding car: the bound of the law's R_n range it holds R_n at.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bound: Option<RnBound>,
     /// The 17 undamped natural modes, ascending in frequency.
     pub natural: Vec<NaturalMode>,
     /// Mean frequency per mechanical kind, in the order of Table 3 (kinds without a mode
@@ -188,7 +203,34 @@ pub struct ModalTable {
     pub resonant_speeds: Vec<ResonantSpeed>,
 }
 
+/// A bound of a control law's resistance range: R_n = `r_min_ohm` (the most damping the law
+/// can give) or `r_max_ohm` (the least).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RnBound {
+    RMin,
+    RMax,
+}
+
+impl RnBound {
+    pub const BOTH: [RnBound; 2] = [RnBound::RMin, RnBound::RMax];
+
+    /// The wire name, `r_min` or `r_max`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RnBound::RMin => "r_min",
+            RnBound::RMax => "r_max",
+        }
+    }
+}
+
 impl ModalTable {
+    /// A bounding car's label, `sky at R_n = r_min = 1 Ω`; `None` for a variant's own table.
+    pub fn bound_label(&self) -> Option<String> {
+        let (name, bound, r_n) = (self.control_law?, self.bound?, self.r_n_ohm?);
+        Some(format!("{} at R_n = {} = {r_n} Ω", name.as_str(), bound.name()))
+    }
+
     /// Mean natural frequency of `kind`, if some mode has it.
     pub fn mean_hz(&self, kind: ModeKind) -> Option<f64> {
         self.by_kind
@@ -219,7 +261,10 @@ pub fn modal_analysis(model: &Model, peaks_rad_m: &[f64]) -> Result<ModalTable, 
     let by_kind = kind_means(&natural);
     let resonant_speeds = resonant_speeds(&by_kind, peaks_rad_m);
     Ok(ModalTable {
-        variant: model.variant,
+        variant: model.variant.built_in(),
+        r_n_ohm: model.central.absorber.map(|a| a.r_n),
+        control_law: None,
+        bound: None,
         natural,
         by_kind,
         partial: partial_frequencies(model),

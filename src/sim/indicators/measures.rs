@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
+use crate::sim::car::variant::{self, ControlName};
 use crate::sim::car::vehicle::{Absorber, Variant};
 use crate::sim::indicators::control::ControlMeasures;
 use crate::sim::indicators::spectra::Spectra;
@@ -188,11 +189,23 @@ impl TrackDetails {
 }
 
 /// Result of one piece (one speed × variant).
+///
+/// Its serde is the derived one (`remote = "Self"`) with a check on either side: `variant`
+/// and `control_law` name one variant together (docs/control.md §3, [`variant::joined`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(remote = "Self")]
 pub struct PieceResult {
     pub index: usize,
     pub speed_kmh: f64,
+    /// The built-in variant whose car ran: `electromechanical` for a controlled variant,
+    /// which `control_law` names. In the code, the whole key (a controlled one included).
+    #[serde(serialize_with = "variant::built_in")]
     pub variant: Variant,
+    /// The control law of a controlled variant (its entry's `name` in `control_laws`); absent
+    /// for a passive variant. Always `variant.control_law()`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<ControlName>)]
+    pub control_law: Option<ControlName>,
     pub method: Method,
     /// Every indicator by name (`C1`, `zdd1`, `kdc1`, …), checked against its limit.
     #[schema(value_type = Object)]
@@ -207,6 +220,29 @@ pub struct PieceResult {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Option<DesignRun>)]
     pub design: Option<Box<DesignRun>>,
+}
+
+impl Serialize for PieceResult {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if self.control_law != self.variant.control_law() {
+            return Err(serde::ser::Error::custom(format!(
+                "piece {}: control_law {:?} is not that of variant {:?}",
+                self.index,
+                self.control_law,
+                self.variant.name()
+            )));
+        }
+        PieceResult::serialize(self, s)
+    }
+}
+
+impl<'de> Deserialize<'de> for PieceResult {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<PieceResult, D::Error> {
+        let mut piece = PieceResult::deserialize(d)?;
+        (piece.variant, piece.control_law) =
+            variant::joined(piece.variant, piece.control_law).map_err(serde::de::Error::custom)?;
+        Ok(piece)
+    }
 }
 
 // What a design study's start yields. It lives here, beside the piece that holds it (a start's

@@ -79,6 +79,7 @@ impl Plan {
             index,
             speed_kmh: spec.speed_kmh,
             variant: spec.variant,
+            control_law: spec.variant.control_law(),
             method: self.study.request().method,
             indicators,
             details,

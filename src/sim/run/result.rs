@@ -6,14 +6,16 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::sim::car::modal::{ModalTable, modal_analysis};
-use crate::sim::car::model::Model;
+use crate::sim::car::modal::ModalTable;
+use crate::sim::car::variant::ControlName;
 use crate::sim::car::vehicle::Variant;
 use crate::sim::design::job::{Calibration, Evaluation, Optimum};
 use crate::sim::indicators::measures::PieceResult;
 use crate::sim::indicators::registry::{self, governs_speed};
 use crate::sim::indicators::{AllowableSpeed, SpeedBound, allowable_speed};
-use crate::sim::study::{Limits, Study, TrackSpec};
+pub use crate::sim::run::modal::modal_tables;
+use crate::sim::run::modal::{ModalBounds, StudyModal};
+use crate::sim::study::{Limits, Study};
 
 /// Every piece done so far plus what is derived from them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -26,15 +28,22 @@ pub struct StudyResult {
     pub limits: Limits,
     pub design_speed_kmh: f64,
     pub pieces: Vec<PieceResult>,
-    /// Allowable speed [v] per variant (docs/model.md §5).
+    /// Allowable speed [v] per built-in variant (docs/model.md §5).
     pub allowable_speed: BTreeMap<Variant, SpeedVerdict>,
+    /// Allowable speed [v] per controlled variant, by its control law's name
+    /// (docs/control.md §3).
+    pub controlled_allowable_speed: BTreeMap<ControlName, SpeedVerdict>,
     /// Percent change of each indicator, electromechanical against spring, per speed.
     pub comparison: Vec<Comparison>,
     /// Average power harvested by the absorbers against speed (eq. 1).
     pub power_curve: Vec<PowerPoint>,
     /// Natural frequencies, partial frequencies, damping ratios and resonant speeds per
-    /// variant (docs/model.md §6); of the unswept vehicle in a sweep.
+    /// built-in variant (docs/model.md §6); of the unswept vehicle in a sweep.
     pub modal: BTreeMap<Variant, ModalTable>,
+    /// Per controlled variant, by its control law's name, the two passive cars that bound
+    /// it: the electromechanical car with R_n at `r_min_ohm` and at `r_max_ohm`
+    /// (docs/control.md §3).
+    pub controlled_modal: BTreeMap<ControlName, ModalBounds>,
     /// A sweep: per case, its parameters and what is derived from its pieces. The study-wide
     /// `allowable_speed`, `comparison` and `power_curve` are then empty: they belong to a car,
     /// and each case is another car.
@@ -60,6 +69,8 @@ pub struct CaseResult {
     pub parameters: serde_json::Map<String, serde_json::Value>,
     pub pieces_done: usize,
     pub allowable_speed: BTreeMap<Variant, SpeedVerdict>,
+    /// Allowable speed [v] per controlled variant, by its control law's name.
+    pub controlled_allowable_speed: BTreeMap<ControlName, SpeedVerdict>,
     pub comparison: Vec<Comparison>,
     pub power_curve: Vec<PowerPoint>,
 }
@@ -95,17 +106,21 @@ pub struct PowerPoint {
     pub max_w: Option<f64>,
 }
 
+/// Whether `json`, a result as stored, has this version's fields. One written before
+/// `controlled_modal` and `controlled_allowable_speed` may name a control law in a piece's
+/// `variant` or a key of `allowable_speed`: the service derives it again from the pieces
+/// (which read either way) rather than serve it.
+pub fn is_current_json(json: &str) -> bool {
+    json.contains("\"controlled_modal\":")
+}
+
 /// Assemble the result from the pieces finished so far (any subset, in any order).
 pub fn assemble(study: &Study, pieces: &[PieceResult]) -> StudyResult {
     assemble_with(study, pieces, modal_tables(study))
 }
 
 /// [`assemble`] with modal tables computed before (they depend on the study alone).
-pub fn assemble_with(
-    study: &Study,
-    pieces: &[PieceResult],
-    modal: BTreeMap<Variant, ModalTable>,
-) -> StudyResult {
+pub fn assemble_with(study: &Study, pieces: &[PieceResult], modal: StudyModal) -> StudyResult {
     let mut pieces = pieces.to_vec();
     pieces.sort_by_key(|p| p.index);
     pieces.dedup_by_key(|p| p.index);
@@ -119,20 +134,22 @@ pub fn assemble_with(
         None => (None, None, Vec::new()),
     };
     let whole: &[PieceResult] = if sweep { &[] } else { &pieces };
+    let (allowable_speed, controlled_allowable_speed) = match sweep {
+        true => Default::default(),
+        false => verdicts(study, whole),
+    };
     StudyResult {
         partial: pieces.len() < total,
         pieces_total: total,
         pieces_done: pieces.len(),
         limits: study.request().limits.clone(),
         design_speed_kmh: study.request().design_speed_kmh,
-        allowable_speed: if sweep {
-            BTreeMap::new()
-        } else {
-            verdicts(study, whole)
-        },
+        allowable_speed,
+        controlled_allowable_speed,
         comparison: comparison(whole),
         power_curve: power_curve(whole),
-        modal,
+        modal: modal.tables,
+        controlled_modal: modal.bounds,
         cases: case_results(study, &pieces),
         optimum,
         calibration,
@@ -141,12 +158,49 @@ pub fn assemble_with(
     }
 }
 
-fn verdicts(study: &Study, pieces: &[PieceResult]) -> BTreeMap<Variant, SpeedVerdict> {
-    study
-        .variants()
-        .iter()
-        .map(|&v| (v, verdict(study, &of_variant(pieces, v))))
-        .collect()
+/// [v] of the built-in variants and, by their laws' names, of the controlled ones.
+fn verdicts(study: &Study, pieces: &[PieceResult]) -> (Verdicts, ControlledVerdicts) {
+    let (mut built_in, mut controlled) = (BTreeMap::new(), BTreeMap::new());
+    for &v in study.variants() {
+        let verdict = verdict(study, &of_variant(pieces, v));
+        match v.control_law() {
+            Some(name) => controlled.insert(name, verdict),
+            None => built_in.insert(v, verdict),
+        };
+    }
+    (built_in, controlled)
+}
+
+type Verdicts = BTreeMap<Variant, SpeedVerdict>;
+type ControlledVerdicts = BTreeMap<ControlName, SpeedVerdict>;
+
+impl StudyResult {
+    /// [v] of every variant: the built-in ones, then the controlled ones by name.
+    pub fn verdicts(&self) -> impl Iterator<Item = (Variant, &SpeedVerdict)> {
+        every_verdict(&self.allowable_speed, &self.controlled_allowable_speed)
+    }
+}
+
+impl CaseResult {
+    /// [v] of `variant` in this case, if assessed.
+    pub fn verdict(&self, variant: Variant) -> Option<&SpeedVerdict> {
+        match variant.control_law() {
+            Some(name) => self.controlled_allowable_speed.get(&name),
+            None => self.allowable_speed.get(&variant),
+        }
+    }
+}
+
+fn every_verdict<'a>(
+    built_in: &'a Verdicts,
+    controlled: &'a ControlledVerdicts,
+) -> impl Iterator<Item = (Variant, &'a SpeedVerdict)> {
+    let built_in = built_in.iter().map(|(v, s)| (*v, s));
+    built_in.chain(
+        controlled
+            .iter()
+            .map(|(name, s)| (Variant::Controlled(*name), s)),
+    )
 }
 
 /// Per sweep case, the derived values of its pieces (done so far).
@@ -162,41 +216,16 @@ fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
                 .filter(|p| p.index / per_case == k)
                 .cloned()
                 .collect();
+            let (allowable_speed, controlled_allowable_speed) = verdicts(study, &mine);
             CaseResult {
                 case: k,
                 parameters: case.to_json(),
                 pieces_done: mine.len(),
-                allowable_speed: verdicts(study, &mine),
+                allowable_speed,
+                controlled_allowable_speed,
                 comparison: comparison(&mine),
                 power_curve: power_curve(&mine),
             }
-        })
-        .collect()
-}
-
-/// Modal tables of the study's built-in variants; a variant whose model cannot be analysed
-/// has failed its pieces already, with the reason, so it is left out here. A controlled
-/// variant has no modes of its own (docs/control.md §3): it is left out too.
-pub fn modal_tables(study: &Study) -> BTreeMap<Variant, ModalTable> {
-    let peaks: Vec<f64> = match &study.request().track {
-        TrackSpec::Random {
-            components,
-            spectrum,
-            ..
-        } if spectrum.standard().is_none() => components
-            .iter()
-            .map(|c| c.omega_rad_m)
-            .filter(|&w| w > 0.0)
-            .collect(),
-        _ => Vec::new(),
-    };
-    study
-        .variants()
-        .iter()
-        .filter(|v| !matches!(v, Variant::Controlled(_)))
-        .filter_map(|&v| {
-            let model = Model::new(study.vehicle(), v).ok()?;
-            Some((v, modal_analysis(&model, &peaks).ok()?))
         })
         .collect()
 }
@@ -276,8 +305,8 @@ fn power_curve(pieces: &[PieceResult]) -> Vec<PowerPoint> {
         .collect()
 }
 
-/// RFC 4180 CSV: one row per piece (speed × variant, of each case in a sweep), a column per
-/// swept parameter path, an indicator per column with its unit in the header, then whether
+/// RFC 4180 CSV: one row per piece (speed × variant, of each case in a sweep): its speed, its
+/// `variant` and `control_law` as the JSON names them, a column per swept parameter path, an indicator per column with its unit in the header, then whether
 /// every indicator passed and which failed.
 pub fn results_csv(result: &StudyResult) -> String {
     let mut names: Vec<(String, String)> = Vec::new();
@@ -297,14 +326,20 @@ pub fn results_csv(result: &StudyResult) -> String {
             }
         }
     }
-    let mut header = vec!["speed_kmh".to_string(), "variant".to_string()];
+    let mut header = ["speed_kmh", "variant", "control_law"].map(String::from).to_vec();
     header.extend(paths.iter().cloned());
     header.extend(names.iter().map(|(n, u)| format!("{n} ({u})")));
     header.extend(["all_pass".to_string(), "failed".to_string()]);
     let mut out = csv_writer();
     write_row(&mut out, &header);
     for p in &result.pieces {
-        let mut row = vec![number(p.speed_kmh), p.variant.name().to_string()];
+        // As in the JSON: the built-in variant, and the law of a controlled one beside it.
+        let law = p.control_law.as_ref().map_or("", ControlName::as_str);
+        let mut row = vec![
+            number(p.speed_kmh),
+            p.variant.built_in().name().to_string(),
+            law.to_string(),
+        ];
         row.extend(paths.iter().map(|path| {
             p.parameters
                 .as_ref()
@@ -397,5 +432,95 @@ mod tests {
         assert_eq!(line(&["a,b"]), "\"a,b\"\r\n");
         assert_eq!(line(&["say \"x\""]), "\"say \"\"x\"\"\"\r\n");
         assert_eq!(line(&["x", ""]), "x,\r\n");
+    }
+
+    /// A study of the passive electromechanical car and one law, assembled once.
+    fn controlled() -> &'static (Study, StudyResult) {
+        static RESULT: std::sync::OnceLock<(Study, StudyResult)> = std::sync::OnceLock::new();
+        RESULT.get_or_init(|| {
+            let doc = br#"{"speeds_kmh": [60], "samples": 1024, "warmup_s": 0.2,
+                "variants": ["electromechanical"], "control_laws": [{"name": "sky",
+                "law": "skyhook", "c_sky_n_s_m": 60000, "r_min_ohm": 1, "r_max_ohm": 2000}]}"#;
+            let study = crate::sim::parse_study(doc).unwrap();
+            let plan = crate::sim::Plan::new(study.clone());
+            let pieces: Vec<_> = (0..2).map(|k| plan.run_piece(k).unwrap()).collect();
+            let result = assemble(&study, &pieces);
+            (study, result)
+        })
+    }
+
+    #[test]
+    fn an_answer_names_a_controlled_variant_by_its_built_in_one_and_its_law() {
+        let (_, result) = controlled();
+        let json = serde_json::to_value(result).unwrap();
+        let named: Vec<(&str, Option<&str>)> = json["pieces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| (p["variant"].as_str().unwrap(), p["control_law"].as_str()))
+            .collect();
+        assert_eq!(
+            named,
+            [("electromechanical", None), ("electromechanical", Some("sky"))]
+        );
+        assert!(json["pieces"][0].get("control_law").is_none(), "absent, not null");
+        let keys = |field: &str| json[field].as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+        assert_eq!(keys("allowable_speed"), ["electromechanical"]);
+        assert_eq!(keys("controlled_allowable_speed"), ["sky"]);
+        assert_eq!(keys("modal"), ["electromechanical"]);
+        assert_eq!(keys("controlled_modal"), ["sky"]);
+        // It reads back as the same result, the controlled piece as the controlled variant.
+        let back: StudyResult = serde_json::from_value(json).unwrap();
+        assert_eq!(back, *result);
+        assert_eq!(back.pieces[1].variant, Variant::parse("sky").unwrap());
+    }
+
+    #[test]
+    fn a_piece_stored_with_its_law_in_variant_reads_as_the_controlled_variant() {
+        let piece = &controlled().1.pieces[1];
+        let mut old = serde_json::to_value(piece).unwrap();
+        old["variant"] = "sky".into();
+        old.as_object_mut().unwrap().remove("control_law");
+        let read: PieceResult = serde_json::from_value(old.clone()).unwrap();
+        assert_eq!(read, *piece);
+        // Two names that disagree, or a law on the spring car, are refused.
+        for (variant, law) in [("sky", "other"), ("spring", "sky")] {
+            old["variant"] = variant.into();
+            old["control_law"] = law.into();
+            let e = serde_json::from_value::<PieceResult>(old.clone()).unwrap_err();
+            assert!(e.to_string().contains("control law"), "{e}");
+        }
+        // A piece whose two fields disagree is not written.
+        let mut wrong = piece.clone();
+        wrong.control_law = None;
+        assert!(serde_json::to_string(&wrong).is_err());
+    }
+
+    #[test]
+    fn the_csv_keeps_variant_as_the_json_has_it_and_names_the_law_beside_it() {
+        let csv = results_csv(&controlled().1);
+        let rows: Vec<Vec<&str>> = csv
+            .lines()
+            .map(|l| l.split(',').take(3).collect())
+            .collect();
+        assert_eq!(
+            rows,
+            [
+                vec!["speed_kmh", "variant", "control_law"],
+                vec!["60", "electromechanical", ""],
+                vec!["60", "electromechanical", "sky"],
+            ]
+        );
+    }
+
+    #[test]
+    fn a_result_stored_before_control_law_is_not_current() {
+        let json = serde_json::to_string(&controlled().1).unwrap();
+        assert!(is_current_json(&json));
+        let mut old: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let fields = old.as_object_mut().unwrap();
+        fields.remove("controlled_modal");
+        fields.remove("controlled_allowable_speed");
+        assert!(!is_current_json(&old.to_string()));
     }
 }

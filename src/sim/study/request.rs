@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use crate::sim::car::vehicle::Variant;
+use crate::sim::car::vehicle::{ControlName, Variant};
 use crate::sim::control::ControlLawSpec;
 use crate::sim::design::spec::{CalibrateSpec, OptimizeSpec};
 use crate::sim::design::sweep::SweepSpec;
@@ -78,6 +78,23 @@ pub struct StudyRequest {
     /// relative deviations; method `spectral` unless given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibrate: Option<CalibrateSpec>,
+}
+
+impl StudyRequest {
+    /// Every variant the study runs, sorted as [`super::Study::variants`] sorts them: those
+    /// of `variants`, then one per entry of `control_laws` (a validated request's names are
+    /// all valid; another's that are not are left out).
+    pub fn every_variant(&self) -> Vec<Variant> {
+        let controlled = self
+            .control_laws
+            .iter()
+            .filter_map(|law| ControlName::new(&law.name).ok())
+            .map(Variant::Controlled);
+        let mut out: Vec<Variant> = self.variants.iter().copied().chain(controlled).collect();
+        out.sort();
+        out.dedup();
+        out
+    }
 }
 
 /// Track input (docs/model.md §3), tagged by `kind`.
