@@ -108,7 +108,7 @@ pub struct PlotParams {
     /// The variant of the `heatmap` (default electromechanical when studied): `spring`,
     /// `electromechanical`, or the name of one of the study's `control_laws`; the other
     /// charts ignore it (a law's name the study does not declare is refused by every chart).
-    #[param(value_type = Option<VariantName>, example = "electromechanical")]
+    #[param(value_type = Option<VariantName>, inline, example = "electromechanical")]
     pub variant: Option<String>,
     /// The swept path along x of the `sweep` chart (default the first swept); the other
     /// charts ignore it.

@@ -125,13 +125,15 @@ async fn a_controlled_study_runs_end_to_end() {
     app.wait_succeeded(&id).await;
     let results = app.get(&format!("/v1/studies/{id}/results")).await.json();
     assert_eq!(results["pieces"], direct_result(&study)["pieces"]);
-    let variants: Vec<&str> = results["pieces"]
+    // A controlled piece is the electromechanical car's, its law named beside it.
+    let variants: Vec<(&str, Option<&str>)> = results["pieces"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|p| p["variant"].as_str().unwrap())
+        .map(|p| (p["variant"].as_str().unwrap(), p["control_law"].as_str()))
         .collect();
-    assert_eq!(variants, ["electromechanical", "on-off", "sky"]);
+    let em = "electromechanical";
+    assert_eq!(variants, [(em, None), (em, Some("on-off")), (em, Some("sky"))]);
     let (passive, on_off, sky) = (
         &results["pieces"][0],
         &results["pieces"][1],
@@ -154,7 +156,8 @@ async fn a_controlled_study_runs_end_to_end() {
             > 1.0
     );
     assert!(sky["indicators"].get("rn_switchings_per_s").is_none());
-    assert!(results["allowable_speed"]["sky"].is_object());
+    assert!(results["controlled_allowable_speed"]["sky"].is_object());
+    assert!(results["allowable_speed"].get("sky").is_none());
     let csv = app
         .get(&format!("/v1/studies/{id}/results?format=csv"))
         .await
@@ -165,7 +168,9 @@ async fn a_controlled_study_runs_end_to_end() {
             .unwrap()
             .contains("harvested_fraction (1)")
     );
-    assert!(csv.contains("\r\n80,sky,"), "{csv}");
+    assert!(csv.starts_with("speed_kmh,variant,control_law,"), "{csv}");
+    assert!(csv.contains("\r\n80,electromechanical,sky,"), "{csv}");
+    assert!(csv.contains("\r\n80,electromechanical,,"), "{csv}");
     let report = app.get(&format!("/v1/studies/{id}/report")).await;
     assert_eq!(report.status, 200);
     assert!(report.text.contains("sky (ctl.)") || report.text.contains("sky (controlled)"));

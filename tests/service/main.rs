@@ -21,6 +21,8 @@
 //! - `backends`: the nested run of the whole suite on PostgreSQL.
 //! - `postgres`: whether there is a server; without one, a failure in CI, a visible skip elsewhere.
 //! - `load`: many simultaneous clients, the bounded queue.
+//! - `control`: control laws, their 422s and a controlled study end to end; `controlled`:
+//!   what the answers say of a controlled variant (modal bounds, charts, stored forms).
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
 //! - `design_plots`: their charts (sweep, heat map, trace, residuals) and report section.
 //! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics.
@@ -39,6 +41,7 @@ mod backends;
 mod caching;
 mod cluster;
 mod control;
+mod controlled;
 mod design_plots;
 mod designs;
 mod docs;

@@ -88,7 +88,7 @@ fn assert_printed(field: &str, expected: Option<f64>, what: &str) {
 }
 
 /// The results CSV against the results JSON: a row per piece in order; the speed, variant,
-/// each swept parameter and each indicator (its unit in the header) of the piece; whether
+/// control law (empty for a passive variant), each swept parameter and each indicator (its unit in the header) of the piece; whether
 /// all passed and which failed.
 pub(crate) fn assert_results_csv(text: &str, result: &Value) {
     let (header, rows) = read_csv(text);
@@ -121,11 +121,11 @@ pub(crate) fn assert_results_csv(text: &str, result: &Value) {
         assert_eq!(at.len(), 1, "column {name:?} once in {header:?}");
         at[0]
     };
-    assert_eq!(&header[..2], ["speed_kmh", "variant"]);
+    assert_eq!(&header[..3], ["speed_kmh", "variant", "control_law"]);
     assert_eq!(&header[header.len() - 2..], ["all_pass", "failed"]);
     assert_eq!(
         header.len(),
-        4 + paths.len() + indicators.len(),
+        5 + paths.len() + indicators.len(),
         "{header:?}"
     );
     for (k, (row, piece)) in rows.iter().zip(pieces).enumerate() {
@@ -137,6 +137,8 @@ pub(crate) fn assert_results_csv(text: &str, result: &Value) {
             "{}",
             what("variant")
         );
+        let law = piece["control_law"].as_str().unwrap_or("");
+        assert_eq!(&row[2], law, "{}", what("control_law"));
         for path in &paths {
             let value = piece["parameters"][path].as_f64();
             assert_printed(&row[column(path)], value, &what(path));

@@ -189,20 +189,21 @@ impl TrackDetails {
 }
 
 /// Result of one piece (one speed × variant).
-///
-/// Its serde is the derived one (`remote = "Self"`) with a check on either side: `variant`
-/// and `control_law` name one variant together (docs/control.md §3, [`variant::joined`]).
+// Its serde is the derived one (`remote = "Self"`) with a check on either side: `variant`
+// and `control_law` name one variant together ([`variant::joined`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(remote = "Self")]
 pub struct PieceResult {
     pub index: usize,
     pub speed_kmh: f64,
     /// The built-in variant whose car ran: `electromechanical` for a controlled variant,
-    /// which `control_law` names. In the code, the whole key (a controlled one included).
+    /// which `control_law` names.
+    // In the code, the whole key (a controlled variant's included); written as the built-in.
     #[serde(serialize_with = "variant::built_in")]
     pub variant: Variant,
     /// The control law of a controlled variant (its entry's `name` in `control_laws`); absent
-    /// for a passive variant. Always `variant.control_law()`.
+    /// for a passive variant.
+    // Always `variant.control_law()`: the serde of the piece refuses anything else.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Option<ControlName>)]
     pub control_law: Option<ControlName>,
