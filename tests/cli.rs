@@ -466,7 +466,9 @@ fn run_takes_control_laws() {
     );
     let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
     let (passive, controlled) = (&v["pieces"][0], &v["pieces"][1]);
-    assert_eq!(controlled["variant"], "on-off");
+    assert_eq!(controlled["variant"], "electromechanical");
+    assert_eq!(controlled["control_law"], "on-off");
+    assert!(passive.get("control_law").is_none());
     let smoother = controlled["indicators"]["C1"]["value"].as_f64().unwrap();
     assert!(smoother < passive["indicators"]["C1"]["value"].as_f64().unwrap());
     assert!(
@@ -476,5 +478,10 @@ fn run_takes_control_laws() {
             > 0.1
     );
     let csv = stdout(&metrodyn(&["run", "-", "--csv"], Some(doc)));
-    assert!(csv.contains("\r\n80,on-off,"), "{csv}");
+    assert!(csv.contains("\r\n80,electromechanical,on-off,"), "{csv}");
+    // Beside the variant's own modes, the two passive cars that bound the law.
+    let modes = stdout(&metrodyn(&["modes", "-"], Some(doc)));
+    for bound in ["r_min = 1", "r_max = 2000"] {
+        assert!(modes.contains(&format!("# on-off at R_n = {bound} Ω")), "{modes}");
+    }
 }
