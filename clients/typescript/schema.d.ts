@@ -483,11 +483,6 @@ export interface components {
             path: string;
         };
         /**
-         * @description A built-in suspension variant of the central stage (docs/model.md §2).
-         * @enum {string}
-         */
-        BuiltInVariant: "spring" | "electromechanical";
-        /**
          * @description `"calibrate"` of a study document.
          * @example {
          *       "parameters": [
@@ -522,7 +517,7 @@ export interface components {
             starts?: number;
             /** @description 1–50 targets; the fit minimises Σ ((model − value)/value)². */
             targets: components["schemas"]["Target"][];
-            variant?: components["schemas"]["BuiltInVariant"];
+            variant?: components["schemas"]["Variant"];
         };
         /** @description The calibration: fitted values, every target's residual, parameters that ended at a bound. */
         Calibration: {
@@ -542,6 +537,10 @@ export interface components {
             };
             case: number;
             comparison: components["schemas"]["Comparison"][];
+            /** @description Allowable speed [v] per controlled variant, by its control law's name. */
+            controlled_allowable_speed: {
+                [key: string]: components["schemas"]["SpeedVerdict"];
+            };
             parameters: Record<string, never>;
             pieces_done: number;
             power_curve: components["schemas"]["PowerPoint"][];
@@ -576,6 +575,11 @@ export interface components {
             /** Format: double */
             speed_kmh: number;
         };
+        /**
+         * @description The name of one of the study's `control_laws` (docs/control.md): `[a-z0-9-]{1,32}`, neither `spring` nor `electromechanical`.
+         * @example sky
+         */
+        ControlLawName: string;
         /**
          * @description One controlled variant: the electromechanical car (its preset and overrides) with R_n(t)
          *     set by `law` from the velocities it measures, held over each time step.
@@ -873,13 +877,28 @@ export interface components {
         };
         /** @enum {string} */
         Method: "time" | "spectral";
-        /** @description The modal analysis of one variant (docs/model.md §6). */
+        /**
+         * @description The two passive cars that bound a controlled variant: the electromechanical car with
+         *     R_n = `r_min_ohm` and with R_n = `r_max_ohm` (each table says so in `control_law`, `bound`
+         *     and `r_n_ohm`).
+         */
+        ModalBounds: {
+            r_max: components["schemas"]["ModalTable"];
+            r_min: components["schemas"]["ModalTable"];
+        };
+        /**
+         * @description The modal analysis of one variant (docs/model.md §6), or of one of the two passive cars
+         *     that bound a controlled variant (docs/control.md §3): then `variant` is
+         *     `electromechanical`, and `control_law`, `bound` and `r_n_ohm` say which.
+         */
         ModalTable: {
+            bound?: components["schemas"]["RnBound"] | null;
             /**
              * @description Mean frequency per mechanical kind, in the order of Table 3 (kinds without a mode
              *     are left out).
              */
             by_kind: components["schemas"]["KindFrequency"][];
+            control_law?: components["schemas"]["ControlLawName"] | null;
             /**
              * @description Damped modes, ascending in |λ|; the absorber-circuit modes are the real eigenvalues
              *     near −(R_a + R_n)/L_a.
@@ -889,8 +908,17 @@ export interface components {
             natural: components["schemas"]["NaturalMode"][];
             /** @description Partial frequencies of the 17 coordinates, in coordinate order. */
             partial: components["schemas"]["PartialFrequency"][];
+            /**
+             * Format: double
+             * @description The load resistance R_n of the car analysed, Ω (the cars with absorbers).
+             */
+            r_n_ohm?: number | null;
             /** @description Every body mode against every spectral peak with ω_j > 0. */
             resonant_speeds: components["schemas"]["ResonantSpeed"][];
+            /**
+             * @description The built-in variant of the car analysed (never a controlled one: a control law's
+             *     resistance moves in time, so its car has no modes of its own).
+             */
             variant: components["schemas"]["Variant"];
         };
         /**
@@ -1028,7 +1056,8 @@ export interface components {
              *     of the indicators whose limits must hold.
              */
             subject_to?: components["schemas"]["SubjectTo"];
-            variant?: components["schemas"]["BuiltInVariant"];
+            /** @description The variant evaluated (default electromechanical). */
+            variant?: components["schemas"]["Variant"];
         };
         /** @description The optimum of a design study over the starts done so far. */
         Optimum: {
@@ -1076,6 +1105,7 @@ export interface components {
         };
         /** @description Result of one piece (one speed × variant). */
         PieceResult: {
+            control_law?: components["schemas"]["ControlLawName"] | null;
             design?: components["schemas"]["DesignRun"] | null;
             details: components["schemas"]["PieceDetails"];
             index: number;
@@ -1086,6 +1116,10 @@ export interface components {
             parameters?: Record<string, never> | null;
             /** Format: double */
             speed_kmh: number;
+            /**
+             * @description The built-in variant whose car ran: `electromechanical` for a controlled variant,
+             *     which `control_law` names.
+             */
             variant: components["schemas"]["Variant"];
         };
         PowerPoint: {
@@ -1247,6 +1281,12 @@ export interface components {
             speed_kmh: number;
         };
         /**
+         * @description A bound of a control law's resistance range: R_n = `r_min_ohm` (the most damping the law
+         *     can give) or `r_max_ohm` (the least).
+         * @enum {string}
+         */
+        RnBound: "r_min" | "r_max";
+        /**
          * @description What a key may do. `admin` implies the others and sees every tenant.
          * @enum {string}
          */
@@ -1404,7 +1444,7 @@ export interface components {
             /** @description Track input (default: the paper's random irregularity). */
             track?: components["schemas"]["TrackSpec"];
             /** @description Suspension variants to simulate (default both). */
-            variants?: components["schemas"]["BuiltInVariant"][];
+            variants?: components["schemas"]["Variant"][];
             /** @description `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object. */
             vehicle?: Record<string, never>;
             /**
@@ -1455,7 +1495,7 @@ export interface components {
         };
         /** @description Every piece done so far plus what is derived from them. */
         StudyResult: {
-            /** @description Allowable speed [v] per variant (docs/model.md §5). */
+            /** @description Allowable speed [v] per built-in variant (docs/model.md §5). */
             allowable_speed: {
                 [key: string]: components["schemas"]["SpeedVerdict"];
             };
@@ -1468,6 +1508,21 @@ export interface components {
             cases?: components["schemas"]["CaseResult"][];
             /** @description Percent change of each indicator, electromechanical against spring, per speed. */
             comparison: components["schemas"]["Comparison"][];
+            /**
+             * @description Allowable speed [v] per controlled variant, by its control law's name
+             *     (docs/control.md §3).
+             */
+            controlled_allowable_speed: {
+                [key: string]: components["schemas"]["SpeedVerdict"];
+            };
+            /**
+             * @description Per controlled variant, by its control law's name, the two passive cars that bound
+             *     it: the electromechanical car with R_n at `r_min_ohm` and at `r_max_ohm`
+             *     (docs/control.md §3).
+             */
+            controlled_modal: {
+                [key: string]: components["schemas"]["ModalBounds"];
+            };
             /** Format: double */
             design_speed_kmh: number;
             /** @description Every evaluation of an optimisation or calibration, start by start, in order. */
@@ -1476,7 +1531,7 @@ export interface components {
             limits: components["schemas"]["Limits"];
             /**
              * @description Natural frequencies, partial frequencies, damping ratios and resonant speeds per
-             *     variant (docs/model.md §6); of the unswept vehicle in a sweep.
+             *     built-in variant (docs/model.md §6); of the unswept vehicle in a sweep.
              */
             modal: {
                 [key: string]: components["schemas"]["ModalTable"];
@@ -1557,7 +1612,7 @@ export interface components {
             /** @description Track input (default: the paper's random irregularity). */
             track?: components["schemas"]["TrackSpec"];
             /** @description Suspension variants to simulate (default both). */
-            variants?: components["schemas"]["BuiltInVariant"][];
+            variants?: components["schemas"]["Variant"][];
             /** @description `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object. */
             vehicle?: Record<string, never>;
             /**
@@ -1742,10 +1797,10 @@ export interface components {
             start_m?: number | null;
         };
         /**
-         * @description Suspension variant: `spring`, `electromechanical`, or the name of one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
-         * @example electromechanical
+         * @description Suspension variant of the central stage (docs/model.md §2).
+         * @enum {string}
          */
-        Variant: string;
+        Variant: "spring" | "electromechanical";
     };
     responses: {
         /** @description The database does not answer (down, restarting, unreachable): retry after `Retry-After` seconds. Nothing was changed, or (a submission whose answer was lost) a retry with the same `Idempotency-Key` returns the study it made */
@@ -2719,11 +2774,12 @@ export interface operations {
                  */
                 indicator?: string;
                 /**
-                 * @description The variant of the `heatmap` (default electromechanical when studied); the other
-                 *     charts ignore it.
+                 * @description The variant of the `heatmap` (default electromechanical when studied): `spring`,
+                 *     `electromechanical`, or the name of one of the study's `control_laws`; the other
+                 *     charts ignore it (a law's name the study does not declare is refused by every chart).
                  * @example electromechanical
                  */
-                variant?: components["schemas"]["Variant"];
+                variant?: string;
                 /**
                  * @description The swept path along x of the `sweep` chart (default the first swept); the other
                  *     charts ignore it.

@@ -6,7 +6,10 @@ import os
 import pytest
 
 from metrodyn_client.convenience import Metrodyn, ProblemError
+from metrodyn_client.models.rn_bound import RnBound
 from metrodyn_client.models.study_status import StudyStatus
+from metrodyn_client.models.variant import Variant
+from metrodyn_client.types import UNSET
 
 STUDY = {"speeds_kmh": [60, 80], "seed": 7}
 
@@ -47,6 +50,26 @@ def round_trip(api: Metrodyn):
 
 def test_anonymous_round_trip():
     round_trip(Metrodyn(env("METRODYN_URL")))
+
+
+def test_a_controlled_variant_reads_as_the_electromechanical_car_and_its_law():
+    """`variant` is the released closed enum, which the generated model reads as an `Enum`: a
+    control law's piece is the electromechanical car's, the law named in `control_law`."""
+    api = Metrodyn(env("METRODYN_URL"))
+    sky = {"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000, "r_min_ohm": 1,
+           "r_max_ohm": 2000}
+    queued = api.submit({"speeds_kmh": [80], "samples": 4096, "warmup_s": 1,
+                         "variants": ["electromechanical"], "control_laws": [sky]})
+    ended = api.wait(queued.id, interval_s=0.1, timeout_s=60)
+    assert ended.status == StudyStatus.SUCCEEDED
+    results = api.results(ended.id)
+    named = [(p.variant, p.control_law) for p in results.pieces]
+    assert named == [(Variant.ELECTROMECHANICAL, UNSET), (Variant.ELECTROMECHANICAL, "sky")]
+    bounds = results.controlled_modal["sky"]
+    assert (bounds.r_min.bound, bounds.r_min.r_n_ohm) == (RnBound.R_MIN, 1)
+    assert (bounds.r_max.bound, bounds.r_max.r_n_ohm) == (RnBound.R_MAX, 2000)
+    assert list(results.allowable_speed.additional_keys) == ["electromechanical"]
+    assert list(results.controlled_allowable_speed.additional_keys) == ["sky"]
 
 
 def test_a_study_that_cannot_be_run_is_a_problem_naming_its_field():

@@ -5,12 +5,12 @@ from .audit_item import AuditItem
 from .audit_page import AuditPage
 from .bound_hit import BoundHit
 from .bounded_parameter import BoundedParameter
-from .built_in_variant import BuiltInVariant
 from .calibrate_spec import CalibrateSpec
 from .calibration import Calibration
 from .calibration_fitted import CalibrationFitted
 from .case_result import CaseResult
 from .case_result_allowable_speed import CaseResultAllowableSpeed
+from .case_result_controlled_allowable_speed import CaseResultControlledAllowableSpeed
 from .case_result_parameters import CaseResultParameters
 from .comfort_details import ComfortDetails
 from .comparison import Comparison
@@ -36,6 +36,7 @@ from .limits import Limits
 from .limits_keyword import LimitsKeyword
 from .links import Links
 from .method import Method
+from .modal_bounds import ModalBounds
 from .modal_table import ModalTable
 from .mode_kind import ModeKind
 from .natural_mode import NaturalMode
@@ -66,6 +67,7 @@ from .psd_component import PsdComponent
 from .residual import Residual
 from .resonant_speed import ResonantSpeed
 from .results_format import ResultsFormat
+from .rn_bound import RnBound
 from .scope import Scope
 from .spectra import Spectra
 from .spectral_psd import SpectralPsd
@@ -80,6 +82,8 @@ from .study_request_vehicle import StudyRequestVehicle
 from .study_resource import StudyResource
 from .study_result import StudyResult
 from .study_result_allowable_speed import StudyResultAllowableSpeed
+from .study_result_controlled_allowable_speed import StudyResultControlledAllowableSpeed
+from .study_result_controlled_modal import StudyResultControlledModal
 from .study_result_modal import StudyResultModal
 from .study_status import StudyStatus
 from .submission import Submission
@@ -97,6 +101,7 @@ from .track_spec_type_2 import TrackSpecType2
 from .track_spec_type_2_kind import TrackSpecType2Kind
 from .track_spec_type_3 import TrackSpecType3
 from .track_spec_type_3_kind import TrackSpecType3Kind
+from .variant import Variant
 
 __all__ = (
     "Attempt",
@@ -104,12 +109,12 @@ __all__ = (
     "AuditPage",
     "BoundedParameter",
     "BoundHit",
-    "BuiltInVariant",
     "CalibrateSpec",
     "Calibration",
     "CalibrationFitted",
     "CaseResult",
     "CaseResultAllowableSpeed",
+    "CaseResultControlledAllowableSpeed",
     "CaseResultParameters",
     "ComfortDetails",
     "Comparison",
@@ -135,6 +140,7 @@ __all__ = (
     "LimitsKeyword",
     "Links",
     "Method",
+    "ModalBounds",
     "ModalTable",
     "ModeKind",
     "NaturalMode",
@@ -165,6 +171,7 @@ __all__ = (
     "Residual",
     "ResonantSpeed",
     "ResultsFormat",
+    "RnBound",
     "Scope",
     "Spectra",
     "SpectralPsd",
@@ -179,6 +186,8 @@ __all__ = (
     "StudyResource",
     "StudyResult",
     "StudyResultAllowableSpeed",
+    "StudyResultControlledAllowableSpeed",
+    "StudyResultControlledModal",
     "StudyResultModal",
     "StudyStatus",
     "Submission",
@@ -196,4 +205,5 @@ __all__ = (
     "TrackSpecType2Kind",
     "TrackSpecType3",
     "TrackSpecType3Kind",
+    "Variant",
 )

@@ -5,7 +5,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from attrs import define as _attrs_define
 
-from ..models.built_in_variant import BuiltInVariant
+from ..models.variant import Variant
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -30,14 +30,14 @@ class CalibrateSpec:
         targets (list[Target]): 1–50 targets; the fit minimises Σ ((model − value)/value)².
         max_evaluations (int | Unset):
         starts (int | Unset):
-        variant (BuiltInVariant | Unset): A built-in suspension variant of the central stage (docs/model.md §2).
+        variant (Variant | Unset): Suspension variant of the central stage (docs/model.md §2).
     """
 
     parameters: list[BoundedParameter]
     targets: list[Target]
     max_evaluations: int | Unset = UNSET
     starts: int | Unset = UNSET
-    variant: BuiltInVariant | Unset = UNSET
+    variant: Variant | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         parameters = []
@@ -100,11 +100,11 @@ class CalibrateSpec:
         starts = d.pop("starts", UNSET)
 
         _variant = d.pop("variant", UNSET)
-        variant: BuiltInVariant | Unset
+        variant: Variant | Unset
         if isinstance(_variant, Unset):
             variant = UNSET
         else:
-            variant = BuiltInVariant(_variant)
+            variant = Variant(_variant)
 
         calibrate_spec = cls(
             parameters=parameters,

@@ -8,6 +8,7 @@ from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
     from ..models.case_result_allowable_speed import CaseResultAllowableSpeed
+    from ..models.case_result_controlled_allowable_speed import CaseResultControlledAllowableSpeed
     from ..models.case_result_parameters import CaseResultParameters
     from ..models.comparison import Comparison
     from ..models.power_point import PowerPoint
@@ -24,6 +25,8 @@ class CaseResult:
         allowable_speed (CaseResultAllowableSpeed):
         case (int):
         comparison (list[Comparison]):
+        controlled_allowable_speed (CaseResultControlledAllowableSpeed): Allowable speed [v] per controlled variant, by
+            its control law's name.
         parameters (CaseResultParameters):
         pieces_done (int):
         power_curve (list[PowerPoint]):
@@ -32,6 +35,7 @@ class CaseResult:
     allowable_speed: CaseResultAllowableSpeed
     case: int
     comparison: list[Comparison]
+    controlled_allowable_speed: CaseResultControlledAllowableSpeed
     parameters: CaseResultParameters
     pieces_done: int
     power_curve: list[PowerPoint]
@@ -46,6 +50,8 @@ class CaseResult:
         for comparison_item_data in self.comparison:
             comparison_item = comparison_item_data.to_dict()
             comparison.append(comparison_item)
+
+        controlled_allowable_speed = self.controlled_allowable_speed.to_dict()
 
         parameters = self.parameters.to_dict()
 
@@ -63,6 +69,7 @@ class CaseResult:
                 "allowable_speed": allowable_speed,
                 "case": case,
                 "comparison": comparison,
+                "controlled_allowable_speed": controlled_allowable_speed,
                 "parameters": parameters,
                 "pieces_done": pieces_done,
                 "power_curve": power_curve,
@@ -74,6 +81,7 @@ class CaseResult:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.case_result_allowable_speed import CaseResultAllowableSpeed  # noqa: PLC0415
+        from ..models.case_result_controlled_allowable_speed import CaseResultControlledAllowableSpeed  # noqa: PLC0415
         from ..models.case_result_parameters import CaseResultParameters  # noqa: PLC0415
         from ..models.comparison import Comparison  # noqa: PLC0415
         from ..models.power_point import PowerPoint  # noqa: PLC0415
@@ -90,6 +98,8 @@ class CaseResult:
 
             comparison.append(comparison_item)
 
+        controlled_allowable_speed = CaseResultControlledAllowableSpeed.from_dict(d.pop("controlled_allowable_speed"))
+
         parameters = CaseResultParameters.from_dict(d.pop("parameters"))
 
         pieces_done = d.pop("pieces_done")
@@ -105,6 +115,7 @@ class CaseResult:
             allowable_speed=allowable_speed,
             case=case,
             comparison=comparison,
+            controlled_allowable_speed=controlled_allowable_speed,
             parameters=parameters,
             pieces_done=pieces_done,
             power_curve=power_curve,

@@ -1,10 +1,14 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
+
+from ..models.rn_bound import RnBound
+from ..models.variant import Variant
+from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.damped_mode import DampedMode
@@ -19,18 +23,22 @@ T = TypeVar("T", bound="ModalTable")
 
 @_attrs_define
 class ModalTable:
-    """The modal analysis of one variant (docs/model.md §6).
+    """The modal analysis of one variant (docs/model.md §6), or of one of the two passive cars
+    that bound a controlled variant (docs/control.md §3): then `variant` is
+    `electromechanical`, and `control_law`, `bound` and `r_n_ohm` say which.
 
-    Attributes:
-        by_kind (list[KindFrequency]): Mean frequency per mechanical kind, in the order of Table 3 (kinds without a mode
-            are left out).
-        damped (list[DampedMode]): Damped modes, ascending in |λ|; the absorber-circuit modes are the real eigenvalues
-            near −(R_a + R_n)/L_a.
-        natural (list[NaturalMode]): The 17 undamped natural modes, ascending in frequency.
-        partial (list[PartialFrequency]): Partial frequencies of the 17 coordinates, in coordinate order.
-        resonant_speeds (list[ResonantSpeed]): Every body mode against every spectral peak with ω_j > 0.
-        variant (str): Suspension variant: `spring`, `electromechanical`, or the name of one of the study's
-            `control_laws` (`[a-z0-9-]{1,32}`).
+        Attributes:
+            by_kind (list[KindFrequency]): Mean frequency per mechanical kind, in the order of Table 3 (kinds without a mode
+                are left out).
+            damped (list[DampedMode]): Damped modes, ascending in |λ|; the absorber-circuit modes are the real eigenvalues
+                near −(R_a + R_n)/L_a.
+            natural (list[NaturalMode]): The 17 undamped natural modes, ascending in frequency.
+            partial (list[PartialFrequency]): Partial frequencies of the 17 coordinates, in coordinate order.
+            resonant_speeds (list[ResonantSpeed]): Every body mode against every spectral peak with ω_j > 0.
+            variant (Variant): Suspension variant of the central stage (docs/model.md §2).
+            bound (None | RnBound | Unset):
+            control_law (None | str | Unset):
+            r_n_ohm (float | None | Unset): The load resistance R_n of the car analysed, Ω (the cars with absorbers).
     """
 
     by_kind: list[KindFrequency]
@@ -38,7 +46,10 @@ class ModalTable:
     natural: list[NaturalMode]
     partial: list[PartialFrequency]
     resonant_speeds: list[ResonantSpeed]
-    variant: str
+    variant: Variant
+    bound: None | RnBound | Unset = UNSET
+    control_law: None | str | Unset = UNSET
+    r_n_ohm: float | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -67,7 +78,27 @@ class ModalTable:
             resonant_speeds_item = resonant_speeds_item_data.to_dict()
             resonant_speeds.append(resonant_speeds_item)
 
-        variant = self.variant
+        variant = self.variant.value
+
+        bound: None | str | Unset
+        if isinstance(self.bound, Unset):
+            bound = UNSET
+        elif isinstance(self.bound, RnBound):
+            bound = self.bound.value
+        else:
+            bound = self.bound
+
+        control_law: None | str | Unset
+        if isinstance(self.control_law, Unset):
+            control_law = UNSET
+        else:
+            control_law = self.control_law
+
+        r_n_ohm: float | None | Unset
+        if isinstance(self.r_n_ohm, Unset):
+            r_n_ohm = UNSET
+        else:
+            r_n_ohm = self.r_n_ohm
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -81,6 +112,12 @@ class ModalTable:
                 "variant": variant,
             }
         )
+        if bound is not UNSET:
+            field_dict["bound"] = bound
+        if control_law is not UNSET:
+            field_dict["control_law"] = control_law
+        if r_n_ohm is not UNSET:
+            field_dict["r_n_ohm"] = r_n_ohm
 
         return field_dict
 
@@ -128,7 +165,42 @@ class ModalTable:
 
             resonant_speeds.append(resonant_speeds_item)
 
-        variant = d.pop("variant")
+        variant = Variant(d.pop("variant"))
+
+        def _parse_bound(data: object) -> None | RnBound | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                bound_type_0 = RnBound(data)
+
+                return bound_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | RnBound | Unset, data)
+
+        bound = _parse_bound(d.pop("bound", UNSET))
+
+        def _parse_control_law(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        control_law = _parse_control_law(d.pop("control_law", UNSET))
+
+        def _parse_r_n_ohm(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        r_n_ohm = _parse_r_n_ohm(d.pop("r_n_ohm", UNSET))
 
         modal_table = cls(
             by_kind=by_kind,
@@ -137,6 +209,9 @@ class ModalTable:
             partial=partial,
             resonant_speeds=resonant_speeds,
             variant=variant,
+            bound=bound,
+            control_law=control_law,
+            r_n_ohm=r_n_ohm,
         )
 
         modal_table.additional_properties = d

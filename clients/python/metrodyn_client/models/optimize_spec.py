@@ -5,8 +5,8 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
-from ..models.built_in_variant import BuiltInVariant
 from ..models.limits_keyword import LimitsKeyword
+from ..models.variant import Variant
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -36,7 +36,7 @@ class OptimizeSpec:
         starts (int | Unset): Independent searches, one piece each (default 4).
         subject_to (LimitsKeyword | list[str] | Unset): `"limits"`: every indicator with a Table 1 limit; or a list of
             indicator names.
-        variant (BuiltInVariant | Unset): A built-in suspension variant of the central stage (docs/model.md §2).
+        variant (Variant | Unset): Suspension variant of the central stage (docs/model.md §2).
     """
 
     objective: ObjectiveType0 | ObjectiveType1
@@ -45,7 +45,7 @@ class OptimizeSpec:
     speeds_kmh: list[float] | None | Unset = UNSET
     starts: int | Unset = UNSET
     subject_to: LimitsKeyword | list[str] | Unset = UNSET
-    variant: BuiltInVariant | Unset = UNSET
+    variant: Variant | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.objective_type_0 import ObjectiveType0  # noqa: PLC0415
@@ -180,11 +180,11 @@ class OptimizeSpec:
         subject_to = _parse_subject_to(d.pop("subject_to", UNSET))
 
         _variant = d.pop("variant", UNSET)
-        variant: BuiltInVariant | Unset
+        variant: Variant | Unset
         if isinstance(_variant, Unset):
             variant = UNSET
         else:
-            variant = BuiltInVariant(_variant)
+            variant = Variant(_variant)
 
         optimize_spec = cls(
             objective=objective,

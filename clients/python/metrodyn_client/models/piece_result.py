@@ -7,6 +7,7 @@ from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 from ..models.method import Method
+from ..models.variant import Variant
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -30,8 +31,8 @@ class PieceResult:
             limit.
         method (Method):
         speed_kmh (float):
-        variant (str): Suspension variant: `spring`, `electromechanical`, or the name of one of the study's
-            `control_laws` (`[a-z0-9-]{1,32}`).
+        variant (Variant): Suspension variant of the central stage (docs/model.md §2).
+        control_law (None | str | Unset):
         design (DesignRun | None | Unset):
         parameters (None | PieceResultParametersType0 | Unset): The swept parameters of this piece's case, `{"<path>":
             value, …}` (sweeps only).
@@ -42,7 +43,8 @@ class PieceResult:
     indicators: PieceResultIndicators
     method: Method
     speed_kmh: float
-    variant: str
+    variant: Variant
+    control_law: None | str | Unset = UNSET
     design: DesignRun | None | Unset = UNSET
     parameters: None | PieceResultParametersType0 | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -61,7 +63,13 @@ class PieceResult:
 
         speed_kmh = self.speed_kmh
 
-        variant = self.variant
+        variant = self.variant.value
+
+        control_law: None | str | Unset
+        if isinstance(self.control_law, Unset):
+            control_law = UNSET
+        else:
+            control_law = self.control_law
 
         design: dict[str, Any] | None | Unset
         if isinstance(self.design, Unset):
@@ -91,6 +99,8 @@ class PieceResult:
                 "variant": variant,
             }
         )
+        if control_law is not UNSET:
+            field_dict["control_law"] = control_law
         if design is not UNSET:
             field_dict["design"] = design
         if parameters is not UNSET:
@@ -116,7 +126,16 @@ class PieceResult:
 
         speed_kmh = d.pop("speed_kmh")
 
-        variant = d.pop("variant")
+        variant = Variant(d.pop("variant"))
+
+        def _parse_control_law(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        control_law = _parse_control_law(d.pop("control_law", UNSET))
 
         def _parse_design(data: object) -> DesignRun | None | Unset:
             if data is None:
@@ -159,6 +178,7 @@ class PieceResult:
             method=method,
             speed_kmh=speed_kmh,
             variant=variant,
+            control_law=control_law,
             design=design,
             parameters=parameters,
         )

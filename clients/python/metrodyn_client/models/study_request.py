@@ -5,8 +5,8 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
-from ..models.built_in_variant import BuiltInVariant
 from ..models.method import Method
+from ..models.variant import Variant
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -51,7 +51,7 @@ class StudyRequest:
         sweep (None | SweepSpec | Unset):
         track (TrackSpecType0 | TrackSpecType1 | TrackSpecType2 | TrackSpecType3 | Unset): Track input (docs/model.md
             §3), tagged by `kind`.
-        variants (list[BuiltInVariant] | Unset): Suspension variants to simulate (default both).
+        variants (list[Variant] | Unset): Suspension variants to simulate (default both).
         vehicle (StudyRequestVehicle | Unset): `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full
             parameter object.
         warmup_s (float | Unset): Simulated time before the record starts, s (default 5).
@@ -71,7 +71,7 @@ class StudyRequest:
     speeds_kmh: list[float] | Unset = UNSET
     sweep: None | SweepSpec | Unset = UNSET
     track: TrackSpecType0 | TrackSpecType1 | TrackSpecType2 | TrackSpecType3 | Unset = UNSET
-    variants: list[BuiltInVariant] | Unset = UNSET
+    variants: list[Variant] | Unset = UNSET
     vehicle: StudyRequestVehicle | Unset = UNSET
     warmup_s: float | Unset = UNSET
 
@@ -361,11 +361,11 @@ class StudyRequest:
         track = _parse_track(d.pop("track", UNSET))
 
         _variants = d.pop("variants", UNSET)
-        variants: list[BuiltInVariant] | Unset = UNSET
+        variants: list[Variant] | Unset = UNSET
         if _variants is not UNSET:
             variants = []
             for variants_item_data in _variants:
-                variants_item = BuiltInVariant(variants_item_data)
+                variants_item = Variant(variants_item_data)
 
                 variants.append(variants_item)
 

@@ -18,6 +18,8 @@ if TYPE_CHECKING:
     from ..models.piece_result import PieceResult
     from ..models.power_point import PowerPoint
     from ..models.study_result_allowable_speed import StudyResultAllowableSpeed
+    from ..models.study_result_controlled_allowable_speed import StudyResultControlledAllowableSpeed
+    from ..models.study_result_controlled_modal import StudyResultControlledModal
     from ..models.study_result_modal import StudyResultModal
 
 
@@ -29,12 +31,19 @@ class StudyResult:
     """Every piece done so far plus what is derived from them.
 
     Attributes:
-        allowable_speed (StudyResultAllowableSpeed): Allowable speed [v] per variant (docs/model.md §5).
+        allowable_speed (StudyResultAllowableSpeed): Allowable speed [v] per built-in variant (docs/model.md §5).
         comparison (list[Comparison]): Percent change of each indicator, electromechanical against spring, per speed.
+        controlled_allowable_speed (StudyResultControlledAllowableSpeed): Allowable speed [v] per controlled variant, by
+            its control law's name
+            (docs/control.md §3).
+        controlled_modal (StudyResultControlledModal): Per controlled variant, by its control law's name, the two
+            passive cars that bound
+            it: the electromechanical car with R_n at `r_min_ohm` and at `r_max_ohm`
+            (docs/control.md §3).
         design_speed_kmh (float):
         limits (Limits): Permissible values (Table 1, eq. 15); every one may be overridden.
         modal (StudyResultModal): Natural frequencies, partial frequencies, damping ratios and resonant speeds per
-            variant (docs/model.md §6); of the unswept vehicle in a sweep.
+            built-in variant (docs/model.md §6); of the unswept vehicle in a sweep.
         partial (bool): True while some pieces are still missing: derived values cover the pieces done.
         pieces (list[PieceResult]):
         pieces_done (int):
@@ -52,6 +61,8 @@ class StudyResult:
 
     allowable_speed: StudyResultAllowableSpeed
     comparison: list[Comparison]
+    controlled_allowable_speed: StudyResultControlledAllowableSpeed
+    controlled_modal: StudyResultControlledModal
     design_speed_kmh: float
     limits: Limits
     modal: StudyResultModal
@@ -76,6 +87,10 @@ class StudyResult:
         for comparison_item_data in self.comparison:
             comparison_item = comparison_item_data.to_dict()
             comparison.append(comparison_item)
+
+        controlled_allowable_speed = self.controlled_allowable_speed.to_dict()
+
+        controlled_modal = self.controlled_modal.to_dict()
 
         design_speed_kmh = self.design_speed_kmh
 
@@ -135,6 +150,8 @@ class StudyResult:
             {
                 "allowable_speed": allowable_speed,
                 "comparison": comparison,
+                "controlled_allowable_speed": controlled_allowable_speed,
+                "controlled_modal": controlled_modal,
                 "design_speed_kmh": design_speed_kmh,
                 "limits": limits,
                 "modal": modal,
@@ -167,6 +184,8 @@ class StudyResult:
         from ..models.piece_result import PieceResult  # noqa: PLC0415
         from ..models.power_point import PowerPoint  # noqa: PLC0415
         from ..models.study_result_allowable_speed import StudyResultAllowableSpeed  # noqa: PLC0415
+        from ..models.study_result_controlled_allowable_speed import StudyResultControlledAllowableSpeed  # noqa: PLC0415
+        from ..models.study_result_controlled_modal import StudyResultControlledModal  # noqa: PLC0415
         from ..models.study_result_modal import StudyResultModal  # noqa: PLC0415
 
         d = dict(src_dict)
@@ -178,6 +197,10 @@ class StudyResult:
             comparison_item = Comparison.from_dict(comparison_item_data)
 
             comparison.append(comparison_item)
+
+        controlled_allowable_speed = StudyResultControlledAllowableSpeed.from_dict(d.pop("controlled_allowable_speed"))
+
+        controlled_modal = StudyResultControlledModal.from_dict(d.pop("controlled_modal"))
 
         design_speed_kmh = d.pop("design_speed_kmh")
 
@@ -260,6 +283,8 @@ class StudyResult:
         study_result = cls(
             allowable_speed=allowable_speed,
             comparison=comparison,
+            controlled_allowable_speed=controlled_allowable_speed,
+            controlled_modal=controlled_modal,
             design_speed_kmh=design_speed_kmh,
             limits=limits,
             modal=modal,

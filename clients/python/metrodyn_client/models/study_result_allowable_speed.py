@@ -15,7 +15,7 @@ T = TypeVar("T", bound="StudyResultAllowableSpeed")
 
 @_attrs_define
 class StudyResultAllowableSpeed:
-    """Allowable speed [v] per variant (docs/model.md §5)."""
+    """Allowable speed [v] per built-in variant (docs/model.md §5)."""
 
     additional_properties: dict[str, SpeedVerdict] = _attrs_field(init=False, factory=dict)
 

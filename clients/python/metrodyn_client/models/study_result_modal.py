@@ -16,7 +16,7 @@ T = TypeVar("T", bound="StudyResultModal")
 @_attrs_define
 class StudyResultModal:
     """Natural frequencies, partial frequencies, damping ratios and resonant speeds per
-    variant (docs/model.md §6); of the unswept vehicle in a sweep.
+    built-in variant (docs/model.md §6); of the unswept vehicle in a sweep.
 
     """
 

@@ -119,7 +119,7 @@ def sync_detailed(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+        variant (str | Unset): A suspension variant: `spring`, `electromechanical`, or the name of
             one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
@@ -168,7 +168,7 @@ def sync(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+        variant (str | Unset): A suspension variant: `spring`, `electromechanical`, or the name of
             one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
@@ -212,7 +212,7 @@ async def asyncio_detailed(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+        variant (str | Unset): A suspension variant: `spring`, `electromechanical`, or the name of
             one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
@@ -259,7 +259,7 @@ async def asyncio(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+        variant (str | Unset): A suspension variant: `spring`, `electromechanical`, or the name of
             one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):

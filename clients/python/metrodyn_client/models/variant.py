@@ -1,7 +1,7 @@
 from enum import StrEnum
 
 
-class BuiltInVariant(StrEnum):
+class Variant(StrEnum):
     ELECTROMECHANICAL = "electromechanical"
     SPRING = "spring"
 
