@@ -131,7 +131,10 @@ fn modes(path: Option<&PathBuf>, json: bool) -> Result<String, String> {
         let tables = &modal.tables;
         return Ok(serde_json::to_string_pretty(tables).expect("modal tables serialize") + "\n");
     }
-    let own = modal.tables.iter().map(|(v, t)| (format!("{} variant", v.name()), t));
+    let own = modal
+        .tables
+        .iter()
+        .map(|(v, t)| (format!("{} variant", v.name()), t));
     let bounds = modal.bounds.values().flat_map(|b| b.both());
     let bounding = bounds.map(|t| (t.bound_label().unwrap_or_default(), t));
     let mut out = String::new();

@@ -482,6 +482,9 @@ fn run_takes_control_laws() {
     // Beside the variant's own modes, the two passive cars that bound the law.
     let modes = stdout(&metrodyn(&["modes", "-"], Some(doc)));
     for bound in ["r_min = 1", "r_max = 2000"] {
-        assert!(modes.contains(&format!("# on-off at R_n = {bound} Ω")), "{modes}");
+        assert!(
+            modes.contains(&format!("# on-off at R_n = {bound} Ω")),
+            "{modes}"
+        );
     }
 }

@@ -53,21 +53,17 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
             let mut row = vec![Cell::plain((c.case + 1).to_string())];
             row.extend(value_cells(&paths, &c.parameters));
             row.push(Cell::plain(format!("{} of {per_case}", c.pieces_done)));
-            row.extend(
-                variants
-                    .iter()
-                    .map(|&v| match c.verdict(v) {
-                        Some(verdict) if c.pieces_done > 0 => {
-                            let speed = verdict.speed_kmh.map_or_else(|| "none".to_string(), num);
-                            let (mark, class) = match verdict.meets_design_speed {
-                                true => ("", "pass"),
-                                false => (" ✗", "fail"),
-                            };
-                            Cell::plain(format!("{speed}{mark}")).class(class)
-                        }
-                        _ => Cell::plain("–"),
-                    }),
-            );
+            row.extend(variants.iter().map(|&v| match c.verdict(v) {
+                Some(verdict) if c.pieces_done > 0 => {
+                    let speed = verdict.speed_kmh.map_or_else(|| "none".to_string(), num);
+                    let (mark, class) = match verdict.meets_design_speed {
+                        true => ("", "pass"),
+                        false => (" ✗", "fail"),
+                    };
+                    Cell::plain(format!("{speed}{mark}")).class(class)
+                }
+                _ => Cell::plain("–"),
+            }));
             row
         })
         .collect();

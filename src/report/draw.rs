@@ -297,7 +297,15 @@ fn legend(area: &Area, plot: &PlotData, pens: &[Pen]) -> Result<(), String> {
             dash: None,
             marker: None,
         };
-        sample(area, y, Pen { colour: LIMIT_COLOUR, look: plain }, false)?;
+        sample(
+            area,
+            y,
+            Pen {
+                colour: LIMIT_COLOUR,
+                look: plain,
+            },
+            false,
+        )?;
         area.draw_text(&limit.label, &style, (30, y))
             .map_err(text)?;
     }

@@ -71,10 +71,13 @@ pub fn looks(plot: &PlotData) -> Vec<Look> {
             Some(Variant::Spring) => SPRING,
             Some(Variant::Electromechanical) => ELECTROMECHANICAL,
             Some(Variant::Controlled(name)) => {
-                let k = controlled.iter().position(|n| *n == name).unwrap_or_else(|| {
-                    controlled.push(name);
-                    controlled.len() - 1
-                });
+                let k = controlled
+                    .iter()
+                    .position(|n| *n == name)
+                    .unwrap_or_else(|| {
+                        controlled.push(name);
+                        controlled.len() - 1
+                    });
                 CONTROLLED[k % CONTROLLED.len()]
             }
             None => PLAIN,
@@ -113,7 +116,9 @@ where
         Marker::Circle => area.draw(&Circle::new(at, 4, fill)),
         Marker::Triangle => area.draw(&TriangleMarker::new(at, 5, fill)),
         Marker::Cross => area.draw(&Cross::new(at, 4, line)),
-        Marker::Square => area.draw(&(EmptyElement::at(at) + Rectangle::new([(-3, -3), (3, 3)], fill))),
+        Marker::Square => {
+            area.draw(&(EmptyElement::at(at) + Rectangle::new([(-3, -3), (3, 3)], fill)))
+        }
         Marker::Diamond => {
             let corners = vec![(0, -5), (5, 0), (0, 5), (-5, 0)];
             area.draw(&(EmptyElement::at(at) + Polygon::new(corners, fill)))
@@ -139,7 +144,14 @@ mod tests {
 
     #[test]
     fn every_variant_of_a_chart_has_a_look_of_its_own() {
-        let names = ["spring", "electromechanical", "sky", "on-off", "hybrid", "ground"];
+        let names = [
+            "spring",
+            "electromechanical",
+            "sky",
+            "on-off",
+            "hybrid",
+            "ground",
+        ];
         let mut plot = PlotData {
             name: "smoothness".into(),
             title: String::new(),

@@ -133,7 +133,10 @@ async fn a_controlled_study_runs_end_to_end() {
         .map(|p| (p["variant"].as_str().unwrap(), p["control_law"].as_str()))
         .collect();
     let em = "electromechanical";
-    assert_eq!(variants, [(em, None), (em, Some("on-off")), (em, Some("sky"))]);
+    assert_eq!(
+        variants,
+        [(em, None), (em, Some("on-off")), (em, Some("sky"))]
+    );
     let (passive, on_off, sky) = (
         &results["pieces"][0],
         &results["pieces"][1],

@@ -41,7 +41,10 @@ fn unlabelled(table: &Value) -> Value {
     let mut table = table.clone();
     let fields = table.as_object_mut().unwrap();
     for field in ["control_law", "bound"] {
-        assert!(fields.remove(field).is_some(), "a bounding table has {field}");
+        assert!(
+            fields.remove(field).is_some(),
+            "a bounding table has {field}"
+        );
     }
     table
 }
@@ -133,23 +136,36 @@ async fn every_indicator_chart_draws_each_controlled_variant_as_its_own_series()
                 }
                 // The curve is the law's pieces, number for number.
                 let indicator = series.label.split(' ').next().unwrap();
-                assert_eq!(series.points, law_points(&results, indicator, law), "{name}");
+                assert_eq!(
+                    series.points,
+                    law_points(&results, indicator, law),
+                    "{name}"
+                );
             }
         }
     }
     // The second law's points carry a marker of their own (the first's are crosses).
-    let smoothness = app.get(&format!("/v1/studies/{id}/plots/smoothness.svg")).await;
+    let smoothness = app
+        .get(&format!("/v1/studies/{id}/plots/smoothness.svg"))
+        .await;
     let squares = xml(&smoothness.text)
         .descendants()
         .filter(|n| n.has_tag_name("rect") && n.attribute("width") == Some("6"))
         .count();
-    assert_eq!(squares, 2 * 2 + 2, "C1 and C2 of sky at two speeds, and in the legend");
+    assert_eq!(
+        squares,
+        2 * 2 + 2,
+        "C1 and C2 of sky at two speeds, and in the legend"
+    );
     // A law's name the study has is taken where a chart takes no variant; one it has not is
     // refused by every chart.
     let with = |q: &str| format!("/v1/studies/{id}/plots/smoothness.svg?variant={q}");
     assert_eq!(app.get(&with("sky")).await.text, smoothness.text);
     for bad in ["ground", "Sky"] {
-        let problem = app.get(&with(bad)).await.assert_problem(400, Some("variant"));
+        let problem = app
+            .get(&with(bad))
+            .await
+            .assert_problem(400, Some("variant"));
         assert!(problem.to_string().contains(bad), "{problem}");
     }
 }
@@ -191,7 +207,11 @@ async fn the_heat_map_and_the_sweep_chart_take_a_controlled_variant() {
         variant: metrodyn::sim::car::vehicle::Variant::parse("sky").ok(),
         ..Default::default()
     };
-    let served = get_svg(&app, &format!("{id}/plots/heatmap.svg?variant=sky&indicator=C1")).await;
+    let served = get_svg(
+        &app,
+        &format!("{id}/plots/heatmap.svg?variant=sky&indicator=C1"),
+    )
+    .await;
     let data = chart(parse(&study).request(), &result, "heatmap", &query).unwrap();
     assert_eq!(served, chart_svg(&data).unwrap());
     let Chart::Heat(map) = data else {
@@ -222,14 +242,19 @@ async fn the_heat_map_and_the_sweep_chart_take_a_controlled_variant() {
         let label = format!("k_e = {ke} sky (controlled)");
         assert!(labels.contains(&label), "{label}: {labels:?}");
     }
-    app.get(&format!("/v1/studies/{id}/plots/heatmap.svg?variant=ground"))
-        .await
-        .assert_problem(400, Some("variant"));
+    app.get(&format!(
+        "/v1/studies/{id}/plots/heatmap.svg?variant=ground"
+    ))
+    .await
+    .assert_problem(400, Some("variant"));
     // The report's cases name the law's allowable speed too.
     let page = app.get(&format!("/v1/studies/{id}/report")).await.text;
     assert!(page.contains("[v] sky (controlled), km/h"), "{page}");
     let case = &results["cases"][0];
-    assert!(case["controlled_allowable_speed"]["sky"].is_object(), "{case}");
+    assert!(
+        case["controlled_allowable_speed"]["sky"].is_object(),
+        "{case}"
+    );
     assert_eq!(keys(&case["allowable_speed"]), ["electromechanical"]);
 }
 
@@ -248,7 +273,10 @@ async fn a_controlled_study_stored_before_control_law_reads_in_todays_form() {
     let study = json!({"speeds_kmh": [80], "samples": 4096, "warmup_s": 1,
         "variants": ["electromechanical"], "control_laws": [sky()]});
     let (id, today) = finished(&app, &study).await;
-    let csv = app.get(&format!("/v1/studies/{id}/results?format=csv")).await.text;
+    let csv = app
+        .get(&format!("/v1/studies/{id}/results?format=csv"))
+        .await
+        .text;
     let db = Planted::open(&app).await;
     db.wait_for_derived(&[&id], "results").await;
     db.change(
@@ -265,7 +293,10 @@ async fn a_controlled_study_stored_before_control_law_reads_in_todays_form() {
             &[&id],
         )
         .await;
-    assert_eq!(planted, "1", "the controlled piece is stored in the earlier form");
+    assert_eq!(
+        planted, "1",
+        "the controlled piece is stored in the earlier form"
+    );
     let old = earlier_form(&today);
     db.change(
         "UPDATE derived SET results = ?, modal = ? WHERE CAST(study_id AS TEXT) = ?",
@@ -276,10 +307,16 @@ async fn a_controlled_study_stored_before_control_law_reads_in_todays_form() {
     assert_eq!(read.status, StatusCode::OK);
     assert_eq!(read.json(), today, "derived again, in today's form");
     let stored = db
-        .text("SELECT results FROM derived WHERE CAST(study_id AS TEXT) = ?", &[&id])
+        .text(
+            "SELECT results FROM derived WHERE CAST(study_id AS TEXT) = ?",
+            &[&id],
+        )
         .await;
     assert_eq!(stored, read.text, "and stored so");
-    let again = app.get(&format!("/v1/studies/{id}/results?format=csv")).await.text;
+    let again = app
+        .get(&format!("/v1/studies/{id}/results?format=csv"))
+        .await
+        .text;
     assert_eq!(again, csv);
     assert_results_csv(&csv, &today);
     db.close().await;

@@ -228,7 +228,11 @@ impl ModalTable {
     /// A bounding car's label, `sky at R_n = r_min = 1 Ω`; `None` for a variant's own table.
     pub fn bound_label(&self) -> Option<String> {
         let (name, bound, r_n) = (self.control_law?, self.bound?, self.r_n_ohm?);
-        Some(format!("{} at R_n = {} = {r_n} Ω", name.as_str(), bound.name()))
+        Some(format!(
+            "{} at R_n = {} = {r_n} Ω",
+            name.as_str(),
+            bound.name()
+        ))
     }
 
     /// Mean natural frequency of `kind`, if some mode has it.

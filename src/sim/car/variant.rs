@@ -236,7 +236,11 @@ mod tests {
         assert_eq!(Variant::Spring.control_law(), None);
         let e = Variant::Electromechanical;
         assert_eq!(joined(e, name), Ok((sky, name)));
-        assert_eq!(joined(sky, None), Ok((sky, name)), "stored before control_law");
+        assert_eq!(
+            joined(sky, None),
+            Ok((sky, name)),
+            "stored before control_law"
+        );
         assert_eq!(joined(sky, name), Ok((sky, name)));
         assert_eq!(joined(e, None), Ok((e, None)));
         assert!(joined(Variant::Spring, name).is_err());

@@ -142,7 +142,10 @@ mod tests {
             let passive = modal_tables(&parse_study(plain.as_bytes()).unwrap());
             let expected = &passive.tables[&Variant::Electromechanical];
             assert_eq!(table.r_n_ohm, Some(f64::from(r_n)));
-            assert_eq!((table.control_law, table.bound), (ControlName::new("sky").ok(), Some(bound)));
+            assert_eq!(
+                (table.control_law, table.bound),
+                (ControlName::new("sky").ok(), Some(bound))
+            );
             assert_eq!(
                 ModalTable {
                     control_law: None,

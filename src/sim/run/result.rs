@@ -326,7 +326,9 @@ pub fn results_csv(result: &StudyResult) -> String {
             }
         }
     }
-    let mut header = ["speed_kmh", "variant", "control_law"].map(String::from).to_vec();
+    let mut header = ["speed_kmh", "variant", "control_law"]
+        .map(String::from)
+        .to_vec();
     header.extend(paths.iter().cloned());
     header.extend(names.iter().map(|(n, u)| format!("{n} ({u})")));
     header.extend(["all_pass".to_string(), "failed".to_string()]);
@@ -461,10 +463,23 @@ mod tests {
             .collect();
         assert_eq!(
             named,
-            [("electromechanical", None), ("electromechanical", Some("sky"))]
+            [
+                ("electromechanical", None),
+                ("electromechanical", Some("sky"))
+            ]
         );
-        assert!(json["pieces"][0].get("control_law").is_none(), "absent, not null");
-        let keys = |field: &str| json[field].as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+        assert!(
+            json["pieces"][0].get("control_law").is_none(),
+            "absent, not null"
+        );
+        let keys = |field: &str| {
+            json[field]
+                .as_object()
+                .unwrap()
+                .keys()
+                .cloned()
+                .collect::<Vec<_>>()
+        };
         assert_eq!(keys("allowable_speed"), ["electromechanical"]);
         assert_eq!(keys("controlled_allowable_speed"), ["sky"]);
         assert_eq!(keys("modal"), ["electromechanical"]);
