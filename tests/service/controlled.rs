@@ -6,15 +6,14 @@
 use reqwest::StatusCode;
 use serde_json::{Value, json};
 
+use crate::design_plots::{KE, RN, piece_of_cell, served_chart, texts};
 use crate::planted::Planted;
-use crate::plots::{finished, xml};
+use crate::plots::{finished, speed_points, xml};
 use crate::results::assert_results_csv;
-use crate::support::{TestApp, parse, spawn_app};
-use metrodyn::report::{Chart, ChartQuery, PLOT_NAMES, chart, chart_svg, plot_data, svg};
+use crate::support::{TestApp, spawn_app};
+use metrodyn::report::{Chart, ChartQuery, PLOT_NAMES, plot_data, svg};
 use metrodyn::sim::StudyResult;
-
-const RN: &str = "variants.electromechanical.r_n";
-const KE: &str = "variants.electromechanical.k_e";
+use metrodyn::sim::car::vehicle::Variant;
 
 fn sky() -> Value {
     json!({"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000, "r_min_ohm": 1, "r_max_ohm": 2000})
@@ -138,7 +137,7 @@ async fn every_indicator_chart_draws_each_controlled_variant_as_its_own_series()
                 let indicator = series.label.split(' ').next().unwrap();
                 assert_eq!(
                     series.points,
-                    law_points(&results, indicator, law),
+                    speed_points(&results, indicator, |p| p["control_law"] == law),
                     "{name}"
                 );
             }
@@ -170,29 +169,6 @@ async fn every_indicator_chart_draws_each_controlled_variant_as_its_own_series()
     }
 }
 
-fn texts(svg: &str) -> Vec<String> {
-    xml(svg)
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .filter_map(|n| n.text())
-        .map(|t| t.trim().to_string())
-        .collect()
-}
-
-/// (speed, value) of `indicator` of the pieces of control law `law`.
-fn law_points(results: &Value, indicator: &str, law: &str) -> Vec<(f64, f64)> {
-    results["pieces"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|p| p["control_law"] == law)
-        .map(|p| {
-            let value = p["indicators"][indicator]["value"].as_f64().unwrap();
-            (p["speed_kmh"].as_f64().unwrap(), value)
-        })
-        .collect()
-}
-
 #[tokio::test]
 async fn the_heat_map_and_the_sweep_chart_take_a_controlled_variant() {
     let app = spawn_app();
@@ -201,37 +177,25 @@ async fn the_heat_map_and_the_sweep_chart_take_a_controlled_variant() {
         "sweep": {"parameters": [{"path": RN, "values": [30, 270]},
             {"path": KE, "values": [1600, 3400]}]}});
     let (id, results) = finished(&app, &study).await;
-    let result: StudyResult = serde_json::from_value(results.clone()).unwrap();
     let query = ChartQuery {
         indicator: Some("C1".into()),
-        variant: metrodyn::sim::car::vehicle::Variant::parse("sky").ok(),
+        variant: Variant::parse("sky").ok(),
         ..Default::default()
     };
-    let served = get_svg(
-        &app,
-        &format!("{id}/plots/heatmap.svg?variant=sky&indicator=C1"),
-    )
-    .await;
-    let data = chart(parse(&study).request(), &result, "heatmap", &query).unwrap();
-    assert_eq!(served, chart_svg(&data).unwrap());
-    let Chart::Heat(map) = data else {
+    let Chart::Heat(map) = served_chart(&app, &id, &study, &results, "heatmap", query).await else {
         panic!("not a heat map")
     };
     assert!(map.title.contains("sky (controlled)"), "{}", map.title);
     assert_eq!(map.cells.len(), 4);
     for cell in &map.cells {
-        let piece = results["pieces"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|p| {
-                p["control_law"] == "sky"
-                    && p["parameters"][RN] == map.x_values[cell.x]
-                    && p["parameters"][KE] == map.y_values[cell.y]
-            })
-            .unwrap();
+        let piece = piece_of_cell(&results, &map, cell, |p| p["control_law"] == "sky");
         assert_eq!(piece["indicators"]["C1"]["value"], cell.value);
     }
+    let served = get_svg(
+        &app,
+        &format!("{id}/plots/heatmap.svg?variant=sky&indicator=C1"),
+    )
+    .await;
     // The passive car's map is another.
     let passive = get_svg(&app, &format!("{id}/plots/heatmap.svg?indicator=C1")).await;
     assert_ne!(passive, served);

@@ -9,11 +9,12 @@ use serde_json::{Value, json};
 use crate::planted::Planted;
 use crate::plots::{finished, xml};
 use crate::support::{AppOptions, TestApp, gated_app, parse, spawn_app};
+use metrodyn::report::design_plots::{HeatCell, HeatMap};
 use metrodyn::report::{Chart, ChartQuery, chart, chart_svg};
 use metrodyn::sim::StudyResult;
 
-const RN: &str = "variants.electromechanical.r_n";
-const KE: &str = "variants.electromechanical.k_e";
+pub(crate) const RN: &str = "variants.electromechanical.r_n";
+pub(crate) const KE: &str = "variants.electromechanical.k_e";
 
 fn one_parameter_sweep() -> Value {
     json!({"speeds_kmh": [60, 100], "method": "spectral",
@@ -26,7 +27,8 @@ fn two_parameter_sweep() -> Value {
             {"path": KE, "from": 1600, "to": 3400, "steps": 3}]}})
 }
 
-fn texts(svg: &str) -> Vec<String> {
+/// The text of every `<text>` of an SVG document, trimmed.
+pub(crate) fn texts(svg: &str) -> Vec<String> {
     xml(svg)
         .descendants()
         .filter(|n| n.has_tag_name("text"))
@@ -36,7 +38,7 @@ fn texts(svg: &str) -> Vec<String> {
 }
 
 /// The served SVG is the drawing of the chart data of these results; returns the data.
-async fn served_chart(
+pub(crate) async fn served_chart(
     app: &TestApp,
     id: &str,
     study: &Value,
@@ -51,6 +53,9 @@ async fn served_chart(
     if let Some(v) = query.speed_kmh {
         params.push(format!("speed_kmh={v}"));
     }
+    if let Some(v) = query.variant {
+        params.push(format!("variant={}", v.name()));
+    }
     let reply = app
         .get(&format!(
             "/v1/studies/{id}/plots/{file}.svg?{}",
@@ -64,6 +69,20 @@ async fn served_chart(
     assert_eq!(reply.text, chart_svg(&data).unwrap(), "{file}");
     xml(&reply.text);
     data
+}
+
+/// The piece of the results JSON at `cell` of a heat map over r_n and k_e that `keep` selects.
+pub(crate) fn piece_of_cell<'a>(
+    results: &'a Value,
+    map: &HeatMap,
+    cell: &HeatCell,
+    keep: impl Fn(&Value) -> bool,
+) -> &'a Value {
+    let at = |p: &Value| {
+        p["parameters"][RN] == map.x_values[cell.x] && p["parameters"][KE] == map.y_values[cell.y]
+    };
+    let pieces = results["pieces"].as_array().unwrap();
+    pieces.iter().find(|p| keep(p) && at(p)).unwrap()
 }
 
 /// (swept value, indicator) of the pieces of the results JSON that `keep` selects.
@@ -159,16 +178,7 @@ async fn a_two_parameter_sweep_has_a_heat_map_of_the_results() {
     assert_eq!(map.y_values, [1600.0, 2500.0, 3400.0]);
     assert_eq!(map.cells.len(), 6);
     for cell in &map.cells {
-        let piece = results["pieces"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|p| {
-                p["speed_kmh"] == 60.0
-                    && p["parameters"][RN] == map.x_values[cell.x]
-                    && p["parameters"][KE] == map.y_values[cell.y]
-            })
-            .unwrap();
+        let piece = piece_of_cell(&results, &map, cell, |p| p["speed_kmh"] == 60.0);
         assert_eq!(piece["indicators"]["kdc1"]["value"], cell.value);
         let governing = ["C1", "C2", "zdd1", "zdd2", "coupler_front", "coupler_rear"];
         let fails = piece["indicators"]

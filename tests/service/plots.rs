@@ -32,11 +32,20 @@ pub(crate) fn xml(text: &str) -> roxmltree::Document<'_> {
 
 /// (speed, value) of `indicator` for `variant` as the results JSON has them.
 fn json_points(results: &Value, indicator: &str, variant: &str) -> Vec<(f64, f64)> {
+    speed_points(results, indicator, |p| p["variant"] == variant)
+}
+
+/// (speed, value) of `indicator` of the pieces of the results JSON that `keep` selects.
+pub(crate) fn speed_points(
+    results: &Value,
+    indicator: &str,
+    keep: impl Fn(&Value) -> bool,
+) -> Vec<(f64, f64)> {
     results["pieces"]
         .as_array()
         .unwrap()
         .iter()
-        .filter(|p| p["variant"] == variant)
+        .filter(|p| keep(p))
         .map(|p| {
             let value = p["indicators"][indicator]["value"].as_f64().unwrap();
             (p["speed_kmh"].as_f64().unwrap(), value)
