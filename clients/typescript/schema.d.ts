@@ -3148,7 +3148,7 @@ export interface operations {
                      *     }
                      */
                     "application/json": components["schemas"]["StudyResult"];
-                    /** @example speed_kmh,variant,C1,... */
+                    /** @example speed_kmh,variant,control_law,C1,... */
                     "text/csv": string;
                 };
             };

@@ -62,7 +62,7 @@ enum ReportFormat {
             (StudyResult = "application/json", example = json!({
                 "partial": true, "pieces_total": 14, "pieces_done": 0, "pieces": [],
                 "allowable_speed": {}, "comparison": null, "power_curve": null, "modal": null})),
-            (String = "text/csv", example = json!("speed_kmh,variant,C1,...\r\n")),
+            (String = "text/csv", example = json!("speed_kmh,variant,control_law,C1,...\r\n")),
         )),
         (status = 304, description = "Not modified: `If-None-Match` names the current `ETag` of the ended study's figure (no body)",
             headers(("ETag" = String, description = "The current tag"), ("Cache-Control" = String, description = "`private, no-cache`"))),

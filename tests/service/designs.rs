@@ -44,7 +44,7 @@ async fn a_sweep_runs_as_pieces_of_one_study_and_equals_the_plain_studies() {
     let header = csv.text.lines().next().unwrap();
     assert!(
         header.starts_with(
-            "speed_kmh,variant,variants.electromechanical.k_e,variants.electromechanical.r_n,"
+            "speed_kmh,variant,control_law,variants.electromechanical.k_e,variants.electromechanical.r_n,"
         ),
         "{header}"
     );

@@ -401,13 +401,13 @@ mod tests {
             lines
                 .next()
                 .unwrap()
-                .starts_with("speed_kmh,variant,variants.electromechanical.r_n,")
+                .starts_with("speed_kmh,variant,control_law,variants.electromechanical.r_n,")
         );
         assert!(
             lines
                 .nth(1)
                 .unwrap()
-                .starts_with("60,electromechanical,270,")
+                .starts_with("60,electromechanical,,270,")
         );
     }
 
