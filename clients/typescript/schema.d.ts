@@ -286,8 +286,7 @@ export interface paths {
             cookie?: never;
         };
         /**
-         * One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
-         *     harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
+         * One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
          *     trace and residual charts of design studies.
          */
         get: operations["plot"];
@@ -480,17 +479,9 @@ export interface components {
             max: number;
             /** Format: double */
             min: number;
-            /**
-             * @description A numeric vehicle parameter by dotted path, as in `vehicle.overrides`, or a number of
-             *     one of the study's control laws, `control_laws.<name>.<field>`.
-             */
+            /** @description A numeric vehicle parameter by dotted path, as in `vehicle.overrides`. */
             path: string;
         };
-        /**
-         * @description A built-in suspension variant of the central stage (docs/model.md §2).
-         * @enum {string}
-         */
-        BuiltInVariant: "spring" | "electromechanical";
         /**
          * @description `"calibrate"` of a study document.
          * @example {
@@ -521,17 +512,12 @@ export interface components {
          *     }
          */
         CalibrateSpec: {
-            /**
-             * @description A control law of the study whose variant is evaluated, as for `optimize`.
-             * @example sky
-             */
-            control_law?: string | null;
             max_evaluations?: number;
             parameters: components["schemas"]["BoundedParameter"][];
             starts?: number;
             /** @description 1–50 targets; the fit minimises Σ ((model − value)/value)². */
             targets: components["schemas"]["Target"][];
-            variant?: components["schemas"]["BuiltInVariant"];
+            variant?: components["schemas"]["Variant"];
         };
         /** @description The calibration: fitted values, every target's residual, parameters that ended at a bound. */
         Calibration: {
@@ -551,8 +537,9 @@ export interface components {
             };
             case: number;
             comparison: components["schemas"]["Comparison"][];
-            linear_limits?: {
-                [key: string]: components["schemas"]["LinearBreach"][];
+            /** @description Allowable speed [v] per controlled variant, by its control law's name. */
+            controlled_allowable_speed: {
+                [key: string]: components["schemas"]["SpeedVerdict"];
             };
             parameters: Record<string, never>;
             pieces_done: number;
@@ -573,7 +560,6 @@ export interface components {
              *     record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
              */
             blocks: number;
-            continuous_comfort?: components["schemas"]["ContinuousComfort"] | null;
             /**
              * @description The comfort class of the vertical term of N_MV above pivots 1 and 2 (`en12299_nmv_z1`,
              *     `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
@@ -590,28 +576,10 @@ export interface components {
             speed_kmh: number;
         };
         /**
-         * @description The continuous comfort C_Cz(t) of EN 12299, vertical: the r.m.s. of the Wb-weighted floor
-         *     acceleration over the 5 s window ending at t, every `step_s` from the first whole window
-         *     on, of the first realization (every variant at a speed runs on its rails: the curves of a
-         *     study's variants are one ride). Value k is at t = `start_s` + k·`step_s`, from the
-         *     record's start (the end of the warm-up).
+         * @description The name of one of the study's `control_laws` (docs/control.md): `[a-z0-9-]{1,32}`, neither `spring` nor `electromechanical`.
+         * @example sky
          */
-        ContinuousComfort: {
-            /** @description C_Cz(t) above pivot 1 (the body point of `zdd1`), m/s². */
-            cc_z1: number[];
-            /** @description C_Cz(t) above pivot 2 (the body point of `zdd2`), m/s². */
-            cc_z2: number[];
-            /**
-             * Format: double
-             * @description Time of the first value: the end of the first whole window, s.
-             */
-            start_s: number;
-            /**
-             * Format: double
-             * @description Time between two values, s (0.5, to within the time step).
-             */
-            step_s: number;
-        };
+        ControlLawName: string;
         /**
          * @description One controlled variant: the electromechanical car (its preset and overrides) with R_n(t)
          *     set by `law` from the velocities it measures, held over each time step.
@@ -891,45 +859,6 @@ export interface components {
         /** @enum {string} */
         LimitsKeyword: "limits" | "none";
         /**
-         * @description One way the linear model stops holding for a variant.
-         * @example {
-         *       "at_speed_kmh": 100,
-         *       "element": "contact.law",
-         *       "indicator": "wheel_unloading",
-         *       "largest": 1.21,
-         *       "reason": "the expected largest dynamic wheel force passes the static wheel load (ΔF/P > 1): a real wheel leaves the rail, the linear contact pulls it back",
-         *       "speeds_kmh": [
-         *         90,
-         *         100
-         *       ],
-         *       "threshold": 1
-         *     }
-         */
-        LinearBreach: {
-            /** Format: double */
-            at_speed_kmh: number;
-            /**
-             * @description The vehicle parameter (dotted path, as in `vehicle.overrides`) of the nonlinear element
-             *     that would answer it.
-             */
-            element: string;
-            /** @description The indicator that passes its physical bound. */
-            indicator: string;
-            /**
-             * Format: double
-             * @description The largest value of the indicator over those speeds, and its speed.
-             */
-            largest: number;
-            reason: string;
-            /** @description The studied speeds where the indicator passes the bound, ascending, km/h. */
-            speeds_kmh: number[];
-            /**
-             * Format: double
-             * @description The bound: past it the linear model is not physics.
-             */
-            threshold: number;
-        };
-        /**
          * @description Where the related resources are.
          * @example {
          *       "cancel": "/v1/studies/019a2b3c-4d5e-7f60-8a9b-0c1d2e3f4a5b/cancel",
@@ -948,13 +877,28 @@ export interface components {
         };
         /** @enum {string} */
         Method: "time" | "spectral";
-        /** @description The modal analysis of one variant (docs/model.md §6). */
+        /**
+         * @description The two passive cars that bound a controlled variant: the electromechanical car with
+         *     R_n = `r_min_ohm` and with R_n = `r_max_ohm` (each table says so in `control_law`, `bound`
+         *     and `r_n_ohm`).
+         */
+        ModalBounds: {
+            r_max: components["schemas"]["ModalTable"];
+            r_min: components["schemas"]["ModalTable"];
+        };
+        /**
+         * @description The modal analysis of one variant (docs/model.md §6), or of one of the two passive cars
+         *     that bound a controlled variant (docs/control.md §3): then `variant` is
+         *     `electromechanical`, and `control_law`, `bound` and `r_n_ohm` say which.
+         */
         ModalTable: {
+            bound?: components["schemas"]["RnBound"] | null;
             /**
              * @description Mean frequency per mechanical kind, in the order of Table 3 (kinds without a mode
              *     are left out).
              */
             by_kind: components["schemas"]["KindFrequency"][];
+            control_law?: components["schemas"]["ControlLawName"] | null;
             /**
              * @description Damped modes, ascending in |λ|; the absorber-circuit modes are the real eigenvalues
              *     near −(R_a + R_n)/L_a.
@@ -964,8 +908,17 @@ export interface components {
             natural: components["schemas"]["NaturalMode"][];
             /** @description Partial frequencies of the 17 coordinates, in coordinate order. */
             partial: components["schemas"]["PartialFrequency"][];
+            /**
+             * Format: double
+             * @description The load resistance R_n of the car analysed, Ω (the cars with absorbers).
+             */
+            r_n_ohm?: number | null;
             /** @description Every body mode against every spectral peak with ω_j > 0. */
             resonant_speeds: components["schemas"]["ResonantSpeed"][];
+            /**
+             * @description The built-in variant of the car analysed (never a controlled one: a control law's
+             *     resistance moves in time, so its car has no modes of its own).
+             */
             variant: components["schemas"]["Variant"];
         };
         /**
@@ -1089,13 +1042,6 @@ export interface components {
          *     }
          */
         OptimizeSpec: {
-            /**
-             * @description The name of one of the study's `control_laws`: the electromechanical car under that law
-             *     is evaluated, the law's controlled variant (default: the law the parameters'
-             *     `control_laws.<name>.…` paths name, if they name one).
-             * @example sky
-             */
-            control_law?: string | null;
             /** @description Evaluations in all, shared by the starts (default 100). */
             max_evaluations?: number;
             objective: components["schemas"]["Objective"];
@@ -1110,7 +1056,8 @@ export interface components {
              *     of the indicators whose limits must hold.
              */
             subject_to?: components["schemas"]["SubjectTo"];
-            variant?: components["schemas"]["BuiltInVariant"];
+            /** @description The variant evaluated (default electromechanical). */
+            variant?: components["schemas"]["Variant"];
         };
         /** @description The optimum of a design study over the starts done so far. */
         Optimum: {
@@ -1158,6 +1105,7 @@ export interface components {
         };
         /** @description Result of one piece (one speed × variant). */
         PieceResult: {
+            control_law?: components["schemas"]["ControlLawName"] | null;
             design?: components["schemas"]["DesignRun"] | null;
             details: components["schemas"]["PieceDetails"];
             index: number;
@@ -1168,6 +1116,10 @@ export interface components {
             parameters?: Record<string, never> | null;
             /** Format: double */
             speed_kmh: number;
+            /**
+             * @description The built-in variant whose car ran: `electromechanical` for a controlled variant,
+             *     which `control_law` names.
+             */
             variant: components["schemas"]["Variant"];
         };
         PowerPoint: {
@@ -1329,6 +1281,12 @@ export interface components {
             speed_kmh: number;
         };
         /**
+         * @description A bound of a control law's resistance range: R_n = `r_min_ohm` (the most damping the law
+         *     can give) or `r_max_ohm` (the least).
+         * @enum {string}
+         */
+        RnBound: "r_min" | "r_max";
+        /**
          * @description What a key may do. `admin` implies the others and sees every tenant.
          * @enum {string}
          */
@@ -1486,7 +1444,7 @@ export interface components {
             /** @description Track input (default: the paper's random irregularity). */
             track?: components["schemas"]["TrackSpec"];
             /** @description Suspension variants to simulate (default both). */
-            variants?: components["schemas"]["BuiltInVariant"][];
+            variants?: components["schemas"]["Variant"][];
             /** @description `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object. */
             vehicle?: Record<string, never>;
             /**
@@ -1537,7 +1495,7 @@ export interface components {
         };
         /** @description Every piece done so far plus what is derived from them. */
         StudyResult: {
-            /** @description Allowable speed [v] per variant (docs/model.md §5). */
+            /** @description Allowable speed [v] per built-in variant (docs/model.md §5). */
             allowable_speed: {
                 [key: string]: components["schemas"]["SpeedVerdict"];
             };
@@ -1550,6 +1508,21 @@ export interface components {
             cases?: components["schemas"]["CaseResult"][];
             /** @description Percent change of each indicator, electromechanical against spring, per speed. */
             comparison: components["schemas"]["Comparison"][];
+            /**
+             * @description Allowable speed [v] per controlled variant, by its control law's name
+             *     (docs/control.md §3).
+             */
+            controlled_allowable_speed: {
+                [key: string]: components["schemas"]["SpeedVerdict"];
+            };
+            /**
+             * @description Per controlled variant, by its control law's name, the two passive cars that bound
+             *     it: the electromechanical car with R_n at `r_min_ohm` and at `r_max_ohm`
+             *     (docs/control.md §3).
+             */
+            controlled_modal: {
+                [key: string]: components["schemas"]["ModalBounds"];
+            };
             /** Format: double */
             design_speed_kmh: number;
             /** @description Every evaluation of an optimisation or calibration, start by start, in order. */
@@ -1557,16 +1530,8 @@ export interface components {
             /** @description The limits every indicator was checked against. */
             limits: components["schemas"]["Limits"];
             /**
-             * @description Per variant, where its linear answer stops being physics (a wheel that would leave the
-             *     rail), at which speeds, and the nonlinear element that would answer it; a variant whose
-             *     answer holds at every studied speed is absent.
-             */
-            linear_limits?: {
-                [key: string]: components["schemas"]["LinearBreach"][];
-            };
-            /**
              * @description Natural frequencies, partial frequencies, damping ratios and resonant speeds per
-             *     variant (docs/model.md §6); of the unswept vehicle in a sweep.
+             *     built-in variant (docs/model.md §6); of the unswept vehicle in a sweep.
              */
             modal: {
                 [key: string]: components["schemas"]["ModalTable"];
@@ -1647,7 +1612,7 @@ export interface components {
             /** @description Track input (default: the paper's random irregularity). */
             track?: components["schemas"]["TrackSpec"];
             /** @description Suspension variants to simulate (default both). */
-            variants?: components["schemas"]["BuiltInVariant"][];
+            variants?: components["schemas"]["Variant"][];
             /** @description `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object. */
             vehicle?: Record<string, never>;
             /**
@@ -1698,8 +1663,7 @@ export interface components {
             from?: number | null;
             /**
              * @description A numeric vehicle parameter by its dotted path, as in `vehicle.overrides`
-             *     (`body.mass`, `variants.electromechanical.r_n`, …), or a number of one of the study's
-             *     control laws, `control_laws.<name>.<field>` (`control_laws.sky.c_sky_n_s_m`).
+             *     (`body.mass`, `variants.electromechanical.r_n`, …).
              */
             path: string;
             /** @description Number of evenly spaced values from `from` to `to`, both included (2–100). */
@@ -1833,10 +1797,10 @@ export interface components {
             start_m?: number | null;
         };
         /**
-         * @description Suspension variant: `spring`, `electromechanical`, or the name of one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
-         * @example electromechanical
+         * @description Suspension variant of the central stage (docs/model.md §2).
+         * @enum {string}
          */
-        Variant: string;
+        Variant: "spring" | "electromechanical";
     };
     responses: {
         /** @description The database does not answer (down, restarting, unreachable): retry after `Retry-After` seconds. Nothing was changed, or (a submission whose answer was lost) a retry with the same `Idempotency-Key` returns the study it made */
@@ -2798,27 +2762,24 @@ export interface operations {
                 /**
                  * @description Speed, km/h, of the spectra charts (`floor-psd`, `track-psd`), of the `heatmap` and of
                  *     the `sweep` chart of a sweep over several parameters: one of the study's speeds with
-                 *     results (default the highest; another speed is 404). Of the `trade-off` and `comfort`
-                 *     charts likewise, their default the design speed (or the studied speed nearest it, the
-                 *     higher of two as near). The other charts ignore it.
+                 *     results (default the highest; another speed is 404). The other charts ignore it.
                  * @example 80
                  */
                 speed_kmh?: number;
                 /**
                  * @description The indicator of the `sweep` and `heatmap` charts (default: the harvested power
                  *     `power_total` when the electromechanical variant is studied, else `C1`); one the
-                 *     study's variants report. The ride of the `trade-off` chart (default `en12299_awz1`;
-                 *     `C1`, `C2`, the Sperling, ISO 2631 and EN 12299 terms, `zdd1`, `zdd2`). The other charts
-                 *     ignore it.
+                 *     study's variants report. The other charts ignore it.
                  * @example C1
                  */
                 indicator?: string;
                 /**
-                 * @description The variant of the `heatmap` (default electromechanical when studied); the other
-                 *     charts ignore it.
+                 * @description The variant of the `heatmap` (default electromechanical when studied): `spring`,
+                 *     `electromechanical`, or the name of one of the study's `control_laws`; the other
+                 *     charts ignore it (a law's name the study does not declare is refused by every chart).
                  * @example electromechanical
                  */
-                variant?: components["schemas"]["Variant"];
+                variant?: string;
                 /**
                  * @description The swept path along x of the `sweep` chart (default the first swept); the other
                  *     charts ignore it.
@@ -2841,11 +2802,7 @@ export interface operations {
                 id: string;
                 /**
                  * @description The chart, `NAME.svg`. Plain studies: each indicator group against speed (both
-                 *     variants, the limit as a line), the floor-acceleration PSD or the track PSD. Plain
-                 *     studies of several variants and sweeps: `trade-off` (the harvested power against a ride
-                 *     indicator at the design speed, a point per variant and case, the non-dominated ones
-                 *     joined). Plain studies by the time method with a record of 5 s or more: `comfort` (the
-                 *     continuous comfort C_Cz(t) above pivot 1 of each variant at the design speed). Sweeps:
+                 *     variants, the limit as a line), the floor-acceleration PSD or the track PSD. Sweeps:
                  *     `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
                  *     a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
                  *     Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:
@@ -2853,7 +2810,7 @@ export interface operations {
                  *     to the study is 404, naming those that do.
                  * @example smoothness.svg
                  */
-                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "trade-off.svg" | "comfort.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
+                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
             };
             cookie?: never;
         };
@@ -2886,7 +2843,7 @@ export interface operations {
             };
             /**
              * @description `speed_kmh` is not a number or out of range, `indicator` is not an indicator of the
-             *     study's variants (of the `trade-off`: not a ride indicator the study reports), `variant` is not one of the study's, `parameter` is not swept, or an
+             *     study's variants, `variant` is not one of the study's, `parameter` is not swept, or an
              *     unknown query parameter
              */
             400: {
@@ -3191,7 +3148,7 @@ export interface operations {
                      *     }
                      */
                     "application/json": components["schemas"]["StudyResult"];
-                    /** @example speed_kmh,variant,C1,... */
+                    /** @example speed_kmh,variant,control_law,C1,... */
                     "text/csv": string;
                 };
             };

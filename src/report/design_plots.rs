@@ -143,7 +143,7 @@ pub fn default_indicator(request: &StudyRequest) -> String {
     if let Some(o) = &request.optimize {
         return o.objective.indicator().to_string();
     }
-    if request.variants_run().iter().any(Variant::has_absorbers) {
+    if request.every_variant().iter().any(Variant::has_absorbers) {
         registry::POWER_TOTAL.to_string()
     } else {
         "C1".to_string()
@@ -168,6 +168,12 @@ pub fn chart(
             applicable: fits.iter().map(|s| s.to_string()).collect(),
         });
     }
+    // A law's name is a variant only of the study that declares it, whichever the chart.
+    if let Some(v @ Variant::Controlled(_)) = query.variant
+        && !request.every_variant().contains(&v)
+    {
+        return Err(PlotError::BadVariant(v, request.every_variant()));
+    }
     match name {
         "sweep" => sweep_chart(request, result, query).map(Chart::Lines),
         "heatmap" => heat_map(request, result, query).map(Chart::Heat),
@@ -189,7 +195,7 @@ fn indicator_of(
         .indicator
         .clone()
         .unwrap_or_else(|| default_indicator(request));
-    let run = request.variants_run();
+    let run = request.every_variant();
     let variants: Vec<Variant> = run
         .iter()
         .copied()
@@ -385,13 +391,13 @@ fn heat_map(
     let (indicator, variants) = indicator_of(request, query)?;
     let variant = match query.variant {
         Some(v) if variants.contains(&v) => v,
-        Some(v) if request.variants_run().contains(&v) => {
+        Some(v) if request.every_variant().contains(&v) => {
             return Err(PlotError::BadIndicator {
                 asked: indicator.clone(),
                 known: indicator_names(v).join(", "),
             });
         }
-        Some(v) => return Err(PlotError::BadVariant(v, request.variants_run())),
+        Some(v) => return Err(PlotError::BadVariant(v, request.every_variant())),
         None => default_map_variant(&swept_paths(request), &variants),
     };
     let paths = swept_paths(request);

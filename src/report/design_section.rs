@@ -36,10 +36,11 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
         .flat_map(|s| s.parameters.iter().map(|p| p.path.clone()))
         .collect();
     let names = short_names(&paths);
-    let variants = request.variants_run();
+    let variants = request.every_variant();
     let mut header = vec!["case".to_string()];
     header.extend(names.iter().cloned());
     header.push("pieces done".into());
+    let variants = request.every_variant();
     header.extend(
         variants
             .iter()
@@ -53,7 +54,7 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
             let mut row = vec![Cell::plain((c.case + 1).to_string())];
             row.extend(value_cells(&paths, &c.parameters));
             row.push(Cell::plain(format!("{} of {per_case}", c.pieces_done)));
-            row.extend(variants.iter().map(|v| match c.allowable_speed.get(v) {
+            row.extend(variants.iter().map(|&v| match c.verdict(v) {
                 Some(verdict) if c.pieces_done > 0 => {
                     let speed = verdict.speed_kmh.map_or_else(|| "none".to_string(), num);
                     let (mark, class) = match verdict.meets_design_speed {

@@ -83,16 +83,18 @@ pub struct StudyRequest {
 }
 
 impl StudyRequest {
-    /// The variants the study runs, sorted as its pieces are: those of `variants`, then one
-    /// per control law (an accepted request's law names are valid ones).
-    pub fn variants_run(&self) -> Vec<Variant> {
+    /// Every variant the study runs, sorted as [`super::Study::variants`] sorts them: those
+    /// of `variants`, then one per entry of `control_laws` (a validated request's names are
+    /// all valid; another's that are not are left out).
+    pub fn every_variant(&self) -> Vec<Variant> {
         let controlled = self
             .control_laws
             .iter()
-            .filter_map(|l| ControlName::new(&l.name).ok())
+            .filter_map(|law| ControlName::new(&law.name).ok())
             .map(Variant::Controlled);
         let mut out: Vec<Variant> = self.variants.iter().copied().chain(controlled).collect();
         out.sort();
+        out.dedup();
         out
     }
 }

@@ -5,7 +5,7 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
-from ..models.built_in_variant import BuiltInVariant
+from ..models.variant import Variant
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -32,7 +32,7 @@ class CalibrateSpec:
             Example: sky.
         max_evaluations (int | Unset):
         starts (int | Unset):
-        variant (BuiltInVariant | Unset): A built-in suspension variant of the central stage (docs/model.md §2).
+        variant (Variant | Unset): Suspension variant of the central stage (docs/model.md §2).
     """
 
     parameters: list[BoundedParameter]
@@ -40,7 +40,7 @@ class CalibrateSpec:
     control_law: None | str | Unset = UNSET
     max_evaluations: int | Unset = UNSET
     starts: int | Unset = UNSET
-    variant: BuiltInVariant | Unset = UNSET
+    variant: Variant | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         parameters = []
@@ -120,11 +120,11 @@ class CalibrateSpec:
         starts = d.pop("starts", UNSET)
 
         _variant = d.pop("variant", UNSET)
-        variant: BuiltInVariant | Unset
+        variant: Variant | Unset
         if isinstance(_variant, Unset):
             variant = UNSET
         else:
-            variant = BuiltInVariant(_variant)
+            variant = Variant(_variant)
 
         calibrate_spec = cls(
             parameters=parameters,

@@ -18,7 +18,8 @@ if TYPE_CHECKING:
     from ..models.piece_result import PieceResult
     from ..models.power_point import PowerPoint
     from ..models.study_result_allowable_speed import StudyResultAllowableSpeed
-    from ..models.study_result_linear_limits import StudyResultLinearLimits
+    from ..models.study_result_controlled_allowable_speed import StudyResultControlledAllowableSpeed
+    from ..models.study_result_controlled_modal import StudyResultControlledModal
     from ..models.study_result_modal import StudyResultModal
 
 
@@ -30,12 +31,19 @@ class StudyResult:
     """Every piece done so far plus what is derived from them.
 
     Attributes:
-        allowable_speed (StudyResultAllowableSpeed): Allowable speed [v] per variant (docs/model.md §5).
+        allowable_speed (StudyResultAllowableSpeed): Allowable speed [v] per built-in variant (docs/model.md §5).
         comparison (list[Comparison]): Percent change of each indicator, electromechanical against spring, per speed.
+        controlled_allowable_speed (StudyResultControlledAllowableSpeed): Allowable speed [v] per controlled variant, by
+            its control law's name
+            (docs/control.md §3).
+        controlled_modal (StudyResultControlledModal): Per controlled variant, by its control law's name, the two
+            passive cars that bound
+            it: the electromechanical car with R_n at `r_min_ohm` and at `r_max_ohm`
+            (docs/control.md §3).
         design_speed_kmh (float):
         limits (Limits): Permissible values (Table 1, eq. 15); every one may be overridden.
         modal (StudyResultModal): Natural frequencies, partial frequencies, damping ratios and resonant speeds per
-            variant (docs/model.md §6); of the unswept vehicle in a sweep.
+            built-in variant (docs/model.md §6); of the unswept vehicle in a sweep.
         partial (bool): True while some pieces are still missing: derived values cover the pieces done.
         pieces (list[PieceResult]):
         pieces_done (int):
@@ -48,15 +56,13 @@ class StudyResult:
             and each case is another car.
         evaluations (list[Evaluation] | Unset): Every evaluation of an optimisation or calibration, start by start, in
             order.
-        linear_limits (StudyResultLinearLimits | Unset): Per variant, where its linear answer stops being physics (a
-            wheel that would leave the
-            rail), at which speeds, and the nonlinear element that would answer it; a variant whose
-            answer holds at every studied speed is absent.
         optimum (None | Optimum | Unset):
     """
 
     allowable_speed: StudyResultAllowableSpeed
     comparison: list[Comparison]
+    controlled_allowable_speed: StudyResultControlledAllowableSpeed
+    controlled_modal: StudyResultControlledModal
     design_speed_kmh: float
     limits: Limits
     modal: StudyResultModal
@@ -68,7 +74,6 @@ class StudyResult:
     calibration: Calibration | None | Unset = UNSET
     cases: list[CaseResult] | Unset = UNSET
     evaluations: list[Evaluation] | Unset = UNSET
-    linear_limits: StudyResultLinearLimits | Unset = UNSET
     optimum: None | Optimum | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -82,6 +87,10 @@ class StudyResult:
         for comparison_item_data in self.comparison:
             comparison_item = comparison_item_data.to_dict()
             comparison.append(comparison_item)
+
+        controlled_allowable_speed = self.controlled_allowable_speed.to_dict()
+
+        controlled_modal = self.controlled_modal.to_dict()
 
         design_speed_kmh = self.design_speed_kmh
 
@@ -127,10 +136,6 @@ class StudyResult:
                 evaluations_item = evaluations_item_data.to_dict()
                 evaluations.append(evaluations_item)
 
-        linear_limits: dict[str, Any] | Unset = UNSET
-        if not isinstance(self.linear_limits, Unset):
-            linear_limits = self.linear_limits.to_dict()
-
         optimum: dict[str, Any] | None | Unset
         if isinstance(self.optimum, Unset):
             optimum = UNSET
@@ -145,6 +150,8 @@ class StudyResult:
             {
                 "allowable_speed": allowable_speed,
                 "comparison": comparison,
+                "controlled_allowable_speed": controlled_allowable_speed,
+                "controlled_modal": controlled_modal,
                 "design_speed_kmh": design_speed_kmh,
                 "limits": limits,
                 "modal": modal,
@@ -161,8 +168,6 @@ class StudyResult:
             field_dict["cases"] = cases
         if evaluations is not UNSET:
             field_dict["evaluations"] = evaluations
-        if linear_limits is not UNSET:
-            field_dict["linear_limits"] = linear_limits
         if optimum is not UNSET:
             field_dict["optimum"] = optimum
 
@@ -179,7 +184,8 @@ class StudyResult:
         from ..models.piece_result import PieceResult  # noqa: PLC0415
         from ..models.power_point import PowerPoint  # noqa: PLC0415
         from ..models.study_result_allowable_speed import StudyResultAllowableSpeed  # noqa: PLC0415
-        from ..models.study_result_linear_limits import StudyResultLinearLimits  # noqa: PLC0415
+        from ..models.study_result_controlled_allowable_speed import StudyResultControlledAllowableSpeed  # noqa: PLC0415
+        from ..models.study_result_controlled_modal import StudyResultControlledModal  # noqa: PLC0415
         from ..models.study_result_modal import StudyResultModal  # noqa: PLC0415
 
         d = dict(src_dict)
@@ -191,6 +197,10 @@ class StudyResult:
             comparison_item = Comparison.from_dict(comparison_item_data)
 
             comparison.append(comparison_item)
+
+        controlled_allowable_speed = StudyResultControlledAllowableSpeed.from_dict(d.pop("controlled_allowable_speed"))
+
+        controlled_modal = StudyResultControlledModal.from_dict(d.pop("controlled_modal"))
 
         design_speed_kmh = d.pop("design_speed_kmh")
 
@@ -253,13 +263,6 @@ class StudyResult:
 
                 evaluations.append(evaluations_item)
 
-        _linear_limits = d.pop("linear_limits", UNSET)
-        linear_limits: StudyResultLinearLimits | Unset
-        if isinstance(_linear_limits, Unset):
-            linear_limits = UNSET
-        else:
-            linear_limits = StudyResultLinearLimits.from_dict(_linear_limits)
-
         def _parse_optimum(data: object) -> None | Optimum | Unset:
             if data is None:
                 return data
@@ -280,6 +283,8 @@ class StudyResult:
         study_result = cls(
             allowable_speed=allowable_speed,
             comparison=comparison,
+            controlled_allowable_speed=controlled_allowable_speed,
+            controlled_modal=controlled_modal,
             design_speed_kmh=design_speed_kmh,
             limits=limits,
             modal=modal,
@@ -291,7 +296,6 @@ class StudyResult:
             calibration=calibration,
             cases=cases,
             evaluations=evaluations,
-            linear_limits=linear_limits,
             optimum=optimum,
         )
 

@@ -120,7 +120,7 @@ def sync_detailed(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+        variant (str | Unset): A suspension variant: `spring`, `electromechanical`, or the name of
             one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
@@ -170,7 +170,7 @@ def sync(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+        variant (str | Unset): A suspension variant: `spring`, `electromechanical`, or the name of
             one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
@@ -215,7 +215,7 @@ async def asyncio_detailed(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+        variant (str | Unset): A suspension variant: `spring`, `electromechanical`, or the name of
             one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
@@ -263,7 +263,7 @@ async def asyncio(
         plot (PlotPlot):
         speed_kmh (float | Unset):
         indicator (str | Unset):
-        variant (str | Unset): Suspension variant: `spring`, `electromechanical`, or the name of
+        variant (str | Unset): A suspension variant: `spring`, `electromechanical`, or the name of
             one of the study's `control_laws` (`[a-z0-9-]{1,32}`).
         parameter (str | Unset):
         if_none_match (None | str | Unset):
