@@ -96,7 +96,8 @@ function viewStatus(study, result, design) {
 
 // `spring: 80 km/h (C1) · sky: below the lowest speed studied (kdb4) · …`
 function allowable(result) {
-  const parts = Object.entries(result.allowable_speed ?? {}).map(([variant, verdict]) => {
+  const every = { ...result.allowable_speed, ...result.controlled_allowable_speed };
+  const parts = Object.entries(every).map(([variant, verdict]) => {
     const speed = verdict.speed_kmh === null ? verdict.bound.replaceAll('_', ' ')
       : `${verdict.speed_kmh} km/h`;
     return `${variant}: ${speed}${verdict.limited_by ? ` (${verdict.limited_by})` : ''}`;
@@ -122,9 +123,15 @@ function showSpeed(speed) {
   $('caption', table).textContent = `Every variant at ${speed} km/h`;
   const head = $('thead tr', table);
   head.replaceChildren(...['indicator', 'unit', 'limit'].map((text) => cell('th', text)));
-  for (const piece of pieces) head.append(cell('th', variantTitle(piece.variant, study)));
+  for (const piece of pieces) head.append(cell('th', variantTitle(variantOf(piece), study)));
   for (const th of head.children) th.scope = 'col';
   $('tbody', table).replaceChildren(...indicatorNames(pieces).map((name) => indicatorRow(name, pieces)));
+}
+
+// A piece's variant: a controlled one is the electromechanical car with its law's name in
+// `control_law` (docs/results.md).
+function variantOf(piece) {
+  return piece.control_law ?? piece.variant;
 }
 
 // A controlled variant is named by its law: `sky (skyhook)`.
@@ -162,7 +169,7 @@ function indicatorRow(name, pieces) {
 function valueCell(name, piece) {
   const checked = piece.indicators[name];
   const td = cell('td', checked ? short(checked.value) : '–');
-  td.dataset.variant = piece.variant;
+  td.dataset.variant = variantOf(piece);
   if (!checked) return td;
   td.title = String(checked.value);
   const pivot = /^en12299_nmv_z([12])$/.exec(name);

@@ -286,7 +286,8 @@ export interface paths {
             cookie?: never;
         };
         /**
-         * One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the sweep, heat map,
+         * One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
+         *     harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
          *     trace and residual charts of design studies.
          */
         get: operations["plot"];
@@ -479,7 +480,10 @@ export interface components {
             max: number;
             /** Format: double */
             min: number;
-            /** @description A numeric vehicle parameter by dotted path, as in `vehicle.overrides`. */
+            /**
+             * @description A numeric vehicle parameter by dotted path, as in `vehicle.overrides`, or a number of
+             *     one of the study's control laws, `control_laws.<name>.<field>`.
+             */
             path: string;
         };
         /**
@@ -512,11 +516,17 @@ export interface components {
          *     }
          */
         CalibrateSpec: {
+            /**
+             * @description A control law of the study whose variant is evaluated, as for `optimize`.
+             * @example sky
+             */
+            control_law?: string | null;
             max_evaluations?: number;
             parameters: components["schemas"]["BoundedParameter"][];
             starts?: number;
             /** @description 1–50 targets; the fit minimises Σ ((model − value)/value)². */
             targets: components["schemas"]["Target"][];
+            /** @description The built-in variant evaluated (default electromechanical). */
             variant?: components["schemas"]["Variant"];
         };
         /** @description The calibration: fitted values, every target's residual, parameters that ended at a bound. */
@@ -541,6 +551,9 @@ export interface components {
             controlled_allowable_speed: {
                 [key: string]: components["schemas"]["SpeedVerdict"];
             };
+            linear_limits?: {
+                [key: string]: components["schemas"]["LinearBreach"][];
+            };
             parameters: Record<string, never>;
             pieces_done: number;
             power_curve: components["schemas"]["PowerPoint"][];
@@ -560,6 +573,7 @@ export interface components {
              *     record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
              */
             blocks: number;
+            continuous_comfort?: components["schemas"]["ContinuousComfort"] | null;
             /**
              * @description The comfort class of the vertical term of N_MV above pivots 1 and 2 (`en12299_nmv_z1`,
              *     `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
@@ -574,6 +588,29 @@ export interface components {
             };
             /** Format: double */
             speed_kmh: number;
+        };
+        /**
+         * @description The continuous comfort C_Cz(t) of EN 12299, vertical: the r.m.s. of the Wb-weighted floor
+         *     acceleration over the 5 s window ending at t, every `step_s` from the first whole window
+         *     on, of the first realization (every variant at a speed runs on its rails: the curves of a
+         *     study's variants are one ride). Value k is at t = `start_s` + k·`step_s`, from the
+         *     record's start (the end of the warm-up).
+         */
+        ContinuousComfort: {
+            /** @description C_Cz(t) above pivot 1 (the body point of `zdd1`), m/s². */
+            cc_z1: number[];
+            /** @description C_Cz(t) above pivot 2 (the body point of `zdd2`), m/s². */
+            cc_z2: number[];
+            /**
+             * Format: double
+             * @description Time of the first value: the end of the first whole window, s.
+             */
+            start_s: number;
+            /**
+             * Format: double
+             * @description Time between two values, s (0.5, to within the time step).
+             */
+            step_s: number;
         };
         /**
          * @description The name of one of the study's `control_laws` (docs/control.md): `[a-z0-9-]{1,32}`, neither `spring` nor `electromechanical`.
@@ -859,6 +896,45 @@ export interface components {
         /** @enum {string} */
         LimitsKeyword: "limits" | "none";
         /**
+         * @description One way the linear model stops holding for a variant.
+         * @example {
+         *       "at_speed_kmh": 100,
+         *       "element": "contact.law",
+         *       "indicator": "wheel_unloading",
+         *       "largest": 1.21,
+         *       "reason": "the expected largest dynamic wheel force passes the static wheel load (ΔF/P > 1): a real wheel leaves the rail, the linear contact pulls it back",
+         *       "speeds_kmh": [
+         *         90,
+         *         100
+         *       ],
+         *       "threshold": 1
+         *     }
+         */
+        LinearBreach: {
+            /** Format: double */
+            at_speed_kmh: number;
+            /**
+             * @description The vehicle parameter (dotted path, as in `vehicle.overrides`) of the nonlinear element
+             *     that would answer it.
+             */
+            element: string;
+            /** @description The indicator that passes its physical bound. */
+            indicator: string;
+            /**
+             * Format: double
+             * @description The largest value of the indicator over those speeds, and its speed.
+             */
+            largest: number;
+            reason: string;
+            /** @description The studied speeds where the indicator passes the bound, ascending, km/h. */
+            speeds_kmh: number[];
+            /**
+             * Format: double
+             * @description The bound: past it the linear model is not physics.
+             */
+            threshold: number;
+        };
+        /**
          * @description Where the related resources are.
          * @example {
          *       "cancel": "/v1/studies/019a2b3c-4d5e-7f60-8a9b-0c1d2e3f4a5b/cancel",
@@ -1042,6 +1118,13 @@ export interface components {
          *     }
          */
         OptimizeSpec: {
+            /**
+             * @description The name of one of the study's `control_laws`: the electromechanical car under that law
+             *     is evaluated, the law's controlled variant (default: the law the parameters'
+             *     `control_laws.<name>.…` paths name, if they name one).
+             * @example sky
+             */
+            control_law?: string | null;
             /** @description Evaluations in all, shared by the starts (default 100). */
             max_evaluations?: number;
             objective: components["schemas"]["Objective"];
@@ -1056,7 +1139,7 @@ export interface components {
              *     of the indicators whose limits must hold.
              */
             subject_to?: components["schemas"]["SubjectTo"];
-            /** @description The variant evaluated (default electromechanical). */
+            /** @description The built-in variant evaluated (default electromechanical). */
             variant?: components["schemas"]["Variant"];
         };
         /** @description The optimum of a design study over the starts done so far. */
@@ -1530,6 +1613,14 @@ export interface components {
             /** @description The limits every indicator was checked against. */
             limits: components["schemas"]["Limits"];
             /**
+             * @description Per variant, where its linear answer stops being physics (a wheel that would leave the
+             *     rail), at which speeds, and the nonlinear element that would answer it; a variant whose
+             *     answer holds at every studied speed is absent.
+             */
+            linear_limits?: {
+                [key: string]: components["schemas"]["LinearBreach"][];
+            };
+            /**
              * @description Natural frequencies, partial frequencies, damping ratios and resonant speeds per
              *     built-in variant (docs/model.md §6); of the unswept vehicle in a sweep.
              */
@@ -1663,7 +1754,8 @@ export interface components {
             from?: number | null;
             /**
              * @description A numeric vehicle parameter by its dotted path, as in `vehicle.overrides`
-             *     (`body.mass`, `variants.electromechanical.r_n`, …).
+             *     (`body.mass`, `variants.electromechanical.r_n`, …), or a number of one of the study's
+             *     control laws, `control_laws.<name>.<field>` (`control_laws.sky.c_sky_n_s_m`).
              */
             path: string;
             /** @description Number of evenly spaced values from `from` to `to`, both included (2–100). */
@@ -2762,14 +2854,18 @@ export interface operations {
                 /**
                  * @description Speed, km/h, of the spectra charts (`floor-psd`, `track-psd`), of the `heatmap` and of
                  *     the `sweep` chart of a sweep over several parameters: one of the study's speeds with
-                 *     results (default the highest; another speed is 404). The other charts ignore it.
+                 *     results (default the highest; another speed is 404). Of the `trade-off` and `comfort`
+                 *     charts likewise, their default the design speed (or the studied speed nearest it, the
+                 *     higher of two as near). The other charts ignore it.
                  * @example 80
                  */
                 speed_kmh?: number;
                 /**
                  * @description The indicator of the `sweep` and `heatmap` charts (default: the harvested power
                  *     `power_total` when the electromechanical variant is studied, else `C1`); one the
-                 *     study's variants report. The other charts ignore it.
+                 *     study's variants report. The ride of the `trade-off` chart (default `en12299_awz1`;
+                 *     `C1`, `C2`, the Sperling, ISO 2631 and EN 12299 terms, `zdd1`, `zdd2`). The other charts
+                 *     ignore it.
                  * @example C1
                  */
                 indicator?: string;
@@ -2802,7 +2898,11 @@ export interface operations {
                 id: string;
                 /**
                  * @description The chart, `NAME.svg`. Plain studies: each indicator group against speed (both
-                 *     variants, the limit as a line), the floor-acceleration PSD or the track PSD. Sweeps:
+                 *     variants, the limit as a line), the floor-acceleration PSD or the track PSD. Plain
+                 *     studies of several variants and sweeps: `trade-off` (the harvested power against a ride
+                 *     indicator at the design speed, a point per variant and case, the non-dominated ones
+                 *     joined). Plain studies by the time method with a record of 5 s or more: `comfort` (the
+                 *     continuous comfort C_Cz(t) above pivot 1 of each variant at the design speed). Sweeps:
                  *     `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
                  *     a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
                  *     Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:
@@ -2810,7 +2910,7 @@ export interface operations {
                  *     to the study is 404, naming those that do.
                  * @example smoothness.svg
                  */
-                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
+                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "trade-off.svg" | "comfort.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
             };
             cookie?: never;
         };
@@ -2843,7 +2943,7 @@ export interface operations {
             };
             /**
              * @description `speed_kmh` is not a number or out of range, `indicator` is not an indicator of the
-             *     study's variants, `variant` is not one of the study's, `parameter` is not swept, or an
+             *     study's variants (of the `trade-off`: not a ride indicator the study reports), `variant` is not one of the study's, `parameter` is not swept, or an
              *     unknown query parameter
              */
             400: {

@@ -36,7 +36,6 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
         .flat_map(|s| s.parameters.iter().map(|p| p.path.clone()))
         .collect();
     let names = short_names(&paths);
-    let variants = request.every_variant();
     let mut header = vec!["case".to_string()];
     header.extend(names.iter().cloned());
     header.push("pieces done".into());

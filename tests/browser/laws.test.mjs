@@ -120,7 +120,7 @@ test('a study with a skyhook law runs and its view compares every variant', { ti
   const results = await (await page.request.get(
     await row().locator('a.json').evaluate((a) => a.href),
   )).json();
-  const piece = (variant) => results.pieces.find((p) => p.variant === variant);
+  const piece = (variant) => results.pieces.find((p) => (p.control_law ?? p.variant) === variant);
   const value = (indicator, variant) => table
     .locator(`tr[data-indicator="${indicator}"] td[data-variant="${variant}"]`);
   const harvested = piece('sky').indicators.harvested_fraction.value;

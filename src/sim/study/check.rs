@@ -65,7 +65,7 @@ impl Study {
     /// A car with nonlinear elements (docs/nonlinear.md) needs the time method, and is not
     /// yet integrated with a control law; a sweep's cases are checked as its car is.
     fn check_nonlinear(&self) -> Result<(), InputError> {
-        let cars = std::iter::once(&self.vehicle).chain(self.cases.iter().map(|(_, v)| v));
+        let cars = std::iter::once(&self.vehicle).chain(self.cases.iter().map(|(_, p)| &p.vehicle));
         for car in cars {
             for &variant in &self.variants {
                 let elements = car.nonlinear_elements(variant);

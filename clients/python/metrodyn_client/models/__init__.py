@@ -11,10 +11,12 @@ from .calibration_fitted import CalibrationFitted
 from .case_result import CaseResult
 from .case_result_allowable_speed import CaseResultAllowableSpeed
 from .case_result_controlled_allowable_speed import CaseResultControlledAllowableSpeed
+from .case_result_linear_limits import CaseResultLinearLimits
 from .case_result_parameters import CaseResultParameters
 from .comfort_details import ComfortDetails
 from .comparison import Comparison
 from .comparison_percent_change import ComparisonPercentChange
+from .continuous_comfort import ContinuousComfort
 from .control_law_spec import ControlLawSpec
 from .created_key import CreatedKey
 from .damped_mode import DampedMode
@@ -34,6 +36,7 @@ from .kind_frequency import KindFrequency
 from .law_kind import LawKind
 from .limits import Limits
 from .limits_keyword import LimitsKeyword
+from .linear_breach import LinearBreach
 from .links import Links
 from .method import Method
 from .modal_bounds import ModalBounds
@@ -84,6 +87,7 @@ from .study_result import StudyResult
 from .study_result_allowable_speed import StudyResultAllowableSpeed
 from .study_result_controlled_allowable_speed import StudyResultControlledAllowableSpeed
 from .study_result_controlled_modal import StudyResultControlledModal
+from .study_result_linear_limits import StudyResultLinearLimits
 from .study_result_modal import StudyResultModal
 from .study_status import StudyStatus
 from .submission import Submission
@@ -115,10 +119,12 @@ __all__ = (
     "CaseResult",
     "CaseResultAllowableSpeed",
     "CaseResultControlledAllowableSpeed",
+    "CaseResultLinearLimits",
     "CaseResultParameters",
     "ComfortDetails",
     "Comparison",
     "ComparisonPercentChange",
+    "ContinuousComfort",
     "ControlLawSpec",
     "CreatedKey",
     "DampedMode",
@@ -138,6 +144,7 @@ __all__ = (
     "LawKind",
     "Limits",
     "LimitsKeyword",
+    "LinearBreach",
     "Links",
     "Method",
     "ModalBounds",
@@ -188,6 +195,7 @@ __all__ = (
     "StudyResultAllowableSpeed",
     "StudyResultControlledAllowableSpeed",
     "StudyResultControlledModal",
+    "StudyResultLinearLimits",
     "StudyResultModal",
     "StudyStatus",
     "Submission",

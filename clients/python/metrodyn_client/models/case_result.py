@@ -6,9 +6,12 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 if TYPE_CHECKING:
     from ..models.case_result_allowable_speed import CaseResultAllowableSpeed
     from ..models.case_result_controlled_allowable_speed import CaseResultControlledAllowableSpeed
+    from ..models.case_result_linear_limits import CaseResultLinearLimits
     from ..models.case_result_parameters import CaseResultParameters
     from ..models.comparison import Comparison
     from ..models.power_point import PowerPoint
@@ -30,6 +33,7 @@ class CaseResult:
         parameters (CaseResultParameters):
         pieces_done (int):
         power_curve (list[PowerPoint]):
+        linear_limits (CaseResultLinearLimits | Unset):
     """
 
     allowable_speed: CaseResultAllowableSpeed
@@ -39,6 +43,7 @@ class CaseResult:
     parameters: CaseResultParameters
     pieces_done: int
     power_curve: list[PowerPoint]
+    linear_limits: CaseResultLinearLimits | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -62,6 +67,10 @@ class CaseResult:
             power_curve_item = power_curve_item_data.to_dict()
             power_curve.append(power_curve_item)
 
+        linear_limits: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.linear_limits, Unset):
+            linear_limits = self.linear_limits.to_dict()
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -75,6 +84,8 @@ class CaseResult:
                 "power_curve": power_curve,
             }
         )
+        if linear_limits is not UNSET:
+            field_dict["linear_limits"] = linear_limits
 
         return field_dict
 
@@ -82,6 +93,7 @@ class CaseResult:
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.case_result_allowable_speed import CaseResultAllowableSpeed  # noqa: PLC0415
         from ..models.case_result_controlled_allowable_speed import CaseResultControlledAllowableSpeed  # noqa: PLC0415
+        from ..models.case_result_linear_limits import CaseResultLinearLimits  # noqa: PLC0415
         from ..models.case_result_parameters import CaseResultParameters  # noqa: PLC0415
         from ..models.comparison import Comparison  # noqa: PLC0415
         from ..models.power_point import PowerPoint  # noqa: PLC0415
@@ -111,6 +123,13 @@ class CaseResult:
 
             power_curve.append(power_curve_item)
 
+        _linear_limits = d.pop("linear_limits", UNSET)
+        linear_limits: CaseResultLinearLimits | Unset
+        if isinstance(_linear_limits, Unset):
+            linear_limits = UNSET
+        else:
+            linear_limits = CaseResultLinearLimits.from_dict(_linear_limits)
+
         case_result = cls(
             allowable_speed=allowable_speed,
             case=case,
@@ -119,6 +138,7 @@ class CaseResult:
             parameters=parameters,
             pieces_done=pieces_done,
             power_curve=power_curve,
+            linear_limits=linear_limits,
         )
 
         case_result.additional_properties = d

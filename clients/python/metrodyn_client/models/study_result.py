@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from ..models.study_result_allowable_speed import StudyResultAllowableSpeed
     from ..models.study_result_controlled_allowable_speed import StudyResultControlledAllowableSpeed
     from ..models.study_result_controlled_modal import StudyResultControlledModal
+    from ..models.study_result_linear_limits import StudyResultLinearLimits
     from ..models.study_result_modal import StudyResultModal
 
 
@@ -56,6 +57,10 @@ class StudyResult:
             and each case is another car.
         evaluations (list[Evaluation] | Unset): Every evaluation of an optimisation or calibration, start by start, in
             order.
+        linear_limits (StudyResultLinearLimits | Unset): Per variant, where its linear answer stops being physics (a
+            wheel that would leave the
+            rail), at which speeds, and the nonlinear element that would answer it; a variant whose
+            answer holds at every studied speed is absent.
         optimum (None | Optimum | Unset):
     """
 
@@ -74,6 +79,7 @@ class StudyResult:
     calibration: Calibration | None | Unset = UNSET
     cases: list[CaseResult] | Unset = UNSET
     evaluations: list[Evaluation] | Unset = UNSET
+    linear_limits: StudyResultLinearLimits | Unset = UNSET
     optimum: None | Optimum | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -136,6 +142,10 @@ class StudyResult:
                 evaluations_item = evaluations_item_data.to_dict()
                 evaluations.append(evaluations_item)
 
+        linear_limits: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.linear_limits, Unset):
+            linear_limits = self.linear_limits.to_dict()
+
         optimum: dict[str, Any] | None | Unset
         if isinstance(self.optimum, Unset):
             optimum = UNSET
@@ -168,6 +178,8 @@ class StudyResult:
             field_dict["cases"] = cases
         if evaluations is not UNSET:
             field_dict["evaluations"] = evaluations
+        if linear_limits is not UNSET:
+            field_dict["linear_limits"] = linear_limits
         if optimum is not UNSET:
             field_dict["optimum"] = optimum
 
@@ -186,6 +198,7 @@ class StudyResult:
         from ..models.study_result_allowable_speed import StudyResultAllowableSpeed  # noqa: PLC0415
         from ..models.study_result_controlled_allowable_speed import StudyResultControlledAllowableSpeed  # noqa: PLC0415
         from ..models.study_result_controlled_modal import StudyResultControlledModal  # noqa: PLC0415
+        from ..models.study_result_linear_limits import StudyResultLinearLimits  # noqa: PLC0415
         from ..models.study_result_modal import StudyResultModal  # noqa: PLC0415
 
         d = dict(src_dict)
@@ -263,6 +276,13 @@ class StudyResult:
 
                 evaluations.append(evaluations_item)
 
+        _linear_limits = d.pop("linear_limits", UNSET)
+        linear_limits: StudyResultLinearLimits | Unset
+        if isinstance(_linear_limits, Unset):
+            linear_limits = UNSET
+        else:
+            linear_limits = StudyResultLinearLimits.from_dict(_linear_limits)
+
         def _parse_optimum(data: object) -> None | Optimum | Unset:
             if data is None:
                 return data
@@ -296,6 +316,7 @@ class StudyResult:
             calibration=calibration,
             cases=cases,
             evaluations=evaluations,
+            linear_limits=linear_limits,
             optimum=optimum,
         )
 
