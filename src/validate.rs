@@ -1,9 +1,12 @@
 //! `metrodyn validate`: the model beside the paper (Table 3, the comparison of the variants,
-//! the power curve), the sensitivity to the width α_1 of Table 2's first component, and every
-//! check of docs/model.md §8 with its figure and tolerance.
+//! the power curve), the paper's study rerun with Hertz contact beside the linear one, the
+//! sensitivity to the width α_1 of Table 2's first component, and every check of
+//! docs/model.md §8 (and of the Hertz rerun) with its figure and tolerance.
 //!
 //! The report only prints; every number comes from `sim`. Where the model differs from the
 //! paper it says so: the preset is data, and the code is not tuned to the paper (docs/model.md §7).
+
+mod contact;
 
 use std::fmt::Write;
 
@@ -52,12 +55,15 @@ pub fn report(threads: usize) -> Result<Report, String> {
     let paper = study("{}", threads)?;
     let spectral = study(r#"{"method":"spectral"}"#, threads)?;
     comparison(&mut out, &paper, &spectral);
+    let hertz = study(contact::HERTZ_STUDY, threads)?;
+    let hertz_checks = contact::section(&mut out, &paper, &hertz);
     sensitivity(&mut out, threads)?;
-    let checks = model_checks(&paper, &spectral);
+    let mut checks = model_checks(&paper, &spectral);
+    checks.extend(hertz_checks);
     let failed = checks.iter().filter(|c| !c.pass).count();
     let _ = writeln!(
         out,
-        "\n## Checks of docs/model.md §8 (figure ≤ tolerance)\n"
+        "\n## Checks of docs/model.md §8 and docs/nonlinear.md §5 (figure ≤ tolerance)\n"
     );
     for c in &checks {
         let _ = writeln!(out, "{c}");

@@ -17,7 +17,7 @@ use crate::sim::methods::integrate::{Discretization, RailSamples, simulate, stat
 /// One check: `figure` must not exceed `tolerance`.
 #[derive(Clone, Debug, Serialize)]
 pub struct Check {
-    /// docs/model.md section.
+    /// docs/model.md section (`nl.N`: docs/nonlinear.md section N).
     pub section: &'static str,
     pub what: String,
     pub figure: f64,
@@ -26,7 +26,13 @@ pub struct Check {
 }
 
 impl Check {
-    fn new(section: &'static str, what: impl Into<String>, figure: f64, tolerance: f64) -> Self {
+    /// A check that passes when `figure` ≤ `tolerance`.
+    pub fn new(
+        section: &'static str,
+        what: impl Into<String>,
+        figure: f64,
+        tolerance: f64,
+    ) -> Self {
         Check {
             section,
             what: what.into(),

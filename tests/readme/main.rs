@@ -202,6 +202,7 @@ fn the_validation_report_is_what_validate_prints() {
     for heading in [
         "## Table 3",
         "claim of the paper",
+        "## The paper's study with Hertz contact",
         "## Sensitivity to α_1",
         "## Checks of docs/model.md §8",
     ] {
