@@ -114,15 +114,7 @@ pub async fn submit(
         }
         SubmitOutcome::Replayed(record) => {
             audit(&state, &caller, "study.submit", &record, "replayed".into()).await;
-            // The same answer as the first time, whose loss is why a client retries: a
-            // study's own secret again (the same url and events, or the key would have been
-            // a conflict), a key's default without its secret.
-            let stored = state.store.target(record.id).await?;
-            let resource = StudyResource {
-                notify: stored.as_ref().map(|n| webhooks::resource(n, own)),
-                ..StudyResource::from_record(&record)?
-            };
-            accepted(resource, true)
+            accepted(replayed(&state, &record, own).await?, true)
         }
         SubmitOutcome::KeyConflict { existing } => Err(ApiError::IdempotencyConflict { existing }),
         SubmitOutcome::QueueFull { active_pieces } => Err(ApiError::QueueFull {
@@ -154,6 +146,21 @@ pub async fn submit(
             retry_after_s: retry_after_ms.div_ceil(1000).max(1),
         }),
     }
+}
+
+/// The same answer as the first time, whose loss is why a client retries: a study's own
+/// secret again (the same url and events, or the key would have been a conflict), a key's
+/// default without its secret.
+async fn replayed(
+    state: &AppState,
+    record: &StudyRecord,
+    own: bool,
+) -> Result<StudyResource, ApiError> {
+    let stored = state.store.target(record.id).await?;
+    Ok(StudyResource {
+        notify: stored.as_ref().map(|n| webhooks::resource(n, own)),
+        ..StudyResource::from_record(record)?
+    })
 }
 
 /// Record `action` on a study; a failure to record is logged, not answered (the action
