@@ -160,6 +160,7 @@ mod tests {
             log_log: false,
             series: names.iter().map(|n| series(n)).collect(),
             limit: None,
+            labels: Vec::new(),
         };
         // A second indicator's curves: the same variants look the same again.
         plot.series.extend(names.iter().map(|n| series(n)));
