@@ -30,7 +30,8 @@ fn piece<'a>(results: &'a Value, variant: &str) -> &'a Value {
         .as_array()
         .unwrap()
         .iter()
-        .find(|p| p["variant"] == variant)
+        // A controlled piece is the electromechanical car with its law's name beside it.
+        .find(|p| p.get("control_law").unwrap_or(&p["variant"]) == variant)
         .unwrap_or_else(|| panic!("no piece of {variant}"))
 }
 

@@ -46,8 +46,11 @@ async fn a_sweep_of_a_law_gain_equals_the_plain_studies_with_that_gain() {
         // Each case: the electromechanical piece, then the sky one.
         let (passive, piece) = (&got["pieces"][2 * case], &got["pieces"][2 * case + 1]);
         assert_eq!(
-            (passive["variant"].as_str(), piece["variant"].as_str()),
-            (Some("electromechanical"), Some("sky"))
+            (
+                passive["control_law"].as_str(),
+                piece["control_law"].as_str()
+            ),
+            (None, Some("sky"))
         );
         assert_eq!(piece["parameters"], json!({GAIN: gain}));
         let plain = direct_result(&with_gain(*gain));
@@ -71,11 +74,14 @@ async fn a_sweep_of_a_law_gain_equals_the_plain_studies_with_that_gain() {
         .await
         .text;
     assert!(
-        csv.starts_with(&format!("speed_kmh,variant,{GAIN},")),
+        csv.starts_with(&format!("speed_kmh,variant,control_law,{GAIN},")),
         "{csv}"
     );
     assert_results_csv(&csv, &got);
-    assert!(csv.contains("\r\n80,sky,120000,"), "{csv}");
+    assert!(
+        csv.contains("\r\n80,electromechanical,sky,120000,"),
+        "{csv}"
+    );
     // The sweep chart draws the controlled variant against its gain; the report's design
     // section gives it a column.
     let chart = app.get(&format!("/v1/studies/{id}/plots/sweep.svg")).await;
@@ -125,7 +131,10 @@ async fn an_optimisation_of_a_law_gain_improves_on_its_start() {
     let gain = optimum["parameters"][GAIN].as_f64().unwrap();
     assert!(gain > 0.0 && gain < 300000.0, "{gain}");
     let piece = &optimum["pieces"][0];
-    assert_eq!(piece["variant"], "sky");
+    assert_eq!(
+        (&piece["variant"], &piece["control_law"]),
+        (&json!("electromechanical"), &json!("sky"))
+    );
     let plain = direct_result(&with_gain(gain));
     assert_eq!(piece["indicators"], plain["pieces"][1]["indicators"]);
     assert_eq!(piece["indicators"]["power_total"]["value"], best);
@@ -162,7 +171,7 @@ async fn a_calibration_of_a_law_and_the_car_recovers_them() {
     for r in c["residuals"].as_array().unwrap() {
         assert!(r["relative"].as_f64().unwrap().abs() < 1e-6, "{r}");
     }
-    assert_eq!(got["optimum"]["pieces"][0]["variant"], "sky");
+    assert_eq!(got["optimum"]["pieces"][0]["control_law"], "sky");
 }
 
 #[tokio::test]
