@@ -5,7 +5,7 @@
 //! The result says so per variant, at the speeds where it happens, and names the element of
 //! the vehicle that would answer it.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -45,21 +45,14 @@ pub fn linear_limits(
     vehicle: &VehicleParams,
     pieces: &[PieceResult],
 ) -> BTreeMap<Variant, Vec<LinearBreach>> {
-    let mut out: BTreeMap<Variant, Vec<LinearBreach>> = BTreeMap::new();
     if vehicle.contact.is_some() {
-        return out;
+        return BTreeMap::new();
     }
-    let variants: Vec<Variant> = pieces.iter().map(|p| p.variant).collect();
-    for v in variants {
-        if out.contains_key(&v) {
-            continue;
-        }
-        let breaches: Vec<LinearBreach> = wheel_lift(pieces, v).into_iter().collect();
-        if !breaches.is_empty() {
-            out.insert(v, breaches);
-        }
-    }
-    out
+    let variants: BTreeSet<Variant> = pieces.iter().map(|p| p.variant).collect();
+    variants
+        .into_iter()
+        .filter_map(|v| Some((v, vec![wheel_lift(pieces, v)?])))
+        .collect()
 }
 
 /// The speeds where the variant's wheel unloading passes [`WHEEL_LIFT`].
@@ -72,8 +65,8 @@ fn wheel_lift(pieces: &[PieceResult], v: Variant) -> Option<LinearBreach> {
             (value > WHEEL_LIFT).then_some((p.speed_kmh, value))
         })
         .collect();
+    // One piece per speed and variant (a sweep's cases are judged one by one).
     over.sort_by(|a, b| a.0.total_cmp(&b.0));
-    over.dedup_by(|a, b| a.0 == b.0 && a.1 <= b.1);
     let &(at_speed_kmh, largest) = over.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
     Some(LinearBreach {
         indicator: "wheel_unloading".into(),
