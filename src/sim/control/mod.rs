@@ -12,4 +12,6 @@ pub use spec::{ControlLawSpec, LawKind};
 pub use stepper::ControlledStepper;
 
 #[cfg(test)]
+mod energy_tests;
+#[cfg(test)]
 mod tests;

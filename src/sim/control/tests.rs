@@ -1,5 +1,5 @@
-//! The checks of docs/control.md §4: the controlled step against the passive car, the energy
-//! balance of every absorber, the convergence in dt, and the signs of the laws.
+//! The checks of docs/control.md §4: the controlled step against the passive car, the
+//! convergence in dt, and the signs of the laws (the energy balance: [`super::energy_tests`]).
 
 use nalgebra::DMatrix;
 use serde_json::{Value, json};
@@ -28,7 +28,7 @@ fn profile(x: f64, seed: f64) -> f64 {
 
 /// The rails under each wheel for `steps` steps of `dt` at `v` m/s: the leading wheelset at
 /// 0 m, the others behind it, left and right rails of their own.
-fn rails(model: &Model, v: f64, dt: f64, steps: usize) -> RailSamples {
+pub(super) fn rails(model: &Model, v: f64, dt: f64, steps: usize) -> RailSamples {
     let delays = model.wheel_delays(v);
     let eta = DMatrix::from_fn(N_RAIL, steps + 1, |w, k| {
         let x = v * (k as f64 * dt - delays[w / 2]);
@@ -37,7 +37,7 @@ fn rails(model: &Model, v: f64, dt: f64, steps: usize) -> RailSamples {
     RailSamples { eta }
 }
 
-fn car() -> VehicleParams {
+pub(super) fn car() -> VehicleParams {
     VehicleParams::preset("metro-81-717").unwrap()
 }
 
@@ -54,7 +54,7 @@ fn controlled(law: Law, (r_min, r_max): (f64, f64), dt: f64) -> (Model, Simulato
     (model, simulator)
 }
 
-const SKY: Law = Law::Blend {
+pub(super) const SKY: Law = Law::Blend {
     sky: 60_000.0,
     ground: 0.0,
     alpha: 1.0,
@@ -95,73 +95,6 @@ fn skyhook_smooths_the_body_and_its_wrong_sign_does_not() {
     );
     assert!(on_off < 0.8 * soft, "on-off {on_off} vs {soft}");
     assert!(wrong > 1.2 * sky, "the wrong sign {wrong} vs skyhook {sky}");
-}
-
-/// The energy of each absorber over a record: what the machine takes from the motion
-/// ∫k_e·i·w dt, what the circuit dissipates and what its inductance stores,
-/// ΔE_L = L_a·(i_N² − i_0²)/2, each by the trapezoid over the sampled outputs; the largest
-/// |imbalance| over the absorbers, relative, with the dissipation the step's
-/// ∫(R_a + r_min)·i² + ΔR_k·i_{k+1}·∫i, and with the literal ∫(R_a + R_n(t))·i².
-fn energy_imbalance(law: Law, dt: f64, seconds: f64) -> (f64, f64) {
-    let v = 80.0 / 3.6;
-    let (model, sim) = controlled(law, (1.0, 2000.0), dt);
-    let steps = (seconds / dt) as usize;
-    let rails = rails(&model, v, dt, steps);
-    let mut buffers = RunBuffers::default();
-    let y = sim
-        .run(&rails, 0, steps + 1, &mut buffers, Cancel::never())
-        .unwrap();
-    let ab = model.central.absorber.unwrap();
-    let r = y.resistance.unwrap();
-    let currents = model.outputs_of(OutputKind::Current);
-    let velocities = model.outputs_of(OutputKind::CentralVelocity);
-    let (mut worst, mut literal) = (0.0f64, 0.0f64);
-    for j in 0..4 {
-        let (i, w) = (y.row(currents[j]), y.row(velocities[j]));
-        let r = &r[j * y.count..(j + 1) * y.count];
-        let (mut taken, mut lost, mut lost_literal) = (0.0, 0.0, 0.0);
-        // The trapezoid over each step, R_n the one held over it.
-        for k in 0..steps {
-            let trapezoid = |f: &dyn Fn(usize) -> f64| (f(k) + f(k + 1)) * dt / 2.0;
-            taken += ab.k_e * trapezoid(&|k| i[k] * w[k]);
-            let squares = trapezoid(&|k| i[k] * i[k]);
-            lost += (ab.r_a + ab.r_n) * squares + (r[k] - ab.r_n) * i[k + 1] * trapezoid(&|k| i[k]);
-            lost_literal += (ab.r_a + r[k]) * squares;
-        }
-        let stored = ab.l_a * (i[steps].powi(2) - i[0].powi(2)) / 2.0;
-        worst = worst.max(((taken - lost - stored) / taken).abs());
-        literal = literal.max(((taken - lost_literal - stored) / taken).abs());
-    }
-    (worst, literal)
-}
-
-/// The balance holds to the trapezoid's error, O(dt²), where the law varies R_n smoothly:
-/// 2.1e-4 at 1 ms, 1.2e-5 at 0.25 ms and below 1e-5 at 0.1 ms for skyhook (measured). An
-/// on-off law switches to r_max, where L_a/(R_a + r_max) = 43 µs is far below the step and
-/// the current of a switching step is no line: 1.5e-2 at 1 ms, 3.2e-3 at 0.25 ms. The literal
-/// ∫R_n(t)·i² (the current before a switch counted at the new resistance) is 3.2e-3 and
-/// 0.48 at 1 ms: not what the step dissipates (docs/control.md §4).
-#[test]
-fn every_absorber_balances_its_energy() {
-    let sky = [(1e-3, 4e-4), (2.5e-4, 3e-5), (1e-4, 1e-5)];
-    let on_off = [(1e-3, 3e-2), (2.5e-4, 6e-3)];
-    for (law, name, cases) in [
-        (SKY, "skyhook", &sky[..]),
-        (Law::SkyhookOnOff, "on-off", &on_off[..]),
-    ] {
-        let mut last = f64::INFINITY;
-        for &(dt, bound) in cases {
-            let (scheme, literal) = energy_imbalance(law, dt, 10.0);
-            eprintln!(
-                "{name} at dt = {dt}: relative imbalance {scheme:.3e}, literal {literal:.3e}"
-            );
-            assert!(
-                scheme < bound && scheme < last / 3.0,
-                "{name} at {dt}: {scheme:.3e}"
-            );
-            last = scheme;
-        }
-    }
 }
 
 /// A study of the controlled variants `laws` and the passive electromechanical car at

@@ -1,0 +1,195 @@
+//! The energy balance of every absorber (docs/control.md §4), with each integral over a step
+//! taken exactly rather than by a rule over the samples: over the step from sample k the car
+//! is ż = M·z, z = [x; η; δ; v] (the rails a line, v held: docs/control.md §1), so
+//! z(t) = e^{M·t}·z_k and
+//!
+//! ∫₀^h zᵀ·Q·z dt = z_kᵀ·W·z_k,  W = ∫₀^h e^{Mᵀ·t}·Q·e^{M·t} dt = F₂₂ᵀ·F₁₂ of e^{[[−Mᵀ, Q], [0, M]]·h}
+//!
+//! (Van Loan, 1978), ∫₀^h z dt = G·z_k with G the top-right block of e^{[[M, I], [0, 0]]·h}.
+//! Summed over a record, Σ_k z_kᵀ·W·z_k = ⟨W, Σ_k z_k·z_kᵀ⟩: one sum of outer products serves
+//! every quadratic form. M is assembled here from the car's matrices, independently of the
+//! stepper's Φ, Γ and Γ_E: the balance holds only if the step is the exact flow of the circuit
+//! L_a·di/dt = k_e·w − (R_a + r_min)·i − ΔR_k·i_{k+1}.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::law::{Law, LawBounds};
+use super::stepper::ControlledStepper;
+use super::tests::{SKY, car, rails};
+use crate::sim::cancel::Cancel;
+use crate::sim::car::model::{Model, N_DOF, N_RAIL};
+use crate::sim::car::vehicle::Variant;
+
+/// M of the step: the car at A_ref with the rails' heights and slopes and the held v_j on the
+/// rows of the currents.
+fn step_matrix(model: &Model) -> DMatrix<f64> {
+    let ss = &model.ss;
+    let ns = ss.n_states();
+    let n = ns + 2 * N_RAIL + 4;
+    let mut m = DMatrix::zeros(n, n);
+    m.view_mut((0, 0), (ns, ns)).copy_from(&ss.a);
+    m.view_mut((0, ns), (ns, N_RAIL)).copy_from(&ss.b_eta);
+    m.view_mut((0, ns + N_RAIL), (ns, N_RAIL))
+        .copy_from(&ss.b_deta);
+    for r in 0..N_RAIL {
+        m[(ns + r, ns + N_RAIL + r)] = 1.0;
+    }
+    for j in 0..4 {
+        m[(2 * N_DOF + j, ns + 2 * N_RAIL + j)] = 1.0;
+    }
+    m
+}
+
+/// W = ∫₀^h e^{Mᵀt}·Q·e^{Mt} dt.
+fn quadratic(m: &DMatrix<f64>, q: &DMatrix<f64>, h: f64) -> DMatrix<f64> {
+    let n = m.nrows();
+    let mut big = DMatrix::zeros(2 * n, 2 * n);
+    big.view_mut((0, 0), (n, n)).copy_from(&(-m.transpose()));
+    big.view_mut((0, n), (n, n)).copy_from(q);
+    big.view_mut((n, n), (n, n)).copy_from(m);
+    let e = (big * h).exp();
+    e.view((n, n), (n, n)).transpose() * e.view((0, n), (n, n))
+}
+
+/// G = ∫₀^h e^{Mt} dt.
+fn linear(m: &DMatrix<f64>, h: f64) -> DMatrix<f64> {
+    let n = m.nrows();
+    let mut big = DMatrix::zeros(2 * n, 2 * n);
+    big.view_mut((0, 0), (n, n)).copy_from(m);
+    big.view_mut((0, n), (n, n)).fill_with_identity();
+    (big * h).exp().view((0, n), (n, n)).into_owned()
+}
+
+/// ⟨W, S⟩ = Σ W_ab·S_ab.
+fn inner(w: &DMatrix<f64>, s: &DMatrix<f64>) -> f64 {
+    w.iter().zip(s.iter()).map(|(a, b)| a * b).sum()
+}
+
+/// What a record gives each absorber: Σ z_k·z_kᵀ over its steps, the same weighted by ΔR_k,
+/// Σ ΔR_k·i_{k+1}·z_k, and the first and last current.
+struct Sums {
+    all: DMatrix<f64>,
+    by_extra: Vec<DMatrix<f64>>,
+    held: Vec<DVector<f64>>,
+    ends: [(f64, f64); 4],
+}
+
+/// Run the controlled car for `steps` steps of `dt` from rest and sum what the balance needs.
+fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> Sums {
+    let (ns, n) = (stepper.n_states(), step_matrix(model).nrows());
+    let l_a = model.central.absorber.unwrap().l_a;
+    let r_min = model.central.absorber.unwrap().r_n;
+    let eta = rails(model, 80.0 / 3.6, dt, steps).eta;
+    let mut sums = Sums {
+        all: DMatrix::zeros(n, n),
+        by_extra: vec![DMatrix::zeros(n, n); 4],
+        held: vec![DVector::zeros(n); 4],
+        ends: [(0.0, 0.0); 4],
+    };
+    let current = |x: &[f64], j: usize| x[2 * N_DOF + j];
+    // z_k is complete once i_{k+1} (in v_k) is known: the previous sample waits for it.
+    let mut previous: Option<(DVector<f64>, [f64; 4])> = None;
+    let inputs = |k: usize, u: &mut [f64]| {
+        let k1 = (k + 1).min(steps);
+        for w in 0..N_RAIL {
+            u[w] = eta[(w, k)];
+            u[N_RAIL + w] = (eta[(w, k1)] - eta[(w, k1 - 1)]) / dt;
+        }
+    };
+    let sink = |k: usize, x: &[f64], u: &[f64], r: &[f64; 4]| {
+        if let Some((mut z, extra)) = previous.take() {
+            for j in 0..4 {
+                z[ns + 2 * N_RAIL + j] = -extra[j] * current(x, j) / l_a;
+            }
+            let outer = &z * z.transpose();
+            sums.all += &outer;
+            for j in 0..4 {
+                sums.held[j].axpy(extra[j] * current(x, j), &z, 1.0);
+                sums.by_extra[j] += &outer * extra[j];
+            }
+        }
+        for j in 0..4 {
+            let i = current(x, j);
+            sums.ends[j] = if k == 0 { (i, i) } else { (sums.ends[j].0, i) };
+        }
+        let mut z = DVector::zeros(n);
+        z.rows_mut(0, ns).copy_from_slice(x);
+        z.rows_mut(ns, 2 * N_RAIL).copy_from_slice(u);
+        previous = Some((z, r.map(|r| r - r_min)));
+    };
+    let x0 = vec![0.0; ns];
+    stepper
+        .run(&x0, (0, steps + 1), Cancel::never(), inputs, sink)
+        .unwrap();
+    sums
+}
+
+/// Per absorber, relative to ∫k_e·i·w dt: the imbalance with the load's dissipation as the
+/// step has it (r_min·i² and the held ΔR_k·i_{k+1}·i), and with the piecewise-constant
+/// reading (R_a + R_n,k)·i².
+fn imbalance(law: Law, dt: f64, seconds: f64) -> Vec<(f64, f64)> {
+    let car = car();
+    let mut central = car.central(Variant::Electromechanical);
+    let ab = central.absorber.as_mut().unwrap();
+    ab.r_n = 1.0;
+    let bounds = LawBounds::new(ab, 1.0, 2000.0);
+    let ab = *ab;
+    let model = Model::with_central(&car, Variant::Electromechanical, central).unwrap();
+    let stepper = ControlledStepper::new(&model, dt, law, bounds, 0.0).unwrap();
+    let sums = record(&model, &stepper, dt, (seconds / dt) as usize);
+    let m = step_matrix(&model);
+    let n = m.nrows();
+    let g = linear(&m, dt);
+    (0..4)
+        .map(|j| {
+            let i = DVector::from_fn(n, |r, _| f64::from(r == 2 * N_DOF + j));
+            let mut w = DVector::zeros(n);
+            for (r, &c) in model.central_rows[j].iter().enumerate() {
+                w[N_DOF + r] = c;
+            }
+            let power = (&i * w.transpose() + &w * i.transpose()) * (ab.k_e / 2.0);
+            let taken = inner(&quadratic(&m, &power, dt), &sums.all);
+            let squares = quadratic(&m, &(&i * i.transpose()), dt);
+            let through_ref = (ab.r_a + ab.r_n) * inner(&squares, &sums.all);
+            let held = (i.transpose() * &g * &sums.held[j])[0];
+            let in_extra = inner(&squares, &sums.by_extra[j]);
+            let (i0, i_n) = sums.ends[j];
+            let stored = ab.l_a * (i_n * i_n - i0 * i0) / 2.0;
+            let scheme = (taken - through_ref - held - stored) / taken;
+            let literal = (taken - through_ref - in_extra - stored) / taken;
+            (scheme, literal)
+        })
+        .collect()
+}
+
+/// The balance the step holds is exact (to rounding) at any step, for every law: a step that
+/// were not the exact flow of its circuit (a wrong Γ_E, v taken at i_k instead of i_{k+1})
+/// would leave an imbalance of the order of dt. The piecewise-constant reading of R_n(t) is
+/// not what the step's circuit dissipates within a step; it is reported, not asserted
+/// (docs/control.md §4).
+#[test]
+fn every_absorber_balances_its_energy_exactly() {
+    let ground = Law::Blend {
+        sky: 0.0,
+        ground: 60_000.0,
+        alpha: 0.0,
+    };
+    for (law, name) in [
+        (SKY, "skyhook"),
+        (Law::SkyhookOnOff, "on-off"),
+        (ground, "groundhook"),
+    ] {
+        for dt in [1e-3, 2.5e-4] {
+            let per_absorber = imbalance(law, dt, 5.0);
+            let worst = |f: fn(&(f64, f64)) -> f64| {
+                per_absorber
+                    .iter()
+                    .map(f)
+                    .fold(0.0f64, |a, b| a.max(b.abs()))
+            };
+            let (scheme, literal) = (worst(|p| p.0), worst(|p| p.1));
+            eprintln!("{name} at dt = {dt}: imbalance {scheme:.3e}, literal {literal:.3e}");
+            assert!(scheme < 1e-9, "{name} at {dt}: {scheme:.3e}");
+        }
+    }
+}
