@@ -66,12 +66,15 @@ fn inner(w: &DMatrix<f64>, s: &DMatrix<f64>) -> f64 {
 }
 
 /// What a record gives each absorber: Σ z_k·z_kᵀ over its steps, the same weighted by ΔR_k,
-/// Σ ΔR_k·i_{k+1}·z_k, and the first and last current.
+/// Σ ΔR_k·i_{k+1}·z_k, the first and last current, the load's energy as the results take it
+/// (`load_power`: r_min·i² by the trapezoid over the samples, the held part the stepper's
+/// `held_w`) and the machine's by the trapezoid.
 struct Sums {
     all: DMatrix<f64>,
     by_extra: Vec<DMatrix<f64>>,
     held: Vec<DVector<f64>>,
     ends: [(f64, f64); 4],
+    by_rule: [(f64, f64); 4],
 }
 
 /// Run the controlled car for `steps` steps of `dt` from rest and sum what the balance needs.
@@ -85,8 +88,18 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
         by_extra: vec![DMatrix::zeros(n, n); 4],
         held: vec![DVector::zeros(n); 4],
         ends: [(0.0, 0.0); 4],
+        by_rule: [(0.0, 0.0); 4],
     };
     let current = |x: &[f64], j: usize| x[2 * N_DOF + j];
+    let k_e = model.central.absorber.unwrap().k_e;
+    let rows = &model.central_rows;
+    let velocity = |x: &[f64], j: usize| {
+        rows[j]
+            .iter()
+            .zip(&x[N_DOF..])
+            .map(|(c, v)| c * v)
+            .sum::<f64>()
+    };
     // z_k is complete once i_{k+1} (in v_k) is known: the previous sample waits for it.
     let mut previous: Option<(DVector<f64>, [f64; 4])> = None;
     let inputs = |k: usize, u: &mut [f64]| {
@@ -103,9 +116,13 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
             }
             let outer = &z * z.transpose();
             sums.all += &outer;
-            for j in 0..4 {
-                sums.held[j].axpy(extra[j] * current(x, j), &z, 1.0);
-                sums.by_extra[j] += &outer * extra[j];
+            for (j, &extra) in extra.iter().enumerate() {
+                let (i0, i1) = (current(z.as_slice(), j), current(x, j));
+                sums.held[j].axpy(extra * i1, &z, 1.0);
+                sums.by_extra[j] += &outer * extra;
+                let (load, mech) = &mut sums.by_rule[j];
+                *load += dt * r_min * (i0 * i0 + i1 * i1) / 2.0;
+                *mech += dt * k_e * (i0 * velocity(z.as_slice(), j) + i1 * velocity(x, j)) / 2.0;
             }
         }
         for j in 0..4 {
@@ -118,16 +135,36 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
         previous = Some((z, r.map(|r| r - r_min)));
     };
     let x0 = vec![0.0; ns];
+    let mut held_w = vec![0.0; 4 * (steps + 1)];
     stepper
-        .run(&x0, (0, steps + 1), Cancel::never(), inputs, sink)
+        .run(
+            &x0,
+            (0, steps + 1),
+            Cancel::never(),
+            (inputs, sink),
+            &mut held_w,
+        )
         .unwrap();
+    for (j, held) in held_w.chunks_exact(steps + 1).enumerate() {
+        sums.by_rule[j].0 += held.iter().sum::<f64>() * dt;
+    }
     sums
 }
 
-/// Per absorber, relative to ∫k_e·i·w dt: the imbalance with the load's dissipation as the
-/// step has it (r_min·i² and the held ΔR_k·i_{k+1}·i), and with the piecewise-constant
-/// reading (R_a + R_n,k)·i².
-fn imbalance(law: Law, dt: f64, seconds: f64) -> Vec<(f64, f64)> {
+/// What the balance of one absorber gives, each relative to ∫k_e·i·w dt (exact).
+struct Balance {
+    /// The imbalance with the load's dissipation as the step has it (r_min·i² and the held
+    /// ΔR_k·i_{k+1}·i).
+    scheme: f64,
+    /// With the piecewise-constant reading (R_a + R_n,k)·i² instead.
+    literal: f64,
+    /// The load's energy as the results take it, and the machine's by the trapezoid, against
+    /// the exact ones, relative to each.
+    load_rule: f64,
+    taken_rule: f64,
+}
+
+fn imbalance(law: Law, dt: f64, seconds: f64) -> Vec<Balance> {
     let car = car();
     let mut central = car.central(Variant::Electromechanical);
     let ab = central.absorber.as_mut().unwrap();
@@ -149,15 +186,20 @@ fn imbalance(law: Law, dt: f64, seconds: f64) -> Vec<(f64, f64)> {
             }
             let power = (&i * w.transpose() + &w * i.transpose()) * (ab.k_e / 2.0);
             let taken = inner(&quadratic(&m, &power, dt), &sums.all);
-            let squares = quadratic(&m, &(&i * i.transpose()), dt);
-            let through_ref = (ab.r_a + ab.r_n) * inner(&squares, &sums.all);
+            let squares_w = quadratic(&m, &(&i * i.transpose()), dt);
+            let squares = inner(&squares_w, &sums.all);
+            let in_extra = inner(&squares_w, &sums.by_extra[j]);
             let held = (i.transpose() * &g * &sums.held[j])[0];
-            let in_extra = inner(&squares, &sums.by_extra[j]);
             let (i0, i_n) = sums.ends[j];
             let stored = ab.l_a * (i_n * i_n - i0 * i0) / 2.0;
-            let scheme = (taken - through_ref - held - stored) / taken;
-            let literal = (taken - through_ref - in_extra - stored) / taken;
-            (scheme, literal)
+            let load = ab.r_n * squares + held;
+            let (load_by_rule, taken_by_rule) = sums.by_rule[j];
+            Balance {
+                scheme: (taken - ab.r_a * squares - load - stored) / taken,
+                literal: (taken - (ab.r_a + ab.r_n) * squares - in_extra - stored) / taken,
+                load_rule: (load_by_rule - load) / load,
+                taken_rule: (taken_by_rule - taken) / taken,
+            }
         })
         .collect()
 }
@@ -181,14 +223,20 @@ fn every_absorber_balances_its_energy_exactly() {
     ] {
         for dt in [1e-3, 2.5e-4] {
             let per_absorber = imbalance(law, dt, 5.0);
-            let worst = |f: fn(&(f64, f64)) -> f64| {
+            let worst = |f: fn(&Balance) -> f64| {
                 per_absorber
                     .iter()
                     .map(f)
                     .fold(0.0f64, |a, b| a.max(b.abs()))
             };
-            let (scheme, literal) = (worst(|p| p.0), worst(|p| p.1));
-            eprintln!("{name} at dt = {dt}: imbalance {scheme:.3e}, literal {literal:.3e}");
+            let scheme = worst(|b| b.scheme);
+            eprintln!(
+                "{name} at dt = {dt}: imbalance {scheme:.3e}, literal {:.3e}; \
+                 the results' load energy {:.3e}, the trapezoid's taken {:.3e}",
+                worst(|b| b.literal),
+                worst(|b| b.load_rule),
+                worst(|b| b.taken_rule)
+            );
             assert!(scheme < 1e-9, "{name} at {dt}: {scheme:.3e}");
         }
     }

@@ -27,8 +27,13 @@ pub struct ControlledStepper {
     gamma_e: DMatrix<f64>,
     /// Γ_E's rows of the currents, over L_a: the 4 × 4 of the implicit solve.
     coupling: Matrix4<f64>,
+    /// ∫ i_j dt over a step as rows over [x_k; u_k] (4 × (ns + 16)) and over the held v
+    /// (4 × 4): the exact integral of the step's motion, for the power the held part of the
+    /// load takes (the trapezoid over the samples was 5 % off for an on-off law at 1 ms).
+    current_integral: (DMatrix<f64>, Matrix4<f64>),
     /// Index of the first current state.
     first_current: usize,
+    dt: f64,
     l_a: f64,
     /// Per absorber, the body's and the bogie's velocity at its point as rows over q̇.
     sensors: [(SparseRow, SparseRow); 4],
@@ -87,6 +92,7 @@ impl ControlledStepper {
             .columns(0, 4)
             .into_owned();
         let coupling = Matrix4::from_fn(|r, c| gamma_e[(first_current + r, c)] / ab.l_a);
+        let current_integral = current_integral(ss, dt, first_current)?;
         let sensors = std::array::from_fn(|j| {
             let row = &model.central_rows[j];
             let part = |range: std::ops::Range<usize>, sign: f64| {
@@ -102,7 +108,9 @@ impl ControlledStepper {
             kernel: StepKernel::new(&disc.phi, &disc.gamma),
             gamma_e,
             coupling,
+            current_integral,
             first_current,
+            dt,
             l_a: ab.l_a,
             sensors,
             law,
@@ -129,14 +137,19 @@ impl ControlledStepper {
     }
 
     /// Advance from `x0` as [`StepKernel::run`] does, handing `sink(k − first, x_k, u_k, R_n)`
-    /// the resistances held over the step from sample k.
+    /// the resistances held over the step from sample k, and writing to
+    /// `held_w[j·count + k − first]` the mean power the held part of absorber j's load takes
+    /// over that step, ΔR_j·i_{j,k+1}·∫i_j dt / dt (none after the last sample).
     pub fn run(
         &self,
         x0: &[f64],
         (first, count): (usize, usize),
         cancel: &Cancel,
-        mut inputs: impl FnMut(usize, &mut [f64]),
-        mut sink: impl FnMut(usize, &[f64], &[f64], &[f64; 4]),
+        (mut inputs, mut sink): (
+            impl FnMut(usize, &mut [f64]),
+            impl FnMut(usize, &[f64], &[f64], &[f64; 4]),
+        ),
+        held_w: &mut [f64],
     ) -> Result<(), SimError> {
         let ns = self.kernel.ns;
         let mut z = vec![0.0; ns + N_INPUT];
@@ -155,14 +168,37 @@ impl ControlledStepper {
                 let (x, u) = z.split_at(ns);
                 sink(k - first, x, u, &resistance);
             }
-            if !last {
-                self.step(&mut z, &resistance);
+            if last {
+                return;
+            }
+            // Only the record's steps: the warm-up's powers are not reported.
+            let before = (k >= first).then(|| self.integral_over_state(&z));
+            let v = self.step(&mut z, &resistance);
+            if let Some(before) = before {
+                let integral = before + self.current_integral.1 * v;
+                for j in 0..4 {
+                    let extra = resistance[j] - self.bounds.r_min;
+                    let i_next = z[self.first_current + j];
+                    held_w[j * count + k - first] = extra * i_next * integral[j] / self.dt;
+                }
             }
         })
     }
 
-    /// z[..ns] ← the state after one step with the resistances held.
-    fn step(&self, z: &mut [f64], resistance: &[f64; 4]) {
+    /// The part of ∫ i_j dt over the coming step that [x_k; u_k] (= z) gives.
+    fn integral_over_state(&self, z: &[f64]) -> Vector4<f64> {
+        let rows = &self.current_integral.0;
+        let mut sum = Vector4::zeros();
+        for (column, &zc) in rows.as_slice().chunks_exact(4).zip(z) {
+            for (s, &g) in sum.iter_mut().zip(column) {
+                *s += g * zc;
+            }
+        }
+        sum
+    }
+
+    /// z[..ns] ← the state after one step with the resistances held; the v it held.
+    fn step(&self, z: &mut [f64], resistance: &[f64; 4]) -> Vector4<f64> {
         self.kernel.step(z);
         let extra = Vector4::from_fn(|j, _| resistance[j] - self.bounds.r_min);
         let held = Held {
@@ -171,8 +207,41 @@ impl ControlledStepper {
             first_current: self.first_current,
             l_a: self.l_a,
         };
-        held.apply(&mut z[..self.kernel.ns], &extra);
+        held.apply(&mut z[..self.kernel.ns], &extra)
     }
+}
+
+/// ∫₀^h i_j dt over a step, as rows over [x_k; η_k; δ_k] and over the held v: the current
+/// rows of ∫₀^h e^{M·s} ds, M the step's matrix with v as four held inputs, read off the
+/// exponential of M with four integrator states q̇_j = i_j appended.
+fn current_integral(
+    ss: &StateSpace,
+    dt: f64,
+    first_current: usize,
+) -> Result<(DMatrix<f64>, Matrix4<f64>), SimError> {
+    let ns = ss.n_states();
+    let nr = ss.b_eta.ncols();
+    let n = ns + 2 * nr + 4;
+    let mut m = DMatrix::zeros(n + 4, n + 4);
+    m.view_mut((0, 0), (ns, ns)).copy_from(&ss.a);
+    m.view_mut((0, ns), (ns, nr)).copy_from(&ss.b_eta);
+    m.view_mut((0, ns + nr), (ns, nr)).copy_from(&ss.b_deta);
+    for r in 0..nr {
+        m[(ns + r, ns + nr + r)] = 1.0;
+    }
+    for j in 0..4 {
+        m[(first_current + j, ns + 2 * nr + j)] = 1.0;
+        m[(n + j, first_current + j)] = 1.0;
+    }
+    let e = (m * dt).exp();
+    if e.iter().any(|v| !v.is_finite()) {
+        return Err(SimError::NonFinite {
+            what: "the integral of the currents over a step".into(),
+        });
+    }
+    let over_state = e.view((n, 0), (4, ns + 2 * nr)).into_owned();
+    let over_v = Matrix4::from_fn(|r, c| e[(n + r, ns + 2 * nr + c)]);
+    Ok((over_state, over_v))
 }
 
 /// The part of a step the held v adds: Γ_E and its rows of the currents over L_a.
@@ -186,7 +255,7 @@ struct Held<'a> {
 impl Held<'_> {
     /// x (= Φ·x_k + Γ·u_k on entry) ← x + Γ_E·v, v_j = −ΔR_j·i_{j,k+1}/L_a with the new
     /// currents solved for: (I + Γ_E[I,:]·diag(ΔR)/L_a)·i_{k+1} = x_I.
-    fn apply(&self, x: &mut [f64], extra: &Vector4<f64>) {
+    fn apply(&self, x: &mut [f64], extra: &Vector4<f64>) -> Vector4<f64> {
         let lhs = Matrix4::identity() + self.coupling * Matrix4::from_diagonal(extra);
         let free = Vector4::from_fn(|j, _| x[self.first_current + j]);
         let currents = lhs
@@ -200,6 +269,7 @@ impl Held<'_> {
                 *row += g * vj;
             }
         }
+        v
     }
 }
 

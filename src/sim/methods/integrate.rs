@@ -153,8 +153,10 @@ pub struct RunBuffers {
     y: Vec<f64>,
     /// Per output, [`LANES`] running sums of its samples.
     sums: Vec<f64>,
-    /// A controlled run: per absorber, the load resistance held from each sample (Ω).
+    /// A controlled run: per absorber, the load resistance held from each sample (Ω), and the
+    /// power the held part of the load takes over the step from it (W).
     resistance: Vec<f64>,
+    held_w: Vec<f64>,
     /// A nonlinear run: what the record saw of the elements.
     elements: ElementRecord,
 }
@@ -167,6 +169,9 @@ pub struct RunOutputs<'b> {
     /// A controlled run: absorber j's resistance over the step from sample k at
     /// `[j·count + k]`.
     pub resistance: Option<&'b [f64]>,
+    /// A controlled run: the mean power the load's part above r_min takes over the step from
+    /// sample k, ΔR_k·i_{k+1}·∫i dt / dt, at `[j·count + k]` (0 after the last sample).
+    pub held_w: Option<&'b [f64]>,
     /// A nonlinear run: what the record saw of its elements (docs/nonlinear.md §3).
     pub elements: Option<&'b ElementRecord>,
 }
@@ -220,7 +225,7 @@ impl Stepper {
         (x0, record, cancel): (&[f64], (usize, usize), &Cancel),
         inputs: impl FnMut(usize, &mut [f64]),
         mut sink: impl FnMut(usize, [&[f64]; 2], &[f64]),
-        (resistance, seen): (&mut [f64], &mut ElementRecord),
+        (resistance, held_w, seen): (&mut [f64], &mut [f64], &mut ElementRecord),
     ) -> Result<(), SimError> {
         match self {
             Stepper::Halves(split) => split.run(x0, record, cancel, inputs, sink),
@@ -236,7 +241,7 @@ impl Stepper {
                     }
                     sink(k, [x, &[]], u)
                 };
-                stepper.run(x0, record, cancel, inputs, keep)
+                stepper.run(x0, record, cancel, (inputs, keep), held_w)
             }
             Stepper::Nonlinear(stepper) => {
                 let with_forces = |k: usize, x: &[f64], w: &[f64], u: &[f64]| sink(k, [x, w], u);
@@ -348,6 +353,7 @@ impl Simulator {
             y,
             sums,
             resistance,
+            held_w,
             elements,
         } = buffers;
         let ns = self.stepper.ns();
@@ -391,9 +397,11 @@ impl Simulator {
         let record = (first, count);
         let controlled = matches!(self.stepper, Stepper::Controlled(_));
         resistance.resize(if controlled { 4 * count } else { 0 }, 0.0);
+        held_w.clear();
+        held_w.resize(resistance.len(), 0.0);
         let run = (x0.as_slice(), record, cancel);
         self.stepper
-            .run(run, write_inputs, sink, (resistance, elements))?;
+            .run(run, write_inputs, sink, (resistance, held_w, elements))?;
         // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
         if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
             return Err(SimError::NonFinite {
@@ -405,6 +413,7 @@ impl Simulator {
             count,
             sums,
             resistance: controlled.then_some(&resistance[..]),
+            held_w: controlled.then_some(&held_w[..]),
             elements: self.is_nonlinear().then_some(&*elements),
         })
     }

@@ -160,9 +160,8 @@ fn measure_record(
             let mean_i2 = i.iter().map(|x| x * x).sum::<f64>() / i.len() as f64;
             let iw = i.iter().zip(w.iter()).map(|(x, v)| x * v).sum::<f64>() / i.len() as f64;
             m.set_absorber(a, &ab, mean_i2, iw);
-            if let (Some(r), Some((r_min, _))) = (y.resistance, bounds) {
-                let r = &r[a * n..(a + 1) * n];
-                m.load_w[a] = load_power(r_min, r, i, mean_i2);
+            if let (Some(held), Some((r_min, _))) = (y.held_w, bounds) {
+                m.load_w[a] = load_power(r_min, &held[a * n..(a + 1) * n], mean_i2);
             }
         }
     }
@@ -184,16 +183,12 @@ fn continuous_comfort([cc_z1, cc_z2]: [Vec<f64>; 2], dt: f64) -> Option<Continuo
 }
 
 /// The mean power in a controlled absorber's load: what the step's circuit dissipates in it
-/// (docs/control.md §1), r_min·i² and, over the step from sample k, ΔR_k·i_{k+1}·i (the held
-/// v is implicit in the new current), ∫i by the trapezoid. With ΔR = 0 it is the passive
-/// car's R_n·E[i²]. R_n(t)·i(t)² is not what the scheme dissipates: after a switch to a large
-/// R_n (L_a/(R_a + R_n) far below the step) the sample before it would be counted at the new
-/// resistance, and the power of an on-off law doubled at 1 ms.
-fn load_power(r_min: f64, r: &[f64], i: &[f64], mean_i2: f64) -> f64 {
-    let held: f64 = r
-        .iter()
-        .zip(i.windows(2))
-        .map(|(r, i)| (r - r_min) * i[1] * (i[0] + i[1]) / 2.0)
-        .sum();
-    r_min * mean_i2 + held / i.len() as f64
+/// (docs/control.md §1), r_min·i² and, over the step from sample k, the held part
+/// ΔR_k·i_{k+1}·∫i dt, its integral exact over the step's motion (the stepper's `held_w`:
+/// the trapezoid over the samples put an on-off law's power 5 % high at 1 ms, docs/control.md
+/// §4). With ΔR = 0 it is the passive car's R_n·E[i²]. R_n(t)·i(t)² read with R_n held is
+/// not what the scheme dissipates: after a switch to a large R_n (L_a/(R_a + R_n) far below
+/// the step) the sample before it would be counted at the new resistance.
+fn load_power(r_min: f64, held_w: &[f64], mean_i2: f64) -> f64 {
+    r_min * mean_i2 + held_w.iter().sum::<f64>() / held_w.len() as f64
 }
