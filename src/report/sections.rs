@@ -7,6 +7,7 @@ use super::design_plots::short_names;
 use super::markup::{Cell, esc, num, opt_num, table};
 use super::plots::{charted_indicators, curve_label, pretty_unit};
 use crate::sim::car::modal::ModalTable;
+use crate::sim::car::nonlinear::StopSet;
 use crate::sim::car::vehicle::Variant;
 use crate::sim::indicators::Checked;
 use crate::sim::{PieceResult, StudyResult};
@@ -353,20 +354,30 @@ pub fn comfort(result: &StudyResult) -> String {
     )
 }
 
-/// Where the linear answer stops being physics, per variant (docs/model.md §5): the speeds,
-/// the largest value, and the nonlinear element that would answer it.
+/// Where the linear answer stops being physics, per variant (docs/model.md §5,
+/// docs/nonlinear.md §5): the speeds, the largest value, and the nonlinear element that would
+/// answer it: a wheel that would lift, a stroke past its declared clearance.
 pub fn linear_limits(result: &StudyResult) -> String {
+    let unit = |name: &str| {
+        let unit = result
+            .pieces
+            .iter()
+            .find_map(|p| Some(p.indicators.get(name)?.unit.clone()));
+        unit.filter(|u| u != "1")
+            .map_or(String::new(), |u| format!(" {u}"))
+    };
     let rows: Vec<Vec<Cell>> = result
         .linear_limits
         .iter()
         .flat_map(|(&v, breaches)| breaches.iter().map(move |b| (v, b)))
         .map(|(v, b)| {
             let speeds: Vec<String> = b.speeds_kmh.iter().map(|&s| num(s)).collect();
+            let u = unit(&b.indicator);
             vec![
                 Cell::plain(curve_label(v)),
                 Cell::plain(format!("{} km/h", speeds.join(", "))).class("fail"),
                 Cell::plain(format!(
-                    "{} > {} ({} at {} km/h)",
+                    "{} > {}{u} ({}{u} at {} km/h)",
                     b.indicator,
                     num(b.threshold),
                     num(b.largest),
@@ -377,9 +388,21 @@ pub fn linear_limits(result: &StudyResult) -> String {
         })
         .collect();
     if rows.is_empty() {
-        return "<p>At every studied speed the linear model holds: no wheel's expected largest \
-                dynamic force passes its static load.</p>\n"
-            .to_string();
+        // A stroke is reported only where a clearance is declared for it.
+        let declared = result.pieces.iter().any(|p| {
+            StopSet::ALL
+                .iter()
+                .any(|s| p.indicators.contains_key(s.stroke_indicator()))
+        });
+        return format!(
+            "<p>At every studied speed the linear model holds: no wheel's expected largest \
+             dynamic force passes its static load{}.</p>\n",
+            if declared {
+                ", and no set's expected largest stroke passes its declared clearance"
+            } else {
+                ""
+            }
+        );
     }
     let header = [
         "variant",
@@ -388,9 +411,9 @@ pub fn linear_limits(result: &StudyResult) -> String {
         "the element that answers it",
     ];
     format!(
-        "<p>The linear model stops being physics at these speeds: its contact pulls back a \
-         wheel that would leave the rail, so the indicators there are not what the car \
-         does.</p>\n{}",
+        "<p>The linear model stops being physics at these speeds, where its contact pulls back \
+         a wheel that would leave the rail or its suspension runs on past a declared clearance \
+         where a stop would close: the indicators there are not what the car does.</p>\n{}",
         table(None, &header.map(String::from), &rows)
     )
 }

@@ -1,9 +1,12 @@
 //! The nonlinear car (docs/nonlinear.md) over HTTP: every bad element a 422 naming its field,
 //! the spectral method and control laws refused with the reason, and one nonlinear study end
-//! to end, its results equal to the simulator called directly and its elements reported.
+//! to end, its results equal to the simulator called directly and its elements reported; a
+//! declared clearance (clearances without a stiffness) leaves the car linear in both methods,
+//! and its stroke past the clearance is stated.
 
 use serde_json::{Value, json};
 
+use crate::plots::finished;
 use crate::support::{direct_result, spawn_app};
 
 fn with(overrides: Value) -> Value {
@@ -59,9 +62,34 @@ async fn bad_nonlinear_elements_are_422s_naming_the_field() {
             "hertz law",
         ),
         (
-            stop_without("stops.central.k_n_m"),
+            stop_without("stops.central.clearance_down_m"),
+            "vehicle.stops.central.clearance_down_m",
+            "both clearances beside its stiffness",
+        ),
+        // Without k_n_m the clearances are a declared clearance: both sides, no k3_n_m3.
+        (
+            with(
+                json!({"stops.central.clearance_up_m": 0.01, "stops.central.clearance_down_m": 0.01,
+                "stops.central.k3_n_m3": 1e11}),
+            ),
             "vehicle.stops.central.k_n_m",
-            "needs",
+            "needs its stiffness k_n_m",
+        ),
+        (
+            with(json!({"stops.primary.clearance_up_m": 0.01})),
+            "vehicle.stops.primary.clearance_down_m",
+            "a clearance needs both sides",
+        ),
+        (
+            with(json!({"stops.primary.k_n_m": 1e7})),
+            "vehicle.stops.primary.clearance_up_m",
+            "both clearances",
+        ),
+        (
+            json!({"method": "spectral", "vehicle": {"preset": "metro-81-717",
+                "overrides": Value::Object(stops())}}),
+            "method",
+            "stops.central is not",
         ),
         (
             with(
@@ -153,4 +181,61 @@ async fn a_nonlinear_study_runs_end_to_end_and_reports_its_elements() {
     assert!(value(spring, "current_limit_s").is_none());
     let limited = value(em, "current_limit_s").unwrap();
     assert!(limited > 0.0 && limited < 4.096, "{limited}");
+}
+
+/// The declared clearance of the service test: the nearer side is the threshold.
+const CLEARANCE_UP_M: f64 = 0.05;
+const CLEARANCE_DOWN_M: f64 = CLEARANCE;
+const CLEARANCE: f64 = 0.01;
+
+/// A declared clearance is not a stop: both methods take it and the car stays linear; where the
+/// stroke passes it, the result and the report page say so at those speeds, naming the stop.
+#[tokio::test]
+async fn a_stroke_past_a_declared_clearance_is_stated_with_the_stop_that_would_close() {
+    let app = spawn_app();
+    let overrides = json!({"stops.central.clearance_up_m": CLEARANCE_UP_M,
+        "stops.central.clearance_down_m": CLEARANCE_DOWN_M});
+    let time = json!({"speeds_kmh": [40, 70, 100], "samples": 4096, "warmup_s": 1,
+        "vehicle": {"preset": "metro-81-717", "overrides": overrides}});
+    let mut spectral = time.clone();
+    spectral["method"] = json!("spectral");
+    for study in [&time, &spectral] {
+        let (id, result) = finished(&app, study).await;
+        let method = study["method"].as_str().unwrap_or("time");
+        let pieces = result["pieces"].as_array().unwrap();
+        for variant in ["spring", "electromechanical"] {
+            let passing: Vec<f64> = pieces
+                .iter()
+                .filter(|p| p["variant"] == variant)
+                .filter(|p| p["indicators"]["central_stroke"]["value"].as_f64().unwrap() > CLEARANCE)
+                .map(|p| p["speed_kmh"].as_f64().unwrap())
+                .collect();
+            assert!(
+                !passing.is_empty() && !passing.contains(&40.0),
+                "{method} {variant}: the stroke passes {CLEARANCE} m at the higher speeds only: {passing:?}"
+            );
+            let breaches = result["linear_limits"][variant].as_array().unwrap();
+            let stroke = breaches
+                .iter()
+                .find(|b| b["indicator"] == "central_stroke")
+                .unwrap_or_else(|| panic!("{method} {variant}: {breaches:?}"));
+            assert_eq!(stroke["element"], "stops.central.k_n_m");
+            assert_eq!(stroke["threshold"], json!(CLEARANCE));
+            assert_eq!(stroke["speeds_kmh"], json!(passing), "{method} {variant}");
+            assert!(
+                pieces
+                    .iter()
+                    .all(|p| p["indicators"].get("primary_stroke").is_none()),
+                "no primary clearance declared"
+            );
+        }
+        let page = app.get(&format!("/v1/studies/{id}/report")).await.text;
+        let section = &page[page.find("id=\"linear-limits\"").expect("the section")..];
+        let section = &section[..section.find("</section>").unwrap()];
+        assert!(
+            section.contains("central_stroke &gt; 0.01 m") && section.contains("stops.central.k_n_m"),
+            "{method}: {section}"
+        );
+        assert!(section.contains("100 km/h"), "{method}: {section}");
+    }
 }

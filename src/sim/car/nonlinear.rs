@@ -31,6 +31,8 @@ pub struct Contact {
 
 /// A bump stop: a clearance each way from the static position and a stiffness, with an
 /// optional cubic (progressive) term: F = k·x + k3·x³ for a penetration x past the clearance.
+/// The clearances without a stiffness are a declared clearance: not integrated, the car stays
+/// linear, and its stroke is checked against them ([`Stop::is_integrated`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stop {
@@ -70,30 +72,78 @@ pub struct StopLaw {
 /// Largest clearance of a stop, m: a stop a metre away is no stop.
 pub const MAX_CLEARANCE_M: f64 = 1.0;
 
-impl Stop {
-    /// The stop's values, each checked; `field` is its path (`stops.central`).
-    pub fn law(&self, field: &str) -> Result<StopLaw, InputError> {
-        let need = |name: &str, v: Option<f64>| {
-            v.ok_or_else(|| {
-                InputError::new(
-                    format!("{field}.{name}"),
-                    "a bump stop needs both clearances and its stiffness k_n_m",
-                )
-            })
-        };
-        let up = need("clearance_up_m", self.clearance_up_m)?;
-        let down = need("clearance_down_m", self.clearance_down_m)?;
-        let k = need("k_n_m", self.k_n_m)?;
-        for (name, v) in [("clearance_up_m", up), ("clearance_down_m", down)] {
-            let f = format!("{field}.{name}");
-            non_negative(&f, v)?;
-            if v > MAX_CLEARANCE_M {
-                return Err(InputError::new(
-                    f,
-                    format!("{v} m is not a bump-stop clearance (at most {MAX_CLEARANCE_M} m)"),
-                ));
-            }
+/// A set of the suspension that can have a stop or a declared clearance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopSet {
+    /// The four central (secondary) sets.
+    Central,
+    /// The eight axle-box (primary) sets.
+    Primary,
+}
+
+impl StopSet {
+    pub const ALL: [StopSet; 2] = [StopSet::Central, StopSet::Primary];
+
+    /// `central`, `primary`.
+    pub fn name(self) -> &'static str {
+        match self {
+            StopSet::Central => "central",
+            StopSet::Primary => "primary",
         }
+    }
+
+    /// Its path in the vehicle document: `stops.central`, `stops.primary`.
+    pub fn field(self) -> &'static str {
+        match self {
+            StopSet::Central => "stops.central",
+            StopSet::Primary => "stops.primary",
+        }
+    }
+
+    /// The indicator of its expected largest stroke (docs/nonlinear.md §5).
+    pub fn stroke_indicator(self) -> &'static str {
+        match self {
+            StopSet::Central => "central_stroke",
+            StopSet::Primary => "primary_stroke",
+        }
+    }
+}
+
+impl Stops {
+    /// The stop or declared clearance of `set`, if any.
+    pub fn of(&self, set: StopSet) -> Option<&Stop> {
+        match set {
+            StopSet::Central => self.central.as_ref(),
+            StopSet::Primary => self.primary.as_ref(),
+        }
+    }
+}
+
+impl Stop {
+    /// Whether the stop is integrated, a nonlinear element: with its stiffness `k_n_m`. Without
+    /// it the two clearances are a declared clearance, the travel the design has, which the
+    /// linear car checks its stroke against (docs/nonlinear.md §5) and does not integrate.
+    pub fn is_integrated(&self) -> bool {
+        self.k_n_m.is_some()
+    }
+
+    /// Check the stop, a bump stop or a declared clearance; `field` is its path (`stops.central`).
+    pub fn check(&self, field: &str) -> Result<(), InputError> {
+        match self.is_integrated() {
+            true => self.law(field).map(drop),
+            false => self.declared_clearance(field).map(drop),
+        }
+    }
+
+    /// The bump stop's values, each checked; `field` is its path (`stops.central`).
+    pub fn law(&self, field: &str) -> Result<StopLaw, InputError> {
+        let k = self.k_n_m.ok_or_else(|| {
+            InputError::new(
+                format!("{field}.k_n_m"),
+                "a bump stop needs its stiffness k_n_m beside both clearances",
+            )
+        })?;
+        let (up, down) = self.clearances(field)?;
         positive(&format!("{field}.k_n_m"), k)?;
         let k3 = non_negative(&format!("{field}.k3_n_m3"), self.k3_n_m3.unwrap_or(0.0))?;
         Ok(StopLaw {
@@ -102,6 +152,49 @@ impl Stop {
             k,
             k3,
         })
+    }
+
+    /// A declared clearance (no `k_n_m`), checked: the smaller of its two sides, m, the one a
+    /// symmetric linear stroke reaches first.
+    pub fn declared_clearance(&self, field: &str) -> Result<f64, InputError> {
+        if self.k3_n_m3.is_some() && !self.is_integrated() {
+            return Err(InputError::new(
+                format!("{field}.k_n_m"),
+                "a progressive term k3_n_m3 is a bump stop's and needs its stiffness k_n_m \
+                 (without k_n_m and k3_n_m3 the two clearances are a declared clearance, which \
+                 the linear study checks its stroke against)",
+            ));
+        }
+        let (up, down) = self.clearances(field)?;
+        Ok(up.min(down))
+    }
+
+    /// Both clearances, each checked.
+    fn clearances(&self, field: &str) -> Result<(f64, f64), InputError> {
+        let reason = match self.is_integrated() {
+            true => "a bump stop needs both clearances beside its stiffness k_n_m",
+            false => {
+                "a clearance needs both sides, clearance_up_m and clearance_down_m (with k_n_m \
+                 too they are a bump stop; without it, a declared clearance that the linear \
+                 study checks its stroke against)"
+            }
+        };
+        let need = |name: &str, v: Option<f64>| {
+            let f = format!("{field}.{name}");
+            let v = v.ok_or_else(|| InputError::new(f.clone(), reason))?;
+            non_negative(&f, v)?;
+            if v > MAX_CLEARANCE_M {
+                return Err(InputError::new(
+                    f,
+                    format!("{v} m is not a bump-stop clearance (at most {MAX_CLEARANCE_M} m)"),
+                ));
+            }
+            Ok(v)
+        };
+        Ok((
+            need("clearance_up_m", self.clearance_up_m)?,
+            need("clearance_down_m", self.clearance_down_m)?,
+        ))
     }
 }
 
@@ -128,9 +221,9 @@ pub fn check_contact(contact: &Contact) -> Result<(), InputError> {
 
 /// Check the stops.
 pub fn check_stops(stops: &Stops) -> Result<(), InputError> {
-    for (name, stop) in [("central", &stops.central), ("primary", &stops.primary)] {
-        if let Some(stop) = stop {
-            stop.law(&format!("stops.{name}"))?;
+    for set in StopSet::ALL {
+        if let Some(stop) = stops.of(set) {
+            stop.check(set.field())?;
         }
     }
     Ok(())
@@ -206,5 +299,44 @@ mod tests {
             ..stop
         };
         assert_eq!(ok.law("stops.central").unwrap().k3, 0.0);
+    }
+
+    #[test]
+    fn clearances_without_a_stiffness_are_a_declared_clearance_checked_as_one() {
+        let declared = Stop {
+            clearance_up_m: Some(0.04),
+            clearance_down_m: Some(0.025),
+            k_n_m: None,
+            k3_n_m3: None,
+        };
+        assert!(!declared.is_integrated());
+        assert_eq!(declared.check("stops.central"), Ok(()));
+        // The linear stroke is symmetric: the nearer side is the one it reaches first.
+        assert_eq!(declared.declared_clearance("stops.central"), Ok(0.025));
+        let field = |stop: &Stop| stop.check("stops.primary").unwrap_err().field;
+        let progressive = Stop {
+            k3_n_m3: Some(1e11),
+            ..declared.clone()
+        };
+        assert_eq!(field(&progressive), "stops.primary.k_n_m");
+        let one_sided = Stop {
+            clearance_down_m: None,
+            ..declared.clone()
+        };
+        assert_eq!(field(&one_sided), "stops.primary.clearance_down_m");
+        let too_far = Stop {
+            clearance_up_m: Some(1.5),
+            ..declared
+        };
+        assert_eq!(field(&too_far), "stops.primary.clearance_up_m");
+        let stiffness_alone = Stop {
+            clearance_up_m: None,
+            clearance_down_m: None,
+            k_n_m: Some(1e7),
+            k3_n_m3: None,
+        };
+        let err = stiffness_alone.check("stops.central").unwrap_err();
+        assert_eq!(err.field, "stops.central.clearance_up_m");
+        assert!(err.reason.contains("both clearances"), "{}", err.reason);
     }
 }

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::nonlinear::{self, Contact, ContactLaw, OPTIONAL_PATHS, Stops};
+use super::nonlinear::{self, Contact, ContactLaw, OPTIONAL_PATHS, Stop, StopSet, Stops};
 use crate::sim::error::{InputError, non_negative, positive};
 
 /// The built-in preset: the paper's car (docs/reference-vehicle.md is generated from it).
@@ -275,20 +275,36 @@ impl VehicleParams {
     }
 
     /// The nonlinear elements `variant` has, by the field that switches each on (empty for
-    /// the linear car): `contact`, `stops.central`, `stops.primary`,
-    /// `variants.electromechanical.i_max_a` (absorbers only).
+    /// the linear car): `contact`, `stops.central`, `stops.primary` (a stop with its stiffness;
+    /// a declared clearance is not one), `variants.electromechanical.i_max_a` (absorbers only).
     pub fn nonlinear_elements(&self, variant: Variant) -> Vec<&'static str> {
-        let stops = self.stops.as_ref();
         let current = variant.has_absorbers() && self.variants.electromechanical.i_max_a.is_some();
+        let integrated = |set| self.stop(set).is_some();
         [
             ("contact", self.contact.is_some()),
-            ("stops.central", stops.is_some_and(|s| s.central.is_some())),
-            ("stops.primary", stops.is_some_and(|s| s.primary.is_some())),
+            ("stops.central", integrated(StopSet::Central)),
+            ("stops.primary", integrated(StopSet::Primary)),
             ("variants.electromechanical.i_max_a", current),
         ]
         .into_iter()
         .filter_map(|(name, on)| on.then_some(name))
         .collect()
+    }
+
+    /// The bump stop of `set` the car integrates (one with its stiffness `k_n_m`), if any.
+    pub fn stop(&self, set: StopSet) -> Option<&Stop> {
+        let stop = self.stops.as_ref()?.of(set)?;
+        stop.is_integrated().then_some(stop)
+    }
+
+    /// The declared clearance of `set` (docs/nonlinear.md §5: clearances without a stiffness,
+    /// not integrated), m: the smaller of its two sides. `None` without one, or with a stop.
+    pub fn declared_clearance(&self, set: StopSet) -> Option<f64> {
+        let stop = self.stops.as_ref()?.of(set)?;
+        if stop.is_integrated() {
+            return None;
+        }
+        Some(stop.clearance_up_m?.min(stop.clearance_down_m?))
     }
 
     /// The Hertz constant of the contact (N/m^1.5), given or by default the one whose tangent

@@ -35,6 +35,9 @@ pub enum Family {
     /// Its parts: per absorber, and the copper loss and mechanical power of the energy
     /// balance (docs/model.md §2).
     AbsorberBalance,
+    /// The expected largest stroke of the sets with a declared clearance (docs/nonlinear.md
+    /// §5), the worst set's: checked against the clearance by the result's `linear_limits`.
+    Stroke,
 }
 
 /// Which limit of the request an indicator is checked against.
@@ -78,6 +81,8 @@ enum How {
     Maximum(OutputKind, usize, Scale),
     /// The largest wheel unloading over the eight wheels.
     WorstWheel,
+    /// The largest H over the outputs of a kind (the strokes of a set).
+    WorstOf(OutputKind),
     /// Sum over the four absorbers of a power.
     PowerTotal(fn(&Measures) -> &[f64; 4]),
     /// Load power of absorber a.
@@ -137,8 +142,12 @@ impl Indicator {
         )
     }
 
-    /// Whether a piece of `model` has this indicator (the powers need absorbers).
+    /// Whether a piece of `model` has this indicator (the powers need absorbers, a stroke
+    /// its set's declared clearance).
     pub fn applies_to(&self, model: &Model) -> bool {
+        if let How::WorstOf(kind) = self.how {
+            return model.output_indices(kind).next().is_some();
+        }
         !matches!(self.family, Family::Power | Family::AbsorberBalance)
             || model.central.absorber.is_some()
     }
@@ -192,6 +201,10 @@ impl Indicator {
                 },
             ),
             How::WorstWheel => wheel_unloading(model, m).fold(0.0, f64::max),
+            How::WorstOf(kind) => model
+                .output_indices(kind)
+                .map(|k| m.processes[k].expected_max)
+                .fold(0.0, f64::max),
             How::PowerTotal(f) => f(m).iter().sum(),
             How::PowerOf(a) => m.load_w[a],
         }
@@ -227,7 +240,7 @@ use How as H;
 use OutputKind as K;
 
 /// Every indicator, in the order of the paper's Table 1, then the additions.
-pub static INDICATORS: [Indicator; 36] = [
+pub static INDICATORS: [Indicator; 38] = [
     ind(
         "C1",
         "1",
@@ -480,6 +493,21 @@ pub static INDICATORS: [Indicator; 36] = [
         F::En12299,
         Limit::None,
         H::En12299(1, Comfort::NmvVertical),
+    ),
+    // With a declared clearance only: the worst set's expected largest extension.
+    ind(
+        "central_stroke",
+        "m",
+        F::Stroke,
+        Limit::None,
+        H::WorstOf(K::CentralStroke),
+    ),
+    ind(
+        "primary_stroke",
+        "m",
+        F::Stroke,
+        Limit::None,
+        H::WorstOf(K::PrimaryStroke),
     ),
 ];
 

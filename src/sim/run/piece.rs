@@ -9,6 +9,7 @@ use std::collections::BTreeMap;
 
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, OutputKind};
+use crate::sim::car::nonlinear::StopSet;
 use crate::sim::car::vehicle::Variant;
 use crate::sim::control::LawKind;
 use crate::sim::design::job::Design;
@@ -16,6 +17,7 @@ use crate::sim::error::{InputError, SimError};
 use crate::sim::indicators::measures::{
     Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails,
 };
+use crate::sim::indicators::Checked;
 use crate::sim::indicators::registry::{self, INDICATORS};
 use crate::sim::indicators::spectra::{self, Spectra};
 use crate::sim::indicators::{control, nonlinear};
@@ -73,6 +75,7 @@ impl Plan {
         }
         indicators.extend(nonlinear::indicators(&measures));
         let mut details = details(&self.study, model, &measures, track);
+        details.flags.extend(stroke_flags(model, &indicators));
         comfort::describe(&mut details, &indicators, &measures, self.study.request());
         let skeleton = speed.skeleton_for(model.params.geometry.s);
         details.spectra = pooled_spectra(skeleton, &measures);
@@ -114,6 +117,25 @@ fn design_piece(
         design: Some(Box::new(run)),
         ..top
     })
+}
+
+/// A flag per set whose expected largest stroke passes its declared clearance (docs/nonlinear.md
+/// §5), as the wheel unloading past 1 is flagged.
+fn stroke_flags(model: &Model, indicators: &BTreeMap<String, Checked>) -> Vec<String> {
+    StopSet::ALL
+        .into_iter()
+        .filter_map(|set| {
+            let clearance = model.params.declared_clearance(set)?;
+            let name = set.stroke_indicator();
+            (indicators.get(name)?.value > clearance).then(|| {
+                format!(
+                    "{name} > {clearance} m, the declared clearance of {}: the stop would \
+                     close; the linear model no longer holds there",
+                    set.field()
+                )
+            })
+        })
+        .collect()
 }
 
 fn mean(x: &[f64]) -> f64 {

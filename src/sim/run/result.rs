@@ -220,7 +220,7 @@ fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
         .cases()
         .iter()
         .enumerate()
-        .map(|(k, (case, _))| {
+        .map(|(k, (case, point))| {
             let mine: Vec<PieceResult> = pieces
                 .iter()
                 .filter(|p| p.index / per_case == k)
@@ -235,7 +235,8 @@ fn case_results(study: &Study, pieces: &[PieceResult]) -> Vec<CaseResult> {
                 controlled_allowable_speed,
                 comparison: comparison(&mine),
                 power_curve: power_curve(&mine),
-                linear_limits: linear_limits(study.vehicle(), &mine),
+                // The case's own car: a sweep may declare or integrate what the study's lacks.
+                linear_limits: linear_limits(&point.vehicle, &mine),
             }
         })
         .collect()

@@ -77,7 +77,10 @@ impl Study {
                     return Err(InputError::new(
                         "method",
                         format!(
-                            "the spectral method is linear, and the car's {named} is not (a                              wheel that lifts, a stop that closes, a current that saturates                              have no transfer function): a nonlinear car needs the time                              method (`method`: `time`)"
+                            "the spectral method is linear, and the car's {named} is not (a \
+                             wheel that lifts, a stop that closes, a current that saturates \
+                             have no transfer function): a nonlinear car needs the time \
+                             method (`method`: `time`)"
                         ),
                     ));
                 }
@@ -85,7 +88,11 @@ impl Study {
                     return Err(InputError::new(
                         "control_laws",
                         format!(
-                            "a control law is not integrated together with nonlinear elements                              (the car's {named}): the nonlinear step holds the element forces                              implicitly, the controlled step the load resistances, and the two                              are not solved together yet; run the controlled variants on the                              linear car"
+                            "a control law is not integrated together with nonlinear elements \
+                             (the car's {named}): the nonlinear step holds the element forces \
+                             implicitly, the controlled step the load resistances, and the two \
+                             are not solved together yet; run the controlled variants on the \
+                             linear car"
                         ),
                     ));
                 }

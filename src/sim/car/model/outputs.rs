@@ -6,6 +6,7 @@ use nalgebra::DVector;
 
 use super::elements::ElementRows;
 use super::{N_DOF, N_RAIL, dof};
+use crate::sim::car::nonlinear::StopSet;
 use crate::sim::car::vehicle::{Central, VehicleParams};
 
 /// What an output measures, for labelling and for the indicators that read it.
@@ -18,6 +19,11 @@ pub enum OutputKind {
     WheelForce,
     Current,
     CentralVelocity,
+    /// The extension d = r·q of a central set, from the static position: with a declared
+    /// clearance only (docs/nonlinear.md §5).
+    CentralStroke,
+    /// The extension of an axle-box set, with a declared clearance only.
+    PrimaryStroke,
 }
 
 /// One output as a linear functional of displacements, velocities, accelerations, absorber
@@ -116,6 +122,30 @@ pub(super) fn output_defs(
         );
         w.v = r.clone();
         out.push(w);
+    }
+    // Last, so that a declared clearance leaves every other output where it was.
+    out.extend(strokes(rows, p));
+    out
+}
+
+/// The strokes of the sets with a declared clearance (docs/nonlinear.md §5), each set's
+/// extension d = r·q from the static position: what the linear study checks against it.
+fn strokes(rows: &ElementRows, p: &VehicleParams) -> Vec<OutputDef> {
+    let sets = [
+        (StopSet::Central, &rows.central, OutputKind::CentralStroke),
+        (StopSet::Primary, &rows.axle, OutputKind::PrimaryStroke),
+    ];
+    let mut out = Vec::new();
+    for (set, set_rows, kind) in sets {
+        if p.declared_clearance(set).is_none() {
+            continue;
+        }
+        for (k, r) in set_rows.iter().enumerate() {
+            let name = format!("{}_{}{}", set.stroke_indicator(), k / 2 + 1, SIDE_NAMES[k % 2]);
+            let mut o = OutputDef::new(name, kind);
+            o.q = r.clone();
+            out.push(o);
+        }
     }
     out
 }

@@ -15,7 +15,7 @@ pub use laws::{ElementLaw, SpringLaw};
 pub use stepper::{CurrentLimit, Element, ElementRecord, Group, NonlinearStepper};
 
 use crate::sim::car::model::{Model, N_DOF, OutputKind};
-use crate::sim::car::nonlinear::{ContactLaw, Stop};
+use crate::sim::car::nonlinear::{ContactLaw, Stop, StopSet};
 use crate::sim::error::SimError;
 
 /// The nonlinear step of `model` for steps of `dt`, or `None` for a linear car (none of its
@@ -61,24 +61,14 @@ fn elements_of(model: &Model) -> Result<Vec<Element>, SimError> {
             });
         }
     }
-    let stops = p.stops.as_ref();
-    let groups: [(_, _, GroupOf, _); 2] = [
-        (
-            stops.and_then(|s| s.central.as_ref()),
-            &model.central_rows,
-            Group::CentralStop,
-            "stops.central",
-        ),
-        (
-            stops.and_then(|s| s.primary.as_ref()),
-            &model.axle_rows,
-            Group::PrimaryStop,
-            "stops.primary",
-        ),
+    let groups: [(_, _, GroupOf); 2] = [
+        (StopSet::Central, &model.central_rows, Group::CentralStop),
+        (StopSet::Primary, &model.axle_rows, Group::PrimaryStop),
     ];
-    for (stop, rows, group, field) in groups {
-        let Some(stop) = stop else { continue };
-        let law = stop_law(stop, field)?;
+    for (set, rows, group) in groups {
+        // A declared clearance (no stiffness) is not integrated: only checked against.
+        let Some(stop) = p.stop(set) else { continue };
+        let law = stop_law(stop, set.field())?;
         for (j, row) in rows.iter().enumerate() {
             out.push(Element {
                 row: sparse(row),
