@@ -918,7 +918,10 @@ export interface components {
              *     that would answer it.
              */
             element: string;
-            /** @description The indicator that passes its physical bound. */
+            /**
+             * @description The indicator that passes its physical bound: `wheel_unloading`, or the stroke of a
+             *     set with a declared clearance (`central_stroke`, `primary_stroke`).
+             */
             indicator: string;
             /**
              * Format: double
@@ -930,7 +933,8 @@ export interface components {
             speeds_kmh: number[];
             /**
              * Format: double
-             * @description The bound: past it the linear model is not physics.
+             * @description The bound: past it the linear model is not physics (1 for the wheel unloading; the
+             *     declared clearance, m, the smaller of its two sides, for a stroke).
              */
             threshold: number;
         };

@@ -186,7 +186,7 @@ async fn a_nonlinear_study_runs_end_to_end_and_reports_its_elements() {
 /// The declared clearance of the service test: the nearer side is the threshold.
 const CLEARANCE_UP_M: f64 = 0.05;
 const CLEARANCE_DOWN_M: f64 = CLEARANCE;
-const CLEARANCE: f64 = 0.01;
+const CLEARANCE: f64 = 0.012;
 
 /// A declared clearance is not a stop: both methods take it and the car stays linear; where the
 /// stroke passes it, the result and the report page say so at those speeds, naming the stop.
@@ -197,8 +197,9 @@ async fn a_stroke_past_a_declared_clearance_is_stated_with_the_stop_that_would_c
         "stops.central.clearance_down_m": CLEARANCE_DOWN_M});
     let time = json!({"speeds_kmh": [40, 70, 100], "samples": 4096, "warmup_s": 1,
         "vehicle": {"preset": "metro-81-717", "overrides": overrides}});
-    let mut spectral = time.clone();
-    spectral["method"] = json!("spectral");
+    // The spectral record is the default one (H grows with the record's length).
+    let spectral = json!({"method": "spectral", "speeds_kmh": [40, 70, 100],
+        "vehicle": time["vehicle"].clone()});
     for study in [&time, &spectral] {
         let (id, result) = finished(&app, study).await;
         let method = study["method"].as_str().unwrap_or("time");
@@ -207,7 +208,9 @@ async fn a_stroke_past_a_declared_clearance_is_stated_with_the_stop_that_would_c
             let passing: Vec<f64> = pieces
                 .iter()
                 .filter(|p| p["variant"] == variant)
-                .filter(|p| p["indicators"]["central_stroke"]["value"].as_f64().unwrap() > CLEARANCE)
+                .filter(|p| {
+                    p["indicators"]["central_stroke"]["value"].as_f64().unwrap() > CLEARANCE
+                })
                 .map(|p| p["speed_kmh"].as_f64().unwrap())
                 .collect();
             assert!(
@@ -233,7 +236,8 @@ async fn a_stroke_past_a_declared_clearance_is_stated_with_the_stop_that_would_c
         let section = &page[page.find("id=\"linear-limits\"").expect("the section")..];
         let section = &section[..section.find("</section>").unwrap()];
         assert!(
-            section.contains("central_stroke &gt; 0.01 m") && section.contains("stops.central.k_n_m"),
+            section.contains("central_stroke &gt; 0.012 m")
+                && section.contains("stops.central.k_n_m"),
             "{method}: {section}"
         );
         assert!(section.contains("100 km/h"), "{method}: {section}");

@@ -14,10 +14,10 @@ use crate::sim::car::vehicle::Variant;
 use crate::sim::control::LawKind;
 use crate::sim::design::job::Design;
 use crate::sim::error::{InputError, SimError};
+use crate::sim::indicators::Checked;
 use crate::sim::indicators::measures::{
     Measures, PieceDetails, PieceResult, ProcessStats, TrackDetails,
 };
-use crate::sim::indicators::Checked;
 use crate::sim::indicators::registry::{self, INDICATORS};
 use crate::sim::indicators::spectra::{self, Spectra};
 use crate::sim::indicators::{control, nonlinear};

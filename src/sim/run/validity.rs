@@ -84,7 +84,11 @@ fn passing(
     // One piece per speed and variant (a sweep's cases are judged one by one).
     over.sort_by(|a, b| a.0.total_cmp(&b.0));
     let &(at_speed_kmh, largest) = over.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
-    Some((over.iter().map(|&(s, _)| s).collect(), largest, at_speed_kmh))
+    Some((
+        over.iter().map(|&(s, _)| s).collect(),
+        largest,
+        at_speed_kmh,
+    ))
 }
 
 /// The speeds where the variant's wheel unloading passes [`WHEEL_LIFT`], unless the car's
@@ -218,9 +222,15 @@ mod tests {
             let stroke = p.indicators["central_stroke"].value;
             assert!(stroke > 0.0 && stroke < 0.02, "{stroke}");
             assert_eq!(p.indicators["central_stroke"].unit, "m");
-            assert!(!p.indicators.contains_key("primary_stroke"), "no clearance declared");
+            assert!(
+                !p.indicators.contains_key("primary_stroke"),
+                "no clearance declared"
+            );
         }
-        assert!(linear_limits(study.vehicle(), &base).is_empty(), "a gentle track");
+        assert!(
+            linear_limits(study.vehicle(), &base).is_empty(),
+            "a gentle track"
+        );
         let at = |p: &PieceResult, speed: f64, stroke: f64| {
             let mut q = with_unloading(p, 0.5);
             q.speed_kmh = speed;
@@ -246,7 +256,10 @@ mod tests {
         assert_eq!(b.speeds_kmh, vec![80.0, 100.0]);
         assert_eq!((b.largest, b.at_speed_kmh), (0.03, 100.0));
         assert_eq!(b.element, "stops.central.k_n_m");
-        assert!(b.reason.contains("central suspension passes the declared clearance"));
+        assert!(
+            b.reason
+                .contains("central suspension passes the declared clearance")
+        );
         // Exactly the clearance is reached, not passed.
         assert!(!limits.contains_key(&Variant::Electromechanical));
 
@@ -276,7 +289,10 @@ mod tests {
         for track in [GENTLE, spectral] {
             let study = study_on(track, declared);
             assert!(
-                study.vehicle().nonlinear_elements(Variant::Spring).is_empty(),
+                study
+                    .vehicle()
+                    .nonlinear_elements(Variant::Spring)
+                    .is_empty(),
                 "a declared clearance is no nonlinear element"
             );
             let plain = pieces_of(&study_on(track, ""));

@@ -22,11 +22,13 @@ class LinearBreach:
         at_speed_kmh (float):
         element (str): The vehicle parameter (dotted path, as in `vehicle.overrides`) of the nonlinear element
             that would answer it.
-        indicator (str): The indicator that passes its physical bound.
+        indicator (str): The indicator that passes its physical bound: `wheel_unloading`, or the stroke of a
+            set with a declared clearance (`central_stroke`, `primary_stroke`).
         largest (float): The largest value of the indicator over those speeds, and its speed.
         reason (str):
         speeds_kmh (list[float]): The studied speeds where the indicator passes the bound, ascending, km/h.
-        threshold (float): The bound: past it the linear model is not physics.
+        threshold (float): The bound: past it the linear model is not physics (1 for the wheel unloading; the
+            declared clearance, m, the smaller of its two sides, for a stroke).
     """
 
     at_speed_kmh: float

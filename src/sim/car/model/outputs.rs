@@ -141,7 +141,12 @@ fn strokes(rows: &ElementRows, p: &VehicleParams) -> Vec<OutputDef> {
             continue;
         }
         for (k, r) in set_rows.iter().enumerate() {
-            let name = format!("{}_{}{}", set.stroke_indicator(), k / 2 + 1, SIDE_NAMES[k % 2]);
+            let name = format!(
+                "{}_{}{}",
+                set.stroke_indicator(),
+                k / 2 + 1,
+                SIDE_NAMES[k % 2]
+            );
             let mut o = OutputDef::new(name, kind);
             o.q = r.clone();
             out.push(o);
