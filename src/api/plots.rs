@@ -44,7 +44,11 @@ pub struct PlotPath {
     /// studies of several variants and sweeps: `trade-off` (the harvested power against a ride
     /// indicator at the design speed, a point per variant and case, the non-dominated ones
     /// joined). Plain studies by the time method with a record of 5 s or more: `comfort` (the
-    /// continuous comfort C_Cz(t) above pivot 1 of each variant at the design speed). Sweeps:
+    /// continuous comfort C_Cz(t) above pivot 1 of each variant at the design speed). Plain
+    /// studies of a nonlinear car (docs/nonlinear.md): with a `contact`, `contact-forces` (the
+    /// contact force of the leading wheelset's wheels against time, each variant, at the design
+    /// speed; zero is off the rail); with bump stops, `stops` (the stroke of the central and
+    /// the axle-box sets against time with the clearances each way). Sweeps:
     /// `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
     /// a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
     /// Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:
@@ -101,8 +105,8 @@ impl utoipa::ToSchema for VariantName {}
 pub struct PlotParams {
     /// Speed, km/h, of the spectra charts (`floor-psd`, `track-psd`), of the `heatmap` and of
     /// the `sweep` chart of a sweep over several parameters: one of the study's speeds with
-    /// results (default the highest; another speed is 404). Of the `trade-off` and `comfort`
-    /// charts likewise, their default the design speed (or the studied speed nearest it, the
+    /// results (default the highest; another speed is 404). Of the `trade-off`, `comfort`,
+    /// `contact-forces` and `stops` charts likewise, their default the design speed (or the studied speed nearest it, the
     /// higher of two as near). The other charts ignore it.
     #[param(minimum = 1, maximum = 400, example = 80)]
     pub speed_kmh: Option<f64>,
@@ -133,7 +137,8 @@ pub enum PlotErrors {
     #[response(status = 400, content_type = "application/problem+json")]
     BadQuery(Problem),
     /// No such study, no such plot (the problem lists the known plots), a plot that does not
-    /// apply to this study (the problem lists those that do), or no results at `speed_kmh`
+    /// apply to this study (the problem lists those that do, and says why a nonlinear car's
+    /// chart does not: a linear car has no contact forces or stops), or no results at `speed_kmh`
     /// (the problem lists the speeds with results)
     #[response(status = 404, content_type = "application/problem+json")]
     NotFound(Problem),
@@ -143,7 +148,8 @@ pub enum PlotErrors {
 }
 
 /// One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
-/// harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
+/// harvested power and ride and the continuous comfort of the variants; a nonlinear car's
+/// contact forces and strokes against its bump stops; the sweep, heat map,
 /// trace and residual charts of design studies.
 #[utoipa::path(
     get, path = "/v1/studies/{id}/plots/{plot}", tag = "results",
@@ -203,11 +209,14 @@ async fn stored_request(state: &AppState, id: Uuid) -> Result<StudyRequest, ApiE
 fn plot_error(file: &str, e: PlotError) -> ApiError {
     match e {
         PlotError::UnknownPlot(_) => unknown_plot(file),
-        PlotError::NotApplicable { applicable, .. } => {
+        PlotError::NotApplicable {
+            applicable, reason, ..
+        } => {
             let files: Vec<String> = applicable.iter().map(|n| format!("{n}.svg")).collect();
+            let why = reason.map(|r| format!(": {r}")).unwrap_or_default();
             ApiError::NotFound {
                 what: format!(
-                    "plot {file:?} for this study: it does not apply (applicable plots: {})",
+                    "plot {file:?} for this study: it does not apply{why} (applicable plots: {})",
                     files.join(", ")
                 ),
                 field: "plot",

@@ -70,13 +70,13 @@ fn has_time_history(request: &StudyRequest) -> bool {
 
 /// The speed a chart is drawn at, and how its title says so.
 #[derive(Clone, Debug, PartialEq)]
-struct ChartSpeed {
-    kmh: f64,
-    phrase: String,
+pub(super) struct ChartSpeed {
+    pub(super) kmh: f64,
+    pub(super) phrase: String,
 }
 
 /// The speed asked for (one with results), else the design speed or the studied speed nearest.
-fn chart_speed(
+pub(super) fn chart_speed(
     request: &StudyRequest,
     result: &StudyResult,
     asked: Option<f64>,

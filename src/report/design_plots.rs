@@ -13,11 +13,11 @@
 
 use serde::Serialize;
 
-use super::compare_plots;
 use super::plots::{
     Draw, LimitLine, PLOT_NAMES, PlotData, PlotError, Series, all_plot_names, axis_label,
     curve_label, short, spectra_speed,
 };
+use super::{compare_plots, nonlinear_plots};
 use crate::sim::car::vehicle::Variant;
 use crate::sim::design::job::{Objective, indicator_names};
 use crate::sim::design::point::law_path;
@@ -134,6 +134,7 @@ pub fn applicable(request: &StudyRequest) -> Vec<&'static str> {
         StudyKind::Calibrate => vec!["residuals", "trace"],
     };
     names.extend(compare_plots::applicable(request, kind_of(request)));
+    names.extend(nonlinear_plots::applicable(request, kind_of(request)));
     names
 }
 
@@ -166,6 +167,8 @@ pub fn chart(
         return Err(PlotError::NotApplicable {
             plot: name.to_string(),
             applicable: fits.iter().map(|s| s.to_string()).collect(),
+            reason: nonlinear_plots::why_not(request, kind_of(request), name)
+                .filter(|_| nonlinear_plots::NONLINEAR_PLOT_NAMES.contains(&name)),
         });
     }
     // A law's name is a variant only of the study that declares it, whichever the chart.
@@ -181,6 +184,10 @@ pub fn chart(
         "residuals" => Ok(Chart::Bars(residuals(result))),
         "trade-off" => compare_plots::trade_off(request, result, query).map(Chart::Lines),
         "comfort" => compare_plots::comfort(request, result, query).map(Chart::Lines),
+        "contact-forces" => {
+            nonlinear_plots::contact_forces(request, result, query).map(Chart::Lines)
+        }
+        "stops" => nonlinear_plots::stops(request, result, query).map(Chart::Lines),
         _ => super::plots::plot_data(result, name, query.speed_kmh).map(Chart::Lines),
     }
 }
@@ -830,7 +837,8 @@ pub mod tests {
             err,
             PlotError::NotApplicable {
                 plot: "heatmap".into(),
-                applicable: vec!["sweep".into(), "track-psd".into(), "trade-off".into()]
+                applicable: vec!["sweep".into(), "track-psd".into(), "trade-off".into()],
+                reason: None,
             }
         );
         assert!(matches!(

@@ -39,8 +39,7 @@ const CSS: &str = include_str!("report.css");
 /// Names the layout of the page. Final studies' pages are stored (by the service that
 /// derives them); one stored by a version with another layout (before the design section, say) lacks this mark
 /// and is derived again on its next read. Change it whenever the page gains or loses content.
-const GENERATOR: &str =
-    "metrodyn report 4 (trade-off and comfort charts, bounding cars of control laws)";
+const GENERATOR: &str = "metrodyn report 5 (trade-off and comfort charts, bounding cars of control laws, a nonlinear car's contact forces and stops)";
 
 /// Whether a stored page has this version's layout.
 pub fn is_current(page: &str) -> bool {

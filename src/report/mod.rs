@@ -10,6 +10,8 @@
 //!   ride, the continuous comfort C_Cz(t)), drawn by [`draw`] too.
 //! - [`design_plots`] and [`draw_design`]: the same for sweeps, optimisations and
 //!   calibrations (indicator against a swept parameter, heat map, trace, residuals).
+//! - [`nonlinear_plots`]: a nonlinear car's contact forces and strokes against its bump stops
+//!   at the design speed, drawn by [`draw`] too.
 //! - [`html`]: the report page, with the plots inline (its tables in `sections`, escaping
 //!   and number formatting in `markup`).
 //!
@@ -23,6 +25,7 @@ pub mod draw_design;
 pub mod html;
 mod looks;
 mod markup;
+pub mod nonlinear_plots;
 pub mod plots;
 mod sections;
 

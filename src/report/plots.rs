@@ -13,6 +13,7 @@ use crate::sim::indicators::registry::{self, Family, Limit};
 use crate::sim::{PieceResult, StudyResult};
 
 pub use super::compare_plots::COMPARE_PLOT_NAMES;
+pub use super::nonlinear_plots::NONLINEAR_PLOT_NAMES;
 
 /// The charts of design studies, in the order the report shows them.
 pub const DESIGN_PLOT_NAMES: [&str; 4] = ["sweep", "heatmap", "trace", "residuals"];
@@ -22,6 +23,7 @@ pub fn all_plot_names() -> Vec<&'static str> {
     PLOT_NAMES
         .iter()
         .chain(&COMPARE_PLOT_NAMES)
+        .chain(&NONLINEAR_PLOT_NAMES)
         .chain(&DESIGN_PLOT_NAMES)
         .copied()
         .collect()
@@ -99,10 +101,12 @@ pub enum PlotError {
     UnknownPlot(String),
     #[error("no results at {asked} km/h; speeds with results: {present:?}")]
     NoSuchSpeed { asked: f64, present: Vec<f64> },
-    #[error("plot {plot:?} does not apply to this study; applicable plots: {}", applicable.join(", "))]
+    #[error("plot {plot:?} does not apply to this study{}; applicable plots: {}", reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default(), applicable.join(", "))]
     NotApplicable {
         plot: String,
         applicable: Vec<String>,
+        /// Why, where the chart has a condition of its own (the nonlinear car's charts).
+        reason: Option<String>,
     },
     #[error("{asked:?} is not an indicator of the variants charted; known: {known}")]
     BadIndicator { asked: String, known: String },

@@ -26,6 +26,8 @@
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
 //! - `design_plots`: their charts (sweep, heat map, trace, residuals) and report section.
 //! - `compare_plots`: the variants compared at the design speed (trade-off, comfort).
+//! - `nonlinear`: the nonlinear car's elements, their 422s and a study end to end;
+//!   `nonlinear_plots`: its charts (contact forces, stops) and the report with them.
 //! - `design_laws`: design studies over control-law parameters (`control_laws.<name>.<field>`).
 //! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics.
 //! - `auth`: API keys, bearer authentication, scopes, `/v1/keys`, the start-up modes.
@@ -55,6 +57,7 @@ mod lifecycle;
 mod load;
 mod nodes;
 mod nonlinear;
+mod nonlinear_plots;
 mod outage;
 mod pg_admin;
 mod pg_cluster;

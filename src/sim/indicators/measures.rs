@@ -11,6 +11,7 @@ use crate::sim::car::variant::{self, ControlName};
 use crate::sim::car::vehicle::{Absorber, Variant};
 use crate::sim::indicators::control::ControlMeasures;
 use crate::sim::indicators::nonlinear::NonlinearMeasures;
+use crate::sim::indicators::nonlinear_series::NonlinearSeries;
 use crate::sim::indicators::spectra::Spectra;
 use crate::sim::indicators::{Checked, ComfortTerms, MaxStats};
 use crate::sim::study::{Method, TrackSpec};
@@ -71,6 +72,9 @@ pub struct Measures {
     pub nonlinear: Option<NonlinearMeasures>,
     /// C_Cz(t) of this record (time method: the first realization only, a record of 5 s or more).
     pub continuous_comfort: Option<ContinuousComfort>,
+    /// A nonlinear car's contact forces and strokes over the record's start (the first
+    /// realization only).
+    pub nonlinear_series: Option<NonlinearSeries>,
 }
 
 impl Measures {
@@ -92,6 +96,7 @@ impl Measures {
             control: None,
             nonlinear: None,
             continuous_comfort: None,
+            nonlinear_series: None,
         }
     }
 
@@ -121,6 +126,11 @@ pub struct PieceDetails {
     /// EN 12299 vertical comfort beside its indicators (absent in results stored before it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub en12299: Option<ComfortDetails>,
+    /// A nonlinear car (contact or bump stops, docs/nonlinear.md §3): the first realization's
+    /// contact forces and strokes over the record's first 4 s, the least and greatest value of
+    /// each 10 ms; absent for a linear car.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nonlinear_series: Option<NonlinearSeries>,
 }
 
 /// What the EN 12299 indicators of a piece rest on, and the comfort class of the vertical

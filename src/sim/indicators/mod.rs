@@ -27,6 +27,7 @@ mod limits;
 mod maxima;
 pub mod measures;
 pub mod nonlinear;
+pub mod nonlinear_series;
 mod psd;
 pub mod registry;
 mod smoothness;

@@ -54,7 +54,7 @@ impl NonlinearMeasures {
 type StopsOf = fn(&NonlinearMeasures) -> Option<(f64, f64)>;
 
 /// Wheel labels in element order.
-const WHEELS: [&str; 8] = ["1L", "1R", "2L", "2R", "3L", "3R", "4L", "4R"];
+pub(crate) const WHEELS: [&str; 8] = ["1L", "1R", "2L", "2R", "3L", "3R", "4L", "4R"];
 
 /// The indicators of a nonlinear piece from its realizations' measures (over realizations
 /// the mean with min/max, as the registry's). None of them has a limit.
@@ -111,6 +111,7 @@ mod tests {
             at_limit: [0, 7, 3, 0],
             samples: 100,
             limited: true,
+            ..Default::default()
         };
         let m = NonlinearMeasures::of(&record, 1e-3);
         let wheels = m.wheels.unwrap();

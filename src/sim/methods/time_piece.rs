@@ -11,6 +11,7 @@ use crate::sim::error::SimError;
 use crate::sim::indicators::control::ControlMeasures;
 use crate::sim::indicators::measures::{ContinuousComfort, Measures, ProcessStats, TrackDetails};
 use crate::sim::indicators::nonlinear::NonlinearMeasures;
+use crate::sim::indicators::nonlinear_series::NonlinearSeries;
 use crate::sim::indicators::spectra::{self, Periodograms};
 use crate::sim::indicators::{self as ind, max_stats_of_sum};
 use crate::sim::methods::integrate::{RailSamples, RunBuffers, RunOutputs};
@@ -170,6 +171,9 @@ fn measure_record(
         m.control = Some(ControlMeasures::of(r, n, dt, bounds));
     }
     m.nonlinear = y.elements.map(|e| NonlinearMeasures::of(e, dt));
+    if first {
+        m.nonlinear_series = y.elements.and_then(|e| NonlinearSeries::of(e, dt));
+    }
     m
 }
 

@@ -173,6 +173,7 @@ fn details(study: &Study, model: &Model, ms: &[Measures], track: TrackDetails) -
         flags,
         spectra: Spectra::default(),
         en12299: None,
+        nonlinear_series: ms.first().and_then(|m| m.nonlinear_series.clone()),
     }
 }
 

@@ -53,6 +53,12 @@ pub struct Study {
     design: Option<Design>,
 }
 
+/// The car of a request, resolved from its preset and overrides (or given in full), as
+/// [`Study::new`] resolves it.
+pub fn vehicle_of(request: &StudyRequest) -> Result<VehicleParams, InputError> {
+    resolve::resolve_vehicle(&request.vehicle)
+}
+
 impl Study {
     /// The study of a request: its vehicle resolved, every value checked.
     pub fn new(request: StudyRequest) -> Result<Study, InputError> {

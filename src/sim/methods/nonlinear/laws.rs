@@ -169,6 +169,14 @@ impl ElementLaw {
         }
     }
 
+    /// A stop's clearances (up, down), m; `None` for a contact.
+    pub fn clearances(&self) -> Option<(f64, f64)> {
+        match *self {
+            ElementLaw::Stop { up, down, .. } => Some((up, down)),
+            ElementLaw::Contact { .. } => None,
+        }
+    }
+
     /// A contact's δ0, static load, linear k3 and damping c3 (zeros for a stop).
     fn contact_terms(&self) -> (f64, f64, f64, f64) {
         match *self {

@@ -4,6 +4,7 @@
 //! their forces.
 
 pub mod laws;
+pub mod series;
 pub mod stepper;
 
 #[cfg(test)]
@@ -12,6 +13,7 @@ mod tests;
 use nalgebra::{DMatrix, DVector};
 
 pub use laws::{ElementLaw, SpringLaw};
+pub use series::ElementSeries;
 pub use stepper::{CurrentLimit, Element, ElementRecord, Group, NonlinearStepper};
 
 use crate::sim::car::model::{Model, N_DOF, OutputKind};

@@ -16,6 +16,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::laws::ElementLaw;
+use super::series::ElementSeries;
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{N_DOF, N_RAIL, StateSpace};
 use crate::sim::error::SimError;
@@ -66,7 +67,7 @@ pub struct CurrentLimit {
 
 /// What a run's record saw of the elements: per element the samples engaged (off the rail,
 /// stop closed), the engagements, the largest force of the element itself; per absorber the
-/// samples its current was at the limit.
+/// samples its current was at the limit; the binned series of the record's start.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ElementRecord {
     pub groups: Vec<Group>,
@@ -78,6 +79,8 @@ pub struct ElementRecord {
     pub samples: usize,
     /// Whether the car has a current limit.
     pub limited: bool,
+    /// The elements' forces and coordinates over the record's start, for the plots.
+    pub series: ElementSeries,
 }
 
 /// Most unknowns of a step: 8 wheels, 12 stops and 4 currents.
@@ -196,7 +199,7 @@ impl NonlinearStepper {
         z[..ns].copy_from_slice(x0);
         let (mut s, mut forces) = (vec![0.0; ne], vec![0.0; ne]);
         let mut g = vec![0.0; self.unknowns()];
-        record.start(&self.elements, self.limit.is_some(), count);
+        record.start(&self.elements, self.limit.is_some(), count, self.dt);
         let mut was = vec![false; ne];
         let mut failed = None;
         each_step(first + count, cancel, |k, last| {
@@ -211,7 +214,7 @@ impl NonlinearStepper {
                 forces[e] = el.law.force(s[e], el.rate(x, slopes));
             }
             if k >= first {
-                record.sample(&self.elements, &s, &mut was, k == first);
+                record.sample(&self.elements, &s, &mut was, k - first);
                 if let Some(l) = self.limit {
                     record.currents(&x[l.first_current..l.first_current + 4], l.i_max);
                 }
@@ -384,7 +387,7 @@ fn solve_dense(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), SimError> {
 }
 
 impl ElementRecord {
-    fn start(&mut self, elements: &[Element], limited: bool, count: usize) {
+    fn start(&mut self, elements: &[Element], limited: bool, count: usize, dt: f64) {
         let n = elements.len();
         self.groups = elements.iter().map(|e| e.group).collect();
         self.engaged = vec![0; n];
@@ -393,10 +396,12 @@ impl ElementRecord {
         self.at_limit = [0; 4];
         self.samples = count;
         self.limited = limited;
+        self.series.start(elements, count, dt);
     }
 
-    /// One sample of the record; an element engaged at its first sample counts as engaging.
-    fn sample(&mut self, elements: &[Element], s: &[f64], was: &mut [bool], first: bool) {
+    /// Sample `index` of the record; an element engaged at its first sample counts as engaging.
+    fn sample(&mut self, elements: &[Element], s: &[f64], was: &mut [bool], index: usize) {
+        let first = index == 0;
         for (e, el) in elements.iter().enumerate() {
             let now = el.law.engaged(s[e]);
             if now {
@@ -408,6 +413,7 @@ impl ElementRecord {
             was[e] = now;
             let f = el.law.element_force(s[e]);
             self.max_force[e] = self.max_force[e].max(f);
+            self.series.sample(index, e, s[e], f);
         }
     }
 
