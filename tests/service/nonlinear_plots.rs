@@ -26,7 +26,7 @@ fn texts(svg: &str) -> Vec<String> {
     xml(svg)
         .descendants()
         .filter(|n| n.has_tag_name("text"))
-        .filter_map(|n| n.text().map(str::to_string))
+        .filter_map(|n| n.text().map(|t| t.trim().to_string()))
         .collect()
 }
 

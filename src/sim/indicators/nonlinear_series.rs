@@ -195,6 +195,11 @@ mod tests {
             );
             assert!(w.force_min_n.iter().all(|&f| f >= 0.0));
             lifted += usize::from(bins_off > 0);
+            eprintln!(
+                "{}: {samples_off} samples off the rail in {bins_off} bins, {runs} runs, {lifts} lifts, largest {} N",
+                w.wheel,
+                w.force_max_n.iter().copied().fold(0.0, f64::max)
+            );
         }
         assert!(lifted > 0, "no wheel lifts: the check would be empty");
         for (name, stops) in [
@@ -209,6 +214,7 @@ mod tests {
             );
             let contacts = piece.indicators[&format!("{name}_stop_contacts")].value;
             assert_eq!(largest > 0.0, contacts > 0.0, "{name}");
+            eprintln!("{name} stops: {contacts} closings, largest force {largest} N (indicator {indicator} N)");
             // A stop pushes only in the bins where a set passes its clearance.
             for b in 0..series.bins {
                 let outside = stops.stroke_max_m[b] > stops.clearance_up_m - 1e-6
@@ -222,7 +228,7 @@ mod tests {
     /// A linear car keeps no series, and its details say nothing of one.
     #[test]
     fn a_linear_piece_has_no_series() {
-        let doc = json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 1000,
+        let doc = json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 1024,
             "warmup_s": 0.5, "realizations": 1});
         let study = parse_study(doc.to_string().as_bytes()).unwrap();
         let piece = run_piece(&study, 0).unwrap();
