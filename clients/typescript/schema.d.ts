@@ -287,7 +287,8 @@ export interface paths {
         };
         /**
          * One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
-         *     harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
+         *     harvested power and ride and the continuous comfort of the variants; a nonlinear car's
+         *     contact forces and strokes against its bump stops; the sweep, heat map,
          *     trace and residual charts of design studies.
          */
         get: operations["plot"];
@@ -1041,6 +1042,24 @@ export interface components {
             tenant?: string | null;
         };
         /**
+         * @description The series of one realization: bin k spans [k·`step_s`, (k+1)·`step_s`) from the record's
+         *     start (the end of the warm-up); the last bin may be shorter. Forces are rounded to 1 N and
+         *     strokes to 1 µm (the stored result stays small).
+         */
+        NonlinearSeries: {
+            /** @description Bins of every series (4 s of record, or the whole record when shorter). */
+            bins: number;
+            central_stops?: components["schemas"]["StopSeries"] | null;
+            primary_stops?: components["schemas"]["StopSeries"] | null;
+            /**
+             * Format: double
+             * @description The width of a bin, s (10 ms, to within the time step).
+             */
+            step_s: number;
+            /** @description With a contact: each wheel 1L … 4R. */
+            wheels?: components["schemas"]["WheelSeries"][];
+        };
+        /**
          * @description Where the study's events go (docs/webhooks.md), or, on a key, those of its studies that
          *     name none. The answer to the POST carries the secret they are signed with, once.
          * @example {
@@ -1174,6 +1193,7 @@ export interface components {
             en12299?: components["schemas"]["ComfortDetails"] | null;
             /** @description Conditions a reader must know about (wheel lift, meaningless maximum formula, …). */
             flags: string[];
+            nonlinear_series?: components["schemas"]["NonlinearSeries"] | null;
             /** @description Statistics of every response process (mean over realizations), by output name. */
             processes: Record<string, never>;
             /** Format: int32 */
@@ -1439,6 +1459,24 @@ export interface components {
              * @description None when even the lowest studied speed fails.
              */
             speed_kmh?: number | null;
+        };
+        /**
+         * @description A group of bump stops per bin: the stroke (the sets' extension from the static position,
+         *     the deflection the stops act on; positive in extension) least and greatest over the
+         *     group's sets, and the largest stop force (0 while every stop is open).
+         */
+        StopSeries: {
+            /** Format: double */
+            clearance_down_m: number;
+            /**
+             * Format: double
+             * @description The free stroke in extension and in compression, m: a stop closes past
+             *     +`clearance_up_m` or −`clearance_down_m`.
+             */
+            clearance_up_m: number;
+            force_max_n: number[];
+            stroke_max_m: number[];
+            stroke_min_m: number[];
         };
         /**
          * @description One event of the stream, as the fields of its `text/event-stream` frame.
@@ -1893,6 +1931,16 @@ export interface components {
          * @enum {string}
          */
         Variant: "spring" | "electromechanical";
+        /**
+         * @description A wheel's contact force per bin: the contact law's force on the rail (C_H·δ^{3/2} or
+         *     k3·δ, the static load and its dynamic part), 0 while the wheel is off the rail.
+         */
+        WheelSeries: {
+            force_max_n: number[];
+            force_min_n: number[];
+            /** @description `1L` … `4R`. */
+            wheel: string;
+        };
     };
     responses: {
         /** @description The database does not answer (down, restarting, unreachable): retry after `Retry-After` seconds. Nothing was changed, or (a submission whose answer was lost) a retry with the same `Idempotency-Key` returns the study it made */
@@ -2854,8 +2902,8 @@ export interface operations {
                 /**
                  * @description Speed, km/h, of the spectra charts (`floor-psd`, `track-psd`), of the `heatmap` and of
                  *     the `sweep` chart of a sweep over several parameters: one of the study's speeds with
-                 *     results (default the highest; another speed is 404). Of the `trade-off` and `comfort`
-                 *     charts likewise, their default the design speed (or the studied speed nearest it, the
+                 *     results (default the highest; another speed is 404). Of the `trade-off`, `comfort`,
+                 *     `contact-forces` and `stops` charts likewise, their default the design speed (or the studied speed nearest it, the
                  *     higher of two as near). The other charts ignore it.
                  * @example 80
                  */
@@ -2902,7 +2950,11 @@ export interface operations {
                  *     studies of several variants and sweeps: `trade-off` (the harvested power against a ride
                  *     indicator at the design speed, a point per variant and case, the non-dominated ones
                  *     joined). Plain studies by the time method with a record of 5 s or more: `comfort` (the
-                 *     continuous comfort C_Cz(t) above pivot 1 of each variant at the design speed). Sweeps:
+                 *     continuous comfort C_Cz(t) above pivot 1 of each variant at the design speed). Plain
+                 *     studies of a nonlinear car (docs/nonlinear.md): with a `contact`, `contact-forces` (the
+                 *     contact force of the leading wheelset's wheels against time, each variant, at the design
+                 *     speed; zero is off the rail); with bump stops, `stops` (the stroke of the central and
+                 *     the axle-box sets against time with the clearances each way). Sweeps:
                  *     `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
                  *     a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
                  *     Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:
@@ -2910,7 +2962,7 @@ export interface operations {
                  *     to the study is 404, naming those that do.
                  * @example smoothness.svg
                  */
-                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "trade-off.svg" | "comfort.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
+                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "trade-off.svg" | "comfort.svg" | "contact-forces.svg" | "stops.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
             };
             cookie?: never;
         };
@@ -2974,7 +3026,8 @@ export interface operations {
             };
             /**
              * @description No such study, no such plot (the problem lists the known plots), a plot that does not
-             *     apply to this study (the problem lists those that do), or no results at `speed_kmh`
+             *     apply to this study (the problem lists those that do, and says why a nonlinear car's
+             *     chart does not: a linear car has no contact forces or stops), or no results at `speed_kmh`
              *     (the problem lists the speeds with results)
              */
             404: {

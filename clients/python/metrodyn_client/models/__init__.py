@@ -44,6 +44,7 @@ from .modal_table import ModalTable
 from .mode_kind import ModeKind
 from .natural_mode import NaturalMode
 from .new_key_body import NewKeyBody
+from .nonlinear_series import NonlinearSeries
 from .notify_request import NotifyRequest
 from .notify_resource import NotifyResource
 from .objective_type_0 import ObjectiveType0
@@ -78,6 +79,7 @@ from .spectrum_info import SpectrumInfo
 from .spectrum_info_parameters import SpectrumInfoParameters
 from .spectrum_name import SpectrumName
 from .speed_verdict import SpeedVerdict
+from .stop_series import StopSeries
 from .study_event import StudyEvent
 from .study_page import StudyPage
 from .study_request import StudyRequest
@@ -106,6 +108,7 @@ from .track_spec_type_2_kind import TrackSpecType2Kind
 from .track_spec_type_3 import TrackSpecType3
 from .track_spec_type_3_kind import TrackSpecType3Kind
 from .variant import Variant
+from .wheel_series import WheelSeries
 
 __all__ = (
     "Attempt",
@@ -152,6 +155,7 @@ __all__ = (
     "ModeKind",
     "NaturalMode",
     "NewKeyBody",
+    "NonlinearSeries",
     "NotifyRequest",
     "NotifyResource",
     "ObjectiveType0",
@@ -186,6 +190,7 @@ __all__ = (
     "SpectrumInfoParameters",
     "SpectrumName",
     "SpeedVerdict",
+    "StopSeries",
     "StudyEvent",
     "StudyPage",
     "StudyRequest",
@@ -214,4 +219,5 @@ __all__ = (
     "TrackSpecType3",
     "TrackSpecType3Kind",
     "Variant",
+    "WheelSeries",
 )

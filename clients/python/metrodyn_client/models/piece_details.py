@@ -10,6 +10,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.comfort_details import ComfortDetails
+    from ..models.nonlinear_series import NonlinearSeries
     from ..models.piece_details_processes import PieceDetailsProcesses
     from ..models.spectra import Spectra
     from ..models.track_details import TrackDetails
@@ -33,6 +34,7 @@ class PieceDetails:
             beside the target (docs/model.md §3).
         wheel_unloading (list[float]): Wheel unloading H(ΔF)/P of each wheel 1L … 4R.
         en12299 (ComfortDetails | None | Unset):
+        nonlinear_series (None | NonlinearSeries | Unset):
     """
 
     flags: list[str]
@@ -43,10 +45,12 @@ class PieceDetails:
     track: TrackDetails
     wheel_unloading: list[float]
     en12299: ComfortDetails | None | Unset = UNSET
+    nonlinear_series: None | NonlinearSeries | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.comfort_details import ComfortDetails  # noqa: PLC0415
+        from ..models.nonlinear_series import NonlinearSeries  # noqa: PLC0415
 
         flags = self.flags
 
@@ -70,6 +74,14 @@ class PieceDetails:
         else:
             en12299 = self.en12299
 
+        nonlinear_series: dict[str, Any] | None | Unset
+        if isinstance(self.nonlinear_series, Unset):
+            nonlinear_series = UNSET
+        elif isinstance(self.nonlinear_series, NonlinearSeries):
+            nonlinear_series = self.nonlinear_series.to_dict()
+        else:
+            nonlinear_series = self.nonlinear_series
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -85,12 +97,15 @@ class PieceDetails:
         )
         if en12299 is not UNSET:
             field_dict["en12299"] = en12299
+        if nonlinear_series is not UNSET:
+            field_dict["nonlinear_series"] = nonlinear_series
 
         return field_dict
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.comfort_details import ComfortDetails  # noqa: PLC0415
+        from ..models.nonlinear_series import NonlinearSeries  # noqa: PLC0415
         from ..models.piece_details_processes import PieceDetailsProcesses  # noqa: PLC0415
         from ..models.spectra import Spectra  # noqa: PLC0415
         from ..models.track_details import TrackDetails  # noqa: PLC0415
@@ -127,6 +142,23 @@ class PieceDetails:
 
         en12299 = _parse_en12299(d.pop("en12299", UNSET))
 
+        def _parse_nonlinear_series(data: object) -> None | NonlinearSeries | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                nonlinear_series_type_0 = NonlinearSeries.from_dict(data)
+
+                return nonlinear_series_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | NonlinearSeries | Unset, data)
+
+        nonlinear_series = _parse_nonlinear_series(d.pop("nonlinear_series", UNSET))
+
         piece_details = cls(
             flags=flags,
             processes=processes,
@@ -136,6 +168,7 @@ class PieceDetails:
             track=track,
             wheel_unloading=wheel_unloading,
             en12299=en12299,
+            nonlinear_series=nonlinear_series,
         )
 
         piece_details.additional_properties = d

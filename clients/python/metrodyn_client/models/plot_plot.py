@@ -4,6 +4,7 @@ from enum import StrEnum
 class PlotPlot(StrEnum):
     ACCELERATION_SVG = "acceleration.svg"
     COMFORT_SVG = "comfort.svg"
+    CONTACT_FORCES_SVG = "contact-forces.svg"
     COUPLER_SVG = "coupler.svg"
     FLOOR_PSD_SVG = "floor-psd.svg"
     HEATMAP_SVG = "heatmap.svg"
@@ -12,6 +13,7 @@ class PlotPlot(StrEnum):
     POWER_SVG = "power.svg"
     RESIDUALS_SVG = "residuals.svg"
     SMOOTHNESS_SVG = "smoothness.svg"
+    STOPS_SVG = "stops.svg"
     SWEEP_SVG = "sweep.svg"
     TRACE_SVG = "trace.svg"
     TRACK_PSD_SVG = "track-psd.svg"

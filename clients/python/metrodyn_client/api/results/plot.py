@@ -112,7 +112,8 @@ def sync_detailed(
     if_none_match: None | str | Unset = UNSET,
 ) -> Response[Any | Problem]:
     """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
-    harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
+    harvested power and ride and the continuous comfort of the variants; a nonlinear car's
+    contact forces and strokes against its bump stops; the sweep, heat map,
     trace and residual charts of design studies.
 
     Args:
@@ -162,7 +163,8 @@ def sync(
     if_none_match: None | str | Unset = UNSET,
 ) -> Any | Problem | None:
     """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
-    harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
+    harvested power and ride and the continuous comfort of the variants; a nonlinear car's
+    contact forces and strokes against its bump stops; the sweep, heat map,
     trace and residual charts of design studies.
 
     Args:
@@ -207,7 +209,8 @@ async def asyncio_detailed(
     if_none_match: None | str | Unset = UNSET,
 ) -> Response[Any | Problem]:
     """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
-    harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
+    harvested power and ride and the continuous comfort of the variants; a nonlinear car's
+    contact forces and strokes against its bump stops; the sweep, heat map,
     trace and residual charts of design studies.
 
     Args:
@@ -255,7 +258,8 @@ async def asyncio(
     if_none_match: None | str | Unset = UNSET,
 ) -> Any | Problem | None:
     """One chart of a study as SVG: the paper's Figs. 4–9 and the spectra; the trade-off between
-    harvested power and ride and the continuous comfort of the variants; the sweep, heat map,
+    harvested power and ride and the continuous comfort of the variants; a nonlinear car's
+    contact forces and strokes against its bump stops; the sweep, heat map,
     trace and residual charts of design studies.
 
     Args:
