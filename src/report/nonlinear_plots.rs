@@ -127,6 +127,9 @@ fn clearance_line(group: &str, s: &NonlinearSeries, stops: &StopSeries) -> Serie
     }
 }
 
+/// A group of stops' series in a piece's.
+type StopsOf = fn(&NonlinearSeries) -> Option<&StopSeries>;
+
 /// The `stops` chart (see the module's documentation).
 pub fn stops(
     request: &StudyRequest,
@@ -135,7 +138,7 @@ pub fn stops(
 ) -> Result<PlotData, PlotError> {
     let at = chart_speed(request, result, query.speed_kmh)?;
     let pieces = at_speed(result, Some(at.kmh));
-    let groups: [(&str, fn(&NonlinearSeries) -> Option<&StopSeries>); 2] = [
+    let groups: [(&str, StopsOf); 2] = [
         ("central", |s| s.central_stops.as_ref()),
         ("primary", |s| s.primary_stops.as_ref()),
     ];

@@ -214,7 +214,9 @@ mod tests {
             );
             let contacts = piece.indicators[&format!("{name}_stop_contacts")].value;
             assert_eq!(largest > 0.0, contacts > 0.0, "{name}");
-            eprintln!("{name} stops: {contacts} closings, largest force {largest} N (indicator {indicator} N)");
+            eprintln!(
+                "{name} stops: {contacts} closings, largest force {largest} N (indicator {indicator} N)"
+            );
             // A stop pushes only in the bins where a set passes its clearance.
             for b in 0..series.bins {
                 let outside = stops.stroke_max_m[b] > stops.clearance_up_m - 1e-6
