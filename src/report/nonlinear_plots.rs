@@ -142,7 +142,8 @@ pub fn stops(
         ("central", |s| s.central_stops.as_ref()),
         ("primary", |s| s.primary_stops.as_ref()),
     ];
-    let mut series = Vec::new();
+    // The clearances after every stroke: drawn last, they stay visible over the bands.
+    let (mut series, mut lines) = (Vec::new(), Vec::new());
     for (group, of) in groups {
         let mut line = None;
         for piece in &pieces {
@@ -158,8 +159,9 @@ pub fn stops(
                 points: envelope(s, &stops.stroke_min_m, &stops.stroke_max_m, 1e3),
             });
         }
-        series.extend(line);
+        lines.extend(line);
     }
+    series.append(&mut lines);
     Ok(PlotData {
         name: "stops".into(),
         title: format!("Stroke against the bump stops, {}", at.phrase),
