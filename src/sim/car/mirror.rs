@@ -143,6 +143,45 @@ impl MirrorSplit {
         })
     }
 
+    /// The length of the buffer [`MirrorSplit::step`] works in: each half's states and
+    /// rails, the even half first.
+    pub fn buffer_len(&self) -> usize {
+        self.halves.iter().map(|h| h.kernel.ns + HALF_INPUTS).sum()
+    }
+
+    /// `buffer` ← the halves' states of the physical state `x`, for a stepper that changes
+    /// the physical state between steps (the controlled car, docs/control.md §1).
+    pub fn load(&self, x: &[f64], buffer: &mut [f64]) {
+        let (even, odd) = buffer.split_at_mut(self.halves[0].kernel.ns + HALF_INPUTS);
+        self.split(x, even, odd);
+    }
+
+    /// One step of both halves in `buffer` with the physical inputs `u`, and the physical
+    /// state it reaches into `x`.
+    pub fn step(&self, u: &[f64; 2 * N_RAIL], buffer: &mut [f64], x: &mut [f64]) {
+        let (ne, no) = (self.halves[0].kernel.ns, self.halves[1].kernel.ns);
+        let (even, odd) = buffer.split_at_mut(ne + HALF_INPUTS);
+        split_rails(u, &mut even[ne..], &mut odd[no..]);
+        self.halves[0].kernel.step(even);
+        self.halves[1].kernel.step(odd);
+        // The odd half first: a pair's difference waits in x[l] for its sum.
+        for (c, &v) in self.halves[1].coords.iter().zip(&odd[..no]) {
+            match *c {
+                Coord::Own(i) | Coord::Diff(i, _) | Coord::Sum(i, _) => x[i] = v,
+            }
+        }
+        for (c, &v) in self.halves[0].coords.iter().zip(&even[..ne]) {
+            match *c {
+                Coord::Own(i) => x[i] = v,
+                Coord::Sum(l, r) | Coord::Diff(l, r) => {
+                    let difference = x[l];
+                    x[l] = 0.5 * (v + difference);
+                    x[r] = 0.5 * (v - difference);
+                }
+            }
+        }
+    }
+
     /// The halves' states of the physical state `x`.
     fn split(&self, x: &[f64], even: &mut [f64], odd: &mut [f64]) {
         for (half, z) in self.halves.iter().zip([even, odd]) {

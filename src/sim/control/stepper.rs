@@ -1,6 +1,8 @@
 //! The step of the controlled car (docs/control.md §1): the resistances R_n,j held over each
 //! step (a digital controller updating at dt), the whole car integrated (a law breaks the
-//! left/right and front/rear symmetry the mirror halves rely on).
+//! left/right and front/rear symmetry). The car at R_ref is symmetric, so its part of the step
+//! is the mirror halves' (half the multiply-adds of the whole car's); the held v, which
+//! breaks the symmetry, is added to the physical state after it.
 //!
 //! With A_ref the system matrix at R_ref = r_min, the car is ẋ = A_ref·x + B·u + E·v, where
 //! v_j = −(R_n,j − R_ref)·i_j/L_a acts on the rows of the four currents (E their unit
@@ -14,6 +16,7 @@ use nalgebra::{DMatrix, Matrix4, Vector4};
 
 use super::law::{Law, LawBounds, Sensed};
 use crate::sim::cancel::Cancel;
+use crate::sim::car::mirror::MirrorSplit;
 use crate::sim::car::model::{Model, N_DOF, StateSpace};
 use crate::sim::error::{InputError, SimError};
 use crate::sim::methods::discretization::Discretization;
@@ -22,7 +25,10 @@ use crate::sim::methods::step_kernel::{StepKernel, each_step};
 /// The whole car's step with the four load resistances set by a law after every step.
 #[derive(Debug)]
 pub struct ControlledStepper {
-    kernel: StepKernel,
+    reference: Reference,
+    /// Γ_E's columns in the reference's buffer (its coordinates, 0 on its inputs).
+    gamma_e_buffer: Vec<f64>,
+    ns: usize,
     /// Γ_E: ns × 4, column j the response of the state to a unit v_j held over the step.
     gamma_e: DMatrix<f64>,
     /// Γ_E's rows of the currents, over L_a: the 4 × 4 of the implicit solve.
@@ -74,7 +80,13 @@ impl ControlledStepper {
             ab.r_n, bounds.r_min,
             "the model is assembled at R_ref = r_min"
         );
-        let disc = Discretization::new(ss, dt)?;
+        let reference = match MirrorSplit::new(ss, dt) {
+            Some(split) => Reference::Halves(split),
+            None => {
+                let disc = Discretization::new(ss, dt)?;
+                Reference::Whole(StepKernel::new(&disc.phi, &disc.gamma))
+            }
+        };
         let ns = ss.n_states();
         let first_current = 2 * N_DOF;
         // Γ_E by the same augmented exponential: v enters as a rail input held over the step.
@@ -104,8 +116,17 @@ impl ControlledStepper {
             // d = r·q is body minus bogie: the body's part of the row, and minus the bogie's.
             (part(0..3, 1.0), part(3..9, -1.0))
         });
+        let mut gamma_e_buffer = vec![0.0; 4 * reference.buffer_len()];
+        for (column, physical) in gamma_e_buffer
+            .chunks_exact_mut(reference.buffer_len())
+            .zip(gamma_e.as_slice().chunks_exact(ns))
+        {
+            reference.load(physical, column);
+        }
         Ok(ControlledStepper {
-            kernel: StepKernel::new(&disc.phi, &disc.gamma),
+            reference,
+            gamma_e_buffer,
+            ns,
             gamma_e,
             coupling,
             current_integral,
@@ -124,7 +145,7 @@ impl ControlledStepper {
     }
 
     pub fn n_states(&self) -> usize {
-        self.kernel.ns
+        self.ns
     }
 
     /// The velocities absorber j's sensors read in state x.
@@ -151,55 +172,64 @@ impl ControlledStepper {
         ),
         held_w: &mut [f64],
     ) -> Result<(), SimError> {
-        let ns = self.kernel.ns;
-        let mut z = vec![0.0; ns + N_INPUT];
-        z[..ns].copy_from_slice(x0);
+        let mut x = x0.to_vec();
+        let mut u = [0.0; N_INPUT];
+        let mut buffer = vec![0.0; self.reference.buffer_len()];
+        self.reference.load(&x, &mut buffer);
         let mut measured = [Sensed::default(); 4];
         let mut resistance = [0.0; 4];
         each_step(first + count, cancel, |k, last| {
             for (j, m) in measured.iter_mut().enumerate() {
-                let now = self.sense(j, &z);
+                let now = self.sense(j, &x);
                 m.v_body += self.lag_gain * (now.v_body - m.v_body);
                 m.v_bogie += self.lag_gain * (now.v_bogie - m.v_bogie);
                 resistance[j] = self.law.resistance(m, &self.bounds);
             }
-            inputs(k, &mut z[ns..]);
+            inputs(k, &mut u);
             if k >= first {
-                let (x, u) = z.split_at(ns);
-                sink(k - first, x, u, &resistance);
+                sink(k - first, &x, &u, &resistance);
             }
             if last {
                 return;
             }
             // Only the record's steps: the warm-up's powers are not reported.
-            let before = (k >= first).then(|| self.integral_over_state(&z));
-            let v = self.step(&mut z, &resistance);
+            let before = (k >= first).then(|| self.integral_over_state(&x, &u));
+            let v = self.step((&mut x, &u), &mut buffer, &resistance);
             if let Some(before) = before {
                 let integral = before + self.current_integral.1 * v;
                 for j in 0..4 {
                     let extra = resistance[j] - self.bounds.r_min;
-                    let i_next = z[self.first_current + j];
+                    let i_next = x[self.first_current + j];
                     held_w[j * count + k - first] = extra * i_next * integral[j] / self.dt;
                 }
             }
         })
     }
 
-    /// The part of ∫ i_j dt over the coming step that [x_k; u_k] (= z) gives.
-    fn integral_over_state(&self, z: &[f64]) -> Vector4<f64> {
+    /// The part of ∫ i_j dt over the coming step that [x_k; u_k] gives.
+    fn integral_over_state(&self, x: &[f64], u: &[f64]) -> Vector4<f64> {
         let rows = &self.current_integral.0;
         let mut sum = Vector4::zeros();
-        for (column, &zc) in rows.as_slice().chunks_exact(4).zip(z) {
-            for (s, &g) in sum.iter_mut().zip(column) {
-                *s += g * zc;
+        let (over_x, over_u) = rows.as_slice().split_at(4 * x.len());
+        for (values, columns) in [(x, over_x), (u, over_u)] {
+            for (column, &value) in columns.chunks_exact(4).zip(values) {
+                for (s, &g) in sum.iter_mut().zip(column) {
+                    *s += g * value;
+                }
             }
         }
         sum
     }
 
-    /// z[..ns] ← the state after one step with the resistances held; the v it held.
-    fn step(&self, z: &mut [f64], resistance: &[f64; 4]) -> Vector4<f64> {
-        self.kernel.step(z);
+    /// x ← the state after one step from x with inputs u and the resistances held (`buffer`
+    /// the reference step's, holding x); the v it held.
+    fn step(
+        &self,
+        (x, u): (&mut [f64], &[f64; N_INPUT]),
+        buffer: &mut [f64],
+        resistance: &[f64; 4],
+    ) -> Vector4<f64> {
+        self.reference.step(u, buffer, x);
         let extra = Vector4::from_fn(|j, _| resistance[j] - self.bounds.r_min);
         let held = Held {
             gamma_e: &self.gamma_e,
@@ -207,7 +237,47 @@ impl ControlledStepper {
             first_current: self.first_current,
             l_a: self.l_a,
         };
-        held.apply(&mut z[..self.kernel.ns], &extra)
+        let v = held.apply(x, &extra);
+        // The same Γ_E·v in the reference's own coordinates (a reload of x cost 7 % of a run).
+        add_columns(buffer, &self.gamma_e_buffer, &v);
+        v
+    }
+}
+
+/// The step of the car at R_ref: its mirror halves, or the whole car should it not be
+/// symmetric. Each steps a buffer of its own and hands back the physical state.
+#[derive(Debug)]
+enum Reference {
+    Whole(StepKernel),
+    Halves(MirrorSplit),
+}
+
+impl Reference {
+    fn buffer_len(&self) -> usize {
+        match self {
+            Reference::Whole(kernel) => kernel.ns + N_INPUT,
+            Reference::Halves(split) => split.buffer_len(),
+        }
+    }
+
+    /// `buffer` ← the physical state `x`.
+    fn load(&self, x: &[f64], buffer: &mut [f64]) {
+        match self {
+            Reference::Whole(_) => buffer[..x.len()].copy_from_slice(x),
+            Reference::Halves(split) => split.load(x, buffer),
+        }
+    }
+
+    /// One step of `buffer` with inputs `u`; the physical state it reaches into `x`.
+    fn step(&self, u: &[f64; N_INPUT], buffer: &mut [f64], x: &mut [f64]) {
+        match self {
+            Reference::Whole(kernel) => {
+                buffer[kernel.ns..].copy_from_slice(u);
+                kernel.step(buffer);
+                x.copy_from_slice(&buffer[..kernel.ns]);
+            }
+            Reference::Halves(split) => split.step(u, buffer, x),
+        }
     }
 }
 
@@ -258,18 +328,29 @@ impl Held<'_> {
     fn apply(&self, x: &mut [f64], extra: &Vector4<f64>) -> Vector4<f64> {
         let lhs = Matrix4::identity() + self.coupling * Matrix4::from_diagonal(extra);
         let free = Vector4::from_fn(|j, _| x[self.first_current + j]);
+        // The closed-form inverse of a 4 × 4, without the pivoting of an LU: the matrix is the
+        // identity plus a diagonally dominant part (each current's own resistance).
         let currents = lhs
-            .lu()
-            .solve(&free)
-            .expect("I + Γ_E·diag(ΔR ≥ 0)/L_a is regular");
+            .try_inverse()
+            .expect("I + Γ_E·diag(ΔR ≥ 0)/L_a is regular")
+            * free;
         let v = -extra.component_mul(&currents) / self.l_a;
-        // Column by column over contiguous slices: the compiler vectorizes each.
-        for (column, &vj) in self.gamma_e.as_slice().chunks_exact(x.len()).zip(v.iter()) {
-            for (row, &g) in x.iter_mut().zip(column) {
-                *row += g * vj;
-            }
-        }
+        add_columns(x, self.gamma_e.as_slice(), &v);
         v
+    }
+}
+
+/// target ← target + Σ_j column_j·v_j, `columns` the four columns one after the other: one
+/// pass over the target, which the compiler vectorizes along it (four passes, one a column,
+/// each read back what the last had just written).
+fn add_columns(target: &mut [f64], columns: &[f64], v: &Vector4<f64>) {
+    let n = target.len();
+    let (c0, rest) = columns.split_at(n);
+    let (c1, rest) = rest.split_at(n);
+    let (c2, c3) = rest.split_at(n);
+    let (v0, v1, v2, v3) = (v[0], v[1], v[2], v[3]);
+    for ((((t, &a), &b), &c), &d) in target.iter_mut().zip(c0).zip(c1).zip(c2).zip(&c3[..n]) {
+        *t += a * v0 + b * v1 + c * v2 + d * v3;
     }
 }
 
