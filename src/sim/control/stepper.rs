@@ -80,13 +80,7 @@ impl ControlledStepper {
             ab.r_n, bounds.r_min,
             "the model is assembled at R_ref = r_min"
         );
-        let reference = match MirrorSplit::new(ss, dt) {
-            Some(split) => Reference::Halves(split),
-            None => {
-                let disc = Discretization::new(ss, dt)?;
-                Reference::Whole(StepKernel::new(&disc.phi, &disc.gamma))
-            }
-        };
+        let reference = Reference::new(ss, dt)?;
         let ns = ss.n_states();
         let first_current = 2 * N_DOF;
         // Γ_E by the same augmented exponential: v enters as a rail input held over the step.
@@ -105,27 +99,10 @@ impl ControlledStepper {
             .into_owned();
         let coupling = Matrix4::from_fn(|r, c| gamma_e[(first_current + r, c)] / ab.l_a);
         let current_integral = current_integral(ss, dt, first_current)?;
-        let sensors = std::array::from_fn(|j| {
-            let row = &model.central_rows[j];
-            let part = |range: std::ops::Range<usize>, sign: f64| {
-                range
-                    .filter(|&i| row[i] != 0.0)
-                    .map(|i| (N_DOF + i, sign * row[i]))
-                    .collect()
-            };
-            // d = r·q is body minus bogie: the body's part of the row, and minus the bogie's.
-            (part(0..3, 1.0), part(3..9, -1.0))
-        });
-        let mut gamma_e_buffer = vec![0.0; 4 * reference.buffer_len()];
-        for (column, physical) in gamma_e_buffer
-            .chunks_exact_mut(reference.buffer_len())
-            .zip(gamma_e.as_slice().chunks_exact(ns))
-        {
-            reference.load(physical, column);
-        }
+        let sensors = std::array::from_fn(|j| sensors(&model.central_rows[j]));
         Ok(ControlledStepper {
+            gamma_e_buffer: reference.columns_of(&gamma_e),
             reference,
-            gamma_e_buffer,
             ns,
             gamma_e,
             coupling,
@@ -244,6 +221,19 @@ impl ControlledStepper {
     }
 }
 
+/// Absorber j's sensors from its kinematic row: the body's and the bogie's velocity at its
+/// point as rows over q̇.
+fn sensors(row: &nalgebra::DVector<f64>) -> (SparseRow, SparseRow) {
+    let part = |range: std::ops::Range<usize>, sign: f64| {
+        range
+            .filter(|&i| row[i] != 0.0)
+            .map(|i| (N_DOF + i, sign * row[i]))
+            .collect()
+    };
+    // d = r·q is body minus bogie: the body's part of the row, and minus the bogie's.
+    (part(0..3, 1.0), part(3..9, -1.0))
+}
+
 /// The step of the car at R_ref: its mirror halves, or the whole car should it not be
 /// symmetric. Each steps a buffer of its own and hands back the physical state.
 #[derive(Debug)]
@@ -253,6 +243,30 @@ enum Reference {
 }
 
 impl Reference {
+    fn new(ss: &StateSpace, dt: f64) -> Result<Reference, SimError> {
+        Ok(match MirrorSplit::new(ss, dt) {
+            Some(split) => Reference::Halves(split),
+            None => {
+                let disc = Discretization::new(ss, dt)?;
+                Reference::Whole(StepKernel::new(&disc.phi, &disc.gamma))
+            }
+        })
+    }
+
+    /// The columns of `m` (physical, ns rows) in the buffer's coordinates, one after the
+    /// other, 0 on its inputs.
+    fn columns_of(&self, m: &DMatrix<f64>) -> Vec<f64> {
+        let len = self.buffer_len();
+        let mut columns = vec![0.0; m.ncols() * len];
+        for (column, physical) in columns
+            .chunks_exact_mut(len)
+            .zip(m.as_slice().chunks_exact(m.nrows()))
+        {
+            self.load(physical, column);
+        }
+        columns
+    }
+
     fn buffer_len(&self) -> usize {
         match self {
             Reference::Whole(kernel) => kernel.ns + N_INPUT,
