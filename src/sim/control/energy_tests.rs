@@ -79,7 +79,8 @@ struct Sums {
 
 /// Run the controlled car for `steps` steps of `dt` from rest and sum what the balance needs.
 fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> Sums {
-    let (ns, n) = (stepper.n_states(), step_matrix(model).nrows());
+    let ns = stepper.n_states();
+    let n = ns + 2 * N_RAIL + 4;
     let l_a = model.central.absorber.unwrap().l_a;
     let r_min = model.central.absorber.unwrap().r_n;
     let eta = rails(model, 80.0 / 3.6, dt, steps).eta;

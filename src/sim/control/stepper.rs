@@ -36,7 +36,7 @@ pub struct ControlledStepper {
     /// ∫ i_j dt over a step as rows over [x_k; u_k] (4 × (ns + 16)) and over the held v
     /// (4 × 4): the exact integral of the step's motion, for the power the held part of the
     /// load takes (the trapezoid over the samples was 5 % off for an on-off law at 1 ms).
-    current_integral: (DMatrix<f64>, Matrix4<f64>),
+    current_integral: CurrentIntegral,
     /// Index of the first current state.
     first_current: usize,
     dt: f64,
@@ -83,22 +83,8 @@ impl ControlledStepper {
         let reference = Reference::new(ss, dt)?;
         let ns = ss.n_states();
         let first_current = 2 * N_DOF;
-        // Γ_E by the same augmented exponential: v enters as a rail input held over the step.
-        let mut unit = DMatrix::zeros(ns, 4);
-        for j in 0..4 {
-            unit[(first_current + j, j)] = 1.0;
-        }
-        let held = StateSpace {
-            b_eta: unit,
-            b_deta: DMatrix::zeros(ns, 4),
-            ..ss.clone()
-        };
-        let gamma_e = Discretization::new(&held, dt)?
-            .gamma
-            .columns(0, 4)
-            .into_owned();
+        let (gamma_e, current_integral) = held_input(ss, dt, first_current)?;
         let coupling = Matrix4::from_fn(|r, c| gamma_e[(first_current + r, c)] / ab.l_a);
-        let current_integral = current_integral(ss, dt, first_current)?;
         let sensors = std::array::from_fn(|j| sensors(&model.central_rows[j]));
         Ok(ControlledStepper {
             gamma_e_buffer: reference.columns_of(&gamma_e),
@@ -295,14 +281,19 @@ impl Reference {
     }
 }
 
-/// ∫₀^h i_j dt over a step, as rows over [x_k; η_k; δ_k] and over the held v: the current
-/// rows of ∫₀^h e^{M·s} ds, M the step's matrix with v as four held inputs, read off the
-/// exponential of M with four integrator states q̇_j = i_j appended.
-fn current_integral(
+/// ∫ i_j dt over a step as rows over [x_k; η_k; δ_k] and over the held v.
+type CurrentIntegral = (DMatrix<f64>, Matrix4<f64>);
+
+/// What one exponential gives of the held v (docs/control.md §1): M is the step's matrix
+/// (the rails a line, v four held inputs on the rows of the currents) with four integrator
+/// states q̇_j = i_j appended, and e^{M·h} holds both Γ_E = ∫₀^h e^{A_ref·s} ds·E (the states'
+/// rows, v's columns) and ∫₀^h i_j dt over a step as rows over [x_k; η_k; δ_k] and over v
+/// (the integrators' rows).
+fn held_input(
     ss: &StateSpace,
     dt: f64,
     first_current: usize,
-) -> Result<(DMatrix<f64>, Matrix4<f64>), SimError> {
+) -> Result<(DMatrix<f64>, CurrentIntegral), SimError> {
     let ns = ss.n_states();
     let nr = ss.b_eta.ncols();
     let n = ns + 2 * nr + 4;
@@ -320,12 +311,13 @@ fn current_integral(
     let e = (m * dt).exp();
     if e.iter().any(|v| !v.is_finite()) {
         return Err(SimError::NonFinite {
-            what: "the integral of the currents over a step".into(),
+            what: "the exponential of the step with the held v".into(),
         });
     }
+    let gamma_e = e.view((0, ns + 2 * nr), (ns, 4)).into_owned();
     let over_state = e.view((n, 0), (4, ns + 2 * nr)).into_owned();
     let over_v = Matrix4::from_fn(|r, c| e[(n + r, ns + 2 * nr + c)]);
-    Ok((over_state, over_v))
+    Ok((gamma_e, (over_state, over_v)))
 }
 
 /// The part of a step the held v adds: Γ_E and its rows of the currents over L_a.
