@@ -7,10 +7,12 @@
 use metrodyn::sim::Cancel;
 use metrodyn::sim::car::model::{Model, N_RAIL};
 use metrodyn::sim::car::vehicle::{Variant, VehicleParams};
-use metrodyn::sim::methods::integrate::{
-    Discretization, RailSamples, RunBuffers, Simulator, simulate, states_rk4,
-};
 use metrodyn::sim::run::batch;
+use metrodyn::sim::step::contract::Window;
+use metrodyn::sim::step::discretization::Discretization;
+use metrodyn::sim::step::rails::RailSamples;
+use metrodyn::sim::step::reference::states_rk4;
+use metrodyn::sim::step::simulator::{RunBuffers, Simulator, simulate};
 use metrodyn::sim::track::{
     GaussianNoise, TrackPsd, convolve_direct, convolve_fft, random_rails, sliding_weights,
 };
@@ -24,6 +26,11 @@ fn main() {
 const DT: f64 = 1e-3;
 const V: f64 = 70.0 / 3.6;
 const STEPS: usize = 5000 + 32768;
+/// The record of a default piece: 32768 samples after a 5 s warm-up.
+const RECORD: Window = Window {
+    first: 5000,
+    count: 32768,
+};
 
 fn model(v: Variant) -> Model {
     Model::new(&VehicleParams::preset("metro-81-717").unwrap(), v).unwrap()
@@ -39,7 +46,7 @@ fn random_input(steps: usize) -> RailSamples {
             pair.right[k]
         }
     });
-    RailSamples { eta }
+    RailSamples::new(eta, DT)
 }
 
 /// Weights of eq. 7 for one speed (2M = 9600) and the synthesis of both rails.
@@ -72,7 +79,7 @@ fn synthesis_fft(b: divan::Bencher) {
 fn time_domain_run(b: divan::Bencher, variant: Variant) {
     let m = model(variant);
     let rails = random_input(STEPS);
-    b.bench(|| divan::black_box(simulate(&m, DT, &rails, 5000, 32768).unwrap()));
+    b.bench(|| divan::black_box(simulate(&m, &rails, RECORD).unwrap()));
 }
 
 /// The same run as a worker does it: the simulator compiled once with the plan, the run's
@@ -84,7 +91,7 @@ fn time_domain_run_on_kept_buffers(b: divan::Bencher, variant: Variant) {
     let rails = random_input(STEPS);
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
-        let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
+        let y = simulator.run(&rails, RECORD, &mut buffers, Cancel::never());
         divan::black_box(y.unwrap().y.len());
     });
 }
@@ -96,11 +103,12 @@ fn time_domain_run_whole_car_baseline(b: divan::Bencher, variant: Variant) {
     let m = model(variant);
     let disc = Discretization::new(&m.ss, DT).unwrap();
     let simulator = Simulator::whole(&m, &disc);
-    assert!(!simulator.splits() && Simulator::new(&m, DT).unwrap().splits());
+    assert_eq!(simulator.stepper(), "whole");
+    assert_eq!(Simulator::new(&m, DT).unwrap().stepper(), "halves");
     let rails = random_input(STEPS);
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
-        let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
+        let y = simulator.run(&rails, RECORD, &mut buffers, Cancel::never());
         divan::black_box(y.unwrap().y.len());
     });
 }
@@ -122,7 +130,7 @@ fn controlled_run_beside_passive(b: divan::Bencher, variant: &str) {
     let rails = random_input(STEPS);
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
-        let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
+        let y = simulator.run(&rails, RECORD, &mut buffers, Cancel::never());
         divan::black_box(y.unwrap().y.len());
     });
 }
@@ -133,7 +141,7 @@ fn runge_kutta_baseline(b: divan::Bencher, variant: Variant) {
     let m = model(variant);
     let rails = random_input(STEPS);
     let x0 = m.static_state(&[0.0; N_RAIL]).unwrap();
-    b.bench(|| divan::black_box(states_rk4(&m.ss, &x0, &rails, DT, 1)));
+    b.bench(|| divan::black_box(states_rk4(&m.ss, &x0, &rails, 1)));
 }
 
 /// One whole piece by the time method (weights, synthesis, run, indicators).
@@ -235,7 +243,7 @@ fn nonlinear_run_beside_linear(b: divan::Bencher, car: &str) {
     let rails = random_input(STEPS);
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
-        let y = simulator.run(&rails, 5000, 32768, &mut buffers, Cancel::never());
+        let y = simulator.run(&rails, RECORD, &mut buffers, Cancel::never());
         divan::black_box(y.unwrap().y.len());
     });
 }

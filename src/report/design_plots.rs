@@ -19,9 +19,9 @@ use super::plots::{
 };
 use super::{compare_plots, nonlinear_plots};
 use crate::sim::car::vehicle::Variant;
-use crate::sim::design::job::{Objective, indicator_names};
-use crate::sim::design::point::law_path;
 use crate::sim::indicators::registry;
+use crate::sim::study::design::point::law_path;
+use crate::sim::study::design::spec::{Objective, indicator_names};
 use crate::sim::{PieceResult, StudyRequest, StudyResult};
 
 /// What the caller may choose of a chart; `None` takes the default.

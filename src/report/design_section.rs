@@ -106,8 +106,8 @@ fn optimum(request: &StudyRequest, result: &StudyResult) -> String {
         return String::new();
     };
     let goal = match &spec.objective {
-        crate::sim::design::job::Objective::Maximize(n) => format!("maximize mean {n}"),
-        crate::sim::design::job::Objective::Minimize(n) => format!("minimize mean {n}"),
+        crate::sim::study::design::spec::Objective::Maximize(n) => format!("maximize mean {n}"),
+        crate::sim::study::design::spec::Objective::Minimize(n) => format!("minimize mean {n}"),
     };
     let intro = format!(
         "<p>Objective: {}, over {} evaluations in {} independent starts ({} of {} done).</p>\n",

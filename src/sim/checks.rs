@@ -12,7 +12,11 @@ use super::study::parse_study;
 use super::track::{TrackPsd, sliding_weights, sliding_weights_direct};
 use crate::sim::car::model::{Model, N_DOF, N_RAIL, OutputKind};
 use crate::sim::car::vehicle::{Variant, VehicleParams};
-use crate::sim::methods::integrate::{Discretization, RailSamples, simulate, states, states_rk4};
+use crate::sim::step::contract::Window;
+use crate::sim::step::discretization::Discretization;
+use crate::sim::step::rails::RailSamples;
+use crate::sim::step::reference::{states, states_rk4};
+use crate::sim::step::simulator::simulate;
 
 /// One check: `figure` must not exceed `tolerance`.
 #[derive(Clone, Debug, Serialize)]
@@ -116,8 +120,8 @@ fn harmonic_error(m: &Model, disc: &Discretization, f_hz: f64, v: f64) -> f64 {
     let eta = DMatrix::from_fn(N_RAIL, warm + record + 1, |w, k| {
         1e-3 * (omega * (k as f64 * dt - tau[w / 2]) + phase(w)).sin()
     });
-    let rails = RailSamples { eta };
-    let y = simulate(m, dt, &rails, warm, record).expect("simulation");
+    let rails = RailSamples::new(eta, dt);
+    let y = simulate(m, &rails, Window::new(warm, record)).expect("simulation");
     let u: [Complex<f64>; N_RAIL] =
         std::array::from_fn(|w| Complex::new(0.0, phase(w) - omega * tau[w / 2]).exp() * 1e-3);
     let h = m.frequency_response(omega, &u).expect("frequency response");
@@ -155,13 +159,11 @@ pub fn exact_against_runge_kutta() -> Check {
                 .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2e-3
         };
-        let rails = RailSamples {
-            eta: DMatrix::from_fn(N_RAIL, steps + 1, |_, _| rnd()),
-        };
+        let rails = RailSamples::new(DMatrix::from_fn(N_RAIL, steps + 1, |_, _| rnd()), dt);
         let eta0: [f64; N_RAIL] = std::array::from_fn(|w| rails.eta[(w, 0)]);
         let x0 = m.static_state(&eta0).expect("static state");
-        let exact = states(&disc, &x0, &rails, 0, steps + 1);
-        let rk = states_rk4(&m.ss, &x0, &rails, dt, 32);
+        let exact = states(&disc, &x0, &rails, Window::new(0, steps + 1));
+        let rk = states_rk4(&m.ss, &x0, &rails, 32);
         for s in 0..m.ss.n_states() {
             let scale = rk.row(s).amax();
             let err = (exact.column(s).transpose() - rk.row(s)).amax();
@@ -204,10 +206,10 @@ pub fn power_balance(variant: Variant, speed_kmh: f64, samples: usize) -> PowerB
         let i = t.floor() as usize;
         rail[i] + (t - i as f64) * (rail[i + 1] - rail[i])
     });
-    let rails = RailSamples { eta };
+    let rails = RailSamples::new(eta, dt);
     let disc = Discretization::new(&m.ss, dt).expect("discretization");
     let x0 = m.static_state(&[0.0; N_RAIL]).expect("static state");
-    let x = states(&disc, &x0, &rails, 0, steps + 1);
+    let x = states(&disc, &x0, &rails, Window::new(0, steps + 1));
     balance_of(&m, &x, &rails, warm, dt)
 }
 

@@ -1,8 +1,7 @@
 //! The car (docs/model.md §1–2, §6): its parameters and the 81-717 preset, the 17-degree-of-
-//! freedom model assembled from its elements, its optional nonlinear elements, the car split into its mirror halves, and its
+//! freedom model assembled from its elements, its optional nonlinear elements, and its
 //! modes.
 
-pub mod mirror;
 pub mod modal;
 pub mod model;
 pub mod nonlinear;

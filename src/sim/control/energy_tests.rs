@@ -16,9 +16,10 @@ use nalgebra::{DMatrix, DVector};
 use super::law::{Law, LawBounds};
 use super::stepper::ControlledStepper;
 use super::tests::{SKY, car, rails};
-use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, N_DOF, N_RAIL};
 use crate::sim::car::vehicle::Variant;
+use crate::sim::step::contract::{Stepper, Window};
+use crate::sim::step::reference::recorded_states;
 
 /// M of the step: the car at A_ref with the rails' heights and slopes and the held v_j on the
 /// rows of the currents.
@@ -83,7 +84,6 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
     let n = ns + 2 * N_RAIL + 4;
     let l_a = model.central.absorber.unwrap().l_a;
     let r_min = model.central.absorber.unwrap().r_n;
-    let eta = rails(model, 80.0 / 3.6, dt, steps).eta;
     let mut sums = Sums {
         all: DMatrix::zeros(n, n),
         by_extra: vec![DMatrix::zeros(n, n); 4],
@@ -101,16 +101,16 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
             .map(|(c, v)| c * v)
             .sum::<f64>()
     };
+    let rails = rails(model, 80.0 / 3.6, dt, steps);
+    let window = Window::new(0, steps + 1);
+    let recorded = recorded_states(stepper, &vec![0.0; ns], &rails, window, ns).unwrap();
+    let inputs = rails.inputs();
     // z_k is complete once i_{k+1} (in v_k) is known: the previous sample waits for it.
     let mut previous: Option<(DVector<f64>, [f64; 4])> = None;
-    let inputs = |k: usize, u: &mut [f64]| {
-        let k1 = (k + 1).min(steps);
-        for w in 0..N_RAIL {
-            u[w] = eta[(w, k)];
-            u[N_RAIL + w] = (eta[(w, k1)] - eta[(w, k1 - 1)]) / dt;
-        }
-    };
-    let sink = |k: usize, x: &[f64], u: &[f64], r: &[f64; 4]| {
+    for k in 0..=steps {
+        let x: Vec<f64> = recorded.states.row(k).iter().copied().collect();
+        let x = x.as_slice();
+        let r: [f64; 4] = std::array::from_fn(|j| recorded.resistance[j * (steps + 1) + k]);
         if let Some((mut z, extra)) = previous.take() {
             for j in 0..4 {
                 z[ns + 2 * N_RAIL + j] = -extra[j] * current(x, j) / l_a;
@@ -132,21 +132,10 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
         }
         let mut z = DVector::zeros(n);
         z.rows_mut(0, ns).copy_from_slice(x);
-        z.rows_mut(ns, 2 * N_RAIL).copy_from_slice(u);
+        z.rows_mut(ns, 2 * N_RAIL).copy_from_slice(&inputs.step(k));
         previous = Some((z, r.map(|r| r - r_min)));
-    };
-    let x0 = vec![0.0; ns];
-    let mut held_w = vec![0.0; 4 * (steps + 1)];
-    stepper
-        .run(
-            &x0,
-            (0, steps + 1),
-            Cancel::never(),
-            (inputs, sink),
-            &mut held_w,
-        )
-        .unwrap();
-    for (j, held) in held_w.chunks_exact(steps + 1).enumerate() {
+    }
+    for (j, held) in recorded.held_w.chunks_exact(steps + 1).enumerate() {
         sums.by_rule[j].0 += held.iter().sum::<f64>() * dt;
     }
     sums

@@ -16,11 +16,14 @@ use nalgebra::{DMatrix, Matrix4, Vector4};
 
 use super::law::{Law, LawBounds, Sensed};
 use crate::sim::cancel::Cancel;
-use crate::sim::car::mirror::MirrorSplit;
 use crate::sim::car::model::{Model, N_DOF, StateSpace};
 use crate::sim::error::{InputError, SimError};
-use crate::sim::methods::discretization::Discretization;
-use crate::sim::methods::step_kernel::{StepKernel, each_step};
+use crate::sim::step::contract::{Keeps, N_INPUT, State, Stepper, Window};
+use crate::sim::step::discretization::Discretization;
+use crate::sim::step::halves::MirrorSplit;
+use crate::sim::step::kernel::StepKernel;
+use crate::sim::step::rails::RailSamples;
+use crate::sim::step::record::Record;
 
 /// The whole car's step with the four load resistances set by a law after every step.
 #[derive(Debug)]
@@ -48,9 +51,6 @@ pub struct ControlledStepper {
     /// 1 − e^{−h/τ} of the sensor lag (1 without one).
     lag_gain: f64,
 }
-
-/// Inputs of a step of the whole car: η and δ of each rail.
-const N_INPUT: usize = 16;
 
 /// A velocity as (state index, coefficient) pairs.
 type SparseRow = Vec<(usize, f64)>;
@@ -107,10 +107,6 @@ impl ControlledStepper {
         })
     }
 
-    pub fn n_states(&self) -> usize {
-        self.ns
-    }
-
     /// The velocities absorber j's sensors read in state x.
     fn sense(&self, j: usize, x: &[f64]) -> Sensed {
         let dot = |row: &[(usize, f64)]| row.iter().map(|&(i, c)| c * x[i]).sum();
@@ -118,55 +114,6 @@ impl ControlledStepper {
             v_body: dot(&self.sensors[j].0),
             v_bogie: dot(&self.sensors[j].1),
         }
-    }
-
-    /// Advance from `x0` as [`StepKernel::run`] does, handing `sink(k − first, x_k, u_k, R_n)`
-    /// the resistances held over the step from sample k, and writing to
-    /// `held_w[j·count + k − first]` the mean power the held part of absorber j's load takes
-    /// over that step, ΔR_j·i_{j,k+1}·∫i_j dt / dt (none after the last sample).
-    pub fn run(
-        &self,
-        x0: &[f64],
-        (first, count): (usize, usize),
-        cancel: &Cancel,
-        (mut inputs, mut sink): (
-            impl FnMut(usize, &mut [f64]),
-            impl FnMut(usize, &[f64], &[f64], &[f64; 4]),
-        ),
-        held_w: &mut [f64],
-    ) -> Result<(), SimError> {
-        let mut x = x0.to_vec();
-        let mut u = [0.0; N_INPUT];
-        let mut buffer = vec![0.0; self.reference.buffer_len()];
-        self.reference.load(&x, &mut buffer);
-        let mut measured = [Sensed::default(); 4];
-        let mut resistance = [0.0; 4];
-        each_step(first + count, cancel, |k, last| {
-            for (j, m) in measured.iter_mut().enumerate() {
-                let now = self.sense(j, &x);
-                m.v_body += self.lag_gain * (now.v_body - m.v_body);
-                m.v_bogie += self.lag_gain * (now.v_bogie - m.v_bogie);
-                resistance[j] = self.law.resistance(m, &self.bounds);
-            }
-            inputs(k, &mut u);
-            if k >= first {
-                sink(k - first, &x, &u, &resistance);
-            }
-            if last {
-                return;
-            }
-            // Only the record's steps: the warm-up's powers are not reported.
-            let before = (k >= first).then(|| self.integral_over_state(&x, &u));
-            let v = self.step((&mut x, &u), &mut buffer, &resistance);
-            if let Some(before) = before {
-                let integral = before + self.current_integral.1 * v;
-                for j in 0..4 {
-                    let extra = resistance[j] - self.bounds.r_min;
-                    let i_next = x[self.first_current + j];
-                    held_w[j * count + k - first] = extra * i_next * integral[j] / self.dt;
-                }
-            }
-        })
     }
 
     /// The part of ∫ i_j dt over the coming step that [x_k; u_k] gives.
@@ -204,6 +151,77 @@ impl ControlledStepper {
         // The same Γ_E·v in the reference's own coordinates (a reload of x cost 7 % of a run).
         add_columns(buffer, &self.gamma_e_buffer, &v);
         v
+    }
+}
+
+impl Stepper for ControlledStepper {
+    fn name(&self) -> &'static str {
+        "controlled"
+    }
+
+    fn n_states(&self) -> usize {
+        self.ns
+    }
+
+    fn output_rows(&self, model: &Model) -> DMatrix<f64> {
+        model.ss.c.clone()
+    }
+
+    fn keeps(&self) -> Keeps {
+        Keeps {
+            resistances: true,
+            ..Keeps::default()
+        }
+    }
+
+    /// Advances as the passive car's step does, the record told the resistances held over
+    /// the step from each sample and the mean power the held part of each load takes over
+    /// that step, ΔR_j·i_{j,k+1}·∫i_j dt / dt (none after the last sample).
+    fn run(
+        &self,
+        start: &[f64],
+        rails: &RailSamples,
+        window: Window,
+        cancel: &Cancel,
+        record: &mut Record<'_>,
+    ) -> Result<(), SimError> {
+        let inputs = rails.inputs();
+        let mut x = start.to_vec();
+        let mut u = [0.0; N_INPUT];
+        let mut buffer = vec![0.0; self.reference.buffer_len()];
+        self.reference.load(&x, &mut buffer);
+        let mut measured = [Sensed::default(); 4];
+        let mut resistance = [0.0; 4];
+        window.each_step(cancel, |k, last| {
+            for (j, m) in measured.iter_mut().enumerate() {
+                let now = self.sense(j, &x);
+                m.v_body += self.lag_gain * (now.v_body - m.v_body);
+                m.v_bogie += self.lag_gain * (now.v_bogie - m.v_bogie);
+                resistance[j] = self.law.resistance(m, &self.bounds);
+            }
+            inputs.step_into(k, &mut u);
+            let at = window.index(k);
+            if let Some(at) = at {
+                record.control.hold(at, &resistance);
+                record.sample(at, State::whole(&x), &u);
+            }
+            if last {
+                return;
+            }
+            // Only the record's steps: the warm-up's powers are not reported.
+            let before = at.map(|_| self.integral_over_state(&x, &u));
+            let v = self.step((&mut x, &u), &mut buffer, &resistance);
+            if let (Some(at), Some(before)) = (at, before) {
+                let integral = before + self.current_integral.1 * v;
+                for j in 0..4 {
+                    let extra = resistance[j] - self.bounds.r_min;
+                    let i_next = x[self.first_current + j];
+                    record
+                        .control
+                        .held_power(at, j, extra * i_next * integral[j] / self.dt);
+                }
+            }
+        })
     }
 }
 

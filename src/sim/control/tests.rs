@@ -10,7 +10,9 @@ use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, N_RAIL, OutputKind};
 use crate::sim::car::vehicle::{Variant, VehicleParams};
 use crate::sim::indicators::control;
-use crate::sim::methods::integrate::{RailSamples, RunBuffers, Simulator};
+use crate::sim::step::contract::Window;
+use crate::sim::step::rails::RailSamples;
+use crate::sim::step::simulator::{RunBuffers, Simulator};
 use crate::sim::{PieceResult, parse_study, run_piece};
 
 /// A rough profile, m, at `x` metres: a sum of harmonics with amplitudes growing with the
@@ -34,7 +36,7 @@ pub(super) fn rails(model: &Model, v: f64, dt: f64, steps: usize) -> RailSamples
         let x = v * (k as f64 * dt - delays[w / 2]);
         profile(x, (w % 2) as f64)
     });
-    RailSamples { eta }
+    RailSamples::new(eta, dt)
 }
 
 pub(super) fn car() -> VehicleParams {
@@ -50,7 +52,7 @@ fn controlled(law: Law, (r_min, r_max): (f64, f64), dt: f64) -> (Model, Simulato
     let bounds = LawBounds::new(ab, r_min, r_max);
     let model = Model::with_central(&car, Variant::Electromechanical, central).unwrap();
     let stepper = ControlledStepper::new(&model, dt, law, bounds, 0.0).unwrap();
-    let simulator = Simulator::controlled(&model, dt, stepper);
+    let simulator = Simulator::with(&model, dt, Box::new(stepper));
     (model, simulator)
 }
 
@@ -67,7 +69,12 @@ fn body_rms(law: Law, range: (f64, f64)) -> f64 {
     let rails = rails(&model, v, dt, 12_000);
     let mut buffers = RunBuffers::default();
     let y = sim
-        .run(&rails, 2000, 10_000, &mut buffers, Cancel::never())
+        .run(
+            &rails,
+            Window::new(2000, 10_000),
+            &mut buffers,
+            Cancel::never(),
+        )
         .unwrap();
     let floor = model.output_of(OutputKind::FloorAcceleration, 0).unwrap();
     let row = y.row(floor);

@@ -16,19 +16,14 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::least_squares;
-use super::optimize::{self, Bounds, Outcome, Settings, Trial};
-pub use super::spec::{
-    BoundedParameter, CalibrateSpec, Design, DesignKind, LimitsKeyword, MAX_EVALUATIONS,
-    MAX_STARTS, Objective, OptimizeSpec, SubjectTo, Target, calibrate_design, indicator_names,
-    optimize_design,
-};
 use crate::sim::cancel::Cancel;
 use crate::sim::error::{InputError, SimError};
-use crate::sim::indicators::measures::PieceResult;
-pub use crate::sim::indicators::measures::{BoundHit, DesignRun, Evaluation, Residual};
-use crate::sim::run::plan::Plan;
+use crate::sim::numeric::least_squares;
+use crate::sim::numeric::optimize::{self, Bounds, Outcome, Settings, Trial};
+use crate::sim::piece::plan::Plan;
+use crate::sim::piece::result::{BoundHit, DesignRun, Evaluation, PieceResult, Residual};
 use crate::sim::study::Study;
+use crate::sim::study::design::spec::{Design, DesignKind, Objective, Target};
 
 /// The plain study one evaluation runs: the point's car and control laws at the design
 /// speeds, one variant.
@@ -455,6 +450,7 @@ pub fn assemble(
 mod tests {
     use super::*;
     use crate::sim::car::vehicle::Variant;
+    use crate::sim::study::design::spec::indicator_names;
     use crate::sim::{PieceResult, Plan, StudyResult, assemble, parse_study};
     use serde_json::json;
 

@@ -1,19 +1,11 @@
-//! Design studies (issue 10): sweeps of vehicle and control-law parameters, optimisation and
-//! calibration.
+//! Design studies run (issue 10; docs/designs.md): an optimisation or a calibration as a
+//! study whose pieces are independent starts, each a search over design points that runs
+//! the plain pieces of [`crate::sim::piece`] at every design speed.
 //!
-//! - [`point`]: a design point, the car and the control laws with values set by path.
-//! - [`sweep`]: the sweep specification → the Cartesian product of cases.
-//! - [`optimize`]: a bounded derivative-free minimiser with constraints (1–4 parameters).
-//! - [`least_squares`]: bounded Levenberg–Marquardt for calibration on relative deviations.
-//! - [`spec`]: what an optimisation or a calibration asks for, checked into a design.
-//! - [`job`]: optimisation and calibration as studies whose pieces are independent starts.
-//!
-//! All of it is pure: the simulator is passed in as a closure, so the numerics are tested on
-//! functions with known optima and the studies reuse them unchanged.
+//! What a design asks for (its parameters, objective, constraints, targets) is part of the
+//! study document, [`crate::sim::study::design`]; the searches themselves (a bounded
+//! derivative-free minimiser, bounded Levenberg–Marquardt) are numerics,
+//! [`crate::sim::numeric::optimize`] and [`crate::sim::numeric::least_squares`], tested on
+//! functions with known optima and reused here unchanged.
 
 pub mod job;
-pub mod least_squares;
-pub mod optimize;
-pub mod point;
-pub mod spec;
-pub mod sweep;

@@ -2,8 +2,40 @@
 //! the mean and spread over realizations, and the allowable speed [v].
 
 use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
 
 use super::mean;
+
+/// Permissible values (Table 1, eq. 15); every one may be overridden.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct Limits {
+    /// Smoothness coefficient C (Table 1: 3.25).
+    pub smoothness: f64,
+    /// Maximum vertical floor acceleration, in g (Table 1: 0.35).
+    pub acceleration_g: f64,
+    /// Dynamic coefficient of the central sets (Table 1: 0.2).
+    pub kdc: f64,
+    /// Dynamic coefficient of the axle-box sets (Table 1: 0.35).
+    pub kdb: f64,
+    /// Coupler displacement, m (eq. 15: 0.055).
+    pub coupler_m: f64,
+    /// Wheel unloading ΔF/P; informative, does not decide [v] (default 1: the wheel lifts).
+    pub wheel_unloading: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            smoothness: 3.25,
+            acceleration_g: 0.35,
+            kdc: 0.2,
+            kdb: 0.35,
+            coupler_m: 0.055,
+            wheel_unloading: 1.0,
+        }
+    }
+}
 
 /// A reported indicator checked against its limit (docs/model.md §5: every result
 /// says which limit it was checked against, the margin, and pass/fail).

@@ -2,6 +2,7 @@
 //! standard deviation, effective frequency and expected maximum, in one pass over the record
 //! kept in lanes so that it vectorizes.
 
+use crate::sim::numeric::lanes::lane_sum;
 use serde::{Deserialize, Serialize};
 
 /// Statistics of the mean absolute maximum of a process, eq. 11–13 (docs/model.md §5).
@@ -85,24 +86,6 @@ pub(super) fn max_stats_in(q: &[f64], sum: f64, dt: f64) -> MaxStats {
         observed_max: dev.top,
         formula_valid,
     }
-}
-
-/// Running figures [`max_stats`] keeps side by side: two AVX-512 or four AVX2 vectors.
-pub const LANES: usize = 16;
-
-/// Σ q in [`LANES`] running sums: lane i adds the samples k ≡ i (mod `LANES`) in order,
-/// from −0.0; then the lanes in order, then the samples past the last whole run of `LANES`.
-#[inline(always)]
-pub fn lane_sum(q: &[f64]) -> f64 {
-    // −0.0 is the identity of addition (a record of −0.0 sums to −0.0, as `Iterator::sum`).
-    let mut acc = [-0.0; LANES];
-    let mut chunks = q.chunks_exact(LANES);
-    for c in &mut chunks {
-        for (a, &x) in acc.iter_mut().zip(c) {
-            *a += x;
-        }
-    }
-    acc.iter().chain(chunks.remainder()).sum()
 }
 
 /// Running figures of each kind [`Deviations::of`] keeps: four kinds of 8 lanes fill the

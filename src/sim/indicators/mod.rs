@@ -21,7 +21,6 @@
 
 pub mod control;
 mod en12299;
-pub mod finite;
 mod iso2631;
 mod limits;
 mod maxima;
@@ -35,16 +34,17 @@ pub mod spectra;
 mod sperling;
 mod weighting;
 
+pub use crate::sim::numeric::lanes::{LANES, lane_sum};
 pub use en12299::{
     BLOCK_S, ComfortTerms, SERIES_STEP_S, block_samples, comfort_class, comfort_terms, en12299_wb,
     series_samples,
 };
 pub use iso2631::{iso2631_weighted_rms, iso2631_wk};
 pub use limits::{
-    AllowableSpeed, Checked, SpeedBound, allowable_speed, check, check_over_realizations,
+    AllowableSpeed, Checked, Limits, SpeedBound, allowable_speed, check, check_over_realizations,
     mean_min_max,
 };
-pub use maxima::{LANES, MaxStats, expected_max, lane_sum, max_stats, max_stats_of_sum};
+pub use maxima::{MaxStats, expected_max, max_stats, max_stats_of_sum};
 pub(crate) use psd::unpaired_bin_factor;
 pub use psd::{band_weights, periodogram, weighted_band_mean_square, weighted_mean_square};
 pub use smoothness::{

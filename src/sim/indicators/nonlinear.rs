@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 
 use super::{Checked, check_over_realizations};
 use crate::sim::indicators::measures::Measures;
-use crate::sim::methods::nonlinear::{ElementRecord, Group};
+use crate::sim::step::nonlinear::{ElementRecord, Group};
 
 /// What one realization's record saw of the nonlinear elements (present groups only).
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -1,13 +1,13 @@
 //! The time series a nonlinear piece keeps for its plots (docs/nonlinear.md §3): from its
 //! first realization, over the record's first seconds, each wheel's contact force and each
 //! group of bump stops' stroke and force, as the least and the greatest value of each bin
-//! (the run's binning, [`crate::sim::methods::nonlinear::series`]).
+//! (the run's binning, [`crate::sim::step::nonlinear::series`]).
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::nonlinear::WHEELS;
-use crate::sim::methods::nonlinear::{ElementRecord, ElementSeries, Group};
+use crate::sim::step::nonlinear::{ElementRecord, ElementSeries, Group};
 
 /// The series of one realization: bin k spans [k·`step_s`, (k+1)·`step_s`) from the record's
 /// start (the end of the warm-up); the last bin may be shorter. Forces are rounded to 1 N and

@@ -3,10 +3,10 @@
 //! study result, the CSV, the plots, the report and the checks all read this table rather
 //! than spelling the names themselves.
 
+use super::Limits;
 use super::{Checked, check, check_over_realizations, smoothness_coefficient, sperling_wz};
 use crate::sim::car::model::{G, Model, OutputKind};
 use crate::sim::indicators::measures::Measures;
-use crate::sim::study::Limits;
 
 /// A family of indicators: the ones a chart or a check takes together.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

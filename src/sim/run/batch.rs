@@ -5,8 +5,8 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::sim::error::SimError;
-use crate::sim::indicators::measures::PieceResult;
-use crate::sim::run::plan::Plan;
+use crate::sim::piece::plan::Plan;
+use crate::sim::piece::result::PieceResult;
 use crate::sim::study::PieceSpec;
 
 /// Run every piece on `threads` threads, calling `progress(pieces done, piece, ok)` after

@@ -14,7 +14,7 @@ use utoipa::ToSchema;
 
 use crate::sim::car::nonlinear::StopSet;
 use crate::sim::car::vehicle::{Variant, VehicleParams};
-use crate::sim::indicators::measures::PieceResult;
+use crate::sim::piece::result::PieceResult;
 
 /// ΔF/P at which the wheel leaves the rail: the dynamic force takes the whole static load.
 /// Physical, not a permissible value: the request's `limits.wheel_unloading` may be set lower.

@@ -4,13 +4,13 @@
 
 use super::Study;
 use super::bounds::*;
-use super::request::{
-    Limits, Method, StudyRequest, TrackSpec, default_components, default_variance,
-};
+use super::request::{Method, StudyRequest};
 use crate::sim::car::vehicle::Variant;
 use crate::sim::error::{InputError, non_negative, positive};
+use crate::sim::indicators::Limits;
 use crate::sim::track::PsdComponent;
 use crate::sim::track::catalogue::SpectrumName;
+use crate::sim::track::spec::{TrackSpec, default_components, default_variance};
 
 /// The request's values, each alone and in order: the variants and the speeds as the study
 /// keeps them (sorted).

@@ -10,12 +10,14 @@
 //! The rooms: [`request`] (the document and its defaults), [`bounds`] (the limits of its
 //! values), [`strict`] (JSON with every key once), `de` (serde with errors that say their
 //! kind), `parse` (document → study), `check` (the value checks), `resolve` (vehicle,
-//! sweep cases, design), [`pieces`] (the units of work), [`stored`] (the storage form).
+//! sweep cases, design), [`design`] (what a sweep, an optimisation or a calibration asks
+//! for), [`pieces`] (the units of work), [`stored`] (the storage form).
 
 pub mod bounds;
 mod check;
 mod controls;
 mod de;
+pub mod design;
 mod parse;
 pub mod pieces;
 pub mod request;
@@ -23,19 +25,21 @@ mod resolve;
 pub mod stored;
 pub mod strict;
 
+pub use crate::sim::indicators::Limits;
+pub use crate::sim::track::spec::{SpectralPsd, TrackSpec};
 pub use bounds::*;
 pub use parse::parse_study;
 pub use pieces::PieceSpec;
-pub use request::{Limits, Method, SpectralPsd, StudyRequest, TrackSpec};
+pub use request::{Method, StudyRequest};
 pub use stored::{STORED_FORMAT, StoredError, upgrade_format_1};
 
 use crate::sim::car::vehicle::{ControlName, Variant, VehicleParams};
 use crate::sim::control::ControlLawSpec;
-use crate::sim::design::point::Point;
-use crate::sim::design::spec::Design;
-use crate::sim::design::sweep::Case;
 use crate::sim::error::InputError;
-use crate::sim::methods::grid::RunGrid;
+use crate::sim::step::grid::RunGrid;
+use crate::sim::study::design::point::Point;
+use crate::sim::study::design::spec::Design;
+use crate::sim::study::design::sweep::Case;
 
 /// A validated study: every value usable, defaults filled in. Its fields are private so that
 /// nothing outside this module can make one that was not checked, or change one that was.

@@ -6,8 +6,8 @@ use serde_json::Value;
 
 use super::{Study, StudyRequest, de, strict};
 use crate::sim::car::vehicle::VehicleParams;
-use crate::sim::design::point::law_path;
 use crate::sim::error::{InputError, InputKind};
+use crate::sim::study::design::point::law_path;
 use crate::sim::track::catalogue::SpectrumName;
 
 /// Parse and validate a study document, once: [`read_request`], then the value checks of

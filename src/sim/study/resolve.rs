@@ -6,10 +6,10 @@ use serde_json::Value;
 
 use super::{StudyRequest, de};
 use crate::sim::car::vehicle::VehicleParams;
-use crate::sim::design::point::Point;
-use crate::sim::design::spec::Design;
-use crate::sim::design::sweep::{Case, SweepSpec};
 use crate::sim::error::{InputError, InputKind};
+use crate::sim::study::design::point::Point;
+use crate::sim::study::design::spec::Design;
+use crate::sim::study::design::sweep::{Case, SweepSpec};
 
 /// The cases of a sweep with the car and control laws of each, every one validated (a
 /// combination of values can be invalid where each value alone is not, e.g. a wheelbase
@@ -18,7 +18,8 @@ pub(super) fn sweep_cases(
     sweep: &SweepSpec,
     base: &Point,
 ) -> Result<Vec<(Case, Point)>, InputError> {
-    let cases = crate::sim::design::sweep::expand(sweep, base).map_err(|e| e.within("sweep"))?;
+    let cases =
+        crate::sim::study::design::sweep::expand(sweep, base).map_err(|e| e.within("sweep"))?;
     cases
         .into_iter()
         .map(|case| {
@@ -43,7 +44,7 @@ pub(super) fn design_of(
     base: &Point,
     speeds: &[f64],
 ) -> Result<Option<Design>, InputError> {
-    use crate::sim::design::spec::{calibrate_design, optimize_design};
+    use crate::sim::study::design::spec::{calibrate_design, optimize_design};
     let given = [
         request.sweep.is_some(),
         request.optimize.is_some(),

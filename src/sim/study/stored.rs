@@ -14,8 +14,8 @@ use super::parse::{parse_study, read_request};
 use super::resolve::{design_of, sweep_cases};
 use super::{Study, StudyRequest};
 use crate::sim::car::vehicle::{Variant, VehicleParams};
-use crate::sim::design::point::Point;
 use crate::sim::error::InputError;
+use crate::sim::study::design::point::Point;
 
 /// Version of the stored form of a study ([`Study::to_stored`]).
 pub const STORED_FORMAT: u32 = 2;

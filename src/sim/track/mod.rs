@@ -8,6 +8,9 @@
 //!   summation of eq. 6 for the left and right rails.
 //! - [`RailProfile`] and its implementations: deterministic inputs
 //!   (measured samples, harmonic, isolated bump).
+//! - [`spec::TrackSpec`]: the track input as a study document gives it.
+//! - [`random::TrackWeights`]: the random track's weights at one speed, with its target and
+//!   filter PSDs.
 //!
 //! Units are SI: metres, seconds, rad/s for ω in time, rad/m along the track.
 //!
@@ -21,9 +24,9 @@ mod noise;
 mod peaks;
 mod profile;
 mod psd;
-pub mod rails;
 pub mod random;
 mod shaped;
+pub mod spec;
 mod synth;
 mod weights;
 

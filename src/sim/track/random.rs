@@ -10,8 +10,8 @@
 //! them once per speed and every car of a sweep or an optimisation reuses them; s enters where
 //! the rails are combined (the time method's samples, the spectral method's 2×2 PSD).
 
-use crate::sim::study::TrackSpec;
 use crate::sim::track::catalogue::{RailPsd, StandardSpectrum};
+use crate::sim::track::spec::TrackSpec;
 use crate::sim::track::{TrackPsd, TrackSynthesizer, filter_psd, filter_variance};
 
 /// What the random track's weights were computed from.

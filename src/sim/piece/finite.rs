@@ -11,10 +11,9 @@
 use std::collections::BTreeMap;
 
 use crate::sim::indicators::Checked;
-use crate::sim::indicators::measures::{
-    DesignRun, PieceDetails, PieceResult, ProcessStats, Residual,
-};
+use crate::sim::indicators::measures::ProcessStats;
 use crate::sim::indicators::spectra::Spectra;
+use crate::sim::piece::result::{DesignRun, PieceDetails, PieceResult, Residual};
 
 impl PieceResult {
     /// The path of the first required figure that is NaN or infinite, if any.
@@ -127,7 +126,7 @@ fn residual(r: &Residual) -> Option<At> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::indicators::measures::Evaluation;
+    use crate::sim::piece::result::Evaluation;
     use crate::sim::{Plan, parse_study};
 
     /// What a test does to a piece that has no non-finite figure.

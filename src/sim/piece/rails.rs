@@ -4,8 +4,8 @@
 use nalgebra::DMatrix;
 
 use crate::sim::car::model::{Model, N_RAIL};
-use crate::sim::methods::grid::RunGrid;
-use crate::sim::methods::integrate::RailSamples;
+use crate::sim::step::grid::RunGrid;
+use crate::sim::step::rails::RailSamples;
 use crate::sim::study::{Study, TrackSpec};
 use crate::sim::track::random::TrackWeights;
 use crate::sim::track::{
@@ -28,7 +28,7 @@ pub fn sample(
     out: &mut RailSamples,
 ) {
     let offsets = wheel_offsets(model);
-    let eta = shaped(out, grid.steps());
+    let eta = shaped(out, grid);
     for k in 0..eta.ncols() {
         for w in 0..N_RAIL {
             let rail = if w % 2 == 0 { Rail::Left } else { Rail::Right };
@@ -38,9 +38,11 @@ pub fn sample(
     }
 }
 
-/// The matrix of `out` with N_RAIL rows and `steps + 1` columns, kept if it has that shape
-/// (its elements are then stale: the callers write every one).
-fn shaped(out: &mut RailSamples, steps: usize) -> &mut DMatrix<f64> {
+/// The matrix of `out` with N_RAIL rows and a column per sample of `grid`, kept if it has that
+/// shape (its elements are then stale: the callers write every one).
+fn shaped<'a>(out: &'a mut RailSamples, grid: &RunGrid) -> &'a mut DMatrix<f64> {
+    let steps = grid.steps();
+    out.dt = grid.dt;
     if out.eta.shape() != (N_RAIL, steps + 1) {
         out.eta = DMatrix::zeros(N_RAIL, steps + 1);
     }
@@ -59,7 +61,7 @@ fn on_grid(
 ) {
     let dx = grid.v * grid.dt;
     let steps = grid.steps();
-    let eta = shaped(out, steps);
+    let eta = shaped(out, grid);
     let offsets = wheel_offsets(model);
     // Wheel w reads its rail from sample i0 on, at the fraction `frac` past each sample.
     let taps: [(&[f64], f64); N_RAIL] = std::array::from_fn(|w| {

@@ -10,8 +10,12 @@ use super::{ElementLaw, SpringLaw, stepper_of};
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, N_DOF, N_RAIL, OutputKind, StateSpace, dof};
 use crate::sim::car::vehicle::{Variant, VehicleParams};
-use crate::sim::methods::integrate::{Discretization, RailSamples, RunBuffers, Simulator};
-use crate::sim::methods::nonlinear::{Element, ElementRecord, Group, NonlinearStepper};
+use crate::sim::step::contract::{Stepper, Window};
+use crate::sim::step::discretization::Discretization;
+use crate::sim::step::nonlinear::{Element, ElementRecord, Group, NonlinearStepper};
+use crate::sim::step::rails::RailSamples;
+use crate::sim::step::reference::recorded_states;
+use crate::sim::step::simulator::{RunBuffers, Simulator};
 use crate::sim::{PieceResult, parse_study, run_piece};
 
 /// A rough profile, m, at `x` metres: harmonics of wavelengths 60 m down to 0.5 m (the
@@ -36,7 +40,7 @@ fn rails(model: &Model, v: f64, dt: f64, steps: usize, gain: f64) -> RailSamples
         let x = v * (k as f64 * dt - delays[w / 2]);
         profile(x, (w % 2) as f64, gain)
     });
-    RailSamples { eta }
+    RailSamples::new(eta, dt)
 }
 
 /// The preset with the vehicle document's nonlinear fields `extra` (`contact`, `stops`) and a
@@ -62,7 +66,7 @@ fn outputs(
 ) -> Vec<Vec<f64>> {
     let mut buffers = RunBuffers::default();
     let y = sim
-        .run(rails, first, n, &mut buffers, Cancel::never())
+        .run(rails, Window::new(first, n), &mut buffers, Cancel::never())
         .unwrap();
     (0..model.outputs.len())
         .map(|o| y.row(o).to_vec())
@@ -173,19 +177,15 @@ fn run_at_rest(
     steps: usize,
     mut each: impl FnMut(&[f64]),
 ) -> ElementRecord {
-    let mut record = ElementRecord::default();
-    let sink = |_: usize, x: &[f64], _: &[f64], _: &[f64]| each(x);
-    stepper
-        .run(
-            x0,
-            (0, steps),
-            Cancel::never(),
-            |_, u| u.fill(0.0),
-            sink,
-            &mut record,
-        )
-        .unwrap();
-    record
+    let (ns, ne) = (stepper.n_states(), stepper.elements().len());
+    let rails = RailSamples::new(DMatrix::zeros(N_RAIL, steps), stepper.dt());
+    let window = Window::new(0, steps);
+    let recorded = recorded_states(stepper, x0, &rails, window, ns + ne).unwrap();
+    for k in 0..steps {
+        let x: Vec<f64> = recorded.states.row(k).iter().take(ns).copied().collect();
+        each(&x);
+    }
+    recorded.elements
 }
 
 /// (b) The undamped car (c1 = c2 = c3 = 0, the spring variant: no absorber) with Hertz

@@ -3,20 +3,20 @@
 
 use std::cell::RefCell;
 
-use nalgebra::DMatrix;
-
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, OutputKind};
 use crate::sim::error::SimError;
 use crate::sim::indicators::control::ControlMeasures;
-use crate::sim::indicators::measures::{ContinuousComfort, Measures, ProcessStats, TrackDetails};
+use crate::sim::indicators::measures::{ContinuousComfort, Measures, ProcessStats};
 use crate::sim::indicators::nonlinear::NonlinearMeasures;
 use crate::sim::indicators::nonlinear_series::NonlinearSeries;
 use crate::sim::indicators::spectra::{self, Periodograms};
 use crate::sim::indicators::{self as ind, max_stats_of_sum};
-use crate::sim::methods::integrate::{RailSamples, RunBuffers, RunOutputs};
-use crate::sim::run::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
-use crate::sim::track::rails::rails_for;
+use crate::sim::piece::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
+use crate::sim::piece::rails::rails_for;
+use crate::sim::piece::result::TrackDetails;
+use crate::sim::step::rails::RailSamples;
+use crate::sim::step::simulator::{RunBuffers, RunOutputs};
 
 thread_local! {
     /// The buffers of a worker thread, kept between realizations and pieces: a realization
@@ -76,14 +76,12 @@ fn measures_in(
         periodograms,
         blocks,
     } = work;
-    let rails = rails.get_or_insert_with(|| RailSamples {
-        eta: DMatrix::zeros(0, 0),
-    });
+    let rails = rails.get_or_insert_with(RailSamples::empty);
     let periodograms = fitted(periodograms, grid.samples, grid.dt);
     for r in 0..study.request().realizations {
         cancel.check()?;
         let variance = rails_for(study, model, grid, speed.weights.as_ref(), r, rails);
-        let record = simulator.run(rails, grid.warmup_steps, grid.samples, run, cancel)?;
+        let record = simulator.run(rails, grid.window(), run, cancel)?;
         let bounds = variant.law.as_ref().map(|l| (l.r_min_ohm, l.r_max_ohm));
         let mut m = measure_record(
             (model, bounds),

@@ -1,5 +1,7 @@
 //! The time grid of one run (docs/model.md §4): warm-up, then the record.
 
+use super::contract::Window;
+
 /// The time grid of one run at one speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunGrid {
@@ -23,6 +25,11 @@ impl RunGrid {
     /// Steps simulated: the record's last sample is at k = warmup + samples − 1.
     pub fn steps(&self) -> usize {
         self.warmup_steps + self.samples - 1
+    }
+
+    /// The samples the record keeps: those after the warm-up.
+    pub fn window(&self) -> Window {
+        Window::new(self.warmup_steps, self.samples)
     }
 
     pub fn record_s(&self) -> f64 {

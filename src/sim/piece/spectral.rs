@@ -7,11 +7,12 @@ use std::f64::consts::PI;
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, OutputKind};
 use crate::sim::error::SimError;
-use crate::sim::indicators::measures::{Measures, ProcessStats, TrackDetails};
+use crate::sim::indicators::measures::{Measures, ProcessStats};
 use crate::sim::indicators::spectra::interpolate;
 use crate::sim::indicators::{self as ind, expected_max, smoothness_filter, sperling_weight};
-use crate::sim::methods::spectral::{RailSpectrum, ResponseSpectra, response_spectra_until};
-use crate::sim::run::plan::{Plan, SpeedPlan, VariantPlan};
+use crate::sim::piece::plan::{Plan, SpeedPlan, VariantPlan};
+use crate::sim::piece::result::TrackDetails;
+use crate::sim::spectral::{RailSpectrum, ResponseSpectra, response_spectra_until};
 use crate::sim::study::{SpectralPsd, TrackSpec};
 
 /// The one set of measures of the spectral evaluation, and the track details.

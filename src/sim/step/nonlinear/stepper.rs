@@ -18,10 +18,14 @@ use nalgebra::{DMatrix, DVector};
 use super::laws::ElementLaw;
 use super::series::ElementSeries;
 use crate::sim::cancel::Cancel;
-use crate::sim::car::model::{N_DOF, N_RAIL, StateSpace};
+use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace};
 use crate::sim::error::SimError;
-use crate::sim::methods::discretization::Discretization;
-use crate::sim::methods::step_kernel::{StepKernel, each_step};
+use crate::sim::numeric::newton::{NewtonFailure, NewtonWork, newton};
+use crate::sim::step::contract::{Keeps, N_INPUT, State, Stepper, Window};
+use crate::sim::step::discretization::Discretization;
+use crate::sim::step::kernel::StepKernel;
+use crate::sim::step::rails::RailSamples;
+use crate::sim::step::record::Record;
 
 /// What an element is, for what a run reports of it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -104,9 +108,6 @@ pub struct NonlinearStepper {
     scale: Vec<f64>,
 }
 
-/// Inputs of a step of the whole car: η and δ of each rail.
-const N_INPUT: usize = 2 * N_RAIL;
-
 impl NonlinearStepper {
     /// The stepper of the car `ss` (of masses `mass`) with `elements` and a current `limit`.
     pub fn new(
@@ -170,8 +171,9 @@ impl NonlinearStepper {
         })
     }
 
-    pub fn n_states(&self) -> usize {
-        self.kernel.ns
+    /// The time step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
     }
 
     pub fn elements(&self) -> &[Element] {
@@ -180,51 +182,6 @@ impl NonlinearStepper {
 
     fn unknowns(&self) -> usize {
         self.scale.len()
-    }
-
-    /// Advance from `x0` as [`StepKernel::run`] does, handing `sink(k − first, x_k, w_k, u_k)`
-    /// the deviation forces at each sample (for the outputs), and keeping in `record` what the
-    /// record saw of the elements.
-    pub fn run(
-        &self,
-        x0: &[f64],
-        (first, count): (usize, usize),
-        cancel: &Cancel,
-        mut inputs: impl FnMut(usize, &mut [f64]),
-        mut sink: impl FnMut(usize, &[f64], &[f64], &[f64]),
-        record: &mut ElementRecord,
-    ) -> Result<(), SimError> {
-        let (ns, ne) = (self.kernel.ns, self.elements.len());
-        let mut z = vec![0.0; ns + N_INPUT];
-        z[..ns].copy_from_slice(x0);
-        let (mut s, mut forces) = (vec![0.0; ne], vec![0.0; ne]);
-        let mut g = vec![0.0; self.unknowns()];
-        record.start(&self.elements, self.limit.is_some(), count, self.dt);
-        let mut was = vec![false; ne];
-        let mut failed = None;
-        each_step(first + count, cancel, |k, last| {
-            if failed.is_some() {
-                return;
-            }
-            inputs(k, &mut z[ns..]);
-            let (x, u) = z.split_at(ns);
-            let (eta, slopes) = u.split_at(N_RAIL);
-            for (e, el) in self.elements.iter().enumerate() {
-                s[e] = el.at(x, eta);
-                forces[e] = el.law.force(s[e], el.rate(x, slopes));
-            }
-            if k >= first {
-                record.sample(&self.elements, &s, &mut was, k - first);
-                if let Some(l) = self.limit {
-                    record.currents(&x[l.first_current..l.first_current + 4], l.i_max);
-                }
-                sink(k - first, x, &forces, u);
-            }
-            if !last && let Err(e) = self.step(&mut z, &s, &mut g) {
-                failed = Some(e);
-            }
-        })?;
-        failed.map_or(Ok(()), Err)
     }
 
     /// z[..ns] ← the state after one step from the element coordinates `s` (at k).
@@ -310,22 +267,36 @@ impl NonlinearStepper {
         g: &mut [f64],
     ) -> Result<(), SimError> {
         let (m, ne) = (g.len(), self.elements.len());
-        let index: Vec<usize> = (0..m).filter(|&r| active[r]).collect();
-        let n = index.len();
+        let mut index = [0; MAX_UNKNOWNS];
+        let mut n = 0;
+        for r in (0..m).filter(|&r| active[r]) {
+            (index[n], n) = (r, n + 1);
+        }
+        let index = &index[..n];
+        let mut v = [0.0; MAX_UNKNOWNS];
+        for (a, &r) in index.iter().enumerate() {
+            v[a] = g[r];
+        }
+        let (mut jacobian, mut step) = ([0.0; MAX_UNKNOWNS * MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
+        let work = NewtonWork {
+            jacobian: &mut jacobian,
+            step: &mut step,
+        };
         let mut y = [0.0; MAX_UNKNOWNS];
-        let mut jac = [0.0; MAX_UNKNOWNS * MAX_UNKNOWNS];
-        let mut rhs = [0.0; MAX_UNKNOWNS];
-        for _ in 0..MAX_NEWTON {
+        let linearize = |v: &[f64], jac: &mut [f64], residual: &mut [f64]| {
+            for (a, &r) in index.iter().enumerate() {
+                g[r] = v[a];
+            }
             self.predict(y_free, g, &mut y[..m]);
             for (a, &r) in index.iter().enumerate() {
                 let row = &self.g[r * m..(r + 1) * m];
-                let (residual, slope) = if r < ne {
+                let (value, slope) = if r < ne {
                     let (held, slope) = self.elements[r].law.held(s[r], y[r], self.dt);
                     (g[r] - held, slope)
                 } else {
                     (y[r] - sign[r] * i_max, f64::NAN)
                 };
-                rhs[a] = -residual;
+                residual[a] = value;
                 for (b, &c) in index.iter().enumerate() {
                     jac[a * n + b] = if r < ne {
                         f64::from(u8::from(r == c)) - slope * row[c]
@@ -334,56 +305,99 @@ impl NonlinearStepper {
                     };
                 }
             }
-            solve_dense(&mut jac[..n * n], &mut rhs[..n], n)?;
-            let mut converged = true;
-            for (a, &r) in index.iter().enumerate() {
-                g[r] += rhs[a];
-                converged &= rhs[a].abs() <= 1e-13 * self.scale[r] + 1e-12 * g[r].abs();
-            }
-            if converged {
-                return Ok(());
-            }
+        };
+        let tolerance = |a: usize, v: f64| 1e-13 * self.scale[index[a]] + 1e-12 * v.abs();
+        let solved = newton(&mut v[..n], MAX_NEWTON, work, linearize, tolerance);
+        for (a, &r) in index.iter().enumerate() {
+            g[r] = v[a];
         }
-        Err(SimError::NonFinite {
-            what: "the nonlinear step (Newton on the element forces did not converge)".into(),
+        solved.map_err(|failure| match failure {
+            NewtonFailure::Singular(_) => SimError::Singular {
+                what: "the nonlinear step's Newton matrix".into(),
+            },
+            NewtonFailure::NotConverged(_) => SimError::NonFinite {
+                what: "the nonlinear step (Newton on the element forces did not converge)".into(),
+            },
         })
     }
 }
 
-/// Solve a·x = b in place (b ← x) by Gaussian elimination with partial pivoting, a row-major
-/// n × n: the step's systems are at most 24 unknowns, solved without allocating.
-fn solve_dense(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), SimError> {
-    for col in 0..n {
-        let pivot = (col..n)
-            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
-            .expect("a column");
-        if a[pivot * n + col] == 0.0 || !a[pivot * n + col].is_finite() {
-            return Err(SimError::Singular {
-                what: "the nonlinear step's Newton matrix".into(),
-            });
+impl Stepper for NonlinearStepper {
+    fn name(&self) -> &'static str {
+        "nonlinear"
+    }
+
+    fn n_states(&self) -> usize {
+        self.kernel.ns
+    }
+
+    /// The car's output rows over its state, and D_W over the elements' deviation forces,
+    /// which the record reads as states past the car's.
+    fn output_rows(&self, model: &Model) -> DMatrix<f64> {
+        let ss = &model.ss;
+        let forces = super::output_rows(model, &self.elements);
+        let mut c =
+            ss.c.clone()
+                .resize_horizontally(ss.n_states() + forces.ncols(), 0.0);
+        c.columns_mut(ss.n_states(), forces.ncols())
+            .copy_from(&forces);
+        c
+    }
+
+    fn keeps(&self) -> Keeps {
+        Keeps {
+            elements: true,
+            ..Keeps::default()
         }
-        if pivot != col {
-            for k in 0..n {
-                a.swap(col * n + k, pivot * n + k);
+    }
+
+    /// Advances as the linear car's step does, handing the record each sample's state and
+    /// the elements' deviation forces at it (for the outputs), and keeping in the record's
+    /// elements what the window saw of them.
+    fn run(
+        &self,
+        start: &[f64],
+        rails: &RailSamples,
+        window: Window,
+        cancel: &Cancel,
+        record: &mut Record<'_>,
+    ) -> Result<(), SimError> {
+        let (ns, ne) = (self.kernel.ns, self.elements.len());
+        let mut z = vec![0.0; ns + N_INPUT];
+        z[..ns].copy_from_slice(start);
+        let (mut s, mut forces) = (vec![0.0; ne], vec![0.0; ne]);
+        let mut g = vec![0.0; self.unknowns()];
+        let inputs = rails.inputs();
+        record
+            .elements
+            .start(&self.elements, self.limit.is_some(), window.count, self.dt);
+        let mut was = vec![false; ne];
+        let mut failed = None;
+        window.each_step(cancel, |k, last| {
+            if failed.is_some() {
+                return;
             }
-            b.swap(col, pivot);
-        }
-        let d = a[col * n + col];
-        for r in col + 1..n {
-            let f = a[r * n + col] / d;
-            if f != 0.0 {
-                for k in col..n {
-                    a[r * n + k] -= f * a[col * n + k];
+            inputs.step_into(k, &mut z[ns..]);
+            let (x, u) = z.split_at(ns);
+            let (eta, slopes) = u.split_at(N_RAIL);
+            for (e, el) in self.elements.iter().enumerate() {
+                s[e] = el.at(x, eta);
+                forces[e] = el.law.force(s[e], el.rate(x, slopes));
+            }
+            if let Some(at) = window.index(k) {
+                let seen = &mut *record.elements;
+                seen.sample(&self.elements, &s, &mut was, at);
+                if let Some(l) = self.limit {
+                    seen.currents(&x[l.first_current..l.first_current + 4], l.i_max);
                 }
-                b[r] -= f * b[col];
+                record.sample(at, State::parts(x, &forces), u);
             }
-        }
+            if !last && let Err(e) = self.step(&mut z, &s, &mut g) {
+                failed = Some(e);
+            }
+        })?;
+        failed.map_or(Ok(()), Err)
     }
-    for r in (0..n).rev() {
-        let tail: f64 = (r + 1..n).map(|k| a[r * n + k] * b[k]).sum();
-        b[r] = (b[r] - tail) / a[r * n + r];
-    }
-    Ok(())
 }
 
 impl ElementRecord {
@@ -424,26 +438,5 @@ impl ElementRecord {
                 *n += 1;
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_dense_solve_solves() {
-        let a0 = [4.0, 1.0, 0.0, 2.0, 0.0, 3.0, 1.0, 1.0, 5.0];
-        let x = [1.0, -2.0, 0.5];
-        let mut b: Vec<f64> = (0..3)
-            .map(|r| (0..3).map(|c| a0[r * 3 + c] * x[c]).sum())
-            .collect();
-        let mut a = a0;
-        solve_dense(&mut a, &mut b, 3).unwrap();
-        for (u, v) in b.iter().zip(x) {
-            assert!((u - v).abs() < 1e-14, "{u} vs {v}");
-        }
-        let mut singular = [1.0, 2.0, 2.0, 4.0];
-        assert!(solve_dense(&mut singular, &mut [1.0, 1.0], 2).is_err());
     }
 }

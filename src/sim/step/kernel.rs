@@ -4,7 +4,8 @@
 
 use nalgebra::DMatrix;
 
-use crate::sim::cancel::{Cancel, STEPS_PER_CHECK};
+use super::contract::Window;
+use crate::sim::cancel::Cancel;
 use crate::sim::error::SimError;
 
 /// The recurrence x_{k+1} = Φ·x_k + Γ·u_k, the one inherently sequential part of a run.
@@ -21,22 +22,6 @@ pub struct StepKernel {
     stride: usize,
     /// Columns of Φ, then of Γ (ns + n_in columns of `stride` rows).
     columns: Vec<f64>,
-}
-
-/// `each(k, last)` for the samples k = 0..n of a run (`last` for the final one, after which
-/// there is no step), looking at `cancel` every [`STEPS_PER_CHECK`] samples.
-pub fn each_step(
-    n: usize,
-    cancel: &Cancel,
-    mut each: impl FnMut(usize, bool),
-) -> Result<(), SimError> {
-    for k in 0..n {
-        if k % STEPS_PER_CHECK == 0 {
-            cancel.check()?;
-        }
-        each(k, k + 1 == n);
-    }
-    Ok(())
 }
 
 /// Inputs a kernel takes per step, at most.
@@ -78,12 +63,12 @@ impl StepKernel {
     }
 
     /// Advance from `x0` through the inputs u_k that `inputs(k, u)` writes, handing each state
-    /// x_k, k = first..first+count, with its inputs to `sink(k − first, x_k, u_k)`; looks at
-    /// `cancel` every [`STEPS_PER_CHECK`] steps.
+    /// x_k of `window` with its inputs to `sink(k − first, x_k, u_k)`; looks at `cancel` as
+    /// [`Window::each_step`] does.
     pub fn run(
         &self,
         x0: &[f64],
-        (first, count): (usize, usize),
+        window: Window,
         cancel: &Cancel,
         mut inputs: impl FnMut(usize, &mut [f64]),
         mut sink: impl FnMut(usize, &[f64], &[f64]),
@@ -91,11 +76,11 @@ impl StepKernel {
         let mut z = [0.0; MAX_STRIDE + MAX_INPUT];
         let z = &mut z[..self.ns + self.n_in];
         z[..self.ns].copy_from_slice(x0);
-        each_step(first + count, cancel, |k, last| {
+        window.each_step(cancel, |k, last| {
             inputs(k, &mut z[self.ns..]);
-            if k >= first {
+            if let Some(at) = window.index(k) {
                 let (x, u) = z.split_at(self.ns);
-                sink(k - first, x, u);
+                sink(at, x, u);
             }
             if !last {
                 self.step(z);

@@ -16,11 +16,14 @@
 
 use nalgebra::DMatrix;
 
+use super::contract::{N_INPUT, State, Stepper, Window};
+use super::discretization::Discretization;
+use super::kernel::StepKernel;
+use super::rails::RailSamples;
+use super::record::Record;
 use crate::sim::cancel::Cancel;
-use crate::sim::car::model::{N_DOF, N_RAIL, StateSpace, dof};
+use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace, dof};
 use crate::sim::error::SimError;
-use crate::sim::methods::discretization::Discretization;
-use crate::sim::methods::step_kernel::{StepKernel, each_step};
 
 /// One state of a half: a physical state as it is, or the sum or the difference of a
 /// mirrored pair (left, right).
@@ -102,47 +105,6 @@ impl MirrorSplit {
         Some(MirrorSplit { halves, t_inv })
     }
 
-    /// Output rows `c` (of the physical state) as rows of the halves' states [even; odd].
-    pub fn rows_of_halves(&self, c: &DMatrix<f64>) -> DMatrix<f64> {
-        c * &self.t_inv
-    }
-
-    /// States of the whole car.
-    pub fn n_states(&self) -> usize {
-        self.t_inv.nrows()
-    }
-
-    /// As [`StepKernel::run`] for the whole car: from the physical state `x0`, through the
-    /// physical inputs `inputs(k, u)` writes (16: η and δ of the 8 rails), the halves' states
-    /// at k = first..first+count handed with the physical inputs to
-    /// `sink(k − first, [even, odd], u_k)`.
-    pub fn run(
-        &self,
-        x0: &[f64],
-        (first, count): (usize, usize),
-        cancel: &Cancel,
-        mut inputs: impl FnMut(usize, &mut [f64]),
-        mut sink: impl FnMut(usize, [&[f64]; 2], &[f64]),
-    ) -> Result<(), SimError> {
-        let (ne, no) = (self.halves[0].kernel.ns, self.halves[1].kernel.ns);
-        let mut z = [[0.0; MAX_HALF]; 2];
-        let [even, odd] = &mut z;
-        let (even, odd) = (&mut even[..ne + HALF_INPUTS], &mut odd[..no + HALF_INPUTS]);
-        self.split(x0, even, odd);
-        let mut u = [0.0; 2 * N_RAIL];
-        each_step(first + count, cancel, |k, last| {
-            inputs(k, &mut u);
-            split_rails(&u, &mut even[ne..], &mut odd[no..]);
-            if k >= first {
-                sink(k - first, [&even[..ne], &odd[..no]], &u);
-            }
-            if !last {
-                self.halves[0].kernel.step(even);
-                self.halves[1].kernel.step(odd);
-            }
-        })
-    }
-
     /// The length of the buffer [`MirrorSplit::step`] works in: each half's states and
     /// rails, the even half first.
     pub fn buffer_len(&self) -> usize {
@@ -158,7 +120,7 @@ impl MirrorSplit {
 
     /// One step of both halves in `buffer` with the physical inputs `u`, and the physical
     /// state it reaches into `x`.
-    pub fn step(&self, u: &[f64; 2 * N_RAIL], buffer: &mut [f64], x: &mut [f64]) {
+    pub fn step(&self, u: &[f64; N_INPUT], buffer: &mut [f64], x: &mut [f64]) {
         let (ne, no) = (self.halves[0].kernel.ns, self.halves[1].kernel.ns);
         let (even, odd) = buffer.split_at_mut(ne + HALF_INPUTS);
         split_rails(u, &mut even[ne..], &mut odd[no..]);
@@ -196,13 +158,58 @@ impl MirrorSplit {
     }
 }
 
+impl Stepper for MirrorSplit {
+    fn name(&self) -> &'static str {
+        "halves"
+    }
+
+    fn n_states(&self) -> usize {
+        self.t_inv.nrows()
+    }
+
+    /// The rows as rows of the halves' states [even; odd].
+    fn output_rows(&self, model: &Model) -> DMatrix<f64> {
+        &model.ss.c * &self.t_inv
+    }
+
+    /// As the whole car's step: the halves' states handed over as [even, odd] with the
+    /// physical inputs (16: η and δ of the 8 rails).
+    fn run(
+        &self,
+        start: &[f64],
+        rails: &RailSamples,
+        window: Window,
+        cancel: &Cancel,
+        record: &mut Record<'_>,
+    ) -> Result<(), SimError> {
+        let (ne, no) = (self.halves[0].kernel.ns, self.halves[1].kernel.ns);
+        let mut z = [[0.0; MAX_HALF]; 2];
+        let [even, odd] = &mut z;
+        let (even, odd) = (&mut even[..ne + HALF_INPUTS], &mut odd[..no + HALF_INPUTS]);
+        self.split(start, even, odd);
+        let inputs = rails.inputs();
+        let mut u = [0.0; N_INPUT];
+        window.each_step(cancel, |k, last| {
+            inputs.step_into(k, &mut u);
+            split_rails(&u, &mut even[ne..], &mut odd[no..]);
+            if let Some(at) = window.index(k) {
+                record.sample(at, State::parts(&even[..ne], &odd[..no]), &u);
+            }
+            if !last {
+                self.halves[0].kernel.step(even);
+                self.halves[1].kernel.step(odd);
+            }
+        })
+    }
+}
+
 /// States a half holds with its inputs, at most (22 + 8 for the electromechanical car).
 const MAX_HALF: usize = 40;
 
 /// The physical inputs [η; δ] of the 8 rails (wheel order 1L, 1R, …) as the even half's
 /// sums and the odd half's differences of each wheelset's left and right rail.
 #[inline(always)]
-fn split_rails(u: &[f64; 2 * N_RAIL], even: &mut [f64], odd: &mut [f64]) {
+fn split_rails(u: &[f64; N_INPUT], even: &mut [f64], odd: &mut [f64]) {
     for (part, at) in [(0, 0), (N_RAIL, N_RAIL / 2)] {
         for j in 0..N_RAIL / 2 {
             let (left, right) = (u[part + 2 * j], u[part + 2 * j + 1]);
@@ -286,8 +293,9 @@ fn rail_inverses() -> (DMatrix<f64>, DMatrix<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::car::model::Model;
     use crate::sim::car::vehicle::{Variant, VehicleParams};
+    use crate::sim::step::reference::{recorded_states, states_rk4};
+    use crate::sim::step::whole::WholeCar;
 
     fn model(variant: Variant) -> Model {
         Model::new(&VehicleParams::preset("metro-81-717").unwrap(), variant).unwrap()
@@ -320,33 +328,30 @@ mod tests {
 
     /// The physical states x_k, k = first..first+count (row-major, one state vector per
     /// step) of the whole car's step (`halves` false) or of the halves', joined through T⁻¹.
-    fn stepped(ss: &StateSpace, halves: bool, (first, count): (usize, usize)) -> Vec<f64> {
+    fn stepped(ss: &StateSpace, halves: bool, window: Window) -> Vec<f64> {
         let (ns, dt) = (ss.n_states(), 1e-3);
         let x0: Vec<f64> = (0..ns).map(|i| ((i * 37) % 11) as f64 * 1e-3).collect();
-        let inputs = |k: usize, u: &mut [f64]| {
-            for w in 0..N_RAIL {
-                u[w] = rail(k, w);
-                u[N_RAIL + w] = (rail(k + 1, w) - rail(k, w)) / dt;
-            }
-        };
-        let mut out = vec![0.0; ns * count];
-        let never = Cancel::never();
-        if halves {
-            let split = MirrorSplit::new(ss, dt).unwrap();
-            let join = |k: usize, [even, odd]: [&[f64]; 2], _: &[f64]| {
-                let z = nalgebra::DVector::from_iterator(ns, even.iter().chain(odd).copied());
-                out[k * ns..(k + 1) * ns].copy_from_slice((&split.t_inv * z).as_slice());
-            };
-            split.run(&x0, (first, count), never, inputs, join).unwrap();
+        let rails = rails(window.end());
+        let stepper: Box<dyn Stepper> = if halves {
+            Box::new(MirrorSplit::new(ss, dt).unwrap())
         } else {
-            let disc = Discretization::new(ss, dt).unwrap();
-            let keep = |k: usize, x: &[f64], _: &[f64]| {
-                out[k * ns..(k + 1) * ns].copy_from_slice(x);
-            };
-            let whole = StepKernel::new(&disc.phi, &disc.gamma);
-            whole.run(&x0, (first, count), never, inputs, keep).unwrap();
-        }
-        out
+            Box::new(WholeCar::new(&Discretization::new(ss, dt).unwrap()))
+        };
+        let recorded = recorded_states(stepper.as_ref(), &x0, &rails, window, ns)
+            .unwrap()
+            .states;
+        // One state vector per step, physical: the halves' [even; odd] joined through T⁻¹.
+        let physical = if halves {
+            MirrorSplit::new(ss, dt).unwrap().t_inv * recorded.transpose()
+        } else {
+            recorded.transpose()
+        };
+        physical.as_slice().to_vec()
+    }
+
+    /// The synthetic rails of `samples` samples at 1 ms.
+    fn rails(samples: usize) -> RailSamples {
+        RailSamples::new(DMatrix::from_fn(N_RAIL, samples, |w, k| rail(k, w)), 1e-3)
     }
 
     /// The largest |a − b| of each state over the steps, relative to that state's largest
@@ -372,8 +377,8 @@ mod tests {
         for variant in Variant::ALL {
             let ss = model(variant).ss;
             let (a, b) = (
-                stepped(&ss, false, (100, 2900)),
-                stepped(&ss, true, (100, 2900)),
+                stepped(&ss, false, Window::new(100, 2900)),
+                stepped(&ss, true, Window::new(100, 2900)),
             );
             let worst = worst_relative(&b, &a, ss.n_states());
             assert!(worst < 1e-9, "{variant:?}: {worst:e}");
@@ -386,17 +391,14 @@ mod tests {
     /// is 2e-10 off (the body's bounce). The smaller matrices are the better conditioned.
     #[test]
     fn the_halves_are_closer_to_a_fine_runge_kutta_than_the_whole_car() {
-        use crate::sim::methods::integrate::{RailSamples, states_rk4};
         for variant in Variant::ALL {
             let ss = model(variant).ss;
             let ns = ss.n_states();
-            let rails = RailSamples {
-                eta: DMatrix::from_fn(N_RAIL, 201, |w, k| rail(k, w)),
-            };
             let x0 = nalgebra::DVector::from_fn(ns, |i, _| ((i * 37) % 11) as f64 * 1e-3);
-            let reference = states_rk4(&ss, &x0, &rails, 1e-3, 400).transpose();
+            let reference = states_rk4(&ss, &x0, &rails(201), 400).transpose();
             let reference: Vec<f64> = reference.rows(0, 200).transpose().as_slice().to_vec();
-            let (whole, halves) = (stepped(&ss, false, (0, 200)), stepped(&ss, true, (0, 200)));
+            let window = Window::new(0, 200);
+            let (whole, halves) = (stepped(&ss, false, window), stepped(&ss, true, window));
             let whole = worst_relative(&whole, &reference, ns);
             let halves = worst_relative(&halves, &reference, ns);
             let as_close = halves <= whole * 1.01 && halves < 1e-10;

@@ -1,14 +1,14 @@
 //! The specification of a design study (issue 10 §2–3): what `optimize` and `calibrate` ask
 //! for, checked against the study's vehicle and control laws into a [`Design`]. The study
-//! parser reads it; the job that runs the starts ([`super::job`]) uses the checked design.
+//! parser reads it; the job that runs the starts ([`crate::sim::design::job`]) uses the checked design.
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::optimize::Bounds;
 use super::point::{Point, law_path};
 use crate::sim::car::vehicle::{ControlName, Variant};
 use crate::sim::error::InputError;
+use crate::sim::numeric::optimize::Bounds;
 
 pub const MAX_EVALUATIONS: usize = 2000;
 pub const MAX_STARTS: usize = 16;
@@ -42,7 +42,7 @@ impl Objective {
     }
 
     /// The value the optimiser minimises.
-    pub(super) fn minimised(&self, mean: f64) -> f64 {
+    pub fn minimised(&self, mean: f64) -> f64 {
         match self {
             Objective::Maximize(_) => -mean,
             Objective::Minimize(_) => mean,

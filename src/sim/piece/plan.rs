@@ -23,11 +23,11 @@ use crate::sim::control::{ControlLawSpec, ControlledStepper, LawBounds};
 use crate::sim::error::{InputError, SimError};
 use crate::sim::indicators::spectra::{self, Spectra};
 use crate::sim::indicators::{self as ind, smoothness_filter, sperling_weight};
-use crate::sim::methods::grid::RunGrid;
-use crate::sim::methods::integrate::Simulator;
+use crate::sim::piece::rails::random_weights;
+use crate::sim::step::grid::RunGrid;
+use crate::sim::step::simulator::Simulator;
 use crate::sim::study::{Method, PieceSpec, Study};
 use crate::sim::track::filter_psd;
-use crate::sim::track::rails::random_weights;
 use crate::sim::track::random::{RandomTrack, TrackWeights};
 
 /// A study ready to run: cheap to share between threads (`Arc<Plan>`).
@@ -210,7 +210,7 @@ impl VariantPlan {
         let dt = study.request().dt_s;
         let lag_s = spec.sensor_lag_ms * 1e-3;
         let stepper = ControlledStepper::new(&model, dt, spec.law(), bounds, lag_s)?;
-        let simulator = Some(Simulator::controlled(&model, dt, stepper));
+        let simulator = Some(Simulator::with(&model, dt, Box::new(stepper)));
         Ok(VariantPlan {
             model,
             simulator,

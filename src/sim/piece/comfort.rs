@@ -4,9 +4,10 @@
 
 use std::collections::BTreeMap;
 
-use crate::sim::indicators::measures::{ComfortDetails, Measures, PieceDetails};
+use crate::sim::indicators::measures::Measures;
 use crate::sim::indicators::registry::EN12299_WINDOWED;
 use crate::sim::indicators::{BLOCK_S, Checked, comfort_class};
+use crate::sim::piece::result::{ComfortDetails, PieceDetails};
 use crate::sim::study::{Method, StudyRequest};
 
 /// Complete `details` with the EN 12299 details of a piece whose indicators are `indicators`.

@@ -1,0 +1,136 @@
+//! The record a run writes: the outputs of every sample of its window, formed a block of
+//! samples at a time from the states a stepper hands it, and what a controlled or a nonlinear
+//! stepper keeps beside them.
+
+use super::contract::{State, Window};
+use super::nonlinear::ElementRecord;
+use super::outputs::{BLOCK, SparseRows};
+use crate::sim::car::model::N_RAIL;
+
+/// What a run writes (see the module's documentation).
+pub struct Record<'a> {
+    outputs: Outputs<'a>,
+    /// A controlled run's load resistances and the power of their held part.
+    pub control: ControlRecord<'a>,
+    /// A nonlinear run's record of its elements.
+    pub elements: &'a mut ElementRecord,
+}
+
+/// The outputs under construction.
+struct Outputs<'a> {
+    rows: &'a SparseRows,
+    /// Values per state a stepper hands over.
+    width: usize,
+    /// [x; η; η̇] of [`BLOCK`] consecutive samples, one row of `BLOCK` per coordinate.
+    block: &'a mut [f64],
+    /// Column o of `count` samples is output o.
+    y: &'a mut [f64],
+    count: usize,
+    /// Per output, its running sums in the lanes of [`crate::sim::numeric::lanes`].
+    sums: &'a mut [f64],
+    /// The rails' slopes over the step before the sample: η̇ at a sample is the mean of the
+    /// slopes either side (the input is only known as a piecewise-linear function).
+    before: [f64; N_RAIL],
+}
+
+/// Per absorber j and sample k (at `j·count + k`), the load resistance held over the step
+/// from the sample (Ω) and the mean power the load's part above r_min takes over that step
+/// (W, 0 after the last sample).
+pub struct ControlRecord<'a> {
+    count: usize,
+    pub resistance: &'a mut [f64],
+    pub held_w: &'a mut [f64],
+}
+
+/// The buffers a record writes into, sized by the caller.
+pub struct RecordBuffers<'a> {
+    pub block: &'a mut [f64],
+    pub y: &'a mut [f64],
+    pub sums: &'a mut [f64],
+    pub resistance: &'a mut [f64],
+    pub held_w: &'a mut [f64],
+    pub elements: &'a mut ElementRecord,
+}
+
+impl<'a> Record<'a> {
+    /// A record of `window` through the output rows `rows` over states of `width` values;
+    /// `before` the rails' slopes over the step before the window's first sample.
+    pub fn new(
+        rows: &'a SparseRows,
+        width: usize,
+        window: Window,
+        before: [f64; N_RAIL],
+        buffers: RecordBuffers<'a>,
+    ) -> Record<'a> {
+        let RecordBuffers {
+            block,
+            y,
+            sums,
+            resistance,
+            held_w,
+            elements,
+        } = buffers;
+        let count = window.count;
+        Record {
+            outputs: Outputs {
+                rows,
+                width,
+                block,
+                y,
+                count,
+                sums,
+                before,
+            },
+            control: ControlRecord {
+                count,
+                resistance,
+                held_w,
+            },
+            elements,
+        }
+    }
+
+    /// Sample `k` of the window (from 0): its state and the inputs of the step from it.
+    #[inline(always)]
+    pub fn sample(&mut self, k: usize, state: State<'_>, u: &[f64]) {
+        let o = &mut self.outputs;
+        let b = k % BLOCK;
+        let (states, rails_part) = o.block.split_at_mut(o.width * BLOCK);
+        let mut rows = states.chunks_exact_mut(BLOCK);
+        for part in state.as_parts() {
+            // The part first: a zip stops on its first side's end without taking a row.
+            for (&v, row) in part.iter().zip(&mut rows) {
+                row[b] = v;
+            }
+        }
+        let (heights, slopes) = rails_part.split_at_mut(N_RAIL * BLOCK);
+        let (here, after) = u.split_at(N_RAIL);
+        for (row, &h) in heights.chunks_exact_mut(BLOCK).zip(here) {
+            row[b] = h;
+        }
+        for ((row, p), &q) in slopes.chunks_exact_mut(BLOCK).zip(&mut o.before).zip(after) {
+            row[b] = 0.5 * (*p + q);
+            *p = q;
+        }
+        if b + 1 == BLOCK || k + 1 == o.count {
+            let at = (k + 1 - (b + 1), b + 1);
+            o.rows.block_outputs(o.block, at, (o.y, o.count), o.sums);
+        }
+    }
+}
+
+impl ControlRecord<'_> {
+    /// The resistances held over the step from sample `k`.
+    #[inline(always)]
+    pub fn hold(&mut self, k: usize, resistance: &[f64; 4]) {
+        for (j, &r) in resistance.iter().enumerate() {
+            self.resistance[j * self.count + k] = r;
+        }
+    }
+
+    /// The mean power the held part of absorber j's load takes over the step from sample k.
+    #[inline(always)]
+    pub fn held_power(&mut self, k: usize, j: usize, watts: f64) {
+        self.held_w[j * self.count + k] = watts;
+    }
+}

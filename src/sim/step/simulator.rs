@@ -1,0 +1,215 @@
+//! A run of the time method (docs/model.md §2): a [`Stepper`] over sampled rails from the
+//! static equilibrium at t = 0, its record's outputs formed from the states it hands over.
+
+use nalgebra::DMatrix;
+
+use super::contract::{N_INPUT, Stepper, Window};
+use super::discretization::Discretization;
+use super::halves::MirrorSplit;
+use super::nonlinear::{self, ElementRecord};
+use super::outputs::{BLOCK, SparseRows};
+use super::rails::RailSamples;
+use super::record::{Record, RecordBuffers};
+use super::whole::WholeCar;
+use crate::sim::cancel::Cancel;
+use crate::sim::car::model::{Model, StaticSolver};
+use crate::sim::error::SimError;
+use crate::sim::numeric::lanes::LANES;
+
+/// A stepper and the output rows of one variant, compiled once and shared by every run.
+#[derive(Debug)]
+pub struct Simulator {
+    dt: f64,
+    stepper: Box<dyn Stepper>,
+    rows: SparseRows,
+    /// Values per state the stepper hands over (the columns of its output rows).
+    width: usize,
+    /// The factorized stiffness: each run starts from the static equilibrium on its rails.
+    statics: StaticSolver,
+}
+
+/// The buffers of a run (a block of states, the outputs and their sums), kept between runs
+/// so that a realization allocates nothing: every element is written before it is read.
+#[derive(Debug, Default)]
+pub struct RunBuffers {
+    /// The initial state x_0.
+    x0: Vec<f64>,
+    block: Vec<f64>,
+    y: Vec<f64>,
+    /// Per output, [`LANES`] running sums of its samples.
+    sums: Vec<f64>,
+    /// A controlled run: per absorber, the load resistance held from each sample (Ω), and the
+    /// power the held part of the load takes over the step from it (W).
+    resistance: Vec<f64>,
+    held_w: Vec<f64>,
+    /// A nonlinear run: what the record saw of the elements.
+    elements: ElementRecord,
+}
+
+/// The outputs of a run: column o of `count` samples is output o.
+pub struct RunOutputs<'b> {
+    pub y: &'b [f64],
+    pub count: usize,
+    sums: &'b [f64],
+    /// A controlled run: absorber j's resistance over the step from sample k at
+    /// `[j·count + k]`.
+    pub resistance: Option<&'b [f64]>,
+    /// A controlled run: the mean power the load's part above r_min takes over the step from
+    /// sample k, ΔR_k·i_{k+1}·∫i dt / dt, at `[j·count + k]` (0 after the last sample).
+    pub held_w: Option<&'b [f64]>,
+    /// A nonlinear run: what the record saw of its elements (docs/nonlinear.md §3).
+    pub elements: Option<&'b ElementRecord>,
+}
+
+impl RunOutputs<'_> {
+    pub fn outputs(&self) -> usize {
+        self.y.len() / self.count
+    }
+
+    pub fn row(&self, o: usize) -> &[f64] {
+        &self.y[o * self.count..(o + 1) * self.count]
+    }
+
+    /// Σ of output o's samples, added in the order of
+    /// [`lane_sum`](crate::sim::numeric::lanes::lane_sum), so its very bits: the sums were
+    /// kept as the outputs were formed, while they were in the cache (a pass over the 8 MB of
+    /// a record for its mean was 6 % of a piece).
+    pub fn sum(&self, o: usize) -> f64 {
+        let tail = &self.row(o)[self.count / LANES * LANES..];
+        self.sums[o * LANES..(o + 1) * LANES]
+            .iter()
+            .chain(tail)
+            .sum()
+    }
+}
+
+impl Simulator {
+    /// The simulator of `model` for steps of `dt`: the nonlinear car's step where it has
+    /// nonlinear elements, else its mirror halves where it is symmetric (every car the
+    /// parameters can describe is; see [`MirrorSplit`]): only what it steps is discretized,
+    /// the whole car (a 54 × 54 exponential) only where it cannot split.
+    pub fn new(model: &Model, dt: f64) -> Result<Simulator, SimError> {
+        if let Some(stepper) = nonlinear::stepper_of(model, dt)? {
+            return Ok(Simulator::with(model, dt, Box::new(stepper)));
+        }
+        let stepper: Box<dyn Stepper> = match MirrorSplit::new(&model.ss, dt) {
+            Some(split) => Box::new(split),
+            None => Box::new(WholeCar::new(&Discretization::new(&model.ss, dt)?)),
+        };
+        Ok(Simulator::with(model, dt, stepper))
+    }
+
+    /// The simulator that steps the whole car: the baseline of the halves' benchmark.
+    pub fn whole(model: &Model, disc: &Discretization) -> Simulator {
+        Simulator::with(model, disc.dt, Box::new(WholeCar::new(disc)))
+    }
+
+    /// The simulator of `model` stepped by `stepper` (a controlled car's, say).
+    pub fn with(model: &Model, dt: f64, stepper: Box<dyn Stepper>) -> Simulator {
+        let ss = &model.ss;
+        let c = stepper.output_rows(model);
+        debug_assert_eq!(c.nrows(), ss.c.nrows());
+        Simulator {
+            dt,
+            width: c.ncols(),
+            rows: SparseRows::new(&c, &ss.d_eta, &ss.d_deta),
+            stepper,
+            statics: StaticSolver::new(model),
+        }
+    }
+
+    /// The stepper's name (`halves`, `whole`, `controlled`, `nonlinear`).
+    pub fn stepper(&self) -> &'static str {
+        self.stepper.name()
+    }
+
+    /// Whether the run holds nonlinear elements (docs/nonlinear.md).
+    pub fn is_nonlinear(&self) -> bool {
+        self.stepper.keeps().elements
+    }
+
+    pub fn n_outputs(&self) -> usize {
+        self.rows.n_outputs()
+    }
+
+    /// The outputs of the samples of `window` from static equilibrium on the rails at t = 0,
+    /// one contiguous column of `window.count` per output: `y = C·x + D_η·η + D_η̇·η̇`, η̇ the
+    /// mean of the slopes either side of the sample (the input is only known as a
+    /// piecewise-linear function). Stops with [`SimError::Cancelled`] once `cancel` is set.
+    pub fn run<'b>(
+        &self,
+        rails: &RailSamples,
+        window: Window,
+        buffers: &'b mut RunBuffers,
+        cancel: &Cancel,
+    ) -> Result<RunOutputs<'b>, SimError> {
+        rails.check_window(window);
+        assert_eq!(rails.dt, self.dt, "rails sampled at the simulator's step");
+        let RunBuffers {
+            x0,
+            block,
+            y,
+            sums,
+            resistance,
+            held_w,
+            elements,
+        } = buffers;
+        x0.resize(self.stepper.n_states(), 0.0);
+        self.statics.solve(&rails.at_start(), x0)?;
+        let (n_out, count) = (self.n_outputs(), window.count);
+        y.resize(count * n_out, 0.0);
+        sums.clear();
+        sums.resize(n_out * LANES, -0.0);
+        block.resize((self.width + N_INPUT) * BLOCK, 0.0);
+        let keeps = self.stepper.keeps();
+        resistance.resize(if keeps.resistances { 4 * count } else { 0 }, 0.0);
+        held_w.clear();
+        held_w.resize(resistance.len(), 0.0);
+        let inputs = rails.inputs();
+        // The slopes of the step before the sample: at t = 0 there is none, and the slope
+        // after stands alone (the mean of it with itself is itself, exactly).
+        let before = std::array::from_fn(|w| inputs.slope(window.first.saturating_sub(1), w));
+        let buffers = RecordBuffers {
+            block,
+            y,
+            sums,
+            resistance,
+            held_w,
+            elements,
+        };
+        let mut record = Record::new(&self.rows, self.width, window, before, buffers);
+        self.stepper.run(x0, rails, window, cancel, &mut record)?;
+        // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
+        if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
+            return Err(SimError::NonFinite {
+                what: "the simulated response".into(),
+            });
+        }
+        Ok(RunOutputs {
+            y: &y[..count * n_out],
+            count,
+            sums,
+            resistance: keeps.resistances.then_some(&resistance[..]),
+            held_w: keeps.resistances.then_some(&held_w[..]),
+            elements: keeps.elements.then_some(&*elements),
+        })
+    }
+}
+
+/// Simulate from static equilibrium on the rails at t = 0 and return the outputs of the
+/// samples of `window` (warm-up discarded), one contiguous column per output (see
+/// [`Simulator::run`]). Compiles a [`Simulator`] for this one run.
+pub fn simulate(
+    model: &Model,
+    rails: &RailSamples,
+    window: Window,
+) -> Result<DMatrix<f64>, SimError> {
+    let simulator = Simulator::new(model, rails.dt)?;
+    let mut buffers = RunBuffers::default();
+    let run = simulator.run(rails, window, &mut buffers, Cancel::never())?;
+    Ok(DMatrix::from_column_slice(
+        window.count,
+        simulator.n_outputs(),
+        run.y,
+    ))
+}
