@@ -1,7 +1,11 @@
-//! The house's rules, read from the source (docs/architecture.md, "Floors"):
+//! The house's rules, read from the source (docs/architecture.md, "The layers" and "Inside the
+//! physics"):
 //!
-//! - the top-level modules of `src/` import each other in no circle (an import is any
-//!   `crate::NAME` path in code, in a `use` line or inline, comments and strings aside);
+//! - each top-level module of `src/` imports only the layers below its own (an import is any
+//!   `crate::NAME` path in code, in a `use` line or inline, comments and strings aside), and
+//!   each room of `sim/` only the rooms below its own (`crate::sim::NAME`, or a `super::` path
+//!   that climbs to `sim`); test code (`#[cfg(test)]` modules and the files they are) may
+//!   reach up, to run what it checks;
 //! - `sim/`, the physics, imports nothing from outside `sim/`, and no crate of the service
 //!   (no runtime, database, HTTP or logging);
 //! - no file under `src/` holds more than 500 lines of code (blank lines, comments and
@@ -208,60 +212,280 @@ fn ident(s: &str) -> &str {
     &s[..end]
 }
 
-/// Who imports whom among the top-level modules.
-fn module_graph(sources: &[Source]) -> BTreeMap<String, BTreeSet<String>> {
-    let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+/// The layers of the top-level modules, bottom up (docs/architecture.md, "The layers").
+const LAYERS: &[&[&str]] = &[
+    &["sim", "logging", "readable_json"],
+    &["store"],
+    &["http", "report", "validate"],
+    &["derived"],
+    &["notify", "worker"],
+    &["auth"],
+    &["api"],
+    &["server"],
+    &["cli"],
+];
+
+/// The rooms of `sim/`, bottom up (docs/architecture.md, "Inside the physics").
+const SIM_FLOORS: &[&[&str]] = &[
+    &["numeric", "error"],
+    &["cancel"],
+    &["car", "track"],
+    &["step", "spectral"],
+    &["control"],
+    &["indicators"],
+    &["study"],
+    &["piece"],
+    &["design"],
+    &["run"],
+    &["checks"],
+];
+
+/// The floor of `name` in `floors`.
+fn floor_of(floors: &[&[&str]], name: &str) -> Option<usize> {
+    floors.iter().position(|f| f.contains(&name))
+}
+
+/// The files under `src/` that are test modules of their parent (`#[cfg(test)] mod name;`).
+fn test_files(sources: &[Source]) -> BTreeSet<String> {
+    let mut files = BTreeSet::new();
+    for s in sources {
+        let lines: Vec<&str> = s.code.lines().map(str::trim).collect();
+        for (k, line) in lines.iter().enumerate() {
+            let attribute = line.starts_with("#[cfg(test)]");
+            let declaration = lines.get(k + 1).and_then(|next| {
+                let next = next.strip_prefix("pub ").unwrap_or(next);
+                next.strip_prefix("mod ")?.strip_suffix(';')
+            });
+            if let (true, Some(name)) = (attribute, declaration) {
+                let dir = match s.path.rsplit_once('/') {
+                    Some((dir, file)) if file == "mod.rs" => format!("{dir}/"),
+                    Some(_) | None if is_root(&s.path) => String::new(),
+                    _ => format!("{}/", s.path.trim_end_matches(".rs")),
+                };
+                files.insert(format!("{dir}{name}.rs"));
+                files.insert(format!("{dir}{name}/mod.rs"));
+            }
+        }
+    }
+    files
+}
+
+fn is_root(path: &str) -> bool {
+    matches!(path, "lib.rs" | "main.rs")
+}
+
+/// `code` with every `#[cfg(test)]` module blanked (line breaks kept).
+fn production(code: &str) -> String {
+    let lines: Vec<&str> = code.lines().collect();
+    let mut out = String::with_capacity(code.len());
+    let mut k = 0;
+    while k < lines.len() {
+        if lines[k].trim().starts_with("#[cfg(test)]") && starts_module(lines.get(k + 1)) {
+            let end = block_end(&lines, k + 1);
+            out.extend(std::iter::repeat_n('\n', end + 1 - k));
+            k = end + 1;
+            continue;
+        }
+        out.push_str(lines[k]);
+        out.push('\n');
+        k += 1;
+    }
+    out
+}
+
+/// The production sources: test files left out, test modules blanked.
+fn production_sources() -> Vec<Source> {
+    let all = sources();
+    let tests = test_files(&all);
+    all.into_iter()
+        .filter(|s| !tests.contains(&s.path))
+        .map(|s| Source {
+            code: production(&s.code),
+            path: s.path,
+        })
+        .collect()
+}
+
+/// Each import of a top-level module from one on its own layer or above: where it is.
+fn imports_up_the_layers(sources: &[Source]) -> Vec<String> {
+    let mut found = Vec::new();
     for s in sources {
         let Some(from) = top_module(&s.path) else {
             continue;
         };
-        let to = graph.entry(from.to_string()).or_default();
-        to.extend(crate_paths(&s.code).into_iter().filter(|n| n != from));
-    }
-    graph
-}
-
-/// A circle of the graph, if it has one (depth-first search; the circle's modules in order).
-fn find_circle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
-    fn visit(
-        node: &str,
-        graph: &BTreeMap<String, BTreeSet<String>>,
-        path: &mut Vec<String>,
-        done: &mut BTreeSet<String>,
-    ) -> Option<Vec<String>> {
-        if let Some(at) = path.iter().position(|n| n == node) {
-            let mut circle = path[at..].to_vec();
-            circle.push(node.to_string());
-            return Some(circle);
-        }
-        if !done.insert(node.to_string()) {
-            return None;
-        }
-        path.push(node.to_string());
-        for next in graph.get(node).into_iter().flatten() {
-            if let Some(circle) = visit(next, graph, path, done) {
-                return Some(circle);
+        let Some(own) = floor_of(LAYERS, from) else {
+            found.push(format!("src/{}: {from} is on no layer of LAYERS", s.path));
+            continue;
+        };
+        for name in crate_paths(&s.code).into_iter().filter(|n| n != from) {
+            match floor_of(LAYERS, &name) {
+                Some(to) if to < own => {}
+                Some(to) => found.push(format!(
+                    "src/{}: crate::{name} (layer {}) from {from} (layer {})",
+                    s.path,
+                    to + 1,
+                    own + 1
+                )),
+                None => found.push(format!("src/{}: crate::{name} is on no layer", s.path)),
             }
         }
-        path.pop();
-        None
     }
-    let mut done = BTreeSet::new();
-    graph
-        .keys()
-        .find_map(|node| visit(node, graph, &mut Vec::new(), &mut done))
+    found
 }
 
 #[test]
-fn the_top_level_modules_import_each_other_in_no_circle() {
-    let graph = module_graph(&sources());
+fn each_top_level_module_imports_only_the_layers_below_it() {
+    let sources = production_sources();
+    let up = imports_up_the_layers(&sources);
+    assert!(up.is_empty(), "imports up the layers: {up:#?}");
+    let api: BTreeSet<String> = sources
+        .iter()
+        .filter(|s| top_module(&s.path) == Some("api"))
+        .flat_map(|s| crate_paths(&s.code))
+        .collect();
     assert!(
-        graph.contains_key("sim") && graph["api"].contains("sim"),
-        "{graph:?}"
+        api.contains("sim"),
+        "the check reads api's imports: {api:?}"
     );
-    if let Some(circle) = find_circle(&graph) {
-        panic!("import circle: {}", circle.join(" → "));
+}
+
+/// The room of `sim/` a file under `src/sim/` belongs to, and its module path below `sim`
+/// (`sim/step/nonlinear/mod.rs` → `step`, [step, nonlinear]).
+fn room_of(path: &str) -> Option<(String, Vec<String>)> {
+    let rest = path.strip_prefix("sim/")?;
+    let mut segments: Vec<String> = rest.split('/').map(String::from).collect();
+    let file = segments.pop()?;
+    if file != "mod.rs" {
+        segments.push(file.trim_end_matches(".rs").to_string());
     }
+    let room = segments.first()?.clone();
+    Some((room, segments))
+}
+
+/// The names of `sim` a file reaches: `crate::sim::NAME` (and groups), and `super::` paths
+/// that climb to `sim` from the file's module `depth` levels below it (`None` for a path
+/// that climbs past `sim`).
+fn sim_paths(code: &str, depth: usize) -> BTreeSet<Option<String>> {
+    let mut names: BTreeSet<Option<String>> = BTreeSet::new();
+    for (at, _) in code.match_indices("crate::sim::") {
+        if at > 0 && code[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_') {
+            continue;
+        }
+        let rest = &code[at + "crate::sim::".len()..];
+        let heads = match rest.strip_prefix('{') {
+            Some(group) => group_heads(group),
+            None => vec![ident(rest).to_string()],
+        };
+        names.extend(heads.into_iter().map(Some));
+    }
+    let mut from = 0;
+    while let Some(at) = code[from..].find("super::").map(|k| from + k) {
+        let starts_word =
+            at == 0 || !code[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_');
+        let mut end = at;
+        let mut climbs = 0;
+        while code[end..].starts_with("super::") {
+            (end, climbs) = (end + "super::".len(), climbs + 1);
+        }
+        from = end;
+        if !starts_word || climbs < depth {
+            continue;
+        }
+        if climbs > depth {
+            names.insert(None);
+            continue;
+        }
+        let rest = &code[end..];
+        match rest.strip_prefix('{') {
+            Some(group) => names.extend(group_heads(group).into_iter().map(Some)),
+            None => {
+                names.insert(Some(ident(rest).to_string()));
+            }
+        }
+    }
+    names.remove(&Some("self".to_string()));
+    names.remove(&Some(String::new()));
+    names
+}
+
+/// The names `sim/mod.rs` re-exports, each with the room it comes from (`Plan` → `piece`).
+fn sim_reexports(sources: &[Source]) -> BTreeMap<String, String> {
+    let root = sources.iter().find(|s| s.path == "sim/mod.rs").unwrap();
+    let mut out = BTreeMap::new();
+    for line in root
+        .code
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("pub use "))
+    {
+        let room = ident(line).to_string();
+        let names = match line.find('{') {
+            Some(open) => group_heads(&line[open + 1..]),
+            None => vec![
+                line.trim_end_matches(';')
+                    .rsplit("::")
+                    .next()
+                    .unwrap()
+                    .to_string(),
+            ],
+        };
+        for name in names {
+            out.insert(name, room.clone());
+        }
+    }
+    out
+}
+
+/// Each reference of a room of `sim/` to one on its own floor or above: where it is.
+fn references_up_the_rooms(sources: &[Source]) -> Vec<String> {
+    let reexports = sim_reexports(sources);
+    let mut found = Vec::new();
+    for s in sources {
+        let Some((room, module)) = room_of(&s.path) else {
+            continue;
+        };
+        let Some(own) = floor_of(SIM_FLOORS, &room) else {
+            found.push(format!("src/{}: the room {room} is on no floor", s.path));
+            continue;
+        };
+        for name in sim_paths(&s.code, module.len()) {
+            let Some(name) = name else {
+                found.push(format!("src/{}: a super:: path climbs out of sim", s.path));
+                continue;
+            };
+            let target = reexports.get(&name).cloned().unwrap_or(name.clone());
+            match floor_of(SIM_FLOORS, &target) {
+                _ if target == room => {}
+                Some(to) if to < own => {}
+                Some(to) => found.push(format!(
+                    "src/{}: sim::{name} ({target}, floor {}) from {room} (floor {})",
+                    s.path,
+                    to + 1,
+                    own + 1
+                )),
+                None => found.push(format!("src/{}: sim::{name} is no room of sim", s.path)),
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn each_room_of_the_physics_reaches_only_the_rooms_below_it() {
+    let sources = production_sources();
+    let up = references_up_the_rooms(&sources);
+    assert!(up.is_empty(), "references up sim's floors: {up:#?}");
+    let rooms: BTreeSet<String> = sources
+        .iter()
+        .filter_map(|s| room_of(&s.path).map(|(room, _)| room))
+        .collect();
+    let placed: BTreeSet<String> = SIM_FLOORS
+        .iter()
+        .flat_map(|f| f.iter().map(|r| r.to_string()))
+        .collect();
+    assert_eq!(
+        rooms, placed,
+        "every room of sim/ on a floor, and no floor names a room that is gone"
+    );
 }
 
 #[test]
@@ -403,9 +627,76 @@ fn the_lexer_sees_through_comments_strings_and_literals() {
     assert_eq!(fns[0], ("f".to_string(), 1, 4));
     assert_eq!(fns.len(), 2, "{fns:?}");
     assert_eq!(code_lines(body), 5);
-    let circle = BTreeMap::from([
-        ("a".to_string(), BTreeSet::from(["b".to_string()])),
-        ("b".to_string(), BTreeSet::from(["a".to_string()])),
-    ]);
-    assert_eq!(find_circle(&circle).unwrap(), ["a", "b", "a"]);
+}
+
+/// The checks of the floors fail on what they are for: an import up a layer, a room that
+/// reaches up (by `crate::sim::`, by a group, by `super::`, through a re-export of
+/// `sim/mod.rs`), and a room on no floor; test code is left out.
+#[test]
+fn the_floor_checks_name_what_points_up() {
+    let source = |path: &str, code: &str| Source {
+        path: path.to_string(),
+        code: blank_comments_and_strings(code),
+    };
+    let up = imports_up_the_layers(&[source(
+        "store/x.rs",
+        "use crate::{sim::Study, api::Router};",
+    )]);
+    assert_eq!(
+        up,
+        ["src/store/x.rs: crate::api (layer 7) from store (layer 2)"]
+    );
+    assert_eq!(
+        sim_paths(
+            "use super::super::{study::Study, car}; super::x; crate::sim::{self, run};",
+            2
+        ),
+        ["car", "run", "study"].map(|n| Some(n.to_string())).into()
+    );
+    assert_eq!(sim_paths("use super::super::super::api;", 2), [None].into());
+    let sources = [
+        source(
+            "sim/mod.rs",
+            "pub use run::result::{StudyResult, assemble};\npub use piece::plan::Plan;",
+        ),
+        source(
+            "sim/step/a.rs",
+            "use crate::sim::piece::plan::Plan; use crate::sim::StudyResult;",
+        ),
+        source(
+            "sim/step/b/mod.rs",
+            "use super::super::control::Law; use super::super::car::Model;",
+        ),
+        source(
+            "sim/car/c.rs",
+            "fn f() {}\n#[cfg(test)]\nmod tests {\n use crate::sim::run; \n}",
+        ),
+        source("sim/nowhere.rs", ""),
+    ];
+    let sources: Vec<Source> = sources
+        .into_iter()
+        .map(|s| Source {
+            code: production(&s.code),
+            path: s.path,
+        })
+        .collect();
+    assert_eq!(
+        references_up_the_rooms(&sources),
+        [
+            "src/sim/step/a.rs: sim::StudyResult (run, floor 10) from step (floor 4)",
+            "src/sim/step/a.rs: sim::piece (piece, floor 8) from step (floor 4)",
+            "src/sim/step/b/mod.rs: sim::control (control, floor 5) from step (floor 4)",
+            "src/sim/nowhere.rs: the room nowhere is on no floor",
+        ]
+    );
+    let parents = [
+        source(
+            "sim/step/mod.rs",
+            "#[cfg(test)]\nmod tests;\npub mod kernel;",
+        ),
+        source("sim/control/law.rs", "#[cfg(test)]\npub mod energy;"),
+    ];
+    let tests = test_files(&parents);
+    assert!(tests.contains("sim/step/tests.rs") && tests.contains("sim/control/law/energy.rs"));
+    assert!(!tests.iter().any(|t| t.contains("kernel")), "{tests:?}");
 }

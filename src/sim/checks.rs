@@ -222,43 +222,11 @@ fn balance_of(
     first: usize,
     dt: f64,
 ) -> PowerBalance {
-    let p = &m.params;
-    let (k3, c3) = (p.track_support.k3, p.track_support.c3);
     let n = N_DOF;
     let end = x.nrows() - 1;
-    let (mut input, mut dissipated) = (0.0, 0.0);
-    let (mut mech, mut elec) = (0.0, 0.0);
-    let row = |k: usize, r: &nalgebra::DVector<f64>, off: usize| -> f64 {
-        (0..n).map(|i| r[i] * x[(k, off + i)]).sum()
-    };
+    let mut flows = Flows::default();
     for k in first..end {
-        for (w, r) in m.wheel_rows.iter().enumerate() {
-            let slope = (rails.eta[(w, k + 1)] - rails.eta[(w, k)]) / dt;
-            let force = |kk: usize| {
-                -(k3 * (row(kk, r, 0) - rails.eta[(w, kk)]) + c3 * (row(kk, r, n) - slope))
-            };
-            input += 0.5 * (force(k) + force(k + 1)) * slope;
-            let rel = |kk: usize| row(kk, r, n) - slope;
-            dissipated += c3 * 0.5 * (rel(k).powi(2) + rel(k + 1).powi(2));
-        }
-        let groups = [
-            (&m.axle_rows, p.primary.c1),
-            (&m.central_rows, m.central.c2),
-        ];
-        for (rows, c) in groups {
-            for r in rows {
-                dissipated += c * 0.5 * (row(k, r, n).powi(2) + row(k + 1, r, n).powi(2));
-            }
-        }
-        if let Some(ab) = m.central.absorber {
-            for (a, r) in m.central_rows.iter().enumerate() {
-                let cur = |kk: usize| x[(kk, 2 * n + a)];
-                let e = ab.resistance() * 0.5 * (cur(k).powi(2) + cur(k + 1).powi(2));
-                dissipated += e;
-                elec += e;
-                mech += ab.k_e * 0.5 * (cur(k) * row(k, r, n) + cur(k + 1) * row(k + 1, r, n));
-            }
-        }
+        flows.add_step(m, x, rails, k, dt);
     }
     let steps = (end - first) as f64;
     let stored_l = m.central.absorber.map_or(0.0, |ab| {
@@ -266,6 +234,12 @@ fn balance_of(
             .map(|a| 0.5 * ab.l_a * (x[(end, 2 * n + a)].powi(2) - x[(first, 2 * n + a)].powi(2)))
             .sum::<f64>()
     });
+    let Flows {
+        input,
+        dissipated,
+        mech,
+        elec,
+    } = flows;
     PowerBalance {
         input_w: input / steps,
         dissipated_w: dissipated / steps,
@@ -274,6 +248,55 @@ fn balance_of(
         } else {
             ((mech - elec) * dt - stored_l).abs() / (mech * dt)
         },
+    }
+}
+
+/// The energy flows summed over steps, per step (J/dt): into the car from the rails,
+/// dissipated in every damper and resistance, and the absorbers' mechanical and electrical.
+#[derive(Default)]
+struct Flows {
+    input: f64,
+    dissipated: f64,
+    mech: f64,
+    elec: f64,
+}
+
+impl Flows {
+    /// The flows of step k of the states `x` (one row a sample).
+    fn add_step(&mut self, m: &Model, x: &DMatrix<f64>, rails: &RailSamples, k: usize, dt: f64) {
+        let p = &m.params;
+        let (k3, c3) = (p.track_support.k3, p.track_support.c3);
+        let n = N_DOF;
+        let row = |k: usize, r: &nalgebra::DVector<f64>, off: usize| -> f64 {
+            (0..n).map(|i| r[i] * x[(k, off + i)]).sum()
+        };
+        for (w, r) in m.wheel_rows.iter().enumerate() {
+            let slope = (rails.eta[(w, k + 1)] - rails.eta[(w, k)]) / dt;
+            let force = |kk: usize| {
+                -(k3 * (row(kk, r, 0) - rails.eta[(w, kk)]) + c3 * (row(kk, r, n) - slope))
+            };
+            self.input += 0.5 * (force(k) + force(k + 1)) * slope;
+            let rel = |kk: usize| row(kk, r, n) - slope;
+            self.dissipated += c3 * 0.5 * (rel(k).powi(2) + rel(k + 1).powi(2));
+        }
+        let groups = [
+            (&m.axle_rows, p.primary.c1),
+            (&m.central_rows, m.central.c2),
+        ];
+        for (rows, c) in groups {
+            for r in rows {
+                self.dissipated += c * 0.5 * (row(k, r, n).powi(2) + row(k + 1, r, n).powi(2));
+            }
+        }
+        if let Some(ab) = m.central.absorber {
+            for (a, r) in m.central_rows.iter().enumerate() {
+                let cur = |kk: usize| x[(kk, 2 * n + a)];
+                let e = ab.resistance() * 0.5 * (cur(k).powi(2) + cur(k + 1).powi(2));
+                self.dissipated += e;
+                self.elec += e;
+                self.mech += ab.k_e * 0.5 * (cur(k) * row(k, r, n) + cur(k + 1) * row(k + 1, r, n));
+            }
+        }
     }
 }
 

@@ -18,7 +18,7 @@ use super::stepper::ControlledStepper;
 use super::tests::{SKY, car, rails};
 use crate::sim::car::model::{Model, N_DOF, N_RAIL};
 use crate::sim::car::vehicle::Variant;
-use crate::sim::step::contract::{Stepper, Window};
+use crate::sim::step::contract::{N_INPUT, Stepper, Window};
 use crate::sim::step::reference::recorded_states;
 
 /// M of the step: the car at A_ref with the rails' heights and slopes and the held v_j on the
@@ -26,7 +26,7 @@ use crate::sim::step::reference::recorded_states;
 fn step_matrix(model: &Model) -> DMatrix<f64> {
     let ss = &model.ss;
     let ns = ss.n_states();
-    let n = ns + 2 * N_RAIL + 4;
+    let n = ns + N_INPUT + 4;
     let mut m = DMatrix::zeros(n, n);
     m.view_mut((0, 0), (ns, ns)).copy_from(&ss.a);
     m.view_mut((0, ns), (ns, N_RAIL)).copy_from(&ss.b_eta);
@@ -36,7 +36,7 @@ fn step_matrix(model: &Model) -> DMatrix<f64> {
         m[(ns + r, ns + N_RAIL + r)] = 1.0;
     }
     for j in 0..4 {
-        m[(2 * N_DOF + j, ns + 2 * N_RAIL + j)] = 1.0;
+        m[(2 * N_DOF + j, ns + N_INPUT + j)] = 1.0;
     }
     m
 }
@@ -81,7 +81,7 @@ struct Sums {
 /// Run the controlled car for `steps` steps of `dt` from rest and sum what the balance needs.
 fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> Sums {
     let ns = stepper.n_states();
-    let n = ns + 2 * N_RAIL + 4;
+    let n = ns + N_INPUT + 4;
     let l_a = model.central.absorber.unwrap().l_a;
     let r_min = model.central.absorber.unwrap().r_n;
     let mut sums = Sums {
@@ -113,7 +113,7 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
         let r: [f64; 4] = std::array::from_fn(|j| recorded.resistance[j * (steps + 1) + k]);
         if let Some((mut z, extra)) = previous.take() {
             for j in 0..4 {
-                z[ns + 2 * N_RAIL + j] = -extra[j] * current(x, j) / l_a;
+                z[ns + N_INPUT + j] = -extra[j] * current(x, j) / l_a;
             }
             let outer = &z * z.transpose();
             sums.all += &outer;
@@ -132,7 +132,7 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
         }
         let mut z = DVector::zeros(n);
         z.rows_mut(0, ns).copy_from_slice(x);
-        z.rows_mut(ns, 2 * N_RAIL).copy_from_slice(&inputs.step(k));
+        z.rows_mut(ns, N_INPUT).copy_from_slice(&inputs.step(k));
         previous = Some((z, r.map(|r| r - r_min)));
     }
     for (j, held) in recorded.held_w.chunks_exact(steps + 1).enumerate() {

@@ -91,49 +91,11 @@ pub fn fit<E>(
         trace: Vec::new(),
         budget: max_evaluations.max(n + 2),
     };
-    let mut u: Vec<f64> = match start {
-        Some(x) => x
-            .iter()
-            .zip(lo.iter().zip(hi))
-            .map(|(x, (l, h))| ((x - l) / (h - l)).clamp(0.0, 1.0))
-            .collect(),
-        None => vec![0.5; n],
-    };
+    let mut u = unit_start(start, lo, hi);
     let mut r = p.residuals(&u)?;
-    let mut lambda = 1e-3;
-    let stop = loop {
-        if cost(&r) == 0.0 {
-            break "exact fit";
-        }
-        if p.exhausted() {
-            break "evaluation budget reached";
-        }
-        let Some(jac) = jacobian(&mut p, &u, &r)? else {
-            break "evaluation budget reached";
-        };
-        match lm_steps(&mut p, &u, &r, &jac, &mut lambda)? {
-            Step::Accepted(un, rn) => {
-                let gain = cost(&r) - cost(&rn);
-                let small = gain <= 1e-14 * cost(&r).max(1e-300);
-                u = un;
-                r = rn;
-                if small {
-                    break "converged: the cost no longer decreases";
-                }
-            }
-            Step::Stalled => break "converged: no step lowers the cost",
-            Step::Budget => break "evaluation budget reached",
-        }
-    };
+    let stop = descend(&mut p, &mut u, &mut r)?;
     let x = p.x(&u);
-    let at_bound = u
-        .iter()
-        .map(|&ui| match ui {
-            v if v <= 0.0 => Some("lower"),
-            v if v >= 1.0 => Some("upper"),
-            _ => None,
-        })
-        .collect();
+    let at_bound = u.iter().map(|&ui| bound_reached(ui)).collect();
     Ok(Fit {
         x,
         cost: cost(&r),
@@ -142,6 +104,60 @@ pub fn fit<E>(
         trace: p.trace,
         stop,
     })
+}
+
+/// The start in unit coordinates: `start` clamped into the box, or its centre.
+fn unit_start(start: Option<&[f64]>, lo: &[f64], hi: &[f64]) -> Vec<f64> {
+    match start {
+        Some(x) => x
+            .iter()
+            .zip(lo.iter().zip(hi))
+            .map(|(x, (l, h))| ((x - l) / (h - l)).clamp(0.0, 1.0))
+            .collect(),
+        None => vec![0.5; lo.len()],
+    }
+}
+
+/// Levenberg–Marquardt steps from `u` (residuals `r`) until the cost stops falling or the
+/// budget is spent; why it stopped.
+fn descend<E>(
+    p: &mut Problem<'_, '_, E>,
+    u: &mut Vec<f64>,
+    r: &mut Vec<f64>,
+) -> Result<&'static str, E> {
+    let mut lambda = 1e-3;
+    loop {
+        if cost(r) == 0.0 {
+            return Ok("exact fit");
+        }
+        if p.exhausted() {
+            return Ok("evaluation budget reached");
+        }
+        let Some(jac) = jacobian(p, u, r)? else {
+            return Ok("evaluation budget reached");
+        };
+        match lm_steps(p, u, r, &jac, &mut lambda)? {
+            Step::Accepted(un, rn) => {
+                let gain = cost(r) - cost(&rn);
+                let small = gain <= 1e-14 * cost(r).max(1e-300);
+                (*u, *r) = (un, rn);
+                if small {
+                    return Ok("converged: the cost no longer decreases");
+                }
+            }
+            Step::Stalled => return Ok("converged: no step lowers the cost"),
+            Step::Budget => return Ok("evaluation budget reached"),
+        }
+    }
+}
+
+/// Which bound a unit coordinate sits on, if any.
+fn bound_reached(ui: f64) -> Option<&'static str> {
+    match ui {
+        v if v <= 0.0 => Some("lower"),
+        v if v >= 1.0 => Some("upper"),
+        _ => None,
+    }
 }
 
 /// Forward differences in unit coordinates, h = 1e-6 (inwards at the upper bound); `None` when

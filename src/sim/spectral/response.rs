@@ -4,7 +4,7 @@
 
 use nalgebra::Complex;
 
-use crate::sim::car::model::{Model, N_DOF, N_RAIL};
+use crate::sim::car::model::{Model, N_DOF, N_RAIL, OutputDef};
 use crate::sim::car::vehicle::Absorber;
 use crate::sim::error::SimError;
 
@@ -50,17 +50,41 @@ pub(super) struct Evaluator {
     outputs: Vec<OutputTerms>,
 }
 
+/// The N_DOF × N_DOF matrix m(i, j) in the elimination order, row-major.
+fn reorder(m: &dyn Fn(usize, usize) -> f64) -> Vec<f64> {
+    let mut v = vec![0.0; N_DOF * N_DOF];
+    for a in 0..N_DOF {
+        for b in 0..N_DOF {
+            v[a * N_DOF + b] = m(ORDER[a], ORDER[b]);
+        }
+    }
+    v
+}
+
+/// The nonzero terms of output `o` in the elimination order: per coordinate its
+/// displacement, velocity, acceleration and current coefficients, per rail its own.
+fn output_terms(model: &Model, o: &OutputDef) -> OutputTerms {
+    let cur = |i: usize| -> f64 {
+        (0..4)
+            .map(|k| o.current[k] * model.central_rows[k][i])
+            .sum()
+    };
+    let dofs = (0..N_DOF)
+        .map(|a| {
+            let i = ORDER[a];
+            (a, [o.q[i], o.v[i], o.acc[i], cur(i)])
+        })
+        .filter(|(_, t)| t.iter().any(|x| *x != 0.0))
+        .collect();
+    let rails = (0..N_RAIL)
+        .filter(|&w| o.eta[w] != 0.0 || o.deta[w] != 0.0)
+        .map(|w| (w, o.eta[w], o.deta[w]))
+        .collect();
+    OutputTerms { dofs, rails }
+}
+
 impl Evaluator {
     pub(super) fn new(model: &Model) -> Self {
-        let reorder = |m: &dyn Fn(usize, usize) -> f64| {
-            let mut v = vec![0.0; N_DOF * N_DOF];
-            for a in 0..N_DOF {
-                for b in 0..N_DOF {
-                    v[a * N_DOF + b] = m(ORDER[a], ORDER[b]);
-                }
-            }
-            v
-        };
         let k = reorder(&|i, j| model.stiffness[(i, j)]);
         let c = reorder(&|i, j| model.damping[(i, j)]);
         let central = reorder(&|i, j| model.central_rows.iter().map(|r| r[i] * r[j]).sum());
@@ -78,25 +102,7 @@ impl Evaluator {
         let outputs = model
             .outputs
             .iter()
-            .map(|o| {
-                let cur = |i: usize| -> f64 {
-                    (0..4)
-                        .map(|k| o.current[k] * model.central_rows[k][i])
-                        .sum()
-                };
-                let dofs = (0..N_DOF)
-                    .map(|a| {
-                        let i = ORDER[a];
-                        (a, [o.q[i], o.v[i], o.acc[i], cur(i)])
-                    })
-                    .filter(|(_, t)| t.iter().any(|x| *x != 0.0))
-                    .collect();
-                let rails = (0..N_RAIL)
-                    .filter(|&w| o.eta[w] != 0.0 || o.deta[w] != 0.0)
-                    .map(|w| (w, o.eta[w], o.deta[w]))
-                    .collect();
-                OutputTerms { dofs, rails }
-            })
+            .map(|o| output_terms(model, o))
             .collect();
         let mut mass = [0.0; N_DOF];
         for (a, m) in mass.iter_mut().enumerate() {

@@ -5,6 +5,8 @@
 
 use nalgebra::DMatrix;
 
+use super::contract::Window;
+
 #[cfg(target_arch = "x86_64")]
 use super::kernel::has_avx512;
 
@@ -43,14 +45,14 @@ impl SparseRows {
         out
     }
 
-    /// Outputs of the `len` samples from `k0` (`at`) gathered in `block` (row j of [`BLOCK`]
-    /// values is coordinate j of z = [x; η; η̇]) into `y` (column o of `count` is output o),
+    /// Outputs of the samples `at` of the record gathered in `block` (row j of [`BLOCK`]
+    /// values is coordinate j of z = [x; η; η̇], from the block's start) into `y`,
     /// each run of [`LANES`] samples also added to the output's running sums in `sums`. Each
     /// output is summed over its entries in the same order, from −0.0, for every sample. On
     /// processors with AVX-512 or AVX2 and FMA the same loops are compiled for their wider
     /// vectors with each product and sum fused (half the instructions; the figures differ
     /// from the portable build's by rounding).
-    pub fn block_outputs(&self, block: &[f64], at: (usize, usize), y: Out, sums: &mut [f64]) {
+    pub fn block_outputs(&self, block: &[f64], at: Window, y: Columns, sums: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if has_avx512() {
             // SAFETY: AVX-512F, AVX2 and FMA were detected.
@@ -67,25 +69,13 @@ impl SparseRows {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn block_outputs_avx2(
-        &self,
-        block: &[f64],
-        at: (usize, usize),
-        y: Out,
-        sums: &mut [f64],
-    ) {
+    unsafe fn block_outputs_avx2(&self, block: &[f64], at: Window, y: Columns, sums: &mut [f64]) {
         self.block_outputs_in::<true>(block, at, y, sums);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx2,fma")]
-    unsafe fn block_outputs_avx512(
-        &self,
-        block: &[f64],
-        at: (usize, usize),
-        y: Out,
-        sums: &mut [f64],
-    ) {
+    unsafe fn block_outputs_avx512(&self, block: &[f64], at: Window, y: Columns, sums: &mut [f64]) {
         self.block_outputs_in::<true>(block, at, y, sums);
     }
 
@@ -94,10 +84,11 @@ impl SparseRows {
     fn block_outputs_in<const FUSED: bool>(
         &self,
         block: &[f64],
-        (k0, len): (usize, usize),
-        (y, count): Out,
+        at: Window,
+        Columns { y, count }: Columns,
         sums: &mut [f64],
     ) {
+        let (k0, len) = (at.first, at.count);
         debug_assert_eq!(
             k0 % LANES,
             0,
@@ -173,8 +164,11 @@ fn keep_run(acc: &[f64], out: &mut [f64], lanes: &mut [f64]) {
 /// waited for the latency of the last: the output rows ran at half the adder's rate).
 const WIDE: usize = 2 * LANES;
 
-/// The outputs a block is formed into: all of them, and the samples of each (`count`).
-pub type Out<'a> = (&'a mut [f64], usize);
+/// The outputs a block is formed into: column o of `count` samples is output o.
+pub struct Columns<'a> {
+    pub y: &'a mut [f64],
+    pub count: usize,
+}
 
 /// The lanes of [`lane_sum`](crate::sim::numeric::lanes::lane_sum): each lane's running sum is kept as the outputs are
 /// formed, in the order that function adds them.
@@ -204,8 +198,10 @@ mod tests {
             let count = 2 * BLOCK;
             let (mut a, mut b) = (vec![0.0; n_out * count], vec![0.0; n_out * count]);
             let mut sums = vec![-0.0; n_out * LANES];
-            rows.block_outputs(&block, (16, len), (&mut a, count), &mut sums);
-            rows.block_outputs_in::<false>(&block, (16, len), (&mut b, count), &mut sums);
+            let at = Window::new(16, len);
+            let columns = |y| Columns { y, count };
+            rows.block_outputs(&block, at, columns(&mut a), &mut sums);
+            rows.block_outputs_in::<false>(&block, at, columns(&mut b), &mut sums);
             for (o, span) in rows.start.windows(2).enumerate() {
                 // Each of an output's terms rounds once in either build.
                 let bound: f64 = rows.entries[span[0]..span[1]]

@@ -4,7 +4,7 @@
 
 use super::contract::{State, Window};
 use super::nonlinear::ElementRecord;
-use super::outputs::{BLOCK, SparseRows};
+use super::outputs::{BLOCK, Columns, SparseRows};
 use crate::sim::car::model::N_RAIL;
 
 /// What a run writes (see the module's documentation).
@@ -113,8 +113,13 @@ impl<'a> Record<'a> {
             *p = q;
         }
         if b + 1 == BLOCK || k + 1 == o.count {
-            let at = (k + 1 - (b + 1), b + 1);
-            o.rows.block_outputs(o.block, at, (o.y, o.count), o.sums);
+            // The block holds the samples from k − b on.
+            let at = Window::new(k - b, b + 1);
+            let columns = Columns {
+                y: o.y,
+                count: o.count,
+            };
+            o.rows.block_outputs(o.block, at, columns, o.sums);
         }
     }
 }

@@ -321,70 +321,79 @@ pub fn catalogue() -> Vec<SpectrumInfo> {
 }
 
 fn info(name: SpectrumName) -> SpectrumInfo {
-    let mut p = serde_json::Map::new();
-    let mut put = |k: &str, v: f64| {
-        p.insert(k.into(), serde_json::json!(v));
+    let mut info = match name.standard() {
+        None => paper_info(),
+        Some(StandardSpectrum::Fra { class, a_v_cm2 }) => fra_info(class, a_v_cm2),
+        Some(StandardSpectrum::OreB176 { level, a_m_rad }) => ore_info(level, a_m_rad),
     };
-    let (title, vertical, cross, band, notes, source) = match name.standard() {
-        None => {
-            put("variance_mm2", 13.01);
-            (
-                "The paper's eq. 5 with Table 2 (the default)".to_string(),
-                "G(ω,v) = S²/(2√π)·Σ a_j/(α_j v)·{exp[-(ω+ω_j v)²/(4α_j²v²)] + exp[-(ω-ω_j v)²/(4α_j²v²)]}",
-                None,
-                None,
-                "Left and right rails independent, or coherent with `coherence`; `variance_mm2` \
-                 and `components` may be set (docs/model.md §3)."
-                    .to_string(),
-                "Liubarskyi et al., Eksploatacja i Niezawodnosc 24(4) 2022, eq. 5 and Table 2",
-            )
-        }
-        Some(StandardSpectrum::Fra { class, a_v_cm2 }) => {
-            put("k", FRA_K);
-            put("omega_c_rad_m", FRA_OMEGA_C);
-            put("omega_s_rad_m", FRA_OMEGA_S);
-            put("a_v_cm2_rad_m", a_v_cm2);
-            put("cutoff_omega_0_rad_m", fra_cutoff());
-            put("reference_half_spacing_m", REFERENCE_HALF_SPACING_M);
-            (
-                format!("FRA track class {class}"),
-                "S_v(Ω) = k·A_v·Ω_c²/(Ω²(Ω²+Ω_c²)), cm²/(rad/m), one-sided",
-                Some("S_c(Ω) = 4k·A_v·Ω_c²/((Ω²+Ω_c²)(Ω²+Ω_s²)), cm²/(rad/m): the height difference of rails 1.5 m apart"),
-                Some(FRA_WAVELENGTHS_M),
-                "S_v is multiplied by Ω⁴/(Ω⁴+Ω_0⁴), Ω_0 = 2π/304.8 m, for a finite variance (within 1 % \
-                 below 91 m wavelength); beyond 1.524 m the formula is extrapolated. The cross level \
-                 is taken as the track roll angle Δh/1.5 m, so the car's rails differ by 2s·θ."
-                    .to_string(),
-                FRA_SOURCE,
-            )
-        }
-        Some(StandardSpectrum::OreB176 { level, a_m_rad }) => {
-            put("a_m_rad", a_m_rad);
-            put("omega_c_rad_m", ORE_OMEGA_C);
-            put("omega_r_rad_m", ORE_OMEGA_R);
-            put("omega_s_rad_m", ORE_OMEGA_S);
-            put("b_m", ORE_B_M);
-            (
-                format!("ORE B176, {level} level"),
-                "S_v(Ω) = A·Ω_c²/((Ω²+Ω_r²)(Ω²+Ω_c²)), m²/(rad/m), one-sided",
-                Some("S_θ(Ω) = (A/b²)·Ω_c²Ω²/((Ω²+Ω_r²)(Ω²+Ω_c²)(Ω²+Ω_s²)), rad²/(rad/m): the track roll angle"),
-                None,
-                "Finite at every wavelength, used as published at all of them; the car's rails differ \
-                 by 2s·θ."
-                    .to_string(),
-                ORE_SOURCE,
-            )
-        }
-    };
+    info.name = name.as_str().into();
+    info
+}
+
+/// The parameters of a spectrum, keyed with their units.
+fn parameters(values: &[(&str, f64)]) -> serde_json::Map<String, serde_json::Value> {
+    values
+        .iter()
+        .map(|&(k, v)| (k.to_string(), serde_json::json!(v)))
+        .collect()
+}
+
+fn paper_info() -> SpectrumInfo {
     SpectrumInfo {
-        name: name.as_str().into(),
-        title,
-        vertical: vertical.into(),
-        cross_level: cross.map(Into::into),
-        parameters: p,
-        validity_wavelengths_m: band,
-        notes,
-        source: source.into(),
+        name: String::new(),
+        title: "The paper's eq. 5 with Table 2 (the default)".to_string(),
+        vertical: "G(ω,v) = S²/(2√π)·Σ a_j/(α_j v)·{exp[-(ω+ω_j v)²/(4α_j²v²)] + exp[-(ω-ω_j v)²/(4α_j²v²)]}".into(),
+        cross_level: None,
+        parameters: parameters(&[("variance_mm2", 13.01)]),
+        validity_wavelengths_m: None,
+        notes: "Left and right rails independent, or coherent with `coherence`; `variance_mm2` \
+                and `components` may be set (docs/model.md §3)."
+            .to_string(),
+        source: "Liubarskyi et al., Eksploatacja i Niezawodnosc 24(4) 2022, eq. 5 and Table 2".into(),
+    }
+}
+
+fn fra_info(class: usize, a_v_cm2: f64) -> SpectrumInfo {
+    SpectrumInfo {
+        name: String::new(),
+        title: format!("FRA track class {class}"),
+        vertical: "S_v(Ω) = k·A_v·Ω_c²/(Ω²(Ω²+Ω_c²)), cm²/(rad/m), one-sided".into(),
+        cross_level: Some("S_c(Ω) = 4k·A_v·Ω_c²/((Ω²+Ω_c²)(Ω²+Ω_s²)), cm²/(rad/m): the height difference of rails 1.5 m apart".into()),
+        parameters: parameters(&[
+            ("k", FRA_K),
+            ("omega_c_rad_m", FRA_OMEGA_C),
+            ("omega_s_rad_m", FRA_OMEGA_S),
+            ("a_v_cm2_rad_m", a_v_cm2),
+            ("cutoff_omega_0_rad_m", fra_cutoff()),
+            ("reference_half_spacing_m", REFERENCE_HALF_SPACING_M),
+        ]),
+        validity_wavelengths_m: Some(FRA_WAVELENGTHS_M),
+        notes: "S_v is multiplied by Ω⁴/(Ω⁴+Ω_0⁴), Ω_0 = 2π/304.8 m, for a finite variance (within 1 % \
+                below 91 m wavelength); beyond 1.524 m the formula is extrapolated. The cross level \
+                is taken as the track roll angle Δh/1.5 m, so the car's rails differ by 2s·θ."
+            .to_string(),
+        source: FRA_SOURCE.into(),
+    }
+}
+
+fn ore_info(level: &str, a_m_rad: f64) -> SpectrumInfo {
+    SpectrumInfo {
+        name: String::new(),
+        title: format!("ORE B176, {level} level"),
+        vertical: "S_v(Ω) = A·Ω_c²/((Ω²+Ω_r²)(Ω²+Ω_c²)), m²/(rad/m), one-sided".into(),
+        cross_level: Some("S_θ(Ω) = (A/b²)·Ω_c²Ω²/((Ω²+Ω_r²)(Ω²+Ω_c²)(Ω²+Ω_s²)), rad²/(rad/m): the track roll angle".into()),
+        parameters: parameters(&[
+            ("a_m_rad", a_m_rad),
+            ("omega_c_rad_m", ORE_OMEGA_C),
+            ("omega_r_rad_m", ORE_OMEGA_R),
+            ("omega_s_rad_m", ORE_OMEGA_S),
+            ("b_m", ORE_B_M),
+        ]),
+        validity_wavelengths_m: None,
+        notes: "Finite at every wavelength, used as published at all of them; the car's rails differ \
+                by 2s·θ."
+            .to_string(),
+        source: ORE_SOURCE.into(),
     }
 }
 

@@ -64,6 +64,21 @@ pub(super) fn output_defs(
     p: &VehicleParams,
     central: &Central,
 ) -> Vec<OutputDef> {
+    let mut out = body_points(p);
+    out.extend(set_forces(rows, p, central));
+    out.extend(currents_and_velocities(rows, central));
+    // Last, so that a declared clearance leaves every other output where it was.
+    out.extend(strokes(rows, p));
+    out
+}
+
+/// The set of element k of a side-by-side list (1L, 1R, 2L, …).
+fn label(k: usize) -> String {
+    format!("{}{}", k / 2 + 1, SIDE_NAMES[k % 2])
+}
+
+/// The floor accelerations above the pivots and the couplers' displacements.
+fn body_points(p: &VehicleParams) -> Vec<OutputDef> {
     let g = &p.geometry;
     let mut out = Vec::new();
     for (n, x) in [g.l, -g.l].into_iter().enumerate() {
@@ -81,7 +96,12 @@ pub(super) fn output_defs(
         o.q[dof::BODY_PITCH] = x;
         out.push(o);
     }
-    let label = |k: usize| format!("{}{}", k / 2 + 1, SIDE_NAMES[k % 2]);
+    out
+}
+
+/// The whole force each central set, axle-box set and wheel support transmits.
+fn set_forces(rows: &ElementRows, p: &VehicleParams, central: &Central) -> Vec<OutputDef> {
+    let mut out = Vec::new();
     for (k, r) in rows.central.iter().enumerate() {
         let mut o = OutputDef::new(
             format!("central_force_{}", label(k)),
@@ -110,6 +130,12 @@ pub(super) fn output_defs(
         o.deta[k] = -ts.c3;
         out.push(o);
     }
+    out
+}
+
+/// Each absorber's current and its set's rate of extension, side by side.
+fn currents_and_velocities(rows: &ElementRows, central: &Central) -> Vec<OutputDef> {
+    let mut out = Vec::new();
     for (k, r) in rows.central.iter().enumerate() {
         let mut o = OutputDef::new(format!("current_{}", label(k)), OutputKind::Current);
         if central.absorber.is_some() {
@@ -123,8 +149,6 @@ pub(super) fn output_defs(
         w.v = r.clone();
         out.push(w);
     }
-    // Last, so that a declared clearance leaves every other output where it was.
-    out.extend(strokes(rows, p));
     out
 }
 

@@ -43,33 +43,12 @@ pub(super) fn state_space(
     let dynamic = central.absorber.filter(|ab| ab.l_a > 0.0);
     let n_cur = if dynamic.is_some() { 4 } else { 0 };
     let ns = 2 * n + n_cur;
-    let mut c_tot = c.clone();
-    if let Some(ab) = central.absorber.filter(|ab| ab.l_a == 0.0) {
-        for r in &rows.central {
-            add_element(&mut c_tot, r, ab.damping());
-        }
-    }
     let minv = mass.map(|m| 1.0 / m);
-    let mut a = DMatrix::zeros(ns, ns);
-    for i in 0..n {
-        a[(i, n + i)] = 1.0;
-        for j in 0..n {
-            a[(n + i, j)] = -minv[i] * k[(i, j)];
-            a[(n + i, n + j)] = -minv[i] * c_tot[(i, j)];
-        }
-    }
+    let mut a = system_matrix(&minv, k, &damping(c, rows, central), ns);
     if let Some(ab) = dynamic {
         fill_current_states(&mut a, &minv, rows, &ab);
     }
-    let mut b_eta = DMatrix::zeros(ns, N_RAIL);
-    let mut b_deta = DMatrix::zeros(ns, N_RAIL);
-    let ts = &p.track_support;
-    for (w, r) in rows.wheel.iter().enumerate() {
-        for i in 0..n {
-            b_eta[(n + i, w)] = minv[i] * ts.k3 * r[i];
-            b_deta[(n + i, w)] = minv[i] * ts.c3 * r[i];
-        }
-    }
+    let (b_eta, b_deta) = rail_inputs(&minv, rows, p, ns);
     let mut ss = StateSpace {
         a,
         b_eta,
@@ -92,6 +71,56 @@ pub(super) fn state_space(
         });
     }
     Ok(ss)
+}
+
+/// The damping matrix with an absorber of L_a = 0 as the damper k_e²/R it is.
+fn damping(c: &DMatrix<f64>, rows: &ElementRows, central: &Central) -> DMatrix<f64> {
+    let mut c_tot = c.clone();
+    if let Some(ab) = central.absorber.filter(|ab| ab.l_a == 0.0) {
+        for r in &rows.central {
+            add_element(&mut c_tot, r, ab.damping());
+        }
+    }
+    c_tot
+}
+
+/// A of ẋ = A·x over [q; q̇] (ns × ns, the currents' rows and columns left to fill).
+fn system_matrix(
+    minv: &DVector<f64>,
+    k: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    ns: usize,
+) -> DMatrix<f64> {
+    let n = N_DOF;
+    let mut a = DMatrix::zeros(ns, ns);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        for j in 0..n {
+            a[(n + i, j)] = -minv[i] * k[(i, j)];
+            a[(n + i, n + j)] = -minv[i] * c[(i, j)];
+        }
+    }
+    a
+}
+
+/// B_η and B_η̇: the rails push the wheelsets through the track's k3 and c3.
+fn rail_inputs(
+    minv: &DVector<f64>,
+    rows: &ElementRows,
+    p: &VehicleParams,
+    ns: usize,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = N_DOF;
+    let mut b_eta = DMatrix::zeros(ns, N_RAIL);
+    let mut b_deta = DMatrix::zeros(ns, N_RAIL);
+    let ts = &p.track_support;
+    for (w, r) in rows.wheel.iter().enumerate() {
+        for i in 0..n {
+            b_eta[(n + i, w)] = minv[i] * ts.k3 * r[i];
+            b_deta[(n + i, w)] = minv[i] * ts.c3 * r[i];
+        }
+    }
+    (b_eta, b_deta)
 }
 
 fn fill_current_states(

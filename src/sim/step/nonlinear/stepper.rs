@@ -311,14 +311,19 @@ impl NonlinearStepper {
         for (a, &r) in index.iter().enumerate() {
             g[r] = v[a];
         }
-        solved.map_err(|failure| match failure {
-            NewtonFailure::Singular(_) => SimError::Singular {
-                what: "the nonlinear step's Newton matrix".into(),
-            },
-            NewtonFailure::NotConverged(_) => SimError::NonFinite {
-                what: "the nonlinear step (Newton on the element forces did not converge)".into(),
-            },
-        })
+        solved.map_err(newton_error)
+    }
+}
+
+/// A step Newton could not solve, as the run's error.
+fn newton_error(failure: NewtonFailure) -> SimError {
+    match failure {
+        NewtonFailure::Singular(_) => SimError::Singular {
+            what: "the nonlinear step's Newton matrix".into(),
+        },
+        NewtonFailure::NotConverged(_) => SimError::NonFinite {
+            what: "the nonlinear step (Newton on the element forces did not converge)".into(),
+        },
     }
 }
 
