@@ -258,8 +258,8 @@ fn test_files(sources: &[Source]) -> BTreeSet<String> {
             });
             if let (true, Some(name)) = (attribute, declaration) {
                 let dir = match s.path.rsplit_once('/') {
-                    Some((dir, file)) if file == "mod.rs" => format!("{dir}/"),
-                    Some(_) | None if is_root(&s.path) => String::new(),
+                    Some((dir, "mod.rs")) => format!("{dir}/"),
+                    _ if is_root(&s.path) => String::new(),
                     _ => format!("{}/", s.path.trim_end_matches(".rs")),
                 };
                 files.insert(format!("{dir}{name}.rs"));
