@@ -1,6 +1,6 @@
 //! What a controlled variant reports beside every passive indicator (docs/control.md §3):
-//! how much of the mechanical power it harvests, where its load resistance sat and how often
-//! an on-off law switched.
+//! how much of the mechanical power it harvests (a passive electromechanical variant reports
+//! that too), where its load resistance sat and how often an on-off law switched.
 
 use std::collections::BTreeMap;
 
@@ -50,9 +50,7 @@ pub fn indicators(ms: &[Measures], on_off: bool) -> BTreeMap<String, Checked> {
     let of = |f: &dyn Fn(&Measures) -> f64| -> Vec<f64> { ms.iter().map(f).collect() };
     let control = |m: &Measures| m.control.clone().unwrap_or_default();
     let mean4 = |x: [f64; 4]| x.iter().sum::<f64>() / 4.0;
-    let harvested = of(&|m| m.load_w.iter().sum::<f64>() / m.mechanical_w.iter().sum::<f64>());
     let mut rows: Vec<(&str, Vec<f64>, &str)> = vec![
-        (HARVESTED_FRACTION, harvested, "1"),
         (RN_MEAN, of(&|m| mean4(control(m).mean_r_ohm)), "Ω"),
         (RN_SHARE_MIN, of(&|m| mean4(control(m).share_min)), "1"),
         (RN_SHARE_MAX, of(&|m| mean4(control(m).share_max)), "1"),
@@ -70,7 +68,18 @@ pub fn indicators(ms: &[Measures], on_off: bool) -> BTreeMap<String, Checked> {
             check_over_realizations(&values, unit, None),
         );
     }
+    out.insert(HARVESTED_FRACTION.to_string(), harvested_fraction(ms));
     out
+}
+
+/// The share of the absorbers' mechanical power k_e·i·w that their loads take (the rest heats
+/// the windings), of a passive or a controlled electromechanical variant.
+pub fn harvested_fraction(ms: &[Measures]) -> Checked {
+    let fraction: Vec<f64> = ms
+        .iter()
+        .map(|m| m.load_w.iter().sum::<f64>() / m.mechanical_w.iter().sum::<f64>())
+        .collect();
+    check_over_realizations(&fraction, "1", None)
 }
 
 #[cfg(test)]

@@ -60,6 +60,9 @@ impl Plan {
         if let Some(law) = &variant.law {
             let on_off = law.law == LawKind::SkyhookOnOff;
             indicators.extend(control::indicators(&measures, on_off));
+        } else if model.central.absorber.is_some() {
+            let fraction = control::harvested_fraction(&measures);
+            indicators.insert(control::HARVESTED_FRACTION.to_string(), fraction);
         }
         indicators.extend(nonlinear::indicators(&measures));
         let mut details = details(&self.study, model, &measures, track);

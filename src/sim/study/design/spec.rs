@@ -169,15 +169,16 @@ pub fn indicator_names(variant: Variant) -> Vec<String> {
         ]
     }));
     n.push("wheel_unloading".into());
+    use crate::sim::indicators::control::{
+        HARVESTED_FRACTION, RN_MEAN, RN_SHARE_MAX, RN_SHARE_MIN,
+    };
     if variant.has_absorbers() {
         n.extend(["power_total", "copper_loss_total", "mechanical_power_total"].map(String::from));
         n.extend(["1L", "1R", "2L", "2R"].map(|s| format!("power_{s}")));
+        n.push(HARVESTED_FRACTION.into());
     }
     if let Variant::Controlled(_) = variant {
-        use crate::sim::indicators::control::{
-            HARVESTED_FRACTION, RN_MEAN, RN_SHARE_MAX, RN_SHARE_MIN,
-        };
-        n.extend([HARVESTED_FRACTION, RN_MEAN, RN_SHARE_MIN, RN_SHARE_MAX].map(String::from));
+        n.extend([RN_MEAN, RN_SHARE_MIN, RN_SHARE_MAX].map(String::from));
     }
     n.sort();
     n
