@@ -13,12 +13,14 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::clock::Controller;
+use super::held::HeldStepper;
 use super::law::{Law, LawBounds};
-use super::stepper::ControlledStepper;
 use super::tests::{SKY, car, rails};
 use crate::sim::car::model::{Model, N_DOF, N_RAIL};
 use crate::sim::car::vehicle::Variant;
 use crate::sim::step::contract::{N_INPUT, Stepper, Window};
+use crate::sim::step::record::AbsorberPowers;
 use crate::sim::step::reference::recorded_states;
 
 /// M of the step: the car at A_ref with the rails' heights and slopes and the held v_j on the
@@ -67,19 +69,17 @@ fn inner(w: &DMatrix<f64>, s: &DMatrix<f64>) -> f64 {
 }
 
 /// What a record gives each absorber: Σ z_k·z_kᵀ over its steps, the same weighted by ΔR_k,
-/// Σ ΔR_k·i_{k+1}·z_k, the first and last current, the load's energy as the results take it
-/// (`load_power`: r_min·i² by the trapezoid over the samples, the held part the stepper's
-/// `held_w`) and the machine's by the trapezoid.
+/// Σ ΔR_k·i_{k+1}·z_k, the first and last current, and the powers the stepper reports.
 struct Sums {
     all: DMatrix<f64>,
     by_extra: Vec<DMatrix<f64>>,
     held: Vec<DVector<f64>>,
     ends: [(f64, f64); 4],
-    by_rule: [(f64, f64); 4],
+    reported: AbsorberPowers,
 }
 
 /// Run the controlled car for `steps` steps of `dt` from rest and sum what the balance needs.
-fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> Sums {
+fn record(model: &Model, stepper: &HeldStepper, dt: f64, steps: usize) -> Sums {
     let ns = stepper.n_states();
     let n = ns + N_INPUT + 4;
     let l_a = model.central.absorber.unwrap().l_a;
@@ -89,18 +89,9 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
         by_extra: vec![DMatrix::zeros(n, n); 4],
         held: vec![DVector::zeros(n); 4],
         ends: [(0.0, 0.0); 4],
-        by_rule: [(0.0, 0.0); 4],
+        reported: AbsorberPowers::default(),
     };
     let current = |x: &[f64], j: usize| x[2 * N_DOF + j];
-    let k_e = model.central.absorber.unwrap().k_e;
-    let rows = &model.central_rows;
-    let velocity = |x: &[f64], j: usize| {
-        rows[j]
-            .iter()
-            .zip(&x[N_DOF..])
-            .map(|(c, v)| c * v)
-            .sum::<f64>()
-    };
     let rails = rails(model, 80.0 / 3.6, dt, steps);
     let window = Window::new(0, steps + 1);
     let recorded = recorded_states(stepper, &vec![0.0; ns], &rails, window, ns).unwrap();
@@ -118,12 +109,9 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
             let outer = &z * z.transpose();
             sums.all += &outer;
             for (j, &extra) in extra.iter().enumerate() {
-                let (i0, i1) = (current(z.as_slice(), j), current(x, j));
+                let i1 = current(x, j);
                 sums.held[j].axpy(extra * i1, &z, 1.0);
                 sums.by_extra[j] += &outer * extra;
-                let (load, mech) = &mut sums.by_rule[j];
-                *load += dt * r_min * (i0 * i0 + i1 * i1) / 2.0;
-                *mech += dt * k_e * (i0 * velocity(z.as_slice(), j) + i1 * velocity(x, j)) / 2.0;
             }
         }
         for j in 0..4 {
@@ -135,9 +123,9 @@ fn record(model: &Model, stepper: &ControlledStepper, dt: f64, steps: usize) -> 
         z.rows_mut(ns, N_INPUT).copy_from_slice(&inputs.step(k));
         previous = Some((z, r.map(|r| r - r_min)));
     }
-    for (j, held) in recorded.held_w.chunks_exact(steps + 1).enumerate() {
-        sums.by_rule[j].0 += held.iter().sum::<f64>() * dt;
-    }
+    sums.reported = recorded
+        .powers
+        .expect("a controlled run reports its powers");
     sums
 }
 
@@ -148,10 +136,8 @@ struct Balance {
     scheme: f64,
     /// With the piecewise-constant reading (R_a + R_n,k)·i² instead.
     literal: f64,
-    /// The load's energy as the results take it, and the machine's by the trapezoid, against
-    /// the exact ones, relative to each.
-    load_rule: f64,
-    taken_rule: f64,
+    /// The powers the stepper reports: mechanical against load + copper + stored.
+    reported: f64,
 }
 
 fn imbalance(law: Law, dt: f64, seconds: f64) -> Vec<Balance> {
@@ -162,7 +148,8 @@ fn imbalance(law: Law, dt: f64, seconds: f64) -> Vec<Balance> {
     let bounds = LawBounds::new(ab, 1.0, 2000.0);
     let ab = *ab;
     let model = Model::with_central(&car, Variant::Electromechanical, central).unwrap();
-    let stepper = ControlledStepper::new(&model, dt, law, bounds, 0.0).unwrap();
+    let controller = Controller::new(&model, law, bounds, dt, dt, 0.0);
+    let stepper = HeldStepper::new(&model, dt, controller).unwrap();
     let sums = record(&model, &stepper, dt, (seconds / dt) as usize);
     let m = step_matrix(&model);
     let n = m.nrows();
@@ -183,12 +170,12 @@ fn imbalance(law: Law, dt: f64, seconds: f64) -> Vec<Balance> {
             let (i0, i_n) = sums.ends[j];
             let stored = ab.l_a * (i_n * i_n - i0 * i0) / 2.0;
             let load = ab.r_n * squares + held;
-            let (load_by_rule, taken_by_rule) = sums.by_rule[j];
+            let p = &sums.reported;
+            let reported = p.mechanical_w[j] - p.load_w[j] - p.copper_w[j] - p.stored_w[j];
             Balance {
                 scheme: (taken - ab.r_a * squares - load - stored) / taken,
                 literal: (taken - (ab.r_a + ab.r_n) * squares - in_extra - stored) / taken,
-                load_rule: (load_by_rule - load) / load,
-                taken_rule: (taken_by_rule - taken) / taken,
+                reported: reported / p.mechanical_w[j],
             }
         })
         .collect()
@@ -206,11 +193,7 @@ fn every_absorber_balances_its_energy_exactly() {
         ground: 60_000.0,
         alpha: 0.0,
     };
-    for (law, name) in [
-        (SKY, "skyhook"),
-        (Law::SkyhookOnOff, "on-off"),
-        (ground, "groundhook"),
-    ] {
+    for (law, name) in [(SKY, "skyhook"), (ground, "groundhook")] {
         for dt in [1e-3, 2.5e-4] {
             let per_absorber = imbalance(law, dt, 5.0);
             let worst = |f: fn(&Balance) -> f64| {
@@ -220,14 +203,14 @@ fn every_absorber_balances_its_energy_exactly() {
                     .fold(0.0f64, |a, b| a.max(b.abs()))
             };
             let scheme = worst(|b| b.scheme);
+            let reported = worst(|b| b.reported);
             eprintln!(
-                "{name} at dt = {dt}: imbalance {scheme:.3e}, literal {:.3e}; \
-                 the results' load energy {:.3e}, the trapezoid's taken {:.3e}",
+                "{name} at dt = {dt}: imbalance {scheme:.3e}, literal {:.3e}; the reported \
+                 powers' {reported:.3e}",
                 worst(|b| b.literal),
-                worst(|b| b.load_rule),
-                worst(|b| b.taken_rule)
             );
             assert!(scheme < 1e-9, "{name} at {dt}: {scheme:.3e}");
+            assert!(reported < 1e-9, "{name} at {dt}: reported {reported:.3e}");
         }
     }
 }

@@ -9,8 +9,11 @@ use crate::sim::car::vehicle::Absorber;
 /// A law with its gains.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Law {
-    /// R_n = r_min when v_body·v_rel > 0, else r_max.
-    SkyhookOnOff,
+    /// R_n = r_min when v_body·v_rel > d², r_max when it is below −d², else as it was (d the
+    /// deadband, m/s; with d = 0: r_min when the product is positive, else r_max).
+    SkyhookOnOff { deadband: f64 },
+    /// R_n = r, held.
+    Constant { r: f64 },
     /// The wanted force f = α·c_sky·v_body − (1 − α)·c_ground·v_bogie: skyhook (α = 1; a
     /// damper to the sky, −c_sky·v_body on the body), groundhook (α = 0; −c_ground·v_bogie on
     /// the bogie, which the absorber pushes with −f) and their blend, the hybrid law.
@@ -66,17 +69,21 @@ impl Sensed {
 }
 
 impl Law {
-    /// The load resistance for the next step.
-    pub fn resistance(&self, s: &Sensed, b: &LawBounds) -> f64 {
+    /// The load resistance until the next control instant, `was` the one held until now.
+    pub fn resistance(&self, s: &Sensed, b: &LawBounds, was: f64) -> f64 {
         let v_rel = s.v_rel();
         match *self {
-            Law::SkyhookOnOff => {
-                if s.v_body * v_rel > 0.0 {
+            Law::SkyhookOnOff { deadband } => {
+                let (product, band) = (s.v_body * v_rel, deadband * deadband);
+                if product > band {
                     b.r_min
-                } else {
+                } else if product < -band || band == 0.0 {
                     b.r_max
+                } else {
+                    was
                 }
             }
+            Law::Constant { r } => r,
             Law::Blend { sky, ground, alpha } => {
                 let wanted = alpha * sky * s.v_body - (1.0 - alpha) * ground * s.v_bogie;
                 // v_rel = 0 (also the start from rest) makes the product 0: the least damping.
@@ -109,11 +116,28 @@ mod tests {
 
     #[test]
     fn on_off_switches_on_the_sign_of_the_body_and_relative_velocities() {
-        let law = Law::SkyhookOnOff;
-        assert_eq!(law.resistance(&sensed(0.1, 0.0), &B), B.r_min);
-        assert_eq!(law.resistance(&sensed(0.1, 0.3), &B), B.r_max);
-        assert_eq!(law.resistance(&sensed(-0.1, -0.3), &B), B.r_max);
-        assert_eq!(law.resistance(&sensed(-0.1, 0.2), &B), B.r_min);
+        let law = Law::SkyhookOnOff { deadband: 0.0 };
+        for was in [B.r_min, B.r_max] {
+            assert_eq!(law.resistance(&sensed(0.1, 0.0), &B, was), B.r_min);
+            assert_eq!(law.resistance(&sensed(0.1, 0.3), &B, was), B.r_max);
+            assert_eq!(law.resistance(&sensed(-0.1, -0.3), &B, was), B.r_max);
+            assert_eq!(law.resistance(&sensed(-0.1, 0.2), &B, was), B.r_min);
+            assert_eq!(law.resistance(&sensed(0.0, 0.2), &B, was), B.r_max);
+        }
+    }
+
+    /// With a deadband d the product v_body·v_rel must pass ±d² to switch; within the band
+    /// R_n stays where it was.
+    #[test]
+    fn a_deadband_keeps_the_resistance_inside_the_band() {
+        let law = Law::SkyhookOnOff { deadband: 0.1 };
+        // The product 0.1·0.05 = 0.005 lies inside ±0.01.
+        let inside = sensed(0.1, 0.05);
+        assert_eq!(law.resistance(&inside, &B, B.r_min), B.r_min);
+        assert_eq!(law.resistance(&inside, &B, B.r_max), B.r_max);
+        // 0.2·0.2 = 0.04 > 0.01 and −0.2·0.2 < −0.01 switch whatever was held.
+        assert_eq!(law.resistance(&sensed(0.2, 0.0), &B, B.r_max), B.r_min);
+        assert_eq!(law.resistance(&sensed(0.2, 0.4), &B, B.r_min), B.r_max);
     }
 
     #[test]
@@ -125,13 +149,16 @@ mod tests {
             alpha: 1.0,
         };
         // v_body = 0.1, v_rel = 0.2: c = 10 000 N·s/m, inside [c_min, c_max] = [3960, 200 000].
-        let r = law.resistance(&sensed(0.1, -0.1), &B);
+        let r = law.resistance(&sensed(0.1, -0.1), &B, B.r_max);
         assert!((B.damping(r) * 0.2 - sky * 0.1).abs() < 1e-6, "{r}");
         // A tiny relative velocity asks for more than c_max: r_min.
-        assert_eq!(law.resistance(&sensed(0.1, 0.099_999), &B), B.r_min);
+        assert_eq!(
+            law.resistance(&sensed(0.1, 0.099_999), &B, B.r_max),
+            B.r_min
+        );
         // Opposite signs: the absorber cannot push, the least damping.
-        assert_eq!(law.resistance(&sensed(0.1, 0.2), &B), B.r_max);
-        assert_eq!(law.resistance(&sensed(0.0, 0.0), &B), B.r_max);
+        assert_eq!(law.resistance(&sensed(0.1, 0.2), &B, B.r_min), B.r_max);
+        assert_eq!(law.resistance(&sensed(0.0, 0.0), &B, B.r_min), B.r_max);
     }
 
     #[test]
@@ -142,11 +169,11 @@ mod tests {
             alpha: 0.0,
         };
         // Bogie moving up (0.1) while the gap closes (v_rel < 0): the absorber pulls it down.
-        let r = law.resistance(&sensed(-0.1, 0.1), &B);
+        let r = law.resistance(&sensed(-0.1, 0.1), &B, B.r_max);
         // The force on the bogie is −c·v_rel... wanted −c_ground·v_bogie: c·0.2 = 2000 N.
         assert!((B.damping(r) * 0.2 - 20_000.0 * 0.1).abs() < 1e-6, "{r}");
         // Bogie moving up while the gap opens: pushing would speed it up.
-        assert_eq!(law.resistance(&sensed(0.3, 0.1), &B), B.r_max);
+        assert_eq!(law.resistance(&sensed(0.3, 0.1), &B, B.r_min), B.r_max);
     }
 
     #[test]
@@ -167,8 +194,14 @@ mod tests {
             alpha: 0.0,
         };
         for s in [sensed(0.1, -0.1), sensed(-0.1, 0.1), sensed(0.05, 0.3)] {
-            assert_eq!(hybrid(1.0).resistance(&s, &B), sky.resistance(&s, &B));
-            assert_eq!(hybrid(0.0).resistance(&s, &B), ground.resistance(&s, &B));
+            assert_eq!(
+                hybrid(1.0).resistance(&s, &B, 0.0),
+                sky.resistance(&s, &B, 0.0)
+            );
+            assert_eq!(
+                hybrid(0.0).resistance(&s, &B, 0.0),
+                ground.resistance(&s, &B, 0.0)
+            );
         }
     }
 }

@@ -20,6 +20,8 @@ pub enum LawKind {
     Groundhook,
     /// α·skyhook + (1 − α)·groundhook, as one wanted force, clipped.
     Hybrid,
+    /// R_n held at `r_ohm`: the passive car through the controlled path, and a reference.
+    Constant,
 }
 
 impl LawKind {
@@ -29,22 +31,34 @@ impl LawKind {
             LawKind::Skyhook => "skyhook",
             LawKind::Groundhook => "groundhook",
             LawKind::Hybrid => "hybrid",
+            LawKind::Constant => "constant",
         }
     }
 
-    /// Which of the optional parameters the law takes: c_sky, c_ground, alpha.
-    fn takes(self) -> [bool; 3] {
+    /// Which of the optional parameters the law takes: c_sky, c_ground, alpha, deadband,
+    /// r_ohm; whether it needs each it takes (an on-off law's deadband defaults to 0).
+    fn takes(self) -> [Takes; 5] {
+        use Takes::{Needs, No, Optional};
         match self {
-            LawKind::SkyhookOnOff => [false, false, false],
-            LawKind::Skyhook => [true, false, false],
-            LawKind::Groundhook => [false, true, false],
-            LawKind::Hybrid => [true, true, true],
+            LawKind::SkyhookOnOff => [No, No, No, Optional, No],
+            LawKind::Skyhook => [Needs, No, No, No, No],
+            LawKind::Groundhook => [No, Needs, No, No, No],
+            LawKind::Hybrid => [Needs, Needs, Needs, No, No],
+            LawKind::Constant => [No, No, No, No, Needs],
         }
     }
 }
 
+/// Whether a law takes an optional parameter of the entry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Takes {
+    Needs,
+    Optional,
+    No,
+}
+
 /// One controlled variant: the electromechanical car (its preset and overrides) with R_n(t)
-/// set by `law` from the velocities it measures, held over each time step.
+/// set by `law` from the velocities it measures at each control instant, held until the next.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"name": "sky", "law": "skyhook", "c_sky_n_s_m": 40000, "r_min_ohm": 5, "r_max_ohm": 2000}))]
@@ -68,7 +82,30 @@ pub struct ControlLawSpec {
     /// Time constant of a first-order lag on the measured velocities, ms (default 0).
     #[serde(default)]
     pub sensor_lag_ms: f64,
+    /// The controller's period T_c, ms (default 1): it samples its sensors every T_c and
+    /// holds the R_n it sets until the next sample. The time step `dt_s` must divide it.
+    #[serde(default = "default_control_period")]
+    pub control_period_ms: f64,
+    /// `skyhook-on-off`: a hysteresis on its test of v_body·v_rel, m/s (default 0): R_n goes
+    /// to r_min once the product exceeds d², to r_max once it falls below −d², and keeps
+    /// its value in between.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deadband_m_s: Option<f64>,
+    /// `constant`: the load resistance held, Ω, within [r_min_ohm, r_max_ohm].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub r_ohm: Option<f64>,
 }
+
+fn default_control_period() -> f64 {
+    DEFAULT_CONTROL_PERIOD_MS
+}
+
+/// The controller's period unless an entry gives one, ms: the paper's time step.
+pub const DEFAULT_CONTROL_PERIOD_MS: f64 = 1.0;
+/// The longest control period, ms.
+pub const MAX_CONTROL_PERIOD_MS: f64 = 1000.0;
+/// The widest deadband, m/s.
+pub const MAX_DEADBAND_M_S: f64 = 10.0;
 
 /// Largest load resistance, Ω: beyond it the absorber is open-circuited in all but name.
 pub const MAX_RESISTANCE_OHM: f64 = 1e7;
@@ -93,30 +130,78 @@ impl ControlLawSpec {
             ));
         }
         in_range("sensor_lag_ms", self.sensor_lag_ms, MAX_SENSOR_LAG_MS)?;
-        let given = [self.c_sky_n_s_m, self.c_ground_n_s_m, self.alpha];
-        let fields = ["c_sky_n_s_m", "c_ground_n_s_m", "alpha"];
-        let limits = [MAX_GAIN_N_S_M, MAX_GAIN_N_S_M, 1.0];
+        in_range(
+            "control_period_ms",
+            self.control_period_ms,
+            MAX_CONTROL_PERIOD_MS,
+        )?;
+        if self.control_period_ms == 0.0 {
+            return Err(InputError::new("control_period_ms", "must be > 0"));
+        }
+        self.check_parameters()?;
+        if let Some(r) = self.r_ohm
+            && !(self.r_min_ohm..=self.r_max_ohm).contains(&r)
+        {
+            return Err(InputError::new(
+                "r_ohm",
+                format!(
+                    "{r} Ω lies outside [r_min_ohm, r_max_ohm] = [{}, {}] Ω",
+                    self.r_min_ohm, self.r_max_ohm
+                ),
+            ));
+        }
+        Ok(name)
+    }
+
+    /// The law's optional parameters: each it needs given, none it does not take.
+    fn check_parameters(&self) -> Result<(), InputError> {
+        let given = [
+            self.c_sky_n_s_m,
+            self.c_ground_n_s_m,
+            self.alpha,
+            self.deadband_m_s,
+            self.r_ohm,
+        ];
+        let fields = [
+            "c_sky_n_s_m",
+            "c_ground_n_s_m",
+            "alpha",
+            "deadband_m_s",
+            "r_ohm",
+        ];
+        let limits = [
+            MAX_GAIN_N_S_M,
+            MAX_GAIN_N_S_M,
+            1.0,
+            MAX_DEADBAND_M_S,
+            MAX_RESISTANCE_OHM,
+        ];
+        let law = self.law.name();
         for (((value, takes), field), limit) in
             given.iter().zip(self.law.takes()).zip(fields).zip(limits)
         {
             match (value, takes) {
-                (Some(v), true) => in_range(field, *v, limit).map(drop)?,
-                (None, true) => {
+                (Some(v), Takes::Needs | Takes::Optional) => {
+                    in_range(field, *v, limit).map(drop)?
+                }
+                (None, Takes::Needs) => {
+                    return Err(InputError::new(field, format!("the {law} law needs it")));
+                }
+                (Some(_), Takes::No) => {
                     return Err(InputError::new(
                         field,
-                        format!("the {} law needs it", self.law.name()),
+                        format!("the {law} law takes no {field}"),
                     ));
                 }
-                (Some(_), false) => {
-                    return Err(InputError::new(
-                        field,
-                        format!("the {} law takes no {field}", self.law.name()),
-                    ));
-                }
-                (None, false) => {}
+                (None, Takes::Optional | Takes::No) => {}
             }
         }
-        Ok(name)
+        Ok(())
+    }
+
+    /// The controller's period, s.
+    pub fn period_s(&self) -> f64 {
+        self.control_period_ms * 1e-3
     }
 
     /// What the law needs of the car: an absorber with inductance (the currents are the
@@ -151,7 +236,12 @@ impl ControlLawSpec {
             self.c_ground_n_s_m.unwrap_or(0.0),
         );
         match self.law {
-            LawKind::SkyhookOnOff => Law::SkyhookOnOff,
+            LawKind::SkyhookOnOff => Law::SkyhookOnOff {
+                deadband: self.deadband_m_s.unwrap_or(0.0),
+            },
+            LawKind::Constant => Law::Constant {
+                r: self.r_ohm.unwrap_or(self.r_min_ohm),
+            },
             LawKind::Skyhook => Law::Blend {
                 sky,
                 ground: 0.0,
@@ -172,19 +262,24 @@ impl ControlLawSpec {
 
     /// The numbers an entry may have, by field name: what a design parameter
     /// `control_laws.<name>.<field>` may set.
-    pub const NUMERIC_FIELDS: [&str; 6] = [
+    pub const NUMERIC_FIELDS: [&str; 9] = [
         "c_sky_n_s_m",
         "c_ground_n_s_m",
         "alpha",
+        "deadband_m_s",
+        "r_ohm",
         "r_min_ohm",
         "r_max_ohm",
         "sensor_lag_ms",
+        "control_period_ms",
     ];
 
-    /// The numbers this entry's law takes, in the order of [`Self::NUMERIC_FIELDS`].
+    /// The numbers this entry's law takes, in the order of [`Self::NUMERIC_FIELDS`] (an on-off
+    /// law's deadband once the entry gives one).
     pub fn numeric_fields(&self) -> Vec<&'static str> {
-        let [sky, ground, alpha] = self.law.takes();
-        let takes = [sky, ground, alpha, true, true, true];
+        let [sky, ground, alpha, deadband, r] = self.law.takes().map(|t| t != Takes::No);
+        let deadband = deadband && self.deadband_m_s.is_some();
+        let takes = [sky, ground, alpha, deadband, r, true, true, true, true];
         Self::NUMERIC_FIELDS
             .into_iter()
             .zip(takes)
@@ -199,6 +294,9 @@ impl ControlLawSpec {
             "r_min_ohm" => Some(&mut self.r_min_ohm),
             "r_max_ohm" => Some(&mut self.r_max_ohm),
             "sensor_lag_ms" => Some(&mut self.sensor_lag_ms),
+            "control_period_ms" => Some(&mut self.control_period_ms),
+            "deadband_m_s" => self.deadband_m_s.as_mut(),
+            "r_ohm" => self.r_ohm.as_mut(),
             "c_sky_n_s_m" => self.c_sky_n_s_m.as_mut(),
             "c_ground_n_s_m" => self.c_ground_n_s_m.as_mut(),
             "alpha" => self.alpha.as_mut(),

@@ -4,8 +4,9 @@
 use nalgebra::DMatrix;
 use serde_json::{Value, json};
 
+use super::clock::Controller;
 use super::law::{Law, LawBounds};
-use super::stepper::ControlledStepper;
+use super::law_stepper;
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, N_RAIL, OutputKind};
 use crate::sim::car::vehicle::{Variant, VehicleParams};
@@ -30,7 +31,7 @@ fn profile(x: f64, seed: f64) -> f64 {
 
 /// The rails under each wheel for `steps` steps of `dt` at `v` m/s: the leading wheelset at
 /// 0 m, the others behind it, left and right rails of their own.
-pub(super) fn rails(model: &Model, v: f64, dt: f64, steps: usize) -> RailSamples {
+pub(crate) fn rails(model: &Model, v: f64, dt: f64, steps: usize) -> RailSamples {
     let delays = model.wheel_delays(v);
     let eta = DMatrix::from_fn(N_RAIL, steps + 1, |w, k| {
         let x = v * (k as f64 * dt - delays[w / 2]);
@@ -39,7 +40,7 @@ pub(super) fn rails(model: &Model, v: f64, dt: f64, steps: usize) -> RailSamples
     RailSamples::new(eta, dt)
 }
 
-pub(super) fn car() -> VehicleParams {
+pub(crate) fn car() -> VehicleParams {
     VehicleParams::preset("metro-81-717").unwrap()
 }
 
@@ -51,12 +52,12 @@ fn controlled(law: Law, (r_min, r_max): (f64, f64), dt: f64) -> (Model, Simulato
     ab.r_n = r_min;
     let bounds = LawBounds::new(ab, r_min, r_max);
     let model = Model::with_central(&car, Variant::Electromechanical, central).unwrap();
-    let stepper = ControlledStepper::new(&model, dt, law, bounds, 0.0).unwrap();
-    let simulator = Simulator::with(&model, dt, Box::new(stepper));
+    let controller = Controller::new(&model, law, bounds, dt, dt, 0.0);
+    let simulator = Simulator::with(&model, dt, law_stepper(&model, dt, controller).unwrap());
     (model, simulator)
 }
 
-pub(super) const SKY: Law = Law::Blend {
+pub(crate) const SKY: Law = Law::Blend {
     sky: 60_000.0,
     ground: 0.0,
     alpha: 1.0,
@@ -87,7 +88,7 @@ fn skyhook_smooths_the_body_and_its_wrong_sign_does_not() {
     let range = (1.0, 2000.0);
     let soft = body_rms(SKY, (2000.0, 2000.0));
     let sky = body_rms(SKY, range);
-    let on_off = body_rms(Law::SkyhookOnOff, range);
+    let on_off = body_rms(Law::SkyhookOnOff { deadband: 0.0 }, range);
     let wrong = body_rms(
         Law::Blend {
             sky: -60_000.0,
@@ -151,7 +152,7 @@ fn a_constant_resistance_is_the_passive_car_through_the_laws_code() {
         }
         assert_eq!(
             controlled.indicators.len(),
-            passive.indicators.len() + 4 + usize::from(controlled.variant.name() == "on-off")
+            passive.indicators.len() + 3 + usize::from(controlled.variant.name() == "on-off")
         );
     }
 }

@@ -9,6 +9,7 @@ use crate::sim::indicators::control::ControlMeasures;
 use crate::sim::indicators::nonlinear::NonlinearMeasures;
 use crate::sim::indicators::nonlinear_series::NonlinearSeries;
 use crate::sim::indicators::{ComfortTerms, MaxStats};
+use crate::sim::step::record::AbsorberPowers;
 
 /// Statistics of one response process (docs/model.md §5), in the unit of the process.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -53,6 +54,9 @@ pub struct Measures {
     pub load_w: [f64; 4],
     pub copper_w: [f64; 4],
     pub mechanical_w: [f64; 4],
+    /// A controlled run: the change of the energy in the inductances over the record's
+    /// duration, W (mechanical = load + copper + stored).
+    pub stored_w: Option<[f64; 4]>,
     /// Generated irregularity variance (m², time method with random track).
     pub track_variance_m2: Option<f64>,
     /// Floor acceleration PSD at both pivots on the spectra's bins, (m/s²)²/Hz.
@@ -83,6 +87,7 @@ impl Measures {
             load_w: [0.0; 4],
             copper_w: [0.0; 4],
             mechanical_w: [0.0; 4],
+            stored_w: None,
             track_variance_m2: None,
             floor_psd: [Vec::new(), Vec::new()],
             track_psd: None,
@@ -91,6 +96,14 @@ impl Measures {
             continuous_comfort: None,
             nonlinear_series: None,
         }
+    }
+
+    /// The powers of a controlled run, exact over its record (docs/control.md §4).
+    pub fn set_powers(&mut self, p: &AbsorberPowers) {
+        self.load_w = p.load_w;
+        self.copper_w = p.copper_w;
+        self.mechanical_w = p.mechanical_w;
+        self.stored_w = Some(p.stored_w);
     }
 
     /// Powers of absorber `a` from E[i²] and E[i·w] (eq. 1; docs/model.md §2).

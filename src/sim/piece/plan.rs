@@ -19,7 +19,7 @@ use realfft::num_complex::Complex;
 
 use crate::sim::car::model::{Model, max_real_eigenvalue};
 use crate::sim::car::vehicle::Variant;
-use crate::sim::control::{ControlLawSpec, ControlledStepper, LawBounds};
+use crate::sim::control::{self, ControlLawSpec, LawBounds};
 use crate::sim::error::{InputError, SimError};
 use crate::sim::indicators::spectra::{self, Spectra};
 use crate::sim::indicators::{self as ind, smoothness_filter, sperling_weight};
@@ -208,9 +208,8 @@ impl VariantPlan {
         let bounds = LawBounds::new(ab, spec.r_min_ohm, spec.r_max_ohm);
         let model = stable(Model::with_central(study.vehicle(), variant, central)?)?;
         let dt = study.request().dt_s;
-        let lag_s = spec.sensor_lag_ms * 1e-3;
-        let stepper = ControlledStepper::new(&model, dt, spec.law(), bounds, lag_s)?;
-        let simulator = Some(Simulator::with(&model, dt, Box::new(stepper)));
+        let stepper = control::stepper_for(&model, dt, spec, bounds)?;
+        let simulator = Some(Simulator::with(&model, dt, stepper));
         Ok(VariantPlan {
             model,
             simulator,

@@ -151,7 +151,9 @@ fn measure_record(
         m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
     }
     m.continuous_comfort = continuous_comfort(series, dt);
-    if let Some(ab) = model.central.absorber {
+    if let Some(powers) = y.powers {
+        m.set_powers(powers);
+    } else if let Some(ab) = model.central.absorber {
         let currents = model.output_indices(OutputKind::Current);
         let velocities = model.output_indices(OutputKind::CentralVelocity);
         for (a, (i, w)) in currents.zip(velocities).enumerate().take(4) {
@@ -159,9 +161,6 @@ fn measure_record(
             let mean_i2 = i.iter().map(|x| x * x).sum::<f64>() / i.len() as f64;
             let iw = i.iter().zip(w.iter()).map(|(x, v)| x * v).sum::<f64>() / i.len() as f64;
             m.set_absorber(a, &ab, mean_i2, iw);
-            if let (Some(held), Some((r_min, _))) = (y.held_w, bounds) {
-                m.load_w[a] = load_power(r_min, &held[a * n..(a + 1) * n], mean_i2);
-            }
         }
     }
     if let (Some(r), Some(bounds)) = (y.resistance, bounds) {
@@ -182,15 +181,4 @@ fn continuous_comfort([cc_z1, cc_z2]: [Vec<f64>; 2], dt: f64) -> Option<Continuo
         cc_z1,
         cc_z2,
     })
-}
-
-/// The mean power in a controlled absorber's load: what the step's circuit dissipates in it
-/// (docs/control.md §1), r_min·i² and, over the step from sample k, the held part
-/// ΔR_k·i_{k+1}·∫i dt, its integral exact over the step's motion (the stepper's `held_w`:
-/// the trapezoid over the samples put an on-off law's power 5 % high at 1 ms, docs/control.md
-/// §4). With ΔR = 0 it is the passive car's R_n·E[i²]. R_n(t)·i(t)² read with R_n held is
-/// not what the scheme dissipates: after a switch to a large R_n (L_a/(R_a + R_n) far below
-/// the step) the sample before it would be counted at the new resistance.
-fn load_power(r_min: f64, held_w: &[f64], mean_i2: f64) -> f64 {
-    r_min * mean_i2 + held_w.iter().sum::<f64>() / held_w.len() as f64
 }

@@ -33,13 +33,25 @@ struct Outputs<'a> {
     before: [f64; N_RAIL],
 }
 
-/// Per absorber j and sample k (at `j·count + k`), the load resistance held over the step
-/// from the sample (Ω) and the mean power the load's part above r_min takes over that step
-/// (W, 0 after the last sample).
+/// A controlled run's record: per absorber j and sample k (at `j·count + k`) the load
+/// resistance held over the step from the sample (Ω), and the absorbers' powers over the
+/// record, each the exact integral over the span the samples stand for.
 pub struct ControlRecord<'a> {
     count: usize,
     pub resistance: &'a mut [f64],
-    pub held_w: &'a mut [f64],
+    pub powers: &'a mut Option<AbsorberPowers>,
+}
+
+/// The mean powers of the four absorbers over a record, W: in the load (R_n·i²), in the
+/// winding (R_a·i²), taken from the motion (k_e·i·w), and the change of the energy stored in
+/// the inductance (L_a·i²/2) over the record's duration. For a step integrated exactly,
+/// mechanical = load + copper + stored, absorber by absorber.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AbsorberPowers {
+    pub load_w: [f64; 4],
+    pub copper_w: [f64; 4],
+    pub mechanical_w: [f64; 4],
+    pub stored_w: [f64; 4],
 }
 
 /// The buffers a record writes into, sized by the caller.
@@ -48,7 +60,7 @@ pub struct RecordBuffers<'a> {
     pub y: &'a mut [f64],
     pub sums: &'a mut [f64],
     pub resistance: &'a mut [f64],
-    pub held_w: &'a mut [f64],
+    pub powers: &'a mut Option<AbsorberPowers>,
     pub elements: &'a mut ElementRecord,
 }
 
@@ -67,7 +79,7 @@ impl<'a> Record<'a> {
             y,
             sums,
             resistance,
-            held_w,
+            powers,
             elements,
         } = buffers;
         let count = window.count;
@@ -84,7 +96,7 @@ impl<'a> Record<'a> {
             control: ControlRecord {
                 count,
                 resistance,
-                held_w,
+                powers,
             },
             elements,
         }
@@ -131,11 +143,5 @@ impl ControlRecord<'_> {
         for (j, &r) in resistance.iter().enumerate() {
             self.resistance[j * self.count + k] = r;
         }
-    }
-
-    /// The mean power the held part of absorber j's load takes over the step from sample k.
-    #[inline(always)]
-    pub fn held_power(&mut self, k: usize, j: usize, watts: f64) {
-        self.held_w[j * self.count + k] = watts;
     }
 }

@@ -10,7 +10,7 @@ use super::kernel::StepKernel;
 use super::nonlinear::ElementRecord;
 use super::outputs::{BLOCK, SparseRows};
 use super::rails::RailSamples;
-use super::record::{Record, RecordBuffers};
+use super::record::{AbsorberPowers, Record, RecordBuffers};
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{N_RAIL, StateSpace};
 use crate::sim::error::SimError;
@@ -80,10 +80,10 @@ pub fn states_rk4(
 pub struct Recorded {
     /// count × width: column s is the series of the stepper's own coordinate s.
     pub states: DMatrix<f64>,
-    /// A controlled stepper's resistances and held powers, absorber-major (see
-    /// [`ControlRecord`](super::record::ControlRecord)); zero for another stepper.
+    /// A controlled stepper's resistances, absorber-major, and its powers (see
+    /// [`ControlRecord`](super::record::ControlRecord)); zero and none for another stepper.
     pub resistance: Vec<f64>,
-    pub held_w: Vec<f64>,
+    pub powers: Option<AbsorberPowers>,
     /// A nonlinear stepper's record of its elements.
     pub elements: ElementRecord,
 }
@@ -107,7 +107,7 @@ pub fn recorded_states(
     let mut out = Recorded {
         states: DMatrix::zeros(count, width),
         resistance: vec![0.0; 4 * count],
-        held_w: vec![0.0; 4 * count],
+        powers: None,
         elements: ElementRecord::default(),
     };
     let buffers = RecordBuffers {
@@ -115,7 +115,7 @@ pub fn recorded_states(
         y: out.states.as_mut_slice(),
         sums: &mut sums,
         resistance: &mut out.resistance,
-        held_w: &mut out.held_w,
+        powers: &mut out.powers,
         elements: &mut out.elements,
     };
     let mut record = Record::new(&rows, width, window, [0.0; N_RAIL], buffers);

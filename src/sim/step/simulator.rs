@@ -9,7 +9,7 @@ use super::halves::MirrorSplit;
 use super::nonlinear::{self, ElementRecord};
 use super::outputs::{BLOCK, SparseRows};
 use super::rails::RailSamples;
-use super::record::{Record, RecordBuffers};
+use super::record::{AbsorberPowers, Record, RecordBuffers};
 use super::whole::WholeCar;
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, StaticSolver};
@@ -39,9 +39,9 @@ pub struct RunBuffers {
     /// Per output, [`LANES`] running sums of its samples.
     sums: Vec<f64>,
     /// A controlled run: per absorber, the load resistance held from each sample (Ω), and the
-    /// power the held part of the load takes over the step from it (W).
+    /// absorbers' powers over the record.
     resistance: Vec<f64>,
-    held_w: Vec<f64>,
+    powers: Option<AbsorberPowers>,
     /// A nonlinear run: what the record saw of the elements.
     elements: ElementRecord,
 }
@@ -54,9 +54,8 @@ pub struct RunOutputs<'b> {
     /// A controlled run: absorber j's resistance over the step from sample k at
     /// `[j·count + k]`.
     pub resistance: Option<&'b [f64]>,
-    /// A controlled run: the mean power the load's part above r_min takes over the step from
-    /// sample k, ΔR_k·i_{k+1}·∫i dt / dt, at `[j·count + k]` (0 after the last sample).
-    pub held_w: Option<&'b [f64]>,
+    /// A controlled run: the absorbers' powers, exact over the record.
+    pub powers: Option<&'b AbsorberPowers>,
     /// A nonlinear run: what the record saw of its elements (docs/nonlinear.md §3).
     pub elements: Option<&'b ElementRecord>,
 }
@@ -151,7 +150,7 @@ impl Simulator {
             y,
             sums,
             resistance,
-            held_w,
+            powers,
             elements,
         } = buffers;
         x0.resize(self.stepper.n_states(), 0.0);
@@ -163,8 +162,7 @@ impl Simulator {
         block.resize((self.width + N_INPUT) * BLOCK, 0.0);
         let keeps = self.stepper.keeps();
         resistance.resize(if keeps.resistances { 4 * count } else { 0 }, 0.0);
-        held_w.clear();
-        held_w.resize(resistance.len(), 0.0);
+        *powers = None;
         let inputs = rails.inputs();
         // The slopes of the step before the sample: at t = 0 there is none, and the slope
         // after stands alone (the mean of it with itself is itself, exactly).
@@ -174,7 +172,7 @@ impl Simulator {
             y,
             sums,
             resistance,
-            held_w,
+            powers,
             elements,
         };
         let mut record = Record::new(&self.rows, self.width, window, before, buffers);
@@ -190,7 +188,7 @@ impl Simulator {
             count,
             sums,
             resistance: keeps.resistances.then_some(&resistance[..]),
-            held_w: keeps.resistances.then_some(&held_w[..]),
+            powers: powers.as_ref(),
             elements: keeps.elements.then_some(&*elements),
         })
     }

@@ -1,0 +1,234 @@
+//! The absorbers' powers as exact integrals over the steps (docs/control.md §4).
+//!
+//! Over a step the controlled car moves as ż = M·z (z the state with the step's inputs, M the
+//! step's matrix: the rails a line, the resistances held), so z(t) = e^{M·t}·z_k and every
+//! quadratic quantity of the step integrates exactly:
+//!
+//! ∫₀^h zᵀ·Q·z dt = z_kᵀ·W·z_k,  W = ∫₀^h e^{Mᵀ·t}·Q·e^{M·t} dt,
+//!
+//! W from one exponential of twice the size (Van Loan, 1978). Over a record the sum of these
+//! is ⟨W, Σ_k z_k·z_kᵀ⟩: a run keeps the sum of outer products (half of it, symmetric) and
+//! contracts it with each W once, at the end. The record's powers are the integrals over the
+//! span its samples stand for, half a step either side of them (n samples, n·dt; the mean of
+//! the samples is the midpoint rule of that span): the half steps at its ends are integrated
+//! on their own.
+
+use nalgebra::DMatrix;
+
+use crate::sim::error::SimError;
+use crate::sim::step::record::AbsorberPowers;
+
+/// The quadratic forms of one step matrix: per absorber ∫i² and ∫i·w over a whole step and
+/// over its first half, packed (upper triangle, off-diagonal terms doubled, so that a form's
+/// value on a packed outer product is a dot product), and the currents at the half step.
+#[derive(Clone, Debug)]
+pub struct PowerForms {
+    n: usize,
+    /// [∫i_j²; ∫i_j·w_j] for j = 0..4 over a step, then over its first half.
+    full: [Vec<f64>; 8],
+    half: [Vec<f64>; 8],
+    /// The four currents at t = h/2 as rows over z (4 × n, row-major).
+    half_currents: Vec<f64>,
+}
+
+/// Where the forms read an absorber: its current's index in z, its velocity as a row over z.
+pub struct Readings<'a> {
+    pub current: [usize; 4],
+    pub velocity: [&'a [(usize, f64)]; 4],
+}
+
+impl PowerForms {
+    /// The forms of the step ż = M·z over `h`.
+    pub fn new(m: &DMatrix<f64>, h: f64, at: &Readings) -> Result<PowerForms, SimError> {
+        let n = m.nrows();
+        let mut full: [Vec<f64>; 8] = Default::default();
+        let mut half: [Vec<f64>; 8] = Default::default();
+        for j in 0..4 {
+            let mut c = DMatrix::zeros(n, 1);
+            c[(at.current[j], 0)] = 1.0;
+            let mut d = DMatrix::zeros(n, 1);
+            for &(i, coefficient) in at.velocity[j] {
+                d[(i, 0)] += coefficient;
+            }
+            let ii = &c * c.transpose();
+            let iw = (&c * d.transpose() + &d * c.transpose()) * 0.5;
+            for (slot, q) in [(j, ii), (4 + j, iw)] {
+                let (whole, first_half) = gramian(m, &q, h)?;
+                full[slot] = packed(&whole);
+                half[slot] = packed(&first_half);
+            }
+        }
+        let e = (m * (h / 2.0)).exp();
+        let half_currents = (0..4)
+            .flat_map(|j| e.row(at.current[j]).iter().copied().collect::<Vec<_>>())
+            .collect();
+        Ok(PowerForms {
+            n,
+            full,
+            half,
+            half_currents,
+        })
+    }
+
+    /// The dimension of z.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// [∫i_j²; ∫i_j·w_j] over the steps whose outer products `sums` holds.
+    pub fn over(&self, sums: &[f64]) -> [f64; 8] {
+        std::array::from_fn(|f| dot(&self.full[f], sums))
+    }
+
+    /// The same over the first half of a step from z (`first`), or over its second half.
+    pub fn over_half(&self, z: &[f64], first: bool) -> [f64; 8] {
+        let mut outer = vec![0.0; self.full[0].len()];
+        add_outer(&mut outer, z);
+        std::array::from_fn(|f| {
+            let half = dot(&self.half[f], &outer);
+            if first {
+                half
+            } else {
+                dot(&self.full[f], &outer) - half
+            }
+        })
+    }
+
+    /// The four currents half a step after z.
+    pub fn currents_at_half(&self, z: &[f64]) -> [f64; 4] {
+        std::array::from_fn(|j| dot(&self.half_currents[j * self.n..(j + 1) * self.n], z))
+    }
+}
+
+/// ∫₀^h and ∫₀^{h/2} of e^{Mᵀt}·Q·e^{Mt} dt, by Van Loan's exponential of [[−Mᵀ, Q], [0, M]]
+/// over h/2, the whole step by W(h) = W(h/2) + e^{Mᵀh/2}·W(h/2)·e^{Mh/2}.
+fn gramian(
+    m: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    h: f64,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), SimError> {
+    let n = m.nrows();
+    let mut big = DMatrix::zeros(2 * n, 2 * n);
+    big.view_mut((0, 0), (n, n)).copy_from(&(-m.transpose()));
+    big.view_mut((0, n), (n, n)).copy_from(q);
+    big.view_mut((n, n), (n, n)).copy_from(m);
+    let e = (big * (h / 2.0)).exp();
+    if e.iter().any(|v| !v.is_finite()) {
+        return Err(SimError::NonFinite {
+            what: "the exponential of a step's power forms".into(),
+        });
+    }
+    let phi = e.view((n, n), (n, n)).into_owned();
+    let first_half = phi.transpose() * e.view((0, n), (n, n));
+    let whole = &first_half + phi.transpose() * &first_half * &phi;
+    Ok((whole, first_half))
+}
+
+/// The upper triangle of a symmetric matrix, row by row, its off-diagonal terms doubled.
+fn packed(w: &DMatrix<f64>) -> Vec<f64> {
+    let n = w.nrows();
+    let mut out = Vec::with_capacity(n * (n + 1) / 2);
+    for i in 0..n {
+        out.push(w[(i, i)]);
+        for j in i + 1..n {
+            out.push(w[(i, j)] + w[(j, i)]);
+        }
+    }
+    out
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// sums ← sums + the upper triangle of z·zᵀ, row by row (the layout of [`packed`]).
+#[inline]
+pub fn add_outer(sums: &mut [f64], z: &[f64]) {
+    let mut rest = sums;
+    for (i, &zi) in z.iter().enumerate() {
+        let (row, tail) = rest.split_at_mut(z.len() - i);
+        for (s, &zj) in row.iter_mut().zip(&z[i..]) {
+            *s += zi * zj;
+        }
+        rest = tail;
+    }
+}
+
+/// The length of a packed outer product of z of dimension n.
+pub fn packed_len(n: usize) -> usize {
+    n * (n + 1) / 2
+}
+
+/// The powers of a record from its integrals: per absorber ∫i², ∫i·w and the load's ∫R·i²
+/// over the span, and the currents at its two ends.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RecordIntegrals {
+    pub i2: [f64; 4],
+    pub iw: [f64; 4],
+    pub load: [f64; 4],
+    pub currents_start: [f64; 4],
+    pub currents_end: [f64; 4],
+}
+
+/// The machine's constants a record's powers need.
+#[derive(Clone, Copy, Debug)]
+pub struct Machine {
+    pub k_e: f64,
+    pub r_a: f64,
+    pub l_a: f64,
+}
+
+impl RecordIntegrals {
+    /// The mean powers over a span of `span_s` seconds.
+    pub fn powers(&self, machine: Machine, span_s: f64) -> AbsorberPowers {
+        let per = |x: f64| x / span_s;
+        AbsorberPowers {
+            load_w: self.load.map(per),
+            copper_w: self.i2.map(|x| per(machine.r_a * x)),
+            mechanical_w: self.iw.map(|x| per(machine.k_e * x)),
+            stored_w: std::array::from_fn(|j| {
+                let (a, b) = (self.currents_start[j], self.currents_end[j]);
+                per(0.5 * machine.l_a * (b * b - a * a))
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scalar ẋ = −a·x: ∫₀^h x² dt from x_0 is x_0²·(1 − e^{−2ah})/(2a), and the packed
+    /// accumulation of two steps gives the sum of their integrals.
+    #[test]
+    fn the_forms_integrate_a_decay_exactly() {
+        let (a, h) = (2300.0, 1e-3);
+        let m = DMatrix::from_element(1, 1, -a);
+        let q = DMatrix::from_element(1, 1, 1.0);
+        let (whole, first_half) = gramian(&m, &q, h).unwrap();
+        let exact = |t: f64| (1.0 - (-2.0 * a * t).exp()) / (2.0 * a);
+        assert!(
+            (whole[(0, 0)] / exact(h) - 1.0).abs() < 1e-13,
+            "{}",
+            whole[(0, 0)]
+        );
+        assert!((first_half[(0, 0)] / exact(h / 2.0) - 1.0).abs() < 1e-13);
+        let mut sums = vec![0.0; packed_len(1)];
+        add_outer(&mut sums, &[0.3]);
+        add_outer(&mut sums, &[-0.2]);
+        let value = dot(&packed(&whole), &sums);
+        assert!((value / ((0.09 + 0.04) * exact(h)) - 1.0).abs() < 1e-13);
+    }
+
+    /// The packed layout: ⟨W, z·zᵀ⟩ = zᵀ·W·z for a symmetric W.
+    #[test]
+    fn a_packed_form_on_a_packed_outer_product_is_the_quadratic_form() {
+        let w = DMatrix::from_fn(3, 3, |i, j| 1.0 + (i * j) as f64 + (i + j) as f64 * 0.5);
+        let z = [0.7, -1.3, 2.1];
+        let mut outer = vec![0.0; packed_len(3)];
+        add_outer(&mut outer, &z);
+        let zv = nalgebra::DVector::from_column_slice(&z);
+        let quadratic = (zv.transpose() * &w * &zv)[(0, 0)];
+        assert!((dot(&packed(&w), &outer) - quadratic).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,508 @@
+//! An independent reference for the controlled car (docs/control.md §4): the same ODEs
+//! integrated by an adaptive Dormand–Prince 5(4) method, with nothing of the stepper's
+//! construction — no exponential, no Γ_E, no held voltage, no cached steps. The car is written
+//! in its second-order form from the model's masses, stiffness, damping and kinematic rows,
+//!
+//! M·q̈ = −K·q − C·q̇ − Σ_j r_j·k_e·i_j + Σ_w r_w·(k3·η_w + c3·η̇_w),
+//! L_a·di_j/dt = k_e·r_j·q̇ − (R_a + R_j)·i_j,
+//!
+//! the rails linear between their samples, the resistance R_j switched at the control instants
+//! t_k = k·T_c by the law from the sensors read at t_k (through a first-order lag τ·ṁ = v − m
+//! integrated with the car), and the powers ∫R_j·i_j², ∫R_a·i_j² and ∫k_e·i_j·w_j carried as
+//! three more states per absorber over the record. Each interval between two rail samples is
+//! integrated on its own (the rails' slope changes there, the resistance at a control instant),
+//! its steps chosen to hold the local error within the tolerances.
+
+use nalgebra::DVector;
+
+use super::law::{Law, LawBounds, Sensed};
+use crate::sim::car::model::{Model, N_DOF, N_RAIL};
+use crate::sim::step::contract::Window;
+use crate::sim::step::rails::RailSamples;
+
+/// What the controller of the reference is: its law (an on-off law's deadband in it) and
+/// bounds, its period and its sensor lag.
+#[derive(Clone, Copy, Debug)]
+pub struct Controller {
+    pub law: Law,
+    pub bounds: LawBounds,
+    pub period_s: f64,
+    pub lag_s: f64,
+}
+
+/// A reference run: the outputs of the window's samples (output-major, `count` each), the
+/// resistances held from each sample (absorber-major), and the powers over the span the
+/// samples stand for (half a step either side of them), W.
+pub struct ReferenceRun {
+    pub outputs: Vec<f64>,
+    pub count: usize,
+    pub resistance: Vec<f64>,
+    pub load_w: [f64; 4],
+    pub copper_w: [f64; 4],
+    pub mechanical_w: [f64; 4],
+    /// (L_a/2)·(i_end² − i_start²) over the record, per absorber, over its duration: W.
+    pub stored_w: [f64; 4],
+}
+
+/// Coordinates of the reference's state vector.
+const Q: usize = 0;
+const V: usize = N_DOF;
+const I: usize = 2 * N_DOF;
+/// The sensors' lagged body and bogie velocities of each absorber.
+const LAG: usize = I + 4;
+/// The integrals of the load's, the copper's and the machine's power.
+const LOAD: usize = LAG + 8;
+const COPPER: usize = LOAD + 4;
+const MECH: usize = COPPER + 4;
+const N: usize = MECH + 4;
+
+/// The car's equations with the resistances held, and the rails over one interval.
+struct Equations<'a> {
+    model: &'a Model,
+    minv: DVector<f64>,
+    /// Per absorber: its kinematic row, and its body and bogie parts (the sensors).
+    rows: Vec<(DVector<f64>, DVector<f64>, DVector<f64>)>,
+    k_e: f64,
+    r_a: f64,
+    l_a: f64,
+    lag_s: f64,
+}
+
+impl<'a> Equations<'a> {
+    fn new(model: &'a Model, lag_s: f64) -> Equations<'a> {
+        let ab = model.central.absorber.expect("a car with absorbers");
+        let rows = model
+            .central_rows
+            .iter()
+            .map(|r| {
+                let part = |range: std::ops::Range<usize>, sign: f64| {
+                    DVector::from_fn(
+                        N_DOF,
+                        |i, _| if range.contains(&i) { sign * r[i] } else { 0.0 },
+                    )
+                };
+                (r.clone(), part(0..3, 1.0), part(3..9, -1.0))
+            })
+            .collect();
+        Equations {
+            model,
+            minv: model.mass.map(|m| 1.0 / m),
+            rows,
+            k_e: ab.k_e,
+            r_a: ab.r_a,
+            l_a: ab.l_a,
+            lag_s,
+        }
+    }
+
+    /// q̈ at state y with rails η and slopes η̇.
+    fn acceleration(&self, y: &[f64], eta: &[f64], deta: &[f64]) -> DVector<f64> {
+        let m = self.model;
+        let q = DVector::from_column_slice(&y[Q..Q + N_DOF]);
+        let v = DVector::from_column_slice(&y[V..V + N_DOF]);
+        let mut force = -(&m.stiffness * &q) - (&m.damping * &v);
+        for (j, (r, _, _)) in self.rows.iter().enumerate() {
+            force.axpy(-self.k_e * y[I + j], r, 1.0);
+        }
+        let ts = &m.params.track_support;
+        for (w, r) in m.wheel_rows.iter().enumerate() {
+            force.axpy(ts.k3 * eta[w] + ts.c3 * deta[w], r, 1.0);
+        }
+        force.component_mul(&self.minv)
+    }
+
+    /// ẏ with the resistances `r` held, the record's powers counted when `counting`.
+    fn rate(
+        &self,
+        y: &[f64],
+        (eta, deta): (&[f64], &[f64]),
+        r: &[f64; 4],
+        counting: bool,
+    ) -> Vec<f64> {
+        let mut dy = vec![0.0; N];
+        dy[Q..Q + N_DOF].copy_from_slice(&y[V..V + N_DOF]);
+        let acc = self.acceleration(y, eta, deta);
+        dy[V..V + N_DOF].copy_from_slice(acc.as_slice());
+        let v = DVector::from_column_slice(&y[V..V + N_DOF]);
+        for (j, (row, body, bogie)) in self.rows.iter().enumerate() {
+            let (i, w) = (y[I + j], row.dot(&v));
+            dy[I + j] = (self.k_e * w - (self.r_a + r[j]) * i) / self.l_a;
+            if self.lag_s > 0.0 {
+                dy[LAG + 2 * j] = (body.dot(&v) - y[LAG + 2 * j]) / self.lag_s;
+                dy[LAG + 2 * j + 1] = (bogie.dot(&v) - y[LAG + 2 * j + 1]) / self.lag_s;
+            }
+            if counting {
+                dy[LOAD + j] = r[j] * i * i;
+                dy[COPPER + j] = self.r_a * i * i;
+                dy[MECH + j] = self.k_e * i * w;
+            }
+        }
+        dy
+    }
+
+    /// What absorber j's sensors read in state y.
+    fn sensed(&self, y: &[f64], j: usize) -> Sensed {
+        if self.lag_s > 0.0 {
+            return Sensed {
+                v_body: y[LAG + 2 * j],
+                v_bogie: y[LAG + 2 * j + 1],
+            };
+        }
+        let v = DVector::from_column_slice(&y[V..V + N_DOF]);
+        let (_, body, bogie) = &self.rows[j];
+        Sensed {
+            v_body: body.dot(&v),
+            v_bogie: bogie.dot(&v),
+        }
+    }
+
+    /// Output values at state y (the rails' slope at a sample the mean of the two sides').
+    fn outputs(&self, y: &[f64], eta: &[f64], deta: &[f64], out: &mut [f64]) {
+        let acc = self.acceleration(y, eta, deta);
+        for (o, def) in self.model.outputs.iter().enumerate() {
+            let mut sum = 0.0;
+            for i in 0..N_DOF {
+                sum += def.q[i] * y[Q + i] + def.v[i] * y[V + i] + def.acc[i] * acc[i];
+            }
+            for j in 0..4 {
+                sum += def.current[j] * y[I + j];
+            }
+            for w in 0..N_RAIL {
+                sum += def.eta[w] * eta[w] + def.deta[w] * deta[w];
+            }
+            out[o] = sum;
+        }
+    }
+}
+
+/// The Dormand–Prince 5(4) tableau.
+const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+/// The fifth-order weights (the last stage's row) less the fourth-order ones: the error.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+/// The tolerances of a step: relative, and absolute per kind of state.
+struct Tolerance {
+    rtol: f64,
+    atol: Vec<f64>,
+}
+
+/// y advanced over `h_total` by adaptive steps (the first of `h`, the last one's size
+/// returned for the next interval), the rails linear over it from (η, η̇).
+fn advance(
+    eq: &Equations,
+    y: &mut [f64],
+    (eta0, deta): (&[f64], &[f64]),
+    r: &[f64; 4],
+    (h_total, mut h): (f64, f64),
+    (tol, counting): (&Tolerance, bool),
+) -> f64 {
+    let mut t = 0.0;
+    let rails_at = |s: f64| -> Vec<f64> { eta0.iter().zip(deta).map(|(e, d)| e + d * s).collect() };
+    while t < h_total {
+        let step = h.min(h_total - t);
+        let mut k: Vec<Vec<f64>> = Vec::with_capacity(7);
+        for s in 0..7 {
+            let mut ys = y.to_vec();
+            for (prev, a) in k.iter().zip(&A[s]) {
+                for (v, kv) in ys.iter_mut().zip(prev) {
+                    *v += step * a * kv;
+                }
+            }
+            k.push(eq.rate(&ys, (&rails_at(t + C[s] * step), deta), r, counting));
+        }
+        let mut worst = 0.0f64;
+        let mut next = y.to_vec();
+        for n in 0..N {
+            let fifth: f64 = (0..6).map(|s| A[6][s] * k[s][n]).sum();
+            next[n] = y[n] + step * fifth;
+            let err: f64 = step * (0..7).map(|s| E[s] * k[s][n]).sum::<f64>();
+            let scale = tol.atol[n] + tol.rtol * y[n].abs().max(next[n].abs());
+            worst = worst.max((err / scale).abs());
+        }
+        if worst <= 1.0 {
+            y.copy_from_slice(&next);
+            t += step;
+        }
+        h = step * (0.9 * worst.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+    }
+    h
+}
+
+/// The reference run of `model` (its absorbers at any R_n: the controller sets it) over
+/// `rails` from rest at static equilibrium, the record `window`, to the relative tolerance
+/// `rtol`.
+pub fn reference_run(
+    model: &Model,
+    controller: Controller,
+    rails: &RailSamples,
+    window: Window,
+    rtol: f64,
+) -> ReferenceRun {
+    let dt = rails.dt;
+    let eq = Equations::new(model, controller.lag_s);
+    let mut y = vec![0.0; N];
+    let x0 = model.static_state(&rails.at_start()).expect("static state");
+    y[..2 * N_DOF].copy_from_slice(&x0.as_slice()[..2 * N_DOF]);
+    let tol = Tolerance {
+        rtol,
+        atol: (0..N)
+            .map(|n| {
+                if n < V {
+                    1e-12
+                } else if n < I {
+                    1e-11
+                } else if n < LOAD {
+                    1e-10
+                } else {
+                    1e-9
+                }
+            })
+            .collect(),
+    };
+    let n_out = model.outputs.len();
+    let count = window.count;
+    let mut out = ReferenceRun {
+        outputs: vec![0.0; n_out * count],
+        count,
+        resistance: vec![0.0; 4 * count],
+        load_w: [0.0; 4],
+        copper_w: [0.0; 4],
+        mechanical_w: [0.0; 4],
+        stored_w: [0.0; 4],
+    };
+    let per_period = (controller.period_s / dt).round() as usize;
+    let mut r = [controller.bounds.r_max; 4];
+    let mut h = dt / 16.0;
+    let mut values = vec![0.0; n_out];
+    let eta = |k: usize| -> Vec<f64> { (0..N_RAIL).map(|w| rails.eta[(w, k)]).collect() };
+    let slope = |k: usize| -> Vec<f64> {
+        let k = k.min(rails.steps() - 1);
+        (0..N_RAIL)
+            .map(|w| (rails.eta[(w, k + 1)] - rails.eta[(w, k)]) / dt)
+            .collect()
+    };
+    let currents = |y: &[f64]| -> [f64; 4] { std::array::from_fn(|j| y[I + j]) };
+    let (mut i_start, mut i_end) = ([0.0; 4], [0.0; 4]);
+    let last = window.end() - 1;
+    for k in 0..window.end() {
+        if k % per_period == 0 {
+            for (j, rj) in r.iter_mut().enumerate() {
+                *rj = controller
+                    .law
+                    .resistance(&eq.sensed(&y, j), &controller.bounds, *rj);
+            }
+        }
+        if let Some(at) = window.index(k) {
+            let mean = if k == 0 {
+                slope(0)
+            } else {
+                slope(k - 1)
+                    .iter()
+                    .zip(slope(k))
+                    .map(|(a, b)| 0.5 * (a + b))
+                    .collect()
+            };
+            eq.outputs(&y, &eta(k), &mean, &mut values);
+            for (o, v) in values.iter().enumerate() {
+                out.outputs[o * count + at] = *v;
+            }
+            for (j, rj) in r.iter().enumerate() {
+                out.resistance[j * count + at] = *rj;
+            }
+        }
+        let rails_k = (eta(k), slope(k));
+        let half: Vec<f64> = rails_k
+            .0
+            .iter()
+            .zip(&rails_k.1)
+            .map(|(e, d)| e + d * dt / 2.0)
+            .collect();
+        let mut go = |y: &mut Vec<f64>, from: &[f64], span: f64, counting: bool| {
+            h = advance(&eq, y, (from, &rails_k.1), &r, (span, h), (&tol, counting));
+        };
+        // The span the samples stand for: half a step either side of them.
+        if k + 1 == window.first {
+            go(&mut y, &rails_k.0, dt / 2.0, false);
+            i_start = currents(&y);
+            go(&mut y, &half, dt / 2.0, true);
+        } else if k == last {
+            go(&mut y, &rails_k.0, dt / 2.0, true);
+            i_end = currents(&y);
+        } else {
+            go(&mut y, &rails_k.0, dt, window.index(k).is_some());
+        }
+    }
+    assert!(
+        window.first > 0,
+        "the reference's span starts half a step before the record"
+    );
+    let record_s = count as f64 * dt;
+    for j in 0..4 {
+        out.load_w[j] = y[LOAD + j] / record_s;
+        out.copper_w[j] = y[COPPER + j] / record_s;
+        out.mechanical_w[j] = y[MECH + j] / record_s;
+        out.stored_w[j] = 0.5 * eq.l_a * (i_end[j].powi(2) - i_start[j].powi(2)) / record_s;
+    }
+    out
+}
+
+#[cfg(test)]
+mod explore {
+    use super::*;
+    use crate::sim::cancel::Cancel;
+    use crate::sim::car::model::OutputKind;
+    use crate::sim::car::vehicle::Variant;
+    use crate::sim::control::clock::Controller as Clock;
+    use crate::sim::control::law_stepper;
+    use crate::sim::control::tests::{SKY, car, rails};
+    use crate::sim::step::simulator::{RunBuffers, Simulator};
+
+    fn rms(x: &[f64]) -> f64 {
+        let m = x.iter().sum::<f64>() / x.len() as f64;
+        (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
+    }
+
+    #[test]
+    #[ignore]
+    fn explore_the_scheme_against_the_reference() {
+        for (name, law) in [
+            ("sky", SKY),
+            ("on-off", Law::SkyhookOnOff { deadband: 0.0 }),
+        ] {
+            for dt in [1e-3, 5e-4, 2.5e-4] {
+                let car = car();
+                let mut central = car.central(Variant::Electromechanical);
+                let ab = central.absorber.as_mut().unwrap();
+                ab.r_n = 1.0;
+                let bounds = LawBounds::new(ab, 1.0, 2000.0);
+                let model = Model::with_central(&car, Variant::Electromechanical, central).unwrap();
+                let steps = (6.0 / dt) as usize;
+                let rails = rails(&model, 80.0 / 3.6, dt, steps);
+                let window = Window::new((2.0 / dt) as usize, steps + 1 - (2.0 / dt) as usize);
+                let clock = Clock::new(&model, law, bounds, dt, dt, 0.0);
+                let sim = Simulator::with(&model, dt, law_stepper(&model, dt, clock).unwrap());
+                let mut buffers = RunBuffers::default();
+                let y = sim
+                    .run(&rails, window, &mut buffers, Cancel::never())
+                    .unwrap();
+                let controller = Controller {
+                    law,
+                    bounds,
+                    period_s: dt,
+                    lag_s: 0.0,
+                };
+                let t0 = std::time::Instant::now();
+                let r = reference_run(&model, controller, &rails, window, 1e-8);
+                let took = t0.elapsed();
+                let floor = model.output_of(OutputKind::FloorAcceleration, 0).unwrap();
+                let n = r.count;
+                let a = rms(y.row(floor));
+                let b = rms(&r.outputs[floor * n..(floor + 1) * n]);
+                let cur = model.output_of(OutputKind::Current, 0).unwrap();
+                let ic = rms(y.row(cur));
+                let ir = rms(&r.outputs[cur * n..(cur + 1) * n]);
+                let load = y.powers.unwrap().load_w[0];
+                eprintln!(
+                    "{name} dt {dt}: floor rms {a:.6} ref {b:.6} ({:+.3e}); i rms {:+.3e}; load0 {load:.4} ref {:.4} ({:+.3e}); ref mech {:.3} load+copper+stored {:.3}; {took:?}",
+                    a / b - 1.0,
+                    ic / ir - 1.0,
+                    r.load_w[0],
+                    load / r.load_w[0] - 1.0,
+                    r.mechanical_w[0],
+                    r.load_w[0] + r.copper_w[0] + r.stored_w[0]
+                );
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod explore_passive {
+    use super::*;
+    use crate::sim::cancel::Cancel;
+    use crate::sim::car::model::OutputKind;
+    use crate::sim::car::vehicle::Variant;
+    use crate::sim::control::tests::{car, rails};
+    use crate::sim::step::simulator::{RunBuffers, Simulator};
+
+    #[test]
+    #[ignore]
+    fn explore_passive_sample_means_against_exact_integrals() {
+        for dt in [1e-3, 5e-4] {
+            let car = car();
+            let model = Model::new(&car, Variant::Electromechanical).unwrap();
+            let ab = model.central.absorber.unwrap();
+            let bounds = LawBounds::new(&ab, ab.r_n, ab.r_n);
+            let steps = (8.0 / dt) as usize;
+            let rails = rails(&model, 80.0 / 3.6, dt, steps);
+            let window = Window::new((2.0 / dt) as usize, steps - (2.0 / dt) as usize);
+            let sim = Simulator::new(&model, dt).unwrap();
+            let mut buffers = RunBuffers::default();
+            let y = sim
+                .run(&rails, window, &mut buffers, Cancel::never())
+                .unwrap();
+            let controller = Controller {
+                law: Law::SkyhookOnOff { deadband: 0.0 },
+                bounds,
+                period_s: dt,
+                lag_s: 0.0,
+            };
+            let r = reference_run(&model, controller, &rails, window, 1e-10);
+            let n = window.count;
+            for j in 0..4 {
+                let i = y.row(model.output_of(OutputKind::Current, j).unwrap());
+                let w = y.row(model.output_of(OutputKind::CentralVelocity, j).unwrap());
+                let i2 = i.iter().map(|x| x * x).sum::<f64>() / n as f64;
+                let iw = i.iter().zip(w).map(|(a, b)| a * b).sum::<f64>() / n as f64;
+                let (load, mech) = (ab.r_n * i2, ab.k_e * iw);
+                let copper = ab.r_a * i2;
+                eprintln!(
+                    "dt {dt} absorber {j}: load {:+.3e} mech {:+.3e} vs exact; sample balance {:+.3e}; exact balance {:+.3e}",
+                    load / r.load_w[j] - 1.0,
+                    mech / r.mechanical_w[j] - 1.0,
+                    (mech - load - copper - r.stored_w[j]) / mech,
+                    (r.mechanical_w[j] - r.load_w[j] - r.copper_w[j] - r.stored_w[j])
+                        / r.mechanical_w[j]
+                );
+            }
+        }
+    }
+}
