@@ -41,6 +41,7 @@ fn start() -> Fixture {
         insecure_open: false,
         metrics_bind: None,
         webhooks: Default::default(),
+        retention: None,
     };
     // The server on its own thread and runtime, as in production (and as the service tests
     // run it): its future holds database connections that are not `Send` across awaits.

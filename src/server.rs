@@ -5,6 +5,9 @@
 //! - `worker`: a worker pool alone, with `/healthz`, `/readyz` and `/metrics` on an optional
 //!   `--bind` for an orchestrator.
 //!
+//! Either role delivers webhooks and, with `--retain-days`, purges the studies that ended
+//! long enough ago ([`retention`]).
+//!
 //! Start-up order matters: the database is opened and migrated, leases of dead processes of
 //! this host are ended (so their running pieces resume at once; a live node's are never
 //! touched), the work notifications are subscribed, the worker pool starts, then the API.
@@ -31,6 +34,10 @@ use crate::worker::{
     self, Doorbell, NodeId, Pool, Runner, WorkerConfig, ring_on_notifications,
     take_over_dead_leases,
 };
+
+pub mod retention;
+
+pub use retention::RetentionArgs;
 
 #[derive(Debug, clap::Args)]
 pub struct ServeArgs {
@@ -80,6 +87,8 @@ pub struct ServeArgs {
     pub quota_burst: u32,
     #[command(flatten)]
     pub webhooks: WebhookArgs,
+    #[command(flatten)]
+    pub retention: RetentionArgs,
 }
 
 /// How this node delivers webhooks (docs/webhooks.md); the same on `serve` and `worker`.
@@ -127,6 +136,8 @@ pub struct WorkerArgs {
     pub bind: Option<String>,
     #[command(flatten)]
     pub webhooks: WebhookArgs,
+    #[command(flatten)]
+    pub retention: RetentionArgs,
 }
 
 /// Everything the server needs, with defaults for tests and embedding.
@@ -141,6 +152,8 @@ pub struct ServerConfig {
     pub metrics_bind: Option<String>,
     /// How this node delivers webhooks.
     pub webhooks: DeliverySettings,
+    /// Purge the studies that ended longer ago than this (`None`: keep every study).
+    pub retention: Option<Duration>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -181,6 +194,7 @@ impl ServeArgs {
             insecure_open: self.insecure_open,
             metrics_bind: self.metrics_bind.clone(),
             webhooks,
+            retention: self.retention.retain_days,
             ..node_config(&self.database, workers)
         }
     }
@@ -193,6 +207,7 @@ impl WorkerArgs {
             .map_or_else(worker::default_workers, usize::from);
         ServerConfig {
             webhooks: self.webhooks.settings(),
+            retention: self.retention.retain_days,
             ..node_config(&self.database, workers)
         }
     }
@@ -212,6 +227,7 @@ fn node_config(database: &Location, workers: usize) -> ServerConfig {
         insecure_open: false,
         metrics_bind: None,
         webhooks: DeliverySettings::default(),
+        retention: None,
     }
 }
 
@@ -272,8 +288,10 @@ struct Node {
     bell: Arc<Doorbell>,
     pool: Pool,
     notifications: Option<JoinHandle<()>>,
-    /// The delivery of webhooks, and what stops it.
+    /// The delivery of webhooks, the purge of ended studies (`--retain-days`), and what stops
+    /// them.
     deliveries: (JoinHandle<()>, watch::Sender<bool>),
+    retention: Option<JoinHandle<()>>,
 }
 
 impl Node {
@@ -308,6 +326,9 @@ impl Node {
             id.clone(),
         )?;
         let (stop_deliveries, stopped) = watch::channel(false);
+        let retention = config
+            .retention
+            .map(|age| retention::spawn(Arc::clone(&store), age, stopped.clone()));
         let deliveries = deliver::spawn(
             Arc::clone(&store),
             config.webhooks.clone(),
@@ -321,6 +342,7 @@ impl Node {
             pool,
             notifications,
             deliveries: (deliveries, stop_deliveries),
+            retention,
         })
     }
 
@@ -342,6 +364,10 @@ impl Node {
         let (deliveries, stop_deliveries) = self.deliveries;
         let _ = stop_deliveries.send(true);
         let _ = deliveries.await;
+        if let Some(retention) = self.retention {
+            // A purge in flight ends with its batch's study: each goes in a transaction.
+            let _ = retention.await;
+        }
         let pool = self.pool;
         pool.stop();
         if tokio::task::spawn_blocking(move || pool.join())

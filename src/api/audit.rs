@@ -1,4 +1,5 @@
-//! `GET /v1/audit`: who submitted, cancelled, created or revoked what, when and from where.
+//! `GET /v1/audit`: who submitted, cancelled, deleted, created or revoked what, when and from
+//! where.
 
 use axum::Json;
 use axum::extract::rejection::QueryRejection;
@@ -26,7 +27,8 @@ pub struct AuditItem {
     pub seq: i64,
     /// RFC 3339, UTC.
     pub at: String,
-    /// `study.submit`, `study.cancel`, `key.create` or `key.revoke`.
+    /// `study.submit`, `study.cancel`, `study.delete`, `study.purge` (by `--retain-days`),
+    /// `key.create` or `key.revoke`.
     pub action: String,
     /// The key that acted; `null` in the open mode or from the command line.
     pub key_name: Option<String>,
@@ -34,7 +36,7 @@ pub struct AuditItem {
     pub tenant: Option<String>,
     /// The study id or key name acted on.
     pub target: Option<String>,
-    /// The peer address of the request, or `cli`.
+    /// The peer address of the request, `cli`, or `retention` (a purge).
     pub client: String,
     pub detail: Option<String>,
 }

@@ -9,6 +9,7 @@ pub mod audit;
 pub mod body;
 pub mod caching;
 pub mod dashboard;
+pub mod deletion;
 pub mod events;
 pub mod keys;
 pub mod meta;
@@ -102,7 +103,7 @@ impl Default for ApiSettings {
         license(name = "MIT", identifier = "MIT"),
     ),
     tags(
-        (name = "studies", description = "Submit, follow and cancel studies"),
+        (name = "studies", description = "Submit, follow, cancel and delete studies"),
         (name = "results", description = "Indicators and power curve of a study"),
         (name = "reference", description = "Built-in vehicles and default limits"),
         (name = "operations", description = "Health, readiness and metrics"),
@@ -118,7 +119,7 @@ struct ApiDoc;
 fn routes() -> (OpenApiRouter<AppState>, OpenApiRouter<AppState>) {
     let timed = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(studies::submit, studies::list_studies))
-        .routes(routes!(studies::get_study))
+        .routes(routes!(studies::get_study, deletion::delete_study))
         .routes(routes!(studies::cancel_study))
         .routes(routes!(webhooks::deliveries))
         .routes(routes!(webhooks::redeliver))
@@ -230,7 +231,7 @@ fn cors(origins: &[String]) -> Option<CorsLayer> {
     Some(
         CorsLayer::new()
             .allow_origin(allow)
-            .allow_methods([Method::GET, Method::POST])
+            .allow_methods([Method::GET, Method::POST, Method::DELETE])
             .allow_headers([
                 header::CONTENT_TYPE,
                 header::ACCEPT,

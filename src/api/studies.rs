@@ -165,7 +165,7 @@ async fn replayed(
 
 /// Record `action` on a study; a failure to record is logged, not answered (the action
 /// already happened).
-async fn audit(
+pub(super) async fn audit(
     state: &AppState,
     caller: &Caller,
     action: &str,

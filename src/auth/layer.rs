@@ -285,7 +285,8 @@ fn guard(method: &Method, path: &str) -> Guard {
     }
     if path.starts_with("/v1/keys") || path.starts_with("/v1/audit") {
         Guard::Api(Scope::Admin)
-    } else if method == Method::POST {
+    } else if method == Method::POST || method == Method::DELETE {
+        // A delete asks what a cancel asks: the same tenant's `submit`.
         Guard::Api(Scope::Submit)
     } else {
         Guard::Api(Scope::Read)
@@ -347,6 +348,7 @@ mod tests {
                 "/v1/studies/x/cancel",
                 Guard::Api(Scope::Submit),
             ),
+            (Method::DELETE, "/v1/studies/x", Guard::Api(Scope::Submit)),
             (Method::GET, "/v1/keys", Guard::Api(Scope::Admin)),
             (Method::GET, "/v1/audit", Guard::Api(Scope::Admin)),
             (Method::GET, "/v1/unknown", Guard::Api(Scope::Read)),

@@ -151,7 +151,9 @@ async fn attempt(store: &dyn Store, settings: &DeliverySettings, owner: String, 
     };
     match store.finish_attempt(report).await {
         Ok(true) => {}
-        Ok(false) => tracing::warn!("a webhook delivery's lease ran out during its attempt"),
+        Ok(false) => tracing::warn!(
+            "a webhook delivery's lease ran out during its attempt, or its study was deleted"
+        ),
         Err(e) => tracing::warn!(error = %e, "logging a webhook attempt failed"),
     }
 }

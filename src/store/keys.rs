@@ -22,7 +22,7 @@ use super::webhooks::NewTarget;
 )]
 #[serde(rename_all = "snake_case")]
 pub enum Scope {
-    /// Submit and cancel studies.
+    /// Submit, cancel and delete studies.
     Submit,
     /// Read studies, their events, results, reports and plots.
     Read,
@@ -140,11 +140,12 @@ pub struct AuditEntry {
     pub key_id: Option<String>,
     pub key_name: Option<String>,
     pub tenant: Option<String>,
-    /// `study.submit`, `study.cancel`, `key.create`, `key.revoke`.
+    /// `study.submit`, `study.cancel`, `study.delete`, `study.purge`, `key.create`,
+    /// `key.revoke`.
     pub action: String,
     /// The study id or key name acted on.
     pub target: Option<String>,
-    /// The peer address of the request, or `cli`.
+    /// The peer address of the request, `cli`, or `retention` (a purge).
     pub client: String,
     pub detail: Option<String>,
 }

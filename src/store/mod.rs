@@ -1,8 +1,8 @@
 //! The durable queue and result store of the service.
 //!
-//! Everything the service keeps lives behind [`Store`]: the API submits, reads and cancels
-//! studies; workers claim pieces under a lease, heartbeat, and save results fenced by the
-//! attempt they hold. The trait is object-safe (boxed futures) so that its two backends,
+//! Everything the service keeps lives behind [`Store`]: the API submits, reads, cancels and
+//! deletes studies; workers claim pieces under a lease, heartbeat, and save results fenced by
+//! the attempt they hold. The trait is object-safe (boxed futures) so that its two backends,
 //! [`SqliteStore`] (embedded, one machine) and [`PostgresStore`] (several machines sharing
 //! one queue), are interchangeable behind `Arc<dyn Store>` in `api` and `worker`; [`open`]
 //! picks one from a [`Location`]. The store speaks JSON text for requests and results: it
@@ -251,7 +251,7 @@ pub enum Refusal {
     /// Another attempt holds the piece: this worker's lease expired (it stalled, or was
     /// partitioned from the database) and the piece was taken over, or it was already saved.
     LeaseLost,
-    /// The study was cancelled while the piece ran.
+    /// The study was cancelled while the piece ran, or deleted (which cancels it).
     Cancelled,
 }
 
@@ -324,6 +324,18 @@ pub trait Store: KeyStore + WebhookStore + Send + Sync + 'static {
     /// pieces end (their workers learn it at their next heartbeat) and their results are
     /// refused.
     fn cancel(&self, id: Uuid) -> StoreFuture<'_, CancelOutcome>;
+    /// Delete the study and everything stored of it (its pieces and their results, its derived
+    /// figures, its webhook target, deliveries and their attempts, its idempotency key) in one
+    /// transaction; the study as it was just before, or `None` when there is none. A queued or
+    /// running study is cancelled by its deletion: nothing more of it is claimed, and the
+    /// heartbeats and writes of its running pieces find no piece (refused, counted as
+    /// [`Refusal::Cancelled`]). The audit log keeps its entries.
+    fn delete(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>>;
+    /// Delete, as [`Store::delete`] does, at most `limit` of the studies that ended
+    /// (succeeded, failed or cancelled) more than `age` ago on the database's clock, oldest
+    /// first, each in a transaction of its own; never a queued or running one. The studies
+    /// deleted (another node purging at once deletes each study once).
+    fn purge_ended(&self, age: Duration, limit: u32) -> StoreFuture<'_, Vec<StudyRecord>>;
 
     /// Claim the next piece for `lease`: of the tenant served least recently, its study
     /// served least recently (so tenants, then their studies, take turns).

@@ -1,15 +1,17 @@
 //! The queue itself, without HTTP, on the backend of the run (see `support`): leases,
 //! fencing by attempt, giving up, taking over only dead nodes' leases, cancels that refuse
-//! running results, admission, and claims racing from many tasks at once.
+//! running results, deletes that fence every later write, purges of ended studies only,
+//! admission, and claims racing from many tasks at once.
 
 use std::collections::HashSet;
 use std::sync::Arc;
 use std::time::Duration;
 
 use futures::future::join_all;
+use metrodyn::store::webhooks::{AttemptReport, Outcome};
 use metrodyn::store::{
-    Claim, Failure, FailureKind, MAX_ATTEMPTS, NewStudy, Refusal, Store, StoreError, StudyStatus,
-    SubmitOutcome,
+    Claim, Derived, DerivedPart, Failure, FailureKind, MAX_ATTEMPTS, NewStudy, NewTarget, Refusal,
+    Store, StoreError, StudyStatus, SubmitOutcome, WebhookStore,
 };
 use metrodyn::worker::{NodeId, take_over_dead_leases};
 
@@ -35,7 +37,11 @@ fn new_study(pieces: u32) -> NewStudy {
 }
 
 async fn submit(store: &dyn Store, pieces: u32) -> uuid::Uuid {
-    match store.submit(new_study(pieces)).await.unwrap() {
+    submit_new(store, new_study(pieces)).await
+}
+
+async fn submit_new(store: &dyn Store, new: NewStudy) -> uuid::Uuid {
+    match store.submit(new).await.unwrap() {
         SubmitOutcome::Created(record) => record.id,
         other => panic!("not created: {other:?}"),
     }
@@ -372,4 +378,121 @@ async fn claim_some(store: Arc<dyn Store>, n: usize, most: usize) -> Result<usiz
         held += 1;
     }
     Ok(held)
+}
+
+fn unstable(piece: u32) -> Failure {
+    Failure {
+        kind: FailureKind::Simulation,
+        piece,
+        detail: "unstable".into(),
+    }
+}
+
+/// After a delete, whatever a worker or a delivering node still holds writes nothing: the
+/// running piece's heartbeat fails and its result or failure is refused (counted as
+/// cancelled), the figures a worker derives and the attempt a node logs store no row.
+#[tokio::test]
+async fn a_deleted_study_fences_every_later_write_of_its_workers_and_deliveries() {
+    let (_db, store) = open().await;
+    let store = &*store;
+    let notify = NewTarget {
+        url: "http://127.0.0.1:9/hook".into(),
+        events: vec!["study.progress".into()],
+        secret: "whsec_c2VjcmV0".into(),
+    };
+    let id = submit_new(
+        store,
+        NewStudy {
+            notify: Some(notify),
+            ..new_study(3)
+        },
+    )
+    .await;
+    let done = claim(store, LONG).await.expect("claim");
+    let running = claim(store, LONG).await.expect("claim");
+    assert!(store.complete(done.key, "{}".into(), 1.0).await.unwrap());
+    let due = store.claim_delivery("node", LONG).await.unwrap();
+    let due = due.expect("the progress event of the piece done");
+    store.save_modal(id, "{}".into()).await.unwrap();
+
+    let deleted = store.delete(id).await.unwrap().expect("deleted");
+    assert_eq!(
+        (deleted.status, deleted.pieces_done, deleted.pieces_running),
+        (StudyStatus::Running, 1, 1)
+    );
+    assert!(store.study(id).await.unwrap().is_none());
+    assert!(!store.heartbeat(running.key, LONG).await.unwrap());
+    assert!(!store.complete(running.key, "{}".into(), 1.0).await.unwrap());
+    assert!(!store.fail(running.key, unstable(1)).await.unwrap());
+    assert_eq!(refused(store, Refusal::Cancelled).await, 2);
+    assert_eq!(refused(store, Refusal::LeaseLost).await, 0);
+    store.save_modal(id, "{}".into()).await.unwrap();
+    store.save_derived(id, Derived::default()).await.unwrap();
+    for part in [
+        DerivedPart::Modal,
+        DerivedPart::Results,
+        DerivedPart::Report,
+    ] {
+        assert_eq!(store.derived(id, part).await.unwrap(), None, "{part:?}");
+    }
+    let logged = AttemptReport {
+        delivery_id: due.id,
+        attempt: due.attempt,
+        owner: "node".into(),
+        outcome: Outcome::Delivered,
+        response_code: Some(200),
+        latency_ms: 1,
+        error: None,
+    };
+    assert!(!store.finish_attempt(logged).await.unwrap());
+    assert!(store.deliveries(id).await.unwrap().is_empty());
+    assert!(store.target(id).await.unwrap().is_none());
+    assert!(store.piece_results(id).await.unwrap().is_empty());
+    assert!(
+        claim(store, LONG).await.is_none(),
+        "nothing of it is claimed"
+    );
+    assert!(store.delete(id).await.unwrap().is_none(), "a second delete");
+}
+
+/// A purge takes the studies that ended (succeeded, failed, cancelled) longer ago than its
+/// age, the longest ended first and no more than its limit, and never a live one.
+#[tokio::test]
+async fn a_purge_deletes_only_studies_that_ended_long_enough_ago() {
+    let (_db, store) = open().await;
+    let store = &*store;
+    let succeeded = submit(store, 1).await;
+    let piece = claim(store, LONG).await.expect("claim");
+    assert!(store.complete(piece.key, "{}".into(), 1.0).await.unwrap());
+    let failed = submit(store, 1).await;
+    let piece = claim(store, LONG).await.expect("claim");
+    assert!(store.fail(piece.key, unstable(0)).await.unwrap());
+    let cancelled = submit(store, 1).await;
+    store.cancel(cancelled).await.unwrap();
+    let running = submit(store, 2).await;
+    claim(store, LONG).await.expect("claim");
+    let queued = submit(store, 1).await;
+
+    let hour = Duration::from_secs(3600);
+    assert!(store.purge_ended(hour, 10).await.unwrap().is_empty());
+    tokio::time::sleep(Duration::from_millis(50)).await;
+    let age = Duration::from_millis(10);
+    let first: Vec<_> = store.purge_ended(age, 2).await.unwrap();
+    let first: Vec<_> = first.iter().map(|r| (r.id, r.status)).collect();
+    assert_eq!(
+        first,
+        [
+            (succeeded, StudyStatus::Succeeded),
+            (failed, StudyStatus::Failed)
+        ]
+    );
+    let rest = store.purge_ended(age, 2).await.unwrap();
+    assert_eq!(rest.iter().map(|r| r.id).collect::<Vec<_>>(), [cancelled]);
+    assert!(store.purge_ended(age, 2).await.unwrap().is_empty());
+    for live in [running, queued] {
+        assert!(store.study(live).await.unwrap().is_some());
+    }
+    for gone in [succeeded, failed, cancelled] {
+        assert!(store.study(gone).await.unwrap().is_none());
+    }
 }

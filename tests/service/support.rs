@@ -83,6 +83,7 @@ pub fn spawn_app_with(options: AppOptions) -> TestApp {
         insecure_open: false,
         metrics_bind: None,
         webhooks: test_webhooks(),
+        retention: None,
     };
     config.api.webhooks = config.webhooks.destinations.clone();
     if let Some(quota) = options.tenant_quota {
@@ -306,6 +307,23 @@ impl TestApp {
         let reply = self.post_as(token, "/v1/studies", study).await;
         assert_eq!(reply.status, StatusCode::ACCEPTED, "{}", reply.text);
         reply.json()["id"].as_str().expect("id").to_string()
+    }
+
+    /// `DELETE path`, without a key and as `token`.
+    pub async fn delete(&self, path: &str) -> Reply {
+        reply(
+            self.client
+                .delete(self.url(path))
+                .send()
+                .await
+                .expect("DELETE"),
+        )
+        .await
+    }
+
+    pub async fn delete_as(&self, token: &str, path: &str) -> Reply {
+        self.send_as(token, self.client.delete(self.url(path)))
+            .await
     }
 
     pub async fn get(&self, path: &str) -> Reply {

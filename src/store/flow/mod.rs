@@ -18,6 +18,7 @@ use uuid::Uuid;
 pub(crate) mod conn;
 mod keys;
 mod queue;
+mod removal;
 mod retry;
 mod sql;
 mod studies;
@@ -111,6 +112,12 @@ impl<B: Backend> Store for SqlStore<B> {
     }
     fn cancel(&self, id: Uuid) -> StoreFuture<'_, CancelOutcome> {
         Box::pin(retrying("cancel", move || self.cancel_impl(id)))
+    }
+    fn delete(&self, id: Uuid) -> StoreFuture<'_, Option<StudyRecord>> {
+        Box::pin(retrying("delete", move || self.delete_impl(id)))
+    }
+    fn purge_ended(&self, age: Duration, limit: u32) -> StoreFuture<'_, Vec<StudyRecord>> {
+        Box::pin(self.purge_ended_impl(age, limit))
     }
     fn claim<'a>(&'a self, owner: &'a str, lease: Duration) -> StoreFuture<'a, Option<Claim>> {
         Box::pin(retrying("claim", move || self.claim_impl(owner, lease)))

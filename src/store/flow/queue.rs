@@ -246,7 +246,8 @@ async fn refuse<B: Backend>(
         Some((now, attempt)) if now == status && attempt == i64::from(key.attempt) => {
             return Ok(false);
         }
-        Some(("cancelled", _)) => Refusal::Cancelled,
+        // No piece at all: its study was deleted, which cancels it.
+        Some(("cancelled", _)) | None => Refusal::Cancelled,
         _ => Refusal::LeaseLost,
     };
     conn.execute(COUNT_REFUSAL, args![reason.as_str()]).await?;

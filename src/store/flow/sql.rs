@@ -61,6 +61,12 @@ pub struct StudySql {
     pub cancel: &'static str,
     /// `$1` id: its queued and running pieces cancelled, their leases cleared.
     pub cancel_pieces: &'static str,
+    /// `$1` id: the study deleted, and by `ON DELETE CASCADE` every row that references it:
+    /// its pieces, derived figures, webhook target and deliveries, and their attempts.
+    pub delete: &'static str,
+    /// `$1` age in seconds (a real), `$2` limit → `(id,)` of the studies that ended
+    /// (succeeded, failed, cancelled) more than `$1` before now, the longest ended first.
+    pub ended_before: &'static str,
 }
 
 /// The figures derived from a study's pieces.
@@ -70,9 +76,11 @@ pub struct DerivedSql {
     pub results: &'static str,
     pub power: &'static str,
     pub report: &'static str,
-    /// `$1` id, `$2` modal: stored unless modal tables are already.
+    /// `$1` id, `$2` modal: stored unless modal tables are already, or the study is gone (a
+    /// delete that is committing meanwhile is waited for: PostgreSQL's `FOR KEY SHARE`).
     pub save_modal: &'static str,
-    /// `$1` id, `$2` modal, `$3` results, `$4` power, `$5` report: stored, replacing any.
+    /// `$1` id, `$2` modal, `$3` results, `$4` power, `$5` report: stored, replacing any,
+    /// unless the study is gone (as `save_modal`).
     pub save_all: &'static str,
 }
 
@@ -160,7 +168,8 @@ pub struct WebhookSql {
     /// `$1` id → a `DueRow`: the delivery with its target and the clock.
     pub claimed: &'static str,
     /// `$1` id, `$2` attempt, `$3` outcome, `$4` response code, `$5` latency ms, `$6` error,
-    /// `$7` milliseconds until the next attempt (or `NULL`): the attempt logged at now.
+    /// `$7` milliseconds until the next attempt (or `NULL`): the attempt logged at now,
+    /// unless the delivery is gone with its study (as [`DerivedSql::save_modal`]).
     pub log_attempt: &'static str,
     /// `$1` status, `$2` milliseconds until the next attempt (or `NULL`), `$3` id, `$4`
     /// attempt, `$5` owner: the delivery settled and its lease ended, if the lease is still

@@ -108,12 +108,7 @@ impl<B: Backend> SqlStore<B> {
     pub(super) async fn cancel_impl(&self, id: Uuid) -> StoreResult<CancelOutcome> {
         let sql = &B::SQL.studies;
         let mut tx = self.begin_write().await?;
-        for lock in [B::SQL.lock_study, B::SQL.lock_pieces]
-            .into_iter()
-            .flatten()
-        {
-            tx.execute(lock, args![id]).await?;
-        }
+        lock_study_and_pieces::<B>(&mut tx, id).await?;
         let Some(record) = fetch_study::<B>(&mut tx, id).await? else {
             return Ok(CancelOutcome::NotFound);
         };
@@ -164,6 +159,21 @@ impl<B: Backend> SqlStore<B> {
         conn.execute(B::SQL.derived.save_all, figures).await?;
         Ok(())
     }
+}
+
+/// Lock the study, then its pieces (PostgreSQL; SQLite's write transaction holds them), as a
+/// transaction that changes the study and every piece of it must.
+pub(super) async fn lock_study_and_pieces<B: Backend>(
+    conn: &mut Connection<B>,
+    id: Uuid,
+) -> StoreResult<()> {
+    for lock in [B::SQL.lock_study, B::SQL.lock_pieces]
+        .into_iter()
+        .flatten()
+    {
+        conn.execute(lock, args![id]).await?;
+    }
+    Ok(())
 }
 
 /// The study with its request, read inside a transaction or on a reader.

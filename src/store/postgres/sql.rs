@@ -122,6 +122,12 @@ const STUDIES: StudySql = StudySql {
     cancel_pieces: "UPDATE pieces SET status = 'cancelled', lease_owner = NULL, \
                     lease_expires = NULL \
                     WHERE study_id = $1::uuid AND status IN ('queued', 'running')",
+    delete: "DELETE FROM studies WHERE id = $1::uuid",
+    ended_before: "SELECT id::text FROM studies \
+                   WHERE status IN ('succeeded', 'failed', 'cancelled') \
+                     AND COALESCE(finished_at, created_at) < \
+                         clock_timestamp() - $1::float8 * interval '1 second' \
+                   ORDER BY COALESCE(finished_at, created_at), id LIMIT $2",
 };
 
 const DERIVED: DerivedSql = DerivedSql {
@@ -129,11 +135,14 @@ const DERIVED: DerivedSql = DerivedSql {
     results: "SELECT results FROM derived WHERE study_id = $1::uuid",
     power: "SELECT power FROM derived WHERE study_id = $1::uuid",
     report: "SELECT report FROM derived WHERE study_id = $1::uuid",
-    save_modal: "INSERT INTO derived (study_id, modal) VALUES ($1::uuid, $2) \
+    // `FOR KEY SHARE` waits for a delete of the study that is committing, then finds no row
+    // (where the foreign key's own check would fail the statement).
+    save_modal: "INSERT INTO derived (study_id, modal) \
+                 SELECT id, $2 FROM studies WHERE id = $1::uuid FOR KEY SHARE \
                  ON CONFLICT (study_id) \
                  DO UPDATE SET modal = COALESCE(derived.modal, EXCLUDED.modal)",
     save_all: "INSERT INTO derived (study_id, modal, results, power, report) \
-               VALUES ($1::uuid, $2, $3, $4, $5) \
+               SELECT id, $2, $3, $4, $5 FROM studies WHERE id = $1::uuid FOR KEY SHARE \
                ON CONFLICT (study_id) DO UPDATE SET modal = EXCLUDED.modal, \
                results = EXCLUDED.results, power = EXCLUDED.power, report = EXCLUDED.report",
 };
@@ -279,8 +288,9 @@ const WEBHOOKS: WebhookSql = WebhookSql {
     ),
     log_attempt: "INSERT INTO webhook_attempts (delivery_id, attempt, at, outcome, \
                   response_code, latency_ms, error, next_attempt_at) \
-                  VALUES ($1, $2, clock_timestamp(), $3, $4, $5, $6, \
-                  clock_timestamp() + $7::int8 * interval '1 millisecond') \
+                  SELECT id, $2, clock_timestamp(), $3, $4, $5, $6, \
+                  clock_timestamp() + $7::int8 * interval '1 millisecond' \
+                  FROM webhook_deliveries WHERE id = $1 FOR KEY SHARE \
                   ON CONFLICT (delivery_id, attempt) DO NOTHING",
     finish: concat!(
         "UPDATE webhook_deliveries SET status = $1, next_attempt_ms = ",

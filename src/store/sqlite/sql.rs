@@ -121,6 +121,12 @@ const STUDIES: StudySql = StudySql {
     cancel_pieces: "UPDATE pieces SET status = 'cancelled', lease_owner = NULL, \
                     lease_expires = NULL \
                     WHERE study_id = $1 AND status IN ('queued', 'running')",
+    delete: "DELETE FROM studies WHERE id = $1",
+    ended_before: "SELECT id FROM studies \
+                   WHERE status IN ('succeeded', 'failed', 'cancelled') \
+                     AND COALESCE(finished_at, created_at) < \
+                         strftime('%Y-%m-%dT%H:%M:%fZ', unixepoch('subsec') - $1, 'unixepoch') \
+                   ORDER BY COALESCE(finished_at, created_at), id LIMIT $2",
 };
 
 const DERIVED: DerivedSql = DerivedSql {
@@ -128,11 +134,13 @@ const DERIVED: DerivedSql = DerivedSql {
     results: "SELECT results FROM derived WHERE study_id = $1",
     power: "SELECT power FROM derived WHERE study_id = $1",
     report: "SELECT report FROM derived WHERE study_id = $1",
-    save_modal: "INSERT INTO derived (study_id, modal) VALUES ($1, $2) \
+    // `SELECT … FROM studies`: nothing for a deleted study (the `WHERE` lets SQLite read the
+    // `ON CONFLICT` as the upsert's).
+    save_modal: "INSERT INTO derived (study_id, modal) SELECT id, $2 FROM studies WHERE id = $1 \
                  ON CONFLICT (study_id) \
                  DO UPDATE SET modal = COALESCE(derived.modal, excluded.modal)",
     save_all: "INSERT INTO derived (study_id, modal, results, power, report) \
-               VALUES ($1, $2, $3, $4, $5) \
+               SELECT id, $2, $3, $4, $5 FROM studies WHERE id = $1 \
                ON CONFLICT (study_id) DO UPDATE SET modal = excluded.modal, \
                results = excluded.results, power = excluded.power, report = excluded.report",
 };
@@ -297,11 +305,12 @@ const WEBHOOKS: WebhookSql = WebhookSql {
     ),
     log_attempt: concat!(
         "INSERT INTO webhook_attempts (delivery_id, attempt, at, outcome, response_code, \
-         latency_ms, error, next_attempt_at) VALUES ($1, $2, ",
+         latency_ms, error, next_attempt_at) SELECT id, $2, ",
         now!(),
         ", $3, $4, $5, $6, CASE WHEN $7 IS NULL THEN NULL ELSE ",
         ms_text!("unixepoch('subsec') * 1000 + $7"),
-        " END) ON CONFLICT (delivery_id, attempt) DO NOTHING"
+        " END FROM webhook_deliveries WHERE id = $1 \
+         ON CONFLICT (delivery_id, attempt) DO NOTHING"
     ),
     finish: concat!(
         "UPDATE webhook_deliveries SET status = $1, next_attempt_ms = \
