@@ -13,6 +13,8 @@
 //! - `caching`: `ETag`, `Cache-Control` and 304 on the reads of an ended study.
 //! - `errors`: bad input and every other error answer (RFC 9457 problem details).
 //! - `lifecycle`: cancellation, server-sent events, fairness, failing and panicking pieces.
+//! - `deletion`: `DELETE /v1/studies/{id}` (no row left, a live study's worker fenced, tenants,
+//!   scope, audit); `retention`: `--retain-days` on real `serve` and `worker` processes.
 //! - `store`: the queue itself (leases, fencing, giving up, racing claims), without HTTP.
 //! - `recovery`: the real `metrodyn serve` binary killed with SIGKILL and restarted, and two
 //!   processes on one database.
@@ -47,6 +49,7 @@ mod cluster;
 mod compare_plots;
 mod control;
 mod controlled;
+mod deletion;
 mod design_laws;
 mod design_plots;
 mod designs;
@@ -66,6 +69,7 @@ mod plots;
 mod postgres;
 mod recovery;
 mod results;
+mod retention;
 mod skip;
 mod spectra;
 mod store;

@@ -24,17 +24,17 @@ impl Node {
 
     /// `metrodyn serve` with `workers` threads and more flags.
     pub fn serve_with(database: &TestDatabase, workers: u16, flags: &[&str]) -> Node {
-        let workers = workers.to_string();
-        let args: Vec<&str> = ["serve", "--workers", &workers]
-            .into_iter()
-            .chain(flags.iter().copied())
-            .collect();
-        start(&args, database)
+        start_role("serve", database, workers, flags)
     }
 
     /// `metrodyn worker` with its operations routes on a free port.
     pub fn worker(database: &TestDatabase, workers: u16) -> Node {
-        start(&["worker", "--workers", &workers.to_string()], database)
+        Node::worker_with(database, workers, &[])
+    }
+
+    /// `metrodyn worker` with more flags.
+    pub fn worker_with(database: &TestDatabase, workers: u16, flags: &[&str]) -> Node {
+        start_role("worker", database, workers, flags)
     }
 
     pub fn pid(&self) -> u32 {
@@ -147,6 +147,16 @@ impl Drop for Node {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
+}
+
+/// `metrodyn <role> --workers <workers> <flags>` on port 0.
+fn start_role(role: &str, database: &TestDatabase, workers: u16, flags: &[&str]) -> Node {
+    let workers = workers.to_string();
+    let args: Vec<&str> = [role, "--workers", &workers]
+        .into_iter()
+        .chain(flags.iter().copied())
+        .collect();
+    start(&args, database)
 }
 
 /// Start `metrodyn <args>` on port 0 and read the address it prints.

@@ -6,6 +6,7 @@
 //! (`CAST(study_id AS TEXT) = ?`), since PostgreSQL stores them as `UUID` and SQLite as
 //! `TEXT`, both in the hyphenated lower-case form the API prints.
 
+use std::collections::BTreeMap;
 use std::time::Duration;
 
 use metrodyn::store::Location;
@@ -81,6 +82,33 @@ impl Planted {
             }
         };
         value.unwrap_or_else(|e| panic!("{sql}: {e}"))
+    }
+
+    /// The rows of every table of the schema (the migrator's own aside), by table: what a
+    /// test compares to know that nothing was left anywhere.
+    pub async fn row_counts(&self) -> BTreeMap<String, u64> {
+        let list = match self {
+            Planted::Sqlite(_) => {
+                "SELECT name FROM sqlite_master WHERE type = 'table' \
+                 AND name NOT LIKE 'sqlite_%' AND name <> '_sqlx_migrations'"
+            }
+            Planted::Postgres(_) => {
+                "SELECT tablename::text FROM pg_tables WHERE schemaname = current_schema() \
+                 AND tablename <> '_sqlx_migrations'"
+            }
+        };
+        let tables: Vec<String> = match self {
+            Planted::Sqlite(pool) => sqlx::query_scalar(list).fetch_all(pool).await,
+            Planted::Postgres(pool) => sqlx::query_scalar(list).fetch_all(pool).await,
+        }
+        .expect("the tables");
+        let mut counts = BTreeMap::new();
+        for table in tables {
+            let count = format!("SELECT CAST(COUNT(*) AS TEXT) FROM {table}");
+            let n = self.text(&count, &[]).await.parse().expect("a count");
+            counts.insert(table, n);
+        }
+        counts
     }
 
     /// Wait (at most 5 s) until the `column` of the derived figures of every study in `ids` is

@@ -11,7 +11,7 @@ use futures::future::join_all;
 use metrodyn::store::webhooks::{AttemptReport, Outcome};
 use metrodyn::store::{
     Claim, Derived, DerivedPart, Failure, FailureKind, MAX_ATTEMPTS, NewStudy, NewTarget, Refusal,
-    Store, StoreError, StudyStatus, SubmitOutcome, WebhookStore,
+    Store, StoreError, StudyStatus, SubmitOutcome,
 };
 use metrodyn::worker::{NodeId, take_over_dead_leases};
 
