@@ -195,7 +195,14 @@ export interface paths {
         get: operations["get_study"];
         put?: never;
         post?: never;
-        delete?: never;
+        /**
+         * Delete a study with its pieces, results, report, charts and webhook deliveries.
+         * @description A queued or running study is cancelled by its deletion: nothing more of it starts, and
+         *     what its running pieces compute is refused. The audit log keeps the deletion; the study's
+         *     `Idempotency-Key` may be used again. Asks the scope that a cancel asks (`submit`); another
+         *     tenant's study is a 404, as for every route.
+         */
+        delete: operations["delete_study"];
         options?: never;
         head?: never;
         patch?: never;
@@ -439,11 +446,14 @@ export interface components {
          *     }
          */
         AuditItem: {
-            /** @description `study.submit`, `study.cancel`, `key.create` or `key.revoke`. */
+            /**
+             * @description `study.submit`, `study.cancel`, `study.delete`, `study.purge` (by `--retain-days`),
+             *     `key.create` or `key.revoke`.
+             */
             action: string;
             /** @description RFC 3339, UTC. */
             at: string;
-            /** @description The peer address of the request, or `cli`. */
+            /** @description The peer address of the request, `cli`, or `retention` (a purge). */
             client: string;
             detail?: string | null;
             key_id?: string | null;
@@ -2659,6 +2669,40 @@ export interface operations {
                 content: {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
+            };
+            /** @description No such study */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            503: components["responses"]["DatabaseUnavailable"];
+        };
+    };
+    delete_study: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /**
+                 * @description Study id (UUID v7, as `POST /v1/studies` answered).
+                 * @example 019a2b3c-4d5e-7f60-8a9b-0c1d2e3f4a5b
+                 */
+                id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Deleted, with everything stored of it */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
             };
             /** @description No such study */
             404: {

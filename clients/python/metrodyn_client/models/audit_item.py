@@ -21,9 +21,10 @@ class AuditItem:
             '019a2b3c-4d5e-7f60-8a9b-0c1d2e3f4a5b', 'tenant': 'team-a'}
 
     Attributes:
-        action (str): `study.submit`, `study.cancel`, `key.create` or `key.revoke`.
+        action (str): `study.submit`, `study.cancel`, `study.delete`, `study.purge` (by `--retain-days`),
+            `key.create` or `key.revoke`.
         at (str): RFC 3339, UTC.
-        client (str): The peer address of the request, or `cli`.
+        client (str): The peer address of the request, `cli`, or `retention` (a purge).
         seq (int): Increasing with time.
         detail (None | str | Unset):
         key_id (None | str | Unset):
