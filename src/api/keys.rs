@@ -320,7 +320,10 @@ impl Modify for BearerSecurity {
             .add_security_scheme("bearer", SecurityScheme::Http(scheme));
         for (path, item) in openapi.paths.paths.iter_mut() {
             let open = OPEN_PATHS.contains(&path.as_str());
-            for op in [&mut item.get, &mut item.post].into_iter().flatten() {
+            for op in [&mut item.get, &mut item.post, &mut item.delete]
+                .into_iter()
+                .flatten()
+            {
                 if open {
                     op.security = Some(vec![Default::default()]);
                     continue;

@@ -45,7 +45,7 @@ async fn every_route_is_documented_with_examples() {
     let paths = spec["paths"].as_object().unwrap();
     for (path, methods) in [
         ("/v1/studies", &["post", "get"][..]),
-        ("/v1/studies/{id}", &["get"]),
+        ("/v1/studies/{id}", &["get", "delete"]),
         ("/v1/studies/{id}/results", &["get"]),
         ("/v1/studies/{id}/power", &["get"]),
         ("/v1/studies/{id}/events", &["get"]),
@@ -62,6 +62,15 @@ async fn every_route_is_documented_with_examples() {
             assert!(op.is_object(), "{method} {path} is not documented");
             assert!(op["summary"].is_string() || op["description"].is_string());
             assert!(op["responses"].as_object().is_some_and(|r| !r.is_empty()));
+        }
+    }
+    // Every operation that needs a key says what a missing key and a missing scope answer.
+    for (path, item) in paths.iter().filter(|(p, _)| p.starts_with("/v1/")) {
+        for (method, op) in item.as_object().unwrap() {
+            for status in ["401", "403", "503"] {
+                let answer = &op["responses"][status];
+                assert!(answer.is_object(), "{method} {path} documents no {status}");
+            }
         }
     }
     let schemas = spec["components"]["schemas"].as_object().unwrap();
