@@ -288,9 +288,9 @@ struct Node {
     bell: Arc<Doorbell>,
     pool: Pool,
     notifications: Option<JoinHandle<()>>,
-    /// The delivery of webhooks, the purge of ended studies (`--retain-days`), and what stops
-    /// them.
+    /// The delivery of webhooks, and what stops it and the purge.
     deliveries: (JoinHandle<()>, watch::Sender<bool>),
+    /// The purge of ended studies (`--retain-days`).
     retention: Option<JoinHandle<()>>,
 }
 
@@ -365,7 +365,8 @@ impl Node {
         let _ = stop_deliveries.send(true);
         let _ = deliveries.await;
         if let Some(retention) = self.retention {
-            // A purge in flight ends with its batch's study: each goes in a transaction.
+            // A purge in flight finishes its batch (a transaction a study) before the database
+            // closes.
             let _ = retention.await;
         }
         let pool = self.pool;

@@ -461,7 +461,12 @@ async fn an_unknown_key_is_a_422_unknown_field_whatever_its_value() {
 
 #[tokio::test]
 async fn a_stored_study_that_cannot_be_read_is_a_500_naming_it() {
-    let app = spawn_app();
+    // One worker: with two, both may see the study final after their last pieces and store
+    // its figures twice, the second time after the row below was deleted.
+    let app = spawn_app_with(AppOptions {
+        workers: 1,
+        ..AppOptions::default()
+    });
     let id = app.submit_ok(&small_study()).await;
     app.wait_succeeded(&id).await;
     let db = Planted::open(&app).await;
