@@ -253,7 +253,7 @@ fn test_files(sources: &[Source]) -> BTreeSet<String> {
         for (k, line) in lines.iter().enumerate() {
             let attribute = line.starts_with("#[cfg(test)]");
             let declaration = lines.get(k + 1).and_then(|next| {
-                let next = next.strip_prefix("pub ").unwrap_or(next);
+                let next = next.strip_prefix("pub").map_or(*next, strip_visibility);
                 next.strip_prefix("mod ")?.strip_suffix(';')
             });
             if let (true, Some(name)) = (attribute, declaration) {
@@ -268,6 +268,15 @@ fn test_files(sources: &[Source]) -> BTreeSet<String> {
         }
     }
     files
+}
+
+/// What follows `pub` or `pub(…)` in a declaration.
+fn strip_visibility(rest: &str) -> &str {
+    let rest = match rest.strip_prefix('(') {
+        Some(scoped) => scoped.split_once(')').map_or(scoped, |(_, after)| after),
+        None => rest,
+    };
+    rest.trim_start()
 }
 
 fn is_root(path: &str) -> bool {
@@ -529,8 +538,8 @@ fn code_lines(code: &str) -> usize {
 
 fn starts_module(line: Option<&&str>) -> bool {
     line.is_some_and(|l| {
-        let l = l.trim_start();
-        let l = l.strip_prefix("pub ").unwrap_or(l);
+        let l = l.trim();
+        let l = l.strip_prefix("pub").map_or(l, strip_visibility);
         l.starts_with("mod ") && l.ends_with('{')
     })
 }
@@ -695,8 +704,10 @@ fn the_floor_checks_name_what_points_up() {
             "#[cfg(test)]\nmod tests;\npub mod kernel;",
         ),
         source("sim/control/law.rs", "#[cfg(test)]\npub mod energy;"),
+        source("sim/car/mod.rs", "#[cfg(test)]\npub(crate) mod shared;"),
     ];
     let tests = test_files(&parents);
     assert!(tests.contains("sim/step/tests.rs") && tests.contains("sim/control/law/energy.rs"));
+    assert!(tests.contains("sim/car/shared.rs"), "{tests:?}");
     assert!(!tests.iter().any(|t| t.contains("kernel")), "{tests:?}");
 }

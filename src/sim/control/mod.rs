@@ -59,4 +59,4 @@ mod energy_tests;
 #[cfg(test)]
 mod reference;
 #[cfg(test)]
-pub(crate) mod tests;
+mod tests;

@@ -266,9 +266,92 @@ fn advance(
     h
 }
 
+/// The absolute tolerances of each kind of state: displacements, velocities, currents and
+/// the sensors, the powers' integrals.
+fn tolerance(rtol: f64) -> Tolerance {
+    let atol = (0..N)
+        .map(|n| match n {
+            _ if n < V => 1e-12,
+            _ if n < I => 1e-11,
+            _ if n < LOAD => 1e-10,
+            _ => 1e-9,
+        })
+        .collect();
+    Tolerance { rtol, atol }
+}
+
+/// The rails' heights at sample k, and their slope over step k (over the last step past it).
+fn rails_at(rails: &RailSamples, k: usize) -> (Vec<f64>, Vec<f64>) {
+    let eta = (0..N_RAIL).map(|w| rails.eta[(w, k)]).collect();
+    let j = k.min(rails.steps() - 1);
+    let slope = (0..N_RAIL)
+        .map(|w| (rails.eta[(w, j + 1)] - rails.eta[(w, j)]) / rails.dt)
+        .collect();
+    (eta, slope)
+}
+
+/// A reference run under way: the state, the resistances held, the next step's size.
+struct Run<'a> {
+    eq: Equations<'a>,
+    controller: Controller,
+    tol: Tolerance,
+    y: Vec<f64>,
+    r: [f64; 4],
+    h: f64,
+}
+
+impl Run<'_> {
+    /// Sample k's outputs and resistances into `out` (the rails' slope at a sample the mean
+    /// of the two sides', as the outputs of the time method take it).
+    fn record(&self, rails: &RailSamples, k: usize, at: usize, out: &mut ReferenceRun) {
+        let (eta, after) = rails_at(rails, k);
+        let mean: Vec<f64> = match k.checked_sub(1) {
+            Some(before) => rails_at(rails, before)
+                .1
+                .iter()
+                .zip(&after)
+                .map(|(a, b)| 0.5 * (a + b))
+                .collect(),
+            None => after,
+        };
+        let mut values = vec![0.0; self.eq.model.outputs.len()];
+        self.eq.outputs(&self.y, &eta, &mean, &mut values);
+        let count = out.count;
+        for (o, v) in values.iter().enumerate() {
+            out.outputs[o * count + at] = *v;
+        }
+        for (j, rj) in self.r.iter().enumerate() {
+            out.resistance[j * count + at] = *rj;
+        }
+    }
+
+    /// The state over `span` of step k from `offset` into it, the powers counted or not.
+    fn go(&mut self, rails: &RailSamples, k: usize, (offset, span): (f64, f64), counting: bool) {
+        let (eta, slope) = rails_at(rails, k);
+        let from: Vec<f64> = eta
+            .iter()
+            .zip(&slope)
+            .map(|(e, d)| e + d * offset)
+            .collect();
+        let tol = (&self.tol, counting);
+        self.h = advance(
+            &self.eq,
+            &mut self.y,
+            (&from, &slope),
+            &self.r,
+            (span, self.h),
+            tol,
+        );
+    }
+
+    fn currents(&self) -> [f64; 4] {
+        std::array::from_fn(|j| self.y[I + j])
+    }
+}
+
 /// The reference run of `model` (its absorbers at any R_n: the controller sets it) over
-/// `rails` from rest at static equilibrium, the record `window`, to the relative tolerance
-/// `rtol`.
+/// `rails` from rest at static equilibrium, the record `window` (not from sample 0: its span
+/// starts half a step before it), to the relative tolerance `rtol`.
 pub fn reference_run(
     model: &Model,
     controller: Controller,
@@ -276,31 +359,25 @@ pub fn reference_run(
     window: Window,
     rtol: f64,
 ) -> ReferenceRun {
+    assert!(
+        window.first > 0,
+        "the span starts half a step before the record"
+    );
     let dt = rails.dt;
-    let eq = Equations::new(model, controller.lag_s);
     let mut y = vec![0.0; N];
     let x0 = model.static_state(&rails.at_start()).expect("static state");
     y[..2 * N_DOF].copy_from_slice(&x0.as_slice()[..2 * N_DOF]);
-    let tol = Tolerance {
-        rtol,
-        atol: (0..N)
-            .map(|n| {
-                if n < V {
-                    1e-12
-                } else if n < I {
-                    1e-11
-                } else if n < LOAD {
-                    1e-10
-                } else {
-                    1e-9
-                }
-            })
-            .collect(),
+    let mut run = Run {
+        eq: Equations::new(model, controller.lag_s),
+        controller,
+        tol: tolerance(rtol),
+        y,
+        r: [controller.bounds.r_max; 4],
+        h: dt / 16.0,
     };
-    let n_out = model.outputs.len();
     let count = window.count;
     let mut out = ReferenceRun {
-        outputs: vec![0.0; n_out * count],
+        outputs: vec![0.0; model.outputs.len() * count],
         count,
         resistance: vec![0.0; 4 * count],
         load_w: [0.0; 4],
@@ -309,77 +386,37 @@ pub fn reference_run(
         stored_w: [0.0; 4],
     };
     let per_period = (controller.period_s / dt).round() as usize;
-    let mut r = [controller.bounds.r_max; 4];
-    let mut h = dt / 16.0;
-    let mut values = vec![0.0; n_out];
-    let eta = |k: usize| -> Vec<f64> { (0..N_RAIL).map(|w| rails.eta[(w, k)]).collect() };
-    let slope = |k: usize| -> Vec<f64> {
-        let k = k.min(rails.steps() - 1);
-        (0..N_RAIL)
-            .map(|w| (rails.eta[(w, k + 1)] - rails.eta[(w, k)]) / dt)
-            .collect()
-    };
-    let currents = |y: &[f64]| -> [f64; 4] { std::array::from_fn(|j| y[I + j]) };
     let (mut i_start, mut i_end) = ([0.0; 4], [0.0; 4]);
-    let last = window.end() - 1;
     for k in 0..window.end() {
         if k % per_period == 0 {
-            for (j, rj) in r.iter_mut().enumerate() {
-                *rj = controller
-                    .law
-                    .resistance(&eq.sensed(&y, j), &controller.bounds, *rj);
+            let c = run.controller;
+            for j in 0..4 {
+                let sensed = run.eq.sensed(&run.y, j);
+                run.r[j] = c.law.resistance(&sensed, &c.bounds, run.r[j]);
             }
         }
         if let Some(at) = window.index(k) {
-            let mean = if k == 0 {
-                slope(0)
-            } else {
-                slope(k - 1)
-                    .iter()
-                    .zip(slope(k))
-                    .map(|(a, b)| 0.5 * (a + b))
-                    .collect()
-            };
-            eq.outputs(&y, &eta(k), &mean, &mut values);
-            for (o, v) in values.iter().enumerate() {
-                out.outputs[o * count + at] = *v;
-            }
-            for (j, rj) in r.iter().enumerate() {
-                out.resistance[j * count + at] = *rj;
-            }
+            run.record(rails, k, at, &mut out);
         }
-        let rails_k = (eta(k), slope(k));
-        let half: Vec<f64> = rails_k
-            .0
-            .iter()
-            .zip(&rails_k.1)
-            .map(|(e, d)| e + d * dt / 2.0)
-            .collect();
-        let mut go = |y: &mut Vec<f64>, from: &[f64], span: f64, counting: bool| {
-            h = advance(&eq, y, (from, &rails_k.1), &r, (span, h), (&tol, counting));
-        };
         // The span the samples stand for: half a step either side of them.
         if k + 1 == window.first {
-            go(&mut y, &rails_k.0, dt / 2.0, false);
-            i_start = currents(&y);
-            go(&mut y, &half, dt / 2.0, true);
-        } else if k == last {
-            go(&mut y, &rails_k.0, dt / 2.0, true);
-            i_end = currents(&y);
+            run.go(rails, k, (0.0, dt / 2.0), false);
+            i_start = run.currents();
+            run.go(rails, k, (dt / 2.0, dt / 2.0), true);
+        } else if k + 1 == window.end() {
+            run.go(rails, k, (0.0, dt / 2.0), true);
+            i_end = run.currents();
         } else {
-            go(&mut y, &rails_k.0, dt, window.index(k).is_some());
+            run.go(rails, k, (0.0, dt), window.index(k).is_some());
         }
     }
-    assert!(
-        window.first > 0,
-        "the reference's span starts half a step before the record"
-    );
-    let record_s = count as f64 * dt;
+    let (y, span) = (&run.y, count as f64 * dt);
     for j in 0..4 {
-        out.load_w[j] = y[LOAD + j] / record_s;
-        out.copper_w[j] = y[COPPER + j] / record_s;
-        out.mechanical_w[j] = y[MECH + j] / record_s;
-        out.stored_w[j] = 0.5 * eq.l_a * (i_end[j].powi(2) - i_start[j].powi(2)) / record_s;
+        out.load_w[j] = y[LOAD + j] / span;
+        out.copper_w[j] = y[COPPER + j] / span;
+        out.mechanical_w[j] = y[MECH + j] / span;
+        let l_a = run.eq.l_a;
+        out.stored_w[j] = 0.5 * l_a * (i_end[j].powi(2) - i_start[j].powi(2)) / span;
     }
     out
 }
