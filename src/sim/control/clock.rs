@@ -1,8 +1,16 @@
 //! The controller's clock (docs/control.md §1): the law samples its sensors at each control
-//! instant t_k = k·T_c (a whole number of time steps) and holds the R_n it sets over
-//! [t_k, t_k + T_c). A sensor lag τ·ṁ = v − m filters the measured velocities between the
-//! instants, stepped with the car on the time grid and discretized exactly for a velocity
-//! linear over each step (first-order hold: no half-step offset either way).
+//! instant and holds the R_n it sets until the next, T_c later. The instants fall in the
+//! middle of the controller's periods counted from t = 0, t_j = (j + ½)·T_c: each period of
+//! the record is then sampled about its middle, not at the instant the resistance switches
+//! (a record sampled at the switching instants sees the current as it is just before each
+//! switch, never its transient after it: at dt = T_c = 1 ms an on-off law's floor
+//! acceleration read so was 0.85 % off its time mean). With T_c an even number of steps the
+//! instants are samples; with an odd number (the default T_c = dt among them) they fall in the
+//! middle of a step, which the steppers then take in two halves.
+//!
+//! A sensor lag τ·ṁ = v − m filters the measured velocities between the instants, stepped
+//! with the car and discretized exactly for a velocity linear over each (half) step
+//! (first-order hold: no offset either way).
 
 use nalgebra::DVector;
 
@@ -21,17 +29,34 @@ pub struct Controller {
     pub per_period: usize,
     /// Per absorber, the body's and the bogie's velocity at its point as rows over q̇.
     sensors: [(SparseRow, SparseRow); 4],
-    /// The lag's step: m_{k+1} = a·m_k + b0·v_k + b1·v_{k+1}; `None` without a lag.
-    lag: Option<[f64; 3]>,
+    /// The lag's step over a whole step and over half of one, m ← a·m + b0·v_0 + b1·v_1;
+    /// `None` without a lag.
+    lag: Option<[[f64; 3]; 2]>,
 }
 
-/// What the controller holds between steps: the lagged velocities, the last raw reading, and
-/// the resistances it set at its last instant.
+/// Where a control instant falls relative to a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Instant {
+    /// At the sample the step starts from.
+    AtSample,
+    /// In the middle of the step.
+    MidStep,
+}
+
+/// What the controller holds between readings: the lagged velocities, the last raw reading,
+/// and the resistances it set at its last instant.
 #[derive(Clone, Copy, Debug)]
 pub struct ControllerState {
     measured: [Sensed; 4],
     raw: [Sensed; 4],
     pub resistance: [f64; 4],
+}
+
+/// The length of the last reading's interval: a whole step or half of one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Since {
+    Step,
+    HalfStep,
 }
 
 impl Controller {
@@ -45,34 +70,36 @@ impl Controller {
         period_s: f64,
         lag_s: f64,
     ) -> Self {
-        let a = (-dt / lag_s).exp();
-        let lag = (lag_s > 0.0).then(|| {
-            // v linear over the step: m(h) = a·m_0 + ∫₀^h e^{−(h−s)/τ}/τ·(v_0 + (v_1 − v_0)·s/h) ds.
-            let ramp = lag_s / dt * (1.0 - a);
+        let foh = |h: f64| {
+            // v linear over h: m(h) = a·m_0 + ∫₀^h e^{−(h−s)/τ}/τ·(v_0 + (v_1 − v_0)·s/h) ds.
+            let a = (-h / lag_s).exp();
+            let ramp = lag_s / h * (1.0 - a);
             [a, ramp - a, 1.0 - ramp]
-        });
+        };
         Controller {
             law,
             bounds,
             per_period: ((period_s / dt).round() as usize).max(1),
             sensors: std::array::from_fn(|j| sensors(&model.central_rows[j])),
-            lag,
+            lag: (lag_s > 0.0).then(|| [foh(dt), foh(dt / 2.0)]),
         }
     }
 
     /// The state at the start of a run from the car's state `x` (at rest: the lag's output is
-    /// what it reads), before the first instant: R_n at r_max.
+    /// what it reads), the resistances the law sets from that reading.
     pub fn start(&self, x: &[f64]) -> ControllerState {
         let raw = std::array::from_fn(|j| self.sense(j, x));
-        ControllerState {
+        let mut state = ControllerState {
             measured: raw,
             raw,
             resistance: [self.bounds.r_max; 4],
-        }
+        };
+        self.act(&mut state);
+        state
     }
 
     /// The velocities absorber j's sensors read in state x.
-    fn sense(&self, j: usize, x: &[f64]) -> Sensed {
+    pub fn sense(&self, j: usize, x: &[f64]) -> Sensed {
         let dot = |row: &[(usize, f64)]| row.iter().map(|&(i, c)| c * x[i]).sum();
         Sensed {
             v_body: dot(&self.sensors[j].0),
@@ -80,34 +107,57 @@ impl Controller {
         }
     }
 
-    /// Whether step k starts at a control instant.
-    #[inline(always)]
-    pub fn is_instant(&self, k: usize) -> bool {
-        k.is_multiple_of(self.per_period)
+    /// The sensors' rows over the state: absorber j's body velocity at 2j, its bogie's at
+    /// 2j + 1 (for a stepper that reads them from its own step).
+    pub fn sensor_rows(&self) -> [&[(usize, f64)]; 8] {
+        std::array::from_fn(|r| {
+            let (body, bogie) = &self.sensors[r / 2];
+            if r % 2 == 0 {
+                body.as_slice()
+            } else {
+                bogie.as_slice()
+            }
+        })
     }
 
-    /// At sample k with the car in state x: the sensors move on to it, and at a control instant
-    /// the law sets R_n from what they read. Whether the resistances changed.
-    pub fn sample(&self, k: usize, x: &[f64], state: &mut ControllerState) -> bool {
-        if k > 0 {
-            for j in 0..4 {
-                let now = self.sense(j, x);
-                state.measured[j] = match self.lag {
-                    Some([a, b0, b1]) => {
-                        let (m, v) = (state.measured[j], state.raw[j]);
-                        Sensed {
-                            v_body: a * m.v_body + b0 * v.v_body + b1 * now.v_body,
-                            v_bogie: a * m.v_bogie + b0 * v.v_bogie + b1 * now.v_bogie,
-                        }
+    /// The instant step k meets, if any: one a period, in its middle.
+    #[inline(always)]
+    pub fn instant(&self, k: usize) -> Option<Instant> {
+        let n = self.per_period;
+        if n.is_multiple_of(2) {
+            (k % n == n / 2).then_some(Instant::AtSample)
+        } else {
+            (k % n == n / 2).then_some(Instant::MidStep)
+        }
+    }
+
+    /// The sensors move on to the reading `now` (absorber j's at `[j]`), taken `since` after
+    /// the last one.
+    pub fn read(&self, now: [Sensed; 4], since: Since, state: &mut ControllerState) {
+        for (j, now) in now.into_iter().enumerate() {
+            state.measured[j] = match self.lag {
+                Some(lag) => {
+                    let [a, b0, b1] = lag[usize::from(since == Since::HalfStep)];
+                    let (m, v) = (state.measured[j], state.raw[j]);
+                    Sensed {
+                        v_body: a * m.v_body + b0 * v.v_body + b1 * now.v_body,
+                        v_bogie: a * m.v_bogie + b0 * v.v_bogie + b1 * now.v_bogie,
                     }
-                    None => now,
-                };
-                state.raw[j] = now;
-            }
+                }
+                None => now,
+            };
+            state.raw[j] = now;
         }
-        if !self.is_instant(k) {
-            return false;
-        }
+    }
+
+    /// The sensors move on to the car's state x.
+    pub fn read_state(&self, x: &[f64], since: Since, state: &mut ControllerState) {
+        let now = std::array::from_fn(|j| self.sense(j, x));
+        self.read(now, since, state);
+    }
+
+    /// The law sets R_n from what the sensors read; whether any resistance changed.
+    pub fn act(&self, state: &mut ControllerState) -> bool {
         let was = state.resistance;
         for (j, r) in state.resistance.iter_mut().enumerate() {
             *r = self.law.resistance(&state.measured[j], &self.bounds, *r);

@@ -148,7 +148,10 @@ fn imbalance(law: Law, dt: f64, seconds: f64) -> Vec<Balance> {
     let bounds = LawBounds::new(ab, 1.0, 2000.0);
     let ab = *ab;
     let model = Model::with_central(&car, Variant::Electromechanical, central).unwrap();
-    let controller = Controller::new(&model, law, bounds, dt, dt, 0.0);
+    // A period of two steps puts the instants on the samples: each step holds one R_n and one
+    // v, the motion the test integrates (a period of one step splits every step in halves,
+    // each the same scheme at h/2).
+    let controller = Controller::new(&model, law, bounds, dt, 2.0 * dt, 0.0);
     let stepper = HeldStepper::new(&model, dt, controller).unwrap();
     let sums = record(&model, &stepper, dt, (seconds / dt) as usize);
     let m = step_matrix(&model);

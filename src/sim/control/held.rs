@@ -1,19 +1,20 @@
 //! The controlled car of a continuous law (`skyhook`, `groundhook`, `hybrid`; docs/control.md
 //! §1): R_n,j set at each control instant and held until the next, the circuit stepped by
-//! the held-voltage step of [`super::held_step`] at every time step. Unlike the levels of an
-//! on-off law, a continuous law's R_n takes any value, so no exact step can be cached for it:
-//! the held voltage ΔR_k·i_{k+1} is the implicit (L-stable) part of the step, and the scheme
+//! the held-voltage step of [`super::held_step`] over each time step, or over each half of
+//! the step an instant falls in the middle of. Unlike the levels of an on-off law, a
+//! continuous law's R_n takes any value, so no exact step can be cached for it: the held
+//! voltage ΔR·i at the step's end is the implicit (L-stable) part of the step, and the scheme
 //! converges to the circuit with R_n held as dt shrinks within a fixed control period
 //! (docs/control.md §4 gives the measured figures). The powers are the exact integrals of the
 //! scheme's own motion over the steps: over a step it is ż = M·z with z = [x; η; δ; v].
 
 use nalgebra::{DMatrix, Matrix4, Vector4};
 
-use super::clock::Controller;
+use super::clock::{Controller, ControllerState, Instant, Since};
 use super::held_step::{CurrentIntegral, Held, Reference, add_columns, held_input};
 use super::powers::{self, Machine, PowerForms, Readings, RecordIntegrals};
 use crate::sim::cancel::Cancel;
-use crate::sim::car::model::{Model, N_DOF, StateSpace};
+use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace};
 use crate::sim::error::{InputError, SimError};
 use crate::sim::step::contract::{Keeps, N_INPUT, State, Stepper, Window};
 use crate::sim::step::rails::RailSamples;
@@ -22,16 +23,10 @@ use crate::sim::step::record::Record;
 /// The whole car's step with the four load resistances set by a continuous law.
 #[derive(Debug)]
 pub struct HeldStepper {
-    reference: Reference,
-    /// Γ_E's columns in the reference's buffer (its coordinates, 0 on its inputs).
-    gamma_e_buffer: Vec<f64>,
+    /// The held-voltage step over a time step and over half of one.
+    whole: HeldStep,
+    half: HeldStep,
     ns: usize,
-    /// Γ_E: ns × 4, column j the response of the state to a unit v_j held over the step.
-    gamma_e: DMatrix<f64>,
-    /// Γ_E's rows of the currents, over L_a: the 4 × 4 of the implicit solve.
-    coupling: Matrix4<f64>,
-    /// ∫ i_j dt over a step and over its first half, as rows over [x_k; u_k] and over v.
-    current_integral: [CurrentIntegral; 2],
     forms: PowerForms,
     controller: Controller,
     machine: Machine,
@@ -39,7 +34,67 @@ pub struct HeldStepper {
     dt: f64,
 }
 
+/// The held-voltage step of one length h: the car at R_ref, Γ_E, the implicit solve's 4 × 4
+/// and ∫ i_j dt over the step as rows over [x_k; u_k] and over v.
+#[derive(Debug)]
+struct HeldStep {
+    reference: Reference,
+    /// Γ_E's columns in the reference's buffer (its coordinates, 0 on its inputs).
+    gamma_e_buffer: Vec<f64>,
+    gamma_e: DMatrix<f64>,
+    coupling: Matrix4<f64>,
+    current_integral: CurrentIntegral,
+}
+
 const FIRST_CURRENT: usize = 2 * N_DOF;
+
+impl HeldStep {
+    fn new(ss: &StateSpace, h: f64, l_a: f64) -> Result<HeldStep, SimError> {
+        let reference = Reference::new(ss, h)?;
+        let (gamma_e, current_integral) = held_input(ss, h, FIRST_CURRENT)?;
+        Ok(HeldStep {
+            gamma_e_buffer: reference.columns_of(&gamma_e),
+            coupling: Matrix4::from_fn(|r, c| gamma_e[(FIRST_CURRENT + r, c)] / l_a),
+            reference,
+            gamma_e,
+            current_integral,
+        })
+    }
+
+    /// x ← the state after the step from x with inputs u and the resistances' excess over
+    /// R_ref `extra` held (`buffer` the reference step's, holding x); the v it held.
+    fn step(
+        &self,
+        (x, u): (&mut [f64], &[f64; N_INPUT]),
+        buffer: &mut [f64],
+        (extra, l_a): (&Vector4<f64>, f64),
+    ) -> Vector4<f64> {
+        self.reference.step(u, buffer, x);
+        let held = Held {
+            gamma_e: &self.gamma_e,
+            coupling: &self.coupling,
+            first_current: FIRST_CURRENT,
+            l_a,
+        };
+        let v = held.apply(x, extra);
+        // The same Γ_E·v in the reference's own coordinates (a reload of x cost 7 % of a run).
+        add_columns(buffer, &self.gamma_e_buffer, &v);
+        v
+    }
+
+    /// ∫ i_j dt over the step from z = [x_k; u_k; v].
+    fn current_integral(&self, ns: usize, z: &[f64]) -> Vector4<f64> {
+        let (over_state, over_v) = &self.current_integral;
+        let (state, v) = z.split_at(ns + N_INPUT);
+        let mut sum = over_v * Vector4::from_column_slice(v);
+        for (column, &value) in over_state.as_slice().chunks_exact(4).zip(state) {
+            for (s, &g) in sum.iter_mut().zip(column) {
+                *s += g * value;
+            }
+        }
+        sum
+    }
+}
 
 impl HeldStepper {
     /// The stepper of `model` (assembled with R_n = r_min: its A is A_ref) for steps of `dt`.
@@ -59,10 +114,6 @@ impl HeldStepper {
             ab.r_n, controller.bounds.r_min,
             "the model is assembled at R_ref = r_min"
         );
-        let reference = Reference::new(ss, dt)?;
-        let (gamma_e, whole) = held_input(ss, dt, FIRST_CURRENT)?;
-        let (_, half) = held_input(ss, dt / 2.0, FIRST_CURRENT)?;
-        let coupling = Matrix4::from_fn(|r, c| gamma_e[(FIRST_CURRENT + r, c)] / ab.l_a);
         let velocities: Vec<Vec<(usize, f64)>> = model
             .central_rows
             .iter()
@@ -77,15 +128,11 @@ impl HeldStepper {
             current: std::array::from_fn(|j| FIRST_CURRENT + j),
             velocity: std::array::from_fn(|j| velocities[j].as_slice()),
         };
-        let forms = PowerForms::new(&held_matrix(ss), dt, &readings)?;
         Ok(HeldStepper {
-            gamma_e_buffer: reference.columns_of(&gamma_e),
-            reference,
+            whole: HeldStep::new(ss, dt, ab.l_a)?,
+            half: HeldStep::new(ss, dt / 2.0, ab.l_a)?,
             ns: ss.n_states(),
-            gamma_e,
-            coupling,
-            current_integral: [whole, half],
-            forms,
+            forms: PowerForms::new(&held_matrix(ss), dt, &readings)?,
             r_min: controller.bounds.r_min,
             controller,
             machine: Machine {
@@ -95,41 +142,6 @@ impl HeldStepper {
             },
             dt,
         })
-    }
-
-    /// ∫ i_j dt over the step (`part` 0) or its first half (1) from z = [x_k; u_k; v].
-    fn current_integral(&self, part: usize, z: &[f64]) -> Vector4<f64> {
-        let (over_state, over_v) = &self.current_integral[part];
-        let (state, v) = z.split_at(self.ns + N_INPUT);
-        let mut sum = over_v * Vector4::from_column_slice(v);
-        for (column, &value) in over_state.as_slice().chunks_exact(4).zip(state) {
-            for (s, &g) in sum.iter_mut().zip(column) {
-                *s += g * value;
-            }
-        }
-        sum
-    }
-
-    /// x ← the state after one step from x with inputs u and the resistances held (`buffer`
-    /// the reference step's, holding x); the v it held.
-    fn step(
-        &self,
-        (x, u): (&mut [f64], &[f64; N_INPUT]),
-        buffer: &mut [f64],
-        resistance: &[f64; 4],
-    ) -> Vector4<f64> {
-        self.reference.step(u, buffer, x);
-        let extra = Vector4::from_fn(|j, _| resistance[j] - self.r_min);
-        let held = Held {
-            gamma_e: &self.gamma_e,
-            coupling: &self.coupling,
-            first_current: FIRST_CURRENT,
-            l_a: self.machine.l_a,
-        };
-        let v = held.apply(x, &extra);
-        // The same Γ_E·v in the reference's own coordinates (a reload of x cost 7 % of a run).
-        add_columns(buffer, &self.gamma_e_buffer, &v);
-        v
     }
 }
 
@@ -151,27 +163,127 @@ fn held_matrix(ss: &StateSpace) -> DMatrix<f64> {
     m
 }
 
-/// What a run adds up for the record's powers: the outer products of its whole steps, the
-/// held part of the loads, and the half steps at the span's ends.
-struct Tally {
-    sums: Vec<f64>,
-    /// Σ ΔR_j·i_{j,k+1}·∫i_j dt: the load's part above r_min (its voltage held over a step).
+/// The run's state: the car's, the reference step's buffer, the controller's, and what the
+/// record's powers add up.
+struct Run {
+    x: Vec<f64>,
+    buffer: Vec<f64>,
+    state: ControllerState,
+    /// z = [x_k; u_k; v] of the (half) step just taken.
+    z: Vec<f64>,
+    whole: Vec<f64>,
+    halves: Vec<f64>,
+    /// Σ ΔR_j·i_{j,end}·∫i_j dt: the load's part above r_min (its voltage held over a step).
     held: [f64; 4],
     integrals: RecordIntegrals,
 }
 
-impl Tally {
-    fn add(&mut self, values: &[f64; 8]) {
+/// Which part of the record's span a (half) step is.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Part {
+    /// Not in the span (the warm-up).
+    Outside,
+    /// Inside it, whole.
+    Inside,
+    /// Only its second half is (the step before the record's first sample).
+    SecondHalf,
+    /// Only its first half is (the step from the record's last sample).
+    FirstHalf,
+}
+
+impl HeldStepper {
+    /// One step of length `whole` (or half) from the run's x with inputs u, the resistances
+    /// held, the powers it adds counted by `part`.
+    fn advance(&self, run: &mut Run, u: &[f64; N_INPUT], half: bool, part: Part) {
+        let ns = self.ns;
+        let step = if half { &self.half } else { &self.whole };
+        run.z[..ns].copy_from_slice(&run.x);
+        run.z[ns..ns + N_INPUT].copy_from_slice(u);
+        let extra = Vector4::from_fn(|j, _| run.state.resistance[j] - self.r_min);
+        let (mut x_copy, mut buffer_copy);
+        let (x, buffer) = if part == Part::FirstHalf {
+            // The step from the last sample is taken on copies: half of it is the span's.
+            (x_copy, buffer_copy) = (run.x.clone(), run.buffer.clone());
+            (&mut x_copy, &mut buffer_copy)
+        } else {
+            (&mut run.x, &mut run.buffer)
+        };
+        let v = step.step((x, u), buffer, (&extra, self.machine.l_a));
+        if part == Part::Outside {
+            return;
+        }
+        run.z[ns + N_INPUT..].copy_from_slice(v.as_slice());
+        let i_end = &x[FIRST_CURRENT..FIRST_CURRENT + 4];
+        let integral = match part {
+            Part::FirstHalf | Part::SecondHalf if !half => {
+                let first = self.half.current_integral(ns, &run.z);
+                let values = self.forms.over_half(&run.z, part == Part::FirstHalf);
+                for j in 0..4 {
+                    run.integrals.i2[j] += values[j];
+                    run.integrals.iw[j] += values[4 + j];
+                }
+                if part == Part::FirstHalf {
+                    first
+                } else {
+                    self.whole.current_integral(ns, &run.z) - first
+                }
+            }
+            _ => {
+                powers::add_outer(
+                    if half {
+                        &mut run.halves
+                    } else {
+                        &mut run.whole
+                    },
+                    &run.z,
+                );
+                step.current_integral(ns, &run.z)
+            }
+        };
         for j in 0..4 {
-            self.integrals.i2[j] += values[j];
-            self.integrals.iw[j] += values[4 + j];
+            run.held[j] += extra[j] * i_end[j] * integral[j];
+        }
+        match part {
+            Part::SecondHalf if !half => {
+                run.integrals.currents_start = self.forms.currents_at_half(&run.z)
+            }
+            Part::FirstHalf => run.integrals.currents_end = self.forms.currents_at_half(&run.z),
+            _ => {}
         }
     }
 
-    fn add_held(&mut self, extra: &[f64; 4], i_next: &[f64], integral: &Vector4<f64>) {
-        for j in 0..4 {
-            self.held[j] += extra[j] * i_next[j] * integral[j];
+    /// The step from sample k: whole, or two halves around an instant in its middle (the
+    /// sensors read there, the law acting), each counted as `part` says.
+    fn step_from(&self, run: &mut Run, u: &[f64; N_INPUT], mid: bool, part: Part) -> Since {
+        if !mid {
+            self.advance(run, u, false, part);
+            return Since::Step;
         }
+        let first = match part {
+            Part::SecondHalf => Part::Outside,
+            other => other,
+        };
+        self.advance(run, u, true, first);
+        if part == Part::FirstHalf {
+            return Since::Step;
+        }
+        if part == Part::SecondHalf {
+            run.integrals.currents_start = std::array::from_fn(|j| run.x[FIRST_CURRENT + j]);
+        }
+        self.controller
+            .read_state(&run.x, Since::HalfStep, &mut run.state);
+        self.controller.act(&mut run.state);
+        let mut u_mid = *u;
+        for w in 0..N_RAIL {
+            u_mid[w] += self.dt / 2.0 * u[N_RAIL + w];
+        }
+        let second = if part == Part::SecondHalf {
+            Part::Inside
+        } else {
+            part
+        };
+        self.advance(run, &u_mid, true, second);
+        Since::HalfStep
     }
 }
 
@@ -205,67 +317,57 @@ impl Stepper for HeldStepper {
         cancel: &Cancel,
         record: &mut Record<'_>,
     ) -> Result<(), SimError> {
-        let ns = self.ns;
         let inputs = rails.inputs();
-        let mut x = start.to_vec();
         let mut u = [0.0; N_INPUT];
-        let mut buffer = vec![0.0; self.reference.buffer_len()];
-        self.reference.load(&x, &mut buffer);
-        let mut state = self.controller.start(start);
-        let mut z = vec![0.0; self.forms.n()];
-        let mut tally = Tally {
-            sums: vec![0.0; powers::packed_len(self.forms.n())],
+        let mut run = Run {
+            x: start.to_vec(),
+            buffer: vec![0.0; self.whole.reference.buffer_len()],
+            state: self.controller.start(start),
+            z: vec![0.0; self.forms.n()],
+            whole: vec![0.0; powers::packed_len(self.forms.n())],
+            halves: vec![0.0; powers::packed_len(self.forms.n())],
             held: [0.0; 4],
             integrals: RecordIntegrals::default(),
         };
+        self.whole.reference.load(&run.x, &mut run.buffer);
         let before_span = window.first.checked_sub(1);
+        let mut since = Since::Step;
         window.each_step(cancel, |k, last| {
-            self.controller.sample(k, &x, &mut state);
+            if k > 0 {
+                self.controller.read_state(&run.x, since, &mut run.state);
+            }
+            let instant = self.controller.instant(k);
+            if instant == Some(Instant::AtSample) {
+                self.controller.act(&mut run.state);
+            }
             inputs.step_into(k, &mut u);
             let at = window.index(k);
             if let Some(at) = at {
-                record.control.hold(at, &state.resistance);
-                record.sample(at, State::whole(&x), &u);
+                record.control.hold(at, &run.state.resistance);
+                record.sample(at, State::whole(&run.x), &u);
                 if at == 0 && before_span.is_none() {
-                    tally.integrals.currents_start = std::array::from_fn(|j| x[FIRST_CURRENT + j]);
+                    run.integrals.currents_start =
+                        std::array::from_fn(|j| run.x[FIRST_CURRENT + j]);
                 }
             }
-            let counted = at.is_some() || Some(k) == before_span;
-            z[..ns].copy_from_slice(&x);
-            z[ns..ns + N_INPUT].copy_from_slice(&u);
-            let extra = state.resistance.map(|r| r - self.r_min);
-            // The step after the last sample is solved on copies: half of it is the span's.
-            let (mut x_copy, mut buffer_copy);
-            let (x_next, buffer_next) = if last {
-                (x_copy, buffer_copy) = (x.clone(), buffer.clone());
-                (&mut x_copy, &mut buffer_copy)
-            } else {
-                (&mut x, &mut buffer)
+            let part = match (at, last) {
+                (Some(_), true) => Part::FirstHalf,
+                (Some(_), false) => Part::Inside,
+                (None, _) if Some(k) == before_span => Part::SecondHalf,
+                (None, _) => Part::Outside,
             };
-            let v = self.step((x_next, &u), buffer_next, &state.resistance);
-            if !counted {
-                return;
-            }
-            z[ns + N_INPUT..].copy_from_slice(v.as_slice());
-            let i_next = &x_next[FIRST_CURRENT..FIRST_CURRENT + 4];
-            let (whole, half) = (self.current_integral(0, &z), self.current_integral(1, &z));
-            if Some(k) == before_span {
-                tally.add(&self.forms.over_half(&z, false));
-                tally.add_held(&extra, i_next, &(whole - half));
-                tally.integrals.currents_start = self.forms.currents_at_half(&z);
-            } else if last {
-                tally.add(&self.forms.over_half(&z, true));
-                tally.add_held(&extra, i_next, &half);
-                tally.integrals.currents_end = self.forms.currents_at_half(&z);
-            } else {
-                powers::add_outer(&mut tally.sums, &z);
-                tally.add_held(&extra, i_next, &whole);
-            }
+            since = self.step_from(&mut run, &u, instant == Some(Instant::MidStep), part);
         })?;
-        let whole = self.forms.over(&tally.sums);
-        tally.add(&whole);
-        let mut integrals = tally.integrals;
-        integrals.load = std::array::from_fn(|j| self.r_min * integrals.i2[j] + tally.held[j]);
+        let (whole, halves) = (
+            self.forms.over(&run.whole),
+            self.forms.over_halves(&run.halves),
+        );
+        let mut integrals = run.integrals;
+        for j in 0..4 {
+            integrals.i2[j] += whole[j] + halves[j];
+            integrals.iw[j] += whole[4 + j] + halves[4 + j];
+            integrals.load[j] = self.r_min * integrals.i2[j] + run.held[j];
+        }
         let span = window.count as f64 - if before_span.is_none() { 0.5 } else { 0.0 };
         *record.control.powers = Some(integrals.powers(self.machine, span * self.dt));
         Ok(())

@@ -59,9 +59,7 @@ impl PowerForms {
             }
         }
         let e = (m * (h / 2.0)).exp();
-        let half_currents = (0..4)
-            .flat_map(|j| e.row(at.current[j]).iter().copied().collect::<Vec<_>>())
-            .collect();
+        let half_currents = rows_of(&e, &at.current.map(|i| vec![(i, 1.0)]));
         Ok(PowerForms {
             n,
             full,
@@ -78,6 +76,11 @@ impl PowerForms {
     /// [∫i_j²; ∫i_j·w_j] over the steps whose outer products `sums` holds.
     pub fn over(&self, sums: &[f64]) -> [f64; 8] {
         std::array::from_fn(|f| dot(&self.full[f], sums))
+    }
+
+    /// [∫i_j²; ∫i_j·w_j] over the half steps whose outer products `sums` holds.
+    pub fn over_halves(&self, sums: &[f64]) -> [f64; 8] {
+        std::array::from_fn(|f| dot(&self.half[f], sums))
     }
 
     /// The same over the first half of a step from z (`first`), or over its second half.
@@ -98,6 +101,20 @@ impl PowerForms {
     pub fn currents_at_half(&self, z: &[f64]) -> [f64; 4] {
         std::array::from_fn(|j| dot(&self.half_currents[j * self.n..(j + 1) * self.n], z))
     }
+}
+
+/// The functionals `rows` (each a sparse row over z) of e·z, as dense rows over z, row-major.
+pub fn rows_of(e: &DMatrix<f64>, rows: &[Vec<(usize, f64)>]) -> Vec<f64> {
+    let n = e.ncols();
+    let mut out = vec![0.0; rows.len() * n];
+    for (r, row) in rows.iter().enumerate() {
+        for &(i, c) in row {
+            for (o, &v) in out[r * n..(r + 1) * n].iter_mut().zip(e.row(i).iter()) {
+                *o += c * v;
+            }
+        }
+    }
+    out
 }
 
 /// ∫₀^h and ∫₀^{h/2} of e^{Mᵀt}·Q·e^{Mt} dt, by Van Loan's exponential of [[−Mᵀ, Q], [0, M]]

@@ -7,8 +7,8 @@
 //! L_a·di_j/dt = k_e·r_j·q̇ − (R_a + R_j)·i_j,
 //!
 //! the rails linear between their samples, the resistance R_j switched at the control instants
-//! t_k = k·T_c by the law from the sensors read at t_k (through a first-order lag τ·ṁ = v − m
-//! integrated with the car), and the powers ∫R_j·i_j², ∫R_a·i_j² and ∫k_e·i_j·w_j carried as
+//! t_j = (j + ½)·T_c by the law from the sensors read at t_j (through a first-order lag
+//! τ·ṁ = v − m integrated with the car), and the powers ∫R_j·i_j², ∫R_a·i_j² and ∫k_e·i_j·w_j carried as
 //! three more states per absorber over the record. Each interval between two rail samples is
 //! integrated on its own (the rails' slope changes there, the resistance at a control instant),
 //! its steps chosen to hold the local error within the tolerances.
@@ -347,6 +347,15 @@ impl Run<'_> {
     fn currents(&self) -> [f64; 4] {
         std::array::from_fn(|j| self.y[I + j])
     }
+
+    /// The law sets R_n from what the sensors read now.
+    fn act(&mut self) {
+        let c = self.controller;
+        for j in 0..4 {
+            let sensed = self.eq.sensed(&self.y, j);
+            self.r[j] = c.law.resistance(&sensed, &c.bounds, self.r[j]);
+        }
+    }
 }
 
 /// The reference run of `model` (its absorbers at any R_n: the controller sets it) over
@@ -385,30 +394,40 @@ pub fn reference_run(
         mechanical_w: [0.0; 4],
         stored_w: [0.0; 4],
     };
-    let per_period = (controller.period_s / dt).round() as usize;
+    let per_period = ((controller.period_s / dt).round() as usize).max(1);
     let (mut i_start, mut i_end) = ([0.0; 4], [0.0; 4]);
+    run.act();
     for k in 0..window.end() {
-        if k % per_period == 0 {
-            let c = run.controller;
-            for j in 0..4 {
-                let sensed = run.eq.sensed(&run.y, j);
-                run.r[j] = c.law.resistance(&sensed, &c.bounds, run.r[j]);
-            }
+        // The instants t_j = (j + ½)·T_c: at a sample, or in the middle of a step.
+        let instant = k % per_period == per_period / 2;
+        let mid = instant && per_period % 2 == 1;
+        if instant && !mid {
+            run.act();
         }
         if let Some(at) = window.index(k) {
             run.record(rails, k, at, &mut out);
         }
+        let counted = window.index(k).is_some();
         // The span the samples stand for: half a step either side of them.
-        if k + 1 == window.first {
-            run.go(rails, k, (0.0, dt / 2.0), false);
-            i_start = run.currents();
-            run.go(rails, k, (dt / 2.0, dt / 2.0), true);
+        let (first, second) = if k + 1 == window.first {
+            (false, true)
         } else if k + 1 == window.end() {
-            run.go(rails, k, (0.0, dt / 2.0), true);
-            i_end = run.currents();
+            (true, false)
         } else {
-            run.go(rails, k, (0.0, dt), window.index(k).is_some());
+            (counted, counted)
+        };
+        run.go(rails, k, (0.0, dt / 2.0), first);
+        if k + 1 == window.first {
+            i_start = run.currents();
         }
+        if k + 1 == window.end() {
+            i_end = run.currents();
+            break;
+        }
+        if mid {
+            run.act();
+        }
+        run.go(rails, k, (dt / 2.0, dt / 2.0), second);
     }
     let (y, span) = (&run.y, count as f64 * dt);
     for j in 0..4 {
@@ -422,77 +441,116 @@ pub fn reference_run(
 }
 
 #[cfg(test)]
-mod explore {
-    use super::*;
-    use crate::sim::cancel::Cancel;
-    use crate::sim::car::model::OutputKind;
-    use crate::sim::car::vehicle::Variant;
-    use crate::sim::control::clock::Controller as Clock;
-    use crate::sim::control::law_stepper;
-    use crate::sim::control::tests::{SKY, car, rails};
-    use crate::sim::step::simulator::{RunBuffers, Simulator};
+mod agreement {
+    use std::collections::BTreeMap;
 
-    fn rms(x: &[f64]) -> f64 {
-        let m = x.iter().sum::<f64>() / x.len() as f64;
-        (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
+    use serde_json::json;
+
+    use super::*;
+    use crate::sim::Plan;
+    use crate::sim::control::tests::study_of;
+    use crate::sim::indicators::Checked;
+    use crate::sim::indicators::spectra::Periodograms;
+    use crate::sim::numeric::lanes::lanes;
+    use crate::sim::piece::rails::rails_for;
+    use crate::sim::piece::run::indicators_of;
+    use crate::sim::piece::time::measure_record;
+    use crate::sim::step::record::AbsorberPowers;
+    use crate::sim::step::simulator::RunOutputs;
+
+    /// The indicators of piece `k` of `plan` (a controlled variant) from the reference run of
+    /// its first realization, reduced as the time method reduces its own outputs.
+    fn by_reference(plan: &Plan, k: usize) -> BTreeMap<String, Checked> {
+        let spec = plan.piece(k).unwrap();
+        let variant = plan.variant(spec.variant).unwrap();
+        let speed = plan.speed(spec.speed_kmh);
+        let (model, law) = (&variant.model, variant.law.as_ref().unwrap());
+        let mut rails = RailSamples::empty();
+        let grid = &speed.grid;
+        rails_for(
+            &plan.study,
+            model,
+            grid,
+            speed.weights.as_ref(),
+            0,
+            &mut rails,
+        );
+        let ab = model.central.absorber.unwrap();
+        let controller = Controller {
+            law: law.law(),
+            bounds: LawBounds::new(&ab, law.r_min_ohm, law.r_max_ohm),
+            period_s: law.period_s(),
+            lag_s: law.sensor_lag_ms * 1e-3,
+        };
+        let run = reference_run(model, controller, &rails, grid.window(), 1e-9);
+        let n = run.count;
+        let sums: Vec<f64> = run.outputs.chunks_exact(n).flat_map(lanes).collect();
+        let powers = AbsorberPowers {
+            load_w: run.load_w,
+            copper_w: run.copper_w,
+            mechanical_w: run.mechanical_w,
+            stored_w: run.stored_w,
+        };
+        let outputs = RunOutputs::of(
+            (&run.outputs, n, &sums),
+            Some(&run.resistance),
+            Some(&powers),
+        );
+        let bounds = (law.r_min_ohm, law.r_max_ohm);
+        let mut periodograms = Periodograms::new(n, grid.dt);
+        let measures = measure_record(
+            (model, Some(bounds)),
+            (&outputs, grid.dt),
+            plan.weightings(),
+            &speed.skeleton.f_hz,
+            (&mut periodograms, &mut Vec::new()),
+            true,
+        );
+        indicators_of(variant, &[measures], &plan.study.request().limits)
     }
 
+    /// The default run (dt = T_c = 1 ms) of each law against the reference, which shares
+    /// nothing of the stepper's construction: every indicator within 0.5 %. An on-off law's
+    /// exact step agrees to the reference's tolerance; a continuous law's held-voltage step to
+    /// its error at 1 ms (docs/control.md §4 has the figures).
     #[test]
-    #[ignore]
-    fn explore_the_scheme_against_the_reference() {
-        for (name, law) in [
-            ("sky", SKY),
-            ("on-off", Law::SkyhookOnOff { deadband: 0.0 }),
-        ] {
-            for dt in [1e-3, 5e-4, 2.5e-4] {
-                let car = car();
-                let mut central = car.central(Variant::Electromechanical);
-                let ab = central.absorber.as_mut().unwrap();
-                ab.r_n = 1.0;
-                let bounds = LawBounds::new(ab, 1.0, 2000.0);
-                let model = Model::with_central(&car, Variant::Electromechanical, central).unwrap();
-                let steps = (6.0 / dt) as usize;
-                let rails = rails(&model, 80.0 / 3.6, dt, steps);
-                let window = Window::new((2.0 / dt) as usize, steps + 1 - (2.0 / dt) as usize);
-                let clock = Clock::new(&model, law, bounds, dt, dt, 0.0);
-                let sim = Simulator::with(&model, dt, law_stepper(&model, dt, clock).unwrap());
-                let mut buffers = RunBuffers::default();
-                let y = sim
-                    .run(&rails, window, &mut buffers, Cancel::never())
-                    .unwrap();
-                let controller = Controller {
-                    law,
-                    bounds,
-                    period_s: dt,
-                    lag_s: 0.0,
+    fn the_default_run_agrees_with_an_independent_reference() {
+        let laws = json!([
+            {"name": "sky", "law": "skyhook", "c_sky_n_s_m": 60000, "r_min_ohm": 1, "r_max_ohm": 2000},
+            {"name": "on-off", "law": "skyhook-on-off", "r_min_ohm": 1, "r_max_ohm": 2000},
+            {"name": "ground", "law": "groundhook", "c_ground_n_s_m": 20000, "r_min_ohm": 1, "r_max_ohm": 2000},
+            {"name": "lagged", "law": "skyhook-on-off", "r_min_ohm": 1, "r_max_ohm": 2000,
+             "sensor_lag_ms": 2, "deadband_m_s": 0.02, "control_period_ms": 2}]);
+        let plan = Plan::new(study_of(&laws, 1e-3));
+        for k in 1..plan.pieces().len() {
+            let default = plan.run_piece(k).unwrap();
+            let reference = by_reference(&plan, k);
+            let law = default.control_law.unwrap();
+            let mut worst = (0.0f64, String::new());
+            for (name, c) in &default.indicators {
+                let r = reference[name].value;
+                let scale = c.value.abs().max(r.abs());
+                let relative = if scale == 0.0 {
+                    0.0
+                } else {
+                    (c.value - r).abs() / scale
                 };
-                let t0 = std::time::Instant::now();
-                let r = reference_run(&model, controller, &rails, window, 1e-8);
-                let took = t0.elapsed();
-                let floor = model.output_of(OutputKind::FloorAcceleration, 0).unwrap();
-                let n = r.count;
-                let a = rms(y.row(floor));
-                let b = rms(&r.outputs[floor * n..(floor + 1) * n]);
-                let cur = model.output_of(OutputKind::Current, 0).unwrap();
-                let ic = rms(y.row(cur));
-                let ir = rms(&r.outputs[cur * n..(cur + 1) * n]);
-                let load = y.powers.unwrap().load_w[0];
-                eprintln!(
-                    "{name} dt {dt}: floor rms {a:.6} ref {b:.6} ({:+.3e}); i rms {:+.3e}; load0 {load:.4} ref {:.4} ({:+.3e}); ref mech {:.3} load+copper+stored {:.3}; {took:?}",
-                    a / b - 1.0,
-                    ic / ir - 1.0,
-                    r.load_w[0],
-                    load / r.load_w[0] - 1.0,
-                    r.mechanical_w[0],
-                    r.load_w[0] + r.copper_w[0] + r.stored_w[0]
-                );
+                if relative > worst.0 {
+                    worst = (relative, name.clone());
+                }
+                assert!(relative < 5e-3, "{law:?} {name}: {} against {r}", c.value);
             }
+            assert_eq!(default.indicators.len(), reference.len());
+            eprintln!(
+                "{law:?}: worst relative difference {:.2e} ({})",
+                worst.0, worst.1
+            );
         }
     }
 }
 
 #[cfg(test)]
-mod explore_passive {
+mod passive {
     use super::*;
     use crate::sim::cancel::Cancel;
     use crate::sim::car::model::OutputKind;
@@ -500,46 +558,50 @@ mod explore_passive {
     use crate::sim::control::tests::{car, rails};
     use crate::sim::step::simulator::{RunBuffers, Simulator};
 
+    /// A passive car's powers are the means of its samples (eq. 1), the midpoint rule of the
+    /// span they stand for: against the reference's exact integrals over that span they agree
+    /// within 10⁻⁶ at 1 ms (and balance with the exact change of the stored energy), so a law
+    /// held at the passive R_n and the passive car give the same powers.
     #[test]
-    #[ignore]
-    fn explore_passive_sample_means_against_exact_integrals() {
-        for dt in [1e-3, 5e-4] {
-            let car = car();
-            let model = Model::new(&car, Variant::Electromechanical).unwrap();
-            let ab = model.central.absorber.unwrap();
-            let bounds = LawBounds::new(&ab, ab.r_n, ab.r_n);
-            let steps = (8.0 / dt) as usize;
-            let rails = rails(&model, 80.0 / 3.6, dt, steps);
-            let window = Window::new((2.0 / dt) as usize, steps - (2.0 / dt) as usize);
-            let sim = Simulator::new(&model, dt).unwrap();
-            let mut buffers = RunBuffers::default();
-            let y = sim
-                .run(&rails, window, &mut buffers, Cancel::never())
-                .unwrap();
-            let controller = Controller {
-                law: Law::SkyhookOnOff { deadband: 0.0 },
-                bounds,
-                period_s: dt,
-                lag_s: 0.0,
-            };
-            let r = reference_run(&model, controller, &rails, window, 1e-10);
-            let n = window.count;
-            for j in 0..4 {
-                let i = y.row(model.output_of(OutputKind::Current, j).unwrap());
-                let w = y.row(model.output_of(OutputKind::CentralVelocity, j).unwrap());
-                let i2 = i.iter().map(|x| x * x).sum::<f64>() / n as f64;
-                let iw = i.iter().zip(w).map(|(a, b)| a * b).sum::<f64>() / n as f64;
-                let (load, mech) = (ab.r_n * i2, ab.k_e * iw);
-                let copper = ab.r_a * i2;
-                eprintln!(
-                    "dt {dt} absorber {j}: load {:+.3e} mech {:+.3e} vs exact; sample balance {:+.3e}; exact balance {:+.3e}",
-                    load / r.load_w[j] - 1.0,
-                    mech / r.mechanical_w[j] - 1.0,
-                    (mech - load - copper - r.stored_w[j]) / mech,
-                    (r.mechanical_w[j] - r.load_w[j] - r.copper_w[j] - r.stored_w[j])
-                        / r.mechanical_w[j]
-                );
-            }
+    fn a_passive_cars_sample_means_are_the_exact_powers_to_1e_6() {
+        let dt = 1e-3;
+        let car = car();
+        let model = Model::new(&car, Variant::Electromechanical).unwrap();
+        let ab = model.central.absorber.unwrap();
+        let steps = (8.0 / dt) as usize;
+        let rails = rails(&model, 80.0 / 3.6, dt, steps);
+        let window = Window::new((2.0 / dt) as usize, steps - (2.0 / dt) as usize);
+        let sim = Simulator::new(&model, dt).unwrap();
+        let mut buffers = RunBuffers::default();
+        let y = sim
+            .run(&rails, window, &mut buffers, Cancel::never())
+            .unwrap();
+        let controller = Controller {
+            law: Law::Constant { r: ab.r_n },
+            bounds: LawBounds::new(&ab, ab.r_n, ab.r_n),
+            period_s: dt,
+            lag_s: 0.0,
+        };
+        let r = reference_run(&model, controller, &rails, window, 1e-10);
+        let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+        for j in 0..4 {
+            let i = y.row(model.output_of(OutputKind::Current, j).unwrap());
+            let w = y.row(model.output_of(OutputKind::CentralVelocity, j).unwrap());
+            let i2 = mean(&i.iter().map(|x| x * x).collect::<Vec<_>>());
+            let iw = mean(&i.iter().zip(w).map(|(a, b)| a * b).collect::<Vec<_>>());
+            let (load, copper, mech) = (ab.r_n * i2, ab.r_a * i2, ab.k_e * iw);
+            let load_error = load / r.load_w[j] - 1.0;
+            let mech_error = mech / r.mechanical_w[j] - 1.0;
+            let balance = (mech - load - copper - r.stored_w[j]) / mech;
+            eprintln!(
+                "absorber {j}: load {load_error:+.2e}, mechanical {mech_error:+.2e}, \
+                 balance {balance:+.2e}"
+            );
+            assert!(
+                load_error.abs() < 1e-6 && mech_error.abs() < 1e-6,
+                "absorber {j}"
+            );
+            assert!(balance.abs() < 1e-6, "absorber {j}: {balance:+.2e}");
         }
     }
 }

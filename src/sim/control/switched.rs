@@ -2,15 +2,18 @@
 //! `skyhook-on-off` (r_min or r_max) and `constant` (one value). Between two control instants
 //! the car is linear with constant coefficients, so it is stepped by the exact step of the
 //! combination of resistances held, x_{k+1} = Φ_c·x_k + Γ_c·u_k, one cached per combination
-//! (16 for an on-off law). Its powers are the exact integrals of the step's motion (the forms
-//! of [`super::powers`] of each combination).
+//! (16 for an on-off law), over a whole step or, where an instant falls in the middle of one,
+//! over each half. Its powers are the exact integrals of the step's motion (the forms of
+//! [`super::powers`] of each combination).
 
 use nalgebra::DMatrix;
 
-use super::clock::{Controller, ControllerState};
+use super::clock::{Controller, ControllerState, Instant, Since};
+use super::law::Sensed;
 use super::powers::{self, Machine, PowerForms, Readings, RecordIntegrals};
 use crate::sim::cancel::Cancel;
-use crate::sim::car::model::{Model, N_DOF, StateSpace};
+use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace};
+use crate::sim::car::vehicle::Absorber;
 use crate::sim::error::SimError;
 use crate::sim::step::contract::{Keeps, N_INPUT, State, Stepper, Window};
 use crate::sim::step::discretization::Discretization;
@@ -24,7 +27,7 @@ pub struct SwitchedStepper {
     controller: Controller,
     /// The levels each absorber's R_n takes (r_min, r_max; or the one value held).
     levels: Vec<f64>,
-    /// Per combination (absorber j at level c_j, index Σ_j c_j·L^j): its exact step and forms.
+    /// Per combination (absorber j at level c_j, index Σ_j c_j·L^j): its exact steps and forms.
     combos: Vec<Combo>,
     ns: usize,
     machine: Machine,
@@ -33,7 +36,11 @@ pub struct SwitchedStepper {
 
 #[derive(Debug)]
 struct Combo {
-    kernel: StepKernel,
+    whole: StepKernel,
+    half: StepKernel,
+    /// The sensors' readings half a step after z, as rows over z (8 × n, row-major: absorber
+    /// j's body at 2j, its bogie at 2j + 1).
+    mid_sensors: Vec<f64>,
     forms: PowerForms,
     resistance: [f64; 4],
 }
@@ -65,12 +72,16 @@ impl SwitchedStepper {
             current: std::array::from_fn(|j| FIRST_CURRENT + j),
             velocity: std::array::from_fn(|j| velocities[j].as_slice()),
         };
-        let n_levels = levels.len();
-        let combos = (0..n_levels.pow(4))
+        let sensors: Vec<Vec<(usize, f64)>> = controller
+            .sensor_rows()
+            .iter()
+            .map(|r| r.to_vec())
+            .collect();
+        let n = levels.len();
+        let combos = (0..n.pow(4))
             .map(|c| {
-                let resistance =
-                    std::array::from_fn(|j| levels[c / n_levels.pow(j as u32) % n_levels]);
-                combo(&model.ss, dt, resistance, (&ab, &readings))
+                let resistance = std::array::from_fn(|j| levels[c / n.pow(j as u32) % n]);
+                combo(&model.ss, dt, resistance, (&ab, &readings, &sensors))
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(SwitchedStepper {
@@ -91,32 +102,35 @@ impl SwitchedStepper {
     fn index(&self, resistance: &[f64; 4]) -> usize {
         let n = self.levels.len();
         resistance.iter().rev().fold(0, |c, r| {
-            let level = self
-                .levels
-                .iter()
-                .position(|l| l == r)
-                .expect("a level of the law");
-            c * n + level
+            let level = self.levels.iter().position(|l| l == r);
+            c * n + level.expect("a level of the law")
         })
     }
 }
 
-/// The exact step and the power forms of the car with `resistance` held.
+/// The exact steps, the mid-step sensors and the power forms of the car with `resistance`
+/// held.
 fn combo(
     ss: &StateSpace,
     dt: f64,
     resistance: [f64; 4],
-    (ab, readings): (&crate::sim::car::vehicle::Absorber, &Readings),
+    (ab, readings, sensors): (&Absorber, &Readings, &[Vec<(usize, f64)>]),
 ) -> Result<Combo, SimError> {
     let mut held = ss.clone();
     for (j, r) in resistance.iter().enumerate() {
         held.a[(FIRST_CURRENT + j, FIRST_CURRENT + j)] = -(ab.r_a + r) / ab.l_a;
     }
-    let disc = Discretization::new(&held, dt)?;
-    let forms = PowerForms::new(&step_matrix(&held), dt, readings)?;
+    let kernel = |h: f64| -> Result<StepKernel, SimError> {
+        let disc = Discretization::new(&held, h)?;
+        Ok(StepKernel::new(&disc.phi, &disc.gamma))
+    };
+    let m = step_matrix(&held);
+    let mid_sensors = powers::rows_of(&(&m * (dt / 2.0)).exp(), sensors);
     Ok(Combo {
-        kernel: StepKernel::new(&disc.phi, &disc.gamma),
-        forms,
+        whole: kernel(dt)?,
+        half: kernel(dt / 2.0)?,
+        mid_sensors,
+        forms: PowerForms::new(&m, dt, readings)?,
         resistance,
     })
 }
@@ -135,36 +149,42 @@ fn step_matrix(ss: &StateSpace) -> DMatrix<f64> {
 }
 
 /// What a run adds up for the record's powers: per combination the outer products of its
-/// steps in the record, and the half steps at the span's two ends.
+/// whole steps and of its half steps in the record, and the half steps at the span's ends.
 struct Tally {
-    sums: Vec<Vec<f64>>,
+    whole: Vec<Vec<f64>>,
+    halves: Vec<Vec<f64>>,
     integrals: RecordIntegrals,
 }
 
 impl Tally {
     fn new(combos: usize) -> Tally {
         Tally {
-            sums: vec![Vec::new(); combos],
+            whole: vec![Vec::new(); combos],
+            halves: vec![Vec::new(); combos],
             integrals: RecordIntegrals::default(),
         }
     }
 
-    /// The step from z under combination c, whole.
-    fn add_step(&mut self, c: usize, z: &[f64]) {
-        let sums = &mut self.sums[c];
+    /// The step (or the half step, `half`) from z under combination c.
+    fn add(&mut self, c: usize, z: &[f64], half: bool) {
+        let sums = if half {
+            &mut self.halves[c]
+        } else {
+            &mut self.whole[c]
+        };
         if sums.is_empty() {
             sums.resize(powers::packed_len(z.len()), 0.0);
         }
         powers::add_outer(sums, z);
     }
 
-    /// Half of the step from z under `combo`: the first half, or the second.
-    fn add_half(&mut self, combo: &Combo, z: &[f64], first: bool) {
+    /// Half of a whole step from z under `combo`, its first half or its second.
+    fn add_part(&mut self, combo: &Combo, z: &[f64], first: bool) {
         let values = combo.forms.over_half(z, first);
-        self.add(combo, &values);
+        self.add_values(combo, &values);
     }
 
-    fn add(&mut self, combo: &Combo, values: &[f64; 8]) {
+    fn add_values(&mut self, combo: &Combo, values: &[f64; 8]) {
         let t = &mut self.integrals;
         for j in 0..4 {
             t.i2[j] += values[j];
@@ -173,15 +193,73 @@ impl Tally {
         }
     }
 
-    /// The integrals over the span, the whole steps contracted with their forms.
+    /// The integrals over the span, the outer products contracted with their forms.
     fn finish(mut self, combos: &[Combo]) -> RecordIntegrals {
-        for (c, sums) in std::mem::take(&mut self.sums).iter().enumerate() {
-            if !sums.is_empty() {
-                let values = combos[c].forms.over(sums);
-                self.add(&combos[c], &values);
+        let (whole, halves) = (
+            std::mem::take(&mut self.whole),
+            std::mem::take(&mut self.halves),
+        );
+        for (c, combo) in combos.iter().enumerate() {
+            if !whole[c].is_empty() {
+                self.add_values(combo, &combo.forms.over(&whole[c]));
+            }
+            if !halves[c].is_empty() {
+                self.add_values(combo, &combo.forms.over_halves(&halves[c]));
             }
         }
         self.integrals
+    }
+}
+
+/// What a step did: one exact step, or two halves around a switch in its middle (the state
+/// there, with the rails' then, kept in the caller's buffer).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Stepped {
+    Whole,
+    Split,
+}
+
+impl SwitchedStepper {
+    /// The step from z = [x_k; u_k] (x_{k+1} into z), with the law acting in its middle when
+    /// an instant falls there: one exact step when the resistances stay, two halves when they
+    /// change. `c` is the combination held, updated.
+    fn step(
+        &self,
+        (z, at_mid): (&mut [f64], &mut [f64]),
+        c: &mut usize,
+        mid: bool,
+        state: &mut ControllerState,
+    ) -> Stepped {
+        let ns = self.ns;
+        if !mid {
+            self.combos[*c].whole.step(z);
+            return Stepped::Whole;
+        }
+        let combo = &self.combos[*c];
+        let n = combo.forms.n();
+        let reading: [Sensed; 4] = std::array::from_fn(|j| {
+            let row = |r: usize| &combo.mid_sensors[r * n..(r + 1) * n];
+            let dot = |r: usize| row(r).iter().zip(&z[..]).map(|(a, b)| a * b).sum();
+            Sensed {
+                v_body: dot(2 * j),
+                v_bogie: dot(2 * j + 1),
+            }
+        });
+        self.controller.read(reading, Since::HalfStep, state);
+        if !self.controller.act(state) {
+            combo.whole.step(z);
+            return Stepped::Whole;
+        }
+        let u: [f64; N_INPUT] = z[ns..].try_into().expect("the step's inputs");
+        combo.half.step(z);
+        for w in 0..N_RAIL {
+            z[ns + w] = u[w] + self.dt / 2.0 * u[N_RAIL + w];
+            z[ns + N_RAIL + w] = u[N_RAIL + w];
+        }
+        at_mid.copy_from_slice(z);
+        *c = self.index(&state.resistance);
+        self.combos[*c].half.step(z);
+        Stepped::Split
     }
 }
 
@@ -219,17 +297,22 @@ impl Stepper for SwitchedStepper {
         let inputs = rails.inputs();
         let mut z = vec![0.0; ns + N_INPUT];
         z[..ns].copy_from_slice(start);
-        let mut state: ControllerState = self.controller.start(start);
-        let mut c = 0;
+        let mut state = self.controller.start(start);
+        let mut c = self.index(&state.resistance);
+        let mut since = Since::Step;
         let mut tally = Tally::new(self.combos.len());
         let before_span = window.first.checked_sub(1);
+        let (mut zk, mut at_mid) = (vec![0.0; z.len()], vec![0.0; z.len()]);
         window.each_step(cancel, |k, last| {
-            // Sample 0 is an instant: the law sets every R_n there.
-            if self.controller.sample(k, &z[..ns], &mut state) || k == 0 {
+            if k > 0 {
+                self.controller.read_state(&z[..ns], since, &mut state);
+            }
+            let instant = self.controller.instant(k);
+            if instant == Some(Instant::AtSample) && self.controller.act(&mut state) {
                 c = self.index(&state.resistance);
             }
+            since = Since::Step;
             inputs.step_into(k, &mut z[ns..]);
-            let combo = &self.combos[c];
             let at = window.index(k);
             if let Some(at) = at {
                 record.control.hold(at, &state.resistance);
@@ -238,21 +321,61 @@ impl Stepper for SwitchedStepper {
                     tally.integrals.currents_start = std::array::from_fn(|j| z[FIRST_CURRENT + j]);
                 }
             }
-            if Some(k) == before_span {
-                tally.add_half(combo, &z, false);
-                tally.integrals.currents_start = combo.forms.currents_at_half(&z);
-            } else if last {
-                tally.add_half(combo, &z, true);
-                tally.integrals.currents_end = combo.forms.currents_at_half(&z);
+            if last {
+                // The span ends half a step after the last sample, before any instant there.
+                tally.add_part(&self.combos[c], &z, true);
+                tally.integrals.currents_end = self.combos[c].forms.currents_at_half(&z);
                 return;
-            } else if at.is_some() {
-                tally.add_step(c, &z);
             }
-            combo.kernel.step(&mut z);
+            let counted = at.is_some() || Some(k) == before_span;
+            let from = c;
+            if counted {
+                zk.copy_from_slice(&z);
+            }
+            let mid = instant == Some(Instant::MidStep);
+            let stepped = self.step((&mut z, &mut at_mid), &mut c, mid, &mut state);
+            if mid {
+                since = Since::HalfStep;
+            }
+            if counted {
+                let parts = (from, &zk[..], &at_mid[..]);
+                self.count(&mut tally, (k, before_span), parts, (c, stepped));
+            }
         })?;
         let integrals = tally.finish(&self.combos);
         let span = window.count as f64 - if before_span.is_none() { 0.5 } else { 0.0 };
         *record.control.powers = Some(integrals.powers(self.machine, span * self.dt));
         Ok(())
+    }
+}
+
+impl SwitchedStepper {
+    /// What step k (from z_k under combination `from`, through `mid` if it split, ending under
+    /// `to`) adds to the record's powers: the whole step, its halves, or, before the span, its
+    /// second half only.
+    fn count(
+        &self,
+        tally: &mut Tally,
+        (k, before_span): (usize, Option<usize>),
+        (from, zk, mid): (usize, &[f64], &[f64]),
+        (to, stepped): (usize, Stepped),
+    ) {
+        let entering = Some(k) == before_span;
+        match stepped {
+            Stepped::Whole if entering => {
+                tally.add_part(&self.combos[from], zk, false);
+                tally.integrals.currents_start = self.combos[from].forms.currents_at_half(zk);
+            }
+            Stepped::Whole => tally.add(from, zk, false),
+            Stepped::Split => {
+                if entering {
+                    tally.integrals.currents_start =
+                        std::array::from_fn(|j| mid[FIRST_CURRENT + j]);
+                } else {
+                    tally.add(from, zk, true);
+                }
+                tally.add(to, mid, true);
+            }
+        }
     }
 }

@@ -9,13 +9,20 @@ pub const LANES: usize = 16;
 /// from −0.0; then the lanes in order, then the samples past the last whole run of `LANES`.
 #[inline(always)]
 pub fn lane_sum(q: &[f64]) -> f64 {
+    let acc = lanes(q);
+    acc.iter().chain(q.chunks_exact(LANES).remainder()).sum()
+}
+
+/// The [`LANES`] running sums of [`lane_sum`] over the whole runs of `q` (the samples past the
+/// last whole run left out).
+#[inline(always)]
+pub fn lanes(q: &[f64]) -> [f64; LANES] {
     // −0.0 is the identity of addition (a record of −0.0 sums to −0.0, as `Iterator::sum`).
     let mut acc = [-0.0; LANES];
-    let mut chunks = q.chunks_exact(LANES);
-    for c in &mut chunks {
+    for c in q.chunks_exact(LANES) {
         for (a, &x) in acc.iter_mut().zip(c) {
             *a += x;
         }
     }
-    acc.iter().chain(chunks.remainder()).sum()
+    acc
 }

@@ -11,7 +11,7 @@ use utoipa::ToSchema;
 use crate::sim::car::variant::{self, ControlName};
 use crate::sim::car::vehicle::Variant;
 use crate::sim::indicators::Checked;
-use crate::sim::indicators::measures::{ContinuousComfort, ProcessStats};
+use crate::sim::indicators::measures::{ContinuousComfort, Measures, ProcessStats};
 use crate::sim::indicators::nonlinear_series::NonlinearSeries;
 use crate::sim::indicators::spectra::Spectra;
 use crate::sim::study::Method;
@@ -36,11 +36,52 @@ pub struct PieceDetails {
     /// EN 12299 vertical comfort beside its indicators (absent in results stored before it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub en12299: Option<ComfortDetails>,
+    /// A controlled variant (docs/control.md §4): the four absorbers' power balance, each term
+    /// the exact integral over the record (the mean over realizations); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub power_balance: Option<PowerBalance>,
     /// A nonlinear car (contact or bump stops, docs/nonlinear.md §3): the first realization's
     /// contact forces and strokes over the record's first 4 s, the least and greatest value of
     /// each 10 ms; absent for a linear car.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nonlinear_series: Option<NonlinearSeries>,
+}
+
+/// The energy balance of the absorbers over a record, summed over the four, W:
+/// `mechanical_w` (k_e·i·w, taken from the motion) = `load_w` (R_n·i², harvested) + `copper_w`
+/// (R_a·i²) + `stored_w` (the change of L_a·i²/2 over the record's duration).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct PowerBalance {
+    pub mechanical_w: f64,
+    pub load_w: f64,
+    pub copper_w: f64,
+    pub stored_w: f64,
+    /// (mechanical − load − copper − stored)/mechanical.
+    pub residual: f64,
+}
+
+impl PowerBalance {
+    /// The balance of realizations' measures that carry their stored power (a controlled
+    /// variant's), the mean over them; `None` otherwise.
+    pub fn of(ms: &[Measures]) -> Option<PowerBalance> {
+        let stored: Option<Vec<[f64; 4]>> = ms.iter().map(|m| m.stored_w).collect();
+        let stored = stored.filter(|s| !s.is_empty())?;
+        let n = ms.len() as f64;
+        let total = |f: &dyn Fn(&Measures) -> [f64; 4]| {
+            ms.iter().map(|m| f(m).iter().sum::<f64>()).sum::<f64>() / n
+        };
+        let mechanical_w = total(&|m| m.mechanical_w);
+        let load_w = total(&|m| m.load_w);
+        let copper_w = total(&|m| m.copper_w);
+        let stored_w = stored.iter().map(|s| s.iter().sum::<f64>()).sum::<f64>() / n;
+        Some(PowerBalance {
+            mechanical_w,
+            load_w,
+            copper_w,
+            stored_w,
+            residual: (mechanical_w - load_w - copper_w - stored_w) / mechanical_w,
+        })
+    }
 }
 
 /// What the EN 12299 indicators of a piece rest on, and the comfort class of the vertical

@@ -18,10 +18,10 @@ use crate::sim::indicators::measures::{Measures, ProcessStats};
 use crate::sim::indicators::registry::{self, INDICATORS};
 use crate::sim::indicators::spectra::{self, Spectra};
 use crate::sim::indicators::{control, nonlinear};
-use crate::sim::piece::plan::Plan;
-use crate::sim::piece::result::{PieceDetails, PieceResult, TrackDetails};
+use crate::sim::piece::plan::{Plan, VariantPlan};
+use crate::sim::piece::result::{PieceDetails, PieceResult, PowerBalance, TrackDetails};
 use crate::sim::piece::{comfort, spectral, time};
-use crate::sim::study::{Method, Study, TrackSpec};
+use crate::sim::study::{Limits, Method, Study, TrackSpec};
 
 impl Plan {
     /// Compute piece `index` (docs/model.md §4–5) when it is not a start of an optimisation
@@ -51,20 +51,7 @@ impl Plan {
             Method::Spectral => spectral::measures(self, variant, speed, cancel)?,
         };
         let model = &variant.model;
-        let limits = &self.study.request().limits;
-        let mut indicators: BTreeMap<String, _> = INDICATORS
-            .iter()
-            .filter(|i| i.applies_to(model) && i.available(&measures))
-            .map(|i| (i.name.to_string(), i.evaluate(model, &measures, limits)))
-            .collect();
-        if let Some(law) = &variant.law {
-            let on_off = law.law == LawKind::SkyhookOnOff;
-            indicators.extend(control::indicators(&measures, on_off));
-        } else if model.central.absorber.is_some() {
-            let fraction = control::harvested_fraction(&measures);
-            indicators.insert(control::HARVESTED_FRACTION.to_string(), fraction);
-        }
-        indicators.extend(nonlinear::indicators(&measures));
+        let indicators = indicators_of(variant, &measures, &self.study.request().limits);
         let mut details = details(&self.study, model, &measures, track);
         details.flags.extend(stroke_flags(model, &indicators));
         comfort::describe(&mut details, &indicators, &measures, self.study.request());
@@ -82,6 +69,30 @@ impl Plan {
             design: None,
         })
     }
+}
+
+/// Every indicator of a piece of `variant` from its realizations' measures, each checked
+/// against its limit: the registry's, a controlled variant's, a nonlinear car's.
+pub fn indicators_of(
+    variant: &VariantPlan,
+    measures: &[Measures],
+    limits: &Limits,
+) -> BTreeMap<String, Checked> {
+    let model = &variant.model;
+    let mut indicators: BTreeMap<String, _> = INDICATORS
+        .iter()
+        .filter(|i| i.applies_to(model) && i.available(measures))
+        .map(|i| (i.name.to_string(), i.evaluate(model, measures, limits)))
+        .collect();
+    if let Some(law) = &variant.law {
+        let on_off = law.law == LawKind::SkyhookOnOff;
+        indicators.extend(control::indicators(measures, on_off));
+    } else if model.central.absorber.is_some() {
+        let fraction = control::harvested_fraction(measures);
+        indicators.insert(control::HARVESTED_FRACTION.to_string(), fraction);
+    }
+    indicators.extend(nonlinear::indicators(measures));
+    indicators
 }
 
 /// A flag per set whose expected largest stroke passes its declared clearance (docs/nonlinear.md
@@ -160,6 +171,7 @@ fn details(study: &Study, model: &Model, ms: &[Measures], track: TrackDetails) -
         flags,
         spectra: Spectra::default(),
         en12299: None,
+        power_balance: PowerBalance::of(ms),
         nonlinear_series: ms.first().and_then(|m| m.nonlinear_series.clone()),
     }
 }

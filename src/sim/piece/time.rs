@@ -34,7 +34,7 @@ struct Workspace {
 }
 
 /// The periodograms kept in `slot`, planned again when the record length changes.
-fn fitted(slot: &mut Option<Periodograms>, n: usize, dt: f64) -> &mut Periodograms {
+pub(crate) fn fitted(slot: &mut Option<Periodograms>, n: usize, dt: f64) -> &mut Periodograms {
     if !slot.as_ref().is_some_and(|p| p.fits(n, dt)) {
         *slot = Some(Periodograms::new(n, dt));
     }
@@ -121,7 +121,7 @@ fn rail_psd(
 /// Reduce the recorded outputs of one realization to its measures; `bounds` are a
 /// controlled variant's [r_min, r_max]. The `first` realization keeps its C_Cz(t) too (the
 /// others would only allocate it).
-fn measure_record(
+pub(crate) fn measure_record(
     (model, bounds): (&Model, Option<(f64, f64)>),
     (y, dt): (&RunOutputs, f64),
     w: &Weightings,

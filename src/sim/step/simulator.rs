@@ -60,7 +60,25 @@ pub struct RunOutputs<'b> {
     pub elements: Option<&'b ElementRecord>,
 }
 
-impl RunOutputs<'_> {
+impl<'b> RunOutputs<'b> {
+    /// The outputs of a run made otherwise (an independent integration, in a test): `y`
+    /// output-major with `count` samples each, `sums` their [`lanes`](crate::sim::numeric::lanes::lanes)
+    /// one output after the other.
+    pub fn of(
+        (y, count, sums): (&'b [f64], usize, &'b [f64]),
+        resistance: Option<&'b [f64]>,
+        powers: Option<&'b AbsorberPowers>,
+    ) -> RunOutputs<'b> {
+        RunOutputs {
+            y,
+            count,
+            sums,
+            resistance,
+            powers,
+            elements: None,
+        }
+    }
+
     pub fn outputs(&self) -> usize {
         self.y.len() / self.count
     }
