@@ -5,7 +5,10 @@
 //! - `sim/`, the physics, imports nothing from outside `sim/`, and no crate of the service
 //!   (no runtime, database, HTTP or logging);
 //! - no file under `src/` holds more than 500 lines of code (blank lines, comments and
-//!   `#[cfg(test)]` modules aside), and no function spans more than 80 lines.
+//!   `#[cfg(test)]` modules aside);
+//! - no function of production code spans more than 60 lines, and no function of test code
+//!   (in a `#[cfg(test)]` module, or in a file its parent declares with `#[cfg(test)] mod
+//!   name;`) more than 80.
 //!
 //! The source is read as text by a small lexer that knows comments, strings, raw strings and
 //! character literals: enough for this crate's code, which `rustc` has already accepted.
@@ -14,7 +17,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 const MAX_FILE_CODE_LINES: usize = 500;
-const MAX_FUNCTION_LINES: usize = 80;
+const MAX_FUNCTION_LINES: usize = 60;
+/// Tests read as a story of set-up, action and checks, a little longer than production code.
+const MAX_TEST_FUNCTION_LINES: usize = 80;
 /// Crates of the service that the physics must not use (ARCHITECTURE: "no tokio, no sqlx, no
 /// HTTP, no global state, no printing").
 const NOT_IN_SIM: [&str; 8] = [
@@ -29,10 +34,12 @@ const NOT_IN_SIM: [&str; 8] = [
 ];
 
 /// One source file: its path under `src/` and its text with comments blanked out and string
-/// contents emptied (line breaks kept, so line numbers still hold).
+/// contents emptied (line breaks kept, so line numbers still hold), and whether it is compiled
+/// only under `cfg(test)`.
 struct Source {
     path: String,
     code: String,
+    test_only: bool,
 }
 
 fn sources() -> Vec<Source> {
@@ -40,7 +47,7 @@ fn sources() -> Vec<Source> {
     let mut files = Vec::new();
     collect(&root, &mut files);
     files.sort();
-    files
+    let mut sources: Vec<Source> = files
         .into_iter()
         .map(|file| {
             let text = std::fs::read_to_string(&file).unwrap();
@@ -52,9 +59,95 @@ fn sources() -> Vec<Source> {
             Source {
                 path,
                 code: blank_comments_and_strings(&text),
+                test_only: false,
             }
         })
-        .collect()
+        .collect();
+    let test_only = test_only_files(&sources);
+    for s in &mut sources {
+        s.test_only = test_only.contains(&s.path);
+    }
+    sources
+}
+
+/// The files compiled only under `cfg(test)`: those their parent declares with
+/// `#[cfg(test)] mod name;`, and the modules such a file declares in turn.
+fn test_only_files(sources: &[Source]) -> BTreeSet<String> {
+    let mut test_only = BTreeSet::new();
+    let mut grew = true;
+    while grew {
+        grew = false;
+        for s in sources {
+            let parent_is_test = test_only.contains(&s.path);
+            for (name, under_test) in declared_modules(&s.code) {
+                if !(under_test || parent_is_test) {
+                    continue;
+                }
+                for child in child_files(&s.path, &name) {
+                    if sources.iter().any(|o| o.path == child) {
+                        grew |= test_only.insert(child);
+                    }
+                }
+            }
+        }
+    }
+    test_only
+}
+
+/// The modules a file declares without a body (`mod name;`), each with whether one of the
+/// attributes just above it (or before it on its line) is `#[cfg(test)]`.
+fn declared_modules(code: &str) -> Vec<(String, bool)> {
+    let lines: Vec<&str> = code.lines().map(str::trim).collect();
+    let mut found = Vec::new();
+    for (k, line) in lines.iter().enumerate() {
+        let (inline_cfg, item) = match line.strip_prefix("#[cfg(test)]") {
+            Some(rest) => (true, rest.trim_start()),
+            None => (false, *line),
+        };
+        let Some(name) = without_visibility(item)
+            .strip_prefix("mod ")
+            .and_then(|rest| rest.trim_end().strip_suffix(';'))
+        else {
+            continue;
+        };
+        let attributes = lines[..k].iter().rev().take_while(|l| l.starts_with("#["));
+        let under_test = inline_cfg
+            || attributes
+                .into_iter()
+                .any(|l| l.starts_with("#[cfg(test)]"));
+        found.push((name.trim().to_string(), under_test));
+    }
+    found
+}
+
+/// `pub mod x` → `mod x` (also `pub(crate)`, `pub(super)`, `pub(in …)`).
+fn without_visibility(item: &str) -> &str {
+    let Some(rest) = item.strip_prefix("pub") else {
+        return item;
+    };
+    let rest = match rest.strip_prefix('(') {
+        Some(scoped) => scoped.split_once(')').map_or(rest, |(_, after)| after),
+        None => rest,
+    };
+    rest.trim_start()
+}
+
+/// Where module `name`, declared in file `parent`, may live: `a/b.rs` and `a/b/mod.rs`
+/// declare theirs in `a/b/`, the crate roots in `src/`.
+fn child_files(parent: &str, name: &str) -> [String; 2] {
+    let file = parent.rsplit('/').next().unwrap();
+    let dir = if matches!(file, "mod.rs") || matches!(parent, "lib.rs" | "main.rs") {
+        parent[..parent.len() - file.len()]
+            .trim_end_matches('/')
+            .to_string()
+    } else {
+        parent.strip_suffix(".rs").unwrap().to_string()
+    };
+    let join = |rest: String| match dir.as_str() {
+        "" => rest,
+        dir => format!("{dir}/{rest}"),
+    };
+    [join(format!("{name}.rs")), join(format!("{name}/mod.rs"))]
 }
 
 fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -289,25 +382,39 @@ fn the_physics_imports_nothing_from_outside_it() {
 /// modules.
 fn code_lines(code: &str) -> usize {
     let lines: Vec<&str> = code.lines().collect();
-    let mut count = 0;
+    let tests = test_modules(&lines);
+    let in_tests = |k: usize| {
+        tests
+            .iter()
+            .any(|&(first, last)| (first..=last).contains(&k))
+    };
+    lines
+        .iter()
+        .enumerate()
+        .filter(|&(k, line)| !line.trim().is_empty() && !in_tests(k))
+        .count()
+}
+
+/// The first and last line (from 0) of each `#[cfg(test)]` module written inline.
+fn test_modules(lines: &[&str]) -> Vec<(usize, usize)> {
+    let mut spans = Vec::new();
     let mut k = 0;
     while k < lines.len() {
-        let line = lines[k].trim();
-        if line.starts_with("#[cfg(test)]") && starts_module(lines.get(k + 1)) {
-            k = block_end(&lines, k + 1) + 1;
-            continue;
+        if lines[k].trim().starts_with("#[cfg(test)]") && starts_module(lines.get(k + 1)) {
+            let end = block_end(lines, k + 1);
+            spans.push((k, end));
+            k = end + 1;
+        } else {
+            k += 1;
         }
-        count += usize::from(!line.is_empty());
-        k += 1;
     }
-    count
+    spans
 }
 
 fn starts_module(line: Option<&&str>) -> bool {
     line.is_some_and(|l| {
-        let l = l.trim_start();
-        let l = l.strip_prefix("pub ").unwrap_or(l);
-        l.starts_with("mod ") && l.ends_with('{')
+        let l = without_visibility(l.trim_start());
+        l.starts_with("mod ") && l.trim_end().ends_with('{')
     })
 }
 
@@ -344,9 +451,20 @@ fn no_file_holds_more_than_500_lines_of_code() {
     assert!(over.is_empty(), "over {MAX_FILE_CODE_LINES}: {over:#?}");
 }
 
-/// Each function with a body: its name, first line and the number of lines it spans.
-fn functions(code: &str) -> Vec<(String, usize, usize)> {
+/// A function with a body: its name, first line, the number of lines it spans, and whether
+/// it is test code (in a `#[cfg(test)]` module).
+#[derive(Debug, PartialEq)]
+struct Function {
+    name: String,
+    line: usize,
+    span: usize,
+    test: bool,
+}
+
+/// Each function with a body.
+fn functions(code: &str) -> Vec<Function> {
     let lines: Vec<&str> = code.lines().collect();
+    let tests = test_modules(&lines);
     let mut found = Vec::new();
     for (k, line) in lines.iter().enumerate() {
         let Some(at) = find_fn(line) else { continue };
@@ -360,7 +478,14 @@ fn functions(code: &str) -> Vec<(String, usize, usize)> {
             continue;
         };
         let end = block_end(&lines, open);
-        found.push((name, k + 1, end - k + 1));
+        found.push(Function {
+            name,
+            line: k + 1,
+            span: end - k + 1,
+            test: tests
+                .iter()
+                .any(|&(first, last)| (first..=last).contains(&k)),
+        });
     }
     found
 }
@@ -374,17 +499,72 @@ fn find_fn(line: &str) -> Option<usize> {
     })
 }
 
-#[test]
-fn no_function_spans_more_than_80_lines() {
+/// The functions over `limit` lines, of production code or of test code as `test` says.
+fn over(limit: usize, test: bool) -> Vec<String> {
     let mut over = Vec::new();
     for s in sources() {
-        for (name, line, span) in functions(&s.code) {
-            if span > MAX_FUNCTION_LINES {
-                over.push(format!("src/{}:{line} {name}: {span} lines", s.path));
+        for f in functions(&s.code) {
+            if (f.test || s.test_only) == test && f.span > limit {
+                over.push(format!(
+                    "src/{}:{} {}: {} lines",
+                    s.path, f.line, f.name, f.span
+                ));
             }
         }
     }
+    over
+}
+
+#[test]
+fn no_production_function_spans_more_than_60_lines() {
+    let over = over(MAX_FUNCTION_LINES, false);
     assert!(over.is_empty(), "over {MAX_FUNCTION_LINES}: {over:#?}");
+}
+
+#[test]
+fn no_test_function_spans_more_than_80_lines() {
+    let over = over(MAX_TEST_FUNCTION_LINES, true);
+    assert!(over.is_empty(), "over {MAX_TEST_FUNCTION_LINES}: {over:#?}");
+}
+
+#[test]
+fn test_code_is_told_from_production_code() {
+    let body = "fn f() {\n}\n#[cfg(test)]\npub(crate) mod t {\n    fn h() {\n    }\n}\nfn g() {}\n";
+    let tests: Vec<(String, bool)> = functions(body)
+        .into_iter()
+        .map(|f| (f.name, f.test))
+        .collect();
+    let expected = [("f", false), ("h", true), ("g", false)].map(|(n, t)| (n.to_string(), t));
+    assert_eq!(tests, expected);
+    let declared = declared_modules(
+        "pub mod a;\n#[cfg(test)]\nmod b;\n#[cfg(test)]\n#[allow(x)]\npub(crate) mod c;\n\
+         #[cfg(test)] mod d;\nmod e {\n}\n",
+    );
+    let expected = [("a", false), ("b", true), ("c", true), ("d", true)];
+    assert_eq!(declared, expected.map(|(n, t)| (n.to_string(), t)));
+    assert_eq!(child_files("lib.rs", "sim"), ["sim.rs", "sim/mod.rs"]);
+    assert_eq!(
+        child_files("sim/mod.rs", "car"),
+        ["sim/car.rs", "sim/car/mod.rs"]
+    );
+    assert_eq!(
+        child_files("sim/run.rs", "t"),
+        ["sim/run/t.rs", "sim/run/t/mod.rs"]
+    );
+    let file = |path: &str, code: &str| Source {
+        path: path.to_string(),
+        code: code.to_string(),
+        test_only: false,
+    };
+    let tree = [
+        file("lib.rs", "pub mod a;\n"),
+        file("a/mod.rs", "mod b;\n#[cfg(test)]\nmod tests;\n"),
+        file("a/b.rs", ""),
+        file("a/tests/mod.rs", "mod fixtures;\n"),
+        file("a/tests/fixtures.rs", ""),
+    ];
+    let expected = ["a/tests/fixtures.rs", "a/tests/mod.rs"].map(String::from);
+    assert_eq!(test_only_files(&tree), BTreeSet::from(expected));
 }
 
 #[test]
@@ -400,7 +580,13 @@ fn the_lexer_sees_through_comments_strings_and_literals() {
     assert_eq!(grouped, BTreeSet::from(expected));
     let body = "fn f() {\n    if x {\n    }\n}\nfn g();\n#[cfg(test)]\nmod t {\n fn h() {}\n}\n";
     let fns = functions(body);
-    assert_eq!(fns[0], ("f".to_string(), 1, 4));
+    let f = Function {
+        name: "f".to_string(),
+        line: 1,
+        span: 4,
+        test: false,
+    };
+    assert_eq!(fns[0], f);
     assert_eq!(fns.len(), 2, "{fns:?}");
     assert_eq!(code_lines(body), 5);
     let circle = BTreeMap::from([
