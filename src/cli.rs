@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::logging::LogFormat;
+use crate::sim::car::modal::ModalTable;
 use crate::sim::run::batch::{default_threads, run_all};
 use crate::sim::{self, PieceSpec, Plan, Study, StudyRequest};
 
@@ -137,54 +138,64 @@ fn modes(path: Option<&PathBuf>, json: bool) -> Result<String, String> {
         .map(|(v, t)| (format!("{} variant", v.name()), t));
     let bounds = modal.bounds.values().flat_map(|b| b.both());
     let bounding = bounds.map(|t| (t.bound_label().unwrap_or_default(), t));
-    let mut out = String::new();
-    for (heading, t) in own.chain(bounding) {
+    Ok(own
+        .chain(bounding)
+        .map(|(heading, table)| modal_text(&heading, table))
+        .collect())
+}
+
+/// One modal table as `metrodyn modes` prints it: the natural, damped and partial
+/// frequencies, then the resonant speeds.
+fn modal_text(heading: &str, t: &ModalTable) -> String {
+    let mut out = format!(
+        "# {heading}\n\n{:<18} {:>10} {:>8}\n",
+        "mode", "f (Hz)", "share"
+    );
+    for m in &t.natural {
         out += &format!(
-            "# {heading}\n\n{:<18} {:>10} {:>8}\n",
-            "mode", "f (Hz)", "share"
+            "{:<18} {:>10.3} {:>8.3}\n",
+            m.kind.label(),
+            m.frequency_hz,
+            m.share
         );
-        for m in &t.natural {
-            out += &format!(
-                "{:<18} {:>10.3} {:>8.3}\n",
-                m.kind.label(),
-                m.frequency_hz,
-                m.share
-            );
-        }
-        out += &format!(
-            "\n{:<18} {:>10} {:>10} {:>8}\n",
-            "damped mode", "f_d (Hz)", "f_n (Hz)", "zeta"
-        );
-        for m in &t.damped {
-            out += &format!(
-                "{:<18} {:>10.3} {:>10.3} {:>8.3}\n",
-                m.kind.label(),
-                m.frequency_hz,
-                m.natural_hz,
-                m.damping_ratio
-            );
-        }
-        out += &format!("\n{:<18} {:>10}\n", "partial", "f (Hz)");
-        for p in &t.partial {
-            out += &format!("{:<18} {:>10.3}\n", p.coordinate, p.frequency_hz);
-        }
-        out += &format!(
-            "\n{:<18} {:>8} {:>12} {:>12} {:>16}\n",
-            "resonant speed", "f (Hz)", "ω_j (rad/m)", "V (km/h)", "eq.14 printed"
-        );
-        for r in &t.resonant_speeds {
-            out += &format!(
-                "{:<18} {:>8.3} {:>12.5} {:>12.1} {:>16.1}\n",
-                r.kind.label(),
-                r.frequency_hz,
-                r.peak_rad_m,
-                r.speed_kmh,
-                r.speed_as_printed_kmh
-            );
-        }
-        out += "\nV = 2π·f/ω_j; eq. 14 as printed lacks the 2π and is not dimensionally consistent.\n\n";
     }
-    Ok(out)
+    out += &format!(
+        "\n{:<18} {:>10} {:>10} {:>8}\n",
+        "damped mode", "f_d (Hz)", "f_n (Hz)", "zeta"
+    );
+    for m in &t.damped {
+        out += &format!(
+            "{:<18} {:>10.3} {:>10.3} {:>8.3}\n",
+            m.kind.label(),
+            m.frequency_hz,
+            m.natural_hz,
+            m.damping_ratio
+        );
+    }
+    out += &format!("\n{:<18} {:>10}\n", "partial", "f (Hz)");
+    for p in &t.partial {
+        out += &format!("{:<18} {:>10.3}\n", p.coordinate, p.frequency_hz);
+    }
+    out + &resonant_text(t)
+}
+
+/// The resonant speeds of a modal table, and how they differ from eq. 14 as printed.
+fn resonant_text(t: &ModalTable) -> String {
+    let mut out = format!(
+        "\n{:<18} {:>8} {:>12} {:>12} {:>16}\n",
+        "resonant speed", "f (Hz)", "ω_j (rad/m)", "V (km/h)", "eq.14 printed"
+    );
+    for r in &t.resonant_speeds {
+        out += &format!(
+            "{:<18} {:>8.3} {:>12.5} {:>12.1} {:>16.1}\n",
+            r.kind.label(),
+            r.frequency_hz,
+            r.peak_rad_m,
+            r.speed_kmh,
+            r.speed_as_printed_kmh
+        );
+    }
+    out + "\nV = 2π·f/ω_j; eq. 14 as printed lacks the 2π and is not dimensionally consistent.\n\n"
 }
 
 fn report(outcome: Result<String, String>) -> ExitCode {

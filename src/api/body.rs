@@ -4,7 +4,8 @@
 //! request that a browser sends from any page without a CORS preflight: refusing it (415)
 //! means no other web page can submit studies through a visitor's browser. Duplicate keys are
 //! refused (400, naming the key) by [`crate::sim::study::strict`], as the command line refuses them.
-//! A study's body is read by [`crate::sim::parse_study`] alone, which includes that reader.
+//! A study's body is read once by [`strict_json`]: the API takes its `notify` off the value
+//! and hands the rest to [`crate::sim::study::parse_study_value`].
 
 use axum::http::{HeaderMap, header};
 use serde_json::Value;

@@ -12,7 +12,7 @@ use utoipa::openapi::{ContentBuilder, OpenApi, RefOr, ResponseBuilder};
 use utoipa::{Modify, ToSchema};
 
 use super::AppState;
-use super::webhooks::{self, NotifyRequest};
+use super::targets::{self, NotifyRequest};
 use crate::http::problem::{ApiError, PROBLEM_JSON, Problem};
 use crate::http::resource::NotifyResource;
 use std::sync::Arc;
@@ -191,7 +191,7 @@ pub async fn create_key(
     let body = body.map_err(|e| ApiError::from_body(e, state.settings.max_body_bytes))?;
     let body: NewKeyBody = super::body::object(&headers, &body)?;
     let notify = match &body.notify {
-        Some(notify) => Some(webhooks::checked(&state, notify).await?),
+        Some(notify) => Some(targets::checked(&state, notify).await?),
         None => None,
     };
     let request = KeyRequest {
@@ -210,7 +210,7 @@ pub async fn create_key(
         .map_err(key_error)?;
     audit(&state, &caller, "key.create", &record).await;
     let created = CreatedKey {
-        notify: record.notify.as_ref().map(|n| webhooks::resource(n, true)),
+        notify: record.notify.as_ref().map(|n| targets::resource(n, true)),
         key: KeyResource::from(record),
         token: token.expose().to_string(),
     };
@@ -291,7 +291,7 @@ impl From<KeyRecord> for KeyResource {
             created_at: k.created_at,
             last_used_at: k.last_used_at,
             revoked_at: k.revoked_at,
-            notify: k.notify.as_ref().map(|n| webhooks::resource(n, false)),
+            notify: k.notify.as_ref().map(|n| targets::resource(n, false)),
         }
     }
 }

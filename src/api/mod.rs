@@ -17,6 +17,7 @@ pub mod plots;
 pub mod reports;
 pub mod security;
 pub mod studies;
+pub mod targets;
 pub mod webhooks;
 
 use std::sync::Arc;

@@ -209,19 +209,11 @@ async fn stored_request(state: &AppState, id: Uuid) -> Result<StudyRequest, ApiE
 fn plot_error(file: &str, e: PlotError) -> ApiError {
     match e {
         PlotError::UnknownPlot(_) => unknown_plot(file),
-        PlotError::NotApplicable {
-            applicable, reason, ..
-        } => {
-            let files: Vec<String> = applicable.iter().map(|n| format!("{n}.svg")).collect();
-            let why = reason.map(|r| format!(": {r}")).unwrap_or_default();
-            ApiError::NotFound {
-                what: format!(
-                    "plot {file:?} for this study: it does not apply{why} (applicable plots: {})",
-                    files.join(", ")
-                ),
-                field: "plot",
-            }
-        }
+        // A sentence that says why, and names the charts that apply.
+        PlotError::NotApplicable { .. } => ApiError::NotApplicable {
+            detail: e.to_string(),
+            field: "plot",
+        },
         // The chart at that speed is a resource that does not exist (yet).
         PlotError::NoSuchSpeed { .. } => ApiError::NotFound {
             what: format!("a chart at this speed_kmh ({e})"),

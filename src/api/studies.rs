@@ -9,10 +9,11 @@ use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::{Extension, Json};
 use serde::Deserialize;
+use serde_json::Value;
 use utoipa::IntoParams;
 use uuid::Uuid;
 
-use super::{AppState, body, webhooks};
+use super::{AppState, body, targets};
 use crate::auth::Caller;
 use crate::derived;
 use crate::http::problem::{ApiError, Problem, StudyErrors};
@@ -33,7 +34,7 @@ const MAX_PAGE: u32 = 100;
 /// before it is stored; the answer comes once the study is durably queued.
 #[utoipa::path(
     post, path = "/v1/studies", tag = "studies",
-    request_body(content = webhooks::Submission, content_type = "application/json",
+    request_body(content = targets::Submission, content_type = "application/json",
         example = json!({"speeds_kmh": [60, 80], "samples": 4096, "warmup_s": 1})),
     params(("Idempotency-Key" = Option<String>, Header, min_length = 1, max_length = 255,
         pattern = "^[!-~]+$",
@@ -76,29 +77,17 @@ pub async fn submit(
     let body = body.map_err(|e| ApiError::from_body(e, state.settings.max_body_bytes))?;
     body::require_json(&headers)?;
     let idempotency_key = idempotency_key(&headers)?;
-    // `notify` is the service's (api/webhooks.rs), the rest the study's: one parse of it,
-    // the strict reader included, whose error's kind decides 400 or 422.
-    let (document, notify) = webhooks::split_notify(&body);
-    let study = sim::parse_study(&document).map_err(ApiError::from_input)?;
-    // A study's own `notify` wins over its key's default.
-    let (notify, own) = match &notify {
-        Some(notify) => (Some(webhooks::target(&state, notify).await?), true),
-        None => (webhooks::key_default(&state, &caller).await?, false),
-    };
-    // Stored typed (docs: `Study::to_stored`), so that no reader validates it again.
-    let request_json = study.to_stored();
-    let pieces_total = u32::try_from(study.pieces().len())
-        .map_err(|_| ApiError::Internal("piece count out of range".into()))?;
-    let new = NewStudy {
-        request_json,
-        pieces_total,
+    let (study, notify) = read_submission(&body)?;
+    let (notify, own) = target_of(&state, &caller, notify.as_ref()).await?;
+    let new = new_study(
+        &state,
+        &caller,
+        &study,
         idempotency_key,
-        max_active_pieces: state.settings.max_active_pieces,
-        tenant: caller.tenant().into(),
-        quota: caller.quota(&state.settings.tenant_quota),
-        notify: notify.clone(),
-        notify_own: own,
-    };
+        notify.clone(),
+        own,
+    )?;
+    let pieces_total = new.pieces_total;
     match state.store.submit(new).await? {
         SubmitOutcome::Created(record) => {
             state.bell.ring();
@@ -107,7 +96,7 @@ pub async fn submit(
             audit(&state, &caller, "study.submit", &record, detail).await;
             let resource = StudyResource {
                 // The one answer that shows a study's own secret; a key's came with the key.
-                notify: notify.as_ref().map(|n| webhooks::resource(n, own)),
+                notify: notify.as_ref().map(|n| targets::resource(n, own)),
                 ..StudyResource::from_record(&record)?
             };
             accepted(resource, false)
@@ -124,27 +113,95 @@ pub async fn submit(
         SubmitOutcome::TenantQueueFull {
             active_pieces,
             limit,
-        } => Err(ApiError::QuotaExceeded {
-            quota: "queued_pieces",
-            detail: format!(
-                "your tenant has {active_pieces} pieces queued or running; this study's {} \
-                 would pass its limit of {limit}",
-                pieces_total
-            ),
-            retry_after_s: state.settings.retry_after_s,
-        }),
+        } => Err(queued_pieces_quota(
+            &state,
+            active_pieces,
+            limit,
+            pieces_total,
+        )),
         SubmitOutcome::RateLimited {
             retry_after_ms,
             per_minute,
-        } => Err(ApiError::QuotaExceeded {
-            quota: "submission_rate",
-            detail: format!(
-                "your tenant may submit {per_minute} studies a minute; retry in \
-                 {} s",
-                retry_after_ms.div_ceil(1000)
-            ),
-            retry_after_s: retry_after_ms.div_ceil(1000).max(1),
-        }),
+        } => Err(submission_rate_quota(retry_after_ms, per_minute)),
+    }
+}
+
+/// The body of a submission read once: the strict reader (every key once; its error's kind
+/// decides 400 or 422), then `notify` taken off (the service's, [`targets`]), and the rest
+/// read into a study by the simulator.
+fn read_submission(body: &[u8]) -> Result<(sim::Study, Option<Value>), ApiError> {
+    let mut document = body::strict_json(body)?;
+    let notify = targets::take_notify(&mut document);
+    let study = sim::study::parse_study_value(document).map_err(ApiError::from_input)?;
+    Ok((study, notify))
+}
+
+/// The study's webhook target, and whether it is its own: a study's own `notify` (checked,
+/// with a fresh secret) wins over its key's default.
+async fn target_of(
+    state: &AppState,
+    caller: &Caller,
+    notify: Option<&Value>,
+) -> Result<(Option<crate::store::NewTarget>, bool), ApiError> {
+    Ok(match notify {
+        Some(notify) => (Some(targets::target(state, notify).await?), true),
+        None => (targets::key_default(state, caller).await?, false),
+    })
+}
+
+/// What the store is given of a new `study`: the study in its stored form (typed, so that no
+/// reader validates it again: docs `Study::to_stored`), its pieces, the caller's tenant and
+/// quota, and the webhook target (`own`: the study's, not its key's default).
+fn new_study(
+    state: &AppState,
+    caller: &Caller,
+    study: &sim::Study,
+    idempotency_key: Option<String>,
+    notify: Option<crate::store::NewTarget>,
+    own: bool,
+) -> Result<NewStudy, ApiError> {
+    let pieces_total = u32::try_from(study.pieces().len())
+        .map_err(|_| ApiError::Internal("piece count out of range".into()))?;
+    Ok(NewStudy {
+        request_json: study.to_stored(),
+        pieces_total,
+        idempotency_key,
+        max_active_pieces: state.settings.max_active_pieces,
+        tenant: caller.tenant().into(),
+        quota: caller.quota(&state.settings.tenant_quota),
+        notify,
+        notify_own: own,
+    })
+}
+
+/// The tenant's `queued_pieces` quota, which a study of `pieces_total` pieces would pass.
+fn queued_pieces_quota(
+    state: &AppState,
+    active_pieces: u64,
+    limit: u64,
+    pieces_total: u32,
+) -> ApiError {
+    ApiError::QuotaExceeded {
+        quota: "queued_pieces",
+        detail: format!(
+            "your tenant has {active_pieces} pieces queued or running; this study's {} \
+             would pass its limit of {limit}",
+            pieces_total
+        ),
+        retry_after_s: state.settings.retry_after_s,
+    }
+}
+
+/// The tenant's `submission_rate` quota, spent for `retry_after_ms` more.
+fn submission_rate_quota(retry_after_ms: u64, per_minute: u32) -> ApiError {
+    ApiError::QuotaExceeded {
+        quota: "submission_rate",
+        detail: format!(
+            "your tenant may submit {per_minute} studies a minute; retry in \
+             {} s",
+            retry_after_ms.div_ceil(1000)
+        ),
+        retry_after_s: retry_after_ms.div_ceil(1000).max(1),
     }
 }
 
@@ -158,7 +215,7 @@ async fn replayed(
 ) -> Result<StudyResource, ApiError> {
     let stored = state.store.target(record.id).await?;
     Ok(StudyResource {
-        notify: stored.as_ref().map(|n| webhooks::resource(n, own)),
+        notify: stored.as_ref().map(|n| targets::resource(n, own)),
         ..StudyResource::from_record(record)?
     })
 }

@@ -1,7 +1,8 @@
 //! The figures a study's reads serve, derived from its pieces once (issue 9: GET of results,
 //! power, a plot or the report does no simulation work).
 //!
-//! The modal tables are stored when the study is queued ([`modal::ensure_stored`]). The
+//! The modal tables are computed and stored by one function, [`modal::ensure_stored`], which the
+//! API calls as the study is queued ([`store_modal_soon`]). The
 //! result, the power curve and the report page are derived when the study is final, by
 //! [`finish`] and only there: the worker that completes the last piece calls it
 //! ([`after_piece`]), and so does the first read of a study that ended otherwise (cancelled,
@@ -143,7 +144,7 @@ async fn finish(
 ) -> Result<Derived, DeriveError> {
     let id = record.id;
     let pieces = pieces(store, id).await?;
-    let modal = modal::stored_or_computed(store, id, study).await?;
+    let modal = modal::ensure_stored(store, id, Cow::Borrowed(study)).await?;
     let modal_json = modal::to_json(&modal);
     let result = assemble_with(study, &pieces, modal);
     let figures = Derived {
@@ -166,10 +167,15 @@ pub fn power_report(result: &StudyResult) -> PowerReport {
     }
 }
 
-/// The modal tables of a study just queued, stored soon (see [`modal::ensure_stored`]) on a
-/// task of their own, so that the request that queued it does not wait for them.
+/// The modal tables of a study just queued, computed and stored soon
+/// ([`modal::ensure_stored`]) on a task of their own, so that the request that queued it does
+/// not wait for them.
 pub fn store_modal_soon(store: std::sync::Arc<dyn Store>, id: Uuid, study: Study) {
-    tokio::spawn(async move { modal::ensure_stored(&*store, id, Cow::Owned(study)).await });
+    tokio::spawn(async move {
+        if let Err(e) = modal::ensure_stored(&*store, id, Cow::Owned(study)).await {
+            tracing::warn!(study = %id, error = %e, "reading the modal tables failed");
+        }
+    });
 }
 
 fn page(

@@ -1,6 +1,6 @@
-//! The modal tables of a study's variants: computed from its document once and stored, so
-//! that the reads of a queued or running study show them and a final study's figures reuse
-//! them.
+//! The modal tables of a study's variants: computed from its document once, as it is queued,
+//! and stored ([`ensure_stored`], the one place), so that the reads of a queued or running
+//! study show them and a final study's figures reuse them.
 
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -25,28 +25,42 @@ enum Stored {
     BuiltInOnly(BTreeMap<Variant, ModalTable>),
 }
 
-/// Store the modal tables of study `id` unless they are stored already: the API calls this as
-/// it queues a study (so a queued study shows them before any worker takes it), a worker as it
-/// compiles a study's plan (for a study queued by a version that did not). The tables are
-/// computed on the blocking pool, never on an async thread (a large car takes a while); a
-/// borrowed study is copied only when they must be computed. A car whose modes cannot be
-/// found stores the variants that have some; its pieces end with the error that says why.
-/// Failures are logged: the final study's figures compute the tables again if none were
-/// stored.
-pub async fn ensure_stored(store: &dyn Store, id: Uuid, study: Cow<'_, Study>) {
-    match store.derived(id, DerivedPart::Modal).await {
-        Ok(Some(_)) => return,
-        Ok(None) => {}
-        Err(e) => tracing::warn!(study = %id, error = %e, "reading the modal tables failed"),
+/// The modal tables of study `id`, the one place the service computes and stores them: those
+/// stored already when they hold a table for every controlled variant too (a version before
+/// the bounding cars stored the built-in variants' alone), else computed now and stored. The
+/// flow calls it once, as the study is queued ([`super::store_modal_soon`]), so that a queued
+/// study shows them before any worker takes it; the figures of the final study read them
+/// through it ([`super::finish`]), which computes them only for a study queued without them
+/// (by an earlier version, or when storing them failed).
+///
+/// They are computed on the blocking pool, never on an async thread (a large car takes a
+/// while); a borrowed study is copied only when they must be computed. A car whose modes
+/// cannot be found stores the variants that have some; its pieces end with the error that
+/// says why. A failure to store them is logged: the final study's figures store them again.
+pub async fn ensure_stored(
+    store: &dyn Store,
+    id: Uuid,
+    study: Cow<'_, Study>,
+) -> Result<Modal, StoreError> {
+    let mut controlled = study.variants().iter().filter_map(Variant::control_law);
+    if let Some(modal) = stored(store, id).await?
+        && controlled.all(|name| modal.bounds.contains_key(&name))
+    {
+        return Ok(modal);
     }
     let study = study.into_owned();
-    let Ok(json) = tokio::task::spawn_blocking(move || to_json(&modal_tables(&study))).await else {
-        return;
+    let modal = match tokio::task::spawn_blocking(move || modal_tables(&study)).await {
+        Ok(modal) => modal,
+        Err(e) => {
+            tracing::error!(study = %id, error = %e, "computing the modal tables failed");
+            return Ok(Modal::default());
+        }
     };
     // Those stored first are kept (two processes may race here: the tables are equal).
-    if let Err(e) = store.save_modal(id, json).await {
+    if let Err(e) = store.save_modal(id, to_json(&modal)).await {
         tracing::warn!(study = %id, error = %e, "storing the modal tables failed");
     }
+    Ok(modal)
 }
 
 /// The stored modal tables of study `id`, or `None` when there are none that read back.
@@ -62,21 +76,6 @@ fn read(json: &str) -> Option<Modal> {
             tables,
             bounds: BTreeMap::new(),
         },
-    })
-}
-
-/// The stored modal tables of study `id`, or (stored by a version before them, or lost)
-/// computed from its document; computed too when they lack the bounding cars of a
-/// controlled variant (stored by a version before those).
-pub(super) async fn stored_or_computed(
-    store: &dyn Store,
-    id: Uuid,
-    study: &Study,
-) -> Result<Modal, StoreError> {
-    let mut controlled = study.variants().iter().filter_map(Variant::control_law);
-    Ok(match stored(store, id).await? {
-        Some(modal) if controlled.all(|name| modal.bounds.contains_key(&name)) => modal,
-        _ => modal_tables(study),
     })
 }
 

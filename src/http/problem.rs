@@ -19,7 +19,7 @@ use uuid::Uuid;
 
 use crate::sim::study::StoredError;
 use crate::sim::{InputError, InputKind};
-use crate::store::{Failure, FailureKind, Scope, StoreError};
+use crate::store::{Scope, StoreError};
 
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
@@ -120,6 +120,9 @@ impl Unauthorized {
     }
 }
 
+/// A problem's slug (its `type` after `urn:metrodyn:problem:`), title, detail and fields.
+type ProblemParts = (&'static str, &'static str, String, Vec<FieldError>);
+
 /// Every way a request can fail.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
@@ -135,6 +138,10 @@ pub enum ApiError {
     BadParameter { field: String, reason: String },
     #[error("{what} not found")]
     NotFound { what: String, field: &'static str },
+    /// A resource that exists for other studies, not this one: `detail` says why, and what
+    /// there is instead.
+    #[error("{detail}")]
+    NotApplicable { detail: String, field: &'static str },
     #[error("idempotency key reused with another request")]
     IdempotencyConflict { existing: Uuid },
     #[error("the queue is full")]
@@ -184,7 +191,7 @@ impl ApiError {
             | ApiError::BadParameter { .. } => StatusCode::BAD_REQUEST,
             ApiError::InvalidStudy(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::UnsupportedMediaType { .. } => StatusCode::UNSUPPORTED_MEDIA_TYPE,
-            ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
+            ApiError::NotFound { .. } | ApiError::NotApplicable { .. } => StatusCode::NOT_FOUND,
             // The key is already bound to another study: a conflict with stored state, as for
             // a cancel of a finished study.
             ApiError::IdempotencyConflict { .. } | ApiError::Conflict(_) => StatusCode::CONFLICT,
@@ -215,8 +222,16 @@ impl ApiError {
         }
     }
 
-    fn parts(&self) -> (&'static str, &'static str, String, Vec<FieldError>) {
-        match self {
+    fn parts(&self) -> ProblemParts {
+        self.body_parts()
+            .or_else(|| self.request_parts())
+            .or_else(|| self.access_parts())
+            .unwrap_or_else(|| self.service_parts())
+    }
+
+    /// The problems of the request body: not JSON, not a study, or not sent as JSON.
+    fn body_parts(&self) -> Option<ProblemParts> {
+        Some(match self {
             ApiError::MalformedBody(e) => (
                 "malformed-body",
                 "The request body is not valid JSON",
@@ -248,6 +263,14 @@ impl ApiError {
                 },
                 field_named("Content-Type", "must be application/json"),
             ),
+            _ => return None,
+        })
+    }
+
+    /// The problems of what the request names: its target, a parameter, a resource, an
+    /// idempotency key, a quota of its tenant.
+    fn request_parts(&self) -> Option<ProblemParts> {
+        Some(match self {
             ApiError::UriTooLong { length, limit } => (
                 "uri-too-long",
                 "The request target is too long",
@@ -269,6 +292,12 @@ impl ApiError {
                 format!("{what} does not exist"),
                 field_named(field, "no such resource"),
             ),
+            ApiError::NotApplicable { detail, field } => (
+                "not-found",
+                "Not found",
+                detail.clone(),
+                field_named(field, "does not apply to this study"),
+            ),
             ApiError::IdempotencyConflict { existing } => (
                 "idempotency-key-reused",
                 "The idempotency key was used for another request",
@@ -284,14 +313,12 @@ impl ApiError {
                 format!("quota {quota}: {detail}"),
                 field_named(quota, detail),
             ),
-            other => other
-                .access_parts()
-                .unwrap_or_else(|| other.service_parts()),
-        }
+            _ => return None,
+        })
     }
 
     /// The problems of authentication and authorization.
-    fn access_parts(&self) -> Option<(&'static str, &'static str, String, Vec<FieldError>)> {
+    fn access_parts(&self) -> Option<ProblemParts> {
         let (slug, title, detail, field) = match self {
             ApiError::Unauthorized(why) => (
                 "unauthorized",
@@ -334,7 +361,7 @@ impl ApiError {
     }
 
     /// The problems that are about the service rather than the request.
-    fn service_parts(&self) -> (&'static str, &'static str, String, Vec<FieldError>) {
+    fn service_parts(&self) -> ProblemParts {
         let (slug, title, detail) = match self {
             ApiError::QueueFull {
                 active_pieces,
@@ -468,35 +495,6 @@ impl IntoResponse for ApiError {
         }
         response.extensions_mut().insert(self.problem());
         response
-    }
-}
-
-/// The problem details of a failed study, as `GET /v1/studies/{id}` shows them.
-pub fn failure_problem(failure: &Failure, id: Uuid) -> Problem {
-    let (slug, title, status) = match failure.kind {
-        FailureKind::Simulation => (
-            "simulation-failed",
-            "The simulation failed",
-            StatusCode::UNPROCESSABLE_ENTITY,
-        ),
-        FailureKind::Panic => (
-            "simulator-panicked",
-            "The simulator crashed",
-            StatusCode::INTERNAL_SERVER_ERROR,
-        ),
-        FailureKind::GaveUp => (
-            "gave-up",
-            "The piece was given up",
-            StatusCode::INTERNAL_SERVER_ERROR,
-        ),
-    };
-    Problem {
-        kind: format!("urn:metrodyn:problem:{slug}"),
-        title: title.to_string(),
-        status: status.as_u16(),
-        detail: failure.detail.clone(),
-        instance: Some(format!("/v1/studies/{id}")),
-        errors: Vec::new(),
     }
 }
 

@@ -1,13 +1,14 @@
 //! The shapes the API answers with (besides the simulator's own result types).
 
+use axum::http::StatusCode;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use uuid::Uuid;
 
-use crate::http::problem::{ApiError, Problem, failure_problem};
+use crate::http::problem::{ApiError, Problem};
 use crate::sim::run::result::PowerPoint;
 use crate::sim::{Study, StudyRequest};
-use crate::store::{StudyRecord, StudyStatus};
+use crate::store::{Failure, FailureKind, StudyRecord, StudyStatus};
 
 /// A study: its status, progress and (once it failed) the error.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -174,6 +175,35 @@ impl StudyResource {
             notify: None,
             links: Links::of(record.id),
         })
+    }
+}
+
+/// The problem details of a failed study, as `GET /v1/studies/{id}` shows them.
+pub fn failure_problem(failure: &Failure, id: Uuid) -> Problem {
+    let (slug, title, status) = match failure.kind {
+        FailureKind::Simulation => (
+            "simulation-failed",
+            "The simulation failed",
+            StatusCode::UNPROCESSABLE_ENTITY,
+        ),
+        FailureKind::Panic => (
+            "simulator-panicked",
+            "The simulator crashed",
+            StatusCode::INTERNAL_SERVER_ERROR,
+        ),
+        FailureKind::GaveUp => (
+            "gave-up",
+            "The piece was given up",
+            StatusCode::INTERNAL_SERVER_ERROR,
+        ),
+    };
+    Problem {
+        kind: format!("urn:metrodyn:problem:{slug}"),
+        title: title.to_string(),
+        status: status.as_u16(),
+        detail: failure.detail.clone(),
+        instance: Some(format!("/v1/studies/{id}")),
+        errors: Vec::new(),
     }
 }
 

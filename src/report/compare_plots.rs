@@ -13,7 +13,8 @@
 //! (the higher of two as near: the more demanding), and the title says which; `speed_kmh`
 //! asks for another speed with results.
 
-use super::design_plots::{ChartQuery, StudyKind, short_names, swept_paths};
+use super::applies::StudyKind;
+use super::design_plots::{ChartQuery, short_names, swept_paths};
 use super::plots::{
     Draw, PlotData, PlotError, PointLabel, Series, at_speed, axis_label, curve_label, same_speed,
     short, spectra_speed,
@@ -45,22 +46,34 @@ const RIDE_FAMILIES: [Family; 5] = [
 /// variants; a label at each point of a large sweep would hide the points).
 const LABELLED_POINTS: usize = 24;
 
-/// Which of these charts apply to a study of `kind`. The trade-off: several variants, or a
-/// sweep (each case a point); one variant alone has nothing to trade. The comfort: a plain
-/// study by the time method with a record of one 5 s window or more (the spectral method has
-/// no time history; a sweep would draw a curve per case and variant, which its trade-off
-/// chart sums up).
-pub fn applicable(request: &StudyRequest, kind: StudyKind) -> Vec<&'static str> {
+/// Why chart `name` of this module does not apply to a study of `kind`, or `None` when it
+/// does. The trade-off: several variants, or a sweep (each case a point); one variant alone
+/// has nothing to trade. The comfort: a plain study by the time method with a record of one
+/// 5 s window or more (the spectral method has no time history; a sweep would draw a curve per
+/// case and variant, which its trade-off chart sums up).
+pub fn why_not(request: &StudyRequest, kind: StudyKind, name: &str) -> Option<String> {
     let variants = request.variants.len() + request.control_laws.len();
-    let (trade_off, comfort) = match kind {
-        StudyKind::Plain => (variants > 1, has_time_history(request)),
-        StudyKind::Sweep { .. } => (true, false),
-        StudyKind::Optimize | StudyKind::Calibrate => (false, false),
+    let why = match (name, kind) {
+        (_, StudyKind::Optimize | StudyKind::Calibrate) => format!(
+            "it compares the variants of a plain study or a sweep, and this study is {}",
+            kind.phrase()
+        ),
+        ("trade-off", StudyKind::Plain) if variants < 2 => "it compares variants, and this \
+             study has one alone, which has nothing to trade (`variants`, `control_laws`)"
+            .to_string(),
+        ("trade-off", _) => return None,
+        (_, StudyKind::Sweep { .. }) => "it is drawn for a plain study, and this study is a \
+             sweep (its `trade-off` chart sums up the cases)"
+            .to_string(),
+        _ if request.method != Method::Time => "it draws a time history, which the spectral \
+             method does not compute (`method`)"
+            .to_string(),
+        _ if !has_time_history(request) => "it needs a record of one 5 s window or more, and \
+             this study's is shorter (`samples`)"
+            .to_string(),
+        _ => return None,
     };
-    [(trade_off, "trade-off"), (comfort, "comfort")]
-        .into_iter()
-        .filter_map(|(applies, name)| applies.then_some(name))
-        .collect()
+    Some(why)
 }
 
 /// Whether the pieces hold C_Cz(t): the time method and at least one whole 5 s window.
@@ -554,8 +567,10 @@ mod tests {
     fn which_charts_apply() {
         let names = |doc: serde_json::Value| {
             let study = parse_study(doc.to_string().as_bytes()).unwrap();
-            let request = study.request();
-            applicable(request, super::super::design_plots::kind_of(request))
+            let all = crate::report::applicable(study.request());
+            all.into_iter()
+                .filter(|name| COMPARE_PLOT_NAMES.contains(name))
+                .collect::<Vec<_>>()
         };
         assert_eq!(names(json!({})), ["trade-off", "comfort"]);
         assert_eq!(names(json!({"variants": ["spring"]})), ["comfort"]);

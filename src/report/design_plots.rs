@@ -13,9 +13,10 @@
 
 use serde::Serialize;
 
+use super::applies::{applicable, why_not};
 use super::plots::{
-    Draw, LimitLine, PLOT_NAMES, PlotData, PlotError, Series, all_plot_names, axis_label,
-    curve_label, short, spectra_speed,
+    Draw, LimitLine, PlotData, PlotError, Series, all_plot_names, axis_label, curve_label, short,
+    spectra_speed,
 };
 use super::{compare_plots, nonlinear_plots};
 use crate::sim::car::vehicle::Variant;
@@ -97,47 +98,6 @@ pub struct Bar {
     pub value: f64,
 }
 
-/// The kind of study, which decides the charts that apply.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StudyKind {
-    Plain,
-    Sweep { parameters: usize },
-    Optimize,
-    Calibrate,
-}
-
-pub fn kind_of(request: &StudyRequest) -> StudyKind {
-    if let Some(sweep) = &request.sweep {
-        StudyKind::Sweep {
-            parameters: sweep.parameters.len(),
-        }
-    } else if request.optimize.is_some() {
-        StudyKind::Optimize
-    } else if request.calibrate.is_some() {
-        StudyKind::Calibrate
-    } else {
-        StudyKind::Plain
-    }
-}
-
-/// The charts that apply to a study, in report order. A sweep's cases are different cars and a
-/// design study's pieces are its starts: the charts against speed would mix them, so they
-/// apply to plain studies only; the track is the same for every case of a sweep. The
-/// comparison of the variants at the design speed ([`compare_plots`]) applies to plain
-/// studies and sweeps, as far as its conditions hold.
-pub fn applicable(request: &StudyRequest) -> Vec<&'static str> {
-    let mut names = match kind_of(request) {
-        StudyKind::Plain => PLOT_NAMES.to_vec(),
-        StudyKind::Sweep { parameters: 2 } => vec!["sweep", "heatmap", "track-psd"],
-        StudyKind::Sweep { .. } => vec!["sweep", "track-psd"],
-        StudyKind::Optimize => vec!["trace"],
-        StudyKind::Calibrate => vec!["residuals", "trace"],
-    };
-    names.extend(compare_plots::applicable(request, kind_of(request)));
-    names.extend(nonlinear_plots::applicable(request, kind_of(request)));
-    names
-}
-
 /// The indicator the sweep charts show by default: the optimisation objective, else the
 /// harvested power when a variant with absorbers is studied, else the smoothness C1.
 pub fn default_indicator(request: &StudyRequest) -> String {
@@ -162,13 +122,11 @@ pub fn chart(
     if !all_plot_names().contains(&name) {
         return Err(PlotError::UnknownPlot(name.to_string()));
     }
-    let fits = applicable(request);
-    if !fits.contains(&name) {
+    if let Some(reason) = why_not(request, name) {
         return Err(PlotError::NotApplicable {
             plot: name.to_string(),
-            applicable: fits.iter().map(|s| s.to_string()).collect(),
-            reason: nonlinear_plots::why_not(request, kind_of(request), name)
-                .filter(|_| nonlinear_plots::NONLINEAR_PLOT_NAMES.contains(&name)),
+            applicable: applicable(request).iter().map(|s| s.to_string()).collect(),
+            reason,
         });
     }
     // A law's name is a variant only of the study that declares it, whichever the chart.
@@ -306,48 +264,15 @@ fn sweep_chart(
 ) -> Result<PlotData, PlotError> {
     let (indicator, variants) = indicator_of(request, query)?;
     let paths = swept_paths(request);
-    let names = short_names(&paths);
     let along = x_parameter(&paths, query.parameter.as_deref())?;
     let x = &paths[along];
-    let mut title = format!("{indicator} against {}", names[along]);
+    let mut title = format!("{indicator} against {}", short_names(&paths)[along]);
     let mut series = Vec::new();
     if paths.len() == 1 {
-        for &variant in &variants {
-            for speed in super::plots::speeds_with_results(result) {
-                let points = sweep_points(result, x, &indicator, |p| {
-                    p.variant == variant && p.speed_kmh == speed
-                });
-                series.push(Series {
-                    label: format!("{} km/h {}", short(speed), curve_label(variant)),
-                    variant: Some(variant),
-                    draw: Draw::Curve,
-                    points,
-                });
-            }
-        }
+        series = curves_per_speed(result, &variants, x, &indicator);
     } else if let Some(speed) = spectra_speed(result, query.speed_kmh)? {
         title = format!("{title} at {} km/h", short(speed));
-        for &variant in &variants {
-            for others in other_values(result, &paths, along) {
-                let points = sweep_points(result, x, &indicator, |p| {
-                    p.variant == variant
-                        && p.speed_kmh == speed
-                        && others
-                            .iter()
-                            .all(|(k, v)| parameter(p, &paths[*k]) == Some(*v))
-                });
-                let held: Vec<String> = others
-                    .iter()
-                    .map(|(k, v)| format!("{} = {}", names[*k], short(*v)))
-                    .collect();
-                series.push(Series {
-                    label: format!("{} {}", held.join(", "), curve_label(variant)),
-                    variant: Some(variant),
-                    draw: Draw::Curve,
-                    points,
-                });
-            }
-        }
+        series = curves_per_held_values(result, &variants, &paths, along, speed, &indicator);
     }
     series.retain(|s| !s.points.is_empty());
     Ok(PlotData {
@@ -360,6 +285,67 @@ fn sweep_chart(
         limit: limit_line(result, &indicator),
         labels: Vec::new(),
     })
+}
+
+/// A one-parameter sweep's curves: `indicator` against the swept path `x`, one per variant
+/// and speed.
+fn curves_per_speed(
+    result: &StudyResult,
+    variants: &[Variant],
+    x: &str,
+    indicator: &str,
+) -> Vec<Series> {
+    let mut series = Vec::new();
+    for &variant in variants {
+        for speed in super::plots::speeds_with_results(result) {
+            let points = sweep_points(result, x, indicator, |p| {
+                p.variant == variant && p.speed_kmh == speed
+            });
+            series.push(Series {
+                label: format!("{} km/h {}", short(speed), curve_label(variant)),
+                variant: Some(variant),
+                draw: Draw::Curve,
+                points,
+            });
+        }
+    }
+    series
+}
+
+/// A sweep of several parameters at one speed: `indicator` against `paths[along]`, one curve
+/// per variant and combination of the values of the other parameters, which its label names.
+fn curves_per_held_values(
+    result: &StudyResult,
+    variants: &[Variant],
+    paths: &[String],
+    along: usize,
+    speed: f64,
+    indicator: &str,
+) -> Vec<Series> {
+    let names = short_names(paths);
+    let mut series = Vec::new();
+    for &variant in variants {
+        for others in other_values(result, paths, along) {
+            let points = sweep_points(result, &paths[along], indicator, |p| {
+                p.variant == variant
+                    && p.speed_kmh == speed
+                    && others
+                        .iter()
+                        .all(|(k, v)| parameter(p, &paths[*k]) == Some(*v))
+            });
+            let held: Vec<String> = others
+                .iter()
+                .map(|(k, v)| format!("{} = {}", names[*k], short(*v)))
+                .collect();
+            series.push(Series {
+                label: format!("{} {}", held.join(", "), curve_label(variant)),
+                variant: Some(variant),
+                draw: Draw::Curve,
+                points,
+            });
+        }
+    }
+    series
 }
 
 /// The index of the swept path asked for along x (default the first).
@@ -838,8 +824,16 @@ pub mod tests {
             PlotError::NotApplicable {
                 plot: "heatmap".into(),
                 applicable: vec!["sweep".into(), "track-psd".into(), "trade-off".into()],
-                reason: None,
+                reason: "it draws a sweep of two parameters over their grid, and this study \
+                         sweeps one"
+                    .into(),
             }
+        );
+        assert_eq!(
+            err.to_string(),
+            "The chart `heatmap` does not apply to this study: it draws a sweep of two \
+             parameters over their grid, and this study sweeps one. The charts that apply: \
+             sweep, track-psd, trade-off."
         );
         assert!(matches!(
             chart(request, result, "smoothness", &ChartQuery::default()),

@@ -3,9 +3,12 @@
 
 use serde_json::{Map, Value};
 
-use super::design_plots::{StudyKind, default_indicator, kind_of, short_names};
+use super::applies::{StudyKind, kind_of};
+use super::design_plots::{default_indicator, short_names};
 use super::markup::{Cell, esc, num, opt_num, table};
 use super::plots::curve_label;
+use crate::sim::car::vehicle::Variant;
+use crate::sim::run::result::CaseResult;
 use crate::sim::{StudyRequest, StudyResult};
 
 /// The section's text and tables, or `None` for a plain study (which has no such section).
@@ -53,25 +56,47 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
             let mut row = vec![Cell::plain((c.case + 1).to_string())];
             row.extend(value_cells(&paths, &c.parameters));
             row.push(Cell::plain(format!("{} of {per_case}", c.pieces_done)));
-            row.extend(variants.iter().map(|&v| match c.verdict(v) {
-                Some(verdict) if c.pieces_done > 0 => {
-                    let speed = verdict.speed_kmh.map_or_else(|| "none".to_string(), num);
-                    let (mark, class) = match verdict.meets_design_speed {
-                        true => ("", "pass"),
-                        false => (" ✗", "fail"),
-                    };
-                    Cell::plain(format!("{speed}{mark}")).class(class)
-                }
-                _ => Cell::plain("–"),
-            }));
+            row.extend(variants.iter().map(|&v| verdict_cell(c, v)));
             row
         })
         .collect();
-    let axes: Vec<String> = request
+    format!(
+        "<p>A sweep of {} cases ({}), each run at every speed and variant. A case reaches the \
+         design speed v_k = {} km/h when its allowable speed [v] is at least v_k (✗: it does \
+         not). The charts show {}; the plot routes take <code>?indicator=</code> for another \
+         indicator and <code>?speed_kmh=</code> for another speed.</p>\n{}",
+        result.cases.len(),
+        sweep_axes(request, result, &names).join(" × "),
+        num(request.design_speed_kmh),
+        esc(&default_indicator(request)),
+        table(Some("design-cases"), &header, &rows)
+    )
+}
+
+/// The allowable speed of `variant` in case `c`, marked where it falls short of the design
+/// speed; a dash before any of the case's pieces is done.
+fn verdict_cell(c: &CaseResult, variant: Variant) -> Cell {
+    match c.verdict(variant) {
+        Some(verdict) if c.pieces_done > 0 => {
+            let speed = verdict.speed_kmh.map_or_else(|| "none".to_string(), num);
+            let (mark, class) = match verdict.meets_design_speed {
+                true => ("", "pass"),
+                false => (" ✗", "fail"),
+            };
+            Cell::plain(format!("{speed}{mark}")).class(class)
+        }
+        _ => Cell::plain("–"),
+    }
+}
+
+/// Each swept parameter by its short name, escaped, with the number of values its cases
+/// take (`r_n (3 values)`).
+fn sweep_axes(request: &StudyRequest, result: &StudyResult, names: &[String]) -> Vec<String> {
+    request
         .sweep
         .iter()
         .flat_map(|s| &s.parameters)
-        .zip(&names)
+        .zip(names)
         .map(|(p, name)| {
             let count = result
                 .cases
@@ -86,18 +111,7 @@ fn sweep(request: &StudyRequest, result: &StudyResult) -> String {
                 .len();
             format!("{} ({} values)", esc(name), count)
         })
-        .collect();
-    format!(
-        "<p>A sweep of {} cases ({}), each run at every speed and variant. A case reaches the \
-         design speed v_k = {} km/h when its allowable speed [v] is at least v_k (✗: it does \
-         not). The charts show {}; the plot routes take <code>?indicator=</code> for another \
-         indicator and <code>?speed_kmh=</code> for another speed.</p>\n{}",
-        result.cases.len(),
-        axes.join(" × "),
-        num(request.design_speed_kmh),
-        esc(&default_indicator(request)),
-        table(Some("design-cases"), &header, &rows)
-    )
+        .collect()
 }
 
 /// The optimum: its point, objective, feasibility; the number of evaluations.

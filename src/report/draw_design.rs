@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::design_plots::{BarChart, Chart, HeatMap};
+use super::design_plots::{Bar, BarChart, Chart, HeatCell, HeatMap};
 use super::draw::{DrawError, HEIGHT, WIDTH};
 use super::plots::short;
 
@@ -89,14 +89,30 @@ fn heat_map(out: &mut String, map: &HeatMap) -> Result<(), String> {
     root.fill(&WHITE).map_err(text)?;
     let titled = root.titled(&map.title, (FONT, 18)).map_err(text)?;
     let (area, legend_area) = titled.split_horizontally(WIDTH - LEGEND_WIDTH);
+    let mut chart = heat_grid(&area, map)?;
+    let (lo, hi) = value_range(map);
+    for cell in &map.cells {
+        let labelled = map.cells.len() <= LABELLED_CELLS;
+        heat_cell(&mut chart, cell, (cell.value - lo) / (hi - lo), labelled)?;
+    }
+    axis_values(&root, &chart, map)?;
+    if map.cells.is_empty() {
+        no_results_yet(&area)?;
+    }
+    colour_legend(&legend_area, map, lo, hi)?;
+    root.present().map_err(text)
+}
+
+/// The grid of the heat map: a unit square per cell, its axes described; the swept values
+/// at the cell centres are drawn by [`axis_values`], so there are no numeric ticks.
+fn heat_grid<'a, 'b>(area: &'a Area<'b>, map: &HeatMap) -> Result<XyChart<'a, 'b>, String> {
     let (nx, ny) = (map.x_values.len().max(1), map.y_values.len().max(1));
-    let mut chart = ChartBuilder::on(&area)
+    let mut chart = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(44)
         .y_label_area_size(72)
         .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)
         .map_err(text)?;
-    // The axes carry the swept values at the cell centres, drawn below; no numeric ticks.
     chart
         .configure_mesh()
         .disable_mesh()
@@ -108,53 +124,55 @@ fn heat_map(out: &mut String, map: &HeatMap) -> Result<(), String> {
         .axis_desc_style((FONT, 14))
         .draw()
         .map_err(text)?;
-    let (lo, hi) = value_range(map);
-    let t = |v: f64| (v - lo) / (hi - lo);
-    for cell in &map.cells {
-        let (x, y) = (cell.x as f64, cell.y as f64);
-        let colour = colour_of(t(cell.value));
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(x, y), (x + 1.0, y + 1.0)],
-                colour.filled(),
-            )))
-            .map_err(text)?;
-        // A small cross in the corner: the value in the middle stays legible.
-        if !cell.feasible {
-            chart
-                .draw_series(std::iter::once(Cross::new(
-                    (x + 0.9, y + 0.85),
-                    5,
-                    MARK.stroke_width(2),
-                )))
-                .map_err(text)?;
-        }
-        if map.cells.len() <= LABELLED_CELLS {
-            let ink = if t(cell.value) < 0.55 { WHITE } else { BLACK };
-            let style = TextStyle::from((FONT, 11))
-                .color(&ink)
-                .pos(Pos::new(HPos::Center, VPos::Center));
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    short3(cell.value),
-                    (x + 0.5, y + 0.5),
-                    style,
-                )))
-                .map_err(text)?;
-        }
-    }
-    axis_values(&root, &chart, map)?;
-    if map.cells.is_empty() {
-        let (w, h) = area.dim_in_pixel();
-        let style = TextStyle::from((FONT, 16)).pos(Pos::new(HPos::Center, VPos::Center));
-        area.draw_text("no results yet", &style, (w as i32 / 2, h as i32 / 2))
-            .map_err(text)?;
-    }
-    colour_legend(&legend_area, map, lo, hi)?;
-    root.present().map_err(text)
+    Ok(chart)
 }
 
-type HeatChart<'a, 'b> = ChartContext<
+/// One cell in the colour of `t` (its value scaled to 0–1), crossed when infeasible, and
+/// its value written in when `labelled`.
+fn heat_cell(chart: &mut XyChart, cell: &HeatCell, t: f64, labelled: bool) -> Result<(), String> {
+    let (x, y) = (cell.x as f64, cell.y as f64);
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(x, y), (x + 1.0, y + 1.0)],
+            colour_of(t).filled(),
+        )))
+        .map_err(text)?;
+    // A small cross in the corner: the value in the middle stays legible.
+    if !cell.feasible {
+        chart
+            .draw_series(std::iter::once(Cross::new(
+                (x + 0.9, y + 0.85),
+                5,
+                MARK.stroke_width(2),
+            )))
+            .map_err(text)?;
+    }
+    if labelled {
+        let ink = if t < 0.55 { WHITE } else { BLACK };
+        let style = TextStyle::from((FONT, 11))
+            .color(&ink)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        chart
+            .draw_series(std::iter::once(Text::new(
+                short3(cell.value),
+                (x + 0.5, y + 0.5),
+                style,
+            )))
+            .map_err(text)?;
+    }
+    Ok(())
+}
+
+/// "no results yet" in the middle of an empty chart's area.
+fn no_results_yet(area: &Area) -> Result<(), String> {
+    let (w, h) = area.dim_in_pixel();
+    let style = TextStyle::from((FONT, 16)).pos(Pos::new(HPos::Center, VPos::Center));
+    area.draw_text("no results yet", &style, (w as i32 / 2, h as i32 / 2))
+        .map_err(text)
+}
+
+/// A chart over two numeric axes, drawn on an [`Area`].
+type XyChart<'a, 'b> = ChartContext<
     'a,
     SVGBackend<'b>,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
@@ -162,7 +180,7 @@ type HeatChart<'a, 'b> = ChartContext<
 
 /// The swept values under the column centres and left of the row centres (on the root
 /// area, in the backend's pixels).
-fn axis_values(root: &Area, chart: &HeatChart, map: &HeatMap) -> Result<(), String> {
+fn axis_values(root: &Area, chart: &XyChart, map: &HeatMap) -> Result<(), String> {
     let below = TextStyle::from((FONT, 12)).pos(Pos::new(HPos::Center, VPos::Top));
     for (i, v) in map.x_values.iter().enumerate() {
         let (px, py) = chart.backend_coord(&(i as f64 + 0.5, 0.0));
@@ -226,14 +244,41 @@ fn bar_chart(out: &mut String, bars: &BarChart) -> Result<(), String> {
     root.fill(&WHITE).map_err(text)?;
     let area = root.titled(&bars.title, (FONT, 18)).map_err(text)?;
     let n = bars.bars.len().max(1);
+    let reach = reach_of(bars);
+    let mut chart = bar_grid(&area, bars, n, reach)?;
+    // Top to bottom in the order given.
+    for (k, bar) in bars.bars.iter().enumerate() {
+        draw_bar(&root, &mut chart, bar, (n - 1 - k) as f64, reach)?;
+    }
+    let zero = [(0.0, 0.0), (0.0, n as f64)];
+    chart
+        .draw_series(LineSeries::new(zero, BLACK.stroke_width(1)))
+        .map_err(text)?;
+    if bars.bars.is_empty() {
+        no_results_yet(&area)?;
+    }
+    root.present().map_err(text)
+}
+
+/// How far the value axis reaches either side of zero: a quarter past the longest bar.
+fn reach_of(bars: &BarChart) -> f64 {
     let reach = bars
         .bars
         .iter()
         .map(|b| b.value.abs())
         .filter(|v| v.is_finite())
         .fold(0.0, f64::max);
-    let reach = if reach > 0.0 { reach * 1.25 } else { 1.0 };
-    let mut chart = ChartBuilder::on(&area)
+    if reach > 0.0 { reach * 1.25 } else { 1.0 }
+}
+
+/// The grid of `n` bars over ±`reach`: the value axis below, room for the labels at the left.
+fn bar_grid<'a, 'b>(
+    area: &'a Area<'b>,
+    bars: &BarChart,
+    n: usize,
+    reach: f64,
+) -> Result<XyChart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
         .margin(10)
         .margin_right(30)
         .x_label_area_size(44)
@@ -253,48 +298,36 @@ fn bar_chart(out: &mut String, bars: &BarChart) -> Result<(), String> {
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(text)?;
-    // Top to bottom in the order given.
-    let row = |k: usize| (n - 1 - k) as f64;
-    for (k, bar) in bars.bars.iter().enumerate() {
-        let y = row(k);
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(0.0, y + 0.2), (bar.value, y + 0.8)],
-                BAR.filled(),
-            )))
-            .map_err(text)?;
-        let anchor = if bar.value < 0.0 {
-            HPos::Right
-        } else {
-            HPos::Left
-        };
-        let (px, py) = chart.backend_coord(&(bar.value, y + 0.5));
-        let shift = if bar.value < 0.0 { -4 } else { 4 };
-        let style = TextStyle::from((FONT, 12)).pos(Pos::new(anchor, VPos::Center));
-        root.draw_text(&format!("{:+.2} %", bar.value), &style, (px + shift, py))
-            .map_err(text)?;
-        let (lx, ly) = chart.backend_coord(&(-reach, y + 0.5));
-        let left = TextStyle::from((FONT, 12)).pos(Pos::new(HPos::Right, VPos::Center));
-        root.draw_text(&bar.label, &left, (lx - 6, ly))
-            .map_err(text)?;
-    }
-    let zero = [(0.0, 0.0), (0.0, n as f64)];
+    Ok(chart)
+}
+
+/// One bar in row `y` (from the bottom): its value at its end, its label at the left.
+fn draw_bar(root: &Area, chart: &mut XyChart, bar: &Bar, y: f64, reach: f64) -> Result<(), String> {
     chart
-        .draw_series(LineSeries::new(zero, BLACK.stroke_width(1)))
+        .draw_series(std::iter::once(Rectangle::new(
+            [(0.0, y + 0.2), (bar.value, y + 0.8)],
+            BAR.filled(),
+        )))
         .map_err(text)?;
-    if bars.bars.is_empty() {
-        let (w, h) = area.dim_in_pixel();
-        let style = TextStyle::from((FONT, 16)).pos(Pos::new(HPos::Center, VPos::Center));
-        area.draw_text("no results yet", &style, (w as i32 / 2, h as i32 / 2))
-            .map_err(text)?;
-    }
-    root.present().map_err(text)
+    let anchor = if bar.value < 0.0 {
+        HPos::Right
+    } else {
+        HPos::Left
+    };
+    let (px, py) = chart.backend_coord(&(bar.value, y + 0.5));
+    let shift = if bar.value < 0.0 { -4 } else { 4 };
+    let style = TextStyle::from((FONT, 12)).pos(Pos::new(anchor, VPos::Center));
+    root.draw_text(&format!("{:+.2} %", bar.value), &style, (px + shift, py))
+        .map_err(text)?;
+    let (lx, ly) = chart.backend_coord(&(-reach, y + 0.5));
+    let left = TextStyle::from((FONT, 12)).pos(Pos::new(HPos::Right, VPos::Center));
+    root.draw_text(&bar.label, &left, (lx - 6, ly))
+        .map_err(text)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::design_plots::{Bar, HeatCell};
 
     fn parse(svg: &str) -> roxmltree::Document<'_> {
         roxmltree::Document::parse(svg).unwrap_or_else(|e| panic!("not XML ({e}): {svg}"))

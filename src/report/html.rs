@@ -12,7 +12,8 @@ use std::fmt::Write;
 
 use serde_json::Value;
 
-use super::design_plots::{ChartQuery, applicable, chart};
+use super::applies::applicable;
+use super::design_plots::{ChartQuery, chart};
 use super::draw::DrawError;
 use super::draw_design::chart_svg;
 use super::markup::{Cell, esc, num, table};

@@ -10,6 +10,7 @@
 //!   ride, the continuous comfort C_Cz(t)), drawn by [`draw`] too.
 //! - [`design_plots`] and [`draw_design`]: the same for sweeps, optimisations and
 //!   calibrations (indicator against a swept parameter, heat map, trace, residuals).
+//! - [`applies`]: which of all these charts apply to a study, and why another does not.
 //! - [`nonlinear_plots`]: a nonlinear car's contact forces and strokes against its bump stops
 //!   at the design speed, drawn by [`draw`] too.
 //! - [`html`]: the report page, with the plots inline (its tables in `sections`, escaping
@@ -17,6 +18,7 @@
 //!
 //! Pure functions of their inputs: the API fetches the study and hands it over.
 
+pub mod applies;
 pub mod compare_plots;
 pub mod design_plots;
 mod design_section;
@@ -29,8 +31,9 @@ pub mod nonlinear_plots;
 pub mod plots;
 mod sections;
 
+pub use applies::applicable;
 pub use compare_plots::{COMPARE_PLOT_NAMES, pareto_front};
-pub use design_plots::{Chart, ChartQuery, applicable, chart};
+pub use design_plots::{Chart, ChartQuery, chart};
 pub use draw::svg;
 pub use draw_design::chart_svg;
 pub use html::{ReportInput, render};

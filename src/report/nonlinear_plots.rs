@@ -11,8 +11,9 @@
 //! covers every sample of the bin: a 2 ms lift reaches the zero line, an impact its peak.
 //! Drawn at the design speed, or at the studied speed nearest it, as the trade-off chart.
 
+use super::applies::StudyKind;
 use super::compare_plots::chart_speed;
-use super::design_plots::{ChartQuery, StudyKind};
+use super::design_plots::ChartQuery;
 use super::plots::{Draw, LimitLine, PlotData, PlotError, Series, at_speed, curve_label, short};
 use crate::sim::StudyRequest;
 use crate::sim::StudyResult;
@@ -30,16 +31,9 @@ const SHOWN_WHEELS: [&str; 2] = ["1L", "1R"];
 
 const TIME_AXIS: &str = "time after the warm-up t, s (first realization)";
 
-/// Which of these charts apply: a plain study (a sweep would draw a curve per case) by the
-/// time method of a car with a contact, or with bump stops.
-pub fn applicable(request: &StudyRequest, kind: StudyKind) -> Vec<&'static str> {
-    NONLINEAR_PLOT_NAMES
-        .into_iter()
-        .filter(|name| why_not(request, kind, name).is_none())
-        .collect()
-}
-
-/// Why chart `name` does not apply to the study, or `None` when it does.
+/// Why chart `name` of this module does not apply to the study, or `None` when it does: it
+/// applies to a plain study (a sweep would draw a curve per case) by the time method of a car
+/// with a contact, or with bump stops.
 pub fn why_not(request: &StudyRequest, kind: StudyKind, name: &str) -> Option<String> {
     let element = match name {
         "contact-forces" => "a wheel–rail contact that can lift (`contact.law`)",
@@ -49,8 +43,8 @@ pub fn why_not(request: &StudyRequest, kind: StudyKind, name: &str) -> Option<St
     };
     if kind != StudyKind::Plain {
         return Some(format!(
-            "the {name} chart is drawn for a plain study (not a sweep, an optimisation or a \
-             calibration)"
+            "it is drawn for a plain study, and this study is {}",
+            kind.phrase()
         ));
     }
     let has = |p: &VehicleParams| match name {
@@ -65,8 +59,8 @@ pub fn why_not(request: &StudyRequest, kind: StudyKind, name: &str) -> Option<St
     let holds = request.method == Method::Time && vehicle_of(request).is_ok_and(|p| has(&p));
     (!holds).then(|| {
         format!(
-            "the {name} chart needs {element} in the vehicle (docs/nonlinear.md); this study's \
-             car has none: its model is linear"
+            "it needs {element} in the vehicle (docs/nonlinear.md), and this study's car has \
+             none (its model is linear)"
         )
     })
 }

@@ -101,12 +101,15 @@ pub enum PlotError {
     UnknownPlot(String),
     #[error("no results at {asked} km/h; speeds with results: {present:?}")]
     NoSuchSpeed { asked: f64, present: Vec<f64> },
-    #[error("plot {plot:?} does not apply to this study{}; applicable plots: {}", reason.as_ref().map(|r| format!(": {r}")).unwrap_or_default(), applicable.join(", "))]
+    #[error(
+        "The chart `{plot}` does not apply to this study: {reason}. {}",
+        charts_that_apply(applicable)
+    )]
     NotApplicable {
         plot: String,
         applicable: Vec<String>,
-        /// Why, where the chart has a condition of its own (the nonlinear car's charts).
-        reason: Option<String>,
+        /// Why (`super::applies::why_not`).
+        reason: String,
     },
     #[error("{asked:?} is not an indicator of the variants charted; known: {known}")]
     BadIndicator { asked: String, known: String },
@@ -116,6 +119,14 @@ pub enum PlotError {
     BadParameter { asked: String, swept: Vec<String> },
     #[error("the study has no variant {:?}; its variants: {}", .0.name(), names(.1))]
     BadVariant(Variant, Vec<Variant>),
+}
+
+/// The close of the 404 of a chart that does not apply: the charts that do.
+fn charts_that_apply(names: &[String]) -> String {
+    match names {
+        [] => "No chart applies to it.".to_string(),
+        names => format!("The charts that apply: {}.", names.join(", ")),
+    }
 }
 
 /// The variants' names, `spring, sky`.

@@ -2,7 +2,6 @@
 //! heartbeat, save or fail, fenced.
 
 use std::any::Any;
-use std::borrow::Cow;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -76,19 +75,11 @@ pub(super) fn run(context: &Context, claim: Claim) {
     }
 }
 
-/// The study's plan, compiled once per process; the worker that compiles it makes sure the
-/// modal tables are stored, which the reads of a running study show.
+/// The study's plan, compiled once per process.
 fn compiled(context: &Context, claim: &Claim) -> Result<Arc<Plan>, InputError> {
-    let id = claim.key.study_id;
-    let (plan, fresh) = context.plans.get_or_compile(id, &claim.request_json)?;
-    if fresh {
-        let study = Cow::Borrowed(&plan.study);
-        let store = context.store.as_ref();
-        context
-            .runtime
-            .block_on(derived::modal::ensure_stored(store, id, study));
-    }
-    Ok(plan)
+    context
+        .plans
+        .get_or_compile(claim.key.study_id, &claim.request_json)
 }
 
 /// After this worker completed a piece: if that was the study's last, its figures are derived

@@ -21,19 +21,18 @@ pub struct PlanCache {
 }
 
 impl PlanCache {
-    /// The plan of `study_id`, compiled from `request_json` when it is not kept yet, and
-    /// whether this call compiled it.
+    /// The plan of `study_id`, compiled from `request_json` when it is not kept yet.
     pub fn get_or_compile(
         &self,
         study_id: Uuid,
         request_json: &str,
-    ) -> Result<(Arc<Plan>, bool), InputError> {
+    ) -> Result<Arc<Plan>, InputError> {
         if let Some(plan) = self.take(study_id) {
-            return Ok((self.keep(study_id, plan), false));
+            return Ok(self.keep(study_id, plan));
         }
         // Parsed outside the lock: a large measured profile takes a while to validate.
         let plan = Arc::new(Plan::new(Study::from_stored(request_json)?));
-        Ok((self.keep(study_id, plan), true))
+        Ok(self.keep(study_id, plan))
     }
 
     fn take(&self, study_id: Uuid) -> Option<Arc<Plan>> {
@@ -68,13 +67,13 @@ mod tests {
         let cache = PlanCache::default();
         let doc = r#"{"speeds_kmh":[60],"samples":1024,"warmup_s":0.1}"#;
         let first = Uuid::now_v7();
-        let (a, fresh) = cache.get_or_compile(first, doc).unwrap();
-        let (b, again) = cache.get_or_compile(first, doc).unwrap();
-        assert!(Arc::ptr_eq(&a, &b) && fresh && !again);
+        let a = cache.get_or_compile(first, doc).unwrap();
+        let b = cache.get_or_compile(first, doc).unwrap();
+        assert!(Arc::ptr_eq(&a, &b));
         for _ in 0..KEPT {
             cache.get_or_compile(Uuid::now_v7(), doc).unwrap();
         }
-        let (c, _) = cache.get_or_compile(first, doc).unwrap();
+        let c = cache.get_or_compile(first, doc).unwrap();
         assert!(!Arc::ptr_eq(&a, &c), "evicted after KEPT other studies");
         assert!(cache.get_or_compile(Uuid::now_v7(), "{").is_err());
     }

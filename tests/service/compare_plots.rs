@@ -168,9 +168,15 @@ async fn the_charts_that_do_not_apply_are_404s_naming_those_that_do() {
         .await
         .assert_problem(404, Some("plot"));
     let detail = problem["detail"].as_str().unwrap();
-    assert!(detail.contains("does not apply"), "{detail}");
     assert!(
-        detail.contains("comfort.svg") && !detail.contains("trade-off.svg,"),
+        detail.starts_with("The chart `trade-off` does not apply to this study: "),
+        "{detail}"
+    );
+    assert!(
+        detail.ends_with(
+            "The charts that apply: smoothness, acceleration, kdc, kdb, coupler, \
+                          power, floor-psd, track-psd, comfort."
+        ),
         "{detail}"
     );
     let comfort = app
@@ -184,12 +190,11 @@ async fn the_charts_that_do_not_apply_are_404s_naming_those_that_do() {
         .get(&format!("/v1/studies/{id}/plots/comfort.svg"))
         .await
         .assert_problem(404, Some("plot"));
+    let detail = problem["detail"].as_str().unwrap();
     assert!(
-        problem["detail"]
-            .as_str()
-            .unwrap()
-            .contains("trade-off.svg"),
-        "{problem}"
+        detail.contains("the spectral method does not compute")
+            && detail.ends_with(", track-psd, trade-off."),
+        "{detail}"
     );
     let trade_off = app
         .get(&format!("/v1/studies/{id}/plots/trade-off.svg"))

@@ -143,10 +143,12 @@ async fn a_sweep_is_charted_against_its_parameter_per_speed_with_the_limit() {
         .get(&format!("/v1/studies/{id}/plots/heatmap.svg"))
         .await
         .assert_problem(404, Some("plot"));
-    let detail = problem["detail"].as_str().unwrap();
-    assert!(
-        detail.contains("applicable plots: sweep.svg, track-psd.svg"),
-        "{detail}"
+    // One sentence: why, and the charts that apply.
+    assert_eq!(
+        problem["detail"],
+        "The chart `heatmap` does not apply to this study: it draws a sweep of two parameters \
+         over their grid, and this study sweeps one. The charts that apply: sweep, track-psd, \
+         trade-off."
     );
     app.get(&format!("/v1/studies/{id}/plots/smoothness.svg"))
         .await

@@ -119,10 +119,15 @@ async fn a_linear_study_has_no_contact_forces_or_stops() {
             .assert_problem(404, Some("plot"));
         let detail = problem["detail"].as_str().unwrap();
         assert!(
-            detail.contains("does not apply") && detail.contains("its model is linear"),
+            detail.starts_with(&format!(
+                "The chart `{name}` does not apply to this study: "
+            )) && detail.contains("its model is linear"),
             "{detail}"
         );
-        assert!(detail.contains("smoothness.svg"), "{detail}");
+        assert!(
+            detail.contains(". The charts that apply: smoothness, "),
+            "{detail}"
+        );
     }
     let contact = app
         .get(&format!("/v1/studies/{id}/plots/contact-forces.svg"))

@@ -24,7 +24,7 @@ pub mod stored;
 pub mod strict;
 
 pub use bounds::*;
-pub use parse::parse_study;
+pub use parse::{parse_study, parse_study_value};
 pub use pieces::PieceSpec;
 pub use request::{Limits, Method, SpectralPsd, StudyRequest, TrackSpec};
 pub use stored::{STORED_FORMAT, StoredError, upgrade_format_1};

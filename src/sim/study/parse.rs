@@ -13,13 +13,23 @@ use crate::sim::track::catalogue::SpectrumName;
 /// Parse and validate a study document, once: [`read_request`], then the value checks of
 /// [`Study::new`]. Errors name the field (`speeds_kmh[2]`) and say their [`InputKind`].
 pub fn parse_study(json: &[u8]) -> Result<Study, InputError> {
-    Study::new(read_request(json)?)
+    parse_study_value(strict::parse(json)?)
+}
+
+/// [`parse_study`] of a document its caller has read already with [`strict::parse`] (the
+/// service, which takes its own members off first): the same checks, the same errors.
+pub fn parse_study_value(value: Value) -> Result<Study, InputError> {
+    Study::new(read_value(value)?)
 }
 
 /// A study document read into its request, every default filled in, its values not yet
 /// checked: the strict reader (every key once), the checks serde cannot make, then serde.
 pub(super) fn read_request(json: &[u8]) -> Result<StudyRequest, InputError> {
-    let mut value = strict::parse(json)?;
+    read_value(strict::parse(json)?)
+}
+
+/// [`read_request`] after the strict reader.
+fn read_value(mut value: Value) -> Result<StudyRequest, InputError> {
     let lists = objects_where_expected(&value, "");
     let in_vehicle = match &lists {
         Err(e) if e.field.starts_with("vehicle") => unknown_in_vehicle(&value),
