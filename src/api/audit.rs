@@ -9,7 +9,7 @@ use utoipa::{IntoParams, ToSchema};
 use super::AppState;
 use super::studies::{page_limit, query_error};
 use crate::http::problem::{ApiError, Problem};
-use crate::store::{AuditQuery, AuditRecord};
+use crate::store::{AuditQuery, AuditRecord, Tenant, Timestamp};
 
 const DEFAULT_PAGE: u32 = 50;
 
@@ -25,13 +25,15 @@ pub struct AuditItem {
     /// Increasing with time.
     pub seq: i64,
     /// RFC 3339, UTC.
-    pub at: String,
+    #[schema(value_type = String)]
+    pub at: Timestamp,
     /// `study.submit`, `study.cancel`, `key.create` or `key.revoke`.
     pub action: String,
     /// The key that acted; `null` in the open mode or from the command line.
     pub key_name: Option<String>,
     pub key_id: Option<String>,
-    pub tenant: Option<String>,
+    #[schema(value_type = Option<String>)]
+    pub tenant: Option<Tenant>,
     /// The study id or key name acted on.
     pub target: Option<String>,
     /// The peer address of the request, or `cli`.

@@ -20,7 +20,7 @@ use std::sync::Arc;
 use super::studies::{StudyPath, find_study, parse_study_id};
 use crate::auth::keys::{self, KeyError, KeyRequest};
 use crate::auth::{Authenticator, Caller};
-use crate::store::{KeyQuotas, KeyRecord, RevokeOutcome, Scope};
+use crate::store::{KeyQuotas, KeyRecord, RevokeOutcome, Scope, Tenant, Timestamp};
 
 /// A key as listed: never its token.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -36,14 +36,18 @@ pub struct KeyResource {
     pub id: String,
     pub name: String,
     /// The team whose studies the key submits and sees.
-    pub tenant: String,
+    #[schema(value_type = String)]
+    pub tenant: Tenant,
     pub scopes: Vec<Scope>,
     /// `null`: the server's default.
     pub quotas: KeyQuotas,
-    pub created_at: String,
+    #[schema(value_type = String)]
+    pub created_at: Timestamp,
     /// Updated at most once a minute.
-    pub last_used_at: Option<String>,
-    pub revoked_at: Option<String>,
+    #[schema(value_type = Option<String>)]
+    pub last_used_at: Option<Timestamp>,
+    #[schema(value_type = Option<String>)]
+    pub revoked_at: Option<Timestamp>,
     /// The webhook of the studies submitted with this key that name no `notify` (its url
     /// and events; the secret was shown once, when the key was made).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -167,7 +167,7 @@ fn new_study(
         pieces_total,
         idempotency_key,
         max_active_pieces: state.settings.max_active_pieces,
-        tenant: caller.tenant().into(),
+        tenant: caller.tenant().clone(),
         quota: caller.quota(&state.settings.tenant_quota),
         notify,
         notify_own: own,
@@ -261,7 +261,7 @@ fn visible(
     record: Option<StudyRecord>,
 ) -> Result<StudyRecord, ApiError> {
     record
-        .filter(|record| caller.can_see(record.tenant.as_str()))
+        .filter(|record| caller.can_see(&record.tenant))
         .ok_or_else(|| not_found(id))
 }
 
@@ -350,7 +350,7 @@ pub async fn list_studies(
 ) -> Result<Json<StudyPage>, ApiError> {
     let Query(params) = params.map_err(query_error)?;
     let query = ListQuery {
-        tenant: caller.tenant_filter().map(Into::into),
+        tenant: caller.tenant_filter(),
         ..list_query(&params)?
     };
     let limit = query.limit as usize;

@@ -1,6 +1,6 @@
 //! Who is asking: the key (none in the open mode), its tenant and scopes, and the peer.
 
-use crate::store::{AuditEntry, DEFAULT_TENANT, KeyQuotas, KeyRecord, Scope, TenantQuota};
+use crate::store::{AuditEntry, KeyQuotas, KeyRecord, Scope, Tenant, TenantQuota};
 
 /// Put in the request's extensions by the authentication layer for every `/v1` route.
 #[derive(Clone, Debug)]
@@ -23,10 +23,8 @@ impl Caller {
         }
     }
 
-    pub fn tenant(&self) -> &str {
-        self.key
-            .as_ref()
-            .map_or(DEFAULT_TENANT, |k| k.tenant.as_str())
+    pub fn tenant(&self) -> &Tenant {
+        self.key.as_ref().map_or(&Tenant::DEFAULT, |k| &k.tenant)
     }
 
     /// Admin keys imply every scope; the open mode has all but `admin`.
@@ -42,13 +40,13 @@ impl Caller {
         self.key.is_none() || self.has(Scope::Admin)
     }
 
-    pub fn can_see(&self, tenant: &str) -> bool {
+    pub fn can_see(&self, tenant: &Tenant) -> bool {
         self.sees_all() || self.tenant() == tenant
     }
 
     /// The tenant a listing is restricted to (`None`: every tenant).
-    pub fn tenant_filter(&self) -> Option<String> {
-        (!self.sees_all()).then(|| self.tenant().to_string())
+    pub fn tenant_filter(&self) -> Option<Tenant> {
+        (!self.sees_all()).then(|| self.tenant().clone())
     }
 
     /// The quotas of this caller's submissions: the key's, else `defaults`; none when open.
@@ -71,7 +69,7 @@ impl Caller {
         AuditEntry {
             key_id: self.key.as_ref().map(|k| k.id.clone()),
             key_name: self.key.as_ref().map(|k| k.name.clone()),
-            tenant: Some(self.tenant().to_string()),
+            tenant: Some(self.tenant().clone()),
             action: action.to_string(),
             target,
             client: self.client.clone(),

@@ -9,7 +9,9 @@ use super::keys::{self, KeyRequest};
 use crate::notify::Notify;
 use crate::notify::destination::check_form;
 use crate::notify::target;
-use crate::store::{self, AuditEntry, KeyQuotas, KeyRecord, Location, RevokeOutcome, Scope, Store};
+use crate::store::{
+    self, AuditEntry, KeyQuotas, KeyRecord, Location, RevokeOutcome, Scope, Store, Timestamp,
+};
 
 #[derive(Debug, Args)]
 pub struct KeysArgs {
@@ -164,7 +166,7 @@ async fn execute(store: &dyn Store, command: KeysCommand) -> Result<String, Stri
             Ok(RevokeOutcome::AlreadyRevoked(key)) => Ok(format!(
                 "key {} was already revoked at {}\n",
                 key.name,
-                key.revoked_at.unwrap_or_default()
+                key.revoked_at.as_ref().map_or("", Timestamp::as_str)
             )),
             Ok(RevokeOutcome::NotFound) => Err(format!("no key named {name:?}")),
             Err(e) => Err(e.to_string()),
@@ -228,8 +230,8 @@ fn table(keys: &[KeyRecord]) -> String {
             k.tenant,
             Scope::join(&k.scopes),
             k.created_at,
-            k.last_used_at.as_deref().unwrap_or("-"),
-            k.revoked_at.as_deref().unwrap_or("-"),
+            k.last_used_at.as_ref().map_or("-", Timestamp::as_str),
+            k.revoked_at.as_ref().map_or("-", Timestamp::as_str),
             // Never the secret: it was shown once, at creation.
             k.notify.as_ref().map_or("-".into(), |n| format!(
                 "{} ({})",

@@ -4,11 +4,8 @@
 use super::token::Token;
 use crate::notify::{Notify, sign};
 use crate::store::{
-    CreateKeyOutcome, KeyQuotas, KeyRecord, KeyStore, NewKey, NewTarget, Scope, StoreError,
+    CreateKeyOutcome, KeyQuotas, KeyRecord, KeyStore, NewKey, NewTarget, Scope, StoreError, Tenant,
 };
-
-/// Longest key or tenant name.
-pub const MAX_NAME: usize = 64;
 
 /// A key to issue, as a person asked for it.
 #[derive(Clone, Debug)]
@@ -42,7 +39,7 @@ pub async fn issue(
 ) -> Result<(KeyRecord, Token), KeyError> {
     check_name("name", &request.name)?;
     let tenant = request.tenant.unwrap_or_else(|| request.name.clone());
-    check_name("tenant", &tenant)?;
+    let tenant = Tenant::new(tenant).map_err(|e| invalid_name("tenant", e))?;
     if request.scopes.is_empty() {
         return Err(KeyError::Invalid {
             field: "scopes",
@@ -71,22 +68,16 @@ pub async fn issue(
     }
 }
 
-/// Names appear in logs, the audit log and URLs: letters, digits, `.`, `_`, `-`.
+/// A key's name checked by the rule of names ([`crate::store::check_name`], which tenants
+/// follow too).
 pub fn check_name(field: &'static str, text: &str) -> Result<(), KeyError> {
-    let ok = !text.is_empty()
-        && text.len() <= MAX_NAME
-        && text
-            .bytes()
-            .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'.' | b'_' | b'-'));
-    if ok {
-        Ok(())
-    } else {
-        Err(KeyError::Invalid {
-            field,
-            reason: format!(
-                "{text:?}: 1–{MAX_NAME} characters of letters, digits, '.', '_' and '-'"
-            ),
-        })
+    crate::store::check_name(text).map_err(|e| invalid_name(field, e))
+}
+
+fn invalid_name(field: &'static str, e: crate::store::NameError) -> KeyError {
+    KeyError::Invalid {
+        field,
+        reason: e.to_string(),
     }
 }
 

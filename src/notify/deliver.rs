@@ -295,7 +295,7 @@ mod tests {
             pieces_done: 1,
             pieces_total: 1,
             attempt,
-            created_at: "2026-01-01T00:00:00.000Z".into(),
+            created_at: "2026-01-01T00:00:00.000Z".parse().unwrap(),
             url: "https://a.test/".into(),
             secret: sign::new_secret(),
             now_ms: 1_000_000_000 + elapsed_ms,

@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::StoreFuture;
 use super::webhooks::NewTarget;
+use super::{StoreFuture, Tenant, Timestamp};
 
 /// What a key may do. `admin` implies the others and sees every tenant.
 #[derive(
@@ -88,7 +88,7 @@ pub struct KeyQuotas {
 pub struct NewKey {
     pub id: String,
     pub name: String,
-    pub tenant: String,
+    pub tenant: Tenant,
     pub token_hash: String,
     pub scopes: Vec<Scope>,
     pub quotas: KeyQuotas,
@@ -101,12 +101,12 @@ pub struct NewKey {
 pub struct KeyRecord {
     pub id: String,
     pub name: String,
-    pub tenant: String,
+    pub tenant: Tenant,
     pub scopes: Vec<Scope>,
     pub quotas: KeyQuotas,
-    pub created_at: String,
-    pub last_used_at: Option<String>,
-    pub revoked_at: Option<String>,
+    pub created_at: Timestamp,
+    pub last_used_at: Option<Timestamp>,
+    pub revoked_at: Option<Timestamp>,
     /// The webhook of the studies submitted with this key that name none (with its secret:
     /// it signs their deliveries; listings show only the url and events).
     pub notify: Option<NewTarget>,
@@ -139,7 +139,7 @@ pub enum RevokeOutcome {
 pub struct AuditEntry {
     pub key_id: Option<String>,
     pub key_name: Option<String>,
-    pub tenant: Option<String>,
+    pub tenant: Option<Tenant>,
     /// `study.submit`, `study.cancel`, `key.create`, `key.revoke`.
     pub action: String,
     /// The study id or key name acted on.
@@ -153,7 +153,7 @@ pub struct AuditEntry {
 pub struct AuditRecord {
     /// Increasing: the pagination cursor.
     pub seq: i64,
-    pub at: String,
+    pub at: Timestamp,
     pub entry: AuditEntry,
 }
 

@@ -39,7 +39,7 @@ pub use keys::{
 pub use location::{Location, LocationError};
 pub use postgres::PostgresStore;
 pub use sqlite::SqliteStore;
-pub use tenant::Tenant;
+pub use tenant::{MAX_NAME, NameError, Tenant, check_name};
 pub use timestamp::{Timestamp, TimestampError};
 pub use webhooks::{NewTarget, WebhookStore};
 

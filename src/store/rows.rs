@@ -88,12 +88,11 @@ impl StudyRow {
             .transpose()
             .map_err(|e| StoreError::Corrupt(format!("error of study {}: {e}", self.id)))?;
         let id = parse_id(&self.id)?;
-        let stamp = |text: String| {
-            Timestamp::parse(&text).map_err(|e| StoreError::Corrupt(format!("study {id}: {e}")))
-        };
+        let what = format!("study {id}");
+        let stamp = |text: String| parse_timestamp(&what, text);
         Ok(StudyRecord {
             id,
-            tenant: Tenant::from(self.tenant),
+            tenant: parse_tenant(&what, self.tenant)?,
             status: parse_status(&self.status)?,
             request_json: self.request,
             pieces_total: to_u32(self.pieces_total)?,
@@ -137,6 +136,16 @@ pub(super) fn failure_json(failure: &Failure) -> StoreResult<String> {
 
 pub(super) fn parse_id(s: &str) -> StoreResult<Uuid> {
     Uuid::from_str(s).map_err(|e| StoreError::Corrupt(format!("study id {s:?}: {e}")))
+}
+
+/// A timestamp of the row of `what` (`study 0191…`), in the form both backends write.
+pub(super) fn parse_timestamp(what: &str, text: String) -> StoreResult<Timestamp> {
+    Timestamp::parse(&text).map_err(|e| StoreError::Corrupt(format!("{what}: {e}")))
+}
+
+/// The tenant of the row of `what`: a name [`Tenant::new`] allows, as every one stored was.
+pub(super) fn parse_tenant(what: &str, text: String) -> StoreResult<Tenant> {
+    Tenant::new(text).map_err(|e| StoreError::Corrupt(format!("{what}: tenant {e}")))
 }
 
 pub(super) fn parse_status(s: &str) -> StoreResult<StudyStatus> {
@@ -287,6 +296,8 @@ impl KeyRow {
         let scopes = Scope::parse_list(&self.scopes)
             .map_err(|e| StoreError::Corrupt(format!("scopes of key {}: {e}", self.name)))?;
         let count = |v: Option<i64>| v.map(|n| u32::try_from(n).unwrap_or(u32::MAX));
+        let what = format!("key {}", self.name);
+        let stamp = |text: String| parse_timestamp(&what, text);
         let notify = match (self.notify_url, self.notify_events, self.notify_secret) {
             (Some(url), Some(events), Some(secret)) => Some(NewTarget {
                 url,
@@ -305,17 +316,17 @@ impl KeyRow {
             token_hash: self.token_hash,
             record: KeyRecord {
                 id: self.id,
+                tenant: parse_tenant(&what, self.tenant)?,
                 name: self.name,
-                tenant: self.tenant,
                 scopes,
                 quotas: KeyQuotas {
                     max_queued_pieces: self.max_queued_pieces.map(|n| n.max(0) as u64),
                     submissions_per_minute: count(self.submissions_per_minute),
                     submission_burst: count(self.submission_burst),
                 },
-                created_at: self.created_at,
-                last_used_at: self.last_used_at,
-                revoked_at: self.revoked_at,
+                created_at: stamp(self.created_at)?,
+                last_used_at: self.last_used_at.map(stamp).transpose()?,
+                revoked_at: self.revoked_at.map(stamp).transpose()?,
                 notify,
             },
         })
@@ -323,20 +334,21 @@ impl KeyRow {
 }
 
 impl AuditRow {
-    pub fn into_record(self) -> AuditRecord {
-        AuditRecord {
+    pub fn into_record(self) -> StoreResult<AuditRecord> {
+        let what = format!("audit entry {}", self.seq);
+        Ok(AuditRecord {
             seq: self.seq,
-            at: self.at,
+            at: parse_timestamp(&what, self.at)?,
             entry: AuditEntry {
                 key_id: self.key_id,
                 key_name: self.key_name,
-                tenant: self.tenant,
+                tenant: self.tenant.map(|t| parse_tenant(&what, t)).transpose()?,
                 action: self.action,
                 target: self.target,
                 client: self.client,
                 detail: self.detail,
             },
-        }
+        })
     }
 }
 

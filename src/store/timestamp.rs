@@ -3,8 +3,12 @@
 //! PostgreSQL's `to_char`). Being one fixed form, its text orders as the instants do.
 
 use std::fmt;
+use std::str::FromStr;
 
-/// A valid instant in the store's form; [`Timestamp::parse`] is the only way to make one.
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// A valid instant in the store's form; [`Timestamp::parse`] is the only way to make one
+/// (serde goes through it too). On the wire it is its text.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Timestamp(String);
 
@@ -57,7 +61,29 @@ fn in_range(text: &str) -> bool {
 
 impl fmt::Display for Timestamp {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        // `pad`, so that a table's `{:<24}` lays it out as it would the text.
+        f.pad(&self.0)
+    }
+}
+
+impl FromStr for Timestamp {
+    type Err = TimestampError;
+
+    fn from_str(text: &str) -> Result<Timestamp, TimestampError> {
+        Timestamp::parse(text)
+    }
+}
+
+impl Serialize for Timestamp {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(&self.0)
+    }
+}
+
+impl<'de> Deserialize<'de> for Timestamp {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Timestamp, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        Timestamp::parse(&text).map_err(serde::de::Error::custom)
     }
 }
 
@@ -100,6 +126,14 @@ mod tests {
                 "{text}"
             );
         }
+    }
+
+    #[test]
+    fn serde_reads_and_writes_the_text_and_goes_through_the_check() {
+        let text = "\"2026-10-01T09:30:00.123Z\"";
+        let stamp: Timestamp = serde_json::from_str(text).unwrap();
+        assert_eq!(serde_json::to_string(&stamp).unwrap(), text);
+        assert!(serde_json::from_str::<Timestamp>("\"2026-10-01T09:30:00Z\"").is_err());
     }
 
     #[test]

@@ -7,7 +7,7 @@
 use serde::Serialize;
 use uuid::Uuid;
 
-use super::StoreFuture;
+use super::{StoreFuture, Timestamp};
 
 /// The event types a study can be told about, in the order the documents list them.
 pub const EVENT_TYPES: [&str; 4] = [
@@ -38,8 +38,8 @@ pub struct DueDelivery {
     pub pieces_total: u32,
     /// The attempt this lease is for (1 for the first).
     pub attempt: u32,
-    /// When the event happened (RFC 3339, the database's clock).
-    pub created_at: String,
+    /// When the event happened (the database's clock).
+    pub created_at: Timestamp,
     pub url: String,
     pub secret: String,
     /// The database's clock and the start of the retry window, milliseconds since the epoch.
@@ -106,8 +106,10 @@ pub struct DeliveryRecord {
     pub status: String,
     pub attempts: u32,
     /// When the event happened (RFC 3339).
-    pub created_at: String,
-    pub next_attempt_at: Option<String>,
+    #[schema(value_type = String)]
+    pub created_at: Timestamp,
+    #[schema(value_type = Option<String>)]
+    pub next_attempt_at: Option<Timestamp>,
     /// Its attempts, first first.
     pub log: Vec<AttemptRecord>,
 }
@@ -117,7 +119,8 @@ pub struct DeliveryRecord {
 #[schema(as = Attempt)]
 pub struct AttemptRecord {
     pub attempt: u32,
-    pub at: String,
+    #[schema(value_type = String)]
+    pub at: Timestamp,
     /// `delivered`, `retry`, `failed` or `gone`.
     pub outcome: String,
     /// The receiver's HTTP status (none: no answer, e.g. a timeout or a refused connection).
@@ -125,7 +128,8 @@ pub struct AttemptRecord {
     pub latency_ms: u64,
     pub error: Option<String>,
     /// When the retry this attempt scheduled is due.
-    pub next_attempt_at: Option<String>,
+    #[schema(value_type = Option<String>)]
+    pub next_attempt_at: Option<Timestamp>,
 }
 
 /// The webhook operations of the store.

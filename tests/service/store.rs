@@ -27,7 +27,7 @@ fn new_study(pieces: u32) -> NewStudy {
         pieces_total: pieces,
         idempotency_key: None,
         max_active_pieces: 100,
-        tenant: metrodyn::store::DEFAULT_TENANT.into(),
+        tenant: metrodyn::store::Tenant::DEFAULT,
         quota: None,
         notify: None,
         notify_own: false,
@@ -232,7 +232,7 @@ fn new_key(name: &str) -> metrodyn::store::NewKey {
     metrodyn::store::NewKey {
         id: format!("{:0>16}", name.len()),
         name: name.into(),
-        tenant: "team".into(),
+        tenant: "team".parse().unwrap(),
         token_hash: "ab".repeat(32),
         scopes: vec![metrodyn::store::Scope::Read],
         quotas: Default::default(),
@@ -286,7 +286,7 @@ async fn a_tenant_quota_refuses_without_storing_and_the_bucket_refills() {
         burst: 1,
     };
     let with_quota = |pieces| NewStudy {
-        tenant: "team".into(),
+        tenant: "team".parse().unwrap(),
         quota: Some(quota),
         ..new_study(pieces)
     };

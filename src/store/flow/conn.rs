@@ -49,6 +49,12 @@ impl<'a> From<&'a Tenant> for Arg<'a> {
     }
 }
 
+impl<'a> From<&'a Option<Tenant>> for Arg<'a> {
+    fn from(tenant: &'a Option<Tenant>) -> Self {
+        Arg::Text(tenant.as_ref().map(Tenant::as_str))
+    }
+}
+
 impl From<Uuid> for Arg<'_> {
     fn from(id: Uuid) -> Self {
         Arg::Id(id)

@@ -106,7 +106,7 @@ impl<B: Backend> SqlStore<B> {
         let mut conn = self.reader.acquire().await?;
         let page = args![q.before, q.limit];
         let rows: Vec<AuditRow> = conn.fetch_all(B::SQL.keys.audit, page).await?;
-        Ok(rows.into_iter().map(AuditRow::into_record).collect())
+        rows.into_iter().map(AuditRow::into_record).collect()
     }
 
     /// The first node to ask stores `fresh`; every node then reads what is stored.

@@ -13,7 +13,7 @@ use uuid::Uuid;
 
 use super::conn::{Conn, args};
 use super::{Backend, Connection, SqlStore};
-use crate::store::rows::{from_row, millis, parse_id, to_u64};
+use crate::store::rows::{from_row, millis, parse_id, parse_timestamp, to_u64};
 use crate::store::webhooks::{
     AttemptRecord, AttemptReport, DeliveryRecord, DueDelivery, NewTarget, Outcome,
 };
@@ -90,6 +90,7 @@ fn count(n: i64) -> u32 {
 
 impl DueRow {
     fn into_due(self) -> StoreResult<DueDelivery> {
+        let created_at = parse_timestamp(&format!("delivery {}", self.id), self.created_at)?;
         Ok(DueDelivery {
             study_id: parse_id(&self.study_id)?,
             id: self.id,
@@ -97,7 +98,7 @@ impl DueRow {
             pieces_done: count(self.pieces_done),
             pieces_total: count(self.pieces_total),
             attempt: count(self.attempts),
-            created_at: self.created_at,
+            created_at,
             url: self.url,
             secret: self.secret,
             now_ms: self.now_ms,
@@ -107,16 +108,35 @@ impl DueRow {
 }
 
 impl AttemptRow {
-    fn into_record(self) -> AttemptRecord {
-        AttemptRecord {
+    fn into_record(self) -> StoreResult<AttemptRecord> {
+        let what = format!("attempt {} of delivery {}", self.attempt, self.delivery_id);
+        let stamp = |text: String| parse_timestamp(&what, text);
+        Ok(AttemptRecord {
             attempt: count(self.attempt),
-            at: self.at,
+            at: stamp(self.at)?,
             outcome: self.outcome,
             response_code: self.response_code.and_then(|c| u16::try_from(c).ok()),
             latency_ms: to_u64(self.latency_ms),
             error: self.error,
-            next_attempt_at: self.next_attempt_at,
-        }
+            next_attempt_at: self.next_attempt_at.map(stamp).transpose()?,
+        })
+    }
+}
+
+impl DeliveryRow {
+    /// The delivery without its attempts.
+    fn into_record(self) -> StoreResult<DeliveryRecord> {
+        let what = format!("delivery {}", self.id);
+        let stamp = |text: String| parse_timestamp(&what, text);
+        Ok(DeliveryRecord {
+            created_at: stamp(self.created_at)?,
+            next_attempt_at: self.next_attempt_at.map(stamp).transpose()?,
+            id: self.id,
+            event_type: self.event_type,
+            status: self.status,
+            attempts: count(self.attempts),
+            log: Vec::new(),
+        })
     }
 }
 
@@ -218,22 +238,14 @@ impl<B: Backend> SqlStore<B> {
         let attempts: Vec<AttemptRow> = conn.fetch_all(sql.attempts, args![study]).await?;
         let mut out: Vec<DeliveryRecord> = rows
             .into_iter()
-            .map(|d| DeliveryRecord {
-                id: d.id,
-                event_type: d.event_type,
-                status: d.status,
-                attempts: count(d.attempts),
-                created_at: d.created_at,
-                next_attempt_at: d.next_attempt_at,
-                log: Vec::new(),
-            })
-            .collect();
+            .map(DeliveryRow::into_record)
+            .collect::<StoreResult<_>>()?;
         for a in attempts {
             let delivery = out.iter_mut().find(|d| d.id == a.delivery_id);
             let delivery = delivery.ok_or_else(|| {
                 StoreError::Corrupt(format!("attempt of an unknown delivery {}", a.delivery_id))
             })?;
-            delivery.log.push(a.into_record());
+            delivery.log.push(a.into_record()?);
         }
         Ok(out)
     }
