@@ -173,7 +173,7 @@ pub fn power_report(result: &StudyResult) -> PowerReport {
 pub fn store_modal_soon(store: std::sync::Arc<dyn Store>, id: Uuid, study: Study) {
     tokio::spawn(async move {
         if let Err(e) = modal::ensure_stored(&*store, id, Cow::Owned(study)).await {
-            tracing::warn!(study = %id, error = %e, "reading the modal tables failed");
+            tracing::warn!(study = %id, error = %e, "deriving the modal tables failed");
         }
     });
 }

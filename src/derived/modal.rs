@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 use uuid::Uuid;
 
+use super::DeriveError;
 use crate::sim::Study;
 use crate::sim::car::modal::ModalTable;
 use crate::sim::car::vehicle::Variant;
@@ -41,7 +42,7 @@ pub async fn ensure_stored(
     store: &dyn Store,
     id: Uuid,
     study: Cow<'_, Study>,
-) -> Result<Modal, StoreError> {
+) -> Result<Modal, DeriveError> {
     let mut controlled = study.variants().iter().filter_map(Variant::control_law);
     if let Some(modal) = stored(store, id).await?
         && controlled.all(|name| modal.bounds.contains_key(&name))
@@ -51,10 +52,9 @@ pub async fn ensure_stored(
     let study = study.into_owned();
     let modal = match tokio::task::spawn_blocking(move || modal_tables(&study)).await {
         Ok(modal) => modal,
-        Err(e) => {
-            tracing::error!(study = %id, error = %e, "computing the modal tables failed");
-            return Ok(Modal::default());
-        }
+        // A bug: as loud as if it had been computed on this thread.
+        Err(e) if e.is_panic() => std::panic::resume_unwind(e.into_panic()),
+        Err(e) => return Err(DeriveError::Render(format!("the modal tables: {e}"))),
     };
     // Those stored first are kept (two processes may race here: the tables are equal).
     if let Err(e) = store.save_modal(id, to_json(&modal)).await {
