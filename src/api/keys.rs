@@ -12,7 +12,7 @@ use utoipa::openapi::{ContentBuilder, OpenApi, RefOr, ResponseBuilder};
 use utoipa::{Modify, ToSchema};
 
 use super::AppState;
-use super::webhooks::{self, NotifyRequest};
+use super::targets::{self, NotifyRequest};
 use crate::http::problem::{ApiError, PROBLEM_JSON, Problem};
 use crate::http::resource::NotifyResource;
 use std::sync::Arc;
@@ -20,7 +20,7 @@ use std::sync::Arc;
 use super::studies::{StudyPath, find_study, parse_study_id};
 use crate::auth::keys::{self, KeyError, KeyRequest};
 use crate::auth::{Authenticator, Caller};
-use crate::store::{KeyQuotas, KeyRecord, RevokeOutcome, Scope};
+use crate::store::{KeyQuotas, KeyRecord, RevokeOutcome, Scope, Tenant, Timestamp};
 
 /// A key as listed: never its token.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -36,14 +36,18 @@ pub struct KeyResource {
     pub id: String,
     pub name: String,
     /// The team whose studies the key submits and sees.
-    pub tenant: String,
+    #[schema(value_type = String)]
+    pub tenant: Tenant,
     pub scopes: Vec<Scope>,
     /// `null`: the server's default.
     pub quotas: KeyQuotas,
-    pub created_at: String,
+    #[schema(value_type = String)]
+    pub created_at: Timestamp,
     /// Updated at most once a minute.
-    pub last_used_at: Option<String>,
-    pub revoked_at: Option<String>,
+    #[schema(value_type = Option<String>)]
+    pub last_used_at: Option<Timestamp>,
+    #[schema(value_type = Option<String>)]
+    pub revoked_at: Option<Timestamp>,
     /// The webhook of the studies submitted with this key that name no `notify` (its url
     /// and events; the secret was shown once, when the key was made).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -191,7 +195,7 @@ pub async fn create_key(
     let body = body.map_err(|e| ApiError::from_body(e, state.settings.max_body_bytes))?;
     let body: NewKeyBody = super::body::object(&headers, &body)?;
     let notify = match &body.notify {
-        Some(notify) => Some(webhooks::checked(&state, notify).await?),
+        Some(notify) => Some(targets::checked(&state, notify).await?),
         None => None,
     };
     let request = KeyRequest {
@@ -210,7 +214,7 @@ pub async fn create_key(
         .map_err(key_error)?;
     audit(&state, &caller, "key.create", &record).await;
     let created = CreatedKey {
-        notify: record.notify.as_ref().map(|n| webhooks::resource(n, true)),
+        notify: record.notify.as_ref().map(|n| targets::resource(n, true)),
         key: KeyResource::from(record),
         token: token.expose().to_string(),
     };
@@ -291,7 +295,7 @@ impl From<KeyRecord> for KeyResource {
             created_at: k.created_at,
             last_used_at: k.last_used_at,
             revoked_at: k.revoked_at,
-            notify: k.notify.as_ref().map(|n| webhooks::resource(n, false)),
+            notify: k.notify.as_ref().map(|n| targets::resource(n, false)),
         }
     }
 }

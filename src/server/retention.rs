@@ -118,7 +118,7 @@ fn entry(record: &StudyRecord, days: f64) -> AuditEntry {
     AuditEntry {
         key_id: None,
         key_name: None,
-        tenant: Some(record.tenant.to_string()),
+        tenant: Some(record.tenant.clone()),
         action: "study.purge".into(),
         target: Some(record.id.to_string()),
         client: CLIENT.into(),

@@ -18,7 +18,7 @@ use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace};
 use crate::sim::error::{InputError, SimError};
 use crate::sim::step::contract::{Keeps, N_INPUT, State, Stepper, Window};
 use crate::sim::step::rails::RailSamples;
-use crate::sim::step::record::Record;
+use crate::sim::step::record::{AbsorberPowers, Record};
 
 /// The whole car's step with the four load resistances set by a continuous law.
 #[derive(Debug)]
@@ -47,6 +47,11 @@ struct HeldStep {
 }
 
 const FIRST_CURRENT: usize = 2 * N_DOF;
+
+/// The four currents of a state.
+fn currents(x: &[f64]) -> [f64; 4] {
+    std::array::from_fn(|j| x[FIRST_CURRENT + j])
+}
 
 impl HeldStep {
     fn new(ss: &StateSpace, h: f64, l_a: f64) -> Result<HeldStep, SimError> {
@@ -268,7 +273,7 @@ impl HeldStepper {
             return Since::Step;
         }
         if part == Part::SecondHalf {
-            run.integrals.currents_start = std::array::from_fn(|j| run.x[FIRST_CURRENT + j]);
+            run.integrals.currents_start = currents(&run.x);
         }
         self.controller
             .read_state(&run.x, Since::HalfStep, &mut run.state);
@@ -319,17 +324,7 @@ impl Stepper for HeldStepper {
     ) -> Result<(), SimError> {
         let inputs = rails.inputs();
         let mut u = [0.0; N_INPUT];
-        let mut run = Run {
-            x: start.to_vec(),
-            buffer: vec![0.0; self.whole.reference.buffer_len()],
-            state: self.controller.start(start),
-            z: vec![0.0; self.forms.n()],
-            whole: vec![0.0; powers::packed_len(self.forms.n())],
-            halves: vec![0.0; powers::packed_len(self.forms.n())],
-            held: [0.0; 4],
-            integrals: RecordIntegrals::default(),
-        };
-        self.whole.reference.load(&run.x, &mut run.buffer);
+        let mut run = self.start(start);
         let before_span = window.first.checked_sub(1);
         let mut since = Since::Step;
         window.each_step(cancel, |k, last| {
@@ -346,8 +341,7 @@ impl Stepper for HeldStepper {
                 record.control.hold(at, &run.state.resistance);
                 record.sample(at, State::whole(&run.x), &u);
                 if at == 0 && before_span.is_none() {
-                    run.integrals.currents_start =
-                        std::array::from_fn(|j| run.x[FIRST_CURRENT + j]);
+                    run.integrals.currents_start = currents(&run.x);
                 }
             }
             let part = match (at, last) {
@@ -358,6 +352,31 @@ impl Stepper for HeldStepper {
             };
             since = self.step_from(&mut run, &u, instant == Some(Instant::MidStep), part);
         })?;
+        *record.control.powers = Some(self.powers(&run, window));
+        Ok(())
+    }
+}
+
+impl HeldStepper {
+    /// A run from the physical state `start`, nothing added up yet.
+    fn start(&self, start: &[f64]) -> Run {
+        let n = self.forms.n();
+        let mut run = Run {
+            x: start.to_vec(),
+            buffer: vec![0.0; self.whole.reference.buffer_len()],
+            state: self.controller.start(start),
+            z: vec![0.0; n],
+            whole: vec![0.0; powers::packed_len(n)],
+            halves: vec![0.0; powers::packed_len(n)],
+            held: [0.0; 4],
+            integrals: RecordIntegrals::default(),
+        };
+        self.whole.reference.load(&run.x, &mut run.buffer);
+        run
+    }
+
+    /// The record's powers from what the run added up, over the span its samples stand for.
+    fn powers(&self, run: &Run, window: Window) -> AbsorberPowers {
         let (whole, halves) = (
             self.forms.over(&run.whole),
             self.forms.over_halves(&run.halves),
@@ -368,8 +387,6 @@ impl Stepper for HeldStepper {
             integrals.iw[j] += whole[4 + j] + halves[4 + j];
             integrals.load[j] = self.r_min * integrals.i2[j] + run.held[j];
         }
-        let span = window.count as f64 - if before_span.is_none() { 0.5 } else { 0.0 };
-        *record.control.powers = Some(integrals.powers(self.machine, span * self.dt));
-        Ok(())
+        integrals.powers(self.machine, powers::span_s(window, self.dt))
     }
 }

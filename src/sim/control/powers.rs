@@ -16,6 +16,7 @@
 use nalgebra::DMatrix;
 
 use crate::sim::error::SimError;
+use crate::sim::step::contract::Window;
 use crate::sim::step::record::AbsorberPowers;
 
 /// The quadratic forms of one step matrix: per absorber ∫i² and ∫i·w over a whole step and
@@ -169,6 +170,13 @@ pub fn add_outer(sums: &mut [f64], z: &[f64]) {
         }
         rest = tail;
     }
+}
+
+/// The span a record's samples stand for, s: half a step either side of each, or, for a
+/// record from the run's first sample, from that sample on.
+pub fn span_s(window: Window, dt: f64) -> f64 {
+    let from_start = if window.first == 0 { 0.5 } else { 0.0 };
+    (window.count as f64 - from_start) * dt
 }
 
 /// The length of a packed outer product of z of dimension n.

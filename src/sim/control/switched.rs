@@ -48,6 +48,11 @@ struct Combo {
 /// The index of the first current state.
 const FIRST_CURRENT: usize = 2 * N_DOF;
 
+/// The four currents of a state.
+fn currents(x: &[f64]) -> [f64; 4] {
+    std::array::from_fn(|j| x[FIRST_CURRENT + j])
+}
+
 impl SwitchedStepper {
     /// The stepper of `model` (the electromechanical car; its own R_n is not used) for steps
     /// of `dt`, its R_n each at one of `levels`, set by `controller`.
@@ -311,14 +316,13 @@ impl Stepper for SwitchedStepper {
             if instant == Some(Instant::AtSample) && self.controller.act(&mut state) {
                 c = self.index(&state.resistance);
             }
-            since = Since::Step;
             inputs.step_into(k, &mut z[ns..]);
             let at = window.index(k);
             if let Some(at) = at {
                 record.control.hold(at, &state.resistance);
                 record.sample(at, State::whole(&z[..ns]), &z[ns..]);
                 if at == 0 && before_span.is_none() {
-                    tally.integrals.currents_start = std::array::from_fn(|j| z[FIRST_CURRENT + j]);
+                    tally.integrals.currents_start = currents(&z);
                 }
             }
             if last {
@@ -334,17 +338,14 @@ impl Stepper for SwitchedStepper {
             }
             let mid = instant == Some(Instant::MidStep);
             let stepped = self.step((&mut z, &mut at_mid), &mut c, mid, &mut state);
-            if mid {
-                since = Since::HalfStep;
-            }
+            since = if mid { Since::HalfStep } else { Since::Step };
             if counted {
                 let parts = (from, &zk[..], &at_mid[..]);
                 self.count(&mut tally, (k, before_span), parts, (c, stepped));
             }
         })?;
-        let integrals = tally.finish(&self.combos);
-        let span = window.count as f64 - if before_span.is_none() { 0.5 } else { 0.0 };
-        *record.control.powers = Some(integrals.powers(self.machine, span * self.dt));
+        let span_s = powers::span_s(window, self.dt);
+        *record.control.powers = Some(tally.finish(&self.combos).powers(self.machine, span_s));
         Ok(())
     }
 }
@@ -369,8 +370,7 @@ impl SwitchedStepper {
             Stepped::Whole => tally.add(from, zk, false),
             Stepped::Split => {
                 if entering {
-                    tally.integrals.currents_start =
-                        std::array::from_fn(|j| mid[FIRST_CURRENT + j]);
+                    tally.integrals.currents_start = currents(mid);
                 } else {
                     tally.add(from, zk, true);
                 }

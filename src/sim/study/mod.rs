@@ -28,7 +28,7 @@ pub mod strict;
 pub use crate::sim::indicators::Limits;
 pub use crate::sim::track::spec::{SpectralPsd, TrackSpec};
 pub use bounds::*;
-pub use parse::parse_study;
+pub use parse::{parse_study, parse_study_value};
 pub use pieces::PieceSpec;
 pub use request::{Method, StudyRequest};
 pub use stored::{STORED_FORMAT, StoredError, upgrade_format_1};
