@@ -17,6 +17,7 @@ pub mod plots;
 pub mod reports;
 pub mod security;
 pub mod studies;
+mod vehicle_schema;
 pub mod webhooks;
 
 use std::sync::Arc;
@@ -150,7 +151,7 @@ fn cached_routes() -> OpenApiRouter<AppState> {
 }
 
 /// The OpenAPI document the server serves at `/openapi.json`.
-pub fn openapi() -> utoipa::openapi::OpenApi {
+pub fn openapi() -> serde_json::Value {
     let (timed, streaming) = routes();
     openapi::with_limits(timed.merge(streaming).into_openapi())
 }
@@ -170,7 +171,10 @@ pub fn router(state: AppState) -> Router {
     ));
     let app = router
         .merge(dashboard::routes())
-        .merge(SwaggerUi::new("/docs").url("/openapi.json", openapi::with_limits(api)))
+        .merge(
+            SwaggerUi::new("/docs")
+                .external_url_unchecked("/openapi.json", openapi::with_limits(api)),
+        )
         .fallback(unknown_route)
         .layer(DefaultBodyLimit::max(settings.max_body_bytes))
         .with_state(state);

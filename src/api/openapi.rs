@@ -11,6 +11,8 @@
 
 use serde_json::{Value, json};
 
+use super::vehicle_schema;
+
 use crate::sim::study::{
     DT_RANGE_S, MAX_COMPONENTS, MAX_IRREGULARITY_M, MAX_MEAN_MM, MAX_PROFILE_POINTS,
     MAX_REALIZATIONS, MAX_SAMPLES, MAX_SPEEDS, MAX_START_M, MAX_TRACK_LENGTH_M, MAX_VARIANCE_MM2,
@@ -19,11 +21,16 @@ use crate::sim::study::{
 
 /// `doc` with the limits of the study document, and the bearer scheme with its 401 and 403
 /// answers on every operation that needs a key (a modifier of the derived document would
-/// see no paths: the routes join it later, from the router).
-pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenApi {
+/// see no paths: the routes join it later, from the router). The document as JSON, which
+/// the server serves: utoipa's types cannot hold all of it (`if`/`then`/`else`, a schema
+/// with no `type`, which they write but do not read back).
+pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> Value {
     utoipa::Modify::modify(&super::keys::BearerSecurity, &mut doc);
+    let components = doc.components.get_or_insert_with(Default::default);
+    components.schemas.extend(vehicle_schema::components());
     let mut value = serde_json::to_value(&doc).expect("an OpenAPI document serializes");
     let schemas = &mut value["components"]["schemas"];
+    vehicle_schema::vehicle(schemas);
     study_request(&mut schemas["StudyRequest"]["properties"]);
     nullable_control_laws(schemas);
     schemas["Submission"] = submission(&schemas["StudyRequest"]);
@@ -31,7 +38,7 @@ pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenAp
     track(&mut schemas["TrackSpec"]);
     component(&mut schemas["PsdComponent"]);
     database_unavailable(&mut value);
-    serde_json::from_value(value).expect("the tightened document is still OpenAPI")
+    value
 }
 
 /// The name of the shared 503 answer in `components.responses`.

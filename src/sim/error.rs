@@ -57,6 +57,19 @@ impl InputError {
     }
 }
 
+/// A key of a JSON object as one segment of a field path: the key itself, or `None` for a key
+/// that cannot be one (empty, or holding a `.` or a `[`), whose path would read as another's
+/// or hold an empty segment (`vehicle..mass`); the error names the object holding such a
+/// key, and the key in its reason.
+pub fn path_segment(key: &str) -> Option<&str> {
+    (!key.is_empty() && !key.contains(['.', '[', ']'])).then_some(key)
+}
+
+/// Whether a dotted path (`body.mass`, an override's key) is one segment after another.
+pub fn is_dotted_path(path: &str) -> bool {
+    path.split('.').all(|key| path_segment(key).is_some())
+}
+
 /// A simulation that cannot be computed although its input passed validation.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {

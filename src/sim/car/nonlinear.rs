@@ -4,11 +4,12 @@
 //! Here are their parameters, their checks and the defaults they take from the linear car.
 
 use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
 
 use crate::sim::error::{InputError, non_negative, positive};
 
 /// The wheel–rail contact law (field `contact.law`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ContactLaw {
     /// The linear support k3, which leaves the rail when the wheel unloads (F = k3·δ, δ > 0).
@@ -19,7 +20,7 @@ pub enum ContactLaw {
 
 /// The wheel–rail contact (field `contact`). Without it the wheel is held on its support by the
 /// linear, two-sided spring of docs/model.md §1.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Contact {
     pub law: ContactLaw,
@@ -33,7 +34,7 @@ pub struct Contact {
 /// optional cubic (progressive) term: F = k·x + k3·x³ for a penetration x past the clearance.
 /// The clearances without a stiffness are a declared clearance: not integrated, the car stays
 /// linear, and its stroke is checked against them ([`Stop::is_integrated`]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Stop {
     /// Clearance in extension (the upper body moving away from the lower one), m.
@@ -51,7 +52,7 @@ pub struct Stop {
 }
 
 /// The bump stops of the central (secondary) and the primary (axle-box) sets.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Stops {
     #[serde(default, skip_serializing_if = "Option::is_none")]

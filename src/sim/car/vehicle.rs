@@ -3,19 +3,24 @@
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use utoipa::ToSchema;
 
 use super::nonlinear::{self, Contact, ContactLaw, OPTIONAL_PATHS, Stop, StopSet, Stops};
-use crate::sim::error::{InputError, non_negative, positive};
+use crate::sim::error::{InputError, is_dotted_path, non_negative, positive};
 
 /// The built-in preset: the paper's car (docs/reference-vehicle.md is generated from it).
 pub const PRESET_81_717: &str = include_str!("metro-81-717.json");
 pub const PRESET_NAMES: [&str; 1] = ["metro-81-717"];
+/// The preset of a `vehicle` that names none (`{}`, `{"overrides": …}`) or is left out.
+pub const DEFAULT_PRESET: &str = PRESET_NAMES[0];
+/// The largest length of the geometry, m.
+pub const MAX_DIMENSION_M: f64 = 100.0;
 
 pub use super::variant::{ControlName, Variant};
 
 /// Geometry in metres: pivots at x = ±l, wheelsets at ±l ± a, springs at y = ±b1 (primary),
 /// ±b2 (central), wheels at ±s, couplers at x = ±l_c.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Geometry {
     pub l: f64,
@@ -27,7 +32,7 @@ pub struct Geometry {
 }
 
 /// A rigid body with bounce, pitch and roll (kg, kg·m²).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RigidBody {
     pub mass: f64,
@@ -36,7 +41,7 @@ pub struct RigidBody {
 }
 
 /// A wheelset: bounce and roll only (kg, kg·m²).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Wheelset {
     pub mass: f64,
@@ -44,7 +49,7 @@ pub struct Wheelset {
 }
 
 /// Primary (axle-box) set, per set: N/m, N·s/m.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Primary {
     pub k1: f64,
@@ -52,7 +57,7 @@ pub struct Primary {
 }
 
 /// Equivalent track and contact support under each wheel: N/m, N·s/m.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrackSupport {
     pub k3: f64,
@@ -60,7 +65,7 @@ pub struct TrackSupport {
 }
 
 /// Central set of the `spring` variant: N/m, N·s/m.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpringCentral {
     pub k2: f64,
@@ -69,7 +74,7 @@ pub struct SpringCentral {
 
 /// Central set of the `electromechanical` variant: spring, parasitic damping and the machine
 /// (k_e in N/A = V·s/m, resistances in Ω, inductance in H).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ElectromechanicalCentral {
     pub k2: f64,
@@ -83,15 +88,17 @@ pub struct ElectromechanicalCentral {
     pub i_max_a: Option<f64>,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
+#[schema(as = VehicleVariants)]
 pub struct Variants {
     pub spring: SpringCentral,
     pub electromechanical: ElectromechanicalCentral,
 }
 
-/// The full parameter set of a car, field names as in the preset `metro-81-717.json`, SI units.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// The full parameter set of a car, field names as in the preset `metro-81-717.json`, SI units
+/// (`GET /v1/presets/metro-81-717` is one).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleParams {
     #[serde(default)]
@@ -113,9 +120,11 @@ pub struct VehicleParams {
     pub stops: Option<Stops>,
     /// Provenance of the values (free-form, kept so a preset round-trips).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Value)]
     pub sources: Option<Value>,
     /// How the preset was fitted (free-form).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Value)]
     pub fit: Option<Value>,
 }
 
@@ -161,8 +170,7 @@ impl VehicleParams {
     ) -> Result<VehicleParams, InputError> {
         let mut doc = preset_value(name)?;
         for (path, value) in overrides {
-            apply_override(&mut doc, path, value)
-                .map_err(|e| InputError::new(format!("overrides.{path}"), e))?;
+            apply_override(&mut doc, path, value).map_err(|e| override_error(path, e))?;
         }
         if doc.get("contact").is_some_and(|c| c.get("law").is_none()) {
             return Err(InputError::new(
@@ -239,10 +247,10 @@ impl VehicleParams {
             ("geometry.l_c", g.l_c),
         ] {
             positive(field, v)?;
-            if v > 100.0 {
+            if v > MAX_DIMENSION_M {
                 return Err(InputError::new(
                     field,
-                    format!("{v} m is not a railway-car dimension (at most 100 m)"),
+                    format!("{v} m is not a railway-car dimension (at most {MAX_DIMENSION_M} m)"),
                 ));
             }
         }
@@ -362,6 +370,15 @@ impl VehicleParams {
             non_negative(field, v)?;
         }
         Ok(())
+    }
+}
+
+/// The error of the override at `path`: on its own field (`overrides.body.mass`), or on
+/// `overrides` for a key that is no dotted path (`""`, `body..mass`), which the reason names.
+fn override_error(path: &str, reason: String) -> InputError {
+    match is_dotted_path(path) {
+        true => InputError::new(format!("overrides.{path}"), reason),
+        false => InputError::new("overrides", format!("{path:?}: {reason}")),
     }
 }
 

@@ -14,32 +14,62 @@ use serde::de::{
     VariantAccess, Visitor,
 };
 use serde_json::{Map, Value};
+use serde_path_to_error::{Path, Segment};
 
-use crate::sim::error::{InputError, InputKind};
+use crate::sim::error::{InputError, InputKind, path_segment};
 
 /// Read `value` into `T`; the error names the field's path (`track.components[1].a`, empty
-/// for the value itself).
+/// for the value itself; a missing field's own path, `track.height_m`).
 pub fn from_value<T: de::DeserializeOwned>(value: Value) -> Result<T, InputError> {
-    read(value).map_err(|(path, e)| e.at(if path == "." { "" } else { &path }))
+    read(value).map_err(|(field, e)| e.at(&field))
 }
 
-/// Read `value` into `T`; the error with serde_path_to_error's spelling of its path (`.` for
-/// the value itself).
+/// Read `value` into `T`; the error with the path of the value it is about ([`field_of`]).
 pub fn read<T: de::DeserializeOwned>(value: Value) -> Result<T, (String, KindedError)> {
-    serde_path_to_error::deserialize(Json(value))
-        .map_err(|e| (e.path().to_string(), e.into_inner()))
+    serde_path_to_error::deserialize(Json(value)).map_err(|e| (field_of(e.path()), e.into_inner()))
 }
 
-/// A serde_json error with its kind.
+/// serde_path_to_error's path as a field path: keys joined by dots, indices in brackets, and
+/// nothing for the value itself (which it spells `.`). A key that is no segment of a path
+/// ([`path_segment`]: empty, or dotted) ends it at the object that holds the key, so that no
+/// path has an empty segment or reads as another; the reason names that key.
+fn field_of(path: &Path) -> String {
+    let mut field = String::new();
+    for segment in path {
+        let key = match segment {
+            Segment::Seq { index } => {
+                field.push_str(&format!("[{index}]"));
+                continue;
+            }
+            Segment::Map { key } | Segment::Enum { variant: key } => path_segment(key),
+            Segment::Unknown => None,
+        };
+        let Some(key) = key else { break };
+        if !field.is_empty() {
+            field.push('.');
+        }
+        field.push_str(key);
+    }
+    field
+}
+
+/// A serde_json error with its kind, and the field it found missing (serde reports a missing
+/// field on the object that lacks it; the error names the field itself).
 #[derive(Debug)]
 pub struct KindedError {
     kind: InputKind,
     json: serde_json::Error,
+    missing: Option<&'static str>,
 }
 
 impl KindedError {
-    /// The error as the field `field`'s.
+    /// The error as the field `field`'s (a missing field's, as the field under `field`).
     pub fn at(self, field: &str) -> InputError {
+        let field = match (self.missing, field) {
+            (Some(missing), "") => missing.to_string(),
+            (Some(missing), _) => format!("{field}.{missing}"),
+            (None, _) => field.to_string(),
+        };
         InputError::new(field, self.json.to_string()).of_kind(self.kind)
     }
 
@@ -47,6 +77,7 @@ impl KindedError {
         KindedError {
             kind: InputKind::BadValue,
             json,
+            missing: None,
         }
     }
 }
@@ -76,6 +107,14 @@ impl de::Error for KindedError {
         KindedError {
             kind: InputKind::UnknownField,
             json: serde_json::Error::unknown_field(field, expected),
+            missing: None,
+        }
+    }
+
+    fn missing_field(field: &'static str) -> Self {
+        KindedError {
+            missing: Some(field),
+            ..Self::bad(serde_json::Error::missing_field(field))
         }
     }
 }

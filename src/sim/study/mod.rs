@@ -64,8 +64,10 @@ pub fn vehicle_of(request: &StudyRequest) -> Result<VehicleParams, InputError> {
 }
 
 impl Study {
-    /// The study of a request: its vehicle resolved, every value checked.
-    pub fn new(request: StudyRequest) -> Result<Study, InputError> {
+    /// The study of a request: its vehicle resolved (a preset form that names no preset
+    /// names the default one), every value checked.
+    pub fn new(mut request: StudyRequest) -> Result<Study, InputError> {
+        resolve::default_preset(&mut request.vehicle);
         let vehicle =
             resolve::resolve_vehicle(&request.vehicle).map_err(|e| e.within("vehicle"))?;
         let (mut variants, speeds_kmh) = check::values(&request)?;

@@ -4,6 +4,7 @@
 
 use serde_json::Value;
 
+use super::resolve::is_preset_form;
 use super::{Study, StudyRequest, de, strict};
 use crate::sim::car::vehicle::VehicleParams;
 use crate::sim::error::{InputError, InputKind};
@@ -171,12 +172,14 @@ fn objects_where_expected(value: &Value, path: &str) -> Result<(), InputError> {
     }
 }
 
-/// A key that a full parameter object (`vehicle` without `preset`) does not have, which
-/// serde meets only when the vehicle is resolved, after the walk has refused a list in it:
-/// there too an unknown key is reported as unknown whatever its value. Asked only when the
-/// walk refused something under `vehicle`.
+/// A key that a full parameter object (`vehicle` with neither `preset` nor `overrides`)
+/// does not have, which serde meets only when the vehicle is resolved, after the walk has
+/// refused a list in it: there too an unknown key is reported as unknown whatever its value.
+/// Asked only when the walk refused something under `vehicle`.
 fn unknown_in_vehicle(doc: &Value) -> Option<InputError> {
-    let vehicle = doc.get("vehicle").filter(|v| v.get("preset").is_none())?;
+    let vehicle = doc
+        .get("vehicle")
+        .filter(|v| v.as_object().is_some_and(|v| !is_preset_form(v)))?;
     match de::read::<VehicleParams>(vehicle.clone()) {
         Err((path, e)) => {
             Some(e.at(&path).within("vehicle")).filter(|e| e.kind == InputKind::UnknownField)
@@ -186,10 +189,10 @@ fn unknown_in_vehicle(doc: &Value) -> Option<InputError> {
 }
 
 /// Keys of the vehicle the walk leaves alone: the free-form provenance of a full parameter
-/// object, and any key beside a preset but `preset` and `overrides`, which
+/// object, and any key of a preset form but `preset` and `overrides`, which
 /// [`super::resolve`] reports as an unknown field whatever its value.
 fn not_walked(vehicle: &serde_json::Map<String, Value>, key: &str) -> bool {
-    match vehicle.contains_key("preset") {
+    match is_preset_form(vehicle) {
         true => !matches!(key, "preset" | "overrides"),
         false => matches!(key, "sources" | "fit"),
     }

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use crate::sim::car::vehicle::{ControlName, Variant};
+use crate::sim::car::vehicle::{ControlName, DEFAULT_PRESET, Variant};
 use crate::sim::control::ControlLawSpec;
 use crate::sim::indicators::Limits;
 use crate::sim::study::design::spec::{CalibrateSpec, OptimizeSpec};
@@ -18,7 +18,9 @@ use crate::sim::track::spec::TrackSpec;
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"vehicle": {"preset": "metro-81-717", "overrides": {"body.mass": 30000}}, "speeds_kmh": [40, 70, 100], "seed": 7}))]
 pub struct StudyRequest {
-    /// `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object.
+    /// The car: a preset with numbers replaced by dotted path (`{"preset": "metro-81-717",
+    /// "overrides": {"body.mass": 30000}}`; `preset` defaults to metro-81-717, so `{}` is the
+    /// paper's car), or a full parameter object (`GET /v1/presets/metro-81-717` is one).
     #[serde(default = "default_vehicle")]
     #[schema(value_type = Object)]
     pub vehicle: Value,
@@ -108,7 +110,7 @@ pub enum Method {
 }
 
 fn default_vehicle() -> Value {
-    serde_json::json!({"preset": "metro-81-717"})
+    serde_json::json!({ "preset": DEFAULT_PRESET })
 }
 fn default_variants() -> Vec<Variant> {
     Variant::ALL.to_vec()

@@ -2,11 +2,11 @@
 //! overrides, or a full parameter object), the cases of a sweep, an optimisation or a
 //! calibration. Each is resolved once, when the study is made.
 
-use serde_json::Value;
+use serde_json::{Map, Value};
 
 use super::{StudyRequest, de};
-use crate::sim::car::vehicle::VehicleParams;
-use crate::sim::error::{InputError, InputKind};
+use crate::sim::car::vehicle::{DEFAULT_PRESET, VehicleParams};
+use crate::sim::error::{InputError, InputKind, path_segment};
 use crate::sim::study::design::point::Point;
 use crate::sim::study::design::spec::Design;
 use crate::sim::study::design::sweep::{Case, SweepSpec};
@@ -73,30 +73,56 @@ pub(super) fn design_of(
     Ok(None)
 }
 
+/// Whether a `vehicle` object is a preset with overrides rather than a full parameter object:
+/// it names a preset, or has `overrides`, or nothing at all (`{}`, the default preset, as
+/// `{}` is the paper's study). The full object has neither key.
+pub(super) fn is_preset_form(vehicle: &Map<String, Value>) -> bool {
+    vehicle.is_empty() || vehicle.contains_key("preset") || vehicle.contains_key("overrides")
+}
+
+/// A preset form that names no preset names the default one (what the study echoes back).
+pub(super) fn default_preset(vehicle: &mut Value) {
+    if let Some(obj) = vehicle.as_object_mut()
+        && is_preset_form(obj)
+    {
+        obj.entry("preset")
+            .or_insert_with(|| Value::String(DEFAULT_PRESET.into()));
+    }
+}
+
+/// The car of a `vehicle` value; the errors' fields are paths inside it (empty for the value
+/// itself).
 pub(super) fn resolve_vehicle(v: &Value) -> Result<VehicleParams, InputError> {
     let obj = v
         .as_object()
         .ok_or_else(|| InputError::new("", "must be an object: {\"preset\": …} or parameters"))?;
-    if let Some(name) = obj.get("preset") {
-        if let Some(extra) = obj.keys().find(|k| *k != "preset" && *k != "overrides") {
-            return Err(InputError::new(
-                extra.as_str(),
-                "unknown field; a preset takes only `preset` and `overrides`",
-            )
-            .of_kind(InputKind::UnknownField));
-        }
-        let name = name
-            .as_str()
-            .ok_or_else(|| InputError::new("preset", "must be a string"))?;
-        let empty = serde_json::Map::new();
-        let overrides = match obj.get("overrides") {
-            None => &empty,
-            Some(Value::Object(m)) => m,
-            Some(_) => return Err(InputError::new("overrides", "must be an object")),
-        };
-        return VehicleParams::from_preset(name, overrides);
+    if !is_preset_form(obj) {
+        let params: VehicleParams = de::from_value(v.clone())?;
+        params.validate()?;
+        return Ok(params);
     }
-    let params: VehicleParams = de::read(v.clone()).map_err(|(path, e)| e.at(&path))?;
-    params.validate()?;
-    Ok(params)
+    if let Some(extra) = obj.keys().find(|k| *k != "preset" && *k != "overrides") {
+        let (field, reason) = match path_segment(extra) {
+            Some(key) => (key, String::new()),
+            None => ("", format!(" {extra:?}")),
+        };
+        return Err(InputError::new(
+            field,
+            format!("unknown field{reason}; a preset takes only `preset` and `overrides`"),
+        )
+        .of_kind(InputKind::UnknownField));
+    }
+    let name = match obj.get("preset") {
+        None => DEFAULT_PRESET,
+        Some(name) => name
+            .as_str()
+            .ok_or_else(|| InputError::new("preset", "must be a string"))?,
+    };
+    let empty = Map::new();
+    let overrides = match obj.get("overrides") {
+        None => &empty,
+        Some(Value::Object(m)) => m,
+        Some(_) => return Err(InputError::new("overrides", "must be an object")),
+    };
+    VehicleParams::from_preset(name, overrides)
 }
