@@ -591,6 +591,24 @@ export interface components {
             speed_kmh: number;
         };
         /**
+         * @description The wheel–rail contact (field `contact`). Without it the wheel is held on its support by the
+         *     linear, two-sided spring of docs/model.md §1.
+         */
+        Contact: {
+            /**
+             * Format: double
+             * @description Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static wheel
+             *     load is k3 ([`hertz_constant`]).
+             */
+            c_h?: number | null;
+            law: components["schemas"]["ContactLaw"];
+        };
+        /**
+         * @description The wheel–rail contact law (field `contact.law`).
+         * @enum {string}
+         */
+        ContactLaw: "linear" | "hertz";
+        /**
          * @description The continuous comfort C_Cz(t) of EN 12299, vertical: the r.m.s. of the Wb-weighted floor
          *     acceleration over the 5 s window ending at t, every `step_s` from the first whole window
          *     on, of the first realization (every variant at a speed runs on its rails: the curves of a
@@ -738,6 +756,29 @@ export interface components {
             residuals?: components["schemas"]["Residual"][];
             start: number;
         };
+        /**
+         * @description Central set of the `electromechanical` variant: spring, parasitic damping and the machine
+         *     (k_e in N/A = V·s/m, resistances in Ω, inductance in H).
+         */
+        ElectromechanicalCentral: {
+            /** Format: double */
+            c2: number;
+            /**
+             * Format: double
+             * @description Current limit of the machine, A (docs/nonlinear.md §1): off when absent.
+             */
+            i_max_a?: number | null;
+            /** Format: double */
+            k2: number;
+            /** Format: double */
+            k_e: number;
+            /** Format: double */
+            l_a: number;
+            /** Format: double */
+            r_a: number;
+            /** Format: double */
+            r_n: number;
+        };
         /** @description One evaluation as reported: the point, what it scored, and (for calibration) the residuals. */
         Evaluation: {
             /** @description Why the point could not be evaluated (an invalid car, a mode that does not decay). */
@@ -767,6 +808,24 @@ export interface components {
         FieldError: {
             field: string;
             reason: string;
+        };
+        /**
+         * @description Geometry in metres: pivots at x = ±l, wheelsets at ±l ± a, springs at y = ±b1 (primary),
+         *     ±b2 (central), wheels at ±s, couplers at x = ±l_c.
+         */
+        Geometry: {
+            /** Format: double */
+            a: number;
+            /** Format: double */
+            b1: number;
+            /** Format: double */
+            b2: number;
+            /** Format: double */
+            l: number;
+            /** Format: double */
+            l_c: number;
+            /** Format: double */
+            s: number;
         };
         /**
          * @description Liveness and readiness answers.
@@ -1280,6 +1339,13 @@ export interface components {
             href: string;
             name: string;
         };
+        /** @description Primary (axle-box) set, per set: N/m, N·s/m. */
+        Primary: {
+            /** Format: double */
+            c1: number;
+            /** Format: double */
+            k1: number;
+        };
         /**
          * @description Problem details (RFC 9457) with the fields that were wrong.
          * @example {
@@ -1387,6 +1453,15 @@ export interface components {
              */
             speed_kmh: number;
         };
+        /** @description A rigid body with bounce, pitch and roll (kg, kg·m²). */
+        RigidBody: {
+            /** Format: double */
+            mass: number;
+            /** Format: double */
+            pitch_inertia: number;
+            /** Format: double */
+            roll_inertia: number;
+        };
         /**
          * @description A bound of a control law's resistance range: R_n = `r_min_ohm` (the most damping the law
          *     can give) or `r_max_ohm` (the least).
@@ -1464,6 +1539,41 @@ export interface components {
              */
             speed_kmh?: number | null;
         };
+        /** @description Central set of the `spring` variant: N/m, N·s/m. */
+        SpringCentral: {
+            /** Format: double */
+            c2: number;
+            /** Format: double */
+            k2: number;
+        };
+        /**
+         * @description A bump stop: a clearance each way from the static position and a stiffness, with an
+         *     optional cubic (progressive) term: F = k·x + k3·x³ for a penetration x past the clearance.
+         *     The clearances without a stiffness are a declared clearance: not integrated, the car stays
+         *     linear, and its stroke is checked against them ([`Stop::is_integrated`]).
+         */
+        Stop: {
+            /**
+             * Format: double
+             * @description Clearance in compression, m.
+             */
+            clearance_down_m: number;
+            /**
+             * Format: double
+             * @description Clearance in extension (the upper body moving away from the lower one), m.
+             */
+            clearance_up_m: number;
+            /**
+             * Format: double
+             * @description Cubic stiffness of the stop, N/m³ (default 0).
+             */
+            k3_n_m3?: number | null;
+            /**
+             * Format: double
+             * @description Stiffness of the stop, N/m.
+             */
+            k_n_m?: number | null;
+        };
         /**
          * @description A group of bump stops per bin: the stroke (the sets' extension from the static position,
          *     the deflection the stops act on; positive in extension) least and greatest over the
@@ -1481,6 +1591,11 @@ export interface components {
             force_max_n: number[];
             stroke_max_m: number[];
             stroke_min_m: number[];
+        };
+        /** @description The bump stops of the central (secondary) and the primary (axle-box) sets. */
+        Stops: {
+            central?: components["schemas"]["Stop"] | null;
+            primary?: components["schemas"]["Stop"] | null;
         };
         /**
          * @description One event of the stream, as the fields of its `text/event-stream` frame.
@@ -1570,7 +1685,11 @@ export interface components {
             track?: components["schemas"]["TrackSpec"];
             /** @description Suspension variants to simulate (default both). */
             variants?: components["schemas"]["Variant"][];
-            /** @description `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object. */
+            /**
+             * @description The car: a preset with numbers replaced by dotted path (`{"preset": "metro-81-717",
+             *     "overrides": {"body.mass": 30000}}`; `preset` defaults to metro-81-717, so `{}` is the
+             *     paper's car), or a full parameter object (`GET /v1/presets/metro-81-717` is one).
+             */
             vehicle?: Record<string, never>;
             /**
              * Format: double
@@ -1746,7 +1865,11 @@ export interface components {
             track?: components["schemas"]["TrackSpec"];
             /** @description Suspension variants to simulate (default both). */
             variants?: components["schemas"]["Variant"][];
-            /** @description `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object. */
+            /**
+             * @description The car: a preset with numbers replaced by dotted path (`{"preset": "metro-81-717",
+             *     "overrides": {"body.mass": 30000}}`; `preset` defaults to metro-81-717, so `{}` is the
+             *     paper's car), or a full parameter object (`GET /v1/presets/metro-81-717` is one).
+             */
             vehicle?: Record<string, never>;
             /**
              * Format: double
@@ -1930,11 +2053,163 @@ export interface components {
              */
             start_m?: number | null;
         };
+        /** @description Equivalent track and contact support under each wheel: N/m, N·s/m. */
+        TrackSupport: {
+            /** Format: double */
+            c3: number;
+            /** Format: double */
+            k3: number;
+        };
         /**
          * @description Suspension variant of the central stage (docs/model.md §2).
          * @enum {string}
          */
         Variant: "spring" | "electromechanical";
+        /**
+         * @description The full parameter set of a car, field names as in the preset `metro-81-717.json`, SI units
+         *     (`GET /v1/presets/metro-81-717` is one).
+         */
+        VehicleParams: {
+            body: components["schemas"]["RigidBody"];
+            bogie: components["schemas"]["RigidBody"];
+            contact?: components["schemas"]["Contact"] | null;
+            description?: string | null;
+            /** @description How the preset was fitted (free-form). */
+            fit?: unknown;
+            geometry: components["schemas"]["Geometry"];
+            name?: string;
+            primary: components["schemas"]["Primary"];
+            /** @description Provenance of the values (free-form, kept so a preset round-trips). */
+            sources?: unknown;
+            stops?: components["schemas"]["Stops"] | null;
+            track_support: components["schemas"]["TrackSupport"];
+            variants: components["schemas"]["VehicleVariants"];
+            wheelset: components["schemas"]["Wheelset"];
+        };
+        /** @description A preset with some of its numbers replaced: `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}`. `{}` is the default preset, the paper's car. */
+        VehiclePreset: {
+            /** @description Parameters of the preset replaced by their dotted path in the full parameter object (docs/reference-vehicle.md), each with its bounds. The nonlinear elements, which the preset may lack, are added so. */
+            overrides?: {
+                /** Format: double */
+                "body.mass"?: number;
+                /** Format: double */
+                "body.pitch_inertia"?: number;
+                /** Format: double */
+                "body.roll_inertia"?: number;
+                /** Format: double */
+                "bogie.mass"?: number;
+                /** Format: double */
+                "bogie.pitch_inertia"?: number;
+                /** Format: double */
+                "bogie.roll_inertia"?: number;
+                /**
+                 * Format: double
+                 * @description Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static wheel
+                 *     load is k3 ([`hertz_constant`]).
+                 */
+                "contact.c_h"?: number;
+                /**
+                 * @description The wheel–rail contact law (field `contact.law`).
+                 * @enum {string}
+                 */
+                "contact.law"?: "linear" | "hertz";
+                /** Format: double */
+                "geometry.a"?: number;
+                /** Format: double */
+                "geometry.b1"?: number;
+                /** Format: double */
+                "geometry.b2"?: number;
+                /** Format: double */
+                "geometry.l"?: number;
+                /** Format: double */
+                "geometry.l_c"?: number;
+                /** Format: double */
+                "geometry.s"?: number;
+                /** Format: double */
+                "primary.c1"?: number;
+                /** Format: double */
+                "primary.k1"?: number;
+                /**
+                 * Format: double
+                 * @description Clearance in compression, m.
+                 */
+                "stops.central.clearance_down_m"?: number;
+                /**
+                 * Format: double
+                 * @description Clearance in extension (the upper body moving away from the lower one), m.
+                 */
+                "stops.central.clearance_up_m"?: number;
+                /**
+                 * Format: double
+                 * @description Cubic stiffness of the stop, N/m³ (default 0).
+                 */
+                "stops.central.k3_n_m3"?: number;
+                /**
+                 * Format: double
+                 * @description Stiffness of the stop, N/m.
+                 */
+                "stops.central.k_n_m"?: number;
+                /**
+                 * Format: double
+                 * @description Clearance in compression, m.
+                 */
+                "stops.primary.clearance_down_m"?: number;
+                /**
+                 * Format: double
+                 * @description Clearance in extension (the upper body moving away from the lower one), m.
+                 */
+                "stops.primary.clearance_up_m"?: number;
+                /**
+                 * Format: double
+                 * @description Cubic stiffness of the stop, N/m³ (default 0).
+                 */
+                "stops.primary.k3_n_m3"?: number;
+                /**
+                 * Format: double
+                 * @description Stiffness of the stop, N/m.
+                 */
+                "stops.primary.k_n_m"?: number;
+                /** Format: double */
+                "track_support.c3"?: number;
+                /** Format: double */
+                "track_support.k3"?: number;
+                /** Format: double */
+                "variants.electromechanical.c2"?: number;
+                /**
+                 * Format: double
+                 * @description Current limit of the machine, A (docs/nonlinear.md §1): off when absent.
+                 */
+                "variants.electromechanical.i_max_a"?: number;
+                /** Format: double */
+                "variants.electromechanical.k2"?: number;
+                /** Format: double */
+                "variants.electromechanical.k_e"?: number;
+                /** Format: double */
+                "variants.electromechanical.l_a"?: number;
+                /** Format: double */
+                "variants.electromechanical.r_a"?: number;
+                /** Format: double */
+                "variants.electromechanical.r_n"?: number;
+                /** Format: double */
+                "variants.spring.c2"?: number;
+                /** Format: double */
+                "variants.spring.k2"?: number;
+                /** Format: double */
+                "wheelset.mass"?: number;
+                /** Format: double */
+                "wheelset.roll_inertia"?: number;
+            };
+            /**
+             * @description A built-in car (`GET /v1/presets`).
+             * @default metro-81-717
+             * @enum {string}
+             */
+            preset: "metro-81-717";
+        };
+        VehicleVariants: {
+            electromechanical: components["schemas"]["ElectromechanicalCentral"];
+            spring: components["schemas"]["SpringCentral"];
+        };
         /**
          * @description A wheel's contact force per bin: the contact law's force on the rail (C_H·δ^{3/2} or
          *     k3·δ, the static load and its dynamic part), 0 while the wheel is off the rail.
@@ -1944,6 +2219,13 @@ export interface components {
             force_min_n: number[];
             /** @description `1L` … `4R`. */
             wheel: string;
+        };
+        /** @description A wheelset: bounce and roll only (kg, kg·m²). */
+        Wheelset: {
+            /** Format: double */
+            mass: number;
+            /** Format: double */
+            roll_inertia: number;
         };
     };
     responses: {

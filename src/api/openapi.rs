@@ -3,11 +3,18 @@
 //!
 //! utoipa derives the shapes from the serde types; the bounds live in code (`validate_*`),
 //! not in the types, and an internally tagged enum gets no `additionalProperties: false` on
-//! its variants although serde refuses unknown fields there. This pass adds both. What no
-//! JSON Schema can say (f_n < f_v ≤ the Nyquist frequency of `dt_s`, the shares a_j adding up
-//! to 1, the work bound over speeds × variants × realizations × steps, the spectral method
-//! needing the random track, a measured profile long enough for the run, the vehicle's own
-//! parameter rules) is checked on submission and answered 422 naming the field.
+//! its variants although serde refuses unknown fields there. This pass adds both, and the
+//! schema of `vehicle` ([`super::vehicle_schema`]: its two shapes, the bound of each number).
+//! What no JSON Schema can say (f_n < f_v ≤ the Nyquist frequency of `dt_s`, the shares a_j
+//! adding up to 1, the work bound over speeds × variants × realizations × steps, the spectral
+//! method needing the random track, a measured profile long enough for the run, the half
+//! wheelbase `geometry.a` below `geometry.l`), and what the document leaves to the server of
+//! the vehicle's rules that tie the presence or value of one field to another's (a contact's
+//! `c_h` only with the `hertz` law, a stop's `k3_n_m3` only beside its `k_n_m`, a current limit
+//! `i_max_a` only with `l_a` > 0; in `overrides`, a nonlinear element's other fields: a stop's
+//! both clearances, a contact's law; a nonlinear element needing the time method), is
+//! checked on submission and answered 422 naming the
+//! field.
 
 use serde_json::{Value, json};
 

@@ -4,7 +4,10 @@
 use serde_json::{Value, json};
 
 use crate::planted::Planted;
-use crate::support::{AppOptions, TestApp, small_study, spawn_app, spawn_app_with};
+use crate::support::{
+    AppOptions, TestApp, direct_result, parse, small_study, spawn_app, spawn_app_with,
+};
+use metrodyn::sim::car::vehicle::VehicleParams;
 
 /// Submit `body` and assert a problem of `status` naming `field`.
 async fn refused(app: &TestApp, body: &str, status: u16, field: &str) -> Value {
@@ -491,4 +494,101 @@ async fn a_stored_study_that_cannot_be_read_is_a_500_naming_it() {
         let detail = problem["detail"].as_str().unwrap();
         assert!(detail.contains(&id), "{path}: {detail}");
     }
+}
+
+/// The fields a problem names; none has an empty segment (`vehicle..`, `vehicle.`, `..x`).
+fn named_fields(problem: &Value) -> Vec<String> {
+    let fields: Vec<String> = problem["errors"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|e| e["field"].as_str().expect("a field").to_string())
+        .collect();
+    for field in &fields {
+        let segments = field.split('.').map(|s| s.split('[').next().unwrap_or(s));
+        assert!(
+            segments.clone().all(|s| !s.is_empty()),
+            "{field:?} has an empty segment: {problem}"
+        );
+    }
+    fields
+}
+
+/// `vehicle` (issue 26): `{}` is the paper's car, as `{}` is the paper's study, and
+/// `{"overrides": …}` the default preset's; a full object that lacks a field, or a vehicle that
+/// is no object, is a 422 naming the field, with no empty segment in any path.
+#[tokio::test]
+async fn an_empty_vehicle_is_the_preset_and_a_bad_one_names_its_field() {
+    let app = spawn_app();
+    let study = |vehicle: Value| json!({"vehicle": vehicle, "speeds_kmh": [60], "variants": ["spring"], "samples": 4096, "warmup_s": 1});
+
+    let paper = app.submit(&study(json!({}))).await;
+    assert_eq!(paper.status.as_u16(), 202, "{}", paper.text);
+    let id = paper.json()["id"].as_str().unwrap().to_string();
+    let done = app.wait_succeeded(&id).await;
+    // The default filled in, as every default is.
+    assert_eq!(
+        done["request"]["vehicle"],
+        json!({"preset": "metro-81-717"})
+    );
+    let results = app.get(&format!("/v1/studies/{id}/results")).await.json();
+    let named = study(json!({"preset": "metro-81-717"}));
+    assert_eq!(results, direct_result(&named), "{{}} is the preset");
+
+    let lighter = app
+        .submit(&study(json!({"overrides": {"body.mass": 30000}})))
+        .await;
+    assert_eq!(lighter.status.as_u16(), 202, "{}", lighter.text);
+    let id = lighter.json()["id"].as_str().unwrap().to_string();
+    let done = app.wait_succeeded(&id).await;
+    let echoed = &done["request"]["vehicle"];
+    assert_eq!(
+        echoed,
+        &json!({"preset": "metro-81-717", "overrides": {"body.mass": 30000}})
+    );
+    let results = app.get(&format!("/v1/studies/{id}/results")).await.json();
+    let explicit = study(echoed.clone());
+    assert_eq!(results, direct_result(&explicit));
+    assert_eq!(parse(&explicit).vehicle().body.mass, 30000.0);
+    // The mass reached the car: the paper's car has other modes.
+    assert_ne!(results["modal"], direct_result(&named)["modal"]);
+
+    let full = serde_json::to_value(VehicleParams::preset("metro-81-717").unwrap()).unwrap();
+    let without = |path: &str| {
+        let mut vehicle = full.clone();
+        let (group, key) = path.rsplit_once('.').map_or(("", path), |(g, k)| (g, k));
+        let parent = match group {
+            "" => &mut vehicle,
+            group => &mut vehicle[group],
+        };
+        parent
+            .as_object_mut()
+            .unwrap()
+            .remove(key)
+            .expect("the field is there");
+        vehicle
+    };
+    for (vehicle, field) in [
+        (without("geometry"), "vehicle.geometry"),
+        (without("body.mass"), "vehicle.body.mass"),
+        (json!(5), "vehicle"),
+        (json!("metro-81-717"), "vehicle"),
+        (json!(null), "vehicle"),
+        (json!({"overrides": {"": 1}}), "vehicle.overrides"),
+        (json!({"overrides": {"body..mass": 1}}), "vehicle.overrides"),
+        (json!({"preset": "metro-81-717", "a..b": 1}), "vehicle"),
+    ] {
+        let body = study(vehicle.clone()).to_string();
+        let problem = refused(&app, &body, 422, field).await;
+        assert_eq!(named_fields(&problem), [field], "{vehicle}: {problem}");
+    }
+    let missing = refused(
+        &app,
+        &study(without("geometry")).to_string(),
+        422,
+        "geometry",
+    )
+    .await;
+    let detail = missing["errors"][0]["reason"].as_str().unwrap();
+    assert_eq!(detail, "missing field `geometry`", "{missing}");
 }

@@ -29,7 +29,8 @@
 //! - `nonlinear`: the nonlinear car's elements, their 422s and a study end to end;
 //!   `nonlinear_plots`: its charts (contact forces, stops) and the report with them.
 //! - `design_laws`: design studies over control-law parameters (`control_laws.<name>.<field>`).
-//! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics.
+//! - `docs`: the OpenAPI document, Swagger UI, CORS, health, readiness and metrics;
+//!   `vehicle_schema`: the schema of `vehicle` against what the server takes.
 //! - `auth`: API keys, bearer authentication, scopes, `/v1/keys`, the start-up modes.
 //! - `tenants`: isolation between tenants, per-tenant idempotency, quotas, fairness.
 //! - `audit`: the audit log of submits, cancels and key changes.
@@ -72,4 +73,5 @@ mod store;
 mod studies;
 mod support;
 mod tenants;
+mod vehicle_schema;
 mod webhooks;

@@ -407,6 +407,42 @@ mod tests {
     }
 
     #[test]
+    fn a_missing_field_is_named_by_its_own_path() {
+        for (doc, field) in [
+            (
+                r#"{"track": {"kind": "bump", "length_m": 1}}"#,
+                "track.height_m",
+            ),
+            (
+                r#"{"optimize": {"objective": {"minimize": "C1"}}}"#,
+                "optimize.parameters",
+            ),
+        ] {
+            let (theirs, ours) = both(doc);
+            let ours = ours.expect_err(doc);
+            assert_eq!(ours.field, field, "{doc}");
+            let missing = field.rsplit('.').next().unwrap();
+            assert_eq!(ours.reason, format!("missing field `{missing}`"), "{doc}");
+            assert!(theirs.unwrap_err().ends_with(&ours.reason), "{doc}");
+        }
+        let car = from_value::<crate::sim::car::vehicle::VehicleParams>(Value::Object(Map::new()));
+        assert_eq!(car.unwrap_err().field, "geometry");
+    }
+
+    #[test]
+    fn a_key_that_is_no_path_segment_is_named_by_its_object() {
+        for key in ["", "a.b", "a[0]"] {
+            let doc = serde_json::json!({"limits": {key: 1}});
+            let err = from_value::<StudyRequest>(doc).unwrap_err();
+            assert_eq!(
+                (err.field.as_str(), err.kind),
+                ("limits", InputKind::UnknownField)
+            );
+            assert!(err.reason.contains(&format!("`{key}`")), "{err:?}");
+        }
+    }
+
+    #[test]
     fn a_valid_document_reads_the_same() {
         let doc = r#"{"speeds_kmh": [60, 80], "variants": ["spring"], "seed": 3,
             "vehicle": {"preset": "metro-81-717", "overrides": {"body.mass": 3e4}},

@@ -126,3 +126,89 @@ pub(super) fn resolve_vehicle(v: &Value) -> Result<VehicleParams, InputError> {
     };
     VehicleParams::from_preset(name, overrides)
 }
+
+#[cfg(test)]
+mod tests {
+    use serde_json::{Value, json};
+
+    use crate::sim::car::vehicle::PRESET_81_717;
+    use crate::sim::parse_study;
+
+    /// The field a study with `vehicle` is refused on.
+    fn refused(vehicle: Value) -> String {
+        let doc = json!({ "vehicle": vehicle });
+        parse_study(doc.to_string().as_bytes())
+            .expect_err(&doc.to_string())
+            .field
+    }
+
+    #[test]
+    fn no_vehicle_error_has_an_empty_segment_in_its_path() {
+        let full: Value = serde_json::from_str(PRESET_81_717).unwrap();
+        let with = |key: &str, value: Value| {
+            let mut v = full.clone();
+            v[key] = value;
+            v
+        };
+        let without = |key: &str| {
+            let mut v = full.clone();
+            v.as_object_mut().unwrap().remove(key);
+            v
+        };
+        let mut geometry = full.clone();
+        geometry["geometry"][""] = json!(1);
+        for (vehicle, field) in [
+            (json!(5), "vehicle"),
+            (json!(null), "vehicle"),
+            (json!([1]), "vehicle"),
+            (json!({"preset": 1}), "vehicle.preset"),
+            (json!({"preset": "tram"}), "vehicle.preset"),
+            (json!({"preset": "metro-81-717", "": 1}), "vehicle"),
+            (json!({"preset": "metro-81-717", "a..b": 1}), "vehicle"),
+            (json!({"overrides": 5}), "vehicle.overrides"),
+            (json!({"overrides": {"": 1}}), "vehicle.overrides"),
+            (json!({"overrides": {".body.mass": 1}}), "vehicle.overrides"),
+            (json!({"overrides": {"body..mass": 1}}), "vehicle.overrides"),
+            (json!({"overrides": {"body.": 1}}), "vehicle.overrides"),
+            (json!({"overrides": {"body.mass": -1}}), "vehicle.body.mass"),
+            (
+                json!({"overrides": {"body.masss": 1}}),
+                "vehicle.overrides.body.masss",
+            ),
+            (
+                json!({"overrides": {"contact.law": "herz"}}),
+                "vehicle.overrides.contact.law",
+            ),
+            (
+                json!({"overrides": {"contact.c_h": 1}}),
+                "vehicle.overrides.contact.law",
+            ),
+            (json!({"name": "a car"}), "vehicle.geometry"),
+            (without("geometry"), "vehicle.geometry"),
+            (without("variants"), "vehicle.variants"),
+            (with("geometry", json!({"l": 6.3})), "vehicle.geometry.a"),
+            (with("body", json!(1)), "vehicle.body"),
+            (with("", json!(1)), "vehicle"),
+            (with("a.b", json!(1)), "vehicle"),
+            (geometry, "vehicle.geometry"),
+        ] {
+            let got = refused(vehicle.clone());
+            assert_eq!(got, field, "{vehicle}");
+            assert!(got.split('.').all(|s| !s.is_empty()), "{vehicle}: {got:?}");
+        }
+    }
+
+    #[test]
+    fn a_vehicle_without_a_preset_is_the_default_one() {
+        let read = |doc: &str| parse_study(doc.as_bytes()).unwrap();
+        let paper = read(r#"{"vehicle": {"preset": "metro-81-717"}}"#);
+        assert_eq!(read("{}").vehicle(), paper.vehicle());
+        let empty = read(r#"{"vehicle": {}}"#);
+        assert_eq!(empty.vehicle(), paper.vehicle());
+        assert_eq!(empty.request().vehicle, json!({"preset": "metro-81-717"}));
+        let lighter = read(r#"{"vehicle": {"overrides": {"body.mass": 30000}}}"#);
+        assert_eq!(lighter.vehicle().body.mass, 30000.0);
+        let echoed = json!({"preset": "metro-81-717", "overrides": {"body.mass": 30000}});
+        assert_eq!(lighter.request().vehicle, echoed);
+    }
+}

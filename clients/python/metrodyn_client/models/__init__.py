@@ -16,6 +16,8 @@ from .case_result_parameters import CaseResultParameters
 from .comfort_details import ComfortDetails
 from .comparison import Comparison
 from .comparison_percent_change import ComparisonPercentChange
+from .contact import Contact
+from .contact_law import ContactLaw
 from .continuous_comfort import ContinuousComfort
 from .control_law_spec import ControlLawSpec
 from .created_key import CreatedKey
@@ -24,10 +26,12 @@ from .delivery import Delivery
 from .delivery_page import DeliveryPage
 from .design_run import DesignRun
 from .design_run_pieces_item import DesignRunPiecesItem
+from .electromechanical_central import ElectromechanicalCentral
 from .evaluation import Evaluation
 from .evaluation_parameters import EvaluationParameters
 from .event_type import EventType
 from .field_error import FieldError
+from .geometry import Geometry
 from .health import Health
 from .key_list import KeyList
 from .key_quotas import KeyQuotas
@@ -65,12 +69,14 @@ from .power_point import PowerPoint
 from .power_report import PowerReport
 from .preset_by_name_response_200 import PresetByNameResponse200
 from .preset_summary import PresetSummary
+from .primary import Primary
 from .problem import Problem
 from .progress import Progress
 from .psd_component import PsdComponent
 from .residual import Residual
 from .resonant_speed import ResonantSpeed
 from .results_format import ResultsFormat
+from .rigid_body import RigidBody
 from .rn_bound import RnBound
 from .scope import Scope
 from .spectra import Spectra
@@ -79,7 +85,10 @@ from .spectrum_info import SpectrumInfo
 from .spectrum_info_parameters import SpectrumInfoParameters
 from .spectrum_name import SpectrumName
 from .speed_verdict import SpeedVerdict
+from .spring_central import SpringCentral
+from .stop import Stop
 from .stop_series import StopSeries
+from .stops import Stops
 from .study_event import StudyEvent
 from .study_page import StudyPage
 from .study_request import StudyRequest
@@ -107,8 +116,16 @@ from .track_spec_type_2 import TrackSpecType2
 from .track_spec_type_2_kind import TrackSpecType2Kind
 from .track_spec_type_3 import TrackSpecType3
 from .track_spec_type_3_kind import TrackSpecType3Kind
+from .track_support import TrackSupport
 from .variant import Variant
+from .vehicle_params import VehicleParams
+from .vehicle_preset import VehiclePreset
+from .vehicle_preset_overrides import VehiclePresetOverrides
+from .vehicle_preset_overrides_contact_law import VehiclePresetOverridesContactLaw
+from .vehicle_preset_preset import VehiclePresetPreset
+from .vehicle_variants import VehicleVariants
 from .wheel_series import WheelSeries
+from .wheelset import Wheelset
 
 __all__ = (
     "Attempt",
@@ -127,6 +144,8 @@ __all__ = (
     "ComfortDetails",
     "Comparison",
     "ComparisonPercentChange",
+    "Contact",
+    "ContactLaw",
     "ContinuousComfort",
     "ControlLawSpec",
     "CreatedKey",
@@ -135,10 +154,12 @@ __all__ = (
     "DeliveryPage",
     "DesignRun",
     "DesignRunPiecesItem",
+    "ElectromechanicalCentral",
     "Evaluation",
     "EvaluationParameters",
     "EventType",
     "FieldError",
+    "Geometry",
     "Health",
     "KeyList",
     "KeyQuotas",
@@ -176,12 +197,14 @@ __all__ = (
     "PowerReport",
     "PresetByNameResponse200",
     "PresetSummary",
+    "Primary",
     "Problem",
     "Progress",
     "PsdComponent",
     "Residual",
     "ResonantSpeed",
     "ResultsFormat",
+    "RigidBody",
     "RnBound",
     "Scope",
     "Spectra",
@@ -190,6 +213,9 @@ __all__ = (
     "SpectrumInfoParameters",
     "SpectrumName",
     "SpeedVerdict",
+    "SpringCentral",
+    "Stop",
+    "Stops",
     "StopSeries",
     "StudyEvent",
     "StudyPage",
@@ -218,6 +244,14 @@ __all__ = (
     "TrackSpecType2Kind",
     "TrackSpecType3",
     "TrackSpecType3Kind",
+    "TrackSupport",
     "Variant",
+    "VehicleParams",
+    "VehiclePreset",
+    "VehiclePresetOverrides",
+    "VehiclePresetOverridesContactLaw",
+    "VehiclePresetPreset",
+    "VehicleVariants",
     "WheelSeries",
+    "Wheelset",
 )

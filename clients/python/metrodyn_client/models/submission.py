@@ -55,8 +55,10 @@ class Submission:
             track (TrackSpecType0 | TrackSpecType1 | TrackSpecType2 | TrackSpecType3 | Unset): Track input (docs/model.md
                 §3), tagged by `kind`.
             variants (list[Variant] | Unset): Suspension variants to simulate (default both).
-            vehicle (SubmissionVehicle | Unset): `{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full
-                parameter object.
+            vehicle (SubmissionVehicle | Unset): The car: a preset with numbers replaced by dotted path (`{"preset":
+                "metro-81-717",
+                "overrides": {"body.mass": 30000}}`; `preset` defaults to metro-81-717, so `{}` is the
+                paper's car), or a full parameter object (`GET /v1/presets/metro-81-717` is one).
             warmup_s (float | Unset): Simulated time before the record starts, s (default 5).
     """
 

@@ -11,7 +11,11 @@ T = TypeVar("T", bound="SubmissionVehicle")
 
 @_attrs_define
 class SubmissionVehicle:
-    """`{"preset": "metro-81-717", "overrides": {"body.mass": 30000}}` or a full parameter object."""
+    """The car: a preset with numbers replaced by dotted path (`{"preset": "metro-81-717",
+    "overrides": {"body.mass": 30000}}`; `preset` defaults to metro-81-717, so `{}` is the
+    paper's car), or a full parameter object (`GET /v1/presets/metro-81-717` is one).
+
+    """
 
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 

@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+
+class VehiclePresetOverridesContactLaw(StrEnum):
+    HERTZ = "hertz"
+    LINEAR = "linear"
+
+    def __str__(self) -> str:
+        return str(self.value)
