@@ -598,7 +598,7 @@ export interface components {
             /**
              * Format: double
              * @description Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static wheel
-             *     load is k3 ([`hertz_constant`]).
+             *     load is k3 (see `hertz_constant`).
              */
             c_h?: number | null;
             law: components["schemas"]["ContactLaw"];
@@ -1550,7 +1550,7 @@ export interface components {
          * @description A bump stop: a clearance each way from the static position and a stiffness, with an
          *     optional cubic (progressive) term: F = k·x + k3·x³ for a penetration x past the clearance.
          *     The clearances without a stiffness are a declared clearance: not integrated, the car stays
-         *     linear, and its stroke is checked against them ([`Stop::is_integrated`]).
+         *     linear, and its stroke is checked against them.
          */
         Stop: {
             /**
@@ -2105,7 +2105,7 @@ export interface components {
                 /**
                  * Format: double
                  * @description Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static wheel
-                 *     load is k3 ([`hertz_constant`]).
+                 *     load is k3 (see `hertz_constant`).
                  */
                 "contact.c_h"?: number;
                 /**

@@ -1,12 +1,15 @@
 //! The schema of a study's `vehicle` (issue 26): what the server requires of it, so that a
 //! document valid by the schema is not refused for a reason the schema could state.
 //!
-//! Two shapes, told apart by `oneOf` because no value has both: the full parameter object
-//! (`VehicleParams`, derived from the serde types, every group required, no `preset` key),
-//! or a preset form (`VehiclePreset`: `preset`, one of the presets, by default metro-81-717,
-//! and `overrides`, the car's numbers by dotted path, nothing else). The bound of each number
-//! on its own is the one `VehicleParams::validate` checks, from its constants; what ties one
-//! field to another is left to the server (the list is in [`super::openapi`]).
+//! Two shapes, no value of which is both: the full parameter object (`VehicleParams`, derived
+//! from the serde types, every group required, no `preset` or `overrides` key), or a preset
+//! form (`VehiclePreset`: `preset`, one of the presets, by default metro-81-717, and
+//! `overrides`, the car's parameters by dotted path, nothing else). The server tells them
+//! apart by the keys (`study::resolve`), and so does the schema, by `if`/`then`/`else`: as a
+//! `oneOf`, Optic refuses the full object's branch for its required fields (docs/api-policy.md).
+//! The bound of each number on its own is the one `VehicleParams::validate` checks, from its
+//! constants; what ties one field to another is left to the server (the list is in
+//! [`super::openapi`]).
 
 use std::collections::BTreeMap;
 

@@ -25,7 +25,7 @@ pub enum ContactLaw {
 pub struct Contact {
     pub law: ContactLaw,
     /// Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static wheel
-    /// load is k3 ([`hertz_constant`]).
+    /// load is k3 (see `hertz_constant`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub c_h: Option<f64>,
 }
@@ -33,7 +33,7 @@ pub struct Contact {
 /// A bump stop: a clearance each way from the static position and a stiffness, with an
 /// optional cubic (progressive) term: F = k·x + k3·x³ for a penetration x past the clearance.
 /// The clearances without a stiffness are a declared clearance: not integrated, the car stays
-/// linear, and its stroke is checked against them ([`Stop::is_integrated`]).
+/// linear, and its stroke is checked against them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Stop {

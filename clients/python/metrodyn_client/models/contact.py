@@ -20,7 +20,7 @@ class Contact:
             law (ContactLaw): The wheel–rail contact law (field `contact.law`).
             c_h (float | None | Unset): Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static
                 wheel
-                load is k3 ([`hertz_constant`]).
+                load is k3 (see `hertz_constant`).
     """
 
     law: ContactLaw

@@ -15,7 +15,7 @@ class Stop:
     """A bump stop: a clearance each way from the static position and a stiffness, with an
     optional cubic (progressive) term: F = k·x + k3·x³ for a penetration x past the clearance.
     The clearances without a stiffness are a declared clearance: not integrated, the car stays
-    linear, and its stroke is checked against them ([`Stop::is_integrated`]).
+    linear, and its stroke is checked against them.
 
         Attributes:
             clearance_down_m (float): Clearance in compression, m.

@@ -25,7 +25,7 @@ class VehiclePresetOverrides:
             bogie_roll_inertia (float | Unset):
             contact_c_h (float | Unset): Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static
                 wheel
-                load is k3 ([`hertz_constant`]).
+                load is k3 (see `hertz_constant`).
             contact_law (VehiclePresetOverridesContactLaw | Unset): The wheel–rail contact law (field `contact.law`).
             geometry_a (float | Unset):
             geometry_b1 (float | Unset):
