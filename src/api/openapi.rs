@@ -3,13 +3,22 @@
 //!
 //! utoipa derives the shapes from the serde types; the bounds live in code (`validate_*`),
 //! not in the types, and an internally tagged enum gets no `additionalProperties: false` on
-//! its variants although serde refuses unknown fields there. This pass adds both. What no
-//! JSON Schema can say (f_n < f_v ≤ the Nyquist frequency of `dt_s`, the shares a_j adding up
-//! to 1, the work bound over speeds × variants × realizations × steps, the spectral method
-//! needing the random track, a measured profile long enough for the run, the vehicle's own
-//! parameter rules) is checked on submission and answered 422 naming the field.
+//! its variants although serde refuses unknown fields there. This pass adds both, and the
+//! schema of `vehicle` ([`super::vehicle_schema`]: its two shapes, the bound of each number).
+//! What no JSON Schema can say (f_n < f_v ≤ the Nyquist frequency of `dt_s`, the shares a_j
+//! adding up to 1, the work bound over speeds × variants × realizations × steps, the spectral
+//! method needing the random track, a measured profile long enough for the run, the half
+//! wheelbase `geometry.a` below `geometry.l`), and what the document leaves to the server of
+//! the vehicle's rules that tie the presence or value of one field to another's (a contact's
+//! `c_h` only with the `hertz` law, a stop's `k3_n_m3` only beside its `k_n_m`, a current limit
+//! `i_max_a` only with `l_a` > 0; in `overrides`, a nonlinear element's other fields: a stop's
+//! both clearances, a contact's law; a nonlinear element needing the time method), is
+//! checked on submission and answered 422 naming the
+//! field.
 
 use serde_json::{Value, json};
+
+use super::vehicle_schema;
 
 use crate::sim::study::{
     DT_RANGE_S, MAX_COMPONENTS, MAX_IRREGULARITY_M, MAX_MEAN_MM, MAX_PROFILE_POINTS,
@@ -19,11 +28,16 @@ use crate::sim::study::{
 
 /// `doc` with the limits of the study document, and the bearer scheme with its 401 and 403
 /// answers on every operation that needs a key (a modifier of the derived document would
-/// see no paths: the routes join it later, from the router).
-pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenApi {
+/// see no paths: the routes join it later, from the router). The document as JSON, which
+/// the server serves: utoipa's types cannot hold all of it (`if`/`then`/`else`, a schema
+/// with no `type`, which they write but do not read back).
+pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> Value {
     utoipa::Modify::modify(&super::keys::BearerSecurity, &mut doc);
+    let components = doc.components.get_or_insert_with(Default::default);
+    components.schemas.extend(vehicle_schema::components());
     let mut value = serde_json::to_value(&doc).expect("an OpenAPI document serializes");
     let schemas = &mut value["components"]["schemas"];
+    vehicle_schema::vehicle(schemas);
     study_request(&mut schemas["StudyRequest"]["properties"]);
     nullable_control_laws(schemas);
     schemas["Submission"] = submission(&schemas["StudyRequest"]);
@@ -31,7 +45,7 @@ pub fn with_limits(mut doc: utoipa::openapi::OpenApi) -> utoipa::openapi::OpenAp
     track(&mut schemas["TrackSpec"]);
     component(&mut schemas["PsdComponent"]);
     database_unavailable(&mut value);
-    serde_json::from_value(value).expect("the tightened document is still OpenAPI")
+    value
 }
 
 /// The name of the shared 503 answer in `components.responses`.
