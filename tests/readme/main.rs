@@ -6,9 +6,11 @@
 //!   them) and must show the page's lines in order; `sh` blocks run as scripts (a line that
 //!   starts a server, a benchmark or a container is checked instead, and nodes on PostgreSQL
 //!   are started for real on `METRODYN_TEST_POSTGRES`); `json` blocks are study
-//!   documents the CLI must read; `python` blocks run with `python3` and `js` blocks with
-//!   `node`, and print the `text` block after them (`clients.rs`: those that use a client
-//!   need it installed). A block of another kind fails, so that nothing goes unchecked.
+//!   documents the CLI must read; `python` blocks run with the Python of a virtual
+//!   environment the tests make themselves and `js` blocks with `node`, and print the `text`
+//!   block after them (`clients.rs`; the clients and the packages the examples import are
+//!   installed from pinned versions under `target/`, `provision.rs`). A block of another kind
+//!   fails, so that nothing goes unchecked.
 //! - The study document under "Every default" (docs/study.md) is
 //!   `metrodyn run --print-defaults`, and runs.
 //! - The validation report (docs/validation.md) is what `metrodyn validate` prints, and passes.
@@ -24,6 +26,7 @@ mod clients;
 mod cluster;
 mod markdown;
 mod page;
+mod provision;
 mod reference_vehicle;
 mod script;
 mod session;

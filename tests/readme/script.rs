@@ -1,6 +1,7 @@
 //! An `sh` block: a script that must succeed. A line that would start a long-running server,
-//! a benchmark, a container or the test suite itself is checked instead of run: its arguments
-//! parse as `metrodyn`'s, and the benchmark, test, file or service it names exists. Servers
+//! a benchmark, a container or the test suite itself, or install a client into a reader's
+//! virtual environment, is checked instead of run: its arguments parse as `metrodyn`'s, and
+//! the benchmark, test, file, package or service it names exists. Servers
 //! and workers on PostgreSQL are then started for real (`cluster.rs`).
 
 use clap::Parser;
@@ -91,6 +92,8 @@ fn words(line: &str) -> Vec<&str> {
 fn is_checked(line: &str) -> bool {
     match words(line).as_slice() {
         ["cargo", ..] | ["docker", ..] | ["npm", ..] | ["node", ..] => true,
+        ["python3", "-m", "venv", ..] => true,
+        [pip, ..] if pip.ends_with("/bin/pip") => true,
         ["metrodyn", sub, ..] => matches!(*sub, "serve" | "worker" | "validate"),
         _ => false,
     }
@@ -104,6 +107,12 @@ pub fn check(line: &str) -> Result<(), String> {
         ["docker", "compose", "up", rest @ ..] => check_compose(rest),
         ["npm", "ci"] => exists("package-lock.json"),
         ["node", "--test", path] => exists(path),
+        // A reader's virtual environment for a client: the tests run the page's Python in
+        // one of their own, made from the same package (`provision.rs`).
+        ["python3", "-m", "venv", dir] if !dir.starts_with('-') => Ok(()),
+        [pip, "install", paths @ ..] if pip.ends_with("/bin/pip") && !paths.is_empty() => {
+            paths.iter().try_for_each(|p| exists(p))
+        }
         _ => Err("a command the test neither runs nor knows how to check".into()),
     }
 }
@@ -190,4 +199,10 @@ fn lines_that_are_not_run_are_checked() {
     assert!(check("cargo bench --bench no-such-bench").is_err());
     assert!(check("cargo test --test no-such-suite").is_err());
     assert!(check("docker compose up --scale nobody=3").is_err());
+    let (script, checked) =
+        split("python3 -m venv .venv\n.venv/bin/pip install ./clients/python\n");
+    assert_eq!((script.as_str(), checked.len()), (":\n:\n", 2));
+    assert_eq!(check(&checked[1]), Ok(()));
+    assert!(check(".venv/bin/pip install ./clients/no-such-client").is_err());
+    assert!(check(".venv/bin/pip install").is_err());
 }

@@ -44,9 +44,11 @@ pub fn run(block: &str, ws: &mut Workspace) -> Result<(), String> {
             tool_present(tool);
         }
     }
+    let steps = steps(block);
+    waits_before_reading(&steps)?;
     let mut ids: Vec<(String, String)> = Vec::new();
     let mut report = String::new();
-    for step in steps(block) {
+    for step in steps {
         let mut command = ws.localize(&step.command);
         for (shown, actual) in &ids {
             command = command.replace(shown, actual);
@@ -70,6 +72,51 @@ pub fn run(block: &str, ws: &mut Workspace) -> Result<(), String> {
     } else {
         Err(report)
     }
+}
+
+/// A study the session submits is read (results, charts, report, power) only after a command
+/// that waits for its end, as a reader who pastes the commands must: its events up to `end`,
+/// or a read of the study shown ended (the reader polls until it says so). The test itself
+/// waits after every submission (`wait_for_end`), so without this a session that reads too
+/// early would pass here and show a reader partial results.
+fn waits_before_reading(steps: &[Step]) -> Result<(), String> {
+    let mut waiting: Vec<String> = Vec::new();
+    for step in steps {
+        if is_submission(&step.command) {
+            waiting.extend(uuids(&step.shown.join("\n")));
+            continue;
+        }
+        let study = |id: &String| format!("/v1/studies/{id}");
+        if let Some(k) = waiting.iter().position(|id| waits_for(step, &study(id))) {
+            waiting.remove(k);
+        }
+        let reads = ["results", "plots/", "report", "power"];
+        let early = waiting.iter().find(|id| {
+            reads
+                .iter()
+                .any(|r| step.command.contains(&format!("{}/{r}", study(id))))
+        });
+        if let Some(id) = early {
+            return Err(format!(
+                "$ {}\nreads study {id} before the session waits for its end (show \
+                 `curl -sN …/v1/studies/{{id}}/events | grep -m1 '^event: end'`, or a read \
+                 of the study that shows it ended)",
+                step.command
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The step waits for the end of the study at `path` (`/v1/studies/<id>`).
+fn waits_for(step: &Step, path: &str) -> bool {
+    let ended = ["succeeded", "failed", "cancelled"].iter().any(|s| {
+        step.shown
+            .iter()
+            .any(|l| l.contains(&format!("\"status\":\"{s}\"")))
+    });
+    let read = step.command.contains(&format!("{path} ")) || step.command.ends_with(path);
+    step.command.contains(&format!("{path}/events")) || (read && ended)
 }
 
 fn is_submission(command: &str) -> bool {
@@ -200,6 +247,23 @@ fn mask_times(line: &str) -> String {
         }
     }
     out
+}
+
+#[test]
+fn a_session_waits_for_a_study_before_it_reads_its_results() {
+    let post = "$ curl -s -X POST localhost:8080/v1/studies -d '{}' | jq -r .id\n\
+                01a26932-00ea-763a-bae1-a9a90c9467b5\n";
+    let id = "01a26932-00ea-763a-bae1-a9a90c9467b5";
+    let read = format!("$ curl -s localhost:8080/v1/studies/{id}/results | jq .pieces\n");
+    let events = format!("$ curl -sN localhost:8080/v1/studies/{id}/events | grep -m1 end\n");
+    let poll = format!("$ curl -s localhost:8080/v1/studies/{id}\n{{\"status\":\"succeeded\"}}\n");
+    let running = format!("$ curl -s localhost:8080/v1/studies/{id}\n{{\"status\":\"running\"}}\n");
+    let check = |session: String| waits_before_reading(&steps(&session));
+    assert!(check(format!("{post}{read}")).is_err());
+    assert!(check(format!("{post}{running}{read}")).is_err());
+    assert_eq!(check(format!("{post}{events}{read}")), Ok(()));
+    assert_eq!(check(format!("{post}{poll}{read}")), Ok(()));
+    assert_eq!(check(read), Ok(()), "a study the session did not submit");
 }
 
 #[test]

@@ -7,7 +7,7 @@ use axum::http::StatusCode;
 use serde_json::{Value, json};
 
 use crate::support::{TestApp, small_study, spawn_app};
-use crate::webhooks::{Receiver, assert_verifies, has_standardwebhooks};
+use crate::webhooks::{Receiver, assert_verifies};
 
 /// A study submitted with `token`; its id and the `notify` of the 202.
 async fn submit_as(app: &TestApp, token: &str, study: &Value) -> (String, Value) {
@@ -28,8 +28,8 @@ fn study_of(body: &str) -> String {
 
 #[tokio::test]
 async fn a_keys_default_webhook_takes_its_studies_and_a_studys_own_wins() {
-    let verify =
-        has_standardwebhooks("a_keys_default_webhook_takes_its_studies_and_a_studys_own_wins");
+    // The virtual environment, before any server runs: the first use makes it (seconds).
+    crate::provision::python();
     let app = spawn_app();
     let admin = app.create_key("admin", "submit,read,admin", &[]);
     let (by_key, by_study) = (Receiver::start(&[200]).await, Receiver::start(&[200]).await);
@@ -48,9 +48,7 @@ async fn a_keys_default_webhook_takes_its_studies_and_a_studys_own_wins() {
     assert_eq!(shown, notify);
     let got = by_key.wait_for(1).await;
     assert_eq!(study_of(&got[0].body), id);
-    if verify {
-        assert_verifies(&got[0], &secret);
-    }
+    assert_verifies(&got[0], &secret);
 
     // Its own notify: its own URL and a secret of its own.
     let mut own = small_study();
@@ -60,9 +58,7 @@ async fn a_keys_default_webhook_takes_its_studies_and_a_studys_own_wins() {
     assert_ne!(own_secret, secret);
     let got = by_study.wait_for(1).await;
     assert_eq!(study_of(&got[0].body), own_id);
-    if verify {
-        assert_verifies(&got[0], own_secret);
-    }
+    assert_verifies(&got[0], own_secret);
     assert_eq!(by_key.received().len(), 1, "the study's own notify won");
 
     // A key without a default: no notify.
@@ -113,9 +109,8 @@ async fn a_bad_key_notify_is_refused_naming_its_field() {
 
 #[tokio::test]
 async fn the_keys_command_sets_a_default_webhook_and_the_server_checks_it_again() {
-    let verify = has_standardwebhooks(
-        "the_keys_command_sets_a_default_webhook_and_the_server_checks_it_again",
-    );
+    // The virtual environment, before any server runs: the first use makes it (seconds).
+    crate::provision::python();
     let app = spawn_app();
     let receiver = Receiver::start(&[200]).await;
     let url = receiver.url();
@@ -137,9 +132,7 @@ async fn the_keys_command_sets_a_default_webhook_and_the_server_checks_it_again(
     assert_eq!(shown, json!({"url": url, "events": ["study.succeeded"]}));
     let got = receiver.wait_for(1).await;
     assert_eq!(study_of(&got[0].body), id);
-    if verify {
-        assert_verifies(&got[0], secret);
-    }
+    assert_verifies(&got[0], secret);
     assert!(!app.keys(&["list"]).contains(secret));
 
     // The command line checks the form and the events; the server the destination.

@@ -64,6 +64,10 @@ mod pg_cluster;
 mod planted;
 mod plots;
 mod postgres;
+// The Node half of it serves tests/readme alone.
+#[allow(dead_code)]
+#[path = "../readme/provision.rs"]
+mod provision;
 mod recovery;
 mod results;
 mod skip;

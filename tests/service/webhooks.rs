@@ -12,7 +12,6 @@ use axum::http::{HeaderMap, StatusCode};
 use serde_json::{Value, json};
 
 use crate::nodes::Node;
-use crate::skip::{in_ci, report_skipped};
 use crate::support::{
     AppOptions, STUDY_DEADLINE, TestApp, TestDatabase, gated_app, small_study, spawn_app,
 };
@@ -421,9 +420,8 @@ print("verified")
 
 #[tokio::test]
 async fn the_signature_verifies_with_the_standardwebhooks_package() {
-    if !has_standardwebhooks("the_signature_verifies_with_the_standardwebhooks_package") {
-        return;
-    }
+    // The virtual environment, before any server runs: the first use makes it (seconds).
+    crate::provision::python();
     let receiver = Receiver::start(&[200]).await;
     let app = spawn_app();
     let (id, secret) = submit(&app, json!({"url": receiver.url()})).await;
@@ -432,7 +430,8 @@ async fn the_signature_verifies_with_the_standardwebhooks_package() {
     assert_verifies(&got[0], &secret);
 }
 
-/// The delivery verifies with `secret` by the `standardwebhooks` package (VERIFY).
+/// The delivery verifies with `secret` by the `standardwebhooks` package (VERIFY), which the
+/// tests' virtual environment holds (tests/readme/provision.rs).
 pub fn assert_verifies(got: &Received, secret: &str) {
     let headers: serde_json::Map<String, Value> =
         ["webhook-id", "webhook-timestamp", "webhook-signature"]
@@ -444,23 +443,9 @@ pub fn assert_verifies(got: &Received, secret: &str) {
     assert_eq!(out.trim(), "verified");
 }
 
-/// Whether python3 has `standardwebhooks` (CI must); a test without it reports itself skipped.
-pub fn has_standardwebhooks(test: &str) -> bool {
-    let python = std::process::Command::new("python3")
-        .args(["-c", "import standardwebhooks"])
-        .output();
-    if python.is_ok_and(|o| o.status.success()) {
-        return true;
-    }
-    let reason = "python3 with the standardwebhooks package (pip install standardwebhooks==1.4.2)";
-    assert!(!in_ci(), "CI needs {reason}");
-    report_skipped(test, reason);
-    false
-}
-
 pub fn run_python(script: &str, input: &str) -> String {
     use std::io::Write;
-    let mut child = std::process::Command::new("python3")
+    let mut child = std::process::Command::new(crate::provision::python())
         .args(["-c", script])
         .stdin(std::process::Stdio::piped())
         .stdout(std::process::Stdio::piped())
