@@ -32,17 +32,40 @@ const KEEP: &str = env!("CARGO_TARGET_TMPDIR");
 
 /// The interpreter of the tests' virtual environment, made on first use.
 pub fn python() -> &'static Path {
-    static PYTHON: OnceLock<PathBuf> = OnceLock::new();
-    PYTHON.get_or_init(|| provisioned("python", &python_inputs(), make_venv).join("bin/python"))
+    static PYTHON: Made = OnceLock::new();
+    once(&PYTHON, || {
+        provisioned("python", &python_inputs(), make_venv).join("bin/python")
+    })
 }
 
 /// The TypeScript client installed as a package (`node_modules/metrodyn-client`) beside its
 /// dependencies, made on first use: a link to it lets an example import `metrodyn-client`.
 pub fn typescript_client() -> &'static Path {
-    static CLIENT: OnceLock<PathBuf> = OnceLock::new();
-    CLIENT.get_or_init(|| {
+    static CLIENT: Made = OnceLock::new();
+    once(&CLIENT, || {
         provisioned("node", &node_inputs(), make_node_modules).join("node_modules/metrodyn-client")
     })
+}
+
+/// What a process made, or why it could not.
+type Made = OnceLock<Result<PathBuf, String>>;
+
+/// `make` run once per process. A failure (a panic: no network, no `venv`) is kept and
+/// repeated to every later caller, so that the tests that need it do not each retry a
+/// download that failed.
+fn once(made: &'static Made, make: fn() -> PathBuf) -> &'static Path {
+    let made = made.get_or_init(|| {
+        std::panic::catch_unwind(make).map_err(|e| {
+            e.downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default()
+        })
+    });
+    match made {
+        Ok(path) => path,
+        Err(why) => panic!("the tests could not make what they need: {why}"),
+    }
 }
 
 /// The directory `test-<kind>-<digest of inputs>` of `target/tmp`, built by `build` if it is
@@ -61,7 +84,10 @@ fn provisioned(kind: &str, inputs: &[u8], build: fn(&Path)) -> PathBuf {
     let scratch = keep.join(format!(".{name}.{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&scratch);
     std::fs::create_dir_all(&scratch).unwrap();
-    build(&scratch);
+    if let Err(failure) = std::panic::catch_unwind(|| build(&scratch)) {
+        let _ = std::fs::remove_dir_all(&scratch);
+        std::panic::resume_unwind(failure);
+    }
     // A directory is renamed onto a path only if nothing (or an empty directory) is there:
     // when another process renamed its copy first, ours goes.
     if let Err(e) = std::fs::rename(&scratch, &dir) {
