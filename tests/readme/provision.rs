@@ -12,9 +12,11 @@
 //! change of any of them makes a new one and an unchanged one is reused across runs. It is
 //! built in a scratch directory and renamed into place, which is atomic: test binaries that
 //! race (the service and readme suites, or two `cargo test` at once) each build one, the first
-//! rename wins and the others use it. Within a process, the first test that needs one builds
-//! it and the others wait (`OnceLock`). A failure to make one (no network to PyPI or npm, no
-//! `venv` module) fails the test that needed it, with the command's output.
+//! rename wins and the others use it. (A virtual environment survives the move: only its
+//! `bin/python` is used, never the scripts beside it, whose `#!` lines name the scratch
+//! path.) Within a process, the first test that needs one builds it and the others wait
+//! (`OnceLock`). A failure to make one (no network to PyPI or npm, no `venv` module) fails
+//! every test that needs it with the failing command's output, tried once per process.
 //!
 //! Shared with `tests/service` (the webhook signature verified by `standardwebhooks`), which
 //! includes this file by its path.
