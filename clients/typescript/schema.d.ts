@@ -648,7 +648,7 @@ export interface components {
         ControlLawName: string;
         /**
          * @description One controlled variant: the electromechanical car (its preset and overrides) with R_n(t)
-         *     set by `law` from the velocities it measures, held over each time step.
+         *     set by `law` from the velocities it measures at each control instant, held until the next.
          * @example {
          *       "c_sky_n_s_m": 40000,
          *       "law": "skyhook",
@@ -673,6 +673,19 @@ export interface components {
              * @description Skyhook gain, N·s/m (`skyhook`, `hybrid`).
              */
             c_sky_n_s_m?: number | null;
+            /**
+             * Format: double
+             * @description The controller's period T_c, ms (default 1): it samples its sensors every T_c and
+             *     holds the R_n it sets until the next sample. The time step `dt_s` must divide it.
+             */
+            control_period_ms?: number;
+            /**
+             * Format: double
+             * @description `skyhook-on-off`: a hysteresis on its test of v_body·v_rel, m/s (default 0): R_n goes
+             *     to r_min once the product exceeds d², to r_max once it falls below −d², and keeps
+             *     its value in between.
+             */
+            deadband_m_s?: number | null;
             law: components["schemas"]["LawKind"];
             /** @description The variant's name: `[a-z0-9-]{1,32}`, unique, neither `spring` nor `electromechanical`. */
             name: string;
@@ -686,6 +699,11 @@ export interface components {
              * @description Lowest load resistance the law may set, Ω (largest damping).
              */
             r_min_ohm: number;
+            /**
+             * Format: double
+             * @description `constant`: the load resistance held, Ω, within [r_min_ohm, r_max_ohm].
+             */
+            r_ohm?: number | null;
             /**
              * Format: double
              * @description Time constant of a first-order lag on the measured velocities, ms (default 0).
@@ -923,7 +941,7 @@ export interface components {
          * @description The laws (field `law`).
          * @enum {string}
          */
-        LawKind: "skyhook-on-off" | "skyhook" | "groundhook" | "hybrid";
+        LawKind: "skyhook-on-off" | "skyhook" | "groundhook" | "hybrid" | "constant";
         /** @description Permissible values (Table 1, eq. 15); every one may be overridden. */
         Limits: {
             /**
@@ -1267,6 +1285,7 @@ export interface components {
             /** @description Conditions a reader must know about (wheel lift, meaningless maximum formula, …). */
             flags: string[];
             nonlinear_series?: components["schemas"]["NonlinearSeries"] | null;
+            power_balance?: components["schemas"]["PowerBalance"] | null;
             /** @description Statistics of every response process (mean over realizations), by output name. */
             processes: Record<string, never>;
             /** Format: int32 */
@@ -1297,6 +1316,26 @@ export interface components {
              *     which `control_law` names.
              */
             variant: components["schemas"]["Variant"];
+        };
+        /**
+         * @description The energy balance of the absorbers over a record, summed over the four, W:
+         *     `mechanical_w` (k_e·i·w, taken from the motion) = `load_w` (R_n·i², harvested) + `copper_w`
+         *     (R_a·i²) + `stored_w` (the change of L_a·i²/2 over the record's duration).
+         */
+        PowerBalance: {
+            /** Format: double */
+            copper_w: number;
+            /** Format: double */
+            load_w: number;
+            /** Format: double */
+            mechanical_w: number;
+            /**
+             * Format: double
+             * @description (mechanical − load − copper − stored)/mechanical.
+             */
+            residual: number;
+            /** Format: double */
+            stored_w: number;
         };
         PowerPoint: {
             /** Format: double */

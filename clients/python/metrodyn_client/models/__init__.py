@@ -64,6 +64,7 @@ from .piece_result import PieceResult
 from .piece_result_indicators import PieceResultIndicators
 from .piece_result_parameters_type_0 import PieceResultParametersType0
 from .plot_plot import PlotPlot
+from .power_balance import PowerBalance
 from .power_format import PowerFormat
 from .power_point import PowerPoint
 from .power_report import PowerReport
@@ -192,6 +193,7 @@ __all__ = (
     "PieceResultIndicators",
     "PieceResultParametersType0",
     "PlotPlot",
+    "PowerBalance",
     "PowerFormat",
     "PowerPoint",
     "PowerReport",

@@ -2,6 +2,7 @@ from enum import StrEnum
 
 
 class LawKind(StrEnum):
+    CONSTANT = "constant"
     GROUNDHOOK = "groundhook"
     HYBRID = "hybrid"
     SKYHOOK = "skyhook"

@@ -12,6 +12,7 @@ if TYPE_CHECKING:
     from ..models.comfort_details import ComfortDetails
     from ..models.nonlinear_series import NonlinearSeries
     from ..models.piece_details_processes import PieceDetailsProcesses
+    from ..models.power_balance import PowerBalance
     from ..models.spectra import Spectra
     from ..models.track_details import TrackDetails
 
@@ -35,6 +36,7 @@ class PieceDetails:
         wheel_unloading (list[float]): Wheel unloading H(ΔF)/P of each wheel 1L … 4R.
         en12299 (ComfortDetails | None | Unset):
         nonlinear_series (None | NonlinearSeries | Unset):
+        power_balance (None | PowerBalance | Unset):
     """
 
     flags: list[str]
@@ -46,11 +48,13 @@ class PieceDetails:
     wheel_unloading: list[float]
     en12299: ComfortDetails | None | Unset = UNSET
     nonlinear_series: None | NonlinearSeries | Unset = UNSET
+    power_balance: None | PowerBalance | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.comfort_details import ComfortDetails  # noqa: PLC0415
         from ..models.nonlinear_series import NonlinearSeries  # noqa: PLC0415
+        from ..models.power_balance import PowerBalance  # noqa: PLC0415
 
         flags = self.flags
 
@@ -82,6 +86,14 @@ class PieceDetails:
         else:
             nonlinear_series = self.nonlinear_series
 
+        power_balance: dict[str, Any] | None | Unset
+        if isinstance(self.power_balance, Unset):
+            power_balance = UNSET
+        elif isinstance(self.power_balance, PowerBalance):
+            power_balance = self.power_balance.to_dict()
+        else:
+            power_balance = self.power_balance
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -99,6 +111,8 @@ class PieceDetails:
             field_dict["en12299"] = en12299
         if nonlinear_series is not UNSET:
             field_dict["nonlinear_series"] = nonlinear_series
+        if power_balance is not UNSET:
+            field_dict["power_balance"] = power_balance
 
         return field_dict
 
@@ -107,6 +121,7 @@ class PieceDetails:
         from ..models.comfort_details import ComfortDetails  # noqa: PLC0415
         from ..models.nonlinear_series import NonlinearSeries  # noqa: PLC0415
         from ..models.piece_details_processes import PieceDetailsProcesses  # noqa: PLC0415
+        from ..models.power_balance import PowerBalance  # noqa: PLC0415
         from ..models.spectra import Spectra  # noqa: PLC0415
         from ..models.track_details import TrackDetails  # noqa: PLC0415
 
@@ -159,6 +174,23 @@ class PieceDetails:
 
         nonlinear_series = _parse_nonlinear_series(d.pop("nonlinear_series", UNSET))
 
+        def _parse_power_balance(data: object) -> None | PowerBalance | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                power_balance_type_0 = PowerBalance.from_dict(data)
+
+                return power_balance_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | PowerBalance | Unset, data)
+
+        power_balance = _parse_power_balance(d.pop("power_balance", UNSET))
+
         piece_details = cls(
             flags=flags,
             processes=processes,
@@ -169,6 +201,7 @@ class PieceDetails:
             wheel_unloading=wheel_unloading,
             en12299=en12299,
             nonlinear_series=nonlinear_series,
+            power_balance=power_balance,
         )
 
         piece_details.additional_properties = d
