@@ -12,7 +12,7 @@ use nalgebra::{DMatrix, Matrix4, Vector4};
 
 use super::clock::{Controller, ControllerState, Instant, Since};
 use super::held_step::{CurrentIntegral, Held, Reference, add_columns, held_input};
-use super::powers::{self, Machine, PowerForms, Readings, RecordIntegrals};
+use super::powers::{self, Machine, OuterSums, PowerForms, Readings, RecordIntegrals};
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace};
 use crate::sim::error::{InputError, SimError};
@@ -176,8 +176,8 @@ struct Run {
     state: ControllerState,
     /// z = [x_k; u_k; v] of the (half) step just taken.
     z: Vec<f64>,
-    whole: Vec<f64>,
-    halves: Vec<f64>,
+    whole: OuterSums,
+    halves: OuterSums,
     /// Σ ΔR_j·i_{j,end}·∫i_j dt: the load's part above r_min (its voltage held over a step).
     held: [f64; 4],
     integrals: RecordIntegrals,
@@ -234,14 +234,11 @@ impl HeldStepper {
                 }
             }
             _ => {
-                powers::add_outer(
-                    if half {
-                        &mut run.halves
-                    } else {
-                        &mut run.whole
-                    },
-                    &run.z,
-                );
+                if half {
+                    run.halves.add(&run.z);
+                } else {
+                    run.whole.add(&run.z);
+                }
                 step.current_integral(ns, &run.z)
             }
         };
@@ -352,7 +349,7 @@ impl Stepper for HeldStepper {
             };
             since = self.step_from(&mut run, &u, instant == Some(Instant::MidStep), part);
         })?;
-        *record.control.powers = Some(self.powers(&run, window));
+        *record.control.powers = Some(self.powers(&mut run, window));
         Ok(())
     }
 }
@@ -366,8 +363,8 @@ impl HeldStepper {
             buffer: vec![0.0; self.whole.reference.buffer_len()],
             state: self.controller.start(start),
             z: vec![0.0; n],
-            whole: vec![0.0; powers::packed_len(n)],
-            halves: vec![0.0; powers::packed_len(n)],
+            whole: OuterSums::default(),
+            halves: OuterSums::default(),
             held: [0.0; 4],
             integrals: RecordIntegrals::default(),
         };
@@ -376,10 +373,10 @@ impl HeldStepper {
     }
 
     /// The record's powers from what the run added up, over the span its samples stand for.
-    fn powers(&self, run: &Run, window: Window) -> AbsorberPowers {
+    fn powers(&self, run: &mut Run, window: Window) -> AbsorberPowers {
         let (whole, halves) = (
-            self.forms.over(&run.whole),
-            self.forms.over_halves(&run.halves),
+            self.forms.over(&run.whole.packed()),
+            self.forms.over_halves(&run.halves.packed()),
         );
         let mut integrals = run.integrals;
         for j in 0..4 {

@@ -10,7 +10,7 @@ use nalgebra::DMatrix;
 
 use super::clock::{Controller, ControllerState, Instant, Since};
 use super::law::Sensed;
-use super::powers::{self, Machine, PowerForms, Readings, RecordIntegrals};
+use super::powers::{self, Machine, OuterSums, PowerForms, Readings, RecordIntegrals};
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace};
 use crate::sim::car::vehicle::Absorber;
@@ -38,8 +38,9 @@ pub struct SwitchedStepper {
 struct Combo {
     whole: StepKernel,
     half: StepKernel,
-    /// The sensors' readings half a step after z, as rows over z (8 × n, row-major: absorber
-    /// j's body at 2j, its bogie at 2j + 1).
+    /// The sensors' readings half a step after z, as columns over z (n × 8, one column of the
+    /// eight per entry of z: absorber j's body at 2j, its bogie at 2j + 1), so that the eight
+    /// readings are one pass over z.
     mid_sensors: Vec<f64>,
     forms: PowerForms,
     resistance: [f64; 4],
@@ -130,7 +131,7 @@ fn combo(
         Ok(StepKernel::new(&disc.phi, &disc.gamma))
     };
     let m = step_matrix(&held);
-    let mid_sensors = powers::rows_of(&(&m * (dt / 2.0)).exp(), sensors);
+    let mid_sensors = transposed(&powers::rows_of(&(&m * (dt / 2.0)).exp(), sensors), 8);
     Ok(Combo {
         whole: kernel(dt)?,
         half: kernel(dt / 2.0)?,
@@ -138,6 +139,36 @@ fn combo(
         forms: PowerForms::new(&m, dt, readings)?,
         resistance,
     })
+}
+
+/// The `rows` × n matrix `m` (row-major) as n × `rows`, row-major.
+fn transposed(m: &[f64], rows: usize) -> Vec<f64> {
+    let n = m.len() / rows;
+    (0..n * rows)
+        .map(|k| m[(k % rows) * n + k / rows])
+        .collect()
+}
+
+/// The eight sensor readings of z from their columns (n × 8, row-major): one pass over z,
+/// the eight sums side by side in vector registers, two chains (the even entries of z and
+/// the odd) so that a sum does not wait on the one before it.
+#[inline]
+fn eight_readings(columns: &[f64], z: &[f64]) -> [f64; 8] {
+    let mut acc = [[0.0; 8]; 2];
+    let mut pairs = columns.chunks_exact(16).zip(z.chunks_exact(2));
+    for (column, pair) in &mut pairs {
+        for r in 0..8 {
+            acc[0][r] += column[r] * pair[0];
+            acc[1][r] += column[8 + r] * pair[1];
+        }
+    }
+    if z.len() % 2 == 1 {
+        let (column, last) = (&columns[8 * (z.len() - 1)..], z[z.len() - 1]);
+        for r in 0..8 {
+            acc[0][r] += column[r] * last;
+        }
+    }
+    std::array::from_fn(|r| acc[0][r] + acc[1][r])
 }
 
 /// M of ż = M·z over a step, z = [x; η; δ]: the rails a line (η̇ = δ, δ̇ = 0).
@@ -156,16 +187,16 @@ fn step_matrix(ss: &StateSpace) -> DMatrix<f64> {
 /// What a run adds up for the record's powers: per combination the outer products of its
 /// whole steps and of its half steps in the record, and the half steps at the span's ends.
 struct Tally {
-    whole: Vec<Vec<f64>>,
-    halves: Vec<Vec<f64>>,
+    whole: Vec<OuterSums>,
+    halves: Vec<OuterSums>,
     integrals: RecordIntegrals,
 }
 
 impl Tally {
     fn new(combos: usize) -> Tally {
         Tally {
-            whole: vec![Vec::new(); combos],
-            halves: vec![Vec::new(); combos],
+            whole: vec![OuterSums::default(); combos],
+            halves: vec![OuterSums::default(); combos],
             integrals: RecordIntegrals::default(),
         }
     }
@@ -177,10 +208,7 @@ impl Tally {
         } else {
             &mut self.whole[c]
         };
-        if sums.is_empty() {
-            sums.resize(powers::packed_len(z.len()), 0.0);
-        }
-        powers::add_outer(sums, z);
+        sums.add(z);
     }
 
     /// Half of a whole step from z under `combo`, its first half or its second.
@@ -200,16 +228,16 @@ impl Tally {
 
     /// The integrals over the span, the outer products contracted with their forms.
     fn finish(mut self, combos: &[Combo]) -> RecordIntegrals {
-        let (whole, halves) = (
+        let (mut whole, mut halves) = (
             std::mem::take(&mut self.whole),
             std::mem::take(&mut self.halves),
         );
         for (c, combo) in combos.iter().enumerate() {
             if !whole[c].is_empty() {
-                self.add_values(combo, &combo.forms.over(&whole[c]));
+                self.add_values(combo, &combo.forms.over(&whole[c].packed()));
             }
             if !halves[c].is_empty() {
-                self.add_values(combo, &combo.forms.over_halves(&halves[c]));
+                self.add_values(combo, &combo.forms.over_halves(&halves[c].packed()));
             }
         }
         self.integrals
@@ -241,14 +269,10 @@ impl SwitchedStepper {
             return Stepped::Whole;
         }
         let combo = &self.combos[*c];
-        let n = combo.forms.n();
-        let reading: [Sensed; 4] = std::array::from_fn(|j| {
-            let row = |r: usize| &combo.mid_sensors[r * n..(r + 1) * n];
-            let dot = |r: usize| row(r).iter().zip(&z[..]).map(|(a, b)| a * b).sum();
-            Sensed {
-                v_body: dot(2 * j),
-                v_bogie: dot(2 * j + 1),
-            }
+        let sensed = eight_readings(&combo.mid_sensors, z);
+        let reading: [Sensed; 4] = std::array::from_fn(|j| Sensed {
+            v_body: sensed[2 * j],
+            v_bogie: sensed[2 * j + 1],
         });
         self.controller.read(reading, Since::HalfStep, state);
         if !self.controller.act(state) {
