@@ -7,7 +7,8 @@
 //!
 //! What a realization must allocate is its own result, the `Measures` the piece's indicators
 //! are computed from: one vector of process statistics, the floor PSD at each of the two
-//! pivots and, for the random track by the time method, the PSD of the generated rail. The
+//! pivots, for the random track by the time method the PSD of the generated rail, and for a
+//! record of a whole 5 s block or more the r.m.s. of each pivot's blocks (EN 12299). The
 //! difference must be exactly R times that: one vector more per realization (a fresh rail
 //! buffer, a copied curve, a growing vector) and the test fails.
 
@@ -62,8 +63,23 @@ fn allocations_so_far() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
+/// `flag` with each run of digits (a number) as one `#`.
+fn masked(flag: &str) -> String {
+    let mut out = String::new();
+    for c in flag.chars() {
+        if !c.is_ascii_digit() {
+            out.push(c);
+        } else if !out.ends_with('#') {
+            out.push('#');
+        }
+    }
+    out
+}
+
 /// Allocations of each piece of the study `doc` on a plan that has run that piece once; and
-/// the flags of the pieces (they are formatted strings: equal flags, equal allocations).
+/// the flags of the pieces, their digits masked (they are formatted strings: flags equal but
+/// for their numbers, such as the 5 s blocks pooled over R or 2R realizations, are formatted
+/// from the same pieces into a string sized from those pieces, so with equal allocations).
 fn allocations_per_piece(doc: &str) -> Vec<(u64, Vec<String>)> {
     let plan = Plan::new(parse_study(doc.as_bytes()).expect("a valid study"));
     (0..plan.pieces().len())
@@ -72,7 +88,10 @@ fn allocations_per_piece(doc: &str) -> Vec<(u64, Vec<String>)> {
             let before = allocations_so_far();
             let result = plan.run_piece(index).expect("the piece runs again");
             let count = allocations_so_far() - before;
-            (count, result.details.flags)
+            (
+                count,
+                result.details.flags.iter().map(|f| masked(f)).collect(),
+            )
         })
         .collect()
 }
@@ -106,6 +125,9 @@ const SHORT: &str = r#""speeds_kmh":[70],"samples":4096,"warmup_s":1"#;
 /// Vectors a realization's `Measures` owns: process statistics and two floor PSDs.
 const MEASURES_VECTORS: u64 = 3;
 
+/// And with a whole 5 s block in its record: the blocks' r.m.s. at each pivot (EN 12299).
+const BLOCK_VECTORS: u64 = 2;
+
 #[test]
 fn a_time_piece_on_the_random_track_allocates_per_realization_only_its_measures() {
     let r = 3;
@@ -130,7 +152,8 @@ fn a_time_piece_with_coherent_rails_and_a_mean_allocates_only_its_measures() {
 }
 
 /// A standard spectrum draws two processes (vertical profile and roll angle) per realization,
-/// each with its own kept convolver: no more allocations than the paper's track.
+/// each with its own kept convolver: no more allocations than the paper's track. Its record
+/// (16.4 s) holds 3 whole 5 s blocks.
 #[test]
 fn a_time_piece_on_a_standard_spectrum_allocates_only_its_measures() {
     // A record long enough that the coupler's slow processes carry no flag either way.
@@ -139,7 +162,7 @@ fn a_time_piece_on_a_standard_spectrum_allocates_only_its_measures() {
         "track":{"kind":"random","spectrum":"ore-b176-low","weights":2000}}"#;
     assert_eq!(
         extra_allocations(doc, r),
-        vec![r as u64 * (MEASURES_VECTORS + 1)]
+        vec![r as u64 * (MEASURES_VECTORS + 1 + BLOCK_VECTORS)]
     );
 }
 

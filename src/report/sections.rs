@@ -321,6 +321,11 @@ pub fn comfort(result: &StudyResult) -> String {
                 let value = p.indicators.get(&format!("en12299_nmv_z{}", k + 1));
                 match (value, c.nmv_vertical_class.get(k).cloned().flatten()) {
                     (Some(v), Some(class)) => format!("{} ({class})", num(v.value)),
+                    (Some(v), None) => format!(
+                        "{} (no class: fewer than {} blocks)",
+                        num(v.value),
+                        c.blocks_required
+                    ),
                     _ => "–".to_string(),
                 }
             };
@@ -339,17 +344,18 @@ pub fn comfort(result: &StudyResult) -> String {
     let header = [
         "speed",
         "variant",
-        "5 s blocks",
+        "5 s blocks (all realizations)",
         "N_MV vertical term, pivot 1",
         "N_MV vertical term, pivot 2",
     ]
     .map(String::from);
     format!(
         "<p>EN 12299, vertical: 6 × the 95th percentile of the r.m.s. of the Wb-weighted floor \
-         acceleration over consecutive 5 s blocks — the vertical term of the mean comfort N_MV, \
-         not N_MV itself — with its comfort class (&lt; 1 very comfortable, 1–2 comfortable, \
-         2–4 medium, 4–5 uncomfortable, ≥ 5 very uncomfortable); – where the record gave no \
-         whole block (the flags say why).</p>\n{}",
+         acceleration over consecutive 5 s blocks, pooled over the realizations — the vertical \
+         term of the mean comfort N_MV, not N_MV itself — with its comfort class (&lt; 1 very \
+         comfortable, 1–2 comfortable, 2–4 medium, 4–5 uncomfortable, ≥ 5 very uncomfortable) \
+         once it rests on the standard's 60 blocks (5 min); – where the record gave no whole \
+         block (the flags say why).</p>\n{}",
         table(Some("comfort-table"), &header, &rows)
     )
 }

@@ -28,6 +28,7 @@
 //! - `designs`: sweeps, optimisation, calibration and standard track spectra.
 //! - `design_plots`: their charts (sweep, heat map, trace, residuals) and report section.
 //! - `compare_plots`: the variants compared at the design speed (trade-off, comfort).
+//! - `comfort`: EN 12299's mean comfort from the blocks of all realizations, its class from 60.
 //! - `nonlinear`: the nonlinear car's elements, their 422s and a study end to end;
 //!   `nonlinear_plots`: its charts (contact forces, stops) and the report with them.
 //! - `design_laws`: design studies over control-law parameters (`control_laws.<name>.<field>`).
@@ -47,6 +48,7 @@ mod auth;
 mod backends;
 mod caching;
 mod cluster;
+mod comfort;
 mod compare_plots;
 mod control;
 mod controlled;

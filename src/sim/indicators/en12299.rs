@@ -1,7 +1,8 @@
 //! Ride comfort by EN 12299, vertical (docs/model.md §5 "further indicators"): from the
 //! Wb-weighted floor acceleration, its r.m.s., the continuous comfort (the r.m.s. over a
 //! running 5 s window) and the vertical term of the mean comfort N_MV (6 × the 95th
-//! percentile of the r.m.s. of consecutive 5 s blocks), with the class of that term.
+//! percentile of the r.m.s. of consecutive 5 s blocks, pooled over a speed's realizations),
+//! with the class of that term once it rests on the standard's 60 blocks.
 
 use super::weighting::WB;
 
@@ -14,22 +15,26 @@ pub const PERCENTILE: f64 = 0.95;
 /// Factor of the mean comfort: N_MV = 6·√(Σ a²_P95); its vertical term is 6·a_ZP95.
 pub const NMV_FACTOR: f64 = 6.0;
 
+/// The 5 s blocks the standard method of the mean comfort takes (5 min of running): the 95th
+/// percentile of fewer is biased low (of 6 normal values ≈ 1.11σ against 1.645σ), so a term
+/// resting on fewer gets no comfort class.
+pub const NMV_MIN_BLOCKS: usize = 60;
+
 /// |Wb(f)| of EN 12299 as ISO 8041 tabulates it (constants at [`WB`]).
 pub fn en12299_wb(f_hz: f64) -> f64 {
     WB.gain(f_hz)
 }
 
 /// What one Wb-weighted record gives.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct ComfortTerms {
     /// r.m.s. of the whole weighted record, m/s².
     pub awz: f64,
     /// The largest r.m.s. over a running 5 s window (None: the record is shorter than 5 s).
     pub cc_max: Option<f64>,
-    /// The vertical term of N_MV, 6·a_ZP95 (None: no whole 5 s block).
-    pub nmv: Option<f64>,
-    /// Consecutive whole 5 s blocks in the record.
-    pub blocks: usize,
+    /// The r.m.s. of each consecutive whole 5 s block, in record order (empty: none); the
+    /// vertical term of N_MV pools them over realizations ([`pooled_nmv`]).
+    pub block_rms: Vec<f64>,
 }
 
 /// Spacing of the continuous comfort C_Cz(t) a piece keeps (the windows ending every 0.5 s:
@@ -46,32 +51,37 @@ pub fn series_samples(dt: f64) -> usize {
     (SERIES_STEP_S / dt).round().max(1.0) as usize
 }
 
-/// The EN 12299 terms of a weighted record `y` (mean zero) sampled every `dt`; `blocks`
-/// is scratch for the block r.m.s. values (kept by the caller so a realization does not
-/// allocate). With `series`, it is cleared and receives C_Cz(t), the r.m.s. of the window
-/// ending at every [`series_samples`]-th sample from the first whole window on; the same
-/// pass over the record gives the largest one.
-pub fn comfort_terms(
-    y: &[f64],
-    dt: f64,
-    blocks: &mut Vec<f64>,
-    series: Option<&mut Vec<f64>>,
-) -> ComfortTerms {
+/// The EN 12299 terms of a weighted record `y` sampled every `dt`. With `series`, it is
+/// cleared and receives C_Cz(t), the r.m.s. of the window ending at every
+/// [`series_samples`]-th sample from the first whole window on; the same pass over the
+/// record gives the largest one.
+pub fn comfort_terms(y: &[f64], dt: f64, series: Option<&mut Vec<f64>>) -> ComfortTerms {
     let window = block_samples(dt);
     let every = series_samples(dt);
-    let awz = rms(y);
-    blocks.clear();
-    blocks.extend(y.chunks_exact(window).map(rms));
-    let nmv = (!blocks.is_empty()).then(|| {
-        blocks.sort_by(f64::total_cmp);
-        NMV_FACTOR * percentile_of_sorted(blocks, PERCENTILE)
-    });
     ComfortTerms {
-        awz,
+        awz: rms(y),
         cc_max: running_windows(y, window, every, series),
-        nmv,
-        blocks: blocks.len(),
+        block_rms: y.chunks_exact(window).map(rms).collect(),
     }
+}
+
+/// The vertical term of N_MV, 6·a_ZP95, from the 5 s blocks of all the realizations of a
+/// speed: the 95th percentile ([`percentile_of_sorted`]) of their union, not the mean of each
+/// realization's. None without a block; NaN when a block is.
+pub fn pooled_nmv<'a>(realizations: impl Iterator<Item = &'a [f64]> + Clone) -> Option<f64> {
+    let total: usize = realizations.clone().map(<[f64]>::len).sum();
+    if total == 0 {
+        return None;
+    }
+    let mut all = Vec::with_capacity(total);
+    for blocks in realizations {
+        all.extend_from_slice(blocks);
+    }
+    if all.iter().any(|b| b.is_nan()) {
+        return Some(f64::NAN);
+    }
+    all.sort_by(f64::total_cmp);
+    Some(NMV_FACTOR * percentile_of_sorted(&all, PERCENTILE))
 }
 
 fn rms(y: &[f64]) -> f64 {
@@ -127,14 +137,20 @@ fn running_windows(
     Some(window_rms(largest, window))
 }
 
-/// The p-quantile of ascending `sorted` by linear interpolation between order statistics at
-/// rank p·(n − 1) (Hyndman and Fan's type 7, the default of R and NumPy).
+/// The p-quantile of ascending `sorted` (not empty) by Hyndman and Fan's definition 8, the
+/// one they recommend, median-unbiased whatever the distribution: the order statistics
+/// (from 1) either side of rank h = (n + 1/3)·p + 1/3, linearly between them, the smallest or
+/// largest beyond them. Of 60 normal values the 95th percentile so averages 1.659σ, +0.9 % (the
+/// interpolation at rank p·(n − 1) from 0, definition 7, used before, 1.563σ: 5 % low). The
+/// standard asks for the 95th percentile of the 5 s values and no interpolation is
+/// prescribed by anything this code follows (docs/model.md §5).
 pub fn percentile_of_sorted(sorted: &[f64], p: f64) -> f64 {
-    let rank = p * (sorted.len() - 1) as f64;
-    let (lo, frac) = (rank.floor() as usize, rank.fract());
-    match sorted.get(lo + 1) {
-        Some(&hi) => sorted[lo] + frac * (hi - sorted[lo]),
-        None => sorted[lo],
+    let n = sorted.len() as f64;
+    let h = ((n + 1.0 / 3.0) * p + 1.0 / 3.0).clamp(1.0, n);
+    let (below, frac) = (h.floor() as usize, h.fract());
+    match sorted.get(below) {
+        Some(&above) => sorted[below - 1] + frac * (above - sorted[below - 1]),
+        None => sorted[below - 1],
     }
 }
 
@@ -181,12 +197,56 @@ mod tests {
             y.extend([l, -l, l, -l, l]);
         }
         y.extend([9.0, 9.0]); // a partial block: not a block
-        let t = comfort_terms(&y, dt, &mut Vec::new(), None);
-        assert_eq!(t.blocks, 6);
-        // Rank 0.95·5 = 4.75: 5 + 0.75·(6 − 5).
-        assert!((t.nmv.unwrap() - 6.0 * 5.75).abs() < 1e-12);
-        let short = comfort_terms(&y[..4], dt, &mut Vec::new(), None);
-        assert_eq!((short.blocks, short.nmv, short.cc_max), (0, None, None));
+        let t = comfort_terms(&y, dt, None);
+        assert_eq!(t.block_rms.len(), 6);
+        for (got, want) in t.block_rms.iter().zip(levels) {
+            assert!((got - want).abs() < 1e-12);
+        }
+        // Rank (6 + 1/3)·0.95 + 1/3 = 6.35: past the largest, so the largest.
+        let nmv = pooled_nmv([t.block_rms.as_slice()].into_iter()).unwrap();
+        assert_eq!(nmv, 6.0 * 6.0);
+        // Pooled with realizations of blocks 7 … 60: rank 60.333·0.95 + 0.333 = 57.65.
+        let more: Vec<f64> = (7..=60).map(f64::from).collect();
+        let (a, b) = more.split_at(20);
+        let pooled = pooled_nmv([t.block_rms.as_slice(), a, b].into_iter()).unwrap();
+        assert!((pooled - 6.0 * 57.65).abs() < 1e-9, "{pooled}");
+        let short = comfort_terms(&y[..4], dt, None);
+        assert_eq!((short.block_rms.len(), short.cc_max), (0, None));
+        assert_eq!(pooled_nmv([short.block_rms.as_slice()].into_iter()), None);
+        assert!(
+            pooled_nmv([[1.0, f64::NAN].as_slice()].into_iter())
+                .unwrap()
+                .is_nan()
+        );
+    }
+
+    /// Issue 27, item 5: the 95th percentile of blocks whose r.m.s. is normal (σ = 1) over a
+    /// Monte Carlo of 4000 pieces (its own spread ≈ 0.3σ, so the mean of 4000 to 0.005σ).
+    /// Pooled over 10 realizations of 6 blocks (60, the standard's count) its mean is within
+    /// 1 % of 1.645σ (measured 1.659σ, +0.9 %); the mean of each realization's own 95th percentile, as before (which
+    /// interpolated at rank 4.75 from 0 between the order statistics 5 and 6 of 6 normals,
+    /// 0.642σ and 1.267σ), sits near 1.11σ, a third low.
+    #[test]
+    fn pooling_sixty_normal_blocks_finds_the_95th_percentile() {
+        let mut noise = crate::sim::track::GaussianNoise::new(11, 0);
+        let trials = 4000;
+        let (mut pooled, mut averaged) = (0.0, 0.0);
+        for _ in 0..trials {
+            let blocks: Vec<Vec<f64>> = (0..10)
+                .map(|_| (0..6).map(|_| noise.next()).collect())
+                .collect();
+            let slices = blocks.iter().map(Vec::as_slice);
+            pooled += pooled_nmv(slices).unwrap() / NMV_FACTOR / trials as f64;
+            let each = blocks.iter().map(|b| {
+                let mut sorted = b.clone();
+                sorted.sort_by(f64::total_cmp);
+                sorted[4] + 0.75 * (sorted[5] - sorted[4])
+            });
+            averaged += each.sum::<f64>() / 10.0 / trials as f64;
+        }
+        eprintln!("pooled {pooled:.4}σ, averaged {averaged:.4}σ");
+        assert!((pooled / 1.645 - 1.0).abs() < 0.01, "pooled {pooled}");
+        assert!((averaged - 1.11).abs() < 0.02, "averaged {averaged}");
     }
 
     /// The kept series is the r.m.s. of the window ending at every 0.5 s, from the first whole
@@ -200,7 +260,7 @@ mod tests {
         let (window, every) = (block_samples(dt), series_samples(dt));
         assert_eq!((window, every), (500, 50));
         let mut series = vec![7.0];
-        let t = comfort_terms(&y, dt, &mut Vec::new(), Some(&mut series));
+        let t = comfort_terms(&y, dt, Some(&mut series));
         assert_eq!(series.len(), (y.len() - window) / every + 1);
         for (k, &c) in series.iter().enumerate() {
             let start = k * every;
@@ -213,7 +273,7 @@ mod tests {
         let top = series.iter().copied().fold(0.0, f64::max);
         assert!(top <= t.cc_max.unwrap());
         assert_eq!(t.cc_max, running_rms_max(&y, window));
-        comfort_terms(&y[..window - 1], dt, &mut Vec::new(), Some(&mut series));
+        comfort_terms(&y[..window - 1], dt, Some(&mut series));
         assert!(series.is_empty(), "no whole window, no value");
     }
 

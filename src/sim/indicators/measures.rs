@@ -48,7 +48,8 @@ pub struct Measures {
     pub sperling_ms: [f64; 2],
     pub iso_rms: [f64; 2],
     /// EN 12299 vertical comfort at both pivots: Wb-weighted r.m.s. (always), continuous
-    /// comfort and the vertical term of N_MV (time method, a record of at least one 5 s block).
+    /// comfort and the r.m.s. of the 5 s blocks the N_MV term pools (time method, a record of
+    /// at least one 5 s block).
     pub en12299: [ComfortTerms; 2],
     /// Per absorber: power in the load R_n·i², copper loss R_a·i², mechanical k_e·i·w (W).
     pub load_w: [f64; 4],
@@ -83,7 +84,7 @@ impl Measures {
             smoothness_ms: [0.0; 2],
             sperling_ms: [0.0; 2],
             iso_rms: [0.0; 2],
-            en12299: [ComfortTerms::default(); 2],
+            en12299: Default::default(),
             load_w: [0.0; 4],
             copper_w: [0.0; 4],
             mechanical_w: [0.0; 4],

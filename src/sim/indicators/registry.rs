@@ -4,7 +4,9 @@
 //! than spelling the names themselves.
 
 use super::Limits;
-use super::{Checked, check, check_over_realizations, smoothness_coefficient, sperling_wz};
+use super::{
+    Checked, check, check_over_realizations, pooled_nmv, smoothness_coefficient, sperling_wz,
+};
 use crate::sim::car::model::{G, Model, OutputKind};
 use crate::sim::indicators::measures::Measures;
 
@@ -98,17 +100,24 @@ enum Comfort {
     CcMax,
     /// The vertical term 6·a_ZP95 of N_MV, not N_MV itself (which adds the lateral and
     /// longitudinal terms this vertical model lacks); time method, at least one 5 s block.
+    /// Pooled: the 95th percentile of the blocks of all realizations, not a mean over them.
     NmvVertical,
 }
 
 impl Comfort {
+    /// The term of one realization; the pooled N_MV term has none.
     fn of(self, t: &super::ComfortTerms) -> Option<f64> {
         match self {
             Comfort::Awz => Some(t.awz),
             Comfort::CcMax => t.cc_max,
-            Comfort::NmvVertical => t.nmv,
+            Comfort::NmvVertical => None,
         }
     }
+}
+
+/// The vertical term of N_MV at pivot p over the realizations `ms` ([`pooled_nmv`]).
+fn nmv_of(ms: &[Measures], p: usize) -> Option<f64> {
+    pooled_nmv(ms.iter().map(|m| m.en12299[p].block_rms.as_slice()))
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -156,15 +165,21 @@ impl Indicator {
     /// time history of at least one 5 s block (see the piece's flags for why one is absent).
     pub fn available(&self, ms: &[Measures]) -> bool {
         match self.how {
+            How::En12299(p, Comfort::NmvVertical) => {
+                !ms.is_empty() && ms.iter().all(|m| !m.en12299[p].block_rms.is_empty())
+            }
             How::En12299(p, term) => ms.iter().all(|m| term.of(&m.en12299[p]).is_some()),
             _ => true,
         }
     }
 
     /// The indicator over the realizations `ms`, checked against its limit: the mean with
-    /// min/max when there are several, C pooled by eq. 2.
+    /// min/max when there are several, C pooled by eq. 2, the N_MV term by its blocks.
     pub fn evaluate(&self, model: &Model, ms: &[Measures], limits: &Limits) -> Checked {
         let limit = self.limit.of(limits);
+        if let How::En12299(p, Comfort::NmvVertical) = self.how {
+            return check(nmv_of(ms, p).unwrap_or(f64::NAN), self.unit, limit);
+        }
         if let How::Smoothness(p) = self.how {
             let weighted: Vec<f64> = ms.iter().map(|m| m.smoothness_ms[p]).collect();
             let durations: Vec<f64> = ms.iter().map(|m| m.duration_s).collect();

@@ -10,9 +10,10 @@ use utoipa::ToSchema;
 use std::sync::Arc;
 
 use realfft::num_complex::Complex;
-use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use realfft::{RealFftPlanner, RealToComplex};
 
-use crate::sim::indicators::{periodogram, unpaired_bin_factor};
+use crate::sim::indicators::in_time::InTime;
+use crate::sim::indicators::{Weighting, periodogram, unpaired_bin_factor};
 
 /// Log-spaced bin centres from 0.1 Hz up to 100 Hz or the Nyquist frequency.
 pub const BINS_PER_DECADE: usize = 20;
@@ -98,7 +99,8 @@ pub fn hann_periodogram(q: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// The periodograms of records of one length with everything they need kept: the FFT plan,
-/// its scratch, the Hann window and its mean square, the buffers. A worker thread keeps one,
+/// its scratch, the Hann window and its mean square, the buffers, and the weighting in time of
+/// [`Periodograms::weighted`]. A worker thread keeps one,
 /// so the realizations of a piece transform their records without allocating. The figures
 /// are those of [`periodogram`] and [`hann_periodogram`], bit for bit (the same operations in
 /// the same order).
@@ -112,11 +114,8 @@ pub struct Periodograms {
     spectrum: Vec<Complex<f64>>,
     scratch: Vec<Complex<f64>>,
     g: Vec<f64>,
-    /// The inverse transform of [`Periodograms::weighted`] and its buffers.
-    inverse: Arc<dyn ComplexToReal<f64>>,
-    weighted_spectrum: Vec<Complex<f64>>,
-    inverse_scratch: Vec<Complex<f64>>,
-    history: Vec<f64>,
+    /// The weighting in time of [`Periodograms::weighted`], planned on its first use.
+    in_time: Option<InTime>,
 }
 
 impl std::fmt::Debug for Periodograms {
@@ -131,8 +130,6 @@ impl Periodograms {
     /// For records of `n ≥ 1` samples every `dt` seconds.
     pub fn new(n: usize, dt: f64) -> Periodograms {
         let fft = RealFftPlanner::new().plan_fft_forward(n);
-        // A planner of its own, so the forward plan is that of a fresh planner too.
-        let inverse = RealFftPlanner::new().plan_fft_inverse(n);
         let hann: Vec<f64> = (0..n)
             .map(|k| 0.5 - 0.5 * (2.0 * PI * k as f64 / n as f64).cos())
             .collect();
@@ -142,10 +139,7 @@ impl Periodograms {
             spectrum: fft.make_output_vec(),
             scratch: fft.make_scratch_vec(),
             g: vec![0.0; n / 2 + 1],
-            weighted_spectrum: inverse.make_input_vec(),
-            inverse_scratch: inverse.make_scratch_vec(),
-            history: inverse.make_output_vec(),
-            inverse,
+            in_time: None,
             n,
             dt,
             fft,
@@ -168,30 +162,21 @@ impl Periodograms {
         self.transform(1.0)
     }
 
-    /// The record of the last [`Periodograms::plain`] (mean removed) weighted in frequency by
-    /// `response` (a complex gain per bin k = 0..=N/2) and taken back to time: the circular
-    /// convolution with the filter, i.e. its periodic steady state over the record, with no
-    /// start-up transient. Parseval holds exactly: its mean square is `2·Σ|H_k|²·G_k·Δf`.
-    pub fn weighted(&mut self, response: &[Complex<f64>]) -> &[f64] {
-        debug_assert_eq!(response.len(), self.spectrum.len());
-        let scale = 1.0 / self.n as f64;
-        let bins = self.weighted_spectrum.iter_mut().zip(&self.spectrum);
-        for ((y, x), h) in bins.zip(response) {
-            *y = x * h * scale;
+    /// `record` weighted in time by `weighting` with the warm-up `warmup` before it (empty:
+    /// none), nothing wrapping around ([`InTime`]); planned again when the lengths change.
+    pub fn weighted(&mut self, weighting: &Weighting, warmup: &[f64], record: &[f64]) -> &[f64] {
+        let (w, n) = (warmup.len(), record.len());
+        if !self
+            .in_time
+            .as_ref()
+            .is_some_and(|t| t.fits(weighting, w, n, self.dt))
+        {
+            self.in_time = Some(InTime::new(*weighting, w, n, self.dt));
         }
-        // A real record's DC and (even N) Nyquist bins are real.
-        self.weighted_spectrum[0].im = 0.0;
-        if self.n.is_multiple_of(2) {
-            self.weighted_spectrum[self.n / 2].im = 0.0;
-        }
-        self.inverse
-            .process_with_scratch(
-                &mut self.weighted_spectrum,
-                &mut self.history,
-                &mut self.inverse_scratch,
-            )
-            .expect("buffers come from the plan and the end bins are real");
-        &self.history
+        self.in_time
+            .as_mut()
+            .expect("just planned")
+            .weigh(warmup, record)
     }
 
     /// The Hann-windowed periodogram of [`hann_periodogram`].

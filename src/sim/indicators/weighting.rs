@@ -75,6 +75,33 @@ impl Weighting {
     }
 }
 
+impl Weighting {
+    /// How long the filter remembers, s: the time in which its slowest pole's envelope falls by
+    /// e^−36 ≈ 2e-16, below the last bit of a double. A record weighted with this many zeros
+    /// after it does not wrap around (see [`super::in_time`]); Wb: 20.3 s (its 0.4 Hz
+    /// high-pass, σ = ω1/(2Q1) = 1.78 s⁻¹).
+    pub fn memory_s(&self) -> f64 {
+        let [w1, w2, _, w4, _, w6] = self.f_hz.map(|f| TAU * f);
+        let poles = [(w1, self.q1), (w2, self.q2), (w4, self.q4), (w6, self.q6)];
+        let slowest = poles
+            .into_iter()
+            .map(|(w0, q)| slowest_decay(w0, q))
+            .fold(f64::INFINITY, f64::min);
+        36.0 / slowest
+    }
+}
+
+/// The slower decay rate of the poles of `1 + s/(q·w0) + s²/w0²`, s⁻¹: the real part of a
+/// complex pair (q ≥ 1/2), else the slower real pole.
+fn slowest_decay(w0: f64, q: f64) -> f64 {
+    let half = 0.5 / q;
+    if q >= 0.5 {
+        w0 * half
+    } else {
+        w0 * (half - (half * half - 1.0).sqrt())
+    }
+}
+
 /// `1 + s/(q·w0) + s²/w0²` at s = j·w.
 fn second_order(w: f64, w0: f64, q: f64) -> Complex<f64> {
     let r = w / w0;
@@ -133,5 +160,17 @@ mod tests {
         }
         // Causal, minimum phase: at 1 Hz the band-pass leads (the 0.4 Hz high-pass dominates).
         assert!(WB.response(1.0).arg() > 0.0);
+    }
+
+    /// The memory is that of the slowest pole, the 0.4 Hz high-pass: e^{−σt} with
+    /// σ = 2π·0.4/(2·0.7071) = 1.777 s⁻¹ (the step's 4 Hz pole decays at 13.2 s⁻¹); a real pair
+    /// (Q < 1/2) decays at its slower root.
+    #[test]
+    fn the_memory_is_that_of_the_slowest_pole() {
+        let sigma = TAU * 0.4 * FRAC_1_SQRT_2;
+        assert!((WB.memory_s() - 36.0 / sigma).abs() < 1e-12);
+        assert!((WB.memory_s() - 20.26).abs() < 0.01);
+        // 1 + 2.5·s/w0 + s²/w0²: roots s = −w0·(1.25 ∓ 0.75), the slower −0.5·w0.
+        assert!((slowest_decay(2.0, 0.4) - 1.0).abs() < 1e-12);
     }
 }

@@ -1,14 +1,17 @@
 //! What a piece says beside its EN 12299 indicators (docs/model.md §5): the blocks they rest
-//! on, the comfort class of the vertical term of N_MV, and, as a flag, why the windowed terms
-//! are absent when they are.
+//! on, the comfort class of the vertical term of N_MV once it rests on the standard's 60
+//! blocks, and, as flags, why a class or the windowed terms are absent when they are.
 
 use std::collections::BTreeMap;
 
 use crate::sim::indicators::measures::Measures;
 use crate::sim::indicators::registry::EN12299_WINDOWED;
-use crate::sim::indicators::{BLOCK_S, Checked, comfort_class};
+use crate::sim::indicators::{BLOCK_S, Checked, NMV_MIN_BLOCKS, comfort_class};
 use crate::sim::piece::result::{ComfortDetails, PieceDetails};
 use crate::sim::study::{Method, StudyRequest};
+
+/// The N_MV terms, which take their class only from enough blocks.
+const NMV_TERMS: [&str; 2] = ["en12299_nmv_z1", "en12299_nmv_z2"];
 
 /// Complete `details` with the EN 12299 details of a piece whose indicators are `indicators`.
 pub fn describe(
@@ -17,18 +20,22 @@ pub fn describe(
     ms: &[Measures],
     request: &StudyRequest,
 ) {
+    // The blocks N_MV pools: every realization's.
+    let blocks: usize = ms.iter().map(|m| m.en12299[0].block_rms.len()).sum();
     let class = |name: &str| {
-        indicators
-            .get(name)
-            .map(|c| comfort_class(c.value).to_string())
+        let value = indicators.get(name).filter(|_| blocks >= NMV_MIN_BLOCKS)?;
+        Some(comfort_class(value.value).to_string())
     };
-    let blocks = ms.first().map_or(0, |m| m.en12299[0].blocks);
     details.en12299 = Some(ComfortDetails {
         block_s: BLOCK_S,
         blocks,
-        nmv_vertical_class: vec![class("en12299_nmv_z1"), class("en12299_nmv_z2")],
+        blocks_required: NMV_MIN_BLOCKS,
+        nmv_vertical_class: NMV_TERMS.map(class).to_vec(),
         continuous_comfort: ms.first().and_then(|m| m.continuous_comfort.clone()),
     });
+    if (1..NMV_MIN_BLOCKS).contains(&blocks) {
+        details.flags.push(too_few_blocks(blocks, ms.len()));
+    }
     let absent: Vec<&str> = EN12299_WINDOWED
         .into_iter()
         .filter(|n| !indicators.contains_key(*n))
@@ -50,6 +57,20 @@ pub fn describe(
         .push(format!("{} absent: {why}", absent.join(", ")));
 }
 
+/// The flag of an N_MV term resting on fewer blocks than the standard takes: how many, and
+/// what gives enough.
+fn too_few_blocks(blocks: usize, realizations: usize) -> String {
+    let per = blocks / realizations.max(1);
+    format!(
+        "{}: the 95th percentile of {blocks} blocks of {BLOCK_S} s ({per} per realization × \
+         {realizations}); EN 12299 takes at least {NMV_MIN_BLOCKS} (5 min of running), so no \
+         comfort class: {} realizations of this record, or a record of {} s, give one",
+        NMV_TERMS.join(", "),
+        NMV_MIN_BLOCKS.div_ceil(per),
+        NMV_MIN_BLOCKS as f64 * BLOCK_S,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use crate::sim::indicators::en12299_wb;
@@ -60,10 +81,12 @@ mod tests {
     /// sine at that frequency, so the Wb-weighted r.m.s. over the unweighted one (S_q of the
     /// floor acceleration) is |Wb| there, both variants, both pivots.
     ///
-    /// Tolerance 1e-9: on a bin, the circular weighting of a periodic record is exact, so
-    /// what is left is what remains of the start-up transient after the 10 s warm-up (its
-    /// slowest mode, the spring car's body on its dampers, decays by e^{−ζωt}) and rounding;
-    /// measured, at most 1.4e-11 (spring) and 1e-14 (electromechanical). The windowed terms of
+    /// Tolerance 1e-5: the record is weighted with the 10 s warm-up before it and zeros after
+    /// it (no wrap-around), so what is left is what the filter hears of the start-up transient
+    /// in the warm-up (the spring car's body on its dampers decays slowest), the band-limited
+    /// kernel's anticipation meeting the zeros after the record's end, and rounding; measured,
+    /// at most 2.2e-7 (spring, 1.46 Hz) and 1.5e-8 (electromechanical). (Weighted circularly,
+    /// as before, a periodic record on a bin was exact to 1.4e-11.) The windowed terms of
     /// a sine over 5 s windows that are not whole periods differ from its r.m.s. by at most
     /// 1/(2ωT) ≈ 1 % at 1.46 Hz: the continuous comfort and the N_MV term (over 6) within 2 %.
     #[test]
@@ -85,7 +108,7 @@ mod tests {
                     let ratio = awz / s_q;
                     let wb = en12299_wb(f);
                     assert!(
-                        (ratio / wb - 1.0).abs() < 1e-9,
+                        (ratio / wb - 1.0).abs() < 1e-5,
                         "{f} Hz, piece {index}, pivot {p}: {ratio} against |Wb| = {wb}"
                     );
                     let cc = piece.indicators[&format!("en12299_cc_z{p}_max")].value;

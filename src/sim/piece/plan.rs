@@ -15,8 +15,6 @@
 
 use std::sync::{Arc, OnceLock};
 
-use realfft::num_complex::Complex;
-
 use crate::sim::car::model::{Model, max_real_eigenvalue};
 use crate::sim::car::vehicle::Variant;
 use crate::sim::control::{self, ControlLawSpec, LawBounds};
@@ -291,8 +289,6 @@ pub struct Weightings {
     pub smoothness: Vec<f64>,
     pub sperling: Vec<f64>,
     pub iso: Vec<f64>,
-    /// The complex EN 12299 weighting Wb(j2πf_k) that weights a record in time.
-    pub en12299: Vec<Complex<f64>>,
 }
 
 impl Weightings {
@@ -303,7 +299,6 @@ impl Weightings {
             smoothness: ind::band_weights(&freqs, band, smoothness_filter),
             sperling: ind::band_weights(&freqs, ind::SPERLING_BAND_HZ, sperling_weight),
             iso: ind::band_weights(&freqs, (0.0, f64::INFINITY), ind::iso2631_wk),
-            en12299: freqs.iter().map(|&f| ind::WB.response(f)).collect(),
             freqs,
         }
     }

@@ -15,8 +15,9 @@ use crate::sim::indicators::{self as ind, max_stats_of_sum};
 use crate::sim::piece::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
 use crate::sim::piece::rails::rails_for;
 use crate::sim::piece::result::TrackDetails;
+use crate::sim::step::contract::Window;
 use crate::sim::step::rails::RailSamples;
-use crate::sim::step::simulator::{RunBuffers, RunOutputs};
+use crate::sim::step::simulator::{RunBuffers, RunOutputs, Simulator};
 
 thread_local! {
     /// The buffers of a worker thread, kept between realizations and pieces: a realization
@@ -28,9 +29,11 @@ thread_local! {
 struct Workspace {
     rails: Option<RailSamples>,
     run: RunBuffers,
+    /// The run over the warm-up alone, whose floor accelerations the Wb weighting hears.
+    warmup_run: RunBuffers,
     periodograms: Option<Periodograms>,
-    /// The r.m.s. of the 5 s blocks of a weighted record (EN 12299).
-    blocks: Vec<f64>,
+    /// The floor accelerations of the warm-up, pivot 1 then pivot 2 (EN 12299).
+    prelude: Vec<f64>,
 }
 
 /// The periodograms kept in `slot`, planned again when the record length changes.
@@ -73,14 +76,23 @@ fn measures_in(
     let Workspace {
         rails,
         run,
+        warmup_run,
         periodograms,
-        blocks,
+        prelude,
     } = work;
     let rails = rails.get_or_insert_with(RailSamples::empty);
     let periodograms = fitted(periodograms, grid.samples, grid.dt);
     for r in 0..study.request().realizations {
         cancel.check()?;
         let variance = rails_for(study, model, grid, speed.weights.as_ref(), r, rails);
+        warmup_floor(
+            simulator,
+            model,
+            (rails, grid.warmup_steps),
+            warmup_run,
+            prelude,
+            cancel,
+        )?;
         let record = simulator.run(rails, grid.window(), run, cancel)?;
         let bounds = variant.law.as_ref().map(|l| (l.r_min_ohm, l.r_max_ohm));
         let mut m = measure_record(
@@ -88,7 +100,7 @@ fn measures_in(
             (&record, grid.dt),
             weightings,
             &speed.skeleton.f_hz,
-            (periodograms, blocks),
+            (periodograms, prelude),
             r == 0,
         );
         m.track_variance_m2 = variance;
@@ -105,6 +117,30 @@ fn measures_in(
     Ok((out, track))
 }
 
+/// The floor accelerations of the warm-up's `steps` samples, pivot 1 then pivot 2, into
+/// `prelude`: a run over the warm-up alone, from the same start on the same rails, so the
+/// samples the record's run stepped through and did not keep (the Wb weighting hears them
+/// before the record, docs/model.md §5). It costs the warm-up's steps again; the record's run
+/// and everything it gives stay as they were.
+fn warmup_floor(
+    simulator: &Simulator,
+    model: &Model,
+    (rails, steps): (&RailSamples, usize),
+    buffers: &mut RunBuffers,
+    prelude: &mut Vec<f64>,
+    cancel: &Cancel,
+) -> Result<(), SimError> {
+    prelude.clear();
+    if steps == 0 {
+        return Ok(());
+    }
+    let warmup = simulator.run(rails, Window::new(0, steps), buffers, cancel)?;
+    for k in model.output_indices(OutputKind::FloorAcceleration) {
+        prelude.extend_from_slice(warmup.row(k));
+    }
+    Ok(())
+}
+
 /// PSD of the leading wheel's left rail over the record, on the spectra's bins.
 fn rail_psd(
     rails: &RailSamples,
@@ -119,14 +155,15 @@ fn rail_psd(
 }
 
 /// Reduce the recorded outputs of one realization to its measures; `bounds` are a
-/// controlled variant's [r_min, r_max]. The `first` realization keeps its C_Cz(t) too (the
-/// others would only allocate it).
+/// controlled variant's [r_min, r_max]; `prelude` the floor accelerations of the warm-up,
+/// pivot 1 then pivot 2 (empty: the Wb weighting starts at rest at the record's start). The
+/// `first` realization keeps its C_Cz(t) too (the others would only allocate it).
 pub(crate) fn measure_record(
     (model, bounds): (&Model, Option<(f64, f64)>),
     (y, dt): (&RunOutputs, f64),
     w: &Weightings,
     centres: &[f64],
-    (periodograms, blocks): (&mut Periodograms, &mut Vec<f64>),
+    (periodograms, prelude): (&mut Periodograms, &mut Vec<f64>),
     first: bool,
 ) -> Measures {
     let n = y.count;
@@ -143,10 +180,13 @@ pub(crate) fn measure_record(
         m.smoothness_ms[p] = ind::weighted_mean_square(&w.smoothness, g, &w.freqs);
         m.sperling_ms[p] = ind::weighted_mean_square(&w.sperling, g, &w.freqs);
         m.iso_rms[p] = ind::weighted_mean_square(&w.iso, g, &w.freqs).sqrt();
-        // EN 12299 needs the weighted time history (its 5 s windows), not only its spectrum.
-        let weighted = periodograms.weighted(&w.en12299);
+        // EN 12299 needs the weighted time history (its 5 s windows), not only its spectrum,
+        // weighted from the warm-up's start on.
+        let half = prelude.len() / 2;
+        let warmup = &prelude[p * half..(p + 1) * half];
+        let weighted = periodograms.weighted(&ind::WB, warmup, row(k));
         let kept = first.then(|| &mut series[p]);
-        m.en12299[p] = ind::comfort_terms(weighted, dt, blocks, kept);
+        m.en12299[p] = ind::comfort_terms(weighted, dt, kept);
         let gh = periodograms.hann(row(k));
         m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
     }
