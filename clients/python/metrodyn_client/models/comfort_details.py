@@ -22,18 +22,24 @@ class ComfortDetails:
 
         Attributes:
             block_s (float): Length of the running window and of the blocks, s.
-            blocks (int): Whole 5 s blocks in each realization's record; 0 by the spectral method, or when the
-                record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
+            blocks (int): The whole 5 s blocks the N_MV terms pool, over all the piece's realizations; 0 by the
+                spectral method, or when the record is shorter than 5 s (the windowed terms are then
+                absent, and a flag says why).
             nmv_vertical_class (list[None | str]): The comfort class of the vertical term of N_MV above pivots 1 and 2
                 (`en12299_nmv_z1`,
                 `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
-                `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent.
+                `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent or
+                rests on fewer than `blocks_required` blocks.
+            blocks_required (int | Unset): The blocks EN 12299's mean comfort takes (60, 5 min of running): with fewer, the
+                N_MV
+                terms are reported without a comfort class, and a flag says so.
             continuous_comfort (ContinuousComfort | None | Unset):
     """
 
     block_s: float
     blocks: int
     nmv_vertical_class: list[None | str]
+    blocks_required: int | Unset = UNSET
     continuous_comfort: ContinuousComfort | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -49,6 +55,8 @@ class ComfortDetails:
             nmv_vertical_class_item: None | str
             nmv_vertical_class_item = nmv_vertical_class_item_data
             nmv_vertical_class.append(nmv_vertical_class_item)
+
+        blocks_required = self.blocks_required
 
         continuous_comfort: dict[str, Any] | None | Unset
         if isinstance(self.continuous_comfort, Unset):
@@ -67,6 +75,8 @@ class ComfortDetails:
                 "nmv_vertical_class": nmv_vertical_class,
             }
         )
+        if blocks_required is not UNSET:
+            field_dict["blocks_required"] = blocks_required
         if continuous_comfort is not UNSET:
             field_dict["continuous_comfort"] = continuous_comfort
 
@@ -94,6 +104,8 @@ class ComfortDetails:
 
             nmv_vertical_class.append(nmv_vertical_class_item)
 
+        blocks_required = d.pop("blocks_required", UNSET)
+
         def _parse_continuous_comfort(data: object) -> ContinuousComfort | None | Unset:
             if data is None:
                 return data
@@ -115,6 +127,7 @@ class ComfortDetails:
             block_s=block_s,
             blocks=blocks,
             nmv_vertical_class=nmv_vertical_class,
+            blocks_required=blocks_required,
             continuous_comfort=continuous_comfort,
         )
 
