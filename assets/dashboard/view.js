@@ -165,7 +165,8 @@ function indicatorRow(name, pieces) {
 }
 
 // The value rounded for reading (the full one in the tooltip), ✗ beyond its limit, and the
-// comfort class beside the vertical term of N_MV.
+// comfort class beside the vertical term of N_MV (or, resting on fewer blocks than EN 12299
+// takes, how many: it then has no class).
 function valueCell(name, piece) {
   const checked = piece.indicators[name];
   const td = cell('td', checked ? short(checked.value) : '–');
@@ -173,8 +174,12 @@ function valueCell(name, piece) {
   if (!checked) return td;
   td.title = String(checked.value);
   const pivot = /^en12299_nmv_z([12])$/.exec(name);
-  const comfort = pivot && piece.details?.en12299?.nmv_vertical_class?.[Number(pivot[1]) - 1];
+  const en12299 = piece.details?.en12299;
+  const comfort = pivot && en12299?.nmv_vertical_class?.[Number(pivot[1]) - 1];
   if (comfort) td.append(` (${comfort})`);
+  else if (pivot && en12299?.blocks < en12299?.blocks_required) {
+    td.append(` (no class: ${en12299.blocks} of ${en12299.blocks_required} blocks)`);
+  }
   if (checked.pass === false) {
     td.classList.add('fail');
     const mark = cell('span', ' ✗');

@@ -155,8 +155,12 @@ test('a study with a skyhook law runs and its view compares every variant', { ti
   }
   // The switchings are an on-off law's: a skyhook row has none, so the row is absent.
   assert.equal(await table.locator('tr[data-indicator="rn_switchings_per_s"]').count(), 0);
+  // The form's record (one realization of 6 blocks of 5 s) is short of EN 12299's 60: the
+  // N_MV term has no class, and the view says how many blocks it rests on.
+  const comfort = piece('sky').details.en12299;
+  assert.ok(comfort.blocks < 60 && comfort.nmv_vertical_class[0] === null);
   assert.match(await value('en12299_nmv_z1', 'sky').textContent(),
-    / \((very comfortable|comfortable|medium|uncomfortable|very uncomfortable)\)$/);
+    new RegExp(` \\(no class: ${comfort.blocks} of 60 blocks\\)$`));
 
   // The report's charts, in the report's order, each an image the browser drew.
   const report = await (await page.request.get(
