@@ -498,12 +498,27 @@ mod agreement {
         );
         let bounds = (law.r_min_ohm, law.r_max_ohm);
         let mut periodograms = Periodograms::new(n, grid.dt);
+        // The floor accelerations of the warm-up, which the Wb weighting hears before the
+        // record as the default run's does (docs/model.md §5): the reference over the warm-up
+        // but its first sample (its span starts half a step before its first sample; the car
+        // at rest 5 s before the record, which the filter has long forgotten).
+        let warm = reference_run(
+            model,
+            controller,
+            &rails,
+            Window::new(1, grid.warmup_steps - 1),
+            1e-9,
+        );
+        let mut prelude: Vec<f64> = model
+            .output_indices(crate::sim::car::model::OutputKind::FloorAcceleration)
+            .flat_map(|k| warm.outputs[k * warm.count..(k + 1) * warm.count].to_vec())
+            .collect();
         let measures = measure_record(
             (model, Some(bounds)),
             (&outputs, grid.dt),
             plan.weightings(),
             &speed.skeleton.f_hz,
-            (&mut periodograms, &mut Vec::new()),
+            (&mut periodograms, &mut prelude),
             true,
         );
         indicators_of(variant, &[measures], &plan.study.request().limits)
