@@ -109,12 +109,15 @@ fn measures_in(
         }
         out.push(m);
     }
-    let generated = || out.iter().filter_map(|m| m.track_variance_m2);
-    if generated().next().is_some() {
-        track.generated_variance_mm2 =
-            Some(generated().sum::<f64>() / generated().count() as f64 * 1e6);
-    }
+    track.generated_variance_mm2 = generated_variance_mm2(&out);
     Ok((out, track))
+}
+
+/// The mean over realizations of the generated rails' variance, mm² (None: no random track).
+fn generated_variance_mm2(ms: &[Measures]) -> Option<f64> {
+    let generated = || ms.iter().filter_map(|m| m.track_variance_m2);
+    generated().next()?;
+    Some(generated().sum::<f64>() / generated().count() as f64 * 1e6)
 }
 
 /// The floor accelerations of the warm-up's `steps` samples, pivot 1 then pivot 2, into
