@@ -33,7 +33,8 @@ fn flags_about_blocks(piece: &Value) -> Vec<String> {
 
 /// The default record (32768 samples at 1 ms, 32.8 s) holds 6 whole 5 s blocks: one
 /// realization reports the N_MV terms from 6 blocks, a flag saying the standard takes 60, and
-/// no class; 10 realizations pool 60 blocks and get a class, with no flag.
+/// no class; 10 realizations pool 60 blocks and get a class, with no flag, and so does one
+/// record of 300 s.
 #[tokio::test]
 async fn the_class_needs_sixty_blocks() {
     let one = piece_of(json!({})).await;
@@ -77,4 +78,10 @@ async fn the_class_needs_sixty_blocks() {
     assert!(flags_about_blocks(&ten).is_empty());
     // One value, pooled: no spread over realizations.
     assert!(ten["indicators"]["en12299_nmv_z1"].get("min").is_none());
+
+    // Or one record long enough: 300 s.
+    let long = piece_of(json!({"samples": 300_000})).await;
+    let details = &long["details"]["en12299"];
+    assert_eq!(details["blocks"], 60, "{details}");
+    assert!(details["nmv_vertical_class"][0].is_string() && flags_about_blocks(&long).is_empty());
 }
