@@ -177,8 +177,8 @@ function valueCell(name, piece) {
   const en12299 = piece.details?.en12299;
   const comfort = pivot && en12299?.nmv_vertical_class?.[Number(pivot[1]) - 1];
   if (comfort) td.append(` (${comfort})`);
-  else if (pivot && en12299?.blocks < en12299?.blocks_required) {
-    td.append(` (no class: ${en12299.blocks} of ${en12299.blocks_required} blocks)`);
+  else if (pivot && en12299?.nmv_blocks < en12299?.blocks_required) {
+    td.append(` (no class: ${en12299.nmv_blocks} of ${en12299.blocks_required} blocks)`);
   }
   if (checked.pass === false) {
     td.classList.add('fail');

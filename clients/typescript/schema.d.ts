@@ -580,22 +580,26 @@ export interface components {
              */
             block_s: number;
             /**
-             * @description The whole 5 s blocks the N_MV terms pool, over all the piece's realizations; 0 by the
-             *     spectral method, or when the record is shorter than 5 s (the windowed terms are then
-             *     absent, and a flag says why).
+             * @description Whole 5 s blocks in each realization's record; 0 by the spectral method, or when the
+             *     record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
              */
             blocks: number;
             /**
-             * @description The blocks EN 12299's mean comfort takes (60, 5 min of running): with fewer, the N_MV
-             *     terms are reported without a comfort class, and a flag says so.
+             * @description The blocks EN 12299's mean comfort takes (60, 5 min of running): with fewer
+             *     `nmv_blocks`, the N_MV terms are reported without a comfort class, and a flag says so.
              */
             blocks_required?: number;
             continuous_comfort?: components["schemas"]["ContinuousComfort"] | null;
             /**
+             * @description The 5 s blocks the N_MV terms rest on: every realization's, pooled (`blocks` ×
+             *     `realizations`); absent in results stored before the terms were pooled.
+             */
+            nmv_blocks?: number | null;
+            /**
              * @description The comfort class of the vertical term of N_MV above pivots 1 and 2 (`en12299_nmv_z1`,
              *     `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
              *     `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent or
-             *     rests on fewer than `blocks_required` blocks.
+             *     rests on fewer than `blocks_required` blocks (`nmv_blocks`).
              */
             nmv_vertical_class: (string | null)[];
         };

@@ -332,7 +332,7 @@ pub fn comfort(result: &StudyResult) -> String {
             Some(vec![
                 Cell::plain(format!("{} km/h", num(p.speed_kmh))),
                 Cell::plain(curve_label(p.variant)),
-                Cell::plain(c.blocks.to_string()),
+                Cell::plain(c.nmv_blocks.unwrap_or(c.blocks).to_string()),
                 Cell::plain(term(0)),
                 Cell::plain(term(1)),
             ])

@@ -158,9 +158,9 @@ test('a study with a skyhook law runs and its view compares every variant', { ti
   // The form's record (one realization of 6 blocks of 5 s) is short of EN 12299's 60: the
   // N_MV term has no class, and the view says how many blocks it rests on.
   const comfort = piece('sky').details.en12299;
-  assert.ok(comfort.blocks < 60 && comfort.nmv_vertical_class[0] === null);
+  assert.ok(comfort.nmv_blocks < 60 && comfort.nmv_vertical_class[0] === null);
   assert.match(await value('en12299_nmv_z1', 'sky').textContent(),
-    new RegExp(` \\(no class: ${comfort.blocks} of 60 blocks\\)$`));
+    new RegExp(` \\(no class: ${comfort.nmv_blocks} of 60 blocks\\)$`));
 
   // The report's charts, in the report's order, each an image the browser drew.
   const report = await (await page.request.get(

@@ -39,7 +39,11 @@ fn flags_about_blocks(piece: &Value) -> Vec<String> {
 async fn the_class_needs_sixty_blocks() {
     let one = piece_of(json!({})).await;
     let details = &one["details"]["en12299"];
-    assert_eq!(details["blocks"], 6, "{details}");
+    assert_eq!(
+        (&details["blocks"], &details["nmv_blocks"]),
+        (&json!(6), &json!(6)),
+        "{details}"
+    );
     assert_eq!(details["blocks_required"], 60);
     assert_eq!(details["nmv_vertical_class"], json!([null, null]));
     assert!(
@@ -60,7 +64,12 @@ async fn the_class_needs_sixty_blocks() {
 
     let ten = piece_of(json!({"realizations": 10})).await;
     let details = &ten["details"]["en12299"];
-    assert_eq!(details["blocks"], 60, "{details}");
+    // `blocks` is each realization's, as it always was; the N_MV terms pool them.
+    assert_eq!(
+        (&details["blocks"], &details["nmv_blocks"]),
+        (&json!(6), &json!(60)),
+        "{details}"
+    );
     let classes = details["nmv_vertical_class"].as_array().unwrap();
     for (k, class) in classes.iter().enumerate() {
         let value = ten["indicators"][format!("en12299_nmv_z{}", k + 1)]["value"]
@@ -82,6 +91,10 @@ async fn the_class_needs_sixty_blocks() {
     // Or one record long enough: 300 s.
     let long = piece_of(json!({"samples": 300_000})).await;
     let details = &long["details"]["en12299"];
-    assert_eq!(details["blocks"], 60, "{details}");
+    assert_eq!(
+        (&details["blocks"], &details["nmv_blocks"]),
+        (&json!(60), &json!(60)),
+        "{details}"
+    );
     assert!(details["nmv_vertical_class"][0].is_string() && flags_about_blocks(&long).is_empty());
 }

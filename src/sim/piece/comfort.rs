@@ -28,7 +28,8 @@ pub fn describe(
     };
     details.en12299 = Some(ComfortDetails {
         block_s: BLOCK_S,
-        blocks,
+        blocks: ms.first().map_or(0, |m| m.en12299[0].block_rms.len()),
+        nmv_blocks: Some(blocks),
         blocks_required: NMV_MIN_BLOCKS,
         nmv_vertical_class: NMV_TERMS.map(class).to_vec(),
         continuous_comfort: ms.first().and_then(|m| m.continuous_comfort.clone()),
@@ -194,8 +195,12 @@ mod tests {
             );
             let details = piece.details.en12299.unwrap();
             assert_eq!(
-                (details.blocks, details.nmv_vertical_class),
-                (0, vec![None, None])
+                (
+                    details.blocks,
+                    details.nmv_blocks,
+                    details.nmv_vertical_class
+                ),
+                (0, Some(0), vec![None, None])
             );
         }
     }

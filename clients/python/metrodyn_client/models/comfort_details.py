@@ -22,18 +22,18 @@ class ComfortDetails:
 
         Attributes:
             block_s (float): Length of the running window and of the blocks, s.
-            blocks (int): The whole 5 s blocks the N_MV terms pool, over all the piece's realizations; 0 by the
-                spectral method, or when the record is shorter than 5 s (the windowed terms are then
-                absent, and a flag says why).
+            blocks (int): Whole 5 s blocks in each realization's record; 0 by the spectral method, or when the
+                record is shorter than 5 s (the windowed terms are then absent, and a flag says why).
             nmv_vertical_class (list[None | str]): The comfort class of the vertical term of N_MV above pivots 1 and 2
                 (`en12299_nmv_z1`,
                 `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
                 `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent or
-                rests on fewer than `blocks_required` blocks.
-            blocks_required (int | Unset): The blocks EN 12299's mean comfort takes (60, 5 min of running): with fewer, the
-                N_MV
-                terms are reported without a comfort class, and a flag says so.
+                rests on fewer than `blocks_required` blocks (`nmv_blocks`).
+            blocks_required (int | Unset): The blocks EN 12299's mean comfort takes (60, 5 min of running): with fewer
+                `nmv_blocks`, the N_MV terms are reported without a comfort class, and a flag says so.
             continuous_comfort (ContinuousComfort | None | Unset):
+            nmv_blocks (int | None | Unset): The 5 s blocks the N_MV terms rest on: every realization's, pooled (`blocks` ×
+                `realizations`); absent in results stored before the terms were pooled.
     """
 
     block_s: float
@@ -41,6 +41,7 @@ class ComfortDetails:
     nmv_vertical_class: list[None | str]
     blocks_required: int | Unset = UNSET
     continuous_comfort: ContinuousComfort | None | Unset = UNSET
+    nmv_blocks: int | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -66,6 +67,12 @@ class ComfortDetails:
         else:
             continuous_comfort = self.continuous_comfort
 
+        nmv_blocks: int | None | Unset
+        if isinstance(self.nmv_blocks, Unset):
+            nmv_blocks = UNSET
+        else:
+            nmv_blocks = self.nmv_blocks
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -79,6 +86,8 @@ class ComfortDetails:
             field_dict["blocks_required"] = blocks_required
         if continuous_comfort is not UNSET:
             field_dict["continuous_comfort"] = continuous_comfort
+        if nmv_blocks is not UNSET:
+            field_dict["nmv_blocks"] = nmv_blocks
 
         return field_dict
 
@@ -123,12 +132,22 @@ class ComfortDetails:
 
         continuous_comfort = _parse_continuous_comfort(d.pop("continuous_comfort", UNSET))
 
+        def _parse_nmv_blocks(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        nmv_blocks = _parse_nmv_blocks(d.pop("nmv_blocks", UNSET))
+
         comfort_details = cls(
             block_s=block_s,
             blocks=blocks,
             nmv_vertical_class=nmv_vertical_class,
             blocks_required=blocks_required,
             continuous_comfort=continuous_comfort,
+            nmv_blocks=nmv_blocks,
         )
 
         comfort_details.additional_properties = d
