@@ -20,6 +20,15 @@ async fn piece_of(extra: Value) -> Value {
     results["pieces"][0].clone()
 }
 
+/// `details.en12299` of `piece`, its `blocks` (each realization's) and `nmv_blocks` (pooled)
+/// checked.
+fn comfort_of(piece: &Value, blocks: u64, pooled: u64) -> &Value {
+    let details = &piece["details"]["en12299"];
+    let got = (&details["blocks"], &details["nmv_blocks"]);
+    assert_eq!(got, (&json!(blocks), &json!(pooled)), "{details}");
+    details
+}
+
 fn flags_about_blocks(piece: &Value) -> Vec<String> {
     piece["details"]["flags"]
         .as_array()
@@ -38,12 +47,7 @@ fn flags_about_blocks(piece: &Value) -> Vec<String> {
 #[tokio::test]
 async fn the_class_needs_sixty_blocks() {
     let one = piece_of(json!({})).await;
-    let details = &one["details"]["en12299"];
-    assert_eq!(
-        (&details["blocks"], &details["nmv_blocks"]),
-        (&json!(6), &json!(6)),
-        "{details}"
-    );
+    let details = comfort_of(&one, 6, 6);
     assert_eq!(details["blocks_required"], 60);
     assert_eq!(details["nmv_vertical_class"], json!([null, null]));
     assert!(
@@ -63,13 +67,8 @@ async fn the_class_needs_sixty_blocks() {
     );
 
     let ten = piece_of(json!({"realizations": 10})).await;
-    let details = &ten["details"]["en12299"];
     // `blocks` is each realization's, as it always was; the N_MV terms pool them.
-    assert_eq!(
-        (&details["blocks"], &details["nmv_blocks"]),
-        (&json!(6), &json!(60)),
-        "{details}"
-    );
+    let details = comfort_of(&ten, 6, 60);
     let classes = details["nmv_vertical_class"].as_array().unwrap();
     for (k, class) in classes.iter().enumerate() {
         let value = ten["indicators"][format!("en12299_nmv_z{}", k + 1)]["value"]
@@ -90,11 +89,6 @@ async fn the_class_needs_sixty_blocks() {
 
     // Or one record long enough: 300 s.
     let long = piece_of(json!({"samples": 300_000})).await;
-    let details = &long["details"]["en12299"];
-    assert_eq!(
-        (&details["blocks"], &details["nmv_blocks"]),
-        (&json!(60), &json!(60)),
-        "{details}"
-    );
+    let details = comfort_of(&long, 60, 60);
     assert!(details["nmv_vertical_class"][0].is_string() && flags_about_blocks(&long).is_empty());
 }
