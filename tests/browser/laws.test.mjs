@@ -130,7 +130,12 @@ test('a study with a skyhook law runs and its view compares every variant', { ti
   assert.equal(await value('harvested_fraction', 'sky').textContent(),
     String(Number(harvested.toPrecision(4))));
   assert.equal(await value('harvested_fraction', 'spring').textContent(), '–');
-  assert.equal(await value('harvested_fraction', 'electromechanical').textContent(), '–');
+  // A passive electromechanical car harvests too: its loads take half of what its machines
+  // absorb (R_n = R_a), shown as every other number.
+  const passive = piece('electromechanical').indicators.harvested_fraction.value;
+  assert.ok(Math.abs(passive - 0.5) < 1e-3, `passive harvested fraction ${passive}`);
+  assert.equal(await value('harvested_fraction', 'electromechanical').textContent(),
+    String(Number(passive.toPrecision(4))));
   for (const indicator of ['rn_mean_ohm', 'rn_share_at_min', 'rn_share_at_max', 'en12299_awz1',
     'en12299_nmv_z1', 'power_total', 'C1']) {
     assert.equal(
@@ -155,8 +160,12 @@ test('a study with a skyhook law runs and its view compares every variant', { ti
   }
   // The switchings are an on-off law's: a skyhook row has none, so the row is absent.
   assert.equal(await table.locator('tr[data-indicator="rn_switchings_per_s"]').count(), 0);
+  // The form's record (one realization of 6 blocks of 5 s) is short of EN 12299's 60: the
+  // N_MV term has no class, and the view says how many blocks it rests on.
+  const comfort = piece('sky').details.en12299;
+  assert.ok(comfort.nmv_blocks < 60 && comfort.nmv_vertical_class[0] === null);
   assert.match(await value('en12299_nmv_z1', 'sky').textContent(),
-    / \((very comfortable|comfortable|medium|uncomfortable|very uncomfortable)\)$/);
+    new RegExp(` \\(no class: ${comfort.nmv_blocks} of 60 blocks\\)$`));
 
   // The report's charts, in the report's order, each an image the browser drew.
   const report = await (await page.request.get(

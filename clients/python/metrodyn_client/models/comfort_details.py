@@ -27,14 +27,21 @@ class ComfortDetails:
             nmv_vertical_class (list[None | str]): The comfort class of the vertical term of N_MV above pivots 1 and 2
                 (`en12299_nmv_z1`,
                 `en12299_nmv_z2`): `very comfortable` (< 1), `comfortable` (1–2), `medium` (2–4),
-                `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent.
+                `uncomfortable` (4–5), `very uncomfortable` (≥ 5); null where the term is absent or
+                rests on fewer than `blocks_required` blocks (`nmv_blocks`).
+            blocks_required (int | Unset): The blocks EN 12299's mean comfort takes (60, 5 min of running): with fewer
+                `nmv_blocks`, the N_MV terms are reported without a comfort class, and a flag says so.
             continuous_comfort (ContinuousComfort | None | Unset):
+            nmv_blocks (int | None | Unset): The 5 s blocks the N_MV terms rest on: every realization's, pooled (`blocks` ×
+                `realizations`); absent in results stored before the terms were pooled.
     """
 
     block_s: float
     blocks: int
     nmv_vertical_class: list[None | str]
+    blocks_required: int | Unset = UNSET
     continuous_comfort: ContinuousComfort | None | Unset = UNSET
+    nmv_blocks: int | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -50,6 +57,8 @@ class ComfortDetails:
             nmv_vertical_class_item = nmv_vertical_class_item_data
             nmv_vertical_class.append(nmv_vertical_class_item)
 
+        blocks_required = self.blocks_required
+
         continuous_comfort: dict[str, Any] | None | Unset
         if isinstance(self.continuous_comfort, Unset):
             continuous_comfort = UNSET
@@ -57,6 +66,12 @@ class ComfortDetails:
             continuous_comfort = self.continuous_comfort.to_dict()
         else:
             continuous_comfort = self.continuous_comfort
+
+        nmv_blocks: int | None | Unset
+        if isinstance(self.nmv_blocks, Unset):
+            nmv_blocks = UNSET
+        else:
+            nmv_blocks = self.nmv_blocks
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -67,8 +82,12 @@ class ComfortDetails:
                 "nmv_vertical_class": nmv_vertical_class,
             }
         )
+        if blocks_required is not UNSET:
+            field_dict["blocks_required"] = blocks_required
         if continuous_comfort is not UNSET:
             field_dict["continuous_comfort"] = continuous_comfort
+        if nmv_blocks is not UNSET:
+            field_dict["nmv_blocks"] = nmv_blocks
 
         return field_dict
 
@@ -94,6 +113,8 @@ class ComfortDetails:
 
             nmv_vertical_class.append(nmv_vertical_class_item)
 
+        blocks_required = d.pop("blocks_required", UNSET)
+
         def _parse_continuous_comfort(data: object) -> ContinuousComfort | None | Unset:
             if data is None:
                 return data
@@ -111,11 +132,22 @@ class ComfortDetails:
 
         continuous_comfort = _parse_continuous_comfort(d.pop("continuous_comfort", UNSET))
 
+        def _parse_nmv_blocks(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        nmv_blocks = _parse_nmv_blocks(d.pop("nmv_blocks", UNSET))
+
         comfort_details = cls(
             block_s=block_s,
             blocks=blocks,
             nmv_vertical_class=nmv_vertical_class,
+            blocks_required=blocks_required,
             continuous_comfort=continuous_comfort,
+            nmv_blocks=nmv_blocks,
         )
 
         comfort_details.additional_properties = d
