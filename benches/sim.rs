@@ -226,7 +226,12 @@ fn nonlinear_run_beside_linear(b: divan::Bencher, car: &str) {
         "stops" => Some(metrodyn::sim::car::nonlinear::ContactLaw::Linear),
         _ => None,
     };
-    params.contact = law.map(|law| metrodyn::sim::car::nonlinear::Contact { law, c_h: None });
+    params.contact = law.map(|law| metrodyn::sim::car::nonlinear::Contact {
+        law,
+        c_h: None,
+        wheel_radius_m: None,
+        rail_head_radius_m: None,
+    });
     if car == "stops" {
         params.stops = Some(metrodyn::sim::car::nonlinear::Stops {
             central: Some(stop(0.01)),

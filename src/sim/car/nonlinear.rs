@@ -24,10 +24,42 @@ pub enum ContactLaw {
 #[serde(deny_unknown_fields)]
 pub struct Contact {
     pub law: ContactLaw,
-    /// Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static wheel
-    /// load is k3 (see `hertz_constant`).
+    /// Hertz constant, N/m^1.5 (`hertz` only); by default Hertz theory's from the two radii
+    /// (see `hertz_constant`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub c_h: Option<f64>,
+    /// The wheel's rolling radius, m (`hertz` only; default 0.39, the 81-717's 780 mm wheel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel_radius_m: Option<f64>,
+    /// The rail head's transverse radius, m (`hertz` only; default 0.3, the R65 rail's crown).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rail_head_radius_m: Option<f64>,
+}
+
+/// The preset's wheel rolling radius, m: the 81-717's wheels are 780 mm new.
+pub const WHEEL_RADIUS_M: f64 = 0.39;
+/// The R65 rail's head, m: the crown radius of its rolling surface is 300 mm.
+pub const RAIL_HEAD_RADIUS_M: f64 = 0.3;
+/// Wheel and rail steel: Young's modulus, Pa, and Poisson's ratio.
+pub const STEEL_E_PA: f64 = 2.1e11;
+pub const STEEL_POISSON: f64 = 0.3;
+
+impl Contact {
+    /// The wheel's rolling radius and the rail head's transverse radius, m, given or the
+    /// preset's.
+    pub fn radii(&self) -> (f64, f64) {
+        (
+            self.wheel_radius_m.unwrap_or(WHEEL_RADIUS_M),
+            self.rail_head_radius_m.unwrap_or(RAIL_HEAD_RADIUS_M),
+        )
+    }
+
+    /// The Hertz constant, N/m^1.5: `c_h` if given, else Hertz theory's from the radii.
+    pub fn hertz_constant(&self) -> f64 {
+        let (wheel, rail) = self.radii();
+        self.c_h
+            .unwrap_or_else(|| hertz_constant(wheel, rail, STEEL_E_PA, STEEL_POISSON))
+    }
 }
 
 /// A bump stop: a clearance each way from the static position and a stiffness, with an
@@ -199,26 +231,115 @@ impl Stop {
     }
 }
 
-/// The Hertz constant whose tangent stiffness at the static wheel load `p` equals the linear
-/// support `k3`: dF/dδ = 3/2·C_H·δ0^{1/2} = k3 with C_H·δ0^{3/2} = P gives
-/// C_H = (2·k3/3)^{3/2}/√P (small motions then agree with the linear car).
-pub fn hertz_constant(k3: f64, p: f64) -> f64 {
-    (2.0 * k3 / 3.0).powf(1.5) / p.sqrt()
+/// The complete elliptic integrals K(k) and E(k) of modulus k < 1, by the arithmetic-geometric
+/// mean: K = π/(2·M(1, k')), E = K·(1 − Σ 2^{n−1}·c_n²).
+fn elliptic_ke(k: f64) -> (f64, f64) {
+    let (mut a, mut b) = (1.0, (1.0 - k * k).sqrt());
+    let (mut sum, mut weight) = (0.5 * k * k, 0.5);
+    for _ in 0..40 {
+        let c = 0.5 * (a - b);
+        (a, b) = (0.5 * (a + b), (a * b).sqrt());
+        weight *= 2.0;
+        sum += weight * c * c;
+        if c.abs() < 1e-17 {
+            break;
+        }
+    }
+    let big_k = std::f64::consts::FRAC_PI_2 / a;
+    (big_k, big_k * (1.0 - sum))
+}
+
+/// Hertz theory's constant C_H of F = C_H·δ^{3/2} for a wheel of rolling radius `wheel` on a
+/// rail head of transverse radius `rail` (the wheel's tread and the rail taken straight the
+/// other way), both of Young's modulus `e` and Poisson's ratio `nu` (Johnson, Contact
+/// Mechanics, §4.2): the gap is A·x² + B·y² with A, B = 1/(2R) of the larger and the smaller
+/// radius; the contact ellipse's eccentricity e solves B/A = (E/(1−e²) − K)/(K − E); with
+/// c = A·e²/(K − E) and E* = E/(2(1−ν²)), C_H = (2π/3)·E*/(√c·K^{3/2}). For equal radii
+/// (a circle) it is 4/3·E*·√R.
+pub fn hertz_constant(wheel: f64, rail: f64, e: f64, nu: f64) -> f64 {
+    let e_star = e / (2.0 * (1.0 - nu * nu));
+    let (a, b) = (0.5 / wheel.max(rail), 0.5 / wheel.min(rail));
+    if b / a - 1.0 < 1e-9 {
+        return 4.0 / 3.0 * e_star * (0.5 / a).sqrt();
+    }
+    let ratio = |ecc: f64| {
+        let (k, big_e) = elliptic_ke(ecc);
+        (big_e / (1.0 - ecc * ecc) - k) / (k - big_e)
+    };
+    // B/A grows from 1 at e = 0 without bound as e → 1: bisection on e.
+    let (mut lo, mut hi) = (1e-6, 1.0 - 1e-15);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if ratio(mid) < b / a {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let ecc = 0.5 * (lo + hi);
+    let (k, big_e) = elliptic_ke(ecc);
+    let c = a * ecc * ecc / (k - big_e);
+    2.0 * std::f64::consts::PI / 3.0 * e_star / (c.sqrt() * k.powf(1.5))
+}
+
+/// The track under a Hertz contact of constant `c_h` at the wheel load `load`, (k_t, c_t): the
+/// series stiffness at the static load is the linear car's k3 and the series' dynamic
+/// stiffness matches k3 + iω·c3 to first order in ω, 1/k_t = 1/k3 − 1/k_H and
+/// c_t/k_t² = c3/k3² (k_H = 3/2·C_H^{2/3}·P^{1/3}, the contact's tangent at P). An error on
+/// `contact.c_h` when the contact is not stiffer than k3 (no track can be in series).
+pub fn track_in_series(c_h: f64, load: f64, k3: f64, c3: f64) -> Result<(f64, f64), InputError> {
+    let k_h = 1.5 * c_h.powf(2.0 / 3.0) * load.cbrt();
+    if k_h <= k3 {
+        return Err(InputError::new(
+            "contact.c_h",
+            format!(
+                "the contact's stiffness at the static wheel load, {k_h:.4e} N/m, is not above \
+                 the car's support k3 = {k3:.4e} N/m: no track in series gives k3 (Hertz theory \
+                 gives C_H of the order of 1e11 N/m^1.5)"
+            ),
+        ));
+    }
+    let k_t = 1.0 / (1.0 / k3 - 1.0 / k_h);
+    Ok((k_t, c3 * (k_t / k3).powi(2)))
 }
 
 /// Check the contact.
 pub fn check_contact(contact: &Contact) -> Result<(), InputError> {
-    if let Some(c_h) = contact.c_h {
-        positive("contact.c_h", c_h)?;
+    for (field, value, what) in [
+        ("contact.c_h", contact.c_h, "a Hertz constant"),
+        (
+            "contact.wheel_radius_m",
+            contact.wheel_radius_m,
+            "a wheel radius",
+        ),
+        (
+            "contact.rail_head_radius_m",
+            contact.rail_head_radius_m,
+            "a rail head radius",
+        ),
+    ] {
+        let Some(v) = value else { continue };
+        positive(field, v)?;
         if contact.law != ContactLaw::Hertz {
             return Err(InputError::new(
-                "contact.c_h",
-                "only the hertz law takes a Hertz constant",
+                field,
+                format!("only the hertz law takes {what}"),
+            ));
+        }
+        if field != "contact.c_h" && v > MAX_RADIUS_M {
+            return Err(InputError::new(
+                field,
+                format!(
+                    "{v} m is not a wheel's or a rail head's radius (at most {MAX_RADIUS_M} m)"
+                ),
             ));
         }
     }
     Ok(())
 }
+
+/// Largest radius of a wheel or a rail head, m.
+const MAX_RADIUS_M: f64 = 10.0;
 
 /// Check the stops.
 pub fn check_stops(stops: &Stops) -> Result<(), InputError> {
@@ -249,9 +370,11 @@ pub fn check_current_limit(i_max: f64, l_a: f64) -> Result<(), InputError> {
 
 /// The optional parameters a preset's dotted `overrides` may add although the preset lacks
 /// them, with whether each is a string (`contact.law`) rather than a number.
-pub const OPTIONAL_PATHS: [(&str, bool); 11] = [
+pub const OPTIONAL_PATHS: [(&str, bool); 13] = [
     ("contact.law", true),
     ("contact.c_h", false),
+    ("contact.wheel_radius_m", false),
+    ("contact.rail_head_radius_m", false),
     ("stops.central.clearance_up_m", false),
     ("stops.central.clearance_down_m", false),
     ("stops.central.k_n_m", false),
@@ -267,14 +390,57 @@ pub const OPTIONAL_PATHS: [(&str, bool); 11] = [
 mod tests {
     use super::*;
 
+    /// ∫₀^{π/2} of f(θ) by the midpoint rule: the elliptic integrals by their definitions.
+    fn quadrature(f: impl Fn(f64) -> f64) -> f64 {
+        let n = 200_000;
+        let h = std::f64::consts::FRAC_PI_2 / n as f64;
+        (0..n).map(|i| f((i as f64 + 0.5) * h) * h).sum()
+    }
+
+    /// C_H from the contact ellipse's own equations, its integrals by quadrature (no AGM, no
+    /// bisection): the ellipse of eccentricity e has B/A and c = A·e²/(K − E) as above, so for
+    /// e chosen, the radii follow and C_H must come back; and the circle is 4/3·E*·√R.
     #[test]
-    fn the_default_hertz_constant_has_the_linear_tangent_at_the_static_load() {
-        let (k3, p) = (65.1e6, 66_955.0);
-        let c_h = hertz_constant(k3, p);
-        let delta0 = (p / c_h).powf(2.0 / 3.0);
-        assert!((c_h * delta0.powf(1.5) - p).abs() < 1e-9 * p);
-        let tangent = 1.5 * c_h * delta0.sqrt();
-        assert!((tangent - k3).abs() < 1e-12 * k3, "{tangent} vs {k3}");
+    fn the_hertz_constant_is_hertz_theorys() {
+        let (e, nu) = (STEEL_E_PA, STEEL_POISSON);
+        let e_star = e / (2.0 * (1.0 - nu * nu));
+        let circle = hertz_constant(0.4, 0.4, e, nu);
+        assert!((circle / (4.0 / 3.0 * e_star * 0.4f64.sqrt()) - 1.0).abs() < 1e-12);
+        for ecc in [0.3, 0.6, 0.9] {
+            let k = quadrature(|t: f64| 1.0 / (1.0 - (ecc * t.sin()).powi(2)).sqrt());
+            let big_e = quadrature(|t: f64| (1.0 - (ecc * t.sin()).powi(2)).sqrt());
+            let ratio = (big_e / (1.0 - ecc * ecc) - k) / (k - big_e);
+            let wheel = 0.45;
+            let (a, b) = (0.5 / wheel, 0.5 / wheel * ratio);
+            let want = 2.0 * std::f64::consts::PI / 3.0 * e_star
+                / ((a * ecc * ecc / (k - big_e)).sqrt() * k.powf(1.5));
+            let got = hertz_constant(wheel, 0.5 / b, e, nu);
+            assert!((got / want - 1.0).abs() < 1e-6, "e {ecc}: {got} vs {want}");
+        }
+        let preset = hertz_constant(WHEEL_RADIUS_M, RAIL_HEAD_RADIUS_M, e, nu);
+        // Of the order of 1e11 N/m^1.5, a little below the circle of the mean radius.
+        assert!((8e10..1e11).contains(&preset), "{preset:e}");
+    }
+
+    /// The track in series makes the static series stiffness k3 and the low-frequency
+    /// damping c3.
+    #[test]
+    fn the_track_in_series_gives_the_linear_support() {
+        let (c_h, load, k3, c3) = (9e10, 66_955.0, 65.1e6, 1e5);
+        let (k_t, c_t) = track_in_series(c_h, load, k3, c3).unwrap();
+        let k_h = 1.5 * c_h * (load / c_h).powf(1.0 / 3.0);
+        assert!((1.0 / (1.0 / k_h + 1.0 / k_t) / k3 - 1.0).abs() < 1e-12);
+        // 1/(1/k_H + 1/(k_t + iωc_t)) at a small ω: k3 + iω·c3 to first order.
+        let w = 1e-3;
+        let (re, im) = (k_t, w * c_t);
+        let norm = re * re + im * im;
+        let (inv_re, inv_im) = (1.0 / k_h + re / norm, -im / norm);
+        let n2 = inv_re * inv_re + inv_im * inv_im;
+        assert!(((-inv_im / n2) / (w * c3) - 1.0).abs() < 1e-6);
+        assert_eq!(
+            track_in_series(1e8, load, k3, c3).unwrap_err().field,
+            "contact.c_h"
+        );
     }
 
     #[test]

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
+use super::model::G;
 use super::nonlinear::{self, Contact, ContactLaw, OPTIONAL_PATHS, Stop, StopSet, Stops};
 use crate::sim::error::{InputError, is_dotted_path, non_negative, positive};
 
@@ -271,6 +272,7 @@ impl VehicleParams {
     fn validate_nonlinear(&self) -> Result<(), InputError> {
         if let Some(contact) = &self.contact {
             nonlinear::check_contact(contact)?;
+            self.track_in_series()?;
         }
         if let Some(stops) = &self.stops {
             nonlinear::check_stops(stops)?;
@@ -315,19 +317,30 @@ impl VehicleParams {
         Some(stop.clearance_up_m?.min(stop.clearance_down_m?))
     }
 
-    /// The Hertz constant of the contact (N/m^1.5), given or by default the one whose tangent
-    /// at the static wheel load is k3; `None` unless the law is `hertz`.
-    pub fn hertz_constant(&self, wheel_load: f64) -> Option<f64> {
+    /// The Hertz constant of the contact (N/m^1.5), given or by default Hertz theory's from
+    /// the wheel's and the rail head's radii; `None` unless the law is `hertz`.
+    pub fn hertz_constant(&self) -> Option<f64> {
         let contact = self
             .contact
             .as_ref()
             .filter(|c| c.law == ContactLaw::Hertz)?;
-        let k3 = self.track_support.k3;
-        Some(
-            contact
-                .c_h
-                .unwrap_or_else(|| nonlinear::hertz_constant(k3, wheel_load)),
-        )
+        Some(contact.hertz_constant())
+    }
+
+    /// The static load on a wheel, N.
+    pub fn wheel_load(&self) -> f64 {
+        let (mb, mt, mw) = (self.body.mass, self.bogie.mass, self.wheelset.mass);
+        (mb + 2.0 * mt + 4.0 * mw) * G / 8.0
+    }
+
+    /// The track (k_t, c_t) under a Hertz contact's rail node (docs/nonlinear.md §1); an
+    /// error on `contact.c_h` when the contact is too soft for any track in series.
+    pub fn track_in_series(&self) -> Result<Option<(f64, f64)>, InputError> {
+        let Some(c_h) = self.hertz_constant() else {
+            return Ok(None);
+        };
+        let ts = &self.track_support;
+        nonlinear::track_in_series(c_h, self.wheel_load(), ts.k3, ts.c3).map(Some)
     }
 
     fn validate_bodies(&self) -> Result<(), InputError> {

@@ -13,6 +13,8 @@ use crate::sim::step::nonlinear::{ElementRecord, Group};
 pub struct NonlinearMeasures {
     /// Per wheel 1L … 4R: time off the rail (s) and lifts, with a contact that can lift.
     pub wheels: Option<[(f64, f64); 8]>,
+    /// With a contact that can lift: the largest contact force of any wheel, N.
+    pub contact_force_max: Option<f64>,
     /// Central stops, then primary stops: closings over the group and its largest force (N).
     pub central_stops: Option<(f64, f64)>,
     pub primary_stops: Option<(f64, f64)>,
@@ -26,7 +28,7 @@ impl NonlinearMeasures {
         let mut m = NonlinearMeasures::default();
         let (mut central, mut primary) = (None::<(f64, f64)>, None::<(f64, f64)>);
         for (e, group) in record.groups.iter().enumerate() {
-            let (time, count) = (record.engaged[e] as f64 * dt, record.engagements[e] as f64);
+            let (time, count) = (record.engaged_s[e], record.engagements[e] as f64);
             let force = record.max_force[e];
             let add = |slot: &mut Option<(f64, f64)>| {
                 let (n, f) = slot.get_or_insert((0.0, 0.0));
@@ -35,7 +37,11 @@ impl NonlinearMeasures {
                 *f = f.max(force);
             };
             match *group {
-                Group::Wheel(w) => m.wheels.get_or_insert([(0.0, 0.0); 8])[w] = (time, count),
+                Group::Wheel(w) => {
+                    m.wheels.get_or_insert([(0.0, 0.0); 8])[w] = (time, count);
+                    let largest = m.contact_force_max.get_or_insert(0.0);
+                    *largest = largest.max(force);
+                }
                 Group::CentralStop(_) => add(&mut central),
                 Group::PrimaryStop(_) => add(&mut primary),
             }
@@ -74,6 +80,9 @@ pub fn indicators(ms: &[Measures]) -> BTreeMap<String, Checked> {
             put(format!("off_rail_s_{label}"), "s", &|m| wheel(m).0);
             put(format!("lifts_{label}"), "1", &|m| wheel(m).1);
         }
+        put("contact_force_max_n".into(), "N", &|m| {
+            m.contact_force_max.unwrap_or_default()
+        });
     }
     let groups: [(&str, StopsOf); 2] = [
         ("central", |m| m.central_stops),
@@ -106,6 +115,7 @@ mod tests {
         let record = ElementRecord {
             groups: vec![Group::Wheel(0), Group::Wheel(1), Group::CentralStop(2)],
             engaged: vec![10, 0, 4],
+            engaged_s: vec![10.5e-3, 0.0, 4e-3],
             engagements: vec![2, 0, 3],
             max_force: vec![9e4, 8e4, 5e3],
             at_limit: [0, 7, 3, 0],
@@ -115,8 +125,9 @@ mod tests {
         };
         let m = NonlinearMeasures::of(&record, 1e-3);
         let wheels = m.wheels.unwrap();
-        assert_eq!(wheels[0], (10.0 * 1e-3, 2.0));
+        assert_eq!(wheels[0], (10.5e-3, 2.0));
         assert_eq!(wheels[1], (0.0, 0.0));
+        assert_eq!(m.contact_force_max, Some(9e4));
         assert_eq!(m.central_stops, Some((3.0, 5e3)));
         assert_eq!(m.primary_stops, None);
         assert_eq!(m.current_limit_s, Some(7.0 * 1e-3));

@@ -9,20 +9,23 @@
 //! linear car does over the step, the held force then does the work −ΔW exactly, so the
 //! energy of the linear car plus Σ W is conserved (the linear step is exact).
 
+//!
+//! The Hertz contact in series with the track is the exception: its node has a state of its
+//! own, and its step is in [`super::contact`].
+
+use super::contact::SeriesContact;
+
 /// Q(p) of a penetration p ≥ 0 (its potential) and its derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Spring {
     /// Q = ½k·p² + ¼k3·p⁴ (a linear contact: k3 = 0; a stop, optionally progressive).
     Polynomial { k: f64, k3: f64 },
-    /// Q = 2/5·C_H·p^{5/2} (Hertz).
-    Hertz { c_h: f64 },
 }
 
 impl Spring {
     fn q(&self, p: f64) -> f64 {
         match *self {
             Spring::Polynomial { k, k3 } => 0.5 * k * p * p + 0.25 * k3 * p.powi(4),
-            Spring::Hertz { c_h } => 0.4 * c_h * p * p * p.sqrt(),
         }
     }
 
@@ -30,7 +33,6 @@ impl Spring {
     fn force(&self, p: f64) -> f64 {
         match *self {
             Spring::Polynomial { k, k3 } => k * p + k3 * p.powi(3),
-            Spring::Hertz { c_h } => c_h * p * p.sqrt(),
         }
     }
 
@@ -38,7 +40,6 @@ impl Spring {
     fn stiffness(&self, p: f64) -> f64 {
         match *self {
             Spring::Polynomial { k, k3 } => k + 3.0 * k3 * p * p,
-            Spring::Hertz { c_h } => 1.5 * c_h * p.sqrt(),
         }
     }
 
@@ -48,14 +49,6 @@ impl Spring {
         match *self {
             Spring::Polynomial { k, k3 } => {
                 0.5 * k * (x + y) + 0.25 * k3 * (x + y) * (x * x + y * y)
-            }
-            Spring::Hertz { c_h } => {
-                let (a, b) = (x.sqrt(), y.sqrt());
-                if a + b == 0.0 {
-                    return 0.0;
-                }
-                let sum = a.powi(4) + a.powi(3) * b + a * a * b * b + a * b.powi(3) + b.powi(4);
-                0.4 * c_h * sum / (a + b)
             }
         }
     }
@@ -88,37 +81,28 @@ impl Spring {
 /// An element's law as the deviation from the linear element of the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ElementLaw {
-    /// A wheel on its support that can lift: compression p = δ0 − s, contact force Q'(p⁺),
-    /// static load `load` = Q'(δ0); the model's linear support k3, c3 is taken away.
+    /// A wheel on the lumped linear support that can lift: compression p = δ0 − s, contact
+    /// force k3·p⁺, static load `load` = k3·δ0; the model's linear support k3, c3 is taken away
+    /// while the wheel is off.
     Contact {
-        spring: SpringLaw,
         delta0: f64,
         load: f64,
         k3: f64,
         /// The support's damping c3, which acts only while the wheel is on the rail.
         c3: f64,
     },
+    /// A wheel on a Hertz contact in series with the track's own spring and damper (a massless
+    /// rail node, [`SeriesContact`]): the one element with a state of its own, the node.
+    Series(SeriesContact),
     /// A bump stop beyond the clearances, on top of the set's own spring.
     Stop { up: f64, down: f64, k: f64, k3: f64 },
 }
 
-/// The contact spring: linear (k3) or Hertz (C_H).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SpringLaw {
-    Linear,
-    Hertz { c_h: f64 },
-}
-
 impl ElementLaw {
-    /// The contact of a wheel of static load `load` on the support k3, c3.
-    pub fn contact(spring: SpringLaw, load: f64, k3: f64, c3: f64) -> ElementLaw {
-        let delta0 = match spring {
-            SpringLaw::Linear => load / k3,
-            SpringLaw::Hertz { c_h } => (load / c_h).powf(2.0 / 3.0),
-        };
+    /// The linear contact of a wheel of static load `load` on the support k3, c3.
+    pub fn contact(load: f64, k3: f64, c3: f64) -> ElementLaw {
         ElementLaw::Contact {
-            spring,
-            delta0,
+            delta0: load / k3,
             load,
             k3,
             c3,
@@ -127,11 +111,9 @@ impl ElementLaw {
 
     fn spring(&self) -> Spring {
         match *self {
-            ElementLaw::Contact { spring, k3, .. } => match spring {
-                SpringLaw::Linear => Spring::Polynomial { k: k3, k3: 0.0 },
-                SpringLaw::Hertz { c_h } => Spring::Hertz { c_h },
-            },
+            ElementLaw::Contact { k3, .. } => Spring::Polynomial { k: k3, k3: 0.0 },
             ElementLaw::Stop { k, k3, .. } => Spring::Polynomial { k, k3 },
+            ElementLaw::Series(_) => unreachable!("a series contact has no lumped spring"),
         }
     }
 
@@ -139,6 +121,7 @@ impl ElementLaw {
     pub fn force_scale(&self) -> f64 {
         match *self {
             ElementLaw::Contact { load, .. } => load,
+            ElementLaw::Series(c) => c.load,
             // The force of a millimetre into the stop.
             ElementLaw::Stop { k, k3, .. } => k * 1e-3 + k3 * 1e-9,
         }
@@ -148,12 +131,8 @@ impl ElementLaw {
     /// element is its linear self): the step then need not solve for it.
     pub fn free(&self, a: f64, b: f64) -> bool {
         match *self {
-            ElementLaw::Contact {
-                spring: SpringLaw::Linear,
-                delta0,
-                ..
-            } => a < delta0 && b < delta0,
-            ElementLaw::Contact { .. } => false,
+            ElementLaw::Contact { delta0, .. } => a < delta0 && b < delta0,
+            ElementLaw::Series(_) => false,
             ElementLaw::Stop { up, down, .. } => {
                 let inside = |s: f64| s <= up && s >= -down;
                 inside(a) && inside(b)
@@ -161,11 +140,38 @@ impl ElementLaw {
         }
     }
 
-    /// Whether the element is engaged at s: the wheel off the rail, the stop closed.
-    pub fn engaged(&self, s: f64) -> bool {
+    /// How far the element is engaged at s (the node at `node`), positive when it is: the
+    /// wheel's lift over the rail (−δ), a stop's penetration past its clearance. Linear
+    /// between two samples, its zero is where the element engages or lets go.
+    pub fn engagement(&self, s: f64, node: f64) -> f64 {
         match *self {
-            ElementLaw::Contact { delta0, .. } => s >= delta0,
-            ElementLaw::Stop { up, down, .. } => s > up || s < -down,
+            ElementLaw::Contact { delta0, .. } => s - delta0,
+            ElementLaw::Series(c) => -c.delta(s, node),
+            ElementLaw::Stop { up, down, .. } => (s - up).max(-down - s),
+        }
+    }
+
+    /// The rate of [`Self::engagement`] at s moving at `rate` (ṡ), the node at `node`.
+    pub fn engagement_rate(&self, s: f64, rate: f64, node: f64) -> f64 {
+        match *self {
+            ElementLaw::Contact { .. } => rate,
+            ElementLaw::Series(c) => c.lift_rate(s, rate, node),
+            ElementLaw::Stop { up, down, .. } => {
+                if s - up >= -down - s {
+                    rate
+                } else {
+                    -rate
+                }
+            }
+        }
+    }
+
+    /// Whether the element is engaged at s: the wheel off the rail (its contact force 0), the
+    /// stop closed.
+    pub fn engaged(&self, s: f64, node: f64) -> bool {
+        match *self {
+            ElementLaw::Contact { .. } | ElementLaw::Series(_) => self.engagement(s, node) >= 0.0,
+            ElementLaw::Stop { .. } => self.engagement(s, node) > 0.0,
         }
     }
 
@@ -173,37 +179,34 @@ impl ElementLaw {
     pub fn clearances(&self) -> Option<(f64, f64)> {
         match *self {
             ElementLaw::Stop { up, down, .. } => Some((up, down)),
-            ElementLaw::Contact { .. } => None,
+            _ => None,
         }
     }
 
-    /// A contact's δ0, static load, linear k3 and damping c3 (zeros for a stop).
-    fn contact_terms(&self) -> (f64, f64, f64, f64) {
+    /// The series contact, if the element is one (it has a node).
+    pub fn series(&self) -> Option<&SeriesContact> {
+        match self {
+            ElementLaw::Series(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// The deviation held over a step of `h` from a to b, the node at `node` (at k and k−1; the
+    /// discrete gradient of the potential, and for a linear contact the support's damping
+    /// taken away for the share of the step off the rail), with its derivative in b.
+    pub fn held(&self, a: f64, b: f64, node: [f64; 2], h: f64) -> (f64, f64) {
+        if self.free(a, b) {
+            return (0.0, 0.0);
+        }
         match *self {
             ElementLaw::Contact {
                 delta0,
                 load,
                 k3,
                 c3,
-                ..
-            } => (delta0, load, k3, c3),
-            ElementLaw::Stop { .. } => (0.0, 0.0, 0.0, 0.0),
-        }
-    }
-
-    /// The deviation held over a step of `h` from a to b (the discrete gradient of the
-    /// potential, and for a contact the support's damping taken away for the share of the
-    /// step off the rail), with its derivative in b.
-    pub fn held(&self, a: f64, b: f64, h: f64) -> (f64, f64) {
-        if self.free(a, b) {
-            return (0.0, 0.0);
-        }
-        let spring = self.spring();
-        match *self {
-            ElementLaw::Contact { .. } => {
-                let (delta0, load, k3, c3) = self.contact_terms();
+            } => {
                 // p = δ0 − s: the mean force over p, the same over s; its slope in s is −.
-                let (mean, slope) = spring.mean_force(delta0 - a, delta0 - b);
+                let (mean, slope) = self.spring().mean_force(delta0 - a, delta0 - b);
                 let (pa, pb) = (delta0 - a, delta0 - b);
                 let on_rail = if pa > 0.0 && pb > 0.0 {
                     1.0
@@ -216,7 +219,9 @@ impl ElementLaw {
                 let force = mean - load + k3 * 0.5 * (a + b) + off * (b - a);
                 (force, -slope + 0.5 * k3 + off)
             }
+            ElementLaw::Series(c) => c.held(a, b, node, h),
             ElementLaw::Stop { up, down, .. } => {
+                let spring = self.spring();
                 let (up_mean, up_slope) = spring.mean_force(a - up, b - up);
                 let (down_mean, down_slope) = spring.mean_force(-down - a, -down - b);
                 (down_mean - up_mean, -down_slope - up_slope)
@@ -224,46 +229,57 @@ impl ElementLaw {
         }
     }
 
-    /// The deviation force at s, moving at `rate` (ṡ).
-    pub fn force(&self, s: f64, rate: f64) -> f64 {
-        let spring = self.spring();
+    /// The deviation force at s, moving at `rate` (ṡ), the node at `node`.
+    pub fn force(&self, s: f64, rate: f64, node: f64) -> f64 {
         match *self {
-            ElementLaw::Contact { .. } => {
-                let (delta0, load, k3, c3) = self.contact_terms();
+            ElementLaw::Contact {
+                delta0,
+                load,
+                k3,
+                c3,
+            } => {
                 let p = delta0 - s;
                 let lifted = if p <= 0.0 { c3 * rate } else { 0.0 };
-                spring.force(p.max(0.0)) - load + k3 * s + lifted
+                self.spring().force(p.max(0.0)) - load + k3 * s + lifted
             }
+            ElementLaw::Series(c) => c.force(s, rate, node),
             ElementLaw::Stop { up, down, .. } => {
+                let spring = self.spring();
                 spring.force((-down - s).max(0.0)) - spring.force((s - up).max(0.0))
             }
         }
     }
 
     /// The element's own force at s, N: a wheel's contact force, a stop's force (0 open).
-    pub fn element_force(&self, s: f64) -> f64 {
-        let spring = self.spring();
+    pub fn element_force(&self, s: f64, node: f64) -> f64 {
         match *self {
-            ElementLaw::Contact { delta0, .. } => spring.force((delta0 - s).max(0.0)),
+            ElementLaw::Contact { delta0, .. } => self.spring().force((delta0 - s).max(0.0)),
+            ElementLaw::Series(c) => c.force_of(c.delta(s, node)).0,
             ElementLaw::Stop { up, down, .. } => {
+                let spring = self.spring();
                 spring.force((-down - s).max(0.0)) + spring.force((s - up).max(0.0))
             }
         }
     }
 
-    /// The deviation's potential W(s), W(0) = 0: the element's stored energy less the linear
+    /// The deviation's potential W(s), W(0) = 0, of a lumped element (the series contact's
+    /// energy is in its node too: `None`): the element's stored energy less the linear
     /// element's ½k3·s² (a contact's includes the static load's P·s: the coordinates are
     /// measured from the static position, where gravity and the preload cancel).
-    pub fn potential(&self, s: f64) -> f64 {
-        let spring = self.spring();
-        match *self {
+    pub fn potential(&self, s: f64) -> Option<f64> {
+        Some(match *self {
             ElementLaw::Contact {
                 delta0, load, k3, ..
-            } => spring.q((delta0 - s).max(0.0)) - spring.q(delta0) + load * s - 0.5 * k3 * s * s,
+            } => {
+                let spring = self.spring();
+                spring.q((delta0 - s).max(0.0)) - spring.q(delta0) + load * s - 0.5 * k3 * s * s
+            }
+            ElementLaw::Series(_) => return None,
             ElementLaw::Stop { up, down, .. } => {
+                let spring = self.spring();
                 spring.q((s - up).max(0.0)) + spring.q((-down - s).max(0.0))
             }
-        }
+        })
     }
 }
 
@@ -271,12 +287,10 @@ impl ElementLaw {
 mod tests {
     use super::*;
 
-    fn laws() -> [ElementLaw; 3] {
+    fn laws() -> [ElementLaw; 2] {
         let (load, k3) = (66_955.0, 65.1e6);
-        let c_h = crate::sim::car::nonlinear::hertz_constant(k3, load);
         [
-            ElementLaw::contact(SpringLaw::Hertz { c_h }, load, k3, 0.0),
-            ElementLaw::contact(SpringLaw::Linear, load, k3, 0.0),
+            ElementLaw::contact(load, k3, 0.0),
             ElementLaw::Stop {
                 up: 0.01,
                 down: 0.02,
@@ -300,21 +314,22 @@ mod tests {
             (2e-3, 2e-3 + 1e-9),
         ];
         for law in laws() {
+            let w = |s: f64| law.potential(s).unwrap();
             for (a, b) in pairs {
-                let (held, _) = law.held(a, b, 1e-3);
-                let want = -(law.potential(b) - law.potential(a)) / (b - a);
+                let (held, _) = law.held(a, b, [0.0; 2], 1e-3);
+                let want = -(w(b) - w(a)) / (b - a);
                 // The differences of the potential round: a hundredth of a newton absolutely.
-                let scale = law.force(a, 0.0).abs() + law.force(b, 0.0).abs() + 1e4;
+                let scale = law.force(a, 0.0, 0.0).abs() + law.force(b, 0.0, 0.0).abs() + 1e4;
                 assert!(
                     (held - want).abs() <= 1e-6 * scale,
                     "{law:?} [{a}, {b}]: {held} vs {want}"
                 );
                 let h = 1e-7;
-                let derivative = -(law.potential(a + h) - law.potential(a - h)) / (2.0 * h);
+                let derivative = -(w(a + h) - w(a - h)) / (2.0 * h);
                 assert!(
-                    (law.force(a, 0.0) - derivative).abs() <= 1e-4 * scale,
+                    (law.force(a, 0.0, 0.0) - derivative).abs() <= 1e-4 * scale,
                     "{law:?} at {a}: {} vs {derivative}",
-                    law.force(a, 0.0)
+                    law.force(a, 0.0, 0.0)
                 );
             }
         }
@@ -330,9 +345,10 @@ mod tests {
                 (0.009, 0.013),
                 (1e-3, 1.00001e-3),
             ] {
-                let (_, slope) = law.held(a, b, 1e-3);
+                let (_, slope) = law.held(a, b, [0.0; 2], 1e-3);
                 let h = 1e-10;
-                let fd = (law.held(a, b + h, 1e-3).0 - law.held(a, b - h, 1e-3).0) / (2.0 * h);
+                let held = |b: f64| law.held(a, b, [0.0; 2], 1e-3).0;
+                let fd = (held(b + h) - held(b - h)) / (2.0 * h);
                 assert!(
                     (slope - fd).abs() <= 1e-3 * fd.abs() + 1e-3,
                     "{law:?} [{a}, {b}]: {slope} vs {fd}"
@@ -341,15 +357,11 @@ mod tests {
         }
     }
 
-    /// Where the element is its linear self the deviation is exactly nil; Hertz at the static
-    /// point has the linear tangent (its deviation is of second order).
+    /// Where the element is its linear self the deviation is exactly nil.
     #[test]
     fn the_deviation_vanishes_where_the_element_is_linear() {
-        let [hertz, linear, stop] = laws();
-        assert_eq!(linear.held(-1e-3, 5e-4, 1e-3), (0.0, 0.0));
-        assert_eq!(stop.held(-0.015, 0.009, 1e-3), (0.0, 0.0));
-        let small = hertz.force(1e-6, 0.0);
-        assert!(small.abs() < 1e-3 * 65.1e6 * 1e-6, "{small}");
-        assert!(hertz.force(0.0, 0.0).abs() < 1e-9);
+        let [linear, stop] = laws();
+        assert_eq!(linear.held(-1e-3, 5e-4, [0.0; 2], 1e-3), (0.0, 0.0));
+        assert_eq!(stop.held(-0.015, 0.009, [0.0; 2], 1e-3), (0.0, 0.0));
     }
 }

@@ -3,16 +3,20 @@
 //! the elements of a car built from its parameters, with the rows by which the outputs read
 //! their forces.
 
+pub mod contact;
 pub mod laws;
 pub mod series;
 pub mod stepper;
 
 #[cfg(test)]
+mod contact_tests;
+#[cfg(test)]
 mod tests;
 
 use nalgebra::{DMatrix, DVector};
 
-pub use laws::{ElementLaw, SpringLaw};
+pub use contact::SeriesContact;
+pub use laws::ElementLaw;
 pub use series::ElementSeries;
 pub use stepper::{CurrentLimit, Element, ElementRecord, Group, NonlinearStepper};
 
@@ -47,18 +51,20 @@ fn elements_of(model: &Model) -> Result<Vec<Element>, SimError> {
     let mut out = Vec::new();
     if let Some(contact) = &p.contact {
         let load = model.static_loads().wheel;
-        let spring = match contact.law {
-            ContactLaw::Linear => SpringLaw::Linear,
-            ContactLaw::Hertz => SpringLaw::Hertz {
-                c_h: p.hertz_constant(load).expect("a hertz contact"),
-            },
-        };
         let (k3, c3) = (p.track_support.k3, p.track_support.c3);
+        let law = match contact.law {
+            ContactLaw::Linear => ElementLaw::contact(load, k3, c3),
+            ContactLaw::Hertz => {
+                let c_h = p.hertz_constant().expect("a hertz contact");
+                let track = p.track_in_series()?.expect("a hertz contact");
+                ElementLaw::Series(SeriesContact::new(c_h, load, track, (k3, c3)))
+            }
+        };
         for (w, row) in model.wheel_rows.iter().enumerate() {
             out.push(Element {
                 row: sparse(row),
                 rail: Some(w),
-                law: ElementLaw::contact(spring, load, k3, c3),
+                law,
                 group: Group::Wheel(w),
             });
         }

@@ -76,6 +76,9 @@ pub struct CurrentLimit {
 pub struct ElementRecord {
     pub groups: Vec<Group>,
     pub engaged: Vec<usize>,
+    /// Per element the time engaged over the record, s: between two samples the share of
+    /// the interval on the engaged side of the zero of its engagement, linear between them.
+    pub engaged_s: Vec<f64>,
     pub engagements: Vec<usize>,
     pub max_force: Vec<f64>,
     pub at_limit: [usize; 4],
@@ -83,6 +86,8 @@ pub struct ElementRecord {
     pub samples: usize,
     /// Whether the car has a current limit.
     pub limited: bool,
+    /// The samples' spacing, s.
+    pub dt: f64,
     /// The elements' forces and coordinates over the record's start, for the plots.
     pub series: ElementSeries,
 }
@@ -184,8 +189,15 @@ impl NonlinearStepper {
         self.scale.len()
     }
 
-    /// z[..ns] ← the state after one step from the element coordinates `s` (at k).
-    fn step(&self, z: &mut [f64], s: &[f64], g: &mut [f64]) -> Result<(), SimError> {
+    /// z[..ns] ← the state after one step from the element coordinates `s` (at k), and the
+    /// series contacts' `nodes` (at k) ← theirs at k+1.
+    fn step(
+        &self,
+        z: &mut [f64],
+        s: &[f64],
+        nodes: &mut [[f64; 2]],
+        g: &mut [f64],
+    ) -> Result<(), SimError> {
         let ns = self.kernel.ns;
         // η_{k+1} = η_k + h·δ_k: the rails at the step's end, from its inputs.
         let eta_next: [f64; N_RAIL] =
@@ -201,7 +213,7 @@ impl NonlinearStepper {
             let ne = self.elements.len();
             y_free[ne..m].copy_from_slice(&x[l.first_current..l.first_current + 4]);
         }
-        self.solve(s, &y_free[..m], g)?;
+        self.solve((s, nodes), &y_free[..m], g)?;
         for (c, &gc) in g.iter().enumerate() {
             if gc != 0.0 {
                 for (xi, &h) in x.iter_mut().zip(self.gamma_h.column(c).iter()) {
@@ -209,12 +221,25 @@ impl NonlinearStepper {
                 }
             }
         }
+        // The nodes at k+1, from the wheels' coordinates the step ends at.
+        for (e, el) in self.elements.iter().enumerate() {
+            if let Some(c) = el.law.series() {
+                let next = c.node_after((s[e], el.at(x, &eta_next)), nodes[e], self.dt);
+                nodes[e] = [next, nodes[e][0]];
+            }
+        }
         Ok(())
     }
 
     /// The held unknowns g of a step from `s`, the free prediction `y_free`: the engaged
     /// elements and the limited currents found by rounds, each solved by Newton.
-    fn solve(&self, s: &[f64], y_free: &[f64], g: &mut [f64]) -> Result<(), SimError> {
+    fn solve(
+        &self,
+        at: (&[f64], &[[f64; 2]]),
+        y_free: &[f64],
+        g: &mut [f64],
+    ) -> Result<(), SimError> {
+        let s = at.0;
         let (m, ne) = (g.len(), self.elements.len());
         let mut active = [false; MAX_UNKNOWNS];
         let mut sign = [0.0; MAX_UNKNOWNS];
@@ -242,7 +267,7 @@ impl NonlinearStepper {
                 return Ok(());
             }
             let limit = self.limit.map_or(0.0, |l| l.i_max);
-            self.newton(s, y_free, (&active[..m], &sign[..m], limit), g)?;
+            self.newton(at, y_free, (&active[..m], &sign[..m], limit), g)?;
             self.predict(y_free, g, &mut y[..m]);
         }
         Ok(())
@@ -261,7 +286,7 @@ impl NonlinearStepper {
     /// y_r = ±i_max, with y = y_free + G·g.
     fn newton(
         &self,
-        s: &[f64],
+        (s, nodes): (&[f64], &[[f64; 2]]),
         y_free: &[f64],
         (active, sign, i_max): (&[bool], &[f64], f64),
         g: &mut [f64],
@@ -291,7 +316,7 @@ impl NonlinearStepper {
             for (a, &r) in index.iter().enumerate() {
                 let row = &self.g[r * m..(r + 1) * m];
                 let (value, slope) = if r < ne {
-                    let (held, slope) = self.elements[r].law.held(s[r], y[r], self.dt);
+                    let (held, slope) = self.elements[r].law.held(s[r], y[r], nodes[r], self.dt);
                     (g[r] - held, slope)
                 } else {
                     (y[r] - sign[r] * i_max, f64::NAN)
@@ -370,13 +395,22 @@ impl Stepper for NonlinearStepper {
         let (ns, ne) = (self.kernel.ns, self.elements.len());
         let mut z = vec![0.0; ns + N_INPUT];
         z[..ns].copy_from_slice(start);
-        let (mut s, mut forces) = (vec![0.0; ne], vec![0.0; ne]);
+        let (mut s, mut forces, mut rates) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
+        // The series contacts' rail nodes, at rest under the wheels at the start (the static
+        // position from the static state).
+        let mut nodes = vec![[0.0; 2]; ne];
+        let eta0 = rails.at_start();
+        for (e, el) in self.elements.iter().enumerate() {
+            if let Some(c) = el.law.series() {
+                nodes[e] = [c.rest(el.at(start, &eta0)); 2];
+            }
+        }
         let mut g = vec![0.0; self.unknowns()];
         let inputs = rails.inputs();
         record
             .elements
             .start(&self.elements, self.limit.is_some(), window.count, self.dt);
-        let mut was = vec![false; ne];
+        let mut was = vec![(false, 0.0, 0.0); ne];
         let mut failed = None;
         window.each_step(cancel, |k, last| {
             if failed.is_some() {
@@ -387,17 +421,18 @@ impl Stepper for NonlinearStepper {
             let (eta, slopes) = u.split_at(N_RAIL);
             for (e, el) in self.elements.iter().enumerate() {
                 s[e] = el.at(x, eta);
-                forces[e] = el.law.force(s[e], el.rate(x, slopes));
+                rates[e] = el.rate(x, slopes);
+                forces[e] = el.law.force(s[e], rates[e], nodes[e][0]);
             }
             if let Some(at) = window.index(k) {
                 let seen = &mut *record.elements;
-                seen.sample(&self.elements, &s, &mut was, at);
+                seen.sample(&self.elements, (&s, &rates, &nodes), &mut was, at);
                 if let Some(l) = self.limit {
                     seen.currents(&x[l.first_current..l.first_current + 4], l.i_max);
                 }
                 record.sample(at, State::parts(x, &forces), u);
             }
-            if !last && let Err(e) = self.step(&mut z, &s, &mut g) {
+            if !last && let Err(e) = self.step(&mut z, &s, &mut nodes, &mut g) {
                 failed = Some(e);
             }
         })?;
@@ -410,27 +445,51 @@ impl ElementRecord {
         let n = elements.len();
         self.groups = elements.iter().map(|e| e.group).collect();
         self.engaged = vec![0; n];
+        self.engaged_s = vec![0.0; n];
         self.engagements = vec![0; n];
         self.max_force = vec![0.0; n];
         self.at_limit = [0; 4];
         self.samples = count;
         self.limited = limited;
+        self.dt = dt;
         self.series.start(elements, count, dt);
     }
 
-    /// Sample `index` of the record; an element engaged at its first sample counts as engaging.
-    fn sample(&mut self, elements: &[Element], s: &[f64], was: &mut [bool], index: usize) {
+    /// Sample `index` of the record, the elements at `s` moving at `rates` (their nodes at
+    /// `nodes`); `was` is each element's (engaged, engagement, its rate) at the sample before.
+    /// An element engaged at its first sample counts as engaging. A wheel's time off the rail
+    /// and its lifts are found within each interval ([`lift_within`]), a stop's closings at
+    /// the samples.
+    fn sample(
+        &mut self,
+        elements: &[Element],
+        (s, rates, nodes): (&[f64], &[f64], &[[f64; 2]]),
+        was: &mut [(bool, f64, f64)],
+        index: usize,
+    ) {
         let first = index == 0;
         for (e, el) in elements.iter().enumerate() {
-            let now = el.law.engaged(s[e]);
+            let node = nodes[e][0];
+            let (now, measure) = (el.law.engaged(s[e], node), el.law.engagement(s[e], node));
+            let rate = el.law.engagement_rate(s[e], rates[e], node);
             if now {
                 self.engaged[e] += 1;
-                if first || !was[e] {
-                    self.engagements[e] += 1;
+            }
+            match (first, el.law.series().is_some()) {
+                (true, _) => self.engagements[e] += usize::from(now),
+                (false, true) => {
+                    let (share, lifts) =
+                        lift_within((was[e].1, was[e].2), (measure, rate), self.dt);
+                    self.engaged_s[e] += self.dt * share;
+                    self.engagements[e] += lifts;
+                }
+                (false, false) => {
+                    self.engaged_s[e] += self.dt * engaged_share(was[e].1, measure);
+                    self.engagements[e] += usize::from(now && !was[e].0);
                 }
             }
-            was[e] = now;
-            let f = el.law.element_force(s[e]);
+            was[e] = (now, measure, rate);
+            let f = el.law.element_force(s[e], node);
             self.max_force[e] = self.max_force[e].max(f);
             self.series.sample(index, e, s[e], f);
         }
@@ -444,4 +503,65 @@ impl ElementRecord {
             }
         }
     }
+}
+
+/// The share of an interval on whose ends an element's engagement is `a` and `b` that it is
+/// engaged (engagement ≥ 0), the engagement linear in between.
+fn engaged_share(a: f64, b: f64) -> f64 {
+    match (a >= 0.0, b >= 0.0) {
+        (true, true) => 1.0,
+        (false, false) => 0.0,
+        (true, false) => a / (a - b),
+        (false, true) => b / (b - a),
+    }
+}
+
+/// Sub-intervals of an interval in which a wheel's lift is searched for its zeros.
+const LIFT_PIECES: usize = 16;
+
+/// The share of an interval of `h` that a wheel is off the rail and the lifts that start in
+/// it, from its lift −δ and the lift's rate at both ends, (m, ṁ): the lift is the cubic
+/// Hermite interpolant of both (of fourth order, where a straight line between the samples
+/// misplaces the crossings of a curved lift by up to a step and misses lifts shorter than
+/// one), its zeros found by bisection in each of [`LIFT_PIECES`] pieces that changes sign.
+fn lift_within((m0, r0): (f64, f64), (m1, r1): (f64, f64), h: f64) -> (f64, usize) {
+    let (d0, d1) = (h * r0, h * r1);
+    let at = |t: f64| {
+        let (t2, t3) = (t * t, t * t * t);
+        (2.0 * t3 - 3.0 * t2 + 1.0) * m0
+            + (t3 - 2.0 * t2 + t) * d0
+            + (-2.0 * t3 + 3.0 * t2) * m1
+            + (t3 - t2) * d1
+    };
+    let (mut share, mut lifts) = (0.0, 0);
+    let mut start = if m0 >= 0.0 { Some(0.0) } else { None };
+    let width = 1.0 / LIFT_PIECES as f64;
+    for k in 0..LIFT_PIECES {
+        let (lo, hi) = (k as f64 * width, (k + 1) as f64 * width);
+        let (a, b) = (at(lo), if k + 1 == LIFT_PIECES { m1 } else { at(hi) });
+        if (a >= 0.0) == (b >= 0.0) {
+            continue;
+        }
+        let (mut x, mut y) = (lo, hi);
+        for _ in 0..40 {
+            let mid = 0.5 * (x + y);
+            if (at(mid) >= 0.0) == (a >= 0.0) {
+                x = mid;
+            } else {
+                y = mid;
+            }
+        }
+        let zero = 0.5 * (x + y);
+        match start.take() {
+            Some(from) => share += zero - from,
+            None => {
+                start = Some(zero);
+                lifts += 1;
+            }
+        }
+    }
+    if let Some(from) = start {
+        share += 1.0 - from;
+    }
+    (share, lifts)
 }

@@ -1,0 +1,295 @@
+//! The Hertz contact in series with the track (docs/nonlinear.md §1–2): a Hertz spring
+//! F = C_H·δ^{3/2} (δ > 0, else 0) between the wheel and a massless rail node, the node on the
+//! track's own spring k_t and damper c_t over the rail profile η.
+//!
+//! With s the wheel's support coordinate (r·q − η, from the static position, positive up) and
+//! y the node's rise over its static position (relative to η), the contact's compression is
+//! δ = δ0 − s + y and the massless node balances
+//!
+//!   c_t·ẏ + k_t·y = P − F(δ),
+//!
+//! P the static wheel load. Nothing pulls the wheel down: the wheel feels F(δ) ≥ 0 only, and
+//! it is off the rail exactly when F = 0 (δ ≤ 0); the node then relaxes towards P/k_t at the
+//! rate k_t/c_t. On the rail the node follows the wheel within c_t/(k_t + k_H) ≈ 0.08 ms.
+//!
+//! The node is stepped by the second-order backward difference (BDF2) with the contact force
+//! at the step's end, from y_a (at k) and y_p (at k−1) to y_b:
+//!
+//!   c_t·(3·y_b − 4·y_a + y_p)/(2h) + k_t·y_b = P − F(δ_b),
+//!
+//! L-stable (the contact's stiffness k_H ≈ 20·k_t makes the node's mode on the rail some
+//! 15 000 s⁻¹ fast: it is damped, not rung, as a trapezoidal rule would ring it) and of second
+//! order (a backward Euler step would lag the track damper's force by half a step: 12 % of
+//! the wheel force at 45 Hz and 1 ms); with c_t = 0 it is the node's balance at every step's
+//! end (an algebraic node: the undamped car's series spring). A run starts with the node at
+//! rest under the wheel (y_p = y_a). The wheel is held the trapezoidal mean
+//! ½(F(δ_a) + F(δ_b)) over the step.
+
+/// A wheel's Hertz contact in series with the track, as a deviation from the model's linear
+/// support k3, c3 (which the deviation takes away whole).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeriesContact {
+    /// The Hertz constant, N/m^1.5.
+    pub c_h: f64,
+    /// The contact's static compression (P/C_H)^{2/3}, m.
+    pub delta0: f64,
+    /// The static wheel load P, N.
+    pub load: f64,
+    /// The track's stiffness and damping under the node, N/m and N·s/m.
+    pub k_t: f64,
+    pub c_t: f64,
+    /// The model's linear support, taken away.
+    pub k3: f64,
+    pub c3: f64,
+}
+
+/// Newton iterations of the node's scalar equation (it converges in a handful).
+const NODE_ITERATIONS: usize = 60;
+
+impl SeriesContact {
+    /// The contact of a wheel of static load `load` on the track (k_t, c_t), replacing the
+    /// model's linear support (k3, c3).
+    pub fn new(c_h: f64, load: f64, (k_t, c_t): (f64, f64), (k3, c3): (f64, f64)) -> Self {
+        SeriesContact {
+            c_h,
+            delta0: (load / c_h).powf(2.0 / 3.0),
+            load,
+            k_t,
+            c_t,
+            k3,
+            c3,
+        }
+    }
+
+    /// The contact force F(δ) and its stiffness dF/dδ (both 0 off the rail).
+    pub fn force_of(&self, delta: f64) -> (f64, f64) {
+        if delta <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let root = delta.sqrt();
+        (self.c_h * delta * root, 1.5 * self.c_h * root)
+    }
+
+    /// The compression at the wheel's coordinate `s` with the node at `y`.
+    pub fn delta(&self, s: f64, y: f64) -> f64 {
+        self.delta0 - s + y
+    }
+
+    /// The node at the step's end from `node` = [y_a, y_p] (at k and k−1), the wheel at `b`:
+    /// (y_b, δ_b, dδ_b/db).
+    ///
+    /// The step reads κ·(y_b − ŷ) = P − F(δ_b), κ = 3c_t/(2h) + k_t, ŷ = c_t·(4y_a − y_p)/(2hκ);
+    /// with y_b = b − δ0 + δ_b: κ·δ + C_H·δ^{3/2} = P − κ·(b − δ0 − ŷ), increasing in δ, one
+    /// root. Off the rail (the right side ≤ 0) δ_b ≤ 0 and the node relaxes freely.
+    pub fn node_step(&self, b: f64, [y_a, y_p]: [f64; 2], h: f64) -> (f64, f64, f64) {
+        let kappa = 1.5 * self.c_t / h + self.k_t;
+        let base = 0.5 * self.c_t / h * (4.0 * y_a - y_p) / kappa;
+        self.node_with(b, base, kappa)
+    }
+
+    /// The node at the end of a step the wheel spends off the rail, from `a` to `b`: where
+    /// the contact force is nil at both ends (by the step of [`Self::node_step`]), the node's
+    /// own relaxation, exact: y_b = P/k_t + (y_a − P/k_t)·e^{−h·k_t/c_t}, and the step's
+    /// otherwise (an exact relaxation that would reach the wheel keeps the step's too, so
+    /// the force the step held, nil, stays the node's).
+    pub fn node_after(&self, (a, b): (f64, f64), node: [f64; 2], h: f64) -> f64 {
+        let (y_b, delta_b, _) = self.node_step(b, node, h);
+        if self.c_t <= 0.0 || self.delta(a, node[0]) > 0.0 || delta_b > 0.0 {
+            return y_b;
+        }
+        let rest = self.load / self.k_t;
+        let exact = rest + (node[0] - rest) * (-h * self.k_t / self.c_t).exp();
+        if self.delta(b, exact) > 0.0 {
+            y_b
+        } else {
+            exact
+        }
+    }
+
+    /// The node at rest under the wheel at `s`: k_t·y = P − F(δ) (a run's start).
+    pub fn rest(&self, s: f64) -> f64 {
+        self.node_with(s, 0.0, self.k_t).0
+    }
+
+    /// The root of κ·(y − base) = P − F(δ0 − b + y): (y, δ, dδ/db).
+    fn node_with(&self, b: f64, base: f64, kappa: f64) -> (f64, f64, f64) {
+        let rhs = self.load - kappa * (b - self.delta0 - base);
+        if rhs <= 0.0 {
+            let y = base + self.load / kappa;
+            return (y, self.delta(b, y), -1.0);
+        }
+        // In t = √δ: κ·t² + C_H·t³ = rhs, convex and increasing; Newton from above (each
+        // term alone reaching rhs bounds the root) decreases monotonically onto it.
+        let mut t = (rhs / kappa).sqrt().min((rhs / self.c_h).cbrt());
+        for _ in 0..NODE_ITERATIONS {
+            let f = kappa * t * t + self.c_h * t * t * t - rhs;
+            let next = t - f / (2.0 * kappa * t + 3.0 * self.c_h * t * t);
+            let done = (t - next).abs() <= 1e-15 * t;
+            t = next.max(0.5 * t);
+            if done {
+                break;
+            }
+        }
+        let delta = t * t;
+        let stiffness = self.force_of(delta).1;
+        (b - self.delta0 + delta, delta, -kappa / (kappa + stiffness))
+    }
+
+    /// The deviation held over a step of `h` from `a` to `b`, the node at `node` = [y_a, y_p]:
+    /// the mean contact force ([`Self::mean_force`]) less the linear support's mean force over
+    /// the step (exact for the linear spring and the damper: −k3·(a+b)/2 − c3·(b − a)/h), with
+    /// its derivative in b.
+    pub fn held(&self, a: f64, b: f64, node: [f64; 2], h: f64) -> (f64, f64) {
+        let delta_a = self.delta(a, node[0]);
+        let (_, delta_b, d_delta) = self.node_step(b, node, h);
+        let (mean, slope) = self.mean_force(delta_a, delta_b);
+        let held = mean - self.load + 0.5 * self.k3 * (a + b) + self.c3 * (b - a) / h;
+        (held, slope * d_delta + 0.5 * self.k3 + self.c3 / h)
+    }
+
+    /// The contact force held over a step from the compression `da` to `db`, and its
+    /// derivative in db: F̄ = F_Q + r·(F_T − F_Q), F_Q = (Q(db) − Q(da))/(db − da) the discrete
+    /// gradient of the contact's energy Q = 2/5·C_H·δ^{5/2}, F_T = (F(da) + F(db))/2, and
+    /// r = k̄/(k̄ + k_t) with k̄ = (F(db) − F(da))/(db − da). On an undamped track (the node's
+    /// balance at both ends, ΔF = −k_t·Δy) this is −ΔV/Δs of the series spring's energy
+    /// V = Q + ½k_t·y² − P·y: the step conserves the car's energy. Both means are of second
+    /// order, so F̄ is too.
+    pub fn mean_force(&self, da: f64, db: f64) -> (f64, f64) {
+        let ((fa, _), (fb, kb)) = (self.force_of(da), self.force_of(db));
+        let (q_mean, k_bar) = self.secants(da, db);
+        let trapezoid = 0.5 * (fa + fb);
+        let r = k_bar / (k_bar + self.k_t);
+        let mean = q_mean + r * (trapezoid - q_mean);
+        let gap = db - da;
+        if gap.abs() <= 1e-6 * (da.abs() + db.abs()) || gap == 0.0 {
+            return (mean, 0.5 * kb);
+        }
+        let d_q = (fb - q_mean) / gap;
+        let d_k = (kb - k_bar) / gap;
+        let d_r = self.k_t / (k_bar + self.k_t).powi(2) * d_k;
+        (
+            mean,
+            d_q + d_r * (trapezoid - q_mean) + r * (0.5 * kb - d_q),
+        )
+    }
+
+    /// (Q(db) − Q(da))/(db − da) and (F(db) − F(da))/(db − da), written in t = √δ without
+    /// the difference of nearly equal numbers when both are on the rail.
+    fn secants(&self, da: f64, db: f64) -> (f64, f64) {
+        let c = self.c_h;
+        match (da > 0.0, db > 0.0) {
+            (true, true) => {
+                let (a, b) = (da.sqrt(), db.sqrt());
+                let q = a.powi(4) + a.powi(3) * b + a * a * b * b + a * b.powi(3) + b.powi(4);
+                (0.4 * c * q / (a + b), c * (a * a + a * b + b * b) / (a + b))
+            }
+            (false, false) => (0.0, 0.0),
+            _ => {
+                let on = da.max(db);
+                let gap = (db - da).abs();
+                (0.4 * c * on.powf(2.5) / gap, c * on.powf(1.5) / gap)
+            }
+        }
+    }
+
+    /// The deviation at s moving at `rate`, the node at y: F(δ) − P less the linear support's
+    /// −k3·s − c3·ṡ.
+    pub fn force(&self, s: f64, rate: f64, y: f64) -> f64 {
+        self.force_of(self.delta(s, y)).0 - self.load + self.k3 * s + self.c3 * rate
+    }
+
+    /// The rate of the wheel's lift −δ at s moving at `rate`, the node at y: ṡ − ẏ, the node's
+    /// ẏ = (P − k_t·y − F(δ))/c_t (on an undamped track, from its balance: F'·ṡ/(k_t + F')).
+    pub fn lift_rate(&self, s: f64, rate: f64, y: f64) -> f64 {
+        let (f, k) = self.force_of(self.delta(s, y));
+        let node = if self.c_t > 0.0 {
+            (self.load - self.k_t * y - f) / self.c_t
+        } else {
+            k * rate / (self.k_t + k)
+        };
+        rate - node
+    }
+
+    /// The series stiffness at the static load: 1/(1/k_H + 1/k_t), k_H = 3/2·C_H·δ0^{1/2}.
+    pub fn static_stiffness(&self) -> f64 {
+        let k_h = self.force_of(self.delta0).1;
+        1.0 / (1.0 / k_h + 1.0 / self.k_t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::car::nonlinear::track_in_series;
+
+    fn contact(c_t: f64) -> SeriesContact {
+        let (load, k3, c3, c_h) = (66_955.0, 65.1e6, 1e5, 9e10);
+        let (k_t, c) = track_in_series(c_h, load, k3, c3).unwrap();
+        SeriesContact::new(c_h, load, (k_t, c_t.min(c)), (k3, c3))
+    }
+
+    /// The mean force's derivative is its derivative; on an undamped track it is −ΔV/Δs.
+    #[test]
+    fn the_mean_force_is_the_series_springs_discrete_gradient() {
+        let c = contact(0.0);
+        let energy = |s: f64| {
+            let y = c.rest(s);
+            let d = c.delta(s, y).max(0.0);
+            0.4 * c.c_h * d.powf(2.5) + 0.5 * c.k_t * y * y - c.load * y + c.load * s
+        };
+        for (a, b) in [
+            (0.0, 1e-4),
+            (5e-4, 1.3e-3),
+            (1.0e-3, 1.2e-3),
+            (-2e-4, -1e-4),
+        ] {
+            let (da, db) = (c.delta(a, c.rest(a)), c.delta(b, c.rest(b)));
+            let (mean, slope) = c.mean_force(da, db);
+            // V counts the static load's P·s: the force it gives is F̄ − P.
+            let want = c.load - (energy(b) - energy(a)) / (b - a);
+            assert!(
+                (mean - want).abs() < 1e-6 * c.load,
+                "[{a}, {b}]: {mean} vs {want}"
+            );
+            let d = 1e-12;
+            let fd = (c.mean_force(da, db + d).0 - c.mean_force(da, db - d).0) / (2.0 * d);
+            assert!(
+                (slope - fd).abs() <= 1e-5 * fd.abs() + 1.0,
+                "{slope} vs {fd}"
+            );
+        }
+    }
+
+    /// The node's step solves its equation, the static point is its fixed point, the series
+    /// stiffness is k3, and the held force's slope is its derivative.
+    #[test]
+    fn the_node_solves_its_step_and_the_slope_is_the_derivative() {
+        for c_t in [0.0, 1e9] {
+            let c = contact(c_t);
+            assert!((c.static_stiffness() - c.k3).abs() < 1e-9 * c.k3);
+            let (y, delta, _) = c.node_step(0.0, [0.0; 2], 1e-3);
+            assert!(
+                y.abs() < 1e-15 && (delta - c.delta0).abs() < 1e-15,
+                "{y} {delta}"
+            );
+            assert!(c.rest(0.0).abs() < 1e-15);
+            let h = 1e-3;
+            for (b, y_a) in [(2e-4, 1e-4), (-1e-3, 0.0), (3e-3, 5e-4), (1.1e-3, 1.0e-3)] {
+                let node = [y_a, 0.5 * y_a];
+                let (y_b, delta, _) = c.node_step(b, node, h);
+                let f = c.force_of(delta).0;
+                let rate = (3.0 * y_b - 4.0 * node[0] + node[1]) / (2.0 * h);
+                let residual = (c.c_t * rate + c.k_t * y_b - c.load + f) / c.load;
+                assert!(residual.abs() < 1e-12, "{b} {y_a}: {residual}");
+                let d = 1e-10;
+                let held = |b: f64| c.held(0.0, b, node, h).0;
+                let fd = (held(b + d) - held(b - d)) / (2.0 * d);
+                let (_, slope) = c.held(0.0, b, node, h);
+                assert!(
+                    (slope - fd).abs() <= 1e-4 * fd.abs(),
+                    "{b}: {slope} vs {fd}"
+                );
+            }
+        }
+    }
+}
