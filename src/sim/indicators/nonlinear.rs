@@ -20,6 +20,8 @@ pub struct NonlinearMeasures {
     pub primary_stops: Option<(f64, f64)>,
     /// With a current limit: the longest time an absorber's current was at it, s.
     pub current_limit_s: Option<f64>,
+    /// With a current limit: the mean power the limiter takes, all four absorbers, W.
+    pub limiter_w: Option<f64>,
 }
 
 impl NonlinearMeasures {
@@ -51,6 +53,8 @@ impl NonlinearMeasures {
         if record.limited {
             let longest = record.at_limit.iter().copied().max().unwrap_or(0);
             m.current_limit_s = Some(longest as f64 * dt);
+            let span = record.samples.saturating_sub(1).max(1) as f64 * dt;
+            m.limiter_w = Some(record.limiter_j.iter().sum::<f64>() / span);
         }
         m
     }
@@ -101,6 +105,9 @@ pub fn indicators(ms: &[Measures]) -> BTreeMap<String, Checked> {
     if first.current_limit_s.is_some() {
         put("current_limit_s".into(), "s", &|m| {
             m.current_limit_s.unwrap_or_default()
+        });
+        put("limiter_power_w".into(), "W", &|m| {
+            m.limiter_w.unwrap_or_default()
         });
     }
     out

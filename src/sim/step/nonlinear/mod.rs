@@ -11,6 +11,8 @@ pub mod stepper;
 #[cfg(test)]
 mod contact_tests;
 #[cfg(test)]
+mod limit_tests;
+#[cfg(test)]
 mod tests;
 
 use nalgebra::{DMatrix, DVector};
@@ -101,9 +103,11 @@ fn stop_law(stop: &Stop, field: &str) -> Result<ElementLaw, SimError> {
 
 fn current_limit(model: &Model) -> Option<CurrentLimit> {
     let i_max = model.params.variants.electromechanical.i_max_a?;
-    (model.central.absorber.is_some() && model.ss.n_current == 4).then_some(CurrentLimit {
+    let absorber = model.central.absorber.as_ref()?;
+    (model.ss.n_current == 4).then_some(CurrentLimit {
         i_max,
         first_current: 2 * N_DOF,
+        l_a: absorber.l_a,
     })
 }
 

@@ -67,6 +67,9 @@ impl Element {
 pub struct CurrentLimit {
     pub i_max: f64,
     pub first_current: usize,
+    /// The absorbers' inductance L_a, H: the limiter's voltage is L_a·v for the correction v
+    /// of di/dt it holds.
+    pub l_a: f64,
 }
 
 /// What a run's record saw of the elements: per element the samples engaged (off the rail,
@@ -82,6 +85,10 @@ pub struct ElementRecord {
     pub engagements: Vec<usize>,
     pub max_force: Vec<f64>,
     pub at_limit: [usize; 4],
+    /// Per absorber the energy the current limiter takes over the record, J: ∫ −L_a·v·i dt
+    /// over each step, v held and i by the trapezoidal rule between the step's ends (the
+    /// absorber's balance is then k_e·ḋ·i = (R_a + R_n)·i² + d(½L_a·i²)/dt + limiter).
+    pub limiter_j: [f64; 4],
     /// Samples of the record.
     pub samples: usize,
     /// Whether the car has a current limit.
@@ -352,6 +359,22 @@ fn newton_error(failure: NewtonFailure) -> SimError {
     }
 }
 
+impl NonlinearStepper {
+    /// The series contacts' rail nodes at rest under the wheels at the start (the static
+    /// position from the static state), [y_k, y_{k−1}] each.
+    fn start_nodes(&self, start: &[f64], rails: &RailSamples) -> Vec<[f64; 2]> {
+        let eta0 = rails.at_start();
+        let node = |el: &Element| el.law.series().map_or(0.0, |c| c.rest(el.at(start, &eta0)));
+        self.elements.iter().map(|el| [node(el); 2]).collect()
+    }
+
+    /// The four absorbers' currents in the state `z`, with a current limit.
+    fn currents(&self, z: &[f64]) -> Option<[f64; 4]> {
+        self.limit
+            .map(|l| std::array::from_fn(|j| z[l.first_current + j]))
+    }
+}
+
 impl Stepper for NonlinearStepper {
     fn name(&self) -> &'static str {
         "nonlinear"
@@ -396,15 +419,7 @@ impl Stepper for NonlinearStepper {
         let mut z = vec![0.0; ns + N_INPUT];
         z[..ns].copy_from_slice(start);
         let (mut s, mut forces, mut rates) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
-        // The series contacts' rail nodes, at rest under the wheels at the start (the static
-        // position from the static state).
-        let mut nodes = vec![[0.0; 2]; ne];
-        let eta0 = rails.at_start();
-        for (e, el) in self.elements.iter().enumerate() {
-            if let Some(c) = el.law.series() {
-                nodes[e] = [c.rest(el.at(start, &eta0)); 2];
-            }
-        }
+        let mut nodes = self.start_nodes(start, rails);
         let mut g = vec![0.0; self.unknowns()];
         let inputs = rails.inputs();
         record
@@ -432,8 +447,18 @@ impl Stepper for NonlinearStepper {
                 }
                 record.sample(at, State::parts(x, &forces), u);
             }
-            if !last && let Err(e) = self.step(&mut z, &s, &mut nodes, &mut g) {
+            if last {
+                return;
+            }
+            let before = self.currents(&z);
+            if let Err(e) = self.step(&mut z, &s, &mut nodes, &mut g) {
                 failed = Some(e);
+            }
+            if let (Some(l), Some(i_a), Some(_)) = (self.limit, before, window.index(k)) {
+                let i_b = self.currents(&z).expect("a limited car's currents");
+                record
+                    .elements
+                    .limiter(l.l_a, (&i_a, &i_b), &g[ne..], self.dt);
             }
         })?;
         failed.map_or(Ok(()), Err)
@@ -449,6 +474,7 @@ impl ElementRecord {
         self.engagements = vec![0; n];
         self.max_force = vec![0.0; n];
         self.at_limit = [0; 4];
+        self.limiter_j = [0.0; 4];
         self.samples = count;
         self.limited = limited;
         self.dt = dt;
@@ -492,6 +518,14 @@ impl ElementRecord {
             let f = el.law.element_force(s[e], node);
             self.max_force[e] = self.max_force[e].max(f);
             self.series.sample(index, e, s[e], f);
+        }
+    }
+
+    /// A step's energy into the limiter of absorbers of inductance `l_a`, the currents at the
+    /// step's ends `i`, the corrections `v` of di/dt it held: −L_a·v·(i_a + i_b)/2·h.
+    fn limiter(&mut self, l_a: f64, (i_a, i_b): (&[f64; 4], &[f64; 4]), v: &[f64], h: f64) {
+        for j in 0..4 {
+            self.limiter_j[j] -= l_a * v[j] * 0.5 * (i_a[j] + i_b[j]) * h;
         }
     }
 
