@@ -607,11 +607,21 @@ export interface components {
         Contact: {
             /**
              * Format: double
-             * @description Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static wheel
-             *     load is k3 (see `hertz_constant`).
+             * @description Hertz constant, N/m^1.5 (`hertz` only); by default Hertz theory's from the two radii
+             *     (see `hertz_constant`).
              */
             c_h?: number | null;
             law: components["schemas"]["ContactLaw"];
+            /**
+             * Format: double
+             * @description The rail head's transverse radius, m (`hertz` only; default 0.3, the R65 rail's crown).
+             */
+            rail_head_radius_m?: number | null;
+            /**
+             * Format: double
+             * @description The wheel's rolling radius, m (`hertz` only; default 0.39, the 81-717's 780 mm wheel).
+             */
+            wheel_radius_m?: number | null;
         };
         /**
          * @description The wheel–rail contact law (field `contact.law`).
@@ -2153,8 +2163,8 @@ export interface components {
                 "bogie.roll_inertia"?: number;
                 /**
                  * Format: double
-                 * @description Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static wheel
-                 *     load is k3 (see `hertz_constant`).
+                 * @description Hertz constant, N/m^1.5 (`hertz` only); by default Hertz theory's from the two radii
+                 *     (see `hertz_constant`).
                  */
                 "contact.c_h"?: number;
                 /**
@@ -2162,6 +2172,16 @@ export interface components {
                  * @enum {string}
                  */
                 "contact.law"?: "linear" | "hertz";
+                /**
+                 * Format: double
+                 * @description The rail head's transverse radius, m (`hertz` only; default 0.3, the R65 rail's crown).
+                 */
+                "contact.rail_head_radius_m"?: number;
+                /**
+                 * Format: double
+                 * @description The wheel's rolling radius, m (`hertz` only; default 0.39, the 81-717's 780 mm wheel).
+                 */
+                "contact.wheel_radius_m"?: number;
                 /** Format: double */
                 "geometry.a"?: number;
                 /** Format: double */

@@ -18,13 +18,18 @@ class Contact:
 
         Attributes:
             law (ContactLaw): The wheel–rail contact law (field `contact.law`).
-            c_h (float | None | Unset): Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static
-                wheel
-                load is k3 (see `hertz_constant`).
+            c_h (float | None | Unset): Hertz constant, N/m^1.5 (`hertz` only); by default Hertz theory's from the two radii
+                (see `hertz_constant`).
+            rail_head_radius_m (float | None | Unset): The rail head's transverse radius, m (`hertz` only; default 0.3, the
+                R65 rail's crown).
+            wheel_radius_m (float | None | Unset): The wheel's rolling radius, m (`hertz` only; default 0.39, the 81-717's
+                780 mm wheel).
     """
 
     law: ContactLaw
     c_h: float | None | Unset = UNSET
+    rail_head_radius_m: float | None | Unset = UNSET
+    wheel_radius_m: float | None | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         law = self.law.value
@@ -35,6 +40,18 @@ class Contact:
         else:
             c_h = self.c_h
 
+        rail_head_radius_m: float | None | Unset
+        if isinstance(self.rail_head_radius_m, Unset):
+            rail_head_radius_m = UNSET
+        else:
+            rail_head_radius_m = self.rail_head_radius_m
+
+        wheel_radius_m: float | None | Unset
+        if isinstance(self.wheel_radius_m, Unset):
+            wheel_radius_m = UNSET
+        else:
+            wheel_radius_m = self.wheel_radius_m
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update(
@@ -44,6 +61,10 @@ class Contact:
         )
         if c_h is not UNSET:
             field_dict["c_h"] = c_h
+        if rail_head_radius_m is not UNSET:
+            field_dict["rail_head_radius_m"] = rail_head_radius_m
+        if wheel_radius_m is not UNSET:
+            field_dict["wheel_radius_m"] = wheel_radius_m
 
         return field_dict
 
@@ -61,9 +82,29 @@ class Contact:
 
         c_h = _parse_c_h(d.pop("c_h", UNSET))
 
+        def _parse_rail_head_radius_m(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        rail_head_radius_m = _parse_rail_head_radius_m(d.pop("rail_head_radius_m", UNSET))
+
+        def _parse_wheel_radius_m(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        wheel_radius_m = _parse_wheel_radius_m(d.pop("wheel_radius_m", UNSET))
+
         contact = cls(
             law=law,
             c_h=c_h,
+            rail_head_radius_m=rail_head_radius_m,
+            wheel_radius_m=wheel_radius_m,
         )
 
         return contact

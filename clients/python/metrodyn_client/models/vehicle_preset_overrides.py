@@ -23,10 +23,14 @@ class VehiclePresetOverrides:
             bogie_mass (float | Unset):
             bogie_pitch_inertia (float | Unset):
             bogie_roll_inertia (float | Unset):
-            contact_c_h (float | Unset): Hertz constant, N/m^1.5; by default the one whose tangent stiffness at the static
-                wheel
-                load is k3 (see `hertz_constant`).
+            contact_c_h (float | Unset): Hertz constant, N/m^1.5 (`hertz` only); by default Hertz theory's from the two
+                radii
+                (see `hertz_constant`).
             contact_law (VehiclePresetOverridesContactLaw | Unset): The wheel–rail contact law (field `contact.law`).
+            contact_rail_head_radius_m (float | Unset): The rail head's transverse radius, m (`hertz` only; default 0.3, the
+                R65 rail's crown).
+            contact_wheel_radius_m (float | Unset): The wheel's rolling radius, m (`hertz` only; default 0.39, the 81-717's
+                780 mm wheel).
             geometry_a (float | Unset):
             geometry_b1 (float | Unset):
             geometry_b2 (float | Unset):
@@ -69,6 +73,8 @@ class VehiclePresetOverrides:
     bogie_roll_inertia: float | Unset = UNSET
     contact_c_h: float | Unset = UNSET
     contact_law: VehiclePresetOverridesContactLaw | Unset = UNSET
+    contact_rail_head_radius_m: float | Unset = UNSET
+    contact_wheel_radius_m: float | Unset = UNSET
     geometry_a: float | Unset = UNSET
     geometry_b1: float | Unset = UNSET
     geometry_b2: float | Unset = UNSET
@@ -117,6 +123,10 @@ class VehiclePresetOverrides:
         contact_law: str | Unset = UNSET
         if not isinstance(self.contact_law, Unset):
             contact_law = self.contact_law.value
+
+        contact_rail_head_radius_m = self.contact_rail_head_radius_m
+
+        contact_wheel_radius_m = self.contact_wheel_radius_m
 
         geometry_a = self.geometry_a
 
@@ -195,6 +205,10 @@ class VehiclePresetOverrides:
             field_dict["contact.c_h"] = contact_c_h
         if contact_law is not UNSET:
             field_dict["contact.law"] = contact_law
+        if contact_rail_head_radius_m is not UNSET:
+            field_dict["contact.rail_head_radius_m"] = contact_rail_head_radius_m
+        if contact_wheel_radius_m is not UNSET:
+            field_dict["contact.wheel_radius_m"] = contact_wheel_radius_m
         if geometry_a is not UNSET:
             field_dict["geometry.a"] = geometry_a
         if geometry_b1 is not UNSET:
@@ -280,6 +294,10 @@ class VehiclePresetOverrides:
         else:
             contact_law = VehiclePresetOverridesContactLaw(_contact_law)
 
+        contact_rail_head_radius_m = d.pop("contact.rail_head_radius_m", UNSET)
+
+        contact_wheel_radius_m = d.pop("contact.wheel_radius_m", UNSET)
+
         geometry_a = d.pop("geometry.a", UNSET)
 
         geometry_b1 = d.pop("geometry.b1", UNSET)
@@ -347,6 +365,8 @@ class VehiclePresetOverrides:
             bogie_roll_inertia=bogie_roll_inertia,
             contact_c_h=contact_c_h,
             contact_law=contact_law,
+            contact_rail_head_radius_m=contact_rail_head_radius_m,
+            contact_wheel_radius_m=contact_wheel_radius_m,
             geometry_a=geometry_a,
             geometry_b1=geometry_b1,
             geometry_b2=geometry_b2,
