@@ -210,11 +210,7 @@ fn share_off(a: f64, b: f64) -> f64 {
 fn hertz_contact_agrees_with_the_linear_car_in_small_motions() {
     let hertz = car(json!({"contact": {"law": "hertz"}}), None);
     let linear = car(json!({}), None);
-    let dt: f64 = std::env::var("DT")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(1e-3);
-    let v = 80.0 / 3.6;
-    let n = (1e-3 / dt).round() as usize;
+    let (dt, v, n) = (1e-3, 80.0 / 3.6, 1);
     let nl = Model::new(&hertz, Variant::Electromechanical).unwrap();
     let lin = Model::new(&linear, Variant::Electromechanical).unwrap();
     let (sim_nl, sim_lin) = (

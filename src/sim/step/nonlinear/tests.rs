@@ -355,24 +355,8 @@ fn lift_indicator(piece: &PieceResult, name: &str) -> f64 {
 fn halving_the_step_changes_a_lifting_study_little() {
     let vehicle = json!({"preset": "metro-81-717", "overrides": {"contact.law": "hertz"}});
     let (coarse, fine) = (
-        study_at(
-            100.0,
-            vehicle.clone(),
-            std::env::var("DTC")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(1e-3),
-            3.0,
-            4.0,
-        ),
-        study_at(
-            100.0,
-            vehicle,
-            std::env::var("DTF")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(2.5e-4),
-            3.0,
-            4.0,
-        ),
+        study_at(100.0, vehicle.clone(), 1e-3, 3.0, 4.0),
+        study_at(100.0, vehicle, 2.5e-4, 3.0, 4.0),
     );
     let mut failed = Vec::new();
     for (a, b) in coarse.iter().zip(&fine) {
