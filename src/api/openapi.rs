@@ -10,7 +10,8 @@
 //! method needing the random track, a measured profile long enough for the run, the half
 //! wheelbase `geometry.a` below `geometry.l`), and what the document leaves to the server of
 //! the vehicle's rules that tie the presence or value of one field to another's (a contact's
-//! `c_h` only with the `hertz` law, a stop's `k3_n_m3` only beside its `k_n_m`, a current limit
+//! `c_h` and radii only with the `hertz` law, a `c_h` stiff enough at the static wheel load to
+//! be in series with a track that gives k3, a stop's `k3_n_m3` only beside its `k_n_m`, a current limit
 //! `i_max_a` only with `l_a` > 0; in `overrides`, a nonlinear element's other fields: a stop's
 //! both clearances, a contact's law; a nonlinear element needing the time method), is
 //! checked on submission and answered 422 naming the

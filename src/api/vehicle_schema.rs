@@ -17,7 +17,7 @@ use serde_json::{Map, Value, json};
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
-use crate::sim::car::nonlinear::MAX_CLEARANCE_M;
+use crate::sim::car::nonlinear::{MAX_CLEARANCE_M, MAX_RADIUS_M};
 use crate::sim::car::vehicle::{DEFAULT_PRESET, MAX_DIMENSION_M, PRESET_NAMES, VehicleParams};
 
 /// The schema of the full parameter object and of every group it holds, by name.
@@ -57,14 +57,16 @@ fn bound(schema: &mut Value, field: &str, extra: &Value) {
 }
 
 /// What `VehicleParams::validate` checks of each number on its own: > 0, ≥ 0, a length of
-/// the geometry at most `MAX_DIMENSION_M`, a stop's clearance at most `MAX_CLEARANCE_M`.
+/// the geometry at most `MAX_DIMENSION_M`, a stop's clearance at most `MAX_CLEARANCE_M`, a wheel's
+/// and a rail head's radius at most `MAX_RADIUS_M`.
 fn bounds(schemas: &mut Value) {
     let positive = json!({"exclusiveMinimum": 0});
     let non_negative = json!({"minimum": 0});
     let dimension = json!({"exclusiveMinimum": 0, "maximum": MAX_DIMENSION_M});
     let clearance = json!({"minimum": 0, "maximum": MAX_CLEARANCE_M});
+    let radius = json!({"exclusiveMinimum": 0, "maximum": MAX_RADIUS_M});
     let em = "ElectromechanicalCentral";
-    let groups: [(&str, &[&str], &Value); 14] = [
+    let groups: [(&str, &[&str], &Value); 15] = [
         ("Geometry", &["l", "a", "b1", "b2", "s", "l_c"], &dimension),
         (
             "RigidBody",
@@ -81,6 +83,11 @@ fn bounds(schemas: &mut Value) {
         (em, &["k2", "k_e", "r_n", "i_max_a"], &positive),
         (em, &["c2", "r_a", "l_a"], &non_negative),
         ("Contact", &["c_h"], &positive),
+        (
+            "Contact",
+            &["wheel_radius_m", "rail_head_radius_m"],
+            &radius,
+        ),
         ("Stop", &["k_n_m"], &positive),
         ("Stop", &["k3_n_m3"], &non_negative),
     ];

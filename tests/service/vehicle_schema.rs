@@ -28,7 +28,8 @@ fn nonlinear_car() -> Value {
     let mut car: Value = serde_json::from_str(PRESET_81_717).unwrap();
     let stop = json!({"clearance_up_m": 0.02, "clearance_down_m": 0.03, "k_n_m": 1e7,
         "k3_n_m3": 1e9});
-    car["contact"] = json!({"law": "hertz", "c_h": 1e9});
+    car["contact"] = json!({"law": "hertz", "c_h": 9e10, "wheel_radius_m": 0.39,
+        "rail_head_radius_m": 0.3});
     car["stops"] = json!({"central": stop, "primary": stop});
     car["variants"]["electromechanical"]["i_max_a"] = json!(100.0);
     car
@@ -123,6 +124,15 @@ fn every_parameter_is_bounded_alike_by_the_schema_and_the_server() {
                 *probe.pointer_mut(&pointer(&path)).unwrap() = json!(value);
                 let answer = server(&probe);
                 let field = format!("vehicle.{path}");
+                // A rule between fields: a Hertz constant whose stiffness at the static wheel
+                // load does not pass k3 (here below ~1.1e9) has no track in series; the
+                // server names the field, the schema cannot know the loads.
+                if path == "contact.c_h" && value > 0.0 && value < 1.2e9 {
+                    assert!(schema.is_valid(&probe), "{path} = {value}");
+                    assert_eq!(answer, Err(field.clone()), "{path} = {value}");
+                    probes += 1;
+                    continue;
+                }
                 assert_eq!(
                     schema.is_valid(&probe),
                     answer.is_ok(),

@@ -339,7 +339,7 @@ pub fn check_contact(contact: &Contact) -> Result<(), InputError> {
 }
 
 /// Largest radius of a wheel or a rail head, m.
-const MAX_RADIUS_M: f64 = 10.0;
+pub const MAX_RADIUS_M: f64 = 10.0;
 
 /// Check the stops.
 pub fn check_stops(stops: &Stops) -> Result<(), InputError> {
