@@ -197,3 +197,55 @@ fn a_spectral_piece_allocates_the_same_whatever_the_realizations() {
     let doc = format!(r#"{{{SHORT},"method":"spectral"}}"#);
     assert_eq!(extra_allocations(&doc, 2), vec![0, 0]);
 }
+
+/// What a longer record may allocate more than a shorter one: its lists' reallocations.
+const SOME: u64 = 16;
+
+/// The allocations of each piece of `doc` with `"samples"` set to `n` and to `2n`: a step
+/// that allocated would add about one allocation per step (thousands) to the longer record.
+fn allocations_by_length(doc: &str, n: u32) -> Vec<(u64, u64)> {
+    let with = |samples: u32| {
+        let mut study: serde_json::Value = serde_json::from_str(doc).expect("JSON");
+        study["samples"] = samples.into();
+        allocations_per_piece(&study.to_string())
+    };
+    let (short, long) = (with(n), with(2 * n));
+    short
+        .into_iter()
+        .zip(long)
+        .map(|((a, _), (b, _))| (a, b))
+        .collect()
+}
+
+/// The nonlinear step (Hertz contacts in series with the track, Newton on each step)
+/// allocates nothing per step: a record 6000 steps longer allocates at most a few times more
+/// (the lists of a record's events, its lifts and flags, grow by doubling), not thousands.
+#[test]
+fn the_nonlinear_step_allocates_nothing_per_step() {
+    let doc = r#"{"speeds_kmh":[70],"warmup_s":1,"variants":["electromechanical"],
+        "vehicle":{"preset":"metro-81-717","overrides":{"contact.law":"hertz"}}}"#;
+    for (piece, (short, long)) in allocations_by_length(doc, 6000).into_iter().enumerate() {
+        assert!(
+            long <= short + SOME,
+            "piece {piece}: {short} allocations over 6000 samples, {long} over 12000"
+        );
+    }
+}
+
+/// The controlled steps allocate nothing per step either. Their power sums (one over whole
+/// steps, one over half steps) are added 32 steps at a time by a matrix product whose packing
+/// buffers the product allocates (matrixmultiply's, one per product): at most one allocation
+/// per 32 steps and sum, and the few of the event lists.
+#[test]
+fn a_controlled_run_allocates_once_per_block_of_its_power_sums() {
+    let doc = r#"{"speeds_kmh":[70],"warmup_s":1,"variants":["electromechanical"],"control_laws":
+        [{"name":"on-off","law":"skyhook-on-off","r_min_ohm":1,"r_max_ohm":2000},
+         {"name":"sky","law":"skyhook","c_sky_n_s_m":60000,"r_min_ohm":1,"r_max_ohm":2000}]}"#;
+    let blocks = 2 * (6000 / 32 + 1);
+    for (piece, (short, long)) in allocations_by_length(doc, 6000).into_iter().enumerate() {
+        assert!(
+            long <= short + blocks + SOME,
+            "piece {piece}: {short} allocations over 6000 samples, {long} over 12000"
+        );
+    }
+}
