@@ -17,6 +17,7 @@ use nalgebra::DVector;
 
 use super::law::{Law, LawBounds, Sensed};
 use crate::sim::car::model::{Model, N_DOF, N_RAIL};
+use crate::sim::numeric::dormand_prince::{self, Tolerance};
 use crate::sim::step::contract::Window;
 use crate::sim::step::rails::RailSamples;
 
@@ -175,55 +176,6 @@ impl<'a> Equations<'a> {
     }
 }
 
-/// The Dormand–Prince 5(4) tableau.
-const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
-const A: [[f64; 6]; 7] = [
-    [0.0; 6],
-    [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [
-        19372.0 / 6561.0,
-        -25360.0 / 2187.0,
-        64448.0 / 6561.0,
-        -212.0 / 729.0,
-        0.0,
-        0.0,
-    ],
-    [
-        9017.0 / 3168.0,
-        -355.0 / 33.0,
-        46732.0 / 5247.0,
-        49.0 / 176.0,
-        -5103.0 / 18656.0,
-        0.0,
-    ],
-    [
-        35.0 / 384.0,
-        0.0,
-        500.0 / 1113.0,
-        125.0 / 192.0,
-        -2187.0 / 6784.0,
-        11.0 / 84.0,
-    ],
-];
-/// The fifth-order weights (the last stage's row) less the fourth-order ones: the error.
-const E: [f64; 7] = [
-    71.0 / 57600.0,
-    0.0,
-    -71.0 / 16695.0,
-    71.0 / 1920.0,
-    -17253.0 / 339200.0,
-    22.0 / 525.0,
-    -1.0 / 40.0,
-];
-
-/// The tolerances of a step: relative, and absolute per kind of state.
-struct Tolerance {
-    rtol: f64,
-    atol: Vec<f64>,
-}
-
 /// y advanced over `h_total` by adaptive steps (the first of `h`, the last one's size
 /// returned for the next interval), the rails linear over it from (η, η̇).
 fn advance(
@@ -231,39 +183,14 @@ fn advance(
     y: &mut [f64],
     (eta0, deta): (&[f64], &[f64]),
     r: &[f64; 4],
-    (h_total, mut h): (f64, f64),
+    (h_total, h): (f64, f64),
     (tol, counting): (&Tolerance, bool),
 ) -> f64 {
-    let mut t = 0.0;
     let rails_at = |s: f64| -> Vec<f64> { eta0.iter().zip(deta).map(|(e, d)| e + d * s).collect() };
-    while t < h_total {
-        let step = h.min(h_total - t);
-        let mut k: Vec<Vec<f64>> = Vec::with_capacity(7);
-        for s in 0..7 {
-            let mut ys = y.to_vec();
-            for (prev, a) in k.iter().zip(&A[s]) {
-                for (v, kv) in ys.iter_mut().zip(prev) {
-                    *v += step * a * kv;
-                }
-            }
-            k.push(eq.rate(&ys, (&rails_at(t + C[s] * step), deta), r, counting));
-        }
-        let mut worst = 0.0f64;
-        let mut next = y.to_vec();
-        for n in 0..N {
-            let fifth: f64 = (0..6).map(|s| A[6][s] * k[s][n]).sum();
-            next[n] = y[n] + step * fifth;
-            let err: f64 = step * (0..7).map(|s| E[s] * k[s][n]).sum::<f64>();
-            let scale = tol.atol[n] + tol.rtol * y[n].abs().max(next[n].abs());
-            worst = worst.max((err / scale).abs());
-        }
-        if worst <= 1.0 {
-            y.copy_from_slice(&next);
-            t += step;
-        }
-        h = step * (0.9 * worst.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
-    }
-    h
+    let rate = |t: f64, ys: &[f64], dy: &mut [f64]| {
+        dy.copy_from_slice(&eq.rate(ys, (&rails_at(t), deta), r, counting));
+    };
+    dormand_prince::advance(rate, y, (h_total, h), tol)
 }
 
 /// The absolute tolerances of each kind of state: displacements, velocities, currents and

@@ -9,6 +9,7 @@ use super::tests::{car, outputs, rails, run_at_rest, worst_relative};
 use super::{Element, ElementLaw, Group, NonlinearStepper, SeriesContact, elements_of};
 use crate::sim::car::model::{Model, N_DOF, N_RAIL, OutputKind, StateSpace, dof};
 use crate::sim::car::vehicle::Variant;
+use crate::sim::numeric::dormand_prince::{Tolerance, advance};
 use crate::sim::step::simulator::Simulator;
 
 /// The preset's Hertz contact in series with its track, as the car builds it.
@@ -67,68 +68,19 @@ fn rates(c: &SeriesContact, m: f64, x: [f64; 3]) -> [f64; 3] {
     [x[1], (f - c.load) / m, (c.load - c.k_t * x[2] - f) / c.c_t]
 }
 
-/// Dormand–Prince 5(4) from `x` over `span`, adaptive (relative tolerance 1e-10).
-fn dormand_prince(c: &SeriesContact, m: f64, mut x: [f64; 3], span: f64) -> [f64; 3] {
-    const A: [[f64; 6]; 6] = [
-        [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-        [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-        [
-            19372.0 / 6561.0,
-            -25360.0 / 2187.0,
-            64448.0 / 6561.0,
-            -212.0 / 729.0,
-            0.0,
-            0.0,
-        ],
-        [
-            9017.0 / 3168.0,
-            -355.0 / 33.0,
-            46732.0 / 5247.0,
-            49.0 / 176.0,
-            -5103.0 / 18656.0,
-            0.0,
-        ],
-        [
-            35.0 / 384.0,
-            0.0,
-            500.0 / 1113.0,
-            125.0 / 192.0,
-            -2187.0 / 6784.0,
-            11.0 / 84.0,
-        ],
-    ];
-    const E: [f64; 7] = [
-        71.0 / 57600.0,
-        0.0,
-        -71.0 / 16695.0,
-        71.0 / 1920.0,
-        -17253.0 / 339200.0,
-        22.0 / 525.0,
-        -1.0 / 40.0,
-    ];
-    let scale = [1e-3, 1e-1, 1e-3];
-    let (mut t, mut h) = (0.0, span.min(1e-6));
-    while t < span {
-        h = h.min(span - t);
-        let mut k = [[0.0; 3]; 7];
-        k[0] = rates(c, m, x);
-        for s in 1..7 {
-            let xs = std::array::from_fn(|i| {
-                x[i] + h * (0..s).map(|j| A[s - 1][j] * k[j][i]).sum::<f64>()
-            });
-            k[s] = rates(c, m, xs);
-        }
-        let err = (0..3)
-            .map(|i| (h * (0..7).map(|j| E[j] * k[j][i]).sum::<f64>() / scale[i]).abs())
-            .fold(0.0, f64::max);
-        if err <= 1e-10 {
-            x = std::array::from_fn(|i| x[i] + h * (0..6).map(|j| A[5][j] * k[j][i]).sum::<f64>());
-            t += h;
-        }
-        h *= (0.9 * (1e-10 / err.max(1e-30)).powf(0.2)).clamp(0.2, 5.0);
-    }
-    x
+/// Dormand–Prince 5(4) from `x` over `span`, adaptive (each state within 1e-10 of its scale:
+/// 1 mm, 0.1 m/s, 1 mm).
+fn dormand_prince(c: &SeriesContact, m: f64, x: [f64; 3], span: f64) -> [f64; 3] {
+    let tol = Tolerance {
+        rtol: 0.0,
+        atol: [1e-3, 1e-1, 1e-3].map(|scale| 1e-10 * scale).to_vec(),
+    };
+    let mut y = x;
+    let rate = |_: f64, y: &[f64], dy: &mut [f64]| {
+        dy.copy_from_slice(&rates(c, m, [y[0], y[1], y[2]]));
+    };
+    advance(rate, &mut y, (span, span.min(1e-6)), &tol);
+    y
 }
 
 /// (c) The preset's wheelset (its static load P through it, the contact in series with the
