@@ -204,6 +204,25 @@ impl ControlLawSpec {
         self.control_period_ms * 1e-3
     }
 
+    /// The period must be a whole number of time steps of `dt_s` (docs/control.md §1): its
+    /// instants fall on the steps, and R_n is held over whole steps. Checked wherever a
+    /// period is set, in the document or by a design point.
+    pub fn check_period(&self, dt_s: f64) -> Result<(), InputError> {
+        let period_ms = self.control_period_ms;
+        let steps = period_ms * 1e-3 / dt_s;
+        let whole = steps.round();
+        if whole < 1.0 || (steps - whole).abs() > 1e-9 * whole {
+            return Err(InputError::new(
+                "control_period_ms",
+                format!(
+                    "{period_ms} ms is not a whole number of time steps (dt_s = {dt_s} s): the \
+                     controller samples and sets R_n on the steps"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// What the law needs of the car: an absorber with inductance (the currents are the
     /// states the law acts on) and a circuit that is not a short at r_min.
     pub fn check_car(&self, car: &VehicleParams) -> Result<(), InputError> {
@@ -316,4 +335,26 @@ fn in_range(field: &str, v: f64, max: f64) -> Result<f64, InputError> {
         ));
     }
     Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ControlLawSpec;
+
+    #[test]
+    fn the_period_is_a_whole_number_of_steps() {
+        let law = |period: f64| -> ControlLawSpec {
+            serde_json::from_value(serde_json::json!({"name": "sky", "law": "skyhook",
+                "c_sky_n_s_m": 60000, "r_min_ohm": 1, "r_max_ohm": 2000,
+                "control_period_ms": period}))
+            .expect("a law")
+        };
+        assert!(law(1.0).check_period(1e-3).is_ok());
+        assert!(law(1.0).check_period(1.25e-4).is_ok());
+        assert!(law(3.0).check_period(1e-3).is_ok());
+        for (period, dt) in [(1.0, 3e-4), (0.5, 1e-3), (1.0, 7e-4)] {
+            let e = law(period).check_period(dt).unwrap_err();
+            assert_eq!(e.field, "control_period_ms", "{period} ms at {dt} s");
+        }
+    }
 }

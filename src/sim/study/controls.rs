@@ -30,7 +30,7 @@ pub(super) fn controlled_variants(
             )));
         }
         spec.check_car(car).map_err(within)?;
-        check_period(spec.control_period_ms, request.dt_s).map_err(within)?;
+        spec.check_period(request.dt_s).map_err(within)?;
         out.push(Variant::Controlled(name));
     }
     if let Some(k) = request
@@ -54,37 +54,4 @@ pub(super) fn controlled_variants(
         return Err(InputError::new(format!("variants[{k}]"), reason));
     }
     Ok(out)
-}
-
-/// The controller's period must be a whole number of time steps (docs/control.md §1): its
-/// instants fall on the steps, and R_n is held over whole steps.
-fn check_period(period_ms: f64, dt_s: f64) -> Result<(), InputError> {
-    let steps = period_ms * 1e-3 / dt_s;
-    let whole = steps.round();
-    if whole < 1.0 || (steps - whole).abs() > 1e-9 * whole {
-        return Err(InputError::new(
-            "control_period_ms",
-            format!(
-                "{period_ms} ms is not a whole number of time steps (dt_s = {dt_s} s): the \
-                 controller samples and sets R_n on the steps"
-            ),
-        ));
-    }
-    Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::check_period;
-
-    #[test]
-    fn the_period_is_a_whole_number_of_steps() {
-        assert!(check_period(1.0, 1e-3).is_ok());
-        assert!(check_period(1.0, 1.25e-4).is_ok());
-        assert!(check_period(3.0, 1e-3).is_ok());
-        for (period, dt) in [(1.0, 3e-4), (0.5, 1e-3), (1.0, 7e-4)] {
-            let e = check_period(period, dt).unwrap_err();
-            assert_eq!(e.field, "control_period_ms", "{period} ms at {dt} s");
-        }
-    }
 }

@@ -73,7 +73,7 @@ impl Study {
         let (mut variants, speeds_kmh) = check::values(&request)?;
         variants.extend(controls::controlled_variants(&request, &vehicle)?);
         variants.sort();
-        let base = Point::new(vehicle.clone(), request.control_laws.clone());
+        let base = Point::new(vehicle.clone(), request.control_laws.clone(), request.dt_s);
         let cases = match &request.sweep {
             Some(sweep) => resolve::sweep_cases(sweep, &base)?,
             None => Vec::new(),
@@ -126,7 +126,11 @@ impl Study {
 
     /// The study's car and control laws: what a design point changes.
     pub fn base_point(&self) -> Point {
-        Point::new(self.vehicle.clone(), self.request.control_laws.clone())
+        Point::new(
+            self.vehicle.clone(),
+            self.request.control_laws.clone(),
+            self.request.dt_s,
+        )
     }
 
     /// The optimisation or calibration, if the study is one.
@@ -166,7 +170,7 @@ impl Study {
     /// The plain study one evaluation of a design runs: the design point's car and laws
     /// (validated by its maker) at the design speeds, one variant, no sweep nor design.
     pub fn evaluation_study(&self, design: &Design, point: Point) -> Study {
-        let Point { vehicle, laws } = point;
+        let Point { vehicle, laws, .. } = point;
         let mut request = self.request.clone();
         request.control_laws = laws;
         request.optimize = None;

@@ -88,7 +88,11 @@ impl Study {
         // The cases and the design are not stored: expanding them is cheap, and cannot fail
         // for a study that was valid when stored.
         let derived = |e: InputError| StoredError::Unreadable(e.to_string());
-        let base = Point::new(s.vehicle.clone(), s.request.control_laws.clone());
+        let base = Point::new(
+            s.vehicle.clone(),
+            s.request.control_laws.clone(),
+            s.request.dt_s,
+        );
         let cases = match &s.request.sweep {
             Some(sweep) => sweep_cases(sweep, &base).map_err(derived)?,
             None => Vec::new(),

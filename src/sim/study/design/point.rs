@@ -3,7 +3,8 @@
 //! (`variants.electromechanical.r_n`), or a number of one of the study's control laws by
 //! `control_laws.<name>.<field>` (`control_laws.sky.c_sky_n_s_m`). A point holds both, so that
 //! mixed paths work, and every law it changes is checked by the checks of a law in the
-//! document ([`ControlLawSpec::check`], [`ControlLawSpec::check_car`]).
+//! document ([`ControlLawSpec::check`], [`ControlLawSpec::check_car`],
+//! [`ControlLawSpec::check_period`]).
 
 use crate::sim::car::vehicle::VehicleParams;
 use crate::sim::control::ControlLawSpec;
@@ -18,6 +19,8 @@ pub struct Point {
     pub vehicle: VehicleParams,
     /// The study's `control_laws`, in the document's order.
     pub laws: Vec<ControlLawSpec>,
+    /// The study's time step, s: a law's period set by a point must be a whole number of them.
+    pub dt_s: f64,
 }
 
 /// `control_laws.<name>.<field>` → (name, field); `None` for a vehicle path.
@@ -27,8 +30,12 @@ pub fn law_path(path: &str) -> Option<(&str, &str)> {
 }
 
 impl Point {
-    pub fn new(vehicle: VehicleParams, laws: Vec<ControlLawSpec>) -> Point {
-        Point { vehicle, laws }
+    pub fn new(vehicle: VehicleParams, laws: Vec<ControlLawSpec>, dt_s: f64) -> Point {
+        Point {
+            vehicle,
+            laws,
+            dt_s,
+        }
     }
 
     /// This point with `values` set by path, validated: the vehicle as `vehicle.overrides` is,
@@ -72,6 +79,7 @@ impl Point {
             }
             law.check()
                 .and_then(|_| law.check_car(&vehicle))
+                .and_then(|_| law.check_period(self.dt_s))
                 .map_err(|e| {
                     let field = format!("{LAW_PREFIX}{}.{}", law.name, e.field);
                     InputError::new(
@@ -80,7 +88,11 @@ impl Point {
                     )
                 })?;
         }
-        Ok(Point { vehicle, laws })
+        Ok(Point {
+            vehicle,
+            laws,
+            dt_s: self.dt_s,
+        })
     }
 
     /// The index of the law `name` in the study, or why `path` names none.
@@ -130,7 +142,7 @@ mod tests {
             {"name": "mix", "law": "hybrid", "c_sky_n_s_m": 1, "c_ground_n_s_m": 1, "alpha": 0.5,
              "r_min_ohm": 1, "r_max_ohm": 2000}]))
         .unwrap();
-        Point::new(VehicleParams::preset("metro-81-717").unwrap(), laws)
+        Point::new(VehicleParams::preset("metro-81-717").unwrap(), laws, 1e-3)
     }
 
     #[test]
@@ -169,7 +181,7 @@ mod tests {
             assert_eq!(e.field, field, "{path}: {e}");
             assert!(e.reason.contains(reason) && e.reason.contains(path), "{e}");
         }
-        let none = Point::new(b.vehicle.clone(), vec![]);
+        let none = Point::new(b.vehicle.clone(), vec![], b.dt_s);
         let e = none
             .with([("control_laws.sky.r_min_ohm", 1.0)])
             .unwrap_err();

@@ -236,7 +236,7 @@ mod tests {
     }
 
     fn car() -> Point {
-        Point::new(preset(), vec![])
+        Point::new(preset(), vec![], 1e-3)
     }
 
     fn spec(v: serde_json::Value) -> SweepSpec {
@@ -440,9 +440,14 @@ mod tests {
                 json!({"path": "control_laws.sky.c_sky_n_s_m", "from": 0, "to": -1, "steps": 2}),
                 "parameters[0].to",
             ),
+            // A period that is not a whole number of the study's 1 ms steps, as in the document.
+            (
+                json!({"path": "control_laws.sky.control_period_ms", "values": [1, 1.5]}),
+                "parameters[0].values[1]",
+            ),
         ];
         let laws = vec![serde_json::from_value(sky).unwrap()];
-        let base = Point::new(preset(), laws);
+        let base = Point::new(preset(), laws, 1e-3);
         for (p, field) in cases {
             let doc = json!({"parameters": [p]});
             let err = expand(&spec(doc.clone()), &base).expect_err(&doc.to_string());
