@@ -70,18 +70,12 @@ impl Controller {
         period_s: f64,
         lag_s: f64,
     ) -> Self {
-        let foh = |h: f64| {
-            // v linear over h: m(h) = a·m_0 + ∫₀^h e^{−(h−s)/τ}/τ·(v_0 + (v_1 − v_0)·s/h) ds.
-            let a = (-h / lag_s).exp();
-            let ramp = lag_s / h * (1.0 - a);
-            [a, ramp - a, 1.0 - ramp]
-        };
         Controller {
             law,
             bounds,
             per_period: ((period_s / dt).round() as usize).max(1),
             sensors: std::array::from_fn(|j| sensors(&model.central_rows[j])),
-            lag: (lag_s > 0.0).then(|| [foh(dt), foh(dt / 2.0)]),
+            lag: (lag_s > 0.0).then(|| [lag_step(dt, lag_s), lag_step(dt / 2.0, lag_s)]),
         }
     }
 
@@ -179,8 +173,17 @@ fn sensors(row: &DVector<f64>) -> (SparseRow, SparseRow) {
     (part(0..3, 1.0), part(3..9, -1.0))
 }
 
+/// The sensor lag's step over h, [a, b_0, b_1] of m_1 = a·m_0 + b_0·v_0 + b_1·v_1: exact for
+/// v linear over h, m(h) = a·m_0 + ∫₀^h e^{−(h−s)/τ}/τ·(v_0 + (v_1 − v_0)·s/h) ds.
+fn lag_step(h: f64, tau: f64) -> [f64; 3] {
+    let a = (-h / tau).exp();
+    let ramp = tau / h * (1.0 - a);
+    [a, ramp - a, 1.0 - ramp]
+}
+
 #[cfg(test)]
 mod tests {
+    use super::lag_step;
 
     /// The lag's step is exact for a velocity linear over the step: a ramp v = t from rest
     /// reaches m(t) = t − τ·(1 − e^{−t/τ}) at every step, whatever the step.
@@ -188,9 +191,7 @@ mod tests {
     fn the_lag_is_exact_for_a_ramp() {
         let tau: f64 = 2e-3;
         for dt in [1e-4, 1e-3, 5e-3] {
-            let a = (-dt / tau).exp();
-            let ramp = tau / dt * (1.0 - a);
-            let [a, b0, b1] = [a, ramp - a, 1.0 - ramp];
+            let [a, b0, b1] = lag_step(dt, tau);
             let mut m = 0.0;
             for k in 0..50 {
                 let (v0, v1) = (k as f64 * dt, (k + 1) as f64 * dt);

@@ -468,6 +468,13 @@ mod agreement {
             let default = plan.run_piece(k).unwrap();
             let reference = by_reference(&plan, k);
             let law = default.control_law.unwrap();
+            // An on-off law is stepped exactly: it agrees to the reference's own tolerance
+            // (measured 9.5e-11 and 2.4e-11); a continuous law to the held voltage's error
+            // at 1 ms (measured 3.7e-3), within the 0.5 %.
+            let bound = match law.as_str() {
+                "on-off" | "lagged" => 1e-8,
+                _ => 5e-3,
+            };
             let mut worst = (0.0f64, String::new());
             for (name, c) in &default.indicators {
                 let r = reference[name].value;
@@ -480,7 +487,7 @@ mod agreement {
                 if relative > worst.0 {
                     worst = (relative, name.clone());
                 }
-                assert!(relative < 5e-3, "{law:?} {name}: {} against {r}", c.value);
+                assert!(relative < bound, "{law:?} {name}: {} against {r}", c.value);
             }
             assert_eq!(default.indicators.len(), reference.len());
             eprintln!(

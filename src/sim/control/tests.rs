@@ -121,10 +121,11 @@ pub(crate) fn study_of(laws: &Value, dt: f64) -> Study {
     parse_study(doc.to_string().as_bytes()).unwrap()
 }
 
-/// The pieces of [`study_of`]: the passive electromechanical car, then each law's.
-fn study(laws: &Value, dt: f64) -> Vec<PieceResult> {
+/// The pieces of [`study_of`] from piece `first` on: the passive electromechanical car
+/// (piece 0), then each law's.
+fn study(laws: &Value, dt: f64, first: usize) -> Vec<PieceResult> {
     let plan = Plan::new(study_of(laws, dt));
-    (0..plan.pieces().len())
+    (first..plan.pieces().len())
         .map(|k| plan.run_piece(k).unwrap())
         .collect()
 }
@@ -144,7 +145,7 @@ fn laws() -> Value {
 #[test]
 fn a_constant_law_is_the_passive_car() {
     let laws = json!([{"name": "held", "law": "constant", "r_ohm": 90, "r_min_ohm": 1, "r_max_ohm": 2000}]);
-    let pieces = study(&laws, 1e-3);
+    let pieces = study(&laws, 1e-3, 0);
     let (passive, held) = (&pieces[0], &pieces[1]);
     assert_eq!(passive.variant, Variant::Electromechanical);
     let mut worst = (0.0f64, String::new());
@@ -177,8 +178,9 @@ fn a_constant_law_is_the_passive_car() {
 /// gives, holds within 0.2 % (asserted below).
 #[test]
 fn the_controllers_clock_makes_the_results_independent_of_the_step() {
-    let runs = [1e-3, 5e-4, 2.5e-4, 1.25e-4].map(|dt| study(&laws(), dt));
-    for (piece, law) in [(1, "on-off"), (2, "sky")] {
+    // The laws' pieces only: the passive car is not compared here.
+    let runs = [1e-3, 5e-4, 2.5e-4, 1.25e-4].map(|dt| study(&laws(), dt, 1));
+    for (piece, law) in [(0, "on-off"), (1, "sky")] {
         let name_of = |p: &PieceResult| p.control_law.map(|c| c.as_str().to_string());
         assert_eq!(name_of(&runs[0][piece]), Some(law.into()));
         let mut names = vec!["C1", "C2", "en12299_awz1", "power_total", "zdd1", "zdd2"];
@@ -197,6 +199,11 @@ fn the_controllers_clock_makes_the_results_independent_of_the_step() {
             eprintln!("{law} {name}: {series:?}, 1 ms against 0.125 ms {change:+.3e}");
             if !name.starts_with("zdd") {
                 assert!(change.abs() < bound, "{law} {name}: {change:+.3e}");
+            } else if law == "on-off" {
+                // What docs/control.md §4 says of them: from 0.5 ms on, an on-off law's zdd
+                // hold within 0.5 % (measured −0.02 % and +0.37 %; skyhook's zdd1 −0.60 %).
+                let fine = series[1] / series[3] - 1.0;
+                assert!(fine.abs() < 0.005, "{law} {name} from 0.5 ms: {fine:+.3e}");
             }
         }
         for output in ["floor_acc_1", "floor_acc_2"] {
@@ -212,7 +219,7 @@ fn the_controllers_clock_makes_the_results_independent_of_the_step() {
 /// integrals must: mechanical = load + copper + the change of the inductance's energy.
 #[test]
 fn a_controlled_pieces_powers_balance() {
-    for piece in &study(&laws(), 1e-3)[1..] {
+    for piece in &study(&laws(), 1e-3, 1) {
         let balance = piece
             .details
             .power_balance
