@@ -120,7 +120,9 @@ fn record(model: &Model, stepper: &HeldStepper, dt: f64, steps: usize) -> Sums {
         }
         let mut z = DVector::zeros(n);
         z.rows_mut(0, ns).copy_from_slice(x);
-        z.rows_mut(ns, N_INPUT).copy_from_slice(&inputs.step(k));
+        let mut u = [0.0; N_INPUT];
+        inputs.step_into(k, &mut u);
+        z.rows_mut(ns, N_INPUT).copy_from_slice(&u);
         previous = Some((z, r.map(|r| r - r_min)));
     }
     sums.reported = recorded

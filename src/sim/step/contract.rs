@@ -19,9 +19,6 @@ use crate::sim::error::SimError;
 /// Inputs of one step of the whole car: η_k and the slope δ_k of each of the 8 rails.
 pub const N_INPUT: usize = 2 * N_RAIL;
 
-/// The inputs of step k, [η_k; δ_k] (docs/model.md §2).
-pub type StepInputs = [f64; N_INPUT];
-
 /// The samples of a run its record keeps, k = first..first + count: the warm-up before them is
 /// stepped and not kept.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,13 +83,6 @@ impl<'a> State<'a> {
         State {
             parts: [first, second],
         }
-    }
-
-    /// The values in the order the output rows read them.
-    #[inline(always)]
-    pub fn values(&self) -> impl Iterator<Item = f64> + 'a {
-        let [a, b] = self.parts;
-        a.iter().chain(b).copied()
     }
 
     /// The two parts, for a loop that writes each without chaining.

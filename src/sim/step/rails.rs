@@ -3,7 +3,7 @@
 
 use nalgebra::DMatrix;
 
-use super::contract::{N_INPUT, StepInputs, Window};
+use super::contract::{N_INPUT, Window};
 use crate::sim::car::model::N_RAIL;
 
 /// Rail inputs sampled on the time grid: `eta[(w, k)]` is rail w (wheel order 1L…4R) at
@@ -98,13 +98,5 @@ impl<'a> Inputs<'a> {
         for (w, d) in slopes.iter_mut().enumerate() {
             *d = self.slope(k, w);
         }
-    }
-
-    /// [η_k; δ_k].
-    #[inline(always)]
-    pub fn step(&self, k: usize) -> StepInputs {
-        let mut u = [0.0; N_INPUT];
-        self.step_into(k, &mut u);
-        u
     }
 }

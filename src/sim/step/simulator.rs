@@ -64,6 +64,7 @@ impl<'b> RunOutputs<'b> {
     /// The outputs of a run made otherwise (an independent integration, in a test): `y`
     /// output-major with `count` samples each, `sums` their [`lanes`](crate::sim::numeric::lanes::lanes)
     /// one output after the other.
+    #[cfg(test)]
     pub fn of(
         (y, count, sums): (&'b [f64], usize, &'b [f64]),
         resistance: Option<&'b [f64]>,
