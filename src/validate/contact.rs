@@ -224,7 +224,14 @@ fn agreement_check(rows: &[Row]) -> Check {
         // The ride indicators: the wheel unloading is not compared here, for the series
         // contact transmits less of the track's fast force than the lumped support's damper
         // (docs/validation.md says by how much).
-        .flat_map(|r| r.differences().into_iter().take(3))
+        .flat_map(|r| {
+            let ride = COMPARED.iter().map(|(name, _)| *name != "wheel_unloading");
+            r.differences()
+                .into_iter()
+                .zip(ride)
+                .filter(|(_, ride)| *ride)
+                .map(|(d, _)| d)
+        })
         .map(f64::abs)
         .fold(
             0.0,

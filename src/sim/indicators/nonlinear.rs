@@ -25,8 +25,9 @@ pub struct NonlinearMeasures {
 }
 
 impl NonlinearMeasures {
-    /// The measures of a record of samples `dt` apart.
-    pub fn of(record: &ElementRecord, dt: f64) -> Self {
+    /// The measures of a record (its samples `record.dt` apart).
+    pub fn of(record: &ElementRecord) -> Self {
+        let dt = record.dt;
         let mut m = NonlinearMeasures::default();
         let (mut central, mut primary) = (None::<(f64, f64)>, None::<(f64, f64)>);
         for (e, group) in record.groups.iter().enumerate() {
@@ -128,9 +129,10 @@ mod tests {
             at_limit: [0, 7, 3, 0],
             samples: 100,
             limited: true,
+            dt: 1e-3,
             ..Default::default()
         };
-        let m = NonlinearMeasures::of(&record, 1e-3);
+        let m = NonlinearMeasures::of(&record);
         let wheels = m.wheels.unwrap();
         assert_eq!(wheels[0], (10.5e-3, 2.0));
         assert_eq!(wheels[1], (0.0, 0.0));

@@ -68,9 +68,10 @@ fn micrometres(v: f64) -> f64 {
 }
 
 impl NonlinearSeries {
-    /// The series of a record of samples `dt` apart; `None` for a car with neither a contact
+    /// The series of a record (its samples `record.dt` apart); `None` for a car with neither a contact
     /// nor stops (a current limit alone).
-    pub fn of(record: &ElementRecord, dt: f64) -> Option<NonlinearSeries> {
+    pub fn of(record: &ElementRecord) -> Option<NonlinearSeries> {
+        let dt = record.dt;
         let series = &record.series;
         let mut out = NonlinearSeries {
             step_s: series.bin_samples as f64 * dt,

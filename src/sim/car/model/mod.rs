@@ -112,11 +112,11 @@ impl Model {
 
     pub fn static_loads(&self) -> StaticLoads {
         let p = &self.params;
-        let (mb, mt, mw) = (p.body.mass, p.bogie.mass, p.wheelset.mass);
+        let (mb, mt) = (p.body.mass, p.bogie.mass);
         StaticLoads {
             central: mb * G / 4.0,
             axle_box: (mb + 2.0 * mt) * G / 8.0,
-            wheel: (mb + 2.0 * mt + 4.0 * mw) * G / 8.0,
+            wheel: p.wheel_load(),
         }
     }
 

@@ -161,7 +161,7 @@ impl SeriesContact {
         let r = k_bar / (k_bar + self.k_t);
         let mean = q_mean + r * (trapezoid - q_mean);
         let gap = db - da;
-        if gap.abs() <= 1e-6 * (da.abs() + db.abs()) || gap == 0.0 {
+        if gap.abs() <= 1e-6 * (da.abs() + db.abs()) {
             return (mean, 0.5 * kb);
         }
         let d_q = (fb - q_mean) / gap;

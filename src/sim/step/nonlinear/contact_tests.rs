@@ -59,13 +59,20 @@ fn lone_wheelset(m: f64, c: SeriesContact, dt: f64) -> NonlinearStepper {
 /// d/dt of (s, ṡ, y), written from the equations: m·s̈ = F(δ) − P, c_t·ẏ = P − k_t·y − F(δ),
 /// δ = δ0 − s + y, F = C_H·δ^{3/2} for δ > 0.
 fn rates(c: &SeriesContact, m: f64, x: [f64; 3]) -> [f64; 3] {
+    let (_, f) = compression_and_force(c, x);
+    [x[1], (f - c.load) / m, (c.load - c.k_t * x[2] - f) / c.c_t]
+}
+
+/// The contact's compression δ = δ0 − s + y and its Hertz force C_H·δ^{3/2} (none when
+/// δ ≤ 0) at x = [s, ṡ, y], written here from the law rather than by the element's methods.
+fn compression_and_force(c: &SeriesContact, x: [f64; 3]) -> (f64, f64) {
     let delta = c.delta0 - x[0] + x[2];
     let f = if delta > 0.0 {
         c.c_h * delta.powf(1.5)
     } else {
         0.0
     };
-    [x[1], (f - c.load) / m, (c.load - c.k_t * x[2] - f) / c.c_t]
+    (delta, f)
 }
 
 /// Dormand–Prince 5(4) from `x` over `span`, adaptive (each state within 1e-10 of its scale:
@@ -109,12 +116,12 @@ fn a_dropped_wheelset_matches_an_independent_integration() {
         // The reference, sampled at the same instants (and finer for its off-rail time).
         let (mut x, mut reference, mut peak, mut off) = ([s0, -0.3, y0], vec![s0], 0.0f64, 0.0);
         let fine = 20;
-        let mut was = c.delta(s0, y0);
+        let mut was = compression_and_force(&c, x).0;
         for _ in 1..steps {
             for _ in 0..fine {
                 x = dormand_prince(&c, m, x, dt / fine as f64);
-                let delta = c.delta(x[0], x[2]);
-                peak = peak.max(c.force_of(delta).0);
+                let (delta, force) = compression_and_force(&c, x);
+                peak = peak.max(force);
                 off += dt / fine as f64 * share_off(was, delta);
                 was = delta;
             }

@@ -23,7 +23,7 @@ pub use series::ElementSeries;
 pub use stepper::{CurrentLimit, Element, ElementRecord, Group, NonlinearStepper};
 
 use crate::sim::car::model::{Model, N_DOF, OutputKind};
-use crate::sim::car::nonlinear::{ContactLaw, Stop, StopSet};
+use crate::sim::car::nonlinear::{ContactLaw, Stop, StopSet, track_in_series};
 use crate::sim::error::SimError;
 
 /// The nonlinear step of `model` for steps of `dt`, or `None` for a linear car (none of its
@@ -58,7 +58,7 @@ fn elements_of(model: &Model) -> Result<Vec<Element>, SimError> {
             ContactLaw::Linear => ElementLaw::contact(load, k3, c3),
             ContactLaw::Hertz => {
                 let c_h = p.hertz_constant().expect("a hertz contact");
-                let track = p.track_in_series()?.expect("a hertz contact");
+                let track = track_in_series(c_h, load, k3, c3)?;
                 ElementLaw::Series(SeriesContact::new(c_h, load, track, (k3, c3)))
             }
         };
