@@ -209,9 +209,9 @@ pub(crate) fn measure_record(
     if let (Some(r), Some(bounds)) = (y.resistance, bounds) {
         m.control = Some(ControlMeasures::of(r, n, dt, bounds));
     }
-    m.nonlinear = y.elements.map(|e| NonlinearMeasures::of(e));
+    m.nonlinear = y.elements.map(NonlinearMeasures::of);
     if first {
-        m.nonlinear_series = y.elements.and_then(|e| NonlinearSeries::of(e));
+        m.nonlinear_series = y.elements.and_then(NonlinearSeries::of);
     }
     m
 }
