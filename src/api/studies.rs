@@ -78,7 +78,9 @@ pub async fn submit(
     body::require_json(&headers)?;
     let idempotency_key = idempotency_key(&headers)?;
     let (study, notify) = read_submission(&body)?;
-    let (notify, own) = target_of(&state, &caller, notify.as_ref()).await?;
+    // The study's own `notify` wins over its key's default.
+    let own = notify.is_some();
+    let notify = target_of(&state, &caller, notify.as_ref()).await?;
     let new = new_study(
         &state,
         &caller,
@@ -136,16 +138,16 @@ fn read_submission(body: &[u8]) -> Result<(sim::Study, Option<Value>), ApiError>
     Ok((study, notify))
 }
 
-/// The study's webhook target, and whether it is its own: a study's own `notify` (checked,
-/// with a fresh secret) wins over its key's default.
+/// The study's webhook target: its own `notify` (checked, with a fresh secret), else its
+/// key's default.
 async fn target_of(
     state: &AppState,
     caller: &Caller,
     notify: Option<&Value>,
-) -> Result<(Option<crate::store::NewTarget>, bool), ApiError> {
+) -> Result<Option<crate::store::NewTarget>, ApiError> {
     Ok(match notify {
-        Some(notify) => (Some(targets::target(state, notify).await?), true),
-        None => (targets::key_default(state, caller).await?, false),
+        Some(notify) => Some(targets::target(state, notify).await?),
+        None => targets::key_default(state, caller).await?,
     })
 }
 

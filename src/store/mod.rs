@@ -39,12 +39,9 @@ pub use keys::{
 pub use location::{Location, LocationError};
 pub use postgres::PostgresStore;
 pub use sqlite::SqliteStore;
-pub use tenant::{MAX_NAME, NameError, Tenant, check_name};
+pub use tenant::{NameError, Tenant, check_name};
 pub use timestamp::{Timestamp, TimestampError};
 pub use webhooks::{NewTarget, WebhookStore};
-
-/// The tenant of studies submitted while the service is open (no key exists).
-pub const DEFAULT_TENANT: &str = "default";
 
 pub type StoreResult<T> = Result<T, StoreError>;
 pub type StoreFuture<'a, T> = BoxFuture<'a, StoreResult<T>>;

@@ -41,7 +41,7 @@ pub struct Tenant(Cow<'static, str>);
 
 impl Tenant {
     /// The tenant of studies submitted while the service is open (no key exists).
-    pub const DEFAULT: Tenant = Tenant(Cow::Borrowed(super::DEFAULT_TENANT));
+    pub const DEFAULT: Tenant = Tenant(Cow::Borrowed("default"));
 
     /// `name` as a tenant, if [`check_name`] allows it.
     pub fn new(name: impl Into<String>) -> Result<Tenant, NameError> {

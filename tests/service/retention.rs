@@ -14,7 +14,11 @@ use crate::support::{STUDY_DEADLINE, TestDatabase, client};
 
 /// 8.64 s.
 const RETAIN_DAYS: &str = "0.0001";
-const RETAINED: Duration = Duration::from_millis(8640);
+
+/// The retention `RETAIN_DAYS` gives.
+fn retained() -> Duration {
+    Duration::from_secs_f64(RETAIN_DAYS.parse::<f64>().expect("a number") * 86_400.0)
+}
 
 fn tiny(seed: u64) -> Value {
     json!({"speeds_kmh": [60], "variants": ["spring"], "samples": 1024, "warmup_s": 0.1,
@@ -93,12 +97,16 @@ async fn serve_purges_a_study_that_ended_past_the_retention_and_keeps_a_queued_o
     // Purges run every second: a study within its retention stays.
     tokio::time::sleep(Duration::from_secs(3)).await;
     let status = status_of(&node, &ended).await;
-    if since.elapsed() < RETAINED - Duration::from_secs(1) {
+    // Read well inside the retention, the study is there; on a machine so slow that the read
+    // came late, what holds it is the time it went, asserted next.
+    if since.elapsed() < retained() - Duration::from_secs(1) {
         assert_eq!(status, StatusCode::OK, "purged within its retention");
+    } else {
+        eprintln!("the read came {:?} after the cancel: not checked", since.elapsed());
     }
     let gone_after = wait_gone(&node, &ended, since).await;
     assert!(
-        gone_after > RETAINED - Duration::from_millis(500),
+        gone_after > retained() - Duration::from_millis(500),
         "{gone_after:?}"
     );
     let queued_now = node.get(&format!("/v1/studies/{queued}")).await;
