@@ -102,7 +102,10 @@ async fn serve_purges_a_study_that_ended_past_the_retention_and_keeps_a_queued_o
     if since.elapsed() < retained() - Duration::from_secs(1) {
         assert_eq!(status, StatusCode::OK, "purged within its retention");
     } else {
-        eprintln!("the read came {:?} after the cancel: not checked", since.elapsed());
+        eprintln!(
+            "the read came {:?} after the cancel: not checked",
+            since.elapsed()
+        );
     }
     let gone_after = wait_gone(&node, &ended, since).await;
     assert!(

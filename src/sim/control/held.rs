@@ -12,9 +12,11 @@ use nalgebra::{DMatrix, Matrix4, Vector4};
 
 use super::clock::{Controller, ControllerState, Instant, Since};
 use super::held_step::{CurrentIntegral, Held, Reference, add_columns, held_input};
-use super::powers::{self, Machine, OuterSums, PowerForms, Readings, RecordIntegrals};
+use super::powers::{
+    self, FIRST_CURRENT, Machine, OuterSums, PowerForms, Readings, RecordIntegrals, currents,
+};
 use crate::sim::cancel::Cancel;
-use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace};
+use crate::sim::car::model::{Model, N_RAIL, StateSpace};
 use crate::sim::error::{InputError, SimError};
 use crate::sim::step::contract::{Keeps, N_INPUT, State, Stepper, Window};
 use crate::sim::step::rails::RailSamples;
@@ -44,13 +46,6 @@ struct HeldStep {
     gamma_e: DMatrix<f64>,
     coupling: Matrix4<f64>,
     current_integral: CurrentIntegral,
-}
-
-const FIRST_CURRENT: usize = 2 * N_DOF;
-
-/// The four currents of a state.
-fn currents(x: &[f64]) -> [f64; 4] {
-    std::array::from_fn(|j| x[FIRST_CURRENT + j])
 }
 
 impl HeldStep {
@@ -119,20 +114,8 @@ impl HeldStepper {
             ab.r_n, controller.bounds.r_min,
             "the model is assembled at R_ref = r_min"
         );
-        let velocities: Vec<Vec<(usize, f64)>> = model
-            .central_rows
-            .iter()
-            .map(|r| {
-                (0..N_DOF)
-                    .filter(|&i| r[i] != 0.0)
-                    .map(|i| (N_DOF + i, r[i]))
-                    .collect()
-            })
-            .collect();
-        let readings = Readings {
-            current: std::array::from_fn(|j| FIRST_CURRENT + j),
-            velocity: std::array::from_fn(|j| velocities[j].as_slice()),
-        };
+        let velocities = powers::velocity_rows(model);
+        let readings = Readings::of(&velocities);
         Ok(HeldStepper {
             whole: HeldStep::new(ss, dt, ab.l_a)?,
             half: HeldStep::new(ss, dt / 2.0, ab.l_a)?,
@@ -140,11 +123,7 @@ impl HeldStepper {
             forms: PowerForms::new(&held_matrix(ss), dt, &readings)?,
             r_min: controller.bounds.r_min,
             controller,
-            machine: Machine {
-                k_e: ab.k_e,
-                r_a: ab.r_a,
-                l_a: ab.l_a,
-            },
+            machine: Machine::from(&ab),
             dt,
         })
     }

@@ -15,6 +15,8 @@
 
 use nalgebra::DMatrix;
 
+use crate::sim::car::model::{Model, N_DOF};
+use crate::sim::car::vehicle::Absorber;
 use crate::sim::error::SimError;
 use crate::sim::step::contract::Window;
 use crate::sim::step::record::AbsorberPowers;
@@ -32,10 +34,43 @@ pub struct PowerForms {
     half_currents: Vec<f64>,
 }
 
+/// The index of the first absorber current in the car's state (after the N_DOF positions
+/// and the N_DOF velocities).
+pub const FIRST_CURRENT: usize = 2 * N_DOF;
+
+/// The four currents of a state.
+pub fn currents(x: &[f64]) -> [f64; 4] {
+    std::array::from_fn(|j| x[FIRST_CURRENT + j])
+}
+
+/// Each absorber's relative velocity as a sparse row over the state's velocities.
+pub fn velocity_rows(model: &Model) -> Vec<Vec<(usize, f64)>> {
+    model
+        .central_rows
+        .iter()
+        .map(|r| {
+            (0..N_DOF)
+                .filter(|&i| r[i] != 0.0)
+                .map(|i| (N_DOF + i, r[i]))
+                .collect()
+        })
+        .collect()
+}
+
 /// Where the forms read an absorber: its current's index in z, its velocity as a row over z.
 pub struct Readings<'a> {
     pub current: [usize; 4],
     pub velocity: [&'a [(usize, f64)]; 4],
+}
+
+impl<'a> Readings<'a> {
+    /// The currents at their place in the state, the velocities by `rows` ([`velocity_rows`]).
+    pub fn of(rows: &'a [Vec<(usize, f64)>]) -> Readings<'a> {
+        Readings {
+            current: std::array::from_fn(|j| FIRST_CURRENT + j),
+            velocity: std::array::from_fn(|j| rows[j].as_slice()),
+        }
+    }
 }
 
 impl PowerForms {
@@ -284,6 +319,16 @@ pub struct Machine {
     pub k_e: f64,
     pub r_a: f64,
     pub l_a: f64,
+}
+
+impl From<&Absorber> for Machine {
+    fn from(ab: &Absorber) -> Machine {
+        Machine {
+            k_e: ab.k_e,
+            r_a: ab.r_a,
+            l_a: ab.l_a,
+        }
+    }
 }
 
 impl RecordIntegrals {

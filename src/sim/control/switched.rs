@@ -10,9 +10,11 @@ use nalgebra::DMatrix;
 
 use super::clock::{Controller, ControllerState, Instant, Since};
 use super::law::Sensed;
-use super::powers::{self, Machine, OuterSums, PowerForms, Readings, RecordIntegrals};
+use super::powers::{
+    self, FIRST_CURRENT, Machine, OuterSums, PowerForms, Readings, RecordIntegrals, currents,
+};
 use crate::sim::cancel::Cancel;
-use crate::sim::car::model::{Model, N_DOF, N_RAIL, StateSpace};
+use crate::sim::car::model::{Model, N_RAIL, StateSpace};
 use crate::sim::car::vehicle::Absorber;
 use crate::sim::error::SimError;
 use crate::sim::step::contract::{Keeps, N_INPUT, State, Stepper, Window};
@@ -46,14 +48,6 @@ struct Combo {
     resistance: [f64; 4],
 }
 
-/// The index of the first current state.
-const FIRST_CURRENT: usize = 2 * N_DOF;
-
-/// The four currents of a state.
-fn currents(x: &[f64]) -> [f64; 4] {
-    std::array::from_fn(|j| x[FIRST_CURRENT + j])
-}
-
 impl SwitchedStepper {
     /// The stepper of `model` (the electromechanical car; its own R_n is not used) for steps
     /// of `dt`, its R_n each at one of `levels`, set by `controller`.
@@ -64,20 +58,8 @@ impl SwitchedStepper {
         levels: Vec<f64>,
     ) -> Result<SwitchedStepper, SimError> {
         let ab = model.central.absorber.expect("the electromechanical car");
-        let velocities: Vec<Vec<(usize, f64)>> = model
-            .central_rows
-            .iter()
-            .map(|r| {
-                (0..N_DOF)
-                    .filter(|&i| r[i] != 0.0)
-                    .map(|i| (N_DOF + i, r[i]))
-                    .collect()
-            })
-            .collect();
-        let readings = Readings {
-            current: std::array::from_fn(|j| FIRST_CURRENT + j),
-            velocity: std::array::from_fn(|j| velocities[j].as_slice()),
-        };
+        let velocities = powers::velocity_rows(model);
+        let readings = Readings::of(&velocities);
         let sensors: Vec<Vec<(usize, f64)>> = controller
             .sensor_rows()
             .iter()
@@ -95,11 +77,7 @@ impl SwitchedStepper {
             levels,
             combos,
             ns: model.ss.n_states(),
-            machine: Machine {
-                k_e: ab.k_e,
-                r_a: ab.r_a,
-                l_a: ab.l_a,
-            },
+            machine: Machine::from(&ab),
             dt,
         })
     }
