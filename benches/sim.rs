@@ -92,7 +92,7 @@ fn time_domain_run_on_kept_buffers(b: divan::Bencher, variant: Variant) {
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
         let y = simulator.run(&rails, RECORD, &mut buffers, Cancel::never());
-        divan::black_box(y.unwrap().y.len());
+        divan::black_box(y.unwrap().row(0).len());
     });
 }
 
@@ -109,7 +109,7 @@ fn time_domain_run_whole_car_baseline(b: divan::Bencher, variant: Variant) {
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
         let y = simulator.run(&rails, RECORD, &mut buffers, Cancel::never());
-        divan::black_box(y.unwrap().y.len());
+        divan::black_box(y.unwrap().row(0).len());
     });
 }
 
@@ -131,7 +131,7 @@ fn controlled_run_beside_passive(b: divan::Bencher, variant: &str) {
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
         let y = simulator.run(&rails, RECORD, &mut buffers, Cancel::never());
-        divan::black_box(y.unwrap().y.len());
+        divan::black_box(y.unwrap().row(0).len());
     });
 }
 
@@ -271,6 +271,6 @@ fn nonlinear_run_beside_linear(b: divan::Bencher, car: &str) {
     let mut buffers = RunBuffers::default();
     b.bench_local(|| {
         let y = simulator.run(&rails, RECORD, &mut buffers, Cancel::never());
-        divan::black_box(y.unwrap().y.len());
+        divan::black_box(y.unwrap().row(0).len());
     });
 }

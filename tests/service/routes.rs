@@ -22,7 +22,8 @@ async fn bad_routes_are_422s_naming_the_field() {
             "route",
             "not both",
         ),
-        (json!({"route": ok, "samples": 4096}), "samples", "leave"),
+        (json!({"route": ok, "samples": 4096}), "samples", "not 4096"),
+        (json!({"route": ok, "samples": -1}), "samples", "leave"),
         (
             json!({"route": ok, "method": "spectral"}),
             "method",
@@ -215,6 +216,14 @@ async fn a_generated_line_runs_and_reports_its_trip_and_energy() {
     assert_eq!(request["speeds_kmh"], json!([]), "{request}");
     assert_eq!(request["warmup_s"], 0.0);
     assert_eq!(request["route"]["acceleration_m_s2"], 1.1);
+    // It holds the route's own count of samples, so it is submitted again as it is.
+    let again = app.submit_ok(request).await;
+    app.wait_succeeded(&again).await;
+    let rerun = app
+        .get(&format!("/v1/studies/{again}/results"))
+        .await
+        .json();
+    assert_eq!(rerun["pieces"], result["pieces"]);
 }
 
 #[tokio::test]

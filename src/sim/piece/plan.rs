@@ -22,6 +22,7 @@ use crate::sim::error::{InputError, SimError};
 use crate::sim::indicators::spectra::{self, Spectra};
 use crate::sim::indicators::{self as ind, smoothness_filter, sperling_weight};
 use crate::sim::piece::rails::random_weights;
+use crate::sim::route::OnGrid;
 use crate::sim::step::grid::RunGrid;
 use crate::sim::step::simulator::Simulator;
 use crate::sim::study::{Method, PieceSpec, Study};
@@ -76,6 +77,8 @@ pub struct SpeedPlan {
     /// A standard spectrum: the roll angle's target and filter PSDs on the bins, which a car
     /// adds to the skeleton's times s² (its left rail is z + s·θ).
     roll_curves: Option<(Vec<f64>, Vec<f64>)>,
+    /// A route study: the run's distance and speed at each step.
+    pub route_run: Option<OnGrid>,
 }
 
 impl Plan {
@@ -266,7 +269,6 @@ impl SpeedPlan {
         });
         let (track_target, track_filter) = curves.unzip();
         SpeedPlan {
-            grid,
             skeleton: Spectra {
                 track_target,
                 track_filter,
@@ -275,6 +277,10 @@ impl SpeedPlan {
             },
             weights,
             roll_curves,
+            route_run: study
+                .route()
+                .map(|r| r.running.on_grid(grid.dt, grid.steps())),
+            grid,
         }
     }
 

@@ -10,8 +10,7 @@ use crate::sim::step::rails::RailSamples;
 use crate::sim::study::{Study, TrackSpec};
 use crate::sim::track::random::TrackWeights;
 use crate::sim::track::{
-    BumpProfile, HarmonicProfile, Rail, RailDraw, RailPair, RailProfile, SampledRails,
-    TrackSynthesizer,
+    BumpProfile, HarmonicProfile, RailDraw, RailPair, RailProfile, SampledRails, TrackSynthesizer,
 };
 
 /// Distance of each wheelset behind the leading one, m.
@@ -46,9 +45,10 @@ pub fn sample_along(
     let eta = shaped(out, grid);
     for k in 0..eta.ncols() {
         let x_lead = lead(k);
-        for w in 0..N_RAIL {
-            let rail = if w % 2 == 0 { Rail::Left } else { Rail::Right };
-            eta[(w, k)] = profile.height(rail, x_lead - offsets[w / 2]);
+        for (j, offset) in offsets.iter().enumerate() {
+            let (left, right) = profile.heights(x_lead - offset);
+            eta[(2 * j, k)] = left;
+            eta[(2 * j + 1, k)] = right;
         }
     }
 }
@@ -136,23 +136,25 @@ pub fn rails_for(
     let along = study
         .route()
         .map(|r| r.running.positions(grid.dt, grid.steps()));
-    let along = along.as_deref();
-    let variance = line_rails(study, (model, grid), (weights, realization), along, out);
-    if let Some(xs) = along {
-        sections::overlay(study, (model, grid), (xs, realization), out);
-    }
-    variance
+    rails_along(
+        study,
+        (model, grid),
+        (weights, realization),
+        along.as_deref(),
+        out,
+    )
 }
 
-/// The line's own rails (the study's `track`) of realization `realization` into `out`.
-fn line_rails(
+/// [`rails_for`] with a route's leading wheelset at `along[k]` at t_k (its plan's).
+pub fn rails_along(
     study: &Study,
     (model, grid): (&Model, &RunGrid),
     (weights, realization): (Option<&TrackWeights>, u32),
     along: Option<&[f64]>,
     out: &mut RailSamples,
 ) -> Option<f64> {
-    match (&study.request().track, weights) {
+    // The line's own rails (the study's `track`), then a route's sections over them.
+    let variance = match (&study.request().track, weights) {
         (
             TrackSpec::Random {
                 coherence, mean_mm, ..
@@ -172,7 +174,11 @@ fn line_rails(
             deterministic_rails(model, (grid, along), track, out);
             None
         }
+    };
+    if let Some(xs) = along {
+        sections::overlay(study, (model, grid), (xs, realization), out);
     }
+    variance
 }
 
 /// A route section's random rails: `n` samples at the route's spacing v·dt, synthesized

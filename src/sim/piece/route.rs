@@ -3,11 +3,10 @@
 //! from its stretch of the record, and the run binned over distance.
 
 use crate::sim::indicators::measures::Measures;
-use crate::sim::piece::plan::VariantPlan;
+use crate::sim::piece::plan::{SpeedPlan, VariantPlan};
 use crate::sim::piece::result::{Interstation, RouteDetails};
 use crate::sim::piece::run::indicators_of;
 use crate::sim::piece::series;
-use crate::sim::step::grid::RunGrid;
 use crate::sim::study::Limits;
 use crate::sim::study::route::Route;
 
@@ -16,7 +15,7 @@ use crate::sim::study::route::Route;
 /// its record times the record's duration (the samples' R_n·i² summed × dt).
 pub fn details(
     route: &Route,
-    (variant, grid): (&VariantPlan, &RunGrid),
+    (variant, speed): (&VariantPlan, &SpeedPlan),
     ms: &[Measures],
     limits: &Limits,
 ) -> RouteDetails {
@@ -39,7 +38,10 @@ pub fn details(
             .map(|(wh, n)| wh * n / 1000.0),
         mean_power_running_w: harvested.map(|h| h.1),
         interstations: interstations(route, variant, ms, limits),
-        series: Some(series::series(route, grid, ms)),
+        series: speed
+            .route_run
+            .as_ref()
+            .map(|run| series::series((route, &speed.grid, run), ms)),
     }
 }
 

@@ -69,8 +69,8 @@ impl Plan {
         let skeleton = speed.skeleton_for(model.params.geometry.s);
         details.spectra = pooled_spectra(skeleton, &measures);
         let limits = &self.study.request().limits;
-        details.route = (self.study.route())
-            .map(|r| route::details(r, (variant, &speed.grid), &measures, limits));
+        details.route =
+            (self.study.route()).map(|r| route::details(r, (variant, speed), &measures, limits));
         Ok(PieceResult {
             index,
             speed_kmh: spec.speed_kmh,

@@ -5,6 +5,7 @@
 use crate::sim::car::model::{Model, OutputKind};
 use crate::sim::indicators::measures::{ContinuousComfort, Measures};
 use crate::sim::piece::result::RouteSeries;
+use crate::sim::route::OnGrid;
 use crate::sim::step::grid::RunGrid;
 use crate::sim::step::simulator::RunOutputs;
 use crate::sim::study::route::Route;
@@ -21,24 +22,25 @@ fn bins(route: &Route) -> (f64, usize) {
     (width, ((length / width).ceil() as usize).max(1))
 }
 
-/// The bin and the speed (m/s) of each recorded sample: sample j is at the distance the car
-/// has run at t = (warm-up + j)·dt, x(t) of the route's running profile.
-fn samples(route: &Route, grid: &RunGrid) -> Vec<(usize, f64)> {
+/// The bin of each recorded sample: sample j is at the distance the car has run at
+/// t = (warm-up + j)·dt, x(t) of the route's running profile on the grid, `run`.
+fn sample_bins<'a>(
+    route: &Route,
+    grid: &RunGrid,
+    run: &'a OnGrid,
+) -> impl Iterator<Item = usize> + 'a {
     let (width, n) = bins(route);
-    let along = route.running.along(grid.dt, grid.steps());
-    let record = &along[grid.warmup_steps..];
+    let record = &run.x_m[grid.warmup_steps..];
     record
         .iter()
-        .map(|&(x, v)| (((x / width) as usize).min(n - 1), v))
-        .collect()
+        .map(move |&x| ((x / width) as usize).min(n - 1))
 }
 
 /// The mean harvested power Σ R_n·i_n² of record `y` in each bin of `route`, W (0 in a bin
 /// without samples); None for a car without absorbers or a controlled car (`controlled`),
 /// whose load changes between samples.
 pub fn bin_power(
-    route: &Route,
-    grid: &RunGrid,
+    (route, grid, run): (&Route, &RunGrid, &OnGrid),
     (model, controlled): (&Model, bool),
     y: &RunOutputs,
 ) -> Option<Vec<f64>> {
@@ -48,7 +50,7 @@ pub fn bin_power(
         .collect();
     let n = bins(route).1;
     let (mut sum, mut count) = (vec![0.0; n], vec![0usize; n]);
-    for (j, (b, _)) in samples(route, grid).into_iter().enumerate() {
+    for (j, b) in sample_bins(route, grid, run).enumerate() {
         sum[b] += ab.r_n * currents.iter().map(|i| i[j] * i[j]).sum::<f64>();
         count[b] += 1;
     }
@@ -58,11 +60,11 @@ pub fn bin_power(
 
 /// The series of a route piece from its realizations' measures: the bins the record samples,
 /// each with its time, mean speed and mean harvested power (the mean over realizations).
-pub fn series(route: &Route, grid: &RunGrid, ms: &[Measures]) -> RouteSeries {
+pub fn series((route, grid, run): (&Route, &RunGrid, &OnGrid), ms: &[Measures]) -> RouteSeries {
     let (width, n) = bins(route);
     let (mut count, mut speed) = (vec![0usize; n], vec![0.0; n]);
-    let at = samples(route, grid);
-    for &(b, v) in &at {
+    let bin_of: Vec<usize> = sample_bins(route, grid, run).collect();
+    for (&b, &v) in bin_of.iter().zip(&run.v_m_s[grid.warmup_steps..]) {
         count[b] += 1;
         speed[b] += v;
     }
@@ -72,7 +74,6 @@ pub fn series(route: &Route, grid: &RunGrid, ms: &[Measures]) -> RouteSeries {
         let each = powers.as_ref()?;
         Some(each.iter().map(|p| p[b]).sum::<f64>() / each.len() as f64)
     };
-    let bin_of: Vec<usize> = at.iter().map(|&(b, _)| b).collect();
     let comfort = ms.first().and_then(|m| m.continuous_comfort.as_ref());
     let [cc_z1, cc_z2] = [0, 1].map(|pivot| {
         let worst = bin_comfort(comfort?, pivot, (&bin_of, n), grid.dt);

@@ -34,6 +34,46 @@ pub fn windows(route: &Route, grid: &RunGrid) -> Vec<(usize, usize)> {
     bounds.windows(2).map(|w| (w[0], w[1] - w[0])).collect()
 }
 
+/// What measuring the stretches of a route's records keeps between its realizations and
+/// pieces, in a worker thread: each stretch's weightings and periodograms, planned for its
+/// length (an FFT plan of a length of large prime factors costs more than its transforms).
+#[derive(Default)]
+pub(crate) struct StretchWork {
+    tools: Vec<Option<StretchTools>>,
+    sums: Vec<f64>,
+}
+
+struct StretchTools {
+    band: (f64, f64),
+    weightings: Weightings,
+    periodograms: Periodograms,
+}
+
+impl StretchTools {
+    /// The tools of stretch `s` in `slots` for `count` samples every `dt`, planned again when
+    /// they served another length, step or band.
+    fn fitted(
+        slots: &mut Vec<Option<StretchTools>>,
+        s: usize,
+        (count, dt): (usize, f64),
+        band: (f64, f64),
+    ) -> &mut StretchTools {
+        if slots.len() <= s {
+            slots.resize_with(s + 1, || None);
+        }
+        let slot = &mut slots[s];
+        let fits = |t: &StretchTools| t.band == band && t.periodograms.fits(count, dt);
+        if !slot.as_ref().is_some_and(fits) {
+            *slot = Some(StretchTools {
+                band,
+                weightings: Weightings::new(count, dt, band),
+                periodograms: Periodograms::new(count, dt),
+            });
+        }
+        slot.as_mut().expect("just planned")
+    }
+}
+
 /// What a route's record `y` of `variant` gives beside a record's measures, into `m`: its
 /// stretches between stations, each measured, and its harvested power along the line
 /// (nothing for a plain study's record); `prelude` the warm-up's floor accelerations.
@@ -41,6 +81,7 @@ pub(crate) fn of_route(
     plan: &Plan,
     (variant, speed): (&VariantPlan, &SpeedPlan),
     (y, prelude): (&RunOutputs, &[f64]),
+    work: &mut StretchWork,
     m: &mut Measures,
 ) {
     let Some(route) = plan.study.route() else {
@@ -49,8 +90,12 @@ pub(crate) fn of_route(
     let windows = windows(route, &speed.grid);
     let car = (&variant.model, variant.law.is_some());
     let tools = (&plan.study, &speed.skeleton.f_hz[..]);
-    m.stretches = measure(car, (y, speed.grid.dt), tools, &windows, prelude);
-    m.route_power_w = series::bin_power(route, &speed.grid, car, y);
+    m.stretches = measure(car, (y, speed.grid.dt), tools, (&windows, prelude), work);
+    let run = speed
+        .route_run
+        .as_ref()
+        .expect("a route's plan has its run");
+    m.route_power_w = series::bin_power((route, &speed.grid, run), car, y);
 }
 
 /// The stretches `windows` of a record `y` (of a controlled car: `controlled`), each
@@ -59,21 +104,28 @@ fn measure(
     (model, controlled): (&Model, bool),
     (y, dt): (&RunOutputs, f64),
     (study, centres): (&Study, &[f64]),
-    windows: &[(usize, usize)],
-    prelude: &[f64],
+    (windows, prelude): (&[(usize, usize)], &[f64]),
+    work: &mut StretchWork,
 ) -> Vec<StretchMeasures> {
     let linear = !controlled && y.elements.is_none();
-    let (mut rows, mut sums) = (Vec::new(), Vec::new());
+    let StretchWork { tools, sums } = work;
     windows
         .iter()
-        .map(|&(from, count)| {
+        .enumerate()
+        .map(|(s, &(from, count))| {
             let measures = (linear && count >= MIN_SAMPLES).then(|| {
-                let sub = y.stretch((from, count), (&mut rows, &mut sums));
-                let w = Weightings::new(count, dt, study.band());
-                let mut periodograms = Periodograms::new(count, dt);
+                let tools = StretchTools::fitted(tools, s, (count, dt), study.band());
+                let sub = y.stretch((from, count), sums);
                 let mut before = heard_before(model, y, prelude, from, dt);
-                let tools = (&mut periodograms, &mut before);
-                measure_record((model, None), (&sub, dt), &w, centres, tools, false)
+                let kit = (&mut tools.periodograms, &mut before);
+                measure_record(
+                    (model, None),
+                    (&sub, dt),
+                    &tools.weightings,
+                    centres,
+                    kit,
+                    false,
+                )
             });
             StretchMeasures {
                 energy_j: match controlled {

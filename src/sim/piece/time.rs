@@ -13,9 +13,9 @@ use crate::sim::indicators::nonlinear_series::NonlinearSeries;
 use crate::sim::indicators::spectra::{self, Periodograms};
 use crate::sim::indicators::{self as ind, MaxStats, max_stats_of_sum};
 use crate::sim::piece::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
-use crate::sim::piece::rails::rails_for;
+use crate::sim::piece::rails::rails_along;
 use crate::sim::piece::result::TrackDetails;
-use crate::sim::piece::stretch;
+use crate::sim::piece::stretch::{self, StretchWork};
 use crate::sim::step::contract::Window;
 use crate::sim::step::rails::RailSamples;
 use crate::sim::step::simulator::{RunBuffers, RunOutputs, Simulator};
@@ -34,6 +34,8 @@ struct Workspace {
     periodograms: Option<Periodograms>,
     /// The floor accelerations of the warm-up, pivot 1 then pivot 2 (EN 12299).
     prelude: Vec<f64>,
+    /// A route's stretches between its stations, measured each on its own.
+    stretches: StretchWork,
 }
 
 impl Default for Workspace {
@@ -44,6 +46,7 @@ impl Default for Workspace {
             warmup_run: RunBuffers::samples_only(),
             periodograms: None,
             prelude: Vec::new(),
+            stretches: StretchWork::default(),
         }
     }
 }
@@ -91,12 +94,20 @@ fn measures_in(
         warmup_run,
         periodograms,
         prelude,
+        stretches,
     } = work;
     let rails = rails.get_or_insert_with(RailSamples::empty);
     let periodograms = fitted(periodograms, grid.samples, grid.dt);
     for r in 0..study.request().realizations {
         cancel.check()?;
-        let variance = rails_for(study, model, grid, speed.weights.as_ref(), r, rails);
+        let along = speed.route_run.as_ref().map(|run| &run.x_m[..]);
+        let variance = rails_along(
+            study,
+            (model, grid),
+            (speed.weights.as_ref(), r),
+            along,
+            rails,
+        );
         warmup_floor(
             simulator,
             model,
@@ -115,7 +126,13 @@ fn measures_in(
             (periodograms, prelude),
             r == 0,
         );
-        stretch::of_route(plan, (variant, speed), (&record, prelude), &mut m);
+        stretch::of_route(
+            plan,
+            (variant, speed),
+            (&record, prelude),
+            stretches,
+            &mut m,
+        );
         m.track_variance_m2 = variance;
         if variance.is_some() {
             m.track_psd = Some(rail_psd(rails, speed, &speed.skeleton.f_hz, periodograms));

@@ -134,8 +134,24 @@ impl SpeedProfile {
 
     /// Distance at t_k = k·dt after the first knot, k = 0..=steps, m.
     pub fn positions(&self, dt: f64, steps: usize) -> Vec<f64> {
-        self.along(dt, steps).into_iter().map(|(x, _)| x).collect()
+        self.on_grid(dt, steps).x_m
     }
+
+    /// [`SpeedProfile::along`] as the distances and the speeds apart.
+    pub fn on_grid(&self, dt: f64, steps: usize) -> OnGrid {
+        let (x_m, v_m_s) = self.along(dt, steps).into_iter().unzip();
+        OnGrid { x_m, v_m_s }
+    }
+}
+
+/// A run on its time grid t_k = k·dt, k = 0..=steps: computed once for a route study's
+/// plan, read by the rails, the harvested power's bins and the series.
+#[derive(Debug)]
+pub struct OnGrid {
+    /// The distance run at each t_k, m.
+    pub x_m: Vec<f64>,
+    /// The speed at each t_k, m/s.
+    pub v_m_s: Vec<f64>,
 }
 
 /// A line's run as speed-profile tools make it: from each station, accelerate at `accel`

@@ -95,8 +95,11 @@ impl Between<'_> {
 
 /// The outputs of a run: column o of `count` samples is output o.
 pub struct RunOutputs<'b> {
-    pub y: &'b [f64],
+    y: &'b [f64],
     pub count: usize,
+    /// Output o's samples start at `o·stride` of `y`: `count` for a run's outputs, the
+    /// record's for a stretch of it.
+    stride: usize,
     sums: &'b [f64],
     /// A controlled run: absorber j's resistance over the step from sample k at
     /// `[j·count + k]`.
@@ -122,6 +125,7 @@ impl<'b> RunOutputs<'b> {
         RunOutputs {
             y,
             count,
+            stride: count,
             sums,
             resistance,
             powers,
@@ -131,28 +135,28 @@ impl<'b> RunOutputs<'b> {
     }
 
     pub fn outputs(&self) -> usize {
-        self.y.len() / self.count
+        self.y.len().div_ceil(self.stride)
     }
 
-    /// Samples `from..from + count` of every output, copied into `y` with their lane sums
+    /// Samples `from..from + count` of every output, read in place, with their lane sums
     /// into `sums` (as a run keeps them): the outputs of a stretch of the record, to measure
     /// on its own. What a controlled or nonlinear run keeps beside its outputs is not carried.
     pub fn stretch<'s>(
-        &self,
+        &'s self,
         (from, count): (usize, usize),
-        (y, sums): (&'s mut Vec<f64>, &'s mut Vec<f64>),
+        sums: &'s mut Vec<f64>,
     ) -> RunOutputs<'s> {
-        y.clear();
         sums.clear();
         for o in 0..self.outputs() {
-            let row = &self.row(o)[from..from + count];
-            y.extend_from_slice(row);
-            sums.extend_from_slice(&lanes(row));
+            sums.extend_from_slice(&lanes(&self.row(o)[from..from + count]));
         }
-        let (y, sums): (&'s Vec<f64>, &'s Vec<f64>) = (y, sums);
+        let sums: &'s Vec<f64> = sums;
+        // Output o of the stretch starts at o·stride + from of the record's samples.
+        let end = (self.outputs() - 1) * self.stride + from + count;
         RunOutputs {
-            y,
+            y: &self.y[from..end],
             count,
+            stride: self.stride,
             sums,
             resistance: None,
             powers: None,
@@ -162,7 +166,7 @@ impl<'b> RunOutputs<'b> {
     }
 
     pub fn row(&self, o: usize) -> &[f64] {
-        &self.y[o * self.count..(o + 1) * self.count]
+        &self.y[o * self.stride..o * self.stride + self.count]
     }
 
     /// Σ of output o's samples, added in the order of
@@ -281,6 +285,7 @@ impl Simulator {
         Ok(RunOutputs {
             y: &y[..count * n_out],
             count,
+            stride: count,
             sums,
             resistance: keeps.resistances.then_some(&resistance[..]),
             powers: powers.as_ref(),
@@ -339,4 +344,34 @@ pub fn simulate(
         simulator.n_outputs(),
         run.y,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stretch_reads_the_records_samples_in_place() {
+        let (outputs, count) = (3, 37);
+        let y: Vec<f64> = (0..outputs * count)
+            .map(|k| (k as f64 * 0.37).sin())
+            .collect();
+        let sums: Vec<f64> = (0..outputs)
+            .flat_map(|o| lanes(&y[o * count..(o + 1) * count]))
+            .collect();
+        let record = RunOutputs::of((&y, count, &sums), (None, None), None);
+        let mut kept = Vec::new();
+        for (from, n) in [(0, 37), (5, 19), (20, 17), (36, 1)] {
+            let part = record.stretch((from, n), &mut kept);
+            assert_eq!((part.outputs(), part.count), (outputs, n));
+            for o in 0..outputs {
+                let by_hand = &y[o * count + from..o * count + from + n];
+                assert_eq!(part.row(o), by_hand);
+                // The lanes, then the samples past the last whole lane, as a run adds them.
+                let tail = &by_hand[n / LANES * LANES..];
+                let lane_sum: f64 = lanes(by_hand).iter().chain(tail).sum();
+                assert_eq!(part.sum(o), lane_sum);
+            }
+        }
+    }
 }

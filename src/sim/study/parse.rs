@@ -51,9 +51,12 @@ fn read_value(mut value: Value) -> Result<StudyRequest, InputError> {
                 return Err(unknown);
             }
             lists?;
-            route?;
+            let route_samples = route?;
             spectrum?;
-            read
+            read.map(|request| StudyRequest {
+                route_samples,
+                ..request
+            })
         }
     }
 }
@@ -245,12 +248,12 @@ fn known_spectrum(value: &Value) -> Result<(), InputError> {
 
 /// A route gives the speeds and the record: `speeds_kmh` and `samples` are not written beside
 /// it; its car leaves a station at rest, so its `warmup_s` is 0 unless the document says.
-fn route_alone(value: &mut Value) -> Result<(), InputError> {
+fn route_alone(value: &mut Value) -> Result<Option<usize>, InputError> {
     // `"route": null` is no route, as every optional field's null is its absence.
     let routed =
         |d: &&mut serde_json::Map<String, Value>| d.get("route").is_some_and(|r| !r.is_null());
     let Some(doc) = value.as_object_mut().filter(routed) else {
-        return Ok(());
+        return Ok(None);
     };
     doc.entry("warmup_s").or_insert_with(|| Value::from(0.0));
     // `[]` is what a route study's stored request holds: no speeds of its own.
@@ -261,13 +264,16 @@ fn route_alone(value: &mut Value) -> Result<(), InputError> {
             "a study runs a `route` or `speeds_kmh`, not both: the route gives the speed",
         ));
     }
-    if doc.contains_key("samples") {
-        return Err(InputError::new(
+    // A route's record is its whole running time. A stored request shows that count, so a
+    // resubmitted one may hold it: it is taken off here and compared once the route is known.
+    match doc.remove("samples").map(|v| v.as_u64()) {
+        None => Ok(None),
+        Some(Some(n)) => Ok(Some(n as usize)),
+        Some(None) => Err(InputError::new(
             "samples",
             "a route records its whole running time: leave `samples` out",
-        ));
+        )),
     }
-    Ok(())
 }
 
 /// `"track": {"variance_mm2": 10}` means the random track: `kind` may be left out, in the

@@ -73,6 +73,11 @@ pub struct StudyRequest {
     /// Recorded samples per realization (default 32768 = 2^15).
     #[serde(default = "default_samples")]
     pub samples: usize,
+    /// The `samples` a route study's document wrote (a resubmitted stored request holds the
+    /// route's own): checked against the route's count, never stored or shown.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub route_samples: Option<usize>,
     /// Simulated time before the record starts, s (default 5).
     #[serde(default = "default_warmup")]
     pub warmup_s: f64,

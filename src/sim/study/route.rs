@@ -276,8 +276,18 @@ pub(super) fn route_of(request: &mut StudyRequest) -> Result<Option<Route>, Inpu
             ),
         ));
     }
+    let samples = steps + 1 - warmup as usize;
+    if let Some(given) = request.route_samples.filter(|&n| n != samples) {
+        return Err(InputError::new(
+            "samples",
+            format!(
+                "a route records its whole running time, {samples} samples here, not {given}: \
+                 leave `samples` out"
+            ),
+        ));
+    }
     request.speeds_kmh = Vec::new();
-    request.samples = steps + 1 - warmup as usize;
+    request.samples = samples;
     Ok(Some(route))
 }
 

@@ -18,6 +18,11 @@ pub enum Rail {
 pub trait RailProfile {
     /// Vertical irregularity of `rail` at position x, m.
     fn height(&self, rail: Rail, x_m: f64) -> f64;
+
+    /// Both rails at x, left then right: as [`RailProfile::height`] twice, the same bits.
+    fn heights(&self, x_m: f64) -> (f64, f64) {
+        (self.height(Rail::Left, x_m), self.height(Rail::Right, x_m))
+    }
 }
 
 /// Measured (or generated) samples at x0 + i·dx, linearly interpolated
@@ -112,6 +117,16 @@ impl RailProfile for SampledRails<'_> {
         };
         interpolated(self.x0_m, self.dx_m, s, x_m)
     }
+
+    /// Both rails from one interval and fraction (a route's rails are read at every step).
+    fn heights(&self, x_m: f64) -> (f64, f64) {
+        if self.left.len() != self.right.len() || self.left.len() < 2 {
+            return (self.height(Rail::Left, x_m), self.height(Rail::Right, x_m));
+        }
+        let (i, frac) = interval(self.x0_m, self.dx_m, self.left.len(), x_m);
+        let at = |s: &[f64]| s[i] + frac * (s[i + 1] - s[i]);
+        (at(self.left), at(self.right))
+    }
 }
 
 /// Samples `s` at x0 + i·dx, linearly interpolated at x, clamped to the end samples; an
@@ -121,12 +136,18 @@ fn interpolated(x0_m: f64, dx_m: f64, s: &[f64], x_m: f64) -> f64 {
         0 => 0.0,
         1 => s[0],
         n => {
-            let t = ((x_m - x0_m) / dx_m).clamp(0.0, (n - 1) as f64);
-            let i = (t.floor() as usize).min(n - 2);
-            let frac = t - i as f64;
+            let (i, frac) = interval(x0_m, dx_m, n, x_m);
             s[i] + frac * (s[i + 1] - s[i])
         }
     }
+}
+
+/// The interval i of `n ≥ 2` samples at x0 + i·dx that holds x, and x's fraction of it
+/// (clamped to the end samples).
+fn interval(x0_m: f64, dx_m: f64, n: usize, x_m: f64) -> (usize, f64) {
+    let t = ((x_m - x0_m) / dx_m).clamp(0.0, (n - 1) as f64);
+    let i = (t.floor() as usize).min(n - 2);
+    (i, t - i as f64)
 }
 
 /// Harmonic irregularity (docs/model.md §3): left = A·sin(2πx/λ),
