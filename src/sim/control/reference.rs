@@ -530,7 +530,7 @@ mod agreement {
             plan.weightings(),
             &speed.skeleton.f_hz,
             (&mut periodograms, &mut prelude),
-            true,
+            crate::sim::piece::time::Kept::First,
         );
         indicators_of(variant, &[measures], &plan.study.request().limits)
     }

@@ -7,7 +7,7 @@ use crate::sim::indicators::measures::{Measures, StretchMeasures};
 use crate::sim::indicators::spectra::Periodograms;
 use crate::sim::piece::plan::{Plan, SpeedPlan, VariantPlan, Weightings};
 use crate::sim::piece::series;
-use crate::sim::piece::time::measure_record;
+use crate::sim::piece::time::{Kept, measure_record};
 use crate::sim::step::grid::RunGrid;
 use crate::sim::step::simulator::RunOutputs;
 use crate::sim::study::Study;
@@ -124,7 +124,7 @@ fn measure(
                     &tools.weightings,
                     centres,
                     kit,
-                    false,
+                    Kept::Indicators,
                 )
             });
             StretchMeasures {

@@ -124,7 +124,7 @@ fn measures_in(
             weightings,
             &speed.skeleton.f_hz,
             (periodograms, prelude),
-            r == 0,
+            if r == 0 { Kept::First } else { Kept::Spectra },
         );
         stretch::of_route(
             plan,
@@ -187,18 +187,30 @@ fn rail_psd(
     spectra::bin_periodogram_on(g, grid.samples, grid.dt, centres)
 }
 
+/// What a record's measures keep beside what its indicators need.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kept {
+    /// A piece's first realization: the floor PSDs and the series (C_Cz(t), the elements').
+    First,
+    /// A later realization: the floor PSDs, whose mean over realizations the piece shows.
+    Spectra,
+    /// A route's stretch between stations, whose indicators are all it reports.
+    Indicators,
+}
+
 /// Reduce the recorded outputs of one realization to its measures; `bounds` are a
 /// controlled variant's [r_min, r_max]; `prelude` the floor accelerations of the warm-up,
-/// pivot 1 then pivot 2 (empty: the Wb weighting starts at rest at the record's start). The
-/// `first` realization keeps its C_Cz(t) too (the others would only allocate it).
+/// pivot 1 then pivot 2 (empty: the Wb weighting starts at rest at the record's start).
+/// `kept` says what else it keeps (the others would only allocate or transform it).
 pub(crate) fn measure_record(
     (model, bounds): (&Model, Option<(f64, f64)>),
     (y, dt): (&RunOutputs, f64),
     w: &Weightings,
     centres: &[f64],
     (periodograms, prelude): (&mut Periodograms, &mut Vec<f64>),
-    first: bool,
+    kept: Kept,
 ) -> Measures {
+    let first = kept == Kept::First;
     let n = y.count;
     let row = |k: usize| y.row(k);
     let processes = (0..y.outputs())
@@ -223,10 +235,12 @@ pub(crate) fn measure_record(
         let half = prelude.len() / 2;
         let warmup = &prelude[p * half..(p + 1) * half];
         let weighted = periodograms.weighted(&ind::WB, warmup, row(k));
-        let kept = first.then(|| &mut series[p]);
-        m.en12299[p] = ind::comfort_terms(weighted, dt, kept);
-        let gh = periodograms.hann(row(k));
-        m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
+        let series_p = first.then(|| &mut series[p]);
+        m.en12299[p] = ind::comfort_terms(weighted, dt, series_p);
+        if kept != Kept::Indicators {
+            let gh = periodograms.hann(row(k));
+            m.floor_psd[p] = spectra::bin_periodogram_on(gh, n, dt, centres);
+        }
     }
     m.continuous_comfort = continuous_comfort(series, dt);
     if let Some(powers) = y.powers {
