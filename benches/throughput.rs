@@ -9,7 +9,7 @@
 //! The release binary is what runs (cargo builds it for a benchmark). PostgreSQL is the
 //! server of `METRODYN_BENCH_POSTGRES` (default `postgres://postgres@127.0.0.1:5432`); each
 //! run creates a database of its own and drops it. `METRODYN_BENCH_STUDIES` sets the studies
-//! per run (default 40); `METRODYN_BENCH_WORKLOADS` picks among `spectral,time`.
+//! per run (default 40); `METRODYN_BENCH_WORKLOADS` picks among `spectral,time,record`.
 //!
 //! Each run: the studies are submitted to an HTTP-only node before any worker starts, then
 //! the workers start and drain the queue. Pieces per second is the pieces over the time from
@@ -74,7 +74,7 @@ impl Settings {
             .split(',')
             .map(|name| {
                 Workload::parse(name.trim()).unwrap_or_else(|| {
-                    panic!("METRODYN_BENCH_WORKLOADS: {name:?} is not spectral or time")
+                    panic!("METRODYN_BENCH_WORKLOADS: {name:?} is not spectral, time or record")
                 })
             })
             .collect();
@@ -96,6 +96,9 @@ enum Workload {
     /// The time method at its shortest useful length: 5 speeds × 2 variants of 0.5 s warm-up
     /// and 2048 samples, one realization.
     Time,
+    /// Issue 29's batch: the default record (32 768 samples after 5 s), 5 speeds × 2
+    /// variants × 2 realizations, 10 pieces a study; not in the default list.
+    Record,
 }
 
 impl Workload {
@@ -103,6 +106,7 @@ impl Workload {
         match name {
             "spectral" => Some(Workload::Spectral),
             "time" => Some(Workload::Time),
+            "record" => Some(Workload::Record),
             _ => None,
         }
     }
@@ -116,6 +120,8 @@ impl Workload {
             }
             Workload::Time => json!({"speeds_kmh": [40, 55, 70, 85, 100], "samples": 2048,
                                      "warmup_s": 0.5, "realizations": 1, "seed": seed}),
+            Workload::Record => json!({"speeds_kmh": [40, 55, 70, 85, 100],
+                                       "realizations": 2, "seed": seed}),
         }
     }
 
@@ -123,6 +129,9 @@ impl Workload {
         let what = match self {
             Workload::Spectral => "spectral method, 50 pieces a study",
             Workload::Time => "time method, 10 pieces a study (2048 samples, 0.5 s warm-up)",
+            Workload::Record => {
+                "time method, 10 pieces a study (the default record, 2 realizations)"
+            }
         };
         format!("{what}; {studies} studies a run")
     }
@@ -151,7 +160,7 @@ impl Figures {
                 .map_or("–".into(), |d| format!("{:.1} ms", d.as_secs_f64() * 1e3))
         };
         format!(
-            "| {name} | {shape} | {:.0} | {} | {} | {} |",
+            "| {name} | {shape} | {:.1} | {} | {} | {} |",
             self.pieces_per_s,
             ms(0.50),
             ms(0.99),
