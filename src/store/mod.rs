@@ -215,6 +215,24 @@ pub enum CancelOutcome {
 }
 
 /// One piece held by one worker. Every write names the attempt: a worker whose lease was
+/// What [`Store::complete`] did with a finished piece.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Completion {
+    /// The claim was lost: the result was dropped and the refusal counted.
+    Refused,
+    /// The result is stored. `ended`: the study is final with it (its last piece, or a piece
+    /// of a study cancelled meanwhile), so its figures are derived now; the save that ends a
+    /// study says so, and no other (completions of one study are counted in turn).
+    Saved { ended: bool },
+}
+
+impl Completion {
+    /// Whether the result is stored.
+    pub fn saved(self) -> bool {
+        matches!(self, Completion::Saved { .. })
+    }
+}
+
 /// taken over (it stalled, the lease expired, another worker re-ran the piece) can no
 /// longer change anything.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -339,15 +357,16 @@ pub trait Store: KeyStore + WebhookStore + Send + Sync + 'static {
     fn claim<'a>(&'a self, owner: &'a str, lease: Duration) -> StoreFuture<'a, Option<Claim>>;
     /// Extend a lease; `false` when the claim was lost.
     fn heartbeat(&self, key: ClaimKey, lease: Duration) -> StoreFuture<'_, bool>;
-    /// Save a finished piece; `false` when the claim was lost (the result is dropped and the
-    /// refusal counted). Saving again what this attempt already saved (the answer of the
-    /// first save was lost with its connection) is `true` and counts nothing.
+    /// Save a finished piece, and say whether the study has ended with it; `Refused` when the
+    /// claim was lost (the result is dropped and the refusal counted). Saving again what this
+    /// attempt already saved (the answer of the first save was lost with its connection)
+    /// counts nothing and answers `Saved { ended: true }`: whether it ended is not known then.
     fn complete(
         &self,
         key: ClaimKey,
         result_json: String,
         sim_seconds: f64,
-    ) -> StoreFuture<'_, bool>;
+    ) -> StoreFuture<'_, Completion>;
     /// Fail the piece and its study; `false` when the claim was lost.
     fn fail(&self, key: ClaimKey, failure: Failure) -> StoreFuture<'_, bool>;
     /// The distinct owners of the leases held now (expired or not): a starting node looks

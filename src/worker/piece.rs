@@ -11,7 +11,7 @@ use super::persist::until_answered;
 use super::stages::{Stage, StageTimes};
 use crate::derived;
 use crate::sim::{Cancel, InputError, PieceResult, Plan, SimError};
-use crate::store::{Claim, ClaimKey, Failure, FailureKind, Store};
+use crate::store::{Claim, ClaimKey, Completion, Failure, FailureKind, Store};
 
 /// The end of one piece, before it is written.
 enum Outcome {
@@ -55,7 +55,7 @@ pub(super) fn run(context: &Context, claim: Claim) {
                     .store
                     .complete(key, result_json.clone(), sim_seconds)
             });
-            if let Ok(true) = saved {
+            if let Ok(Completion::Saved { .. }) = saved {
                 context.stages.stored(result_json.len());
             }
             saved
@@ -63,21 +63,28 @@ pub(super) fn run(context: &Context, claim: Claim) {
         Outcome::Failed(failure) => {
             tracing::warn!(study = %key.study_id, piece = key.index, detail = %failure.detail,
                 "piece failed; failing its study");
-            until_answered(context, "failing a piece", || {
+            // A failed piece fails its study: it has ended (and derives nothing).
+            let failed = until_answered(context, "failing a piece", || {
                 context.store.fail(key, failure.clone())
+            });
+            failed.map(|saved| match saved {
+                true => Completion::Saved { ended: true },
+                false => Completion::Refused,
             })
         }
     };
     match saved {
-        Ok(true) => {
-            if let (true, Ok(plan)) = (completed, &plan) {
+        Ok(Completion::Saved { ended }) => {
+            // Only the save that ended the study derives its figures: no query after every
+            // piece, and two workers finishing its last pieces at once derive them once.
+            if let (true, true, Ok(plan)) = (completed, ended, &plan) {
                 let stages = &context.stages;
                 stages.time(Stage::Derive, || finish_if_last(context, key, plan));
             }
         }
         // Another worker took the piece over (this one stalled past its lease), or the study
         // was cancelled: the store refused the write and counted it.
-        Ok(false) => tracing::warn!(study = %key.study_id, piece = key.index,
+        Ok(Completion::Refused) => tracing::warn!(study = %key.study_id, piece = key.index,
             attempt = key.attempt, "lease lost; result refused"),
         // The lease will expire and the piece run again.
         Err(e) => tracing::error!(study = %key.study_id, piece = key.index, error = %e,

@@ -185,15 +185,18 @@ async fn metrics_say_where_a_pieces_time_goes() {
     // The study ends with its last write; that worker counts the write and derives after it.
     let mut text = app.get("/metrics").await.text;
     let settled = std::time::Instant::now() + std::time::Duration::from_secs(10);
-    while runs_in(&text, "derive") < pieces && std::time::Instant::now() < settled {
+    while runs_in(&text, "derive") < 1.0 && std::time::Instant::now() < settled {
         tokio::time::sleep(std::time::Duration::from_millis(20)).await;
         text = app.get("/metrics").await.text;
     }
     let runs = |stage: &str| runs_in(&text, stage);
-    // Every piece is claimed, planned, simulated, encoded, written and checked for the last.
-    for stage in ["claim", "compile", "simulate", "encode", "write", "derive"] {
+    // Every piece is claimed, planned, simulated, encoded and written; the write that ended
+    // the study, and no other, derives its figures.
+    for stage in ["claim", "compile", "simulate", "encode", "write"] {
         assert_eq!(runs(stage), pieces, "{stage} in\n{text}");
     }
+    assert!(pieces > 1.0);
+    assert_eq!(runs("derive"), 1.0, "derive in\n{text}");
     // The simulation's seconds are the stored pieces' own (the same clock, summed twice).
     let simulated = metric_value(
         &text,

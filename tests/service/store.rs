@@ -10,8 +10,8 @@ use std::time::Duration;
 use futures::future::join_all;
 use metrodyn::store::webhooks::{AttemptReport, Outcome};
 use metrodyn::store::{
-    Claim, Derived, DerivedPart, Failure, FailureKind, MAX_ATTEMPTS, NewStudy, NewTarget, Refusal,
-    Store, StoreError, StudyStatus, SubmitOutcome,
+    Claim, Completion, Derived, DerivedPart, Failure, FailureKind, MAX_ATTEMPTS, NewStudy,
+    NewTarget, Refusal, Store, StoreError, StudyStatus, SubmitOutcome,
 };
 use metrodyn::worker::{NodeId, take_over_dead_leases};
 
@@ -62,6 +62,15 @@ async fn refused(store: &dyn Store, reason: Refusal) -> u64 {
 
 const LONG: Duration = Duration::from_secs(30);
 
+/// Whether the store keeps `result` as the piece of `key`'s result (a lost claim's is refused).
+async fn saves(store: &dyn Store, key: metrodyn::store::ClaimKey, result: &str) -> bool {
+    store
+        .complete(key, result.into(), 1.0)
+        .await
+        .unwrap()
+        .saved()
+}
+
 #[tokio::test]
 async fn a_claim_whose_lease_expired_is_taken_over_and_the_old_attempt_is_fenced() {
     let (_db, store) = open().await;
@@ -77,31 +86,21 @@ async fn a_claim_whose_lease_expired_is_taken_over_and_the_old_attempt_is_fenced
     );
     // The stalled worker can neither renew nor save, and its refusal is counted.
     assert!(!store.heartbeat(stale.key, LONG).await.unwrap());
-    assert!(!store.complete(stale.key, "{}".into(), 1.0).await.unwrap());
+    assert!(!saves(store, stale.key, "{}").await);
     assert_eq!(refused(store, Refusal::LeaseLost).await, 1);
     assert!(store.heartbeat(fresh.key, LONG).await.unwrap());
-    assert!(
-        store
-            .complete(fresh.key, "{\"r\": 2}".into(), 1.0)
-            .await
-            .unwrap()
-    );
+    assert!(saves(store, fresh.key, "{\"r\": 2}").await);
     // Saving again with the same attempt (a worker whose first save committed but whose
     // answer was lost with the database) changes nothing and is no refusal: one result row
     // per piece, the first, counted once.
-    assert!(
-        store
-            .complete(fresh.key, "{\"r\": 3}".into(), 1.0)
-            .await
-            .unwrap()
-    );
+    assert!(saves(store, fresh.key, "{\"r\": 3}").await);
     assert_eq!(store.piece_results(id).await.unwrap(), vec!["{\"r\": 2}"]);
     let record = store.study(id).await.unwrap().unwrap();
     assert_eq!(record.status, StudyStatus::Succeeded);
     assert_eq!(record.pieces_done, 1);
     assert_eq!(refused(store, Refusal::LeaseLost).await, 1);
     // The stale attempt is still refused, and counted.
-    assert!(!store.complete(stale.key, "{}".into(), 1.0).await.unwrap());
+    assert!(!saves(store, stale.key, "{}").await);
     assert_eq!(refused(store, Refusal::LeaseLost).await, 2);
 }
 
@@ -170,7 +169,7 @@ async fn a_cancel_ends_the_running_lease_and_refuses_its_result() {
     );
     // The worker learns it at its next heartbeat; what it computed is not stored.
     assert!(!store.heartbeat(running.key, LONG).await.unwrap());
-    assert!(!store.complete(running.key, "{}".into(), 1.0).await.unwrap());
+    assert!(!saves(store, running.key, "{}").await);
     assert!(store.piece_results(id).await.unwrap().is_empty());
     assert_eq!(refused(store, Refusal::Cancelled).await, 1);
     assert_eq!(refused(store, Refusal::LeaseLost).await, 0);
@@ -410,7 +409,7 @@ async fn a_deleted_study_fences_every_later_write_of_its_workers_and_deliveries(
     .await;
     let done = claim(store, LONG).await.expect("claim");
     let running = claim(store, LONG).await.expect("claim");
-    assert!(store.complete(done.key, "{}".into(), 1.0).await.unwrap());
+    assert!(saves(store, done.key, "{}").await);
     let due = store.claim_delivery("node", LONG).await.unwrap();
     let due = due.expect("the progress event of the piece done");
     store.save_modal(id, "{}".into()).await.unwrap();
@@ -422,7 +421,7 @@ async fn a_deleted_study_fences_every_later_write_of_its_workers_and_deliveries(
     );
     assert!(store.study(id).await.unwrap().is_none());
     assert!(!store.heartbeat(running.key, LONG).await.unwrap());
-    assert!(!store.complete(running.key, "{}".into(), 1.0).await.unwrap());
+    assert!(!saves(store, running.key, "{}").await);
     assert!(!store.fail(running.key, unstable(1)).await.unwrap());
     assert_eq!(refused(store, Refusal::Cancelled).await, 2);
     assert_eq!(refused(store, Refusal::LeaseLost).await, 0);
@@ -463,7 +462,7 @@ async fn a_purge_deletes_only_studies_that_ended_long_enough_ago() {
     let store = &*store;
     let succeeded = submit(store, 1).await;
     let piece = claim(store, LONG).await.expect("claim");
-    assert!(store.complete(piece.key, "{}".into(), 1.0).await.unwrap());
+    assert!(saves(store, piece.key, "{}").await);
     let failed = submit(store, 1).await;
     let piece = claim(store, LONG).await.expect("claim");
     assert!(store.fail(piece.key, unstable(0)).await.unwrap());
@@ -495,4 +494,33 @@ async fn a_purge_deletes_only_studies_that_ended_long_enough_ago() {
     for gone in [succeeded, failed, cancelled] {
         assert!(store.study(gone).await.unwrap().is_none());
     }
+}
+
+#[tokio::test]
+async fn only_the_save_that_ends_a_study_says_it_ended() {
+    let (_db, store) = open().await;
+    let store = &*store;
+    let id = submit(store, 3).await;
+    let mut claims = Vec::new();
+    for _ in 0..3 {
+        claims.push(claim(store, LONG).await.expect("a piece to claim"));
+    }
+    // Saved at once: the completions are counted in turn, and only the last reads the end.
+    let saves = claims
+        .iter()
+        .map(|c| store.complete(c.key, "{}".into(), 1.0));
+    let ended: Vec<bool> = join_all(saves)
+        .await
+        .into_iter()
+        .map(|answer| match answer.unwrap() {
+            Completion::Saved { ended } => ended,
+            Completion::Refused => panic!("a live claim's result was refused"),
+        })
+        .collect();
+    assert_eq!(ended.iter().filter(|e| **e).count(), 1, "{ended:?}");
+    let record = store.study(id).await.unwrap().unwrap();
+    assert_eq!(record.status, StudyStatus::Succeeded);
+    // Saved again (the first answer lost): whether it ended is not known, so it says so.
+    let again = store.complete(claims[0].key, "{}".into(), 1.0).await;
+    assert_eq!(again.unwrap(), Completion::Saved { ended: true });
 }

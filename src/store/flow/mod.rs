@@ -26,9 +26,10 @@ mod webhooks;
 
 use super::webhooks::{AttemptReport, DeliveryRecord, DueDelivery, NewTarget, WebhookStore};
 use super::{
-    AuditEntry, AuditQuery, AuditRecord, CancelOutcome, Claim, ClaimKey, CreateKeyOutcome, Derived,
-    DerivedPart, Failure, KeyCredential, KeyRecord, KeyStore, ListQuery, NewKey, NewStudy,
-    RevokeOutcome, Stats, Store, StoreFuture, StoreResult, StudyRecord, SubmitOutcome,
+    AuditEntry, AuditQuery, AuditRecord, CancelOutcome, Claim, ClaimKey, Completion,
+    CreateKeyOutcome, Derived, DerivedPart, Failure, KeyCredential, KeyRecord, KeyStore, ListQuery,
+    NewKey, NewStudy, RevokeOutcome, Stats, Store, StoreFuture, StoreResult, StudyRecord,
+    SubmitOutcome,
 };
 pub use conn::Conn;
 use retry::retrying;
@@ -130,7 +131,7 @@ impl<B: Backend> Store for SqlStore<B> {
         key: ClaimKey,
         result_json: String,
         sim_seconds: f64,
-    ) -> StoreFuture<'_, bool> {
+    ) -> StoreFuture<'_, Completion> {
         Box::pin(retrying("complete", move || {
             self.complete_impl(key, result_json.clone(), sim_seconds)
         }))

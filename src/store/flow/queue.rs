@@ -17,7 +17,9 @@ use super::{Backend, Connection, SqlStore};
 use crate::store::rows::{
     CandidateRow, failure_json, gave_up, millis, parse_status, refusals, to_u64,
 };
-use crate::store::{Claim, ClaimKey, Failure, MAX_ATTEMPTS, Refusal, Stats, StoreResult};
+use crate::store::{
+    Claim, ClaimKey, Completion, Failure, MAX_ATTEMPTS, Refusal, Stats, StoreResult,
+};
 
 /// Transactions of one claim before it returns empty-handed: each gives a piece up (failing
 /// its study) or finds that another node took the study's last claimable piece meanwhile.
@@ -107,7 +109,7 @@ impl<B: Backend> SqlStore<B> {
         key: ClaimKey,
         result_json: String,
         sim_seconds: f64,
-    ) -> StoreResult<bool> {
+    ) -> StoreResult<Completion> {
         let sql = &B::SQL.queue;
         let mut tx = self.begin_write().await?;
         lock_study::<B>(&mut tx, key.study_id).await?;
@@ -121,15 +123,21 @@ impl<B: Backend> SqlStore<B> {
         if tx.execute(sql.complete_piece, piece).await? != 1 {
             let refused = refuse::<B>(&mut tx, key, "done").await?;
             tx.commit().await?;
-            return Ok(!refused);
+            return Ok(match refused {
+                true => Completion::Refused,
+                false => Completion::Saved { ended: true },
+            });
         }
-        // Under the study's lock, concurrent completions of one study count in turn. A
-        // cancelled study keeps the pieces that were already running, but stays cancelled.
-        tx.execute(sql.count_done, args![key.study_id]).await?;
+        // Under the study's lock, concurrent completions of one study count in turn, so only
+        // the one that ends it reads a final status. A cancelled study keeps the pieces that
+        // were already running, but stays cancelled.
+        let (status,): (String,) = tx.fetch_one(sql.count_done, args![key.study_id]).await?;
         // Its end, or a piece done: written with the change it announces.
         enqueue_event::<B>(&mut tx, key.study_id).await?;
         tx.commit().await?;
-        Ok(true)
+        Ok(Completion::Saved {
+            ended: parse_status(&status)?.is_final(),
+        })
     }
 
     pub(super) async fn fail_impl(&self, key: ClaimKey, failure: Failure) -> StoreResult<bool> {

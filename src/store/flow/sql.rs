@@ -109,6 +109,7 @@ pub struct QueueSql {
     /// piece done now.
     pub complete_piece: &'static str,
     /// `$1` id: one more piece done; a running study whose last piece it was succeeds now.
+    /// Returns the study's status after it.
     pub count_done: &'static str,
     /// `$1` id, `$2` index, `$3` attempt: the running piece failed now.
     pub fail_piece: &'static str,

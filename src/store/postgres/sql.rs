@@ -194,7 +194,7 @@ const QUEUE: QueueSql = QueueSql {
                           THEN 'succeeded' ELSE status END, \
                  finished_at = CASE WHEN status = 'running' AND pieces_done + 1 = pieces_total \
                                THEN now() ELSE finished_at END \
-                 WHERE id = $1::uuid",
+                 WHERE id = $1::uuid RETURNING status",
     fail_piece: "UPDATE pieces SET status = 'failed', lease_owner = NULL, lease_expires = NULL, \
                  finished_at = now() \
                  WHERE study_id = $1::uuid AND idx = $2 AND attempt = $3 AND status = 'running'",

@@ -193,7 +193,7 @@ const QUEUE: QueueSql = QueueSql {
          finished_at = CASE WHEN status = 'running' AND pieces_done + 1 = pieces_total \
                        THEN ",
         now!(),
-        " ELSE finished_at END WHERE id = $1"
+        " ELSE finished_at END WHERE id = $1 RETURNING status"
     ),
     fail_piece: concat!(
         "UPDATE pieces SET status = 'failed', lease_owner = NULL, lease_expires = NULL, \
