@@ -11,7 +11,7 @@ use super::persist::until_answered;
 use super::stages::{Stage, StageTimes};
 use crate::derived;
 use crate::sim::{Cancel, InputError, PieceResult, Plan, SimError};
-use crate::store::{Claim, ClaimKey, Completion, Failure, FailureKind, Store};
+use crate::store::{Claim, ClaimKey, Completion, Failure, FailureKind, Store, StoreError};
 
 /// The end of one piece, before it is written.
 enum Outcome {
@@ -40,38 +40,8 @@ pub(super) fn run(context: &Context, claim: Claim) {
     let outcome = simulate(context, &claim, plan.as_ref(), &cancel);
     heartbeat.abort();
     let completed = matches!(outcome, Outcome::Done { .. });
-    let saved = match outcome {
-        Outcome::Stopped => {
-            tracing::info!(study = %key.study_id, piece = key.index, attempt = key.attempt,
-                "lease ended (cancelled or taken over): the run stopped, nothing stored");
-            return;
-        }
-        Outcome::Done {
-            result_json,
-            sim_seconds,
-        } => context.stages.time(Stage::Write, || {
-            let saved = until_answered(context, "saving a piece", || {
-                context
-                    .store
-                    .complete(key, result_json.clone(), sim_seconds)
-            });
-            if let Ok(Completion::Saved { .. }) = saved {
-                context.stages.stored(result_json.len());
-            }
-            saved
-        }),
-        Outcome::Failed(failure) => {
-            tracing::warn!(study = %key.study_id, piece = key.index, detail = %failure.detail,
-                "piece failed; failing its study");
-            // A failed piece fails its study: it has ended (and derives nothing).
-            let failed = until_answered(context, "failing a piece", || {
-                context.store.fail(key, failure.clone())
-            });
-            failed.map(|saved| match saved {
-                true => Completion::Saved { ended: true },
-                false => Completion::Refused,
-            })
-        }
+    let Some(saved) = store_outcome(context, key, outcome) else {
+        return;
     };
     match saved {
         Ok(Completion::Saved { ended }) => {
@@ -89,6 +59,48 @@ pub(super) fn run(context: &Context, claim: Claim) {
         // The lease will expire and the piece run again.
         Err(e) => tracing::error!(study = %key.study_id, piece = key.index, error = %e,
             "saving a piece failed"),
+    }
+}
+
+/// A piece's outcome written to the store: its result, or its failure (which fails its
+/// study, so the study has ended, and derives nothing); None for a run that stopped, which
+/// writes nothing.
+fn store_outcome(
+    context: &Context,
+    key: ClaimKey,
+    outcome: Outcome,
+) -> Option<Result<Completion, StoreError>> {
+    match outcome {
+        Outcome::Stopped => {
+            tracing::info!(study = %key.study_id, piece = key.index, attempt = key.attempt,
+                "lease ended (cancelled or taken over): the run stopped, nothing stored");
+            None
+        }
+        Outcome::Done {
+            result_json,
+            sim_seconds,
+        } => Some(context.stages.time(Stage::Write, || {
+            let saved = until_answered(context, "saving a piece", || {
+                context
+                    .store
+                    .complete(key, result_json.clone(), sim_seconds)
+            });
+            if let Ok(Completion::Saved { .. }) = saved {
+                context.stages.stored(result_json.len());
+            }
+            saved
+        })),
+        Outcome::Failed(failure) => {
+            tracing::warn!(study = %key.study_id, piece = key.index, detail = %failure.detail,
+                "piece failed; failing its study");
+            let failed = until_answered(context, "failing a piece", || {
+                context.store.fail(key, failure.clone())
+            });
+            Some(failed.map(|saved| match saved {
+                true => Completion::Saved { ended: true },
+                false => Completion::Refused,
+            }))
+        }
     }
 }
 

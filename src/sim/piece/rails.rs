@@ -34,10 +34,10 @@ pub fn sample(
 /// Sample every wheel's rail at its own position into `out`: the leading wheelset at
 /// `lead(k)` at t_k, each other wheelset its distance behind it (at constant speed or along a
 /// route's x(t) alike).
-pub fn sample_along(
+pub fn sample_along<P: RailProfile + ?Sized>(
     model: &Model,
     grid: &RunGrid,
-    profile: &dyn RailProfile,
+    profile: &P,
     lead: &dyn Fn(usize) -> f64,
     out: &mut RailSamples,
 ) {

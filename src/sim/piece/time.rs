@@ -78,16 +78,31 @@ fn measures_in(
     work: &mut Workspace,
 ) -> Result<(Vec<Measures>, TrackDetails), SimError> {
     let study = &plan.study;
-    let model = &variant.model;
+    let s = variant.model.params.geometry.s;
+    let mut track = TrackDetails::of(&study.request().track, speed.weights.as_ref(), s);
+    let out = (0..study.request().realizations)
+        .map(|r| {
+            cancel.check()?;
+            realization(plan, (variant, speed), r, cancel, work)
+        })
+        .collect::<Result<Vec<Measures>, SimError>>()?;
+    track.generated_variance_mm2 = generated_variance_mm2(&out);
+    Ok((out, track))
+}
+
+/// Realization `r` of one speed × variant: its rails, its run and its record's measures.
+fn realization(
+    plan: &Plan,
+    (variant, speed): (&VariantPlan, &SpeedPlan),
+    r: u32,
+    cancel: &Cancel,
+    work: &mut Workspace,
+) -> Result<Measures, SimError> {
+    let (study, model, grid) = (&plan.study, &variant.model, &speed.grid);
     let simulator = variant
         .simulator
         .as_ref()
         .expect("a time-method plan discretizes every variant");
-    let grid = &speed.grid;
-    let weightings = plan.weightings();
-    let s = model.params.geometry.s;
-    let mut track = TrackDetails::of(&study.request().track, speed.weights.as_ref(), s);
-    let mut out = Vec::with_capacity(study.request().realizations as usize);
     let Workspace {
         rails,
         run,
@@ -98,49 +113,28 @@ fn measures_in(
     } = work;
     let rails = rails.get_or_insert_with(RailSamples::empty);
     let periodograms = fitted(periodograms, grid.samples, grid.dt);
-    for r in 0..study.request().realizations {
-        cancel.check()?;
-        let along = speed.route_run.as_ref().map(|run| &run.x_m[..]);
-        let variance = rails_along(
-            study,
-            (model, grid),
-            (speed.weights.as_ref(), r),
-            along,
-            rails,
-        );
-        warmup_floor(
-            simulator,
-            model,
-            (rails, grid.warmup_steps),
-            warmup_run,
-            prelude,
-            cancel,
-        )?;
-        let record = simulator.run(rails, grid.window(), run, cancel)?;
-        let bounds = variant.law.as_ref().map(|l| (l.r_min_ohm, l.r_max_ohm));
-        let mut m = measure_record(
-            (model, bounds),
-            (&record, grid.dt),
-            weightings,
-            &speed.skeleton.f_hz,
-            (periodograms, prelude),
-            if r == 0 { Kept::First } else { Kept::Spectra },
-        );
-        stretch::of_route(
-            plan,
-            (variant, speed),
-            (&record, prelude),
-            stretches,
-            &mut m,
-        );
-        m.track_variance_m2 = variance;
-        if variance.is_some() {
-            m.track_psd = Some(rail_psd(rails, speed, &speed.skeleton.f_hz, periodograms));
-        }
-        out.push(m);
+    let along = speed.route_run.as_ref().map(|run| &run.x_m[..]);
+    let track = (speed.weights.as_ref(), r);
+    let variance = rails_along(study, (model, grid), track, along, rails);
+    let warmup = (rails as &RailSamples, grid.warmup_steps);
+    warmup_floor(simulator, model, warmup, warmup_run, prelude, cancel)?;
+    let record = simulator.run(rails, grid.window(), run, cancel)?;
+    let bounds = variant.law.as_ref().map(|l| (l.r_min_ohm, l.r_max_ohm));
+    let mut m = measure_record(
+        (model, bounds),
+        (&record, grid.dt),
+        plan.weightings(),
+        &speed.skeleton.f_hz,
+        (periodograms, prelude),
+        if r == 0 { Kept::First } else { Kept::Spectra },
+    );
+    let route = (&record, &prelude[..]);
+    stretch::of_route(plan, (variant, speed), route, stretches, &mut m);
+    m.track_variance_m2 = variance;
+    if variance.is_some() {
+        m.track_psd = Some(rail_psd(rails, speed, &speed.skeleton.f_hz, periodograms));
     }
-    track.generated_variance_mm2 = generated_variance_mm2(&out);
-    Ok((out, track))
+    Ok(m)
 }
 
 /// The mean over realizations of the generated rails' variance, mm² (None: no random track).
@@ -243,18 +237,7 @@ pub(crate) fn measure_record(
         }
     }
     m.continuous_comfort = continuous_comfort(series, dt);
-    if let Some(powers) = y.powers {
-        m.set_powers(powers);
-    } else if let Some(ab) = model.central.absorber {
-        let currents = model.output_indices(OutputKind::Current);
-        let velocities = model.output_indices(OutputKind::CentralVelocity);
-        for (a, (i, w)) in currents.zip(velocities).enumerate().take(4) {
-            let (i, w) = (row(i), row(w));
-            let mean_i2 = i.iter().map(|x| x * x).sum::<f64>() / i.len() as f64;
-            let iw = i.iter().zip(w.iter()).map(|(x, v)| x * v).sum::<f64>() / i.len() as f64;
-            m.set_absorber(a, &ab, mean_i2, iw);
-        }
-    }
+    absorber_powers(model, y, &mut m);
     if let (Some(r), Some(bounds)) = (y.resistance, bounds) {
         m.control = Some(ControlMeasures::of(r, n, dt, bounds));
     }
@@ -263,6 +246,23 @@ pub(crate) fn measure_record(
         m.nonlinear_series = y.elements.and_then(NonlinearSeries::of);
     }
     m
+}
+
+/// The absorbers' powers into `m`: a controlled run's exact integrals, else the means of the
+/// samples of the currents and the central velocities (none without absorbers).
+fn absorber_powers(model: &Model, y: &RunOutputs, m: &mut Measures) {
+    if let Some(powers) = y.powers {
+        m.set_powers(powers);
+    } else if let Some(ab) = model.central.absorber {
+        let currents = model.output_indices(OutputKind::Current);
+        let velocities = model.output_indices(OutputKind::CentralVelocity);
+        for (a, (i, w)) in currents.zip(velocities).enumerate().take(4) {
+            let (i, w) = (y.row(i), y.row(w));
+            let mean_i2 = i.iter().map(|x| x * x).sum::<f64>() / i.len() as f64;
+            let iw = i.iter().zip(w.iter()).map(|(x, v)| x * v).sum::<f64>() / i.len() as f64;
+            m.set_absorber(a, &ab, mean_i2, iw);
+        }
+    }
 }
 
 /// Output o's statistics of eq. 11–13. Floor acceleration p of a run that kept it between

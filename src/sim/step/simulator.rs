@@ -276,12 +276,7 @@ impl Simulator {
         };
         let mut record = Record::new(&self.rows, self.width, window, before, buffers);
         self.stepper.run(x0, rails, window, cancel, &mut record)?;
-        // A NaN or overflow anywhere propagates to the last sample of the outputs it reaches.
-        if (0..n_out).any(|o| !y[o * count + count - 1].is_finite()) {
-            return Err(SimError::NonFinite {
-                what: "the simulated response".into(),
-            });
-        }
+        finite(y, (n_out, count))?;
         Ok(RunOutputs {
             y: &y[..count * n_out],
             count,
@@ -296,6 +291,17 @@ impl Simulator {
                 values: between,
             }),
         })
+    }
+}
+
+/// A NaN or overflow anywhere propagates to the last sample of the outputs it reaches: the
+/// outputs `y` (`n_out` of `count` samples) are finite if their last samples are.
+fn finite(y: &[f64], (n_out, count): (usize, usize)) -> Result<(), SimError> {
+    match (0..n_out).all(|o| y[o * count + count - 1].is_finite()) {
+        true => Ok(()),
+        false => Err(SimError::NonFinite {
+            what: "the simulated response".into(),
+        }),
     }
 }
 

@@ -146,7 +146,9 @@ fn interpolated(x0_m: f64, dx_m: f64, s: &[f64], x_m: f64) -> f64 {
 /// (clamped to the end samples).
 fn interval(x0_m: f64, dx_m: f64, n: usize, x_m: f64) -> (usize, f64) {
     let t = ((x_m - x0_m) / dx_m).clamp(0.0, (n - 1) as f64);
-    let i = (t.floor() as usize).min(n - 2);
+    // t ≥ 0 (or NaN, which both read as 0): the cast truncates, which is its floor, without
+    // the call to libm's floor a target without SSE4.1 makes.
+    let i = (t as usize).min(n - 2);
     (i, t - i as f64)
 }
 
