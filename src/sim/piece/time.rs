@@ -80,12 +80,12 @@ fn measures_in(
     let study = &plan.study;
     let s = variant.model.params.geometry.s;
     let mut track = TrackDetails::of(&study.request().track, speed.weights.as_ref(), s);
-    let out = (0..study.request().realizations)
-        .map(|r| {
-            cancel.check()?;
-            realization(plan, (variant, speed), r, cancel, work)
-        })
-        .collect::<Result<Vec<Measures>, SimError>>()?;
+    // Sized once: a realization allocates nothing but its own measures (tests/allocations.rs).
+    let mut out = Vec::with_capacity(study.request().realizations as usize);
+    for r in 0..study.request().realizations {
+        cancel.check()?;
+        out.push(realization(plan, (variant, speed), r, cancel, work)?);
+    }
     track.generated_variance_mm2 = generated_variance_mm2(&out);
     Ok((out, track))
 }
