@@ -100,3 +100,35 @@ fn a_section_lays_its_own_track_where_each_wheel_is_in_it() {
     // 35 m), 0.9–1.2 s of their 3 s.
     assert!(inside > 8 * 900, "{inside}");
 }
+
+/// A worker thread keeps each interstation's plans between pieces (`StretchWork`): a thread
+/// that ran another line, with stretches of other lengths, gives a line's piece the bits a
+/// fresh thread gives it.
+#[test]
+fn a_thread_that_ran_another_line_gives_a_line_the_same_bits() {
+    use crate::sim::piece::plan::Plan;
+    let line = |stations: &str| {
+        let doc = format!(
+            r#"{{"variants": ["electromechanical"], "route": {{"stations_m": {stations},
+                "line_speed_kmh": 50}}}}"#
+        );
+        parse_study(doc.as_bytes()).unwrap()
+    };
+    let (a, b) = (line("[0, 300, 700]"), line("[0, 450, 700, 900]"));
+    let bits = |study: &crate::sim::study::Study| {
+        let piece = Plan::new(study.clone()).run_piece(0).unwrap();
+        serde_json::to_string(&piece).unwrap()
+    };
+    let alone = |study| std::thread::scope(|s| s.spawn(|| bits(study)).join().unwrap());
+    let (fresh_a, fresh_b) = (alone(&a), alone(&b));
+    assert_ne!(fresh_a, fresh_b);
+    std::thread::scope(|s| {
+        s.spawn(|| {
+            for (study, fresh) in [(&a, &fresh_a), (&b, &fresh_b), (&a, &fresh_a)] {
+                assert!(bits(study) == *fresh, "a line's piece after another line's");
+            }
+        })
+        .join()
+        .unwrap()
+    });
+}
