@@ -19,6 +19,18 @@ const LABELLED_CELLS: usize = 64;
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
+/// A chart inline in the report page: `<figure class="plot" data-plot="NAME">` holding its
+/// SVG, captioned with its title. The SVG namespace attribute is dropped: HTML puts `<svg>`
+/// in it by itself, and the page then holds no URL at all.
+pub fn figure(name: &str, chart: &Chart) -> Result<String, DrawError> {
+    let drawn = chart_svg(chart)?.replace(" xmlns=\"http://www.w3.org/2000/svg\"", "");
+    Ok(format!(
+        "<figure class=\"plot\" data-plot=\"{name}\">\n{drawn}\n<figcaption>{}</figcaption>\n\
+         </figure>\n",
+        super::markup::esc(chart.title())
+    ))
+}
+
 /// Any chart as an SVG document.
 pub fn chart_svg(chart: &Chart) -> Result<String, DrawError> {
     let (name, result) = match chart {

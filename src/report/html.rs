@@ -17,7 +17,7 @@ use serde_json::Value;
 use super::applies::applicable;
 use super::design_plots::{ChartQuery, chart};
 use super::draw::DrawError;
-use super::draw_design::chart_svg;
+use super::draw_design::figure;
 use super::markup::{Cell, esc, num, table};
 use super::plots::{DESIGN_PLOT_NAMES, ROUTE_PLOT_NAMES};
 use super::{design_section, sections};
@@ -286,9 +286,8 @@ fn words(value: &impl serde::Serialize) -> String {
         .unwrap_or_default()
 }
 
-/// Every chart that applies to the study inline: the design charts (`design`) or the others.
-/// The SVG namespace attribute is dropped: HTML puts `<svg>` in it by itself, and the page
-/// then holds no URL at all.
+/// Every chart that applies to the study inline ([`figure`]): the design charts (`design`) or
+/// the others.
 fn plots(input: &ReportInput, design: bool) -> Result<String, DrawError> {
     let mut out = String::new();
     let names = applicable(input.request);
@@ -301,13 +300,7 @@ fn plots(input: &ReportInput, design: bool) -> Result<String, DrawError> {
         let Ok(plot) = chart(input.request, input.result, name, &ChartQuery::default()) else {
             continue;
         };
-        let drawn = chart_svg(&plot)?.replace(" xmlns=\"http://www.w3.org/2000/svg\"", "");
-        let _ = write!(
-            out,
-            "<figure class=\"plot\" data-plot=\"{name}\">\n{drawn}\n<figcaption>{}</figcaption>\n\
-             </figure>\n",
-            esc(plot.title())
-        );
+        out.push_str(&figure(name, &plot)?);
     }
     if out.is_empty() && !design {
         out.push_str("<p>No chart against speed applies: see the design section.</p>\n");

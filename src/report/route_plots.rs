@@ -60,9 +60,10 @@ pub fn why_not(request: &StudyRequest, kind: StudyKind) -> Option<String> {
     })
 }
 
-/// A piece's curve label: its variant, and its load case when the study names several.
-fn label(piece: &PieceResult, cases: usize) -> String {
-    match (&piece.load_case, cases > 1) {
+/// A piece's label: its variant, and its load case if `with_case` (a chart names it when the
+/// study has several; the route section's tables always).
+pub(super) fn label(piece: &PieceResult, with_case: bool) -> String {
+    match (&piece.load_case, with_case) {
         (Some(case), true) => format!("{}, {case}", curve_label(piece.variant)),
         _ => curve_label(piece.variant),
     }
@@ -110,7 +111,7 @@ pub fn route_chart(result: &StudyResult) -> RouteChart {
         let Some(s) = &route.series else { continue };
         line_of.get_or_insert(route);
         let end = route.distance_m;
-        let name = label(piece, cases);
+        let name = label(piece, cases > 1);
         let v = along(&s.from_m, s.bin_m, end, &s.time_s, &s.speed_kmh);
         speed.push(line(name.clone(), piece.variant, v));
         if let Some(p) = &s.power_w {

@@ -7,10 +7,9 @@ use std::collections::BTreeMap;
 
 use super::design_plots::Chart;
 use super::draw::DrawError;
-use super::draw_design::chart_svg;
-use super::markup::{Cell, esc, opt_num, table};
-use super::plots::curve_label;
-use super::route_plots::route_chart;
+use super::draw_design::figure;
+use super::markup::{Cell, opt_num, table};
+use super::route_plots::{label, route_chart};
 use crate::sim::indicators::Checked;
 use crate::sim::piece::result::RouteDetails;
 use crate::sim::{PieceResult, StudyResult};
@@ -25,8 +24,7 @@ pub fn route(result: &StudyResult) -> Result<Option<String>, DrawError> {
     if pieces.is_empty() {
         return Ok(None);
     }
-    let chart = Chart::Route(route_chart(result));
-    let drawn = chart_svg(&chart)?.replace(" xmlns=\"http://www.w3.org/2000/svg\"", "");
+    let drawn = figure("route", &Chart::Route(route_chart(result)))?;
     Ok(Some(format!(
         "<p>The trip of each piece: from the first departure to the last arrival \
          (<code>trip_s</code>, dwells included), the time the car moves, the line's length, \
@@ -34,20 +32,15 @@ pub fn route(result: &StudyResult) -> Result<Option<String>, DrawError> {
          <code>trips_per_day</code>, and the mean harvested power while running.</p>\n{}\
          <p>Each interstation's run, measured as a record of its own: its indicators checked \
          against their limits (none for a stretch under 1024 samples, a controlled or a \
-         nonlinear car).</p>\n{}<figure class=\"plot\" data-plot=\"route\">\n{drawn}\n\
-         <figcaption>{}</figcaption>\n</figure>\n",
+         nonlinear car).</p>\n{}{drawn}",
         trips(&pieces),
         interstations(&pieces),
-        esc(chart.title())
     )))
 }
 
 /// A piece's row header: its variant, and its load case if any.
 fn who(piece: &PieceResult) -> String {
-    match &piece.load_case {
-        Some(case) => format!("{}, {case}", curve_label(piece.variant)),
-        None => curve_label(piece.variant),
-    }
+    label(piece, true)
 }
 
 fn trips(pieces: &[(&PieceResult, &RouteDetails)]) -> String {

@@ -214,7 +214,6 @@ pub enum CancelOutcome {
     NotFound,
 }
 
-/// One piece held by one worker. Every write names the attempt: a worker whose lease was
 /// What [`Store::complete`] did with a finished piece.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Completion {
@@ -233,6 +232,7 @@ impl Completion {
     }
 }
 
+/// One piece held by one worker. Every write names the attempt: a worker whose lease was
 /// taken over (it stalled, the lease expired, another worker re-ran the piece) can no
 /// longer change anything.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -125,12 +125,12 @@ impl Pool {
         Ok(Pool { context, threads })
     }
 
-    /// Stop claiming; pieces already running finish and are saved.
     /// The counters of this pool's stages, which `/metrics` reads.
     pub fn stages(&self) -> Arc<StageTimes> {
         Arc::clone(&self.context.stages)
     }
 
+    /// Stop claiming; pieces already running finish and are saved.
     pub fn stop(&self) {
         self.context.stop.store(true, Ordering::SeqCst);
         self.context.bell.ring();

@@ -123,7 +123,9 @@ pub fn random_weights(study: &Study, v: f64) -> Option<TrackWeights> {
 
 /// Rail inputs of realization `r` into `out` (a buffer kept between realizations) and, for
 /// the random track, the sample variance of the generated irregularity (m², both rails) over
-/// the stretch the car runs on.
+/// the stretch the car runs on. For tests, which hold no plan: a piece reads a route's
+/// positions from its plan ([`rails_along`]).
+#[cfg(test)]
 pub fn rails_for(
     study: &Study,
     model: &Model,
@@ -145,7 +147,8 @@ pub fn rails_for(
     )
 }
 
-/// [`rails_for`] with a route's leading wheelset at `along[k]` at t_k (its plan's).
+/// The rails of realization `r` as [`rails_for`] gives them, a route's leading wheelset at
+/// `along[k]` at t_k (its plan's `route_run`).
 pub fn rails_along(
     study: &Study,
     (model, grid): (&Model, &RunGrid),
@@ -190,7 +193,6 @@ pub(super) fn section_random(
     draw: RailDraw,
     n: usize,
 ) -> RailPair {
-    let g = &model.params.geometry;
     let mut pair = RailPair {
         left: Vec::new(),
         right: Vec::new(),
@@ -198,12 +200,26 @@ pub(super) fn section_random(
     SYNTHESIZER.with(|s| {
         let synth = &mut s.borrow_mut().synth;
         let w = TrackWeights::new(synth, track, grid.v, grid.dt).expect("a random track");
-        match w.c_roll() {
-            None => synth.rails_into(&w.c, n, draw, &mut pair),
-            Some(roll) => synth.rolled_rails_into((&w.c, roll), g.s, n, draw, &mut pair),
-        }
+        synthesize(synth, (&w, model), (n, draw), &mut pair);
     });
     pair
+}
+
+/// `n` samples of rails drawn with the weights `w` into `pair`, with the roll angle's own
+/// process where the track has one (a standard spectrum), for `model`'s contact spacing.
+fn synthesize(
+    synth: &mut TrackSynthesizer,
+    (w, model): (&TrackWeights, &Model),
+    (n, draw): (usize, RailDraw),
+    pair: &mut RailPair,
+) {
+    match w.c_roll() {
+        None => synth.rails_into(&w.c, n, draw, pair),
+        Some(roll) => {
+            let s = model.params.geometry.s;
+            synth.rolled_rails_into((&w.c, roll), s, n, draw, pair)
+        }
+    }
 }
 
 /// Synthesize a random rail pair long enough for the whole car and put it on the grid; the
@@ -215,7 +231,6 @@ fn random_rails(
     draw: RailDraw,
     out: &mut RailSamples,
 ) -> f64 {
-    let g = &model.params.geometry;
     let dx = grid.v * grid.dt;
     let behind = (wheelbase(model) / dx).ceil() as usize + 1;
     // A route's rails cover the line at the top speed's spacing, read by distance.
@@ -223,10 +238,7 @@ fn random_rails(
     let n = along.map_or(grid.steps(), length) + behind + 2;
     SYNTHESIZER.with(|s| {
         let Synthesis { synth, pair } = &mut *s.borrow_mut();
-        match w.c_roll() {
-            None => synth.rails_into(&w.c, n, draw, pair),
-            Some(roll) => synth.rolled_rails_into((&w.c, roll), g.s, n, draw, pair),
-        }
+        synthesize(synth, (w, model), (n, draw), pair);
         match along {
             None => on_grid(model, grid, (&pair.left, &pair.right), behind, out),
             Some(xs) => {

@@ -119,28 +119,27 @@ impl SpeedProfile {
         (i, (x, self.v[i] + a * s))
     }
 
-    /// Distance and speed at t_k = k·dt after the first knot, k = 0..=steps (the time grid
-    /// of a run), read in time order.
-    pub fn along(&self, dt: f64, steps: usize) -> Vec<(f64, f64)> {
-        let mut hint = 0;
-        (0..=steps)
-            .map(|k| {
-                let (i, xv) = self.at_from(self.t[0] + k as f64 * dt, hint);
-                hint = i;
-                xv
-            })
-            .collect()
-    }
-
     /// Distance at t_k = k·dt after the first knot, k = 0..=steps, m.
+    #[cfg(test)]
     pub fn positions(&self, dt: f64, steps: usize) -> Vec<f64> {
         self.on_grid(dt, steps).x_m
     }
 
-    /// [`SpeedProfile::along`] as the distances and the speeds apart.
+    /// Distance and speed at t_k = k·dt after the first knot, k = 0..=steps (the time grid
+    /// of a run), read in time order.
     pub fn on_grid(&self, dt: f64, steps: usize) -> OnGrid {
-        let (x_m, v_m_s) = self.along(dt, steps).into_iter().unzip();
-        OnGrid { x_m, v_m_s }
+        let mut run = OnGrid {
+            x_m: Vec::with_capacity(steps + 1),
+            v_m_s: Vec::with_capacity(steps + 1),
+        };
+        let mut hint = 0;
+        for k in 0..=steps {
+            let (i, (x, v)) = self.at_from(self.t[0] + k as f64 * dt, hint);
+            hint = i;
+            run.x_m.push(x);
+            run.v_m_s.push(v);
+        }
+        run
     }
 }
 
