@@ -25,6 +25,22 @@
 //! rest under the wheel (y_p = y_a). The wheel is held the trapezoidal mean
 //! ½(F(δ_a) + F(δ_b)) over the step.
 
+/// The spacing of a node's step: its length h and its ratio ω = h/h_prev to the step before,
+/// for the BDF2 of variable step (a step refined into pieces starts its first piece at
+/// ω = 1/N from the steps of the record's spacing).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spacing {
+    pub h: f64,
+    pub ratio: f64,
+}
+
+impl Spacing {
+    /// Steps of `h` after steps of `h`.
+    pub fn uniform(h: f64) -> Spacing {
+        Spacing { h, ratio: 1.0 }
+    }
+}
+
 /// A wheel's Hertz contact in series with the track, as a deviation from the model's linear
 /// support k3, c3 (which the deviation takes away whole).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -78,12 +94,17 @@ impl SeriesContact {
     /// The node at the step's end from `node` = [y_a, y_p] (at k and k−1), the wheel at `b`:
     /// (y_b, δ_b, dδ_b/db).
     ///
-    /// The step reads κ·(y_b − ŷ) = P − F(δ_b), κ = 3c_t/(2h) + k_t, ŷ = c_t·(4y_a − y_p)/(2hκ);
-    /// with y_b = b − δ0 + δ_b: κ·δ + C_H·δ^{3/2} = P − κ·(b − δ0 − ŷ), increasing in δ, one
-    /// root. Off the rail (the right side ≤ 0) δ_b ≤ 0 and the node relaxes freely.
-    pub fn node_step(&self, b: f64, [y_a, y_p]: [f64; 2], h: f64) -> (f64, f64, f64) {
-        let kappa = 1.5 * self.c_t / h + self.k_t;
-        let base = 0.5 * self.c_t / h * (4.0 * y_a - y_p) / kappa;
+    /// The step reads κ·(y_b − ŷ) = P − F(δ_b), κ = α·c_t/h + k_t, ŷ = c_t·(β·y_a − γ·y_p)/(hκ),
+    /// with the variable-step BDF2's α = (1 + 2ω)/(1 + ω), β = 1 + ω, γ = ω²/(1 + ω) (3/2, 2
+    /// and 1/2 at ω = 1); with y_b = b − δ0 + δ_b: κ·δ + C_H·δ^{3/2} = P − κ·(b − δ0 − ŷ),
+    /// increasing in δ, one root. Off the rail (the right side ≤ 0) δ_b ≤ 0 and the node
+    /// relaxes freely.
+    pub fn node_step(&self, b: f64, [y_a, y_p]: [f64; 2], step: Spacing) -> (f64, f64, f64) {
+        let (h, w) = (step.h, step.ratio);
+        let kappa = (1.0 + 2.0 * w) / (1.0 + w) * self.c_t / h + self.k_t;
+        // Written so that ω = 1 is the constant step's arithmetic to the bit.
+        let base =
+            0.5 * self.c_t / h * (2.0 * (1.0 + w) * y_a - 2.0 * w * w / (1.0 + w) * y_p) / kappa;
         self.node_with(b, base, kappa)
     }
 
@@ -92,8 +113,9 @@ impl SeriesContact {
     /// own relaxation, exact: y_b = P/k_t + (y_a − P/k_t)·e^{−h·k_t/c_t}, and the step's
     /// otherwise (an exact relaxation that would reach the wheel keeps the step's too, so
     /// the force the step held, nil, stays the node's).
-    pub fn node_after(&self, (a, b): (f64, f64), node: [f64; 2], h: f64) -> f64 {
-        let (y_b, delta_b, _) = self.node_step(b, node, h);
+    pub fn node_after(&self, (a, b): (f64, f64), node: [f64; 2], step: Spacing) -> f64 {
+        let (y_b, delta_b, _) = self.node_step(b, node, step);
+        let h = step.h;
         if self.c_t <= 0.0 || self.delta(a, node[0]) > 0.0 || delta_b > 0.0 {
             return y_b;
         }
@@ -139,9 +161,10 @@ impl SeriesContact {
     /// the mean contact force ([`Self::mean_force`]) less the linear support's mean force over
     /// the step (exact for the linear spring and the damper: −k3·(a+b)/2 − c3·(b − a)/h), with
     /// its derivative in b.
-    pub fn held(&self, a: f64, b: f64, node: [f64; 2], h: f64) -> (f64, f64) {
+    pub fn held(&self, a: f64, b: f64, node: [f64; 2], step: Spacing) -> (f64, f64) {
         let delta_a = self.delta(a, node[0]);
-        let (_, delta_b, d_delta) = self.node_step(b, node, h);
+        let (_, delta_b, d_delta) = self.node_step(b, node, step);
+        let h = step.h;
         let (mean, slope) = self.mean_force(delta_a, delta_b);
         let held = mean - self.load + 0.5 * self.k3 * (a + b) + self.c3 * (b - a) / h;
         (held, slope * d_delta + 0.5 * self.k3 + self.c3 / h)
@@ -267,7 +290,7 @@ mod tests {
         for c_t in [0.0, 1e9] {
             let c = contact(c_t);
             assert!((c.static_stiffness() - c.k3).abs() < 1e-9 * c.k3);
-            let (y, delta, _) = c.node_step(0.0, [0.0; 2], 1e-3);
+            let (y, delta, _) = c.node_step(0.0, [0.0; 2], Spacing::uniform(1e-3));
             assert!(
                 y.abs() < 1e-15 && (delta - c.delta0).abs() < 1e-15,
                 "{y} {delta}"
@@ -276,15 +299,15 @@ mod tests {
             let h = 1e-3;
             for (b, y_a) in [(2e-4, 1e-4), (-1e-3, 0.0), (3e-3, 5e-4), (1.1e-3, 1.0e-3)] {
                 let node = [y_a, 0.5 * y_a];
-                let (y_b, delta, _) = c.node_step(b, node, h);
+                let (y_b, delta, _) = c.node_step(b, node, Spacing::uniform(h));
                 let f = c.force_of(delta).0;
                 let rate = (3.0 * y_b - 4.0 * node[0] + node[1]) / (2.0 * h);
                 let residual = (c.c_t * rate + c.k_t * y_b - c.load + f) / c.load;
                 assert!(residual.abs() < 1e-12, "{b} {y_a}: {residual}");
                 let d = 1e-10;
-                let held = |b: f64| c.held(0.0, b, node, h).0;
+                let held = |b: f64| c.held(0.0, b, node, Spacing::uniform(h)).0;
                 let fd = (held(b + d) - held(b - d)) / (2.0 * d);
-                let (_, slope) = c.held(0.0, b, node, h);
+                let (_, slope) = c.held(0.0, b, node, Spacing::uniform(h));
                 assert!(
                     (slope - fd).abs() <= 1e-4 * fd.abs(),
                     "{b}: {slope} vs {fd}"

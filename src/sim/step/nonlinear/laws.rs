@@ -13,7 +13,7 @@
 //! The Hertz contact in series with the track is the exception: its node has a state of its
 //! own, and its step is in [`super::contact`].
 
-use super::contact::SeriesContact;
+use super::contact::{SeriesContact, Spacing};
 
 /// Q(p) of a penetration p ≥ 0 (its potential) and its derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -175,6 +175,11 @@ impl ElementLaw {
         }
     }
 
+    /// Whether the element is a wheel's contact (engaged: off the rail), not a stop.
+    pub fn is_contact(&self) -> bool {
+        matches!(self, ElementLaw::Contact { .. } | ElementLaw::Series(_))
+    }
+
     /// A stop's clearances (up, down), m; `None` for a contact.
     pub fn clearances(&self) -> Option<(f64, f64)> {
         match *self {
@@ -194,7 +199,8 @@ impl ElementLaw {
     /// The deviation held over a step of `h` from a to b, the node at `node` (at k and k−1; the
     /// discrete gradient of the potential, and for a linear contact the support's damping
     /// taken away for the share of the step off the rail), with its derivative in b.
-    pub fn held(&self, a: f64, b: f64, node: [f64; 2], h: f64) -> (f64, f64) {
+    pub fn held(&self, a: f64, b: f64, node: [f64; 2], step: Spacing) -> (f64, f64) {
+        let h = step.h;
         if self.free(a, b) {
             return (0.0, 0.0);
         }
@@ -219,7 +225,7 @@ impl ElementLaw {
                 let force = mean - load + k3 * 0.5 * (a + b) + off * (b - a);
                 (force, -slope + 0.5 * k3 + off)
             }
-            ElementLaw::Series(c) => c.held(a, b, node, h),
+            ElementLaw::Series(c) => c.held(a, b, node, step),
             ElementLaw::Stop { up, down, .. } => {
                 let spring = self.spring();
                 let (up_mean, up_slope) = spring.mean_force(a - up, b - up);
@@ -316,7 +322,7 @@ mod tests {
         for law in laws() {
             let w = |s: f64| law.potential(s).unwrap();
             for (a, b) in pairs {
-                let (held, _) = law.held(a, b, [0.0; 2], 1e-3);
+                let (held, _) = law.held(a, b, [0.0; 2], Spacing::uniform(1e-3));
                 let want = -(w(b) - w(a)) / (b - a);
                 // The differences of the potential round: a hundredth of a newton absolutely.
                 let scale = law.force(a, 0.0, 0.0).abs() + law.force(b, 0.0, 0.0).abs() + 1e4;
@@ -345,9 +351,9 @@ mod tests {
                 (0.009, 0.013),
                 (1e-3, 1.00001e-3),
             ] {
-                let (_, slope) = law.held(a, b, [0.0; 2], 1e-3);
+                let (_, slope) = law.held(a, b, [0.0; 2], Spacing::uniform(1e-3));
                 let h = 1e-10;
-                let held = |b: f64| law.held(a, b, [0.0; 2], 1e-3).0;
+                let held = |b: f64| law.held(a, b, [0.0; 2], Spacing::uniform(1e-3)).0;
                 let fd = (held(b + h) - held(b - h)) / (2.0 * h);
                 assert!(
                     (slope - fd).abs() <= 1e-3 * fd.abs() + 1e-3,
@@ -361,7 +367,13 @@ mod tests {
     #[test]
     fn the_deviation_vanishes_where_the_element_is_linear() {
         let [linear, stop] = laws();
-        assert_eq!(linear.held(-1e-3, 5e-4, [0.0; 2], 1e-3), (0.0, 0.0));
-        assert_eq!(stop.held(-0.015, 0.009, [0.0; 2], 1e-3), (0.0, 0.0));
+        assert_eq!(
+            linear.held(-1e-3, 5e-4, [0.0; 2], Spacing::uniform(1e-3)),
+            (0.0, 0.0)
+        );
+        assert_eq!(
+            stop.held(-0.015, 0.009, [0.0; 2], Spacing::uniform(1e-3)),
+            (0.0, 0.0)
+        );
     }
 }

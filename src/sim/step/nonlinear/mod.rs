@@ -17,7 +17,7 @@ mod tests;
 
 use nalgebra::{DMatrix, DVector};
 
-pub use contact::SeriesContact;
+pub use contact::{SeriesContact, Spacing};
 pub use laws::ElementLaw;
 pub use series::ElementSeries;
 pub use stepper::{CurrentLimit, Element, ElementRecord, Group, NonlinearStepper};

@@ -15,6 +15,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
+mod pieces;
+
+use super::contact::Spacing;
 use super::laws::ElementLaw;
 use super::series::ElementSeries;
 use crate::sim::cancel::Cancel;
@@ -26,6 +29,7 @@ use crate::sim::step::discretization::Discretization;
 use crate::sim::step::kernel::StepKernel;
 use crate::sim::step::rails::RailSamples;
 use crate::sim::step::record::Record;
+use pieces::Spare;
 
 /// What an element is, for what a run reports of it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -118,36 +122,27 @@ pub struct NonlinearStepper {
     g: Vec<f64>,
     /// A force (or current rate) of the size each unknown has, for Newton's tolerance.
     scale: Vec<f64>,
+    /// The step of dt/[`REFINE`] that a step is taken in where a wheel flies, lifts or
+    /// lands ([`pieces`]; none in that step itself).
+    fine: Option<Box<NonlinearStepper>>,
 }
 
 impl NonlinearStepper {
-    /// The stepper of the car `ss` (of masses `mass`) with `elements` and a current `limit`.
-    pub fn new(
-        ss: &StateSpace,
-        mass: &DVector<f64>,
+    /// The stepper of the car `ss` (of masses `mass`) with `elements` and a current `limit`,
+    /// which takes every step whole.
+    fn unrefined(
+        (ss, mass): (&StateSpace, &DVector<f64>),
+        (elements, limit): (Vec<Element>, Option<CurrentLimit>),
         dt: f64,
-        elements: Vec<Element>,
-        limit: Option<CurrentLimit>,
     ) -> Result<NonlinearStepper, SimError> {
         let disc = Discretization::new(ss, dt)?;
         let ns = ss.n_states();
         let (ne, nc) = (elements.len(), if limit.is_some() { 4 } else { 0 });
         let m = ne + nc;
         assert!(m <= MAX_UNKNOWNS, "{m} unknowns: at most {MAX_UNKNOWNS}");
-        let mut b_held = DMatrix::zeros(ns, m);
-        for (e, el) in elements.iter().enumerate() {
-            for &(i, c) in &el.row {
-                b_held[(N_DOF + i, e)] = c / mass[i];
-            }
-        }
-        if let Some(l) = limit {
-            for j in 0..4 {
-                b_held[(l.first_current + j, ne + j)] = 1.0;
-            }
-        }
         // Γ_H by the same augmented exponential: the unknowns enter as inputs held over a step.
         let held = StateSpace {
-            b_eta: b_held,
+            b_eta: held_inputs((ns, m), mass, &elements, limit),
             b_deta: DMatrix::zeros(ns, m),
             ..ss.clone()
         };
@@ -180,6 +175,7 @@ impl NonlinearStepper {
             gamma_h,
             g,
             scale,
+            fine: None,
         })
     }
 
@@ -201,10 +197,11 @@ impl NonlinearStepper {
     fn step(
         &self,
         z: &mut [f64],
-        s: &[f64],
+        (s, ratio): (&[f64], f64),
         nodes: &mut [[f64; 2]],
         g: &mut [f64],
     ) -> Result<(), SimError> {
+        let spacing = Spacing { h: self.dt, ratio };
         let ns = self.kernel.ns;
         // η_{k+1} = η_k + h·δ_k: the rails at the step's end, from its inputs.
         let eta_next: [f64; N_RAIL] =
@@ -220,7 +217,7 @@ impl NonlinearStepper {
             let ne = self.elements.len();
             y_free[ne..m].copy_from_slice(&x[l.first_current..l.first_current + 4]);
         }
-        self.solve((s, nodes), &y_free[..m], g)?;
+        self.solve((s, nodes, spacing), &y_free[..m], g)?;
         for (c, &gc) in g.iter().enumerate() {
             if gc != 0.0 {
                 for (xi, &h) in x.iter_mut().zip(self.gamma_h.column(c).iter()) {
@@ -231,7 +228,7 @@ impl NonlinearStepper {
         // The nodes at k+1, from the wheels' coordinates the step ends at.
         for (e, el) in self.elements.iter().enumerate() {
             if let Some(c) = el.law.series() {
-                let next = c.node_after((s[e], el.at(x, &eta_next)), nodes[e], self.dt);
+                let next = c.node_after((s[e], el.at(x, &eta_next)), nodes[e], spacing);
                 nodes[e] = [next, nodes[e][0]];
             }
         }
@@ -242,7 +239,7 @@ impl NonlinearStepper {
     /// elements and the limited currents found by rounds, each solved by Newton.
     fn solve(
         &self,
-        at: (&[f64], &[[f64; 2]]),
+        at: (&[f64], &[[f64; 2]], Spacing),
         y_free: &[f64],
         g: &mut [f64],
     ) -> Result<(), SimError> {
@@ -293,7 +290,7 @@ impl NonlinearStepper {
     /// y_r = ±i_max, with y = y_free + G·g.
     fn newton(
         &self,
-        (s, nodes): (&[f64], &[[f64; 2]]),
+        (s, nodes, spacing): (&[f64], &[[f64; 2]], Spacing),
         y_free: &[f64],
         (active, sign, i_max): (&[bool], &[f64], f64),
         g: &mut [f64],
@@ -323,7 +320,7 @@ impl NonlinearStepper {
             for (a, &r) in index.iter().enumerate() {
                 let row = &self.g[r * m..(r + 1) * m];
                 let (value, slope) = if r < ne {
-                    let (held, slope) = self.elements[r].law.held(s[r], y[r], nodes[r], self.dt);
+                    let (held, slope) = self.elements[r].law.held(s[r], y[r], nodes[r], spacing);
                     (g[r] - held, slope)
                 } else {
                     (y[r] - sign[r] * i_max, f64::NAN)
@@ -345,6 +342,28 @@ impl NonlinearStepper {
         }
         solved.map_err(newton_error)
     }
+}
+
+/// B_H: ns × m, how each unknown held over a step enters the state's rates (an element's
+/// force along its row over the masses, a current correction on its current's rate).
+fn held_inputs(
+    (ns, m): (usize, usize),
+    mass: &DVector<f64>,
+    elements: &[Element],
+    limit: Option<CurrentLimit>,
+) -> DMatrix<f64> {
+    let mut b_held = DMatrix::zeros(ns, m);
+    for (e, el) in elements.iter().enumerate() {
+        for &(i, c) in &el.row {
+            b_held[(N_DOF + i, e)] = c / mass[i];
+        }
+    }
+    if let Some(l) = limit {
+        for j in 0..4 {
+            b_held[(l.first_current + j, elements.len() + j)] = 1.0;
+        }
+    }
+    b_held
 }
 
 /// A step Newton could not solve, as the run's error.
@@ -421,6 +440,7 @@ impl Stepper for NonlinearStepper {
         let (mut s, mut forces, mut rates) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
         let mut nodes = self.start_nodes(start, rails);
         let mut g = vec![0.0; self.unknowns()];
+        let mut spare = Spare::new(self, &z, &nodes);
         let inputs = rails.inputs();
         record
             .elements
@@ -450,15 +470,10 @@ impl Stepper for NonlinearStepper {
             if last {
                 return;
             }
-            let before = self.currents(&z);
-            if let Err(e) = self.step(&mut z, &s, &mut nodes, &mut g) {
-                failed = Some(e);
-            }
-            if let (Some(l), Some(i_a), Some(_)) = (self.limit, before, window.index(k)) {
-                let i_b = self.currents(&z).expect("a limited car's currents");
-                record
-                    .elements
-                    .limiter(l.l_a, (&i_a, &i_b), &g[ne..], self.dt);
+            match self.advance((&mut z, &mut nodes), &s, &mut g, &mut spare) {
+                Ok(limiter) if window.index(k).is_some() => record.elements.limiter(&limiter),
+                Ok(_) => {}
+                Err(e) => failed = Some(e),
             }
         })?;
         failed.map_or(Ok(()), Err)
@@ -521,11 +536,9 @@ impl ElementRecord {
         }
     }
 
-    /// A step's energy into the limiter of absorbers of inductance `l_a`, the currents at the
-    /// step's ends `i`, the corrections `v` of di/dt it held: −L_a·v·(i_a + i_b)/2·h.
-    fn limiter(&mut self, l_a: f64, (i_a, i_b): (&[f64; 4], &[f64; 4]), v: &[f64], h: f64) {
-        for j in 0..4 {
-            self.limiter_j[j] -= l_a * v[j] * 0.5 * (i_a[j] + i_b[j]) * h;
+    fn limiter(&mut self, energy: &[f64; 4]) {
+        for (sum, e) in self.limiter_j.iter_mut().zip(energy) {
+            *sum += e;
         }
     }
 

@@ -349,9 +349,8 @@ fn lift_indicator(piece: &PieceResult, name: &str) -> f64 {
 
 /// (d) Where wheels lift (Hertz contact in series with the track, the preset car at 100 km/h
 /// on the measured profile scaled by 3): from dt 1 ms to 0.25 ms C1, zdd1, the worst k_db, the
-/// wheel unloading and the total time off the rail change by less than 1 % (the time off the
-/// rail: not met, see below), the lifts by less than 10 %; C2 and zdd2 as C1 and zdd1, the
-/// largest contact force within 2 %.
+/// wheel unloading and the total time off the rail change by less than 1 %, the lifts by less
+/// than 10 %; C2, zdd2 and the largest contact force within 1 % too.
 #[test]
 fn halving_the_step_changes_a_lifting_study_little() {
     let vehicle = json!({"preset": "metro-81-717", "overrides": {"contact.law": "hertz"}});
@@ -368,15 +367,8 @@ fn halving_the_step_changes_a_lifting_study_little() {
             let rel = ((x - y) / y).abs();
             let bound = match name {
                 "lifts" => 0.1,
-                // Issue 27 asks 1 %: measured 0.85 % (spring) and 1.19 % (electromechanical),
-                // not met for the electromechanical car (docs/nonlinear.md §4); held here at
-                // what is measured so that a worse step fails.
-                "off_rail_s" => 0.015,
                 // Not among the issue's figures: the largest contact force is one extreme
-                // sample, measured 0.44 % (spring) and 1.2 % (electromechanical); held at
-                // 2 % so that a worse step fails. C2 and zdd2 take the 1 % of C1 and zdd1
-                // (measured 0.06 % and 0.31 %).
-                "contact_force_max_n" => 0.02,
+                // sample (measured 0.38 % and 0.30 %); held at the 1 % of the others.
                 _ => 0.01,
             };
             eprintln!(

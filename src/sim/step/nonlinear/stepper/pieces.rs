@@ -1,0 +1,170 @@
+//! A step of the nonlinear car taken in pieces where the step whole is of low order
+//! (docs/nonlinear.md §2): where a wheel flies, the held deviation cancels the linear support
+//! k3 (the 45 Hz wheelset mode) only on average over the step; where it lifts or lands, its
+//! force has a kink (the Hertz force ends at δ = 0) across which the held force is of first
+//! order, and the next step's node history straddles it. Taken whole, those steps set the
+//! time off the rail of the lifting study of `halving_the_step_changes_a_lifting_study_little`
+//! 1.0 % and 1.4 % long at 1 ms. A stop's closing is taken whole: nothing cancels there, and
+//! its spring is continuous in force.
+
+use nalgebra::DVector;
+
+use super::{CurrentLimit, Element, MAX_UNKNOWNS, NonlinearStepper};
+use crate::sim::car::model::N_RAIL;
+use crate::sim::car::model::StateSpace;
+use crate::sim::error::SimError;
+use crate::sim::step::contract::N_INPUT;
+
+/// The pieces such a step is cut into.
+pub(super) const REFINE: usize = 4;
+
+/// A run's room to start a step over from (the state, the nodes, the elements'
+/// coordinates), and whether a wheel lifted or landed in the step before.
+pub(super) struct Spare {
+    z: Vec<f64>,
+    nodes: Vec<[f64; 2]>,
+    s: Vec<f64>,
+    turned: bool,
+}
+
+impl Spare {
+    /// Room for the run of `stepper` from `z` with `nodes`.
+    pub(super) fn new(stepper: &NonlinearStepper, z: &[f64], nodes: &[[f64; 2]]) -> Spare {
+        Spare {
+            z: z.to_vec(),
+            nodes: nodes.to_vec(),
+            s: vec![0.0; stepper.elements.len()],
+            turned: false,
+        }
+    }
+}
+
+/// Per element: whether it is a wheel off the rail.
+type Off = [bool; MAX_UNKNOWNS];
+
+impl NonlinearStepper {
+    /// The stepper of the car `ss` (of masses `mass`) with `elements` and a current `limit`:
+    /// its steps whole, and where a wheel flies, lifts or lands in [`REFINE`] pieces.
+    pub fn new(
+        ss: &StateSpace,
+        mass: &DVector<f64>,
+        dt: f64,
+        elements: Vec<Element>,
+        limit: Option<CurrentLimit>,
+    ) -> Result<NonlinearStepper, SimError> {
+        let mut stepper = Self::unrefined((ss, mass), (elements.clone(), limit), dt)?;
+        let fine = Self::unrefined((ss, mass), (elements, limit), dt / REFINE as f64)?;
+        stepper.fine = Some(Box::new(fine));
+        Ok(stepper)
+    }
+
+    /// One step of the record from `z` (its elements at `s`), taken in [`REFINE`] pieces
+    /// where a wheel is off the rail at either end (found by trying the step whole) and in
+    /// the step after one in which a wheel lifted or landed; the energy each absorber's
+    /// current limiter took.
+    pub(super) fn advance(
+        &self,
+        (z, nodes): (&mut [f64], &mut [[f64; 2]]),
+        s: &[f64],
+        g: &mut [f64],
+        spare: &mut Spare,
+    ) -> Result<[f64; 4], SimError> {
+        let Some(fine) = self.fine.as_deref() else {
+            return self.whole((z, nodes), s, g);
+        };
+        let ns = self.kernel.ns;
+        spare.z.copy_from_slice(z);
+        spare.nodes.copy_from_slice(nodes);
+        let start = self.off_at((z, &z[ns..]), nodes, 0.0);
+        if !spare.turned && !start.contains(&true) {
+            let limiter = self.whole((z, nodes), s, g)?;
+            if !self
+                .off_at((z, &spare.z[ns..]), nodes, self.dt)
+                .contains(&true)
+            {
+                return Ok(limiter);
+            }
+            z.copy_from_slice(&spare.z);
+            nodes.copy_from_slice(&spare.nodes);
+        }
+        let limiter = fine.pieces((z, nodes), g, &mut spare.s)?;
+        spare.turned = start != self.off_at((z, &spare.z[ns..]), nodes, self.dt);
+        Ok(limiter)
+    }
+
+    /// The step whole, and the energy each absorber's current limiter took over it.
+    fn whole(
+        &self,
+        (z, nodes): (&mut [f64], &mut [[f64; 2]]),
+        s: &[f64],
+        g: &mut [f64],
+    ) -> Result<[f64; 4], SimError> {
+        let before = self.currents(z);
+        self.step(z, (s, 1.0), nodes, g)?;
+        Ok(self.limiter_over(before, z, g))
+    }
+
+    /// The wheels off the rail with the car at `x`, its nodes at `nodes`, the rails `after` s
+    /// past a step's `inputs` [η; δ] (the kernel consumes a step's inputs: the caller keeps
+    /// them).
+    fn off_at(&self, (x, inputs): (&[f64], &[f64]), nodes: &[[f64; 2]], after: f64) -> Off {
+        let eta: [f64; N_RAIL] = std::array::from_fn(|w| inputs[w] + after * inputs[N_RAIL + w]);
+        let mut out = [false; MAX_UNKNOWNS];
+        for ((el, node), off) in self.elements.iter().zip(nodes).zip(out.iter_mut()) {
+            *off = el.law.is_contact() && el.law.engaged(el.at(x, &eta), node[0]);
+        }
+        out
+    }
+
+    /// [`REFINE`] steps of this (the fine) stepper through a step of the record from `z`,
+    /// the rails linear through it. The first piece's node history is the record's step
+    /// before (ω = 1/REFINE), and the nodes end as the record's steps take them,
+    /// [y_{k+1}, y_k]. `s` is room for the elements' coordinates.
+    fn pieces(
+        &self,
+        (z, nodes): (&mut [f64], &mut [[f64; 2]]),
+        g: &mut [f64],
+        s: &mut [f64],
+    ) -> Result<[f64; 4], SimError> {
+        let ns = self.kernel.ns;
+        // The kernel consumes the inputs: each piece is handed its own.
+        let inputs: [f64; N_INPUT] = std::array::from_fn(|i| z[ns + i]);
+        let (eta, slopes) = inputs.split_at(N_RAIL);
+        let mut at_k = [0.0; MAX_UNKNOWNS];
+        for (y, node) in at_k.iter_mut().zip(nodes.iter()) {
+            *y = node[0];
+        }
+        let mut limiter = [0.0; 4];
+        for j in 0..REFINE {
+            let since = j as f64 * self.dt;
+            for w in 0..N_RAIL {
+                z[ns + w] = eta[w] + since * slopes[w];
+            }
+            z[ns + N_RAIL..].copy_from_slice(slopes);
+            let (x, u) = z.split_at(ns);
+            for (e, el) in self.elements.iter().enumerate() {
+                s[e] = el.at(x, &u[..N_RAIL]);
+            }
+            let before = self.currents(z);
+            let ratio = if j == 0 { 1.0 / REFINE as f64 } else { 1.0 };
+            self.step(z, (s, ratio), nodes, g)?;
+            for (sum, e) in limiter.iter_mut().zip(self.limiter_over(before, z, g)) {
+                *sum += e;
+            }
+        }
+        for (node, &y) in nodes.iter_mut().zip(&at_k) {
+            node[1] = y;
+        }
+        Ok(limiter)
+    }
+
+    /// The energy into each absorber's limiter over a step that started at the currents
+    /// `before` and ended at `z`, holding the corrections of di/dt in g: −L_a·v·(i_a + i_b)/2·h.
+    fn limiter_over(&self, before: Option<[f64; 4]>, z: &[f64], g: &[f64]) -> [f64; 4] {
+        let (Some(l), Some(i_a), Some(i_b)) = (self.limit, before, self.currents(z)) else {
+            return [0.0; 4];
+        };
+        let v = &g[self.elements.len()..];
+        std::array::from_fn(|j| -l.l_a * v[j] * 0.5 * (i_a[j] + i_b[j]) * self.dt)
+    }
+}
