@@ -283,6 +283,25 @@ mod tests {
         }
     }
 
+    /// A step after a step four times longer (a step's first piece) solves the node's
+    /// equation with ẏ_b the derivative at t_b of the parabola through the three points
+    /// (t_b − h − h/ω, y_p), (t_b − h, y_a), (t_b, y_b), written here as Lagrange's.
+    #[test]
+    fn the_node_steps_at_a_change_of_spacing() {
+        let c = contact(1e9);
+        let (h, w) = (2.5e-4, 0.25);
+        let (tb, ta, tp) = (0.0, -h, -h - h / w);
+        for (b, y_a, y_p) in [(2e-4, 1e-4, 0.2e-4), (-1e-3, 0.0, 1e-5), (3e-3, 5e-4, 4e-4)] {
+            let (y_b, delta, _) = c.node_step(b, [y_a, y_p], Spacing { h, ratio: w });
+            let rate = y_b * (1.0 / (tb - ta) + 1.0 / (tb - tp))
+                + y_a * (tb - tp) / ((ta - tb) * (ta - tp))
+                + y_p * (tb - ta) / ((tp - tb) * (tp - ta));
+            let f = c.force_of(delta).0;
+            let residual = (c.c_t * rate + c.k_t * y_b - c.load + f) / c.load;
+            assert!(residual.abs() < 1e-11, "{b} {y_a}: {residual}");
+        }
+    }
+
     /// The node's step solves its equation, the static point is its fixed point, the series
     /// stiffness is k3, and the held force's slope is its derivative.
     #[test]

@@ -536,6 +536,7 @@ impl ElementRecord {
         }
     }
 
+    /// A step's `energy` into each absorber's current limiter, J.
     fn limiter(&mut self, energy: &[f64; 4]) {
         for (sum, e) in self.limiter_j.iter_mut().zip(energy) {
             *sum += e;

@@ -53,8 +53,11 @@ impl NonlinearStepper {
         limit: Option<CurrentLimit>,
     ) -> Result<NonlinearStepper, SimError> {
         let mut stepper = Self::unrefined((ss, mass), (elements.clone(), limit), dt)?;
-        let fine = Self::unrefined((ss, mass), (elements, limit), dt / REFINE as f64)?;
-        stepper.fine = Some(Box::new(fine));
+        // Without a contact no wheel can fly: every step is whole, with nothing to check.
+        if elements.iter().any(|el| el.law.is_contact()) {
+            let fine = Self::unrefined((ss, mass), (elements, limit), dt / REFINE as f64)?;
+            stepper.fine = Some(Box::new(fine));
+        }
         Ok(stepper)
     }
 
@@ -72,23 +75,19 @@ impl NonlinearStepper {
         let Some(fine) = self.fine.as_deref() else {
             return self.whole((z, nodes), s, g);
         };
-        let ns = self.kernel.ns;
         spare.z.copy_from_slice(z);
         spare.nodes.copy_from_slice(nodes);
-        let start = self.off_at((z, &z[ns..]), nodes, 0.0);
+        let start = self.off_at(s, nodes);
         if !spare.turned && !start.contains(&true) {
             let limiter = self.whole((z, nodes), s, g)?;
-            if !self
-                .off_at((z, &spare.z[ns..]), nodes, self.dt)
-                .contains(&true)
-            {
+            if !self.off_at_end(z, nodes, spare).contains(&true) {
                 return Ok(limiter);
             }
             z.copy_from_slice(&spare.z);
             nodes.copy_from_slice(&spare.nodes);
         }
         let limiter = fine.pieces((z, nodes), g, &mut spare.s)?;
-        spare.turned = start != self.off_at((z, &spare.z[ns..]), nodes, self.dt);
+        spare.turned = start != self.off_at_end(z, nodes, spare);
         Ok(limiter)
     }
 
@@ -104,16 +103,24 @@ impl NonlinearStepper {
         Ok(self.limiter_over(before, z, g))
     }
 
-    /// The wheels off the rail with the car at `x`, its nodes at `nodes`, the rails `after` s
-    /// past a step's `inputs` [η; δ] (the kernel consumes a step's inputs: the caller keeps
-    /// them).
-    fn off_at(&self, (x, inputs): (&[f64], &[f64]), nodes: &[[f64; 2]], after: f64) -> Off {
-        let eta: [f64; N_RAIL] = std::array::from_fn(|w| inputs[w] + after * inputs[N_RAIL + w]);
+    /// The wheels off the rail with the elements at `s`, their nodes at `nodes`.
+    fn off_at(&self, s: &[f64], nodes: &[[f64; 2]]) -> Off {
         let mut out = [false; MAX_UNKNOWNS];
-        for ((el, node), off) in self.elements.iter().zip(nodes).zip(out.iter_mut()) {
-            *off = el.law.is_contact() && el.law.engaged(el.at(x, &eta), node[0]);
+        for (((el, &s), node), off) in self.elements.iter().zip(s).zip(nodes).zip(&mut out) {
+            *off = el.law.is_contact() && el.law.engaged(s, node[0]);
         }
         out
+    }
+
+    /// The wheels off the rail at the end of a step from `spare.z` to `x`: the rails at its
+    /// end from the step's inputs, which `spare.z` keeps (the kernel consumes them).
+    fn off_at_end(&self, x: &[f64], nodes: &[[f64; 2]], spare: &mut Spare) -> Off {
+        let inputs = &spare.z[self.kernel.ns..];
+        let eta: [f64; N_RAIL] = std::array::from_fn(|w| inputs[w] + self.dt * inputs[N_RAIL + w]);
+        for (s, el) in spare.s.iter_mut().zip(&self.elements) {
+            *s = el.at(x, &eta);
+        }
+        self.off_at(&spare.s, nodes)
     }
 
     /// [`REFINE`] steps of this (the fine) stepper through a step of the record from `z`,
