@@ -99,13 +99,25 @@ impl SeriesContact {
     /// and 1/2 at ω = 1); with y_b = b − δ0 + δ_b: κ·δ + C_H·δ^{3/2} = P − κ·(b − δ0 − ŷ),
     /// increasing in δ, one root. Off the rail (the right side ≤ 0) δ_b ≤ 0 and the node
     /// relaxes freely.
-    pub fn node_step(&self, b: f64, [y_a, y_p]: [f64; 2], step: Spacing) -> (f64, f64, f64) {
+    pub fn node_step(&self, b: f64, node: [f64; 2], step: Spacing) -> (f64, f64, f64) {
+        self.node_step_near(b, node, step, 0.0)
+    }
+
+    /// [`Self::node_step`], Newton started from `near`, a compression close to the root (the
+    /// step's start): a few iterations fewer than from the cold bound, and no cube root.
+    fn node_step_near(
+        &self,
+        b: f64,
+        [y_a, y_p]: [f64; 2],
+        step: Spacing,
+        near: f64,
+    ) -> (f64, f64, f64) {
         let (h, w) = (step.h, step.ratio);
         let kappa = (1.0 + 2.0 * w) / (1.0 + w) * self.c_t / h + self.k_t;
         // Written so that ω = 1 is the constant step's arithmetic to the bit.
         let base =
             0.5 * self.c_t / h * (2.0 * (1.0 + w) * y_a - 2.0 * w * w / (1.0 + w) * y_p) / kappa;
-        self.node_with(b, base, kappa)
+        self.node_with(b, base, kappa, near)
     }
 
     /// The node at the end of a step the wheel spends off the rail, from `a` to `b`: where
@@ -113,10 +125,14 @@ impl SeriesContact {
     /// own relaxation, exact: y_b = P/k_t + (y_a − P/k_t)·e^{−h·k_t/c_t}, and the step's
     /// otherwise (an exact relaxation that would reach the wheel keeps the step's too, so
     /// the force the step held, nil, stays the node's).
-    pub fn node_after(&self, (a, b): (f64, f64), node: [f64; 2], step: Spacing) -> f64 {
-        let (y_b, delta_b, _) = self.node_step(b, node, step);
+    /// Newton starts from `near` where it is positive (the last solve's compression), else
+    /// from the step's start.
+    pub fn node_after(&self, (a, b): (f64, f64), node: [f64; 2], step: Spacing, near: f64) -> f64 {
+        let delta_a = self.delta(a, node[0]);
+        let start = if near > 0.0 { near } else { delta_a };
+        let (y_b, delta_b, _) = self.node_step_near(b, node, step, start);
         let h = step.h;
-        if self.c_t <= 0.0 || self.delta(a, node[0]) > 0.0 || delta_b > 0.0 {
+        if self.c_t <= 0.0 || delta_a > 0.0 || delta_b > 0.0 {
             return y_b;
         }
         let rest = self.load / self.k_t;
@@ -130,19 +146,27 @@ impl SeriesContact {
 
     /// The node at rest under the wheel at `s`: k_t·y = P − F(δ) (a run's start).
     pub fn rest(&self, s: f64) -> f64 {
-        self.node_with(s, 0.0, self.k_t).0
+        self.node_with(s, 0.0, self.k_t, 0.0).0
     }
 
-    /// The root of κ·(y − base) = P − F(δ0 − b + y): (y, δ, dδ/db).
-    fn node_with(&self, b: f64, base: f64, kappa: f64) -> (f64, f64, f64) {
+    /// The root of κ·(y − base) = P − F(δ0 − b + y): (y, δ, dδ/db), Newton started from
+    /// the compression `near` where it is positive.
+    fn node_with(&self, b: f64, base: f64, kappa: f64, near: f64) -> (f64, f64, f64) {
         let rhs = self.load - kappa * (b - self.delta0 - base);
         if rhs <= 0.0 {
             let y = base + self.load / kappa;
             return (y, self.delta(b, y), -1.0);
         }
         // In t = √δ: κ·t² + C_H·t³ = rhs, convex and increasing; Newton from above (each
-        // term alone reaching rhs bounds the root) decreases monotonically onto it.
-        let mut t = (rhs / kappa).sqrt().min((rhs / self.c_h).cbrt());
+        // term alone reaching rhs bounds the root) decreases monotonically onto it, and from
+        // below its first step lands above the root (convexity). A start near the root is
+        // capped by the first bound, which the cold start takes the smaller of with the second.
+        let upper = (rhs / kappa).sqrt();
+        let mut t = if near > 0.0 {
+            near.sqrt().min(upper)
+        } else {
+            upper.min((rhs / self.c_h).cbrt())
+        };
         for _ in 0..NODE_ITERATIONS {
             let f = kappa * t * t + self.c_h * t * t * t - rhs;
             let next = t - f / (2.0 * kappa * t + 3.0 * self.c_h * t * t);
@@ -161,9 +185,16 @@ impl SeriesContact {
     /// the mean contact force ([`Self::mean_force`]) less the linear support's mean force over
     /// the step (exact for the linear spring and the damper: −k3·(a+b)/2 − c3·(b − a)/h), with
     /// its derivative in b.
-    pub fn held(&self, a: f64, b: f64, node: [f64; 2], step: Spacing) -> (f64, f64) {
+    ///
+    /// Its node's Newton starts from `near` where it is positive (a solve of the same step just
+    /// before, at a b close by), else from the step's start; `near` ← the compression at b (0
+    /// off the rail), for the next.
+    pub fn held(&self, (a, b): (f64, f64), at: ([f64; 2], Spacing), near: &mut f64) -> (f64, f64) {
+        let (node, step) = at;
         let delta_a = self.delta(a, node[0]);
-        let (_, delta_b, d_delta) = self.node_step(b, node, step);
+        let start = if *near > 0.0 { *near } else { delta_a };
+        let (_, delta_b, d_delta) = self.node_step_near(b, node, step, start);
+        *near = delta_b.max(0.0);
         let h = step.h;
         let (mean, slope) = self.mean_force(delta_a, delta_b);
         let held = mean - self.load + 0.5 * self.k3 * (a + b) + self.c3 * (b - a) / h;
@@ -302,6 +333,28 @@ mod tests {
         }
     }
 
+    /// The node's root does not depend on where its Newton starts: from far below, just
+    /// below, just above and far above it, the compression is the cold start's to rounding.
+    #[test]
+    fn the_node_finds_its_root_from_any_start() {
+        for c_t in [0.0, 1e9] {
+            let c = contact(c_t);
+            let step = Spacing::uniform(1e-3);
+            for b in [-2e-3, -1e-4, 0.0, 0.5 * c.delta0, 0.95 * c.delta0] {
+                let node = [1e-5, 0.0];
+                let (_, cold, _) = c.node_step(b, node, step);
+                assert!(cold > 0.0, "b {b}: the wheel is on the rail");
+                for factor in [1e-6, 0.01, 0.5, 0.999, 1.001, 2.0, 100.0] {
+                    let (_, warm, _) = c.node_step_near(b, node, step, factor * cold);
+                    assert!(
+                        (warm - cold).abs() <= 4.0 * f64::EPSILON * cold,
+                        "c_t {c_t}, b {b}, start {factor}·δ: {warm} vs {cold}"
+                    );
+                }
+            }
+        }
+    }
+
     /// The node's step solves its equation, the static point is its fixed point, the series
     /// stiffness is k3, and the held force's slope is its derivative.
     #[test]
@@ -324,9 +377,9 @@ mod tests {
                 let residual = (c.c_t * rate + c.k_t * y_b - c.load + f) / c.load;
                 assert!(residual.abs() < 1e-12, "{b} {y_a}: {residual}");
                 let d = 1e-10;
-                let held = |b: f64| c.held(0.0, b, node, Spacing::uniform(h)).0;
+                let held = |b: f64| c.held((0.0, b), (node, Spacing::uniform(h)), &mut 0.0).0;
                 let fd = (held(b + d) - held(b - d)) / (2.0 * d);
-                let (_, slope) = c.held(0.0, b, node, Spacing::uniform(h));
+                let (_, slope) = c.held((0.0, b), (node, Spacing::uniform(h)), &mut 0.0);
                 assert!(
                     (slope - fd).abs() <= 1e-4 * fd.abs(),
                     "{b}: {slope} vs {fd}"

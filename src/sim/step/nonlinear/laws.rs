@@ -200,6 +200,19 @@ impl ElementLaw {
     /// discrete gradient of the potential, and for a linear contact the support's damping
     /// taken away for the share of the step off the rail), with its derivative in b.
     pub fn held(&self, a: f64, b: f64, node: [f64; 2], step: Spacing) -> (f64, f64) {
+        self.held_near(a, b, node, step, &mut 0.0)
+    }
+
+    /// [`Self::held`], a series contact's node solved from `near` (the compression of the
+    /// step's last solve, 0 for none), which it sets to the new one's.
+    pub fn held_near(
+        &self,
+        a: f64,
+        b: f64,
+        node: [f64; 2],
+        step: Spacing,
+        near: &mut f64,
+    ) -> (f64, f64) {
         let h = step.h;
         if self.free(a, b) {
             return (0.0, 0.0);
@@ -225,7 +238,7 @@ impl ElementLaw {
                 let force = mean - load + k3 * 0.5 * (a + b) + off * (b - a);
                 (force, -slope + 0.5 * k3 + off)
             }
-            ElementLaw::Series(c) => c.held(a, b, node, step),
+            ElementLaw::Series(c) => c.held((a, b), (node, step), near),
             ElementLaw::Stop { up, down, .. } => {
                 let spring = self.spring();
                 let (up_mean, up_slope) = spring.mean_force(a - up, b - up);

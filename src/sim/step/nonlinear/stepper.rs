@@ -217,7 +217,10 @@ impl NonlinearStepper {
             let ne = self.elements.len();
             y_free[ne..m].copy_from_slice(&x[l.first_current..l.first_current + 4]);
         }
-        self.solve((s, nodes, spacing), &y_free[..m], g)?;
+        // Each series contact's compression at its last solve, where its node's Newton
+        // starts the next (a few iterations fewer than from the step's start).
+        let mut near = [0.0; MAX_UNKNOWNS];
+        self.solve((s, nodes, spacing), &y_free[..m], g, &mut near)?;
         for (c, &gc) in g.iter().enumerate() {
             if gc != 0.0 {
                 for (xi, &h) in x.iter_mut().zip(self.gamma_h.column(c).iter()) {
@@ -228,7 +231,8 @@ impl NonlinearStepper {
         // The nodes at k+1, from the wheels' coordinates the step ends at.
         for (e, el) in self.elements.iter().enumerate() {
             if let Some(c) = el.law.series() {
-                let next = c.node_after((s[e], el.at(x, &eta_next)), nodes[e], spacing);
+                let b = el.at(x, &eta_next);
+                let next = c.node_after((s[e], b), nodes[e], spacing, near[e]);
                 nodes[e] = [next, nodes[e][0]];
             }
         }
@@ -242,6 +246,7 @@ impl NonlinearStepper {
         at: (&[f64], &[[f64; 2]], Spacing),
         y_free: &[f64],
         g: &mut [f64],
+        near: &mut [f64; MAX_UNKNOWNS],
     ) -> Result<(), SimError> {
         let s = at.0;
         let (m, ne) = (g.len(), self.elements.len());
@@ -271,7 +276,7 @@ impl NonlinearStepper {
                 return Ok(());
             }
             let limit = self.limit.map_or(0.0, |l| l.i_max);
-            self.newton(at, y_free, (&active[..m], &sign[..m], limit), g)?;
+            self.newton(at, y_free, (&active[..m], &sign[..m], limit), (g, near))?;
             self.predict(y_free, g, &mut y[..m]);
         }
         Ok(())
@@ -293,7 +298,7 @@ impl NonlinearStepper {
         (s, nodes, spacing): (&[f64], &[[f64; 2]], Spacing),
         y_free: &[f64],
         (active, sign, i_max): (&[bool], &[f64], f64),
-        g: &mut [f64],
+        (g, near): (&mut [f64], &mut [f64; MAX_UNKNOWNS]),
     ) -> Result<(), SimError> {
         let (m, ne) = (g.len(), self.elements.len());
         let mut index = [0; MAX_UNKNOWNS];
@@ -320,7 +325,8 @@ impl NonlinearStepper {
             for (a, &r) in index.iter().enumerate() {
                 let row = &self.g[r * m..(r + 1) * m];
                 let (value, slope) = if r < ne {
-                    let (held, slope) = self.elements[r].law.held(s[r], y[r], nodes[r], spacing);
+                    let law = &self.elements[r].law;
+                    let (held, slope) = law.held_near(s[r], y[r], nodes[r], spacing, &mut near[r]);
                     (g[r] - held, slope)
                 } else {
                     (y[r] - sign[r] * i_max, f64::NAN)
