@@ -22,8 +22,8 @@
 //! order (a backward Euler step would lag the track damper's force by half a step: 12 % of
 //! the wheel force at 45 Hz and 1 ms); with c_t = 0 it is the node's balance at every step's
 //! end (an algebraic node: the undamped car's series spring). A run starts with the node at
-//! rest under the wheel (y_p = y_a). The wheel is held the trapezoidal mean
-//! ½(F(δ_a) + F(δ_b)) over the step.
+//! rest under the wheel (y_p = y_a). The wheel is held F̄ = F_Q + r·(F_T − F_Q) over the step
+//! ([`SeriesContact::mean_force`]).
 
 /// The spacing of a node's step: its length h and its ratio ω = h/h_prev to the step before,
 /// for the BDF2 of variable step (a step refined into pieces starts its first piece at
@@ -57,6 +57,12 @@ pub struct SeriesContact {
     /// The model's linear support, taken away.
     pub k3: f64,
     pub c3: f64,
+}
+
+/// Where a node's Newton starts: the last solve's compression `near` of the same step where
+/// there was one on the rail, else the compression at the step's start.
+fn start(near: f64, delta_a: f64) -> f64 {
+    if near > 0.0 { near } else { delta_a }
 }
 
 /// Newton iterations of the node's scalar equation (it converges in a handful).
@@ -98,14 +104,9 @@ impl SeriesContact {
     /// with the variable-step BDF2's α = (1 + 2ω)/(1 + ω), β = 1 + ω, γ = ω²/(1 + ω) (3/2, 2
     /// and 1/2 at ω = 1); with y_b = b − δ0 + δ_b: κ·δ + C_H·δ^{3/2} = P − κ·(b − δ0 − ŷ),
     /// increasing in δ, one root. Off the rail (the right side ≤ 0) δ_b ≤ 0 and the node
-    /// relaxes freely.
-    pub fn node_step(&self, b: f64, node: [f64; 2], step: Spacing) -> (f64, f64, f64) {
-        self.node_step_near(b, node, step, 0.0)
-    }
-
-    /// [`Self::node_step`], Newton started from `near`, a compression close to the root (the
-    /// step's start): a few iterations fewer than from the cold bound, and no cube root.
-    fn node_step_near(
+    /// relaxes freely. Newton starts from `near`, a compression close to the root, where it is
+    /// positive (a few iterations fewer than from the cold bounds, and no cube root).
+    pub fn node_step(
         &self,
         b: f64,
         [y_a, y_p]: [f64; 2],
@@ -129,8 +130,7 @@ impl SeriesContact {
     /// from the step's start.
     pub fn node_after(&self, (a, b): (f64, f64), node: [f64; 2], step: Spacing, near: f64) -> f64 {
         let delta_a = self.delta(a, node[0]);
-        let start = if near > 0.0 { near } else { delta_a };
-        let (y_b, delta_b, _) = self.node_step_near(b, node, step, start);
+        let (y_b, delta_b, _) = self.node_step(b, node, step, start(near, delta_a));
         let h = step.h;
         if self.c_t <= 0.0 || delta_a > 0.0 || delta_b > 0.0 {
             return y_b;
@@ -192,8 +192,7 @@ impl SeriesContact {
     pub fn held(&self, (a, b): (f64, f64), at: ([f64; 2], Spacing), near: &mut f64) -> (f64, f64) {
         let (node, step) = at;
         let delta_a = self.delta(a, node[0]);
-        let start = if *near > 0.0 { *near } else { delta_a };
-        let (_, delta_b, d_delta) = self.node_step_near(b, node, step, start);
+        let (_, delta_b, d_delta) = self.node_step(b, node, step, start(*near, delta_a));
         *near = delta_b.max(0.0);
         let h = step.h;
         let (mean, slope) = self.mean_force(delta_a, delta_b);
@@ -323,7 +322,7 @@ mod tests {
         let (h, w) = (2.5e-4, 0.25);
         let (tb, ta, tp) = (0.0, -h, -h - h / w);
         for (b, y_a, y_p) in [(2e-4, 1e-4, 0.2e-4), (-1e-3, 0.0, 1e-5), (3e-3, 5e-4, 4e-4)] {
-            let (y_b, delta, _) = c.node_step(b, [y_a, y_p], Spacing { h, ratio: w });
+            let (y_b, delta, _) = c.node_step(b, [y_a, y_p], Spacing { h, ratio: w }, 0.0);
             let rate = y_b * (1.0 / (tb - ta) + 1.0 / (tb - tp))
                 + y_a * (tb - tp) / ((ta - tb) * (ta - tp))
                 + y_p * (tb - ta) / ((tp - tb) * (tp - ta));
@@ -342,10 +341,10 @@ mod tests {
             let step = Spacing::uniform(1e-3);
             for b in [-2e-3, -1e-4, 0.0, 0.5 * c.delta0, 0.95 * c.delta0] {
                 let node = [1e-5, 0.0];
-                let (_, cold, _) = c.node_step(b, node, step);
+                let (_, cold, _) = c.node_step(b, node, step, 0.0);
                 assert!(cold > 0.0, "b {b}: the wheel is on the rail");
                 for factor in [1e-6, 0.01, 0.5, 0.999, 1.001, 2.0, 100.0] {
-                    let (_, warm, _) = c.node_step_near(b, node, step, factor * cold);
+                    let (_, warm, _) = c.node_step(b, node, step, factor * cold);
                     assert!(
                         (warm - cold).abs() <= 4.0 * f64::EPSILON * cold,
                         "c_t {c_t}, b {b}, start {factor}·δ: {warm} vs {cold}"
@@ -362,7 +361,7 @@ mod tests {
         for c_t in [0.0, 1e9] {
             let c = contact(c_t);
             assert!((c.static_stiffness() - c.k3).abs() < 1e-9 * c.k3);
-            let (y, delta, _) = c.node_step(0.0, [0.0; 2], Spacing::uniform(1e-3));
+            let (y, delta, _) = c.node_step(0.0, [0.0; 2], Spacing::uniform(1e-3), 0.0);
             assert!(
                 y.abs() < 1e-15 && (delta - c.delta0).abs() < 1e-15,
                 "{y} {delta}"
@@ -371,7 +370,7 @@ mod tests {
             let h = 1e-3;
             for (b, y_a) in [(2e-4, 1e-4), (-1e-3, 0.0), (3e-3, 5e-4), (1.1e-3, 1.0e-3)] {
                 let node = [y_a, 0.5 * y_a];
-                let (y_b, delta, _) = c.node_step(b, node, Spacing::uniform(h));
+                let (y_b, delta, _) = c.node_step(b, node, Spacing::uniform(h), 0.0);
                 let f = c.force_of(delta).0;
                 let rate = (3.0 * y_b - 4.0 * node[0] + node[1]) / (2.0 * h);
                 let residual = (c.c_t * rate + c.k_t * y_b - c.load + f) / c.load;

@@ -198,14 +198,10 @@ impl ElementLaw {
 
     /// The deviation held over a step of `h` from a to b, the node at `node` (at k and k−1; the
     /// discrete gradient of the potential, and for a linear contact the support's damping
-    /// taken away for the share of the step off the rail), with its derivative in b.
-    pub fn held(&self, a: f64, b: f64, node: [f64; 2], step: Spacing) -> (f64, f64) {
-        self.held_near(a, b, node, step, &mut 0.0)
-    }
-
-    /// [`Self::held`], a series contact's node solved from `near` (the compression of the
-    /// step's last solve, 0 for none), which it sets to the new one's.
-    pub fn held_near(
+    /// taken away for the share of the step off the rail), with its derivative in b. A series
+    /// contact's node is solved from `near` (the compression of the step's last solve, 0 for
+    /// none), which it sets to the new one's.
+    pub fn held(
         &self,
         a: f64,
         b: f64,
@@ -335,7 +331,7 @@ mod tests {
         for law in laws() {
             let w = |s: f64| law.potential(s).unwrap();
             for (a, b) in pairs {
-                let (held, _) = law.held(a, b, [0.0; 2], Spacing::uniform(1e-3));
+                let (held, _) = law.held(a, b, [0.0; 2], Spacing::uniform(1e-3), &mut 0.0);
                 let want = -(w(b) - w(a)) / (b - a);
                 // The differences of the potential round: a hundredth of a newton absolutely.
                 let scale = law.force(a, 0.0, 0.0).abs() + law.force(b, 0.0, 0.0).abs() + 1e4;
@@ -364,9 +360,9 @@ mod tests {
                 (0.009, 0.013),
                 (1e-3, 1.00001e-3),
             ] {
-                let (_, slope) = law.held(a, b, [0.0; 2], Spacing::uniform(1e-3));
+                let (_, slope) = law.held(a, b, [0.0; 2], Spacing::uniform(1e-3), &mut 0.0);
                 let h = 1e-10;
-                let held = |b: f64| law.held(a, b, [0.0; 2], Spacing::uniform(1e-3)).0;
+                let held = |b: f64| law.held(a, b, [0.0; 2], Spacing::uniform(1e-3), &mut 0.0).0;
                 let fd = (held(b + h) - held(b - h)) / (2.0 * h);
                 assert!(
                     (slope - fd).abs() <= 1e-3 * fd.abs() + 1e-3,
@@ -381,11 +377,11 @@ mod tests {
     fn the_deviation_vanishes_where_the_element_is_linear() {
         let [linear, stop] = laws();
         assert_eq!(
-            linear.held(-1e-3, 5e-4, [0.0; 2], Spacing::uniform(1e-3)),
+            linear.held(-1e-3, 5e-4, [0.0; 2], Spacing::uniform(1e-3), &mut 0.0),
             (0.0, 0.0)
         );
         assert_eq!(
-            stop.held(-0.015, 0.009, [0.0; 2], Spacing::uniform(1e-3)),
+            stop.held(-0.015, 0.009, [0.0; 2], Spacing::uniform(1e-3), &mut 0.0),
             (0.0, 0.0)
         );
     }

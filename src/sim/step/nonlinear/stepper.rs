@@ -29,7 +29,7 @@ use crate::sim::step::discretization::Discretization;
 use crate::sim::step::kernel::StepKernel;
 use crate::sim::step::rails::RailSamples;
 use crate::sim::step::record::Record;
-use pieces::Spare;
+use pieces::{Spare, rails_at};
 
 /// What an element is, for what a run reports of it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -203,9 +203,7 @@ impl NonlinearStepper {
     ) -> Result<(), SimError> {
         let spacing = Spacing { h: self.dt, ratio };
         let ns = self.kernel.ns;
-        // η_{k+1} = η_k + h·δ_k: the rails at the step's end, from its inputs.
-        let eta_next: [f64; N_RAIL] =
-            std::array::from_fn(|w| z[ns + w] + self.dt * z[ns + N_RAIL + w]);
+        let eta_next = rails_at(&z[ns..], self.dt);
         self.kernel.step(z);
         let x = &mut z[..ns];
         let m = self.unknowns();
@@ -326,7 +324,7 @@ impl NonlinearStepper {
                 let row = &self.g[r * m..(r + 1) * m];
                 let (value, slope) = if r < ne {
                     let law = &self.elements[r].law;
-                    let (held, slope) = law.held_near(s[r], y[r], nodes[r], spacing, &mut near[r]);
+                    let (held, slope) = law.held(s[r], y[r], nodes[r], spacing, &mut near[r]);
                     (g[r] - held, slope)
                 } else {
                     (y[r] - sign[r] * i_max, f64::NAN)

@@ -39,6 +39,11 @@ impl Spare {
     }
 }
 
+/// η_k + t·δ_k: the rails t into a step from its inputs [η_k; δ_k] (linear through it).
+pub(super) fn rails_at(inputs: &[f64], t: f64) -> [f64; N_RAIL] {
+    std::array::from_fn(|w| inputs[w] + t * inputs[N_RAIL + w])
+}
+
 /// Per element: whether it is a wheel off the rail.
 type Off = [bool; MAX_UNKNOWNS];
 
@@ -115,8 +120,7 @@ impl NonlinearStepper {
     /// The wheels off the rail at the end of a step from `spare.z` to `x`: the rails at its
     /// end from the step's inputs, which `spare.z` keeps (the kernel consumes them).
     fn off_at_end(&self, x: &[f64], nodes: &[[f64; 2]], spare: &mut Spare) -> Off {
-        let inputs = &spare.z[self.kernel.ns..];
-        let eta: [f64; N_RAIL] = std::array::from_fn(|w| inputs[w] + self.dt * inputs[N_RAIL + w]);
+        let eta = rails_at(&spare.z[self.kernel.ns..], self.dt);
         for (s, el) in spare.s.iter_mut().zip(&self.elements) {
             *s = el.at(x, &eta);
         }
@@ -136,17 +140,14 @@ impl NonlinearStepper {
         let ns = self.kernel.ns;
         // The kernel consumes the inputs: each piece is handed its own.
         let inputs: [f64; N_INPUT] = std::array::from_fn(|i| z[ns + i]);
-        let (eta, slopes) = inputs.split_at(N_RAIL);
+        let slopes = &inputs[N_RAIL..];
         let mut at_k = [0.0; MAX_UNKNOWNS];
         for (y, node) in at_k.iter_mut().zip(nodes.iter()) {
             *y = node[0];
         }
         let mut limiter = [0.0; 4];
         for j in 0..REFINE {
-            let since = j as f64 * self.dt;
-            for w in 0..N_RAIL {
-                z[ns + w] = eta[w] + since * slopes[w];
-            }
+            z[ns..ns + N_RAIL].copy_from_slice(&rails_at(&inputs, j as f64 * self.dt));
             z[ns + N_RAIL..].copy_from_slice(slopes);
             let (x, u) = z.split_at(ns);
             for (e, el) in self.elements.iter().enumerate() {
