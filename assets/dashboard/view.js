@@ -216,8 +216,8 @@ function showCharts() {
   const { study, ticket } = shown;
   const holder = $('#view-charts');
   const names = holder.dataset.charts.split(' ').filter((n) => n !== '');
-  // The charts listed are a plain study's; a route study has its chart along the line first.
-  if (study.request?.route) names.unshift('route');
+  // The charts listed are a plain study's; a route study has its charts along the line first.
+  if (study.request?.route) names.unshift('route', 'route-comfort');
   holder.replaceChildren(...names.map((name) => {
     const url = new URL(`${study.links.self}/plots/${name}.svg`, window.location.href);
     if (ticket) url.searchParams.set('ticket', ticket);

@@ -3660,7 +3660,9 @@ export interface operations {
                  *     speed; zero is off the rail); with bump stops, `stops` (the stroke of the central and
                  *     the axle-box sets against time with the clearances each way). Plain route studies
                  *     (docs/routes.md): `route` (the mean speed and the harvested power along the line, a
-                 *     line per variant and load case, the stations marked). Sweeps:
+                 *     line per variant and load case, the stations marked) and `route-comfort` (the
+                 *     continuous comfort along the line above each pivot, over the bands of EN 12299's
+                 *     comfort classes of N_MV at 6·C_Cz). Sweeps:
                  *     `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
                  *     a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
                  *     Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:
@@ -3668,7 +3670,7 @@ export interface operations {
                  *     to the study is 404, naming those that do.
                  * @example smoothness.svg
                  */
-                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "trade-off.svg" | "comfort.svg" | "contact-forces.svg" | "stops.svg" | "route.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
+                plot: "smoothness.svg" | "acceleration.svg" | "kdc.svg" | "kdb.svg" | "coupler.svg" | "power.svg" | "floor-psd.svg" | "track-psd.svg" | "trade-off.svg" | "comfort.svg" | "contact-forces.svg" | "stops.svg" | "route.svg" | "route-comfort.svg" | "sweep.svg" | "heatmap.svg" | "trace.svg" | "residuals.svg";
             };
             cookie?: never;
         };

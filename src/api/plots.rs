@@ -50,7 +50,9 @@ pub struct PlotPath {
     /// speed; zero is off the rail); with bump stops, `stops` (the stroke of the central and
     /// the axle-box sets against time with the clearances each way). Plain route studies
     /// (docs/routes.md): `route` (the mean speed and the harvested power along the line, a
-    /// line per variant and load case, the stations marked). Sweeps:
+    /// line per variant and load case, the stations marked) and `route-comfort` (the
+    /// continuous comfort along the line above each pivot, over the bands of EN 12299's
+    /// comfort classes of N_MV at 6·C_Cz). Sweeps:
     /// `sweep` (an indicator against the first swept parameter, a curve per speed, the limit as
     /// a line), `heatmap` (two swept parameters; infeasible cells marked) and `track-psd`.
     /// Optimisations: `trace` (objective per evaluation, best feasible so far). Calibrations:

@@ -51,7 +51,7 @@ pub fn kind_of(request: &StudyRequest) -> StudyKind {
 /// Every chart in the order the report shows those that apply: a sweep's own before the
 /// track's, the charts against speed, the comparison of the variants, the nonlinear car's,
 /// and a calibration's residuals before its trace.
-const REPORT_ORDER: [&str; 17] = [
+const REPORT_ORDER: [&str; 18] = [
     "sweep",
     "heatmap",
     PLOT_NAMES[0],
@@ -67,6 +67,7 @@ const REPORT_ORDER: [&str; 17] = [
     nonlinear_plots::NONLINEAR_PLOT_NAMES[0],
     nonlinear_plots::NONLINEAR_PLOT_NAMES[1],
     route_plots::ROUTE_PLOT_NAMES[0],
+    route_plots::ROUTE_PLOT_NAMES[1],
     "residuals",
     "trace",
 ];

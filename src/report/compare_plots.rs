@@ -88,7 +88,8 @@ pub(super) struct ChartSpeed {
     pub(super) phrase: String,
 }
 
-/// The speed asked for (one with results), else the design speed or the studied speed nearest.
+/// The speed asked for (one with results), else the design speed or the studied speed nearest
+/// (of a route study, its pieces' top speed).
 pub(super) fn chart_speed(
     request: &StudyRequest,
     result: &StudyResult,
@@ -102,6 +103,16 @@ pub(super) fn chart_speed(
         });
     }
     let design = request.design_speed_kmh;
+    // A route's pieces run its whole profile, each filed at the route's top speed (a study
+    // with a route has no `speeds_kmh`).
+    if request.route.is_some()
+        && let Some(piece) = result.pieces.first()
+    {
+        return Ok(ChartSpeed {
+            kmh: piece.speed_kmh,
+            phrase: format!("over the route (top speed {} km/h)", short(piece.speed_kmh)),
+        });
+    }
     let distance = |v: f64| (v - design).abs();
     let nearest = request
         .speeds_kmh

@@ -139,8 +139,8 @@ pub fn chart(
     {
         return Err(PlotError::BadVariant(v, request.every_variant()));
     }
-    if name == "route" {
-        return super::route_plots::asked(result, query).map(Chart::Route);
+    if super::route_plots::ROUTE_PLOT_NAMES.contains(&name) {
+        return super::route_plots::asked(result, name, query).map(Chart::Route);
     }
     // A study of several load cases is charted one case at a time.
     let asked = query.load_case.as_deref();

@@ -1,18 +1,22 @@
-//! The route chart ([`super::route_plots`]) drawn as SVG: two panels over one distance axis,
-//! speed above and harvested power below, the legend in its own panel at the right, as the
-//! other charts. Every curve is one solid line in a colour of its own (a dashed curve would be
-//! many short paths, and the variants' speeds lie on one another: the colours tell them
-//! apart); each station is a thin grey vertical line across both panels.
+//! The route charts ([`super::route_plots`]) drawn as SVG: two panels over one distance axis
+//! (speed above and harvested power below, or the continuous comfort above each pivot), the
+//! legend in its own panel at the right, as the other charts. Every curve is one solid line in
+//! a colour of its own (a dashed curve would be many short paths, and the variants' speeds lie
+//! on one another: the colours tell them apart); each station is a thin grey vertical line
+//! across both panels; the comfort classes' bands are pale fills behind the lines, named at
+//! the panel's right edge.
 
 use std::ops::Range;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::draw::{PALETTE, WIDTH};
 use super::plots::short;
 use super::route_plots::{Panel, RouteChart};
+use crate::sim::indicators::ComfortBand;
 
 /// Taller than the other charts: two panels share it.
 pub const ROUTE_HEIGHT: u32 = 620;
@@ -27,7 +31,17 @@ fn text(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// The route chart drawn into `out` (an SVG document; `draw_design::chart_svg` calls it).
+/// The fills of the comfort classes' bands, from very comfortable (green) to very
+/// uncomfortable (red), pale enough that every line stays legible over them.
+const BAND_FILL: [RGBColor; 5] = [
+    RGBColor(226, 242, 226),
+    RGBColor(238, 246, 218),
+    RGBColor(252, 246, 214),
+    RGBColor(252, 230, 210),
+    RGBColor(248, 214, 214),
+];
+
+/// A route chart drawn into `out` (an SVG document; `draw_design::chart_svg` calls it).
 pub fn draw(out: &mut String, chart: &RouteChart) -> Result<(), String> {
     let root = SVGBackend::with_string(out, (WIDTH, ROUTE_HEIGHT)).into_drawing_area();
     root.fill(&WHITE).map_err(text)?;
@@ -36,7 +50,7 @@ pub fn draw(out: &mut String, chart: &RouteChart) -> Result<(), String> {
     let (top, bottom) = charts.split_vertically((ROUTE_HEIGHT - 30) / 2);
     // A curve's colour follows its label, so a variant has one colour in both panels.
     let labels: Vec<&str> = chart
-        .speed
+        .upper
         .series
         .iter()
         .map(|s| s.label.as_str())
@@ -45,14 +59,13 @@ pub fn draw(out: &mut String, chart: &RouteChart) -> Result<(), String> {
         let i = labels.iter().position(|l| *l == label).unwrap_or(0);
         PALETTE[i % PALETTE.len()]
     };
-    panel(&top, chart, &chart.speed, &colour, "")?;
-    panel(&bottom, chart, &chart.power, &colour, &chart.x_label)?;
-    legend(&legend_area, &labels, &colour)?;
+    panel(&top, chart, &chart.upper, &colour, "")?;
+    panel(&bottom, chart, &chart.lower, &colour, &chart.x_label)?;
+    legend(&legend_area, &labels, &colour, &chart.bands)?;
     root.present().map_err(text)
 }
 
-/// One panel: its axes, the stations, its curves; "no results yet" or "no absorbers" when
-/// it has none.
+/// One panel: its axes, the bands, the stations, its curves; what it says when it has none.
 fn panel(
     area: &Area,
     chart: &RouteChart,
@@ -61,13 +74,16 @@ fn panel(
     x_label: &str,
 ) -> Result<(), String> {
     let x = 0.0..chart.distance_m.max(1.0);
-    let y = y_range(panel);
+    let y = y_range(panel, &chart.bands);
     let mut plot = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(44)
         .y_label_area_size(72)
         .build_cartesian_2d(x, y.clone())
         .map_err(text)?;
+    // The bands' fills first, so that the grid shows over them, their names over the grid.
+    let edge = (chart.distance_m.max(1.0), y.end);
+    bands(&mut plot, &chart.bands, edge, false)?;
     plot.configure_mesh()
         .x_desc(x_label)
         .y_desc(&panel.y_label)
@@ -78,6 +94,7 @@ fn panel(
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(text)?;
+    bands(&mut plot, &chart.bands, edge, true)?;
     let number = TextStyle::from((FONT, 11))
         .color(&STATION)
         .pos(Pos::new(HPos::Left, VPos::Top));
@@ -98,31 +115,70 @@ fn panel(
             .map_err(text)?;
     }
     if panel.series.is_empty() {
-        let words = match chart.speed.series.is_empty() {
-            true => "no results yet",
-            false => "no variant with absorbers harvests power here",
-        };
         let (w, h) = area.dim_in_pixel();
         let style = TextStyle::from((FONT, 14)).pos(Pos::new(HPos::Center, VPos::Center));
-        area.draw_text(words, &style, (w as i32 / 2, h as i32 / 2))
+        area.draw_text(&panel.none, &style, (w as i32 / 2, h as i32 / 2))
             .map_err(text)?;
     }
     Ok(())
 }
 
-/// From zero (speeds and harvested powers are magnitudes) to the highest value and 15 %.
-fn y_range(panel: &Panel) -> Range<f64> {
+type Plot<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Each band the axis reaches: a fill across the panel from its lower bound to its upper (or
+/// the axis's top), or (`names`) its class named at the right edge, just above its lower bound.
+fn bands(
+    plot: &mut Plot,
+    bands: &[ComfortBand],
+    (x_end, y_end): (f64, f64),
+    names: bool,
+) -> Result<(), String> {
+    let name = TextStyle::from((FONT, 11))
+        .color(&STATION)
+        .pos(Pos::new(HPos::Right, VPos::Bottom));
+    for (band, fill) in bands.iter().zip(BAND_FILL) {
+        if band.from_m_s2 >= y_end {
+            break;
+        }
+        if names {
+            let label = EmptyElement::at((x_end, band.from_m_s2))
+                + Text::new(band.class, (-4, -2), name.clone());
+            plot.draw_series(std::iter::once(label)).map_err(text)?;
+        } else {
+            let area = [(0.0, band.from_m_s2), (x_end, band.to_m_s2.min(y_end))];
+            plot.draw_series(std::iter::once(Rectangle::new(area, fill.filled())))
+                .map_err(text)?;
+        }
+    }
+    Ok(())
+}
+
+/// From zero (speeds, powers and r.m.s. values are magnitudes) to the highest value and 15 %,
+/// and with bands at least to the top of the band that value is in, so that a reader sees
+/// where the next class begins.
+fn y_range(panel: &Panel, bands: &[ComfortBand]) -> Range<f64> {
     let hi = panel
         .series
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.1))
         .filter(|v| v.is_finite())
         .fold(0.0, f64::max);
-    0.0..if hi > 0.0 { hi * 1.15 } else { 1.0 }
+    let band_top = bands
+        .iter()
+        .find(|b| hi < b.to_m_s2)
+        .filter(|b| b.to_m_s2.is_finite())
+        .map_or(0.0, |b| (b.to_m_s2 * 1.05).min(hi * 1.5));
+    let top = (hi * 1.15).max(band_top);
+    0.0..if top > 0.0 { top } else { 1.0 }
 }
 
-/// One row per curve, and one for the stations' marks.
-fn legend(area: &Area, labels: &[&str], colour: &dyn Fn(&str) -> RGBColor) -> Result<(), String> {
+/// One row per curve, one for the stations' marks, and one per band with its bounds.
+fn legend(
+    area: &Area,
+    labels: &[&str],
+    colour: &dyn Fn(&str) -> RGBColor,
+    bands: &[ComfortBand],
+) -> Result<(), String> {
     let style = TextStyle::from((FONT, 12)).pos(Pos::new(HPos::Left, VPos::Center));
     let rows = labels
         .iter()
@@ -132,14 +188,39 @@ fn legend(area: &Area, labels: &[&str], colour: &dyn Fn(&str) -> RGBColor) -> Re
             STATION,
             1,
         )));
-    for (i, (label, c, width)) in rows.enumerate() {
-        let y = 24 + 17 * i as i32;
+    let mut y = 24;
+    for (label, c, width) in rows {
         area.draw(&PathElement::new(
             vec![(4, y), (24, y)],
             c.stroke_width(width),
         ))
         .map_err(text)?;
         area.draw_text(&label, &style, (30, y)).map_err(text)?;
+        y += 17;
+    }
+    if bands.is_empty() {
+        return Ok(());
+    }
+    area.draw_text("N_MV's class at 6·C_Cz, m/s²:", &style, (4, y + 8))
+        .map_err(text)?;
+    for (band, fill) in bands.iter().zip(BAND_FILL) {
+        y += 17;
+        let swatch = Rectangle::new([(4, y + 2), (24, y + 14)], fill.filled());
+        area.draw(&swatch).map_err(text)?;
+        area.draw_text(&band_words(band), &style, (30, y + 8))
+            .map_err(text)?;
     }
     Ok(())
+}
+
+/// A band in the legend: its class and its bounds of C_Cz to three decimals.
+fn band_words(band: &ComfortBand) -> String {
+    let (from, to, class) = (band.from_m_s2, band.to_m_s2, band.class);
+    if from <= 0.0 {
+        format!("{class}, < {to:.3}")
+    } else if to.is_finite() {
+        format!("{class}, {from:.3}–{to:.3}")
+    } else {
+        format!("{class}, ≥ {from:.3}")
+    }
 }

@@ -42,7 +42,7 @@ const CSS: &str = include_str!("report.css");
 /// Names the layout of the page. Final studies' pages are stored (by the service that
 /// derives them); one stored by a version with another layout (before the design section, say) lacks this mark
 /// and is derived again on its next read. Change it whenever the page gains or loses content.
-const GENERATOR: &str = "metrodyn report 7 (trade-off and comfort charts, bounding cars of control laws, a nonlinear car's contact forces and stops, load cases, a route's run)";
+const GENERATOR: &str = "metrodyn report 8 (trade-off and comfort charts, bounding cars of control laws, a nonlinear car's contact forces and stops, load cases, a route's run and comfort)";
 
 /// Whether a stored page has this version's layout.
 pub fn is_current(page: &str) -> bool {

@@ -1,6 +1,7 @@
 //! The report page's section on a route study (docs/routes.md): the trip of each piece (its
 //! times, length, energy per trip and per day, mean power), each interstation's run with its
-//! indicators checked against their limits, and the chart along the line. Every load case's
+//! indicators checked against their limits, and the charts along the line (speed and power,
+//! continuous comfort). Every load case's
 //! pieces are listed, the rest of the page being the first case's.
 
 use std::collections::BTreeMap;
@@ -9,7 +10,7 @@ use super::design_plots::Chart;
 use super::draw::DrawError;
 use super::draw_design::figure;
 use super::markup::{Cell, opt_num, table};
-use super::route_plots::{label, route_chart};
+use super::route_plots::{comfort_chart, label, route_chart};
 use crate::sim::indicators::Checked;
 use crate::sim::piece::result::RouteDetails;
 use crate::sim::{PieceResult, StudyResult};
@@ -24,7 +25,8 @@ pub fn route(result: &StudyResult) -> Result<Option<String>, DrawError> {
     if pieces.is_empty() {
         return Ok(None);
     }
-    let drawn = figure("route", &Chart::Route(route_chart(result)))?;
+    let drawn = figure("route", &Chart::Route(route_chart(result)))?
+        + &figure("route-comfort", &Chart::Route(comfort_chart(result)))?;
     Ok(Some(format!(
         "<p>The trip of each piece: from the first departure to the last arrival \
          (<code>trip_s</code>, dwells included), the time the car moves, the line's length, \

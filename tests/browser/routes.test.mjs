@@ -1,6 +1,6 @@
 // The dashboard's route form in a real browser (docs/routes.md): a line submitted through it
-// (and its load cases) runs as a route study, its view shows the energy per trip and per day and the chart along
-// the line; a bad station is the API's 422 beside its field.
+// (and its load cases) runs as a route study, its view shows the energy per trip and per day and the charts along
+// the line (speed and power, continuous comfort); a bad station is the API's 422 beside its field.
 //
 // Run: `cargo build && node --test tests/browser/`.
 import { after, before, test } from 'node:test';
@@ -22,6 +22,18 @@ before(async () => {
 });
 
 after(() => session?.close());
+
+// The view's chart `name`: its image loads, and its SVG route answers; the SVG's text.
+async function loadedChart(name) {
+  const selector = `#view-charts figure[data-plot="${name}"] img`;
+  const image = page.locator(selector);
+  await image.waitFor({ state: 'visible' });
+  await page.waitForFunction((s) => document.querySelector(s)?.naturalWidth > 0, selector);
+  const svg = await page.request.get(await image.evaluate((img) => img.src));
+  assert.equal(svg.status(), 200);
+  assert.equal(svg.headers()['content-type'], 'image/svg+xml');
+  return svg.text();
+}
 
 test("a bad station is the API's error beside the stations", async () => {
   // The route's fields are off (and the speeds on) until the route is chosen.
@@ -74,22 +86,21 @@ test('a line submitted through the route form shows its energy per day and its c
   assert.match(text, /spring, tare: no energy harvested/);
 
   // The chart along the line is an image of its SVG route, and it loads.
-  const image = page.locator('#view-charts figure[data-plot="route"] img');
-  await image.waitFor({ state: 'visible' });
-  await page.waitForFunction(
-    () => document.querySelector('#view-charts figure[data-plot="route"] img')?.naturalWidth > 0,
-  );
-  const svg = await page.request.get(await image.evaluate((img) => img.src));
-  assert.equal(svg.status(), 200);
-  assert.equal(svg.headers()['content-type'], 'image/svg+xml');
+  const svg = await loadedChart('route');
   // A line per variant and load case in each panel (the spring car has no power line), and
   // one load case's alone on asking; a curve has a point per 50 m bin, 34 of them.
-  const curves = (text) => [...text.matchAll(/<polyline[^>]* points="([^"]*)"/g)]
-    .filter((m) => m[1].trim().split(/\s+/).length === 34).length;
-  assert.equal(curves(await svg.text()), 4 + 2);
+  const polylines = (text) => [...text.matchAll(/<polyline[^>]* points="([^"]*)"/g)]
+    .map((m) => m[1].trim().split(/\s+/).length);
+  const curves = (text) => polylines(text).filter((n) => n === 34).length;
+  assert.equal(curves(svg), 4 + 2);
   const one = await page.request.get(`${session.server.url}/v1/studies/${id}/plots/route.svg?load_case=normal`);
   assert.equal(one.status(), 200);
   assert.equal(curves(await one.text()), 2 + 1);
+  // The continuous comfort along the line loads beside it: a line per variant and load
+  // case above each pivot (the stations' marks have two points), over N_MV's classes.
+  const drawn = await loadedChart('route-comfort');
+  assert.ok(drawn.includes('comfortable, 0.167–0.333'), 'the classes named');
+  assert.equal(polylines(drawn).filter((n) => n > 2).length, 2 * 4);
   await page.locator('#study-view').screenshot({ path: join(SHOTS, 'route-view.png') });
   session.assertNoErrors();
 });

@@ -1,8 +1,10 @@
 //! A route study's chart and report section over HTTP (docs/routes.md, docs/results.md):
 //! `route.svg` parses, draws one line per variant (and load case) in each panel from the
 //! results' series, marks the stations at their distances on the curves' axis; the report
-//! page has the route section with the trip and interstations tables and the chart; a study
-//! without a route has neither, its `route.svg` a 404 problem saying why.
+//! page has the route section with the trip and interstations tables and the chart;
+//! `route-comfort.svg` draws each variant's continuous comfort over the bands of N_MV's
+//! classes at 6·C_Cz, on the curves' own axis; a study without a route has neither chart nor
+//! section, its charts a 404 problem saying why.
 
 use serde_json::{Value, json};
 
@@ -160,6 +162,9 @@ async fn a_study_without_a_route_has_no_route_chart_or_section() {
         .get(&format!("/v1/studies/{id}/plots/route.svg"))
         .await
         .assert_problem(404, Some("plot"));
+    app.get(&format!("/v1/studies/{id}/plots/route-comfort.svg"))
+        .await
+        .assert_problem(404, Some("plot"));
     let detail = problem["detail"].as_str().unwrap();
     assert!(
         detail.starts_with("The chart `route` does not apply to this study: ")
@@ -169,4 +174,116 @@ async fn a_study_without_a_route_has_no_route_chart_or_section() {
     let page = app.get(&format!("/v1/studies/{id}/report")).await;
     assert!(!page.text.contains("id=\"route\""));
     assert!(!page.text.contains("data-plot=\"route\""));
+    assert!(!page.text.contains("data-plot=\"route-comfort\""));
+}
+
+/// The band fills of `route-comfort.svg` (`report::draw_route::BAND_FILL`), from very
+/// comfortable to very uncomfortable.
+const BAND_FILL: [&str; 5] = ["#E2F2E2", "#EEF6DA", "#FCF6D6", "#FCE6D2", "#F8D6D6"];
+
+#[tokio::test]
+async fn the_route_comfort_chart_draws_each_variant_over_the_comfort_classes() {
+    let app = spawn_app();
+    let study = json!({"variants": ["spring", "electromechanical"], "route": {
+        "stations_m": [0.0, 400.0, 900.0], "line_speed_kmh": 60, "dwell_s": 20}});
+    let (id, results) = finished(&app, &study).await;
+    let reply = app
+        .get(&format!("/v1/studies/{id}/plots/route-comfort.svg"))
+        .await;
+    assert_eq!(reply.status, 200, "{}", reply.text);
+    assert_eq!(reply.content_type(), "image/svg+xml");
+    let result: StudyResult = serde_json::from_value(results.clone()).unwrap();
+    let request = parse_study(study.to_string().as_bytes()).unwrap();
+    let drawn = chart(
+        request.request(),
+        &result,
+        "route-comfort",
+        &ChartQuery::default(),
+    );
+    assert_eq!(reply.text, chart_svg(&drawn.unwrap()).unwrap());
+    // The legend names N_MV's classes (EN 12299: 1, 2, 4 and 5) at C_Cz = N_MV / 6.
+    let texts = texts(&reply.text);
+    for label in [
+        "spring (1)",
+        "electromechanical (2)",
+        "very comfortable, < 0.167",
+        "comfortable, 0.167–0.333",
+        "medium, 0.333–0.667",
+        "uncomfortable, 0.667–0.833",
+        "very uncomfortable, ≥ 0.833",
+    ] {
+        assert!(texts.iter().any(|t| t == label), "{label:?} in {texts:?}");
+    }
+    // A curve per variant in each panel, a point per bin with a value; the upper panel's are
+    // pivot 1's.
+    let values = |piece: usize, pivot: &str| -> Vec<f64> {
+        let series = &results["pieces"][piece]["details"]["route"]["series"];
+        series[pivot]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(Value::as_f64)
+            .collect()
+    };
+    let em = values(1, "cc_z1");
+    assert!(em.len() >= 10, "{em:?}");
+    let curves: Vec<_> = polylines(&reply.text)
+        .into_iter()
+        .filter(|(stroke, p)| stroke != STATION && p.len() > 2)
+        .collect();
+    let lengths: Vec<usize> = curves.iter().map(|(_, p)| p.len()).collect();
+    let expected: Vec<usize> = [(0, "cc_z1"), (1, "cc_z1"), (0, "cc_z2"), (1, "cc_z2")]
+        .map(|(piece, pivot)| values(piece, pivot).len())
+        .into();
+    assert_eq!(lengths, expected);
+    // The first band's top is at 1/6 m/s² on the curves' own axis: the pixel scale from the
+    // electromechanical car's highest and lowest values of pivot 1.
+    let pixels = &curves[1].1;
+    let (lo, hi) = extremes(&em);
+    let per = (pixels[hi].1 - pixels[lo].1) / (em[hi] - em[lo]);
+    let at = |v: f64| pixels[lo].1 + (v - em[lo]) * per;
+    let band = first_band(&reply.text);
+    assert!(
+        (band.0 - at(1.0 / 6.0)).abs() <= 1.5 && (band.1 - at(0.0)).abs() <= 1.5,
+        "band {band:?} px, not {:?}",
+        (at(1.0 / 6.0), at(0.0))
+    );
+    let page = app.get(&format!("/v1/studies/{id}/report")).await;
+    assert_eq!(page.text.matches("data-plot=\"route-comfort\"").count(), 1);
+    // The charts of the variants at one speed draw the route's pieces, filed at its top speed.
+    for plot in ["comfort", "trade-off"] {
+        let reply = app.get(&format!("/v1/studies/{id}/plots/{plot}.svg")).await;
+        assert_eq!(reply.status, 200, "{plot}: {}", reply.text);
+        let words = crate::nonlinear_plots::texts(&reply.text);
+        assert!(
+            words
+                .iter()
+                .any(|t| t.contains("over the route (top speed 60 km/h)")),
+            "{plot}: {words:?}"
+        );
+        assert!(!words.iter().any(|t| t == "no results yet"), "{plot}");
+    }
+}
+
+/// The indices of the smallest and the largest value.
+fn extremes(v: &[f64]) -> (usize, usize) {
+    let by = |a: &(usize, &f64), b: &(usize, &f64)| a.1.total_cmp(b.1);
+    let lo = v.iter().enumerate().min_by(by).unwrap().0;
+    let hi = v.iter().enumerate().max_by(by).unwrap().0;
+    (lo, hi)
+}
+
+/// The top and bottom pixel of the upper panel's very comfortable band (its first fill).
+fn first_band(svg: &str) -> (f64, f64) {
+    let doc = xml(svg);
+    let rect = doc
+        .descendants()
+        .find(|n| {
+            n.has_tag_name("rect")
+                && n.attribute("fill")
+                    .is_some_and(|f| f.eq_ignore_ascii_case(BAND_FILL[0]))
+        })
+        .expect("a band");
+    let number = |name: &str| rect.attribute(name).unwrap().parse::<f64>().unwrap();
+    (number("y"), number("y") + number("height"))
 }

@@ -154,16 +154,55 @@ pub fn percentile_of_sorted(sorted: &[f64], p: f64) -> f64 {
     }
 }
 
-/// The comfort class of the mean comfort N_MV (EN 12299): < 1 very comfortable, 1–2
-/// comfortable, 2–4 medium, 4–5 uncomfortable, ≥ 5 very uncomfortable.
+/// The comfort classes of the mean comfort N_MV (EN 12299), each with the value of N_MV it
+/// runs up to: < 1 very comfortable, 1–2 comfortable, 2–4 medium, 4–5 uncomfortable, ≥ 5 very
+/// uncomfortable. The continuous comfort has no class scale of its own in what we follow of
+/// the standard; its chart's bands are these ([`continuous_comfort_bands`]).
+pub const COMFORT_CLASSES: [(&str, f64); 5] = [
+    ("very comfortable", 1.0),
+    ("comfortable", 2.0),
+    ("medium", 4.0),
+    ("uncomfortable", 5.0),
+    ("very uncomfortable", f64::INFINITY),
+];
+
+/// The comfort class of the mean comfort N_MV ([`COMFORT_CLASSES`]).
 pub fn comfort_class(n_mv: f64) -> &'static str {
-    match n_mv {
-        n if n < 1.0 => "very comfortable",
-        n if n < 2.0 => "comfortable",
-        n if n < 4.0 => "medium",
-        n if n < 5.0 => "uncomfortable",
-        _ => "very uncomfortable",
-    }
+    let (class, _) = COMFORT_CLASSES
+        .iter()
+        .find(|(_, up_to)| n_mv < *up_to)
+        .unwrap_or(&COMFORT_CLASSES[4]);
+    class
+}
+
+/// A band of the continuous comfort C_Cz: the 5 s r.m.s. values from `from_m_s2` up to
+/// `to_m_s2` (m/s², infinite for the last) whose vertical term of N_MV, 6·C_Cz, falls in the
+/// class. EN 12299 classes N_MV alone; a block of C_Cz in a band is a block that, were it the
+/// 95th percentile of a run's blocks (and the car's lateral and longitudinal terms zero),
+/// would give the run that class (docs/routes.md, "Its charts").
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ComfortBand {
+    pub class: &'static str,
+    pub from_m_s2: f64,
+    pub to_m_s2: f64,
+}
+
+/// The bands of the continuous comfort, N_MV's classes over [`NMV_FACTOR`].
+pub fn continuous_comfort_bands() -> Vec<ComfortBand> {
+    let mut from = 0.0;
+    COMFORT_CLASSES
+        .iter()
+        .map(|&(class, up_to)| {
+            let to = up_to / NMV_FACTOR;
+            let band = ComfortBand {
+                class,
+                from_m_s2: from,
+                to_m_s2: to,
+            };
+            from = to;
+            band
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -275,6 +314,32 @@ mod tests {
         assert_eq!(t.cc_max, running_rms_max(&y, window));
         comfort_terms(&y[..window - 1], dt, Some(&mut series));
         assert!(series.is_empty(), "no whole window, no value");
+    }
+
+    #[test]
+    fn the_continuous_comfort_bands_are_the_classes_over_six() {
+        let bands = continuous_comfort_bands();
+        let bounds: Vec<(f64, f64)> = bands.iter().map(|b| (b.from_m_s2, b.to_m_s2)).collect();
+        let sixth = 1.0 / 6.0;
+        let expected = [
+            (0.0, sixth),
+            (sixth, 2.0 * sixth),
+            (2.0 * sixth, 4.0 * sixth),
+            (4.0 * sixth, 5.0 * sixth),
+            (5.0 * sixth, f64::INFINITY),
+        ];
+        let near = |a: f64, b: f64| a == b || (a - b).abs() < 1e-15;
+        for (got, want) in bounds.iter().zip(expected) {
+            assert!(
+                near(got.0, want.0) && near(got.1, want.1),
+                "{got:?}, not {want:?}"
+            );
+        }
+        // Inside each band, 6·C_Cz has the band's class.
+        for band in &bands {
+            let inside = band.from_m_s2 + 0.01;
+            assert_eq!(comfort_class(6.0 * inside), band.class);
+        }
     }
 
     #[test]

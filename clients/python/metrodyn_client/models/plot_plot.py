@@ -12,6 +12,7 @@ class PlotPlot(StrEnum):
     KDC_SVG = "kdc.svg"
     POWER_SVG = "power.svg"
     RESIDUALS_SVG = "residuals.svg"
+    ROUTE_COMFORT_SVG = "route-comfort.svg"
     ROUTE_SVG = "route.svg"
     SMOOTHNESS_SVG = "smoothness.svg"
     STOPS_SVG = "stops.svg"
