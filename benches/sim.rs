@@ -274,3 +274,110 @@ fn nonlinear_run_beside_linear(b: divan::Bencher, car: &str) {
         divan::black_box(y.unwrap().row(0).len());
     });
 }
+
+/// The mirror halves' step kernels alone (the electromechanical car: 22 and 16 states, 8
+/// rail inputs each) over a default run's 37 768 steps, `runs` independent states stepped in
+/// turn at each step, counted per run (divan's items): what stepping runs together can gain
+/// in the kernel at most. One run leaves the core waiting on each step's chain of dependent
+/// multiply-adds where it does not already issue them at full rate; several runs in turn give
+/// it independent chains to overlap (issue 29; docs/performance.md, "Where a study's time
+/// goes").
+#[divan::bench(args = [1, 2, 4, 8])]
+fn step_kernels_per_run(b: divan::Bencher, runs: usize) {
+    let m = model(Variant::Electromechanical);
+    let split = metrodyn::sim::step::halves::MirrorSplit::new(&m.ss, DT).unwrap();
+    let [even, odd] = split.kernels();
+    let mut z: Vec<[Vec<f64>; 2]> = (0..runs)
+        .map(|_| [vec![0.0; even.ns + even.n_in], vec![0.0; odd.ns + odd.n_in]])
+        .collect();
+    // A rail input that changes every step, as a track's does (the values do not matter to
+    // the kernel's time, only that they are ordinary numbers).
+    let rail: Vec<f64> = (0..STEPS).map(|k| 1e-3 * (k as f64 * 0.01).sin()).collect();
+    b.counter(divan::counter::ItemsCount::new(runs))
+        .bench_local(|| {
+            for &u in &rail {
+                for [e, o] in z.iter_mut() {
+                    e[even.ns..].fill(u);
+                    o[odd.ns..].fill(u);
+                    even.step(e);
+                    odd.step(o);
+                }
+            }
+            divan::black_box(z[0][0][0]);
+        });
+}
+
+/// Rounds of the multiply-add chains of [`fma_peak`].
+const FMA_ROUNDS: usize = 1 << 20;
+/// Independent chains: enough to cover a multiply-add's latency on two pipes (4 cycles × 2),
+/// few enough that they and their two constants stay in AVX2's 16 registers.
+const FMA_CHAINS: usize = 12;
+
+/// The core's rate of fused multiply-adds, measured (divan's items are flops): 12 independent
+/// chains of multiply-adds on the widest vectors the step kernels use here (8 lanes where
+/// AVX-512F is present, else AVX2's 4), so that the rate is the pipes' alone: the peak the step
+/// kernels are read against (docs/performance.md, "The step against the machine's peak").
+#[divan::bench]
+fn fma_peak(b: divan::Bencher) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let wide = std::arch::is_x86_feature_detected!("avx512f");
+        if !wide && !std::arch::is_x86_feature_detected!("fma") {
+            return;
+        }
+        let lanes = if wide { 8 } else { 4 };
+        b.counter(divan::counter::ItemsCount::new(
+            FMA_CHAINS * lanes * 2 * FMA_ROUNDS,
+        ))
+        .bench(|| {
+            // SAFETY: the features each kernel needs were detected just above.
+            divan::black_box(unsafe {
+                if wide {
+                    fma_chains_avx512()
+                } else {
+                    fma_chains_avx2()
+                }
+            })
+        });
+    }
+}
+
+/// The chains of [`fma_peak`] on one width of vectors: each chain x ← fma(x, m, a), the sum
+/// of their lanes last (so that nothing is optimized away).
+macro_rules! fma_chains {
+    ($name:ident, $features:literal, $set1:ident, $fma:ident, $add:ident, $lanes:ty) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        fn $name() -> f64 {
+            use std::arch::x86_64::*;
+            let (m, a) = ($set1(0.999_999), $set1(1e-9));
+            let mut acc = [$set1(1.0); FMA_CHAINS];
+            for _ in 0..FMA_ROUNDS {
+                for c in &mut acc {
+                    *c = $fma(*c, m, a);
+                }
+            }
+            let sum = acc.iter().fold(a, |s, c| $add(s, *c));
+            // SAFETY: a vector of f64 lanes is that many f64s.
+            let lanes: $lanes = unsafe { std::mem::transmute(sum) };
+            lanes.iter().sum()
+        }
+    };
+}
+
+fma_chains!(
+    fma_chains_avx2,
+    "avx2,fma",
+    _mm256_set1_pd,
+    _mm256_fmadd_pd,
+    _mm256_add_pd,
+    [f64; 4]
+);
+fma_chains!(
+    fma_chains_avx512,
+    "avx512f",
+    _mm512_set1_pd,
+    _mm512_fmadd_pd,
+    _mm512_add_pd,
+    [f64; 8]
+);

@@ -163,8 +163,10 @@ async fn an_idle_worker_process_starts_new_work_at_once_and_events_reach_any_nod
     worker
         .wait_until("/readyz", "ready", |r| r["status"] == "ready")
         .await;
-    // The worker's fallback poll is a second: five starts within 100 ms each are the
-    // notification's doing, not the poll's luck.
+    // The worker's fallback poll is a second: five starts within 250 ms each are the
+    // notification's doing, not the poll's luck (which would give them with a chance of
+    // 0.25⁵, 0.1 %). 100 ms was exceeded once, at 134 ms, with the whole suite running on a
+    // 2-core machine.
     for k in 0..5 {
         tokio::time::sleep(Duration::from_millis(150 + 70 * k)).await;
         let id = a
@@ -177,7 +179,7 @@ async fn an_idle_worker_process_starts_new_work_at_once_and_events_reach_any_nod
             ("end", &json!("succeeded"))
         );
         let waited = millis_between(&end["created_at"], &end["started_at"]);
-        assert!(waited < 100, "study {k} waited {waited} ms for a worker");
+        assert!(waited < 250, "study {k} waited {waited} ms for a worker");
     }
 }
 

@@ -105,6 +105,11 @@ impl MirrorSplit {
         Some(MirrorSplit { halves, t_inv })
     }
 
+    /// The halves' step kernels, the even half's first (a benchmark steps them alone).
+    pub fn kernels(&self) -> [&StepKernel; 2] {
+        [&self.halves[0].kernel, &self.halves[1].kernel]
+    }
+
     /// The length of the buffer [`MirrorSplit::step`] works in: each half's states and
     /// rails, the even half first.
     pub fn buffer_len(&self) -> usize {

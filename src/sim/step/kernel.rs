@@ -20,9 +20,16 @@ pub struct StepKernel {
     /// Inputs per step (16 for the whole car: η and δ of 8 rails; 8 for a half).
     pub n_in: usize,
     stride: usize,
-    /// Columns of Φ, then of Γ (ns + n_in columns of `stride` rows).
-    columns: Vec<f64>,
+    /// Columns of Φ, then of Γ (ns + n_in columns of `stride` rows), from `storage[start..]`.
+    storage: Vec<f64>,
+    /// Where the columns start in `storage`: on a 64-byte boundary, so that with a stride of
+    /// 8·C rows no load of an 8-row vector straddles two cache lines (each did, at the
+    /// allocator's 16-byte alignment) and with 4·C rows none of a 4-row vector.
+    start: usize,
 }
+
+/// Values in a cache line.
+const LINE: usize = 64 / std::mem::size_of::<f64>();
 
 /// Inputs a kernel takes per step, at most.
 const MAX_INPUT: usize = 16;
@@ -49,7 +56,11 @@ impl StepKernel {
         let stride = ns.div_ceil(4) * 4;
         assert!(stride <= MAX_STRIDE, "{ns} states: at most {MAX_STRIDE}");
         assert!(n_in <= MAX_INPUT && stride <= ns + n_in, "{n_in} inputs");
-        let mut columns = vec![0.0; stride * (ns + n_in)];
+        let len = stride * (ns + n_in);
+        let mut storage = vec![0.0; len + LINE - 1];
+        // The heap buffer does not move with the Vec, so the boundary found here stays one.
+        let start = storage.as_ptr().align_offset(64).min(LINE - 1);
+        let columns = &mut storage[start..start + len];
         let all = phi.column_iter().chain(gamma.column_iter());
         for (j, col) in all.enumerate() {
             columns[j * stride..j * stride + ns].copy_from_slice(col.as_slice());
@@ -58,8 +69,15 @@ impl StepKernel {
             ns,
             n_in,
             stride,
-            columns,
+            storage,
+            start,
         }
+    }
+
+    /// The columns of [Φ, Γ], `stride` values each.
+    #[inline(always)]
+    fn columns(&self) -> &[f64] {
+        &self.storage[self.start..self.start + self.stride * (self.ns + self.n_in)]
     }
 
     /// Advance from `x0` through the inputs u_k that `inputs(k, u)` writes, handing each state
@@ -134,13 +152,14 @@ impl StepKernel {
         use std::arch::x86_64::*;
         debug_assert_eq!(self.stride, 4 * C);
         debug_assert_eq!(z.len(), self.ns + self.n_in);
-        debug_assert!(self.columns.len() >= z.len() * self.stride && 4 * C <= z.len());
+        debug_assert!(self.columns().len() >= z.len() * self.stride && 4 * C <= z.len());
         // SAFETY: every load is inside `columns` ((ns + n_in)·stride values, column j of
         // `stride` = 4·C values for j < z.len()); the stores write z[..4·C], inside z
         // (4·C = stride ≤ ns + n_in = z.len(), asserted in `new`), after the last load from z.
         unsafe {
             let mut acc = [[_mm256_setzero_pd(); C]; 2];
-            let column = |j: usize| self.columns.as_ptr().add(j * self.stride);
+            let base = self.columns().as_ptr();
+            let column = |j: usize| base.add(j * self.stride);
             let mut pairs = z.chunks_exact(2);
             for (p, pair) in (&mut pairs).enumerate() {
                 let (col0, col1) = (column(2 * p), column(2 * p + 1));
@@ -174,13 +193,14 @@ impl StepKernel {
         use std::arch::x86_64::*;
         debug_assert_eq!(self.stride, 8 * C);
         debug_assert_eq!(z.len(), self.ns + self.n_in);
-        debug_assert!(self.columns.len() >= z.len() * self.stride && self.stride <= z.len());
+        debug_assert!(self.columns().len() >= z.len() * self.stride && self.stride <= z.len());
         // SAFETY: every load is inside `columns` (column j of `stride` = 8·C values for
         // j < z.len()); the stores write z[..stride], inside z (stride ≤ z.len(), asserted in
         // `new`), after the last load from z, as in `step_avx`.
         unsafe {
             let mut acc = [[_mm512_setzero_pd(); C]; 2];
-            let column = |j: usize| self.columns.as_ptr().add(j * self.stride);
+            let base = self.columns().as_ptr();
+            let column = |j: usize| base.add(j * self.stride);
             let mut pairs = z.chunks_exact(2);
             for (p, pair) in (&mut pairs).enumerate() {
                 let (col0, col1) = (column(2 * p), column(2 * p + 1));
@@ -208,7 +228,7 @@ impl StepKernel {
     fn step_portable(&self, z: &mut [f64]) {
         let mut next = [0.0; MAX_STRIDE];
         let next = &mut next[..self.stride];
-        for (col, &zj) in self.columns.chunks_exact(self.stride).zip(z.iter()) {
+        for (col, &zj) in self.columns().chunks_exact(self.stride).zip(z.iter()) {
             for (n, &p) in next.iter_mut().zip(col) {
                 *n += p * zj;
             }
