@@ -83,7 +83,7 @@ fn panel(
         .map_err(text)?;
     // The bands' fills first, so that the grid shows over them, their names over the grid.
     let edge = (chart.distance_m.max(1.0), y.end);
-    bands(&mut plot, &chart.bands, edge, false)?;
+    band_fills(&mut plot, &chart.bands, edge)?;
     plot.configure_mesh()
         .x_desc(x_label)
         .y_desc(&panel.y_label)
@@ -94,7 +94,7 @@ fn panel(
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(text)?;
-    bands(&mut plot, &chart.bands, edge, true)?;
+    band_names(&mut plot, &chart.bands, edge)?;
     let number = TextStyle::from((FONT, 11))
         .color(&STATION)
         .pos(Pos::new(HPos::Left, VPos::Top));
@@ -125,30 +125,43 @@ fn panel(
 
 type Plot<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Each band the axis reaches: a fill across the panel from its lower bound to its upper (or
-/// the axis's top), or (`names`) its class named at the right edge, just above its lower bound.
-fn bands(
+/// The bands the axis reaches (up to `y_end`), each with its fill.
+fn reached(bands: &[ComfortBand], y_end: f64) -> impl Iterator<Item = (&ComfortBand, RGBColor)> {
+    bands
+        .iter()
+        .zip(BAND_FILL)
+        .take_while(move |(band, _)| band.from_m_s2 < y_end)
+}
+
+/// Each band the axis reaches, a fill across the panel from its lower bound to its upper (or
+/// the axis's top).
+fn band_fills(
     plot: &mut Plot,
     bands: &[ComfortBand],
     (x_end, y_end): (f64, f64),
-    names: bool,
+) -> Result<(), String> {
+    for (band, fill) in reached(bands, y_end) {
+        let area = [(0.0, band.from_m_s2), (x_end, band.to_m_s2.min(y_end))];
+        plot.draw_series(std::iter::once(Rectangle::new(area, fill.filled())))
+            .map_err(text)?;
+    }
+    Ok(())
+}
+
+/// Each band the axis reaches, its class named at the panel's right edge, just above its lower
+/// bound.
+fn band_names(
+    plot: &mut Plot,
+    bands: &[ComfortBand],
+    (x_end, y_end): (f64, f64),
 ) -> Result<(), String> {
     let name = TextStyle::from((FONT, 11))
         .color(&STATION)
         .pos(Pos::new(HPos::Right, VPos::Bottom));
-    for (band, fill) in bands.iter().zip(BAND_FILL) {
-        if band.from_m_s2 >= y_end {
-            break;
-        }
-        if names {
-            let label = EmptyElement::at((x_end, band.from_m_s2))
-                + Text::new(band.class, (-4, -2), name.clone());
-            plot.draw_series(std::iter::once(label)).map_err(text)?;
-        } else {
-            let area = [(0.0, band.from_m_s2), (x_end, band.to_m_s2.min(y_end))];
-            plot.draw_series(std::iter::once(Rectangle::new(area, fill.filled())))
-                .map_err(text)?;
-        }
+    for (band, _) in reached(bands, y_end) {
+        let label = EmptyElement::at((x_end, band.from_m_s2))
+            + Text::new(band.class, (-4, -2), name.clone());
+        plot.draw_series(std::iter::once(label)).map_err(text)?;
     }
     Ok(())
 }

@@ -145,10 +145,13 @@ fn stations(route: Option<&RouteDetails>) -> (Vec<f64>, f64) {
     })
 }
 
+/// The distance axis both route charts share.
+const X_LABEL: &str = "distance along the line x, m (stations marked)";
+
 /// The `route` chart of a route study's result (every piece with a route's series).
 pub fn route_chart(result: &StudyResult) -> RouteChart {
     let (pieces, first) = routed(result);
-    let end = first.map_or(0.0, |r| r.distance_m);
+    let (stations_m, end) = stations(first);
     let (mut speed, mut power) = (Vec::new(), Vec::new());
     for (name, variant, s) in &pieces {
         let v = along(&s.from_m, s.bin_m, end, &s.time_s, &s.speed_kmh);
@@ -158,7 +161,6 @@ pub fn route_chart(result: &StudyResult) -> RouteChart {
             power.push(line(name.clone(), *variant, p));
         }
     }
-    let (stations_m, distance_m) = stations(first);
     let none = if pieces.is_empty() {
         NO_RESULTS
     } else {
@@ -167,9 +169,9 @@ pub fn route_chart(result: &StudyResult) -> RouteChart {
     RouteChart {
         name: ROUTE_PLOT_NAMES[0].into(),
         title: "Speed and harvested power along the line".into(),
-        x_label: "distance along the line x, m (stations marked)".into(),
+        x_label: X_LABEL.into(),
         stations_m,
-        distance_m,
+        distance_m: end,
         upper: Panel {
             y_label: "mean speed, km/h".into(),
             series: speed,
@@ -191,7 +193,7 @@ const NO_RESULTS: &str = "no results yet";
 /// the line above pivot 1 (upper panel) and pivot 2 (lower), over the classes' bands.
 pub fn comfort_chart(result: &StudyResult) -> RouteChart {
     let (pieces, first) = routed(result);
-    let end = first.map_or(0.0, |r| r.distance_m);
+    let (stations_m, end) = stations(first);
     let panel = |pivot: usize| {
         let series = pieces
             .iter()
@@ -212,13 +214,12 @@ pub fn comfort_chart(result: &StudyResult) -> RouteChart {
             none: none.into(),
         }
     };
-    let (stations_m, distance_m) = stations(first);
     RouteChart {
         name: ROUTE_PLOT_NAMES[1].into(),
         title: "Continuous comfort along the line (EN 12299)".into(),
-        x_label: "distance along the line x, m (stations marked)".into(),
+        x_label: X_LABEL.into(),
         stations_m,
-        distance_m,
+        distance_m: end,
         upper: panel(1),
         lower: panel(2),
         bands: continuous_comfort_bands(),

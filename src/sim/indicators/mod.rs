@@ -37,9 +37,8 @@ mod weighting;
 
 pub use crate::sim::numeric::lanes::{LANES, lane_sum};
 pub use en12299::{
-    BLOCK_S, COMFORT_CLASSES, ComfortBand, ComfortTerms, NMV_MIN_BLOCKS, SERIES_STEP_S,
-    block_samples, comfort_class, comfort_terms, continuous_comfort_bands, en12299_wb, pooled_nmv,
-    series_samples,
+    BLOCK_S, ComfortBand, ComfortTerms, NMV_MIN_BLOCKS, SERIES_STEP_S, block_samples,
+    comfort_class, comfort_terms, continuous_comfort_bands, en12299_wb, pooled_nmv, series_samples,
 };
 pub use iso2631::{iso2631_weighted_rms, iso2631_wk};
 pub use limits::{

@@ -38,11 +38,11 @@ pub fn newton(
         }
         solve_dense(jacobian, step, n).map_err(NewtonFailure::Singular)?;
         let size = step.iter().fold(0.0, |m: f64, d| m.max(d.abs()));
-        let ahead = ahead(size / last);
+        let left = ahead(size / last);
         let mut converged = true;
         for (i, (vi, &d)) in v.iter_mut().zip(step.iter()).enumerate() {
             *vi += d;
-            converged &= (ahead * d).abs() <= tolerance(i, *vi);
+            converged &= (left * d).abs() <= tolerance(i, *vi);
         }
         if converged {
             return Ok(());

@@ -28,8 +28,9 @@ pub struct StepKernel {
     start: usize,
 }
 
-/// Values in a cache line.
-const LINE: usize = 64 / std::mem::size_of::<f64>();
+/// Bytes in a cache line, and values.
+const LINE_BYTES: usize = 64;
+const LINE: usize = LINE_BYTES / std::mem::size_of::<f64>();
 
 /// Inputs a kernel takes per step, at most.
 const MAX_INPUT: usize = 16;
@@ -59,7 +60,7 @@ impl StepKernel {
         let len = stride * (ns + n_in);
         let mut storage = vec![0.0; len + LINE - 1];
         // The heap buffer does not move with the Vec, so the boundary found here stays one.
-        let start = storage.as_ptr().align_offset(64).min(LINE - 1);
+        let start = storage.as_ptr().align_offset(LINE_BYTES).min(LINE - 1);
         let columns = &mut storage[start..start + len];
         let all = phi.column_iter().chain(gamma.column_iter());
         for (j, col) in all.enumerate() {

@@ -189,8 +189,12 @@ impl SeriesContact {
     /// Its node's Newton starts from `near` where it is positive (a solve of the same step just
     /// before, at a b close by), else from the step's start; `near` ← the compression at b (0
     /// off the rail), for the next.
-    pub fn held(&self, (a, b): (f64, f64), at: ([f64; 2], Spacing), near: &mut f64) -> (f64, f64) {
-        let (node, step) = at;
+    pub fn held(
+        &self,
+        (a, b): (f64, f64),
+        (node, step): ([f64; 2], Spacing),
+        near: &mut f64,
+    ) -> (f64, f64) {
         let delta_a = self.delta(a, node[0]);
         let (_, delta_b, d_delta) = self.node_step(b, node, step, start(*near, delta_a));
         *near = delta_b.max(0.0);
