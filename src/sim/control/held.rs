@@ -1,20 +1,21 @@
 //! The controlled car of a continuous law (`skyhook`, `groundhook`, `hybrid`; docs/control.md
 //! §1): R_n,j set at each control instant and held until the next, the circuit stepped by
-//! the held-voltage step of [`super::held_step`] over each time step, or over each half of
-//! the step an instant falls in the middle of. Unlike the levels of an on-off law, a
-//! continuous law's R_n takes any value, so no exact step can be cached for it: the held
-//! voltage ΔR·i at the step's end is the implicit (L-stable) part of the step, and the scheme
-//! converges to the circuit with R_n held as dt shrinks within a fixed control period
-//! (docs/control.md §4 gives the measured figures). The powers are the exact integrals of the
-//! scheme's own motion over the steps: over a step it is ż = M·z with z = [x; η; δ; v].
+//! the collocated-voltage step of [`super::held_step`] over each time step, or over each half
+//! of the step an instant falls in the middle of. Unlike the levels of an on-off law, a
+//! continuous law's R_n takes any value, so no exact step can be cached for it: the voltage
+//! −ΔR·i/L_a is a line over the step, collocated at h/3 and h (Radau IIA, L-stable in ΔR),
+//! and the scheme converges to the circuit with R_n held as dt shrinks within a fixed control
+//! period (docs/control.md §4 gives the measured figures). The powers are the exact integrals
+//! of the scheme's own motion over the steps: over a step it is ż = M·z with
+//! z = [x; η; δ; v; g].
 
-use nalgebra::{DMatrix, Matrix4, Vector4};
+use nalgebra::{DMatrix, Vector4};
 
 use super::between::{HALF, Inside, PER_STEP, WHOLE};
 use super::clock::{Controller, ControllerState, Instant, Since};
-use super::held_step::{CurrentIntegral, Held, Reference, add_columns, held_input};
+use super::held_step::{Collocation, Factored, Line, Reference, add_columns, line_matrix};
 use super::powers::{
-    self, FIRST_CURRENT, Machine, OuterSums, PowerForms, Readings, RecordIntegrals, currents,
+    self, FIRST_CURRENT, FORMS, Machine, OuterSums, PowerForms, Readings, RecordIntegrals, currents,
 };
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, N_RAIL, StateSpace};
@@ -26,7 +27,7 @@ use crate::sim::step::record::{AbsorberPowers, BetweenRecord, Record};
 /// The whole car's step with the four load resistances set by a continuous law.
 #[derive(Debug)]
 pub struct HeldStepper {
-    /// The held-voltage step over a time step and over half of one.
+    /// The collocated-voltage step over a time step and over half of one.
     whole: HeldStep,
     half: HeldStep,
     ns: usize,
@@ -39,63 +40,43 @@ pub struct HeldStepper {
     dt: f64,
 }
 
-/// The held-voltage step of one length h: the car at R_ref, Γ_E, the implicit solve's 4 × 4
-/// and ∫ i_j dt over the step as rows over [x_k; u_k] and over v.
+/// The step of one length h: the car at R_ref, the collocation of the voltage's line and
+/// its columns Γ_v.
 #[derive(Debug)]
 struct HeldStep {
     reference: Reference,
-    /// Γ_E's columns in the reference's buffer (its coordinates, 0 on its inputs).
-    gamma_e_buffer: Vec<f64>,
-    gamma_e: DMatrix<f64>,
-    coupling: Matrix4<f64>,
-    current_integral: CurrentIntegral,
+    collocation: Collocation,
+    /// Γ_v's columns in the reference's buffer (its coordinates, 0 on its inputs).
+    gamma_v_buffer: Vec<f64>,
 }
 
 impl HeldStep {
     fn new(ss: &StateSpace, h: f64, l_a: f64) -> Result<HeldStep, SimError> {
         let reference = Reference::new(ss, h)?;
-        let (gamma_e, current_integral) = held_input(ss, h, FIRST_CURRENT)?;
+        let collocation = Collocation::new(ss, h, (FIRST_CURRENT, l_a))?;
         Ok(HeldStep {
-            gamma_e_buffer: reference.columns_of(&gamma_e),
-            coupling: Matrix4::from_fn(|r, c| gamma_e[(FIRST_CURRENT + r, c)] / l_a),
+            gamma_v_buffer: reference.columns_of(&collocation.gamma_v),
             reference,
-            gamma_e,
-            current_integral,
+            collocation,
         })
     }
 
-    /// x ← the state after the step from x with inputs u and the resistances' excess over
-    /// R_ref `extra` held (`buffer` the reference step's, holding x); the v it held.
+    /// x ← the state after the step from z = [x_k; u_k] with inputs u and the resistances'
+    /// excess over R_ref `extra` held (`buffer` the reference step's, holding x_k; `factored`
+    /// the collocation's last factors at this length); the line of v it took.
     fn step(
         &self,
-        (x, u): (&mut [f64], &[f64; N_INPUT]),
+        (z, x, u): (&[f64], &mut [f64], &[f64; N_INPUT]),
         buffer: &mut [f64],
-        (extra, l_a): (&Vector4<f64>, f64),
-    ) -> Vector4<f64> {
+        (extra, factored): (&Vector4<f64>, &mut Factored),
+    ) -> Line {
         self.reference.step(u, buffer, x);
-        let held = Held {
-            gamma_e: &self.gamma_e,
-            coupling: &self.coupling,
-            first_current: FIRST_CURRENT,
-            l_a,
-        };
-        let v = held.apply(x, extra);
-        // The same Γ_E·v in the reference's own coordinates (a reload of x cost 7 % of a run).
-        add_columns(buffer, &self.gamma_e_buffer, &v);
-        v
-    }
-
-    /// ∫ i_j dt over the step from z = [x_k; u_k; v].
-    fn current_integral(&self, ns: usize, z: &[f64]) -> Vector4<f64> {
-        let (over_state, over_v) = &self.current_integral;
-        let (state, v) = z.split_at(ns + N_INPUT);
-        let mut sum = over_v * Vector4::from_column_slice(v);
-        for (column, &value) in over_state.as_slice().chunks_exact(4).zip(state) {
-            for (s, &g) in sum.iter_mut().zip(column) {
-                *s += g * value;
-            }
-        }
-        sum
+        let line = self.collocation.line((z, x), extra, factored);
+        add_columns(x, self.collocation.gamma_v.as_slice(), &line);
+        // The same Γ_v·[v₀; g] in the reference's own coordinates (a reload of x cost 7 % of
+        // a run).
+        add_columns(buffer, &self.gamma_v_buffer, &line);
+        line
     }
 }
 
@@ -119,12 +100,13 @@ impl HeldStepper {
         );
         let velocities = powers::velocity_rows(model);
         let readings = Readings::of(&velocities);
+        let m = line_matrix(ss, FIRST_CURRENT);
         Ok(HeldStepper {
             whole: HeldStep::new(ss, dt, ab.l_a)?,
             half: HeldStep::new(ss, dt / 2.0, ab.l_a)?,
             ns: ss.n_states(),
-            forms: PowerForms::new(&held_matrix(ss), dt, &readings)?,
-            inside: Inside::new(model, &held_matrix(ss), dt)?,
+            forms: PowerForms::new(&m, dt, &readings.with_voltage(ss.n_states() + N_INPUT))?,
+            inside: Inside::new(model, &m, dt)?,
             r_min: controller.bounds.r_min,
             controller,
             machine: Machine::from(&ab),
@@ -133,37 +115,32 @@ impl HeldStepper {
     }
 }
 
-/// M of the held-voltage step, ż = M·z over z = [x; η; δ; v]: the rails a line and v held, on
-/// the rows of the currents.
-fn held_matrix(ss: &StateSpace) -> DMatrix<f64> {
-    let (ns, nr) = (ss.n_states(), ss.b_eta.ncols());
-    let n = ns + 2 * nr + 4;
-    let mut m = DMatrix::zeros(n, n);
-    m.view_mut((0, 0), (ns, ns)).copy_from(&ss.a);
-    m.view_mut((0, ns), (ns, nr)).copy_from(&ss.b_eta);
-    m.view_mut((0, ns + nr), (ns, nr)).copy_from(&ss.b_deta);
-    for r in 0..nr {
-        m[(ns + r, ns + nr + r)] = 1.0;
-    }
-    for j in 0..4 {
-        m[(FIRST_CURRENT + j, ns + 2 * nr + j)] = 1.0;
-    }
-    m
-}
-
 /// The run's state: the car's, the reference step's buffer, the controller's, and what the
 /// record's powers add up.
 struct Run {
     x: Vec<f64>,
     buffer: Vec<f64>,
     state: ControllerState,
-    /// z = [x_k; u_k; v] of the (half) step just taken.
+    /// z = [x_k; u_k; v₀; g] of the (half) step just taken.
     z: Vec<f64>,
     whole: OuterSums,
     halves: OuterSums,
-    /// Σ ΔR_j·i_{j,end}·∫i_j dt: the load's part above r_min (its voltage held over a step).
-    held: [f64; 4],
+    /// ∫i_j·v_j dt: −L_a times it is the load's part above r_min.
+    iv: [f64; 4],
+    /// The collocation's factors of the whole step and of the half step.
+    factored: [Factored; 2],
     integrals: RecordIntegrals,
+}
+
+impl Run {
+    /// The [`FORMS`] of a part of the span added up.
+    fn add(&mut self, values: &[f64; FORMS]) {
+        for j in 0..4 {
+            self.integrals.i2[j] += values[j];
+            self.integrals.iw[j] += values[4 + j];
+            self.iv[j] += values[8 + j];
+        }
+    }
 }
 
 /// Which part of the record's span a (half) step is.
@@ -196,37 +173,19 @@ impl HeldStepper {
         } else {
             (&mut run.x, &mut run.buffer)
         };
-        let v = step.step((x, u), buffer, (&extra, self.machine.l_a));
+        let factored = &mut run.factored[usize::from(half)];
+        let line = step.step((&run.z, x, u), buffer, (&extra, factored));
         if part == Part::Outside {
             return;
         }
-        run.z[ns + N_INPUT..].copy_from_slice(v.as_slice());
-        let i_end = &x[FIRST_CURRENT..FIRST_CURRENT + 4];
-        let integral = match part {
+        run.z[ns + N_INPUT..].copy_from_slice(line.as_slice());
+        match part {
             Part::FirstHalf | Part::SecondHalf if !half => {
-                let first = self.half.current_integral(ns, &run.z);
                 let values = self.forms.over_half(&run.z, part == Part::FirstHalf);
-                for j in 0..4 {
-                    run.integrals.i2[j] += values[j];
-                    run.integrals.iw[j] += values[4 + j];
-                }
-                if part == Part::FirstHalf {
-                    first
-                } else {
-                    self.whole.current_integral(ns, &run.z) - first
-                }
+                run.add(&values);
             }
-            _ => {
-                if half {
-                    run.halves.add(&run.z);
-                } else {
-                    run.whole.add(&run.z);
-                }
-                step.current_integral(ns, &run.z)
-            }
-        };
-        for j in 0..4 {
-            run.held[j] += extra[j] * i_end[j] * integral[j];
+            _ if half => run.halves.add(&run.z),
+            _ => run.whole.add(&run.z),
         }
         match part {
             Part::SecondHalf if !half => {
@@ -293,7 +252,7 @@ impl HeldStepper {
 
 impl Stepper for HeldStepper {
     fn name(&self) -> &'static str {
-        "held-voltage"
+        "collocated-voltage"
     }
 
     fn n_states(&self) -> usize {
@@ -373,7 +332,8 @@ impl HeldStepper {
             z: vec![0.0; n],
             whole: OuterSums::default(),
             halves: OuterSums::default(),
-            held: [0.0; 4],
+            iv: [0.0; 4],
+            factored: Default::default(),
             integrals: RecordIntegrals::default(),
         };
         self.whole.reference.load(&run.x, &mut run.buffer);
@@ -382,15 +342,13 @@ impl HeldStepper {
 
     /// The record's powers from what the run added up, over the span its samples stand for.
     fn powers(&self, run: &mut Run, window: Window) -> AbsorberPowers {
-        let (whole, halves) = (
-            self.forms.over(&run.whole.packed()),
-            self.forms.over_halves(&run.halves.packed()),
-        );
+        let whole = self.forms.over(&run.whole.packed());
+        run.add(&whole);
+        let halves = self.forms.over_halves(&run.halves.packed());
+        run.add(&halves);
         let mut integrals = run.integrals;
         for j in 0..4 {
-            integrals.i2[j] += whole[j] + halves[j];
-            integrals.iw[j] += whole[4 + j] + halves[4 + j];
-            integrals.load[j] = self.r_min * integrals.i2[j] + run.held[j];
+            integrals.load[j] = self.r_min * integrals.i2[j] - self.machine.l_a * run.iv[j];
         }
         integrals.powers(self.machine, powers::span_s(window, self.dt))
     }

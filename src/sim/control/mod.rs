@@ -2,7 +2,7 @@
 //! `control_laws` ([`spec`]), what each law sets the load resistance to from what it measures
 //! ([`law`]), the controller's clock and sensors ([`clock`]), and the steppers of the
 //! controlled car: exact for the combination of levels an on-off or a constant law holds
-//! ([`switched`]), the held-voltage step for a continuous law ([`held`], [`held_step`]), both
+//! ([`switched`]), the collocated-voltage step for a continuous law ([`held`], [`held_step`]), both
 //! with their powers integrated exactly over the steps ([`powers`]).
 
 pub mod between;
@@ -38,7 +38,7 @@ pub fn stepper_for(
 }
 
 /// The stepper of `model` for steps of `dt` with its resistances set by `controller`: exact
-/// for the levels of an on-off or a constant law, the held-voltage step for a continuous one.
+/// for the levels of an on-off or a constant law, the collocated-voltage step for a continuous one.
 pub fn law_stepper(
     model: &Model,
     dt: f64,

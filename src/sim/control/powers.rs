@@ -21,15 +21,20 @@ use crate::sim::error::SimError;
 use crate::sim::step::contract::Window;
 use crate::sim::step::record::AbsorberPowers;
 
-/// The quadratic forms of one step matrix: per absorber ∫i² and ∫i·w over a whole step and
-/// over its first half, packed (upper triangle, off-diagonal terms doubled, so that a form's
+/// The forms a step matrix gives: per absorber ∫i², ∫i·w and (for a continuous law's line of
+/// v) ∫i·v, in that order.
+pub const FORMS: usize = 12;
+
+/// The quadratic forms of one step matrix: per absorber ∫i², ∫i·w and, where z holds a
+/// voltage, ∫i·v over a whole step and over its first half, packed (upper triangle, off-diagonal terms doubled, so that a form's
 /// value on a packed outer product is a dot product), and the currents at the half step.
 #[derive(Clone, Debug)]
 pub struct PowerForms {
     n: usize,
-    /// [∫i_j²; ∫i_j·w_j] for j = 0..4 over a step, then over its first half.
-    full: [Vec<f64>; 8],
-    half: [Vec<f64>; 8],
+    /// [∫i_j²; ∫i_j·w_j; ∫i_j·v_j] for j = 0..4 over a step, then over its first half (the
+    /// last four empty, so 0, where z holds no voltage).
+    full: [Vec<f64>; FORMS],
+    half: [Vec<f64>; FORMS],
     /// The four currents at t = h/2 as rows over z (4 × n, row-major).
     half_currents: Vec<f64>,
 }
@@ -57,10 +62,12 @@ pub fn velocity_rows(model: &Model) -> Vec<Vec<(usize, f64)>> {
         .collect()
 }
 
-/// Where the forms read an absorber: its current's index in z, its velocity as a row over z.
+/// Where the forms read an absorber: its current's index in z, its velocity as a row over z,
+/// and the index of the voltage on its current's row, where z holds one.
 pub struct Readings<'a> {
     pub current: [usize; 4],
     pub velocity: [&'a [(usize, f64)]; 4],
+    pub voltage: Option<[usize; 4]>,
 }
 
 impl<'a> Readings<'a> {
@@ -69,26 +76,46 @@ impl<'a> Readings<'a> {
         Readings {
             current: std::array::from_fn(|j| FIRST_CURRENT + j),
             velocity: std::array::from_fn(|j| rows[j].as_slice()),
+            voltage: None,
         }
     }
+
+    /// The same with the four voltages at `first` and after it in z.
+    pub fn with_voltage(self, first: usize) -> Readings<'a> {
+        Readings {
+            voltage: Some(std::array::from_fn(|j| first + j)),
+            ..self
+        }
+    }
+}
+
+/// Q of ∫a·b: the symmetric part of e_a·bᵀ, b a sparse row over z of n values.
+fn product(n: usize, a: usize, b: &[(usize, f64)]) -> DMatrix<f64> {
+    let mut c = DMatrix::zeros(n, 1);
+    c[(a, 0)] = 1.0;
+    let mut d = DMatrix::zeros(n, 1);
+    for &(i, coefficient) in b {
+        d[(i, 0)] += coefficient;
+    }
+    (&c * d.transpose() + &d * c.transpose()) * 0.5
 }
 
 impl PowerForms {
     /// The forms of the step ż = M·z over `h`.
     pub fn new(m: &DMatrix<f64>, h: f64, at: &Readings) -> Result<PowerForms, SimError> {
         let n = m.nrows();
-        let mut full: [Vec<f64>; 8] = Default::default();
-        let mut half: [Vec<f64>; 8] = Default::default();
+        let mut full: [Vec<f64>; FORMS] = Default::default();
+        let mut half: [Vec<f64>; FORMS] = Default::default();
         for j in 0..4 {
-            let mut c = DMatrix::zeros(n, 1);
-            c[(at.current[j], 0)] = 1.0;
-            let mut d = DMatrix::zeros(n, 1);
-            for &(i, coefficient) in at.velocity[j] {
-                d[(i, 0)] += coefficient;
+            let i = at.current[j];
+            let mut forms = vec![
+                (j, product(n, i, &[(i, 1.0)])),
+                (4 + j, product(n, i, at.velocity[j])),
+            ];
+            if let Some(v) = at.voltage {
+                forms.push((8 + j, product(n, i, &[(v[j], 1.0)])));
             }
-            let ii = &c * c.transpose();
-            let iw = (&c * d.transpose() + &d * c.transpose()) * 0.5;
-            for (slot, q) in [(j, ii), (4 + j, iw)] {
+            for (slot, q) in forms {
                 let (whole, first_half) = gramian(m, &q, h)?;
                 full[slot] = packed(&whole);
                 half[slot] = packed(&first_half);
@@ -109,18 +136,18 @@ impl PowerForms {
         self.n
     }
 
-    /// [∫i_j²; ∫i_j·w_j] over the steps whose outer products `sums` holds.
-    pub fn over(&self, sums: &[f64]) -> [f64; 8] {
+    /// The [`FORMS`] over the steps whose outer products `sums` holds.
+    pub fn over(&self, sums: &[f64]) -> [f64; FORMS] {
         std::array::from_fn(|f| dot(&self.full[f], sums))
     }
 
-    /// [∫i_j²; ∫i_j·w_j] over the half steps whose outer products `sums` holds.
-    pub fn over_halves(&self, sums: &[f64]) -> [f64; 8] {
+    /// The [`FORMS`] over the half steps whose outer products `sums` holds.
+    pub fn over_halves(&self, sums: &[f64]) -> [f64; FORMS] {
         std::array::from_fn(|f| dot(&self.half[f], sums))
     }
 
     /// The same over the first half of a step from z (`first`), or over its second half.
-    pub fn over_half(&self, z: &[f64], first: bool) -> [f64; 8] {
+    pub fn over_half(&self, z: &[f64], first: bool) -> [f64; FORMS] {
         let mut outer = vec![0.0; self.full[0].len()];
         add_outer(&mut outer, z);
         std::array::from_fn(|f| {

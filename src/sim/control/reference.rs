@@ -1,6 +1,6 @@
 //! An independent reference for the controlled car (docs/control.md §4): the same ODEs
 //! integrated by an adaptive Dormand–Prince 5(4) method, with nothing of the stepper's
-//! construction — no exponential, no Γ_E, no held voltage, no cached steps. The car is written
+//! construction — no exponential, no Γ_v, no collocated voltage, no cached steps. The car is written
 //! in its second-order form from the model's masses, stiffness, damping and kinematic rows,
 //!
 //! M·q̈ = −K·q − C·q̇ − Σ_j r_j·k_e·i_j + Σ_w r_w·(k3·η_w + c3·η̇_w),
@@ -542,15 +542,11 @@ mod agreement {
     }
 
     /// The default run (dt = T_c = 1 ms) of each law against the reference, which shares
-    /// nothing of the stepper's construction: every indicator within 0.5 %, but the zdd1 of
-    /// skyhook and groundhook. An on-off law's exact step agrees to the reference's tolerance;
-    /// a continuous law's held-voltage step to its error at 1 ms (docs/control.md §4 has the
-    /// figures). Skyhook's zdd1 is 0.58 % off and groundhook's 0.52 %, not within the issue's
-    /// 0.5 %: their f_e count 145 and 45 zero crossings of the floor acceleration against the
-    /// reference's 155 and 47, near-tangencies of the mean (bumps of 0.5 mm/s² after a switch)
-    /// that the held voltage's error at 1 ms there (0.4 mm/s²) decides the other way; a pair
-    /// of crossings is 0.1 % (skyhook) and 0.5 % (groundhook) of H (eq. 11–12). Their bound
-    /// is the measured figure, not the issue's.
+    /// nothing of the stepper's construction: every indicator within the 0.5 % asked. An
+    /// on-off law's exact step agrees to the reference's tolerance; a continuous law's
+    /// collocated voltage to its error at 1 ms (docs/control.md §4 has the figures: skyhook
+    /// within 4.6·10⁻⁵; groundhook's zdd1 4.98·10⁻³ off, its f_e two crossings short of the
+    /// reference's at a near-tangency, where a pair is 0.5 % of its H, the rest within 10⁻⁴).
     #[test]
     fn the_default_run_agrees_with_an_independent_reference() {
         let laws = json!([
@@ -565,10 +561,9 @@ mod agreement {
             let reference = by_reference(&plan, k);
             let law = default.control_law.unwrap();
             // An on-off law is stepped exactly: it agrees to the reference's own tolerance; a
-            // continuous law to the held voltage's error at 1 ms.
-            let bound = |name: &str| match law.as_str() {
+            // continuous law to the collocated voltage's error at 1 ms.
+            let bound = match law.as_str() {
                 "on-off" | "lagged" => 1e-8,
-                "sky" | "ground" if name == "zdd1" => 6e-3,
                 _ => 5e-3,
             };
             let mut worst = (0.0f64, String::new());
@@ -583,7 +578,6 @@ mod agreement {
                 if relative > worst.0 {
                     worst = (relative, name.clone());
                 }
-                let bound = bound(name);
                 assert!(relative < bound, "{law:?} {name}: {} against {r}", c.value);
             }
             assert_eq!(default.indicators.len(), reference.len());

@@ -12,7 +12,7 @@ use super::between::{HALF, Inside, PER_STEP, WHOLE, between_instants};
 use super::clock::{Controller, ControllerState, Instant, Since};
 use super::law::Sensed;
 use super::powers::{
-    self, FIRST_CURRENT, Machine, OuterSums, PowerForms, Readings, RecordIntegrals, currents,
+    self, FIRST_CURRENT, FORMS, Machine, OuterSums, PowerForms, Readings, RecordIntegrals, currents,
 };
 use crate::sim::cancel::Cancel;
 use crate::sim::car::model::{Model, N_RAIL, StateSpace};
@@ -204,7 +204,7 @@ impl Tally {
         self.add_values(combo, &values);
     }
 
-    fn add_values(&mut self, combo: &Combo, values: &[f64; 8]) {
+    fn add_values(&mut self, combo: &Combo, values: &[f64; FORMS]) {
         let t = &mut self.integrals;
         for j in 0..4 {
             t.i2[j] += values[j];

@@ -137,6 +137,20 @@ fn laws() -> Value {
         {"name": "on-off", "law": "skyhook-on-off", "r_min_ohm": 1, "r_max_ohm": 2000}])
 }
 
+/// Every indicator of `reference` is `piece`'s within `bound`, relative; the worst printed.
+fn assert_every_indicator_within(piece: &PieceResult, reference: &PieceResult, bound: f64) {
+    let mut worst = (0.0f64, String::new());
+    for (name, exact) in &reference.indicators {
+        let value = piece.indicators[name].value;
+        let relative = (value - exact.value).abs() / exact.value.abs().max(1e-300);
+        if relative > worst.0 {
+            worst = (relative, name.clone());
+        }
+        assert!(relative < bound, "{name}: {value} vs {}", exact.value);
+    }
+    eprintln!("worst relative difference {:.2e} ({})", worst.0, worst.1);
+}
+
 /// A law that holds R_n at the passive car's 90 Ω within a wide range is the passive car,
 /// through the whole controlled path (the clock, the cached exact step of its one
 /// combination, the powers integrated exactly over the span the samples stand for): every
@@ -148,20 +162,33 @@ fn a_constant_law_is_the_passive_car() {
     let pieces = study(&laws, 1e-3, 0);
     let (passive, held) = (&pieces[0], &pieces[1]);
     assert_eq!(passive.variant, Variant::Electromechanical);
-    let mut worst = (0.0f64, String::new());
-    for (name, p) in &passive.indicators {
-        let c = held.indicators[name].value;
-        let relative = (c - p.value).abs() / p.value.abs().max(1e-300);
-        if relative > worst.0 {
-            worst = (relative, name.clone());
-        }
-        assert!(relative < 1e-6, "{name}: {c} vs {}", p.value);
-    }
-    eprintln!("worst relative difference {:.2e} ({})", worst.0, worst.1);
+    assert_every_indicator_within(held, passive, 1e-6);
     assert_eq!(held.indicators[control::RN_MEAN].value, 90.0);
     assert_eq!(held.indicators[control::RN_SHARE_MIN].value, 0.0);
     let added = held.indicators.len() - passive.indicators.len();
     assert_eq!(added, 3, "rn_mean_ohm and the two shares");
+}
+
+/// Skyhook with no gain wants no force, so it holds R_n at r_max, 1999 Ω above its R_ref:
+/// the stiffest case of the collocated voltage (L_a/(R_a + r_max) = 43 µs against half steps
+/// of 0.5 ms). A `constant` law at r_max steps the same car by the exact step of its one
+/// combination, sharing nothing of the collocation: every indicator within 10⁻⁴ (measured
+/// 3.4·10⁻⁵, the copper loss). The voltage held at the step's end (the scheme before
+/// 2026-12-25) was 2.4·10⁻³ off (kdc4).
+#[test]
+fn a_continuous_law_at_its_bound_is_the_exact_step_of_that_resistance() {
+    let laws = json!([{"name": "sky", "law": "skyhook", "c_sky_n_s_m": 0, "r_min_ohm": 1, "r_max_ohm": 2000},
+        {"name": "held", "law": "constant", "r_ohm": 2000, "r_min_ohm": 1, "r_max_ohm": 2000}]);
+    let pieces = study(&laws, 1e-3, 1);
+    let by_name = |name: &str| {
+        pieces
+            .iter()
+            .find(|p| p.control_law.map(|c| c.as_str().to_string()).as_deref() == Some(name))
+            .expect("the law's piece")
+    };
+    let (sky, held) = (by_name("sky"), by_name("held"));
+    assert_eq!(sky.indicators[control::RN_MEAN].value, 2000.0);
+    assert_every_indicator_within(sky, held, 1e-4);
 }
 
 /// With the controller's period fixed at 1 ms, halving the time step from 1 ms to 0.125 ms
@@ -169,7 +196,7 @@ fn a_constant_law_is_the_passive_car() {
 /// 0.5 %, the switchings by less than 5 %, and the floor accelerations' S_q by less than
 /// 0.5 %: the step integrates the circuit the controller holds, and a shorter step is the same
 /// controller. An on-off law's step is exact for the resistances held (what moves is the
-/// rails' and the outputs' sampling); a continuous law's held-voltage step converges to it.
+/// rails' and the outputs' sampling); a continuous law's collocated-voltage step converges to it.
 /// zdd1 and zdd2 hold because their f_e counts the zero crossings of the floor accelerations
 /// between the samples too (docs/control.md §4): counted at the samples, the ripple of the
 /// resistance's changes crossed zero between those of a coarse record, and on-off's zdd moved

@@ -1,4 +1,5 @@
-//! Small dense linear systems, solved in place without allocating.
+//! Small dense linear systems, solved in place without allocating, or factored once and
+//! solved for many right-hand sides.
 
 /// A system whose matrix has no usable pivot in `column` (zero, or not finite).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,9 +58,113 @@ fn pivot_row(a: &[f64], n: usize, col: usize) -> usize {
     best
 }
 
+/// The LU factors of an N × N matrix by Gaussian elimination with partial pivoting (the
+/// pivots of [`pivot_row`]), on arrays of a fixed size the compiler unrolls: for a system a
+/// step solves again and again with one matrix. A zero or non-finite pivot is not refused
+/// here: its solutions are not finite, for the caller to find.
+#[derive(Clone, Copy, Debug)]
+pub struct SmallLu<const N: usize> {
+    /// U on and above the diagonal, L's multipliers below it.
+    a: [[f64; N]; N],
+    /// 1 / U's diagonal.
+    inverse: [f64; N],
+    /// The row swapped with row k at step k.
+    swaps: [usize; N],
+}
+
+impl<const N: usize> SmallLu<N> {
+    #[inline(always)]
+    pub fn new(mut a: [[f64; N]; N]) -> SmallLu<N> {
+        let mut inverse = [0.0; N];
+        let mut swaps = [0; N];
+        for k in 0..N {
+            let mut pivot = k;
+            for i in k + 1..N {
+                if a[i][k].abs().total_cmp(&a[pivot][k].abs()).is_ge() {
+                    pivot = i;
+                }
+            }
+            a.swap(k, pivot);
+            swaps[k] = pivot;
+            inverse[k] = 1.0 / a[k][k];
+            let (upper, lower) = a.split_at_mut(k + 1);
+            let pivot_row = &upper[k];
+            for row in lower {
+                let factor = row[k] * inverse[k];
+                row[k] = factor;
+                for (x, &y) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                    *x -= factor * y;
+                }
+            }
+        }
+        SmallLu { a, inverse, swaps }
+    }
+
+    /// x of a·x = b.
+    #[inline(always)]
+    pub fn solve(&self, mut b: [f64; N]) -> [f64; N] {
+        let a = &self.a;
+        // The rows' interchanges first, in their order: L's multipliers moved with the rows.
+        for (k, &swap) in self.swaps.iter().enumerate() {
+            b.swap(k, swap);
+        }
+        for k in 0..N {
+            for i in k + 1..N {
+                b[i] -= a[i][k] * b[k];
+            }
+        }
+        for k in (0..N).rev() {
+            let tail: f64 = (k + 1..N).map(|j| a[k][j] * b[j]).sum();
+            b[k] = (b[k] - tail) * self.inverse[k];
+        }
+        b
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The factors solve what the in-place solve does, to rounding, for a matrix whose first
+    /// pivot must be swapped (a zero on its diagonal), for two right-hand sides; a singular
+    /// matrix's solution is not finite.
+    #[test]
+    fn the_factors_solve_as_the_in_place_solve() {
+        let a: [[f64; 4]; 4] = std::array::from_fn(|r| {
+            std::array::from_fn(|c| {
+                if r == c && r == 0 {
+                    0.0
+                } else {
+                    ((r * 5 + c * 3) % 7) as f64 - 2.5
+                }
+            })
+        });
+        let lu = SmallLu::new(a);
+        for b in [[1.0, -2.0, 0.5, 3.0], [0.0, 0.0, 1.0, 0.0]] {
+            let mut flat: Vec<f64> = a.iter().flatten().copied().collect();
+            let mut want = b;
+            solve_dense(&mut flat, &mut want, 4).unwrap();
+            for (x, y) in lu.solve(b).iter().zip(want) {
+                assert!((x - y).abs() < 1e-13 * y.abs().max(1.0), "{x} vs {y}");
+            }
+        }
+        // Each column's largest entry below its diagonal: a swap at every step.
+        let a8: [[f64; 8]; 8] = std::array::from_fn(|r| {
+            std::array::from_fn(|c| {
+                let big = if r == (c + 1) % 8 { 10.0 } else { 0.0 };
+                ((r * 8 + c) as f64 * 0.37).sin() + big
+            })
+        });
+        let b8 = std::array::from_fn(|r| (r as f64 * 0.7).sin());
+        let mut flat: Vec<f64> = a8.iter().flatten().copied().collect();
+        let mut want = b8;
+        solve_dense(&mut flat, &mut want, 8).unwrap();
+        for (x, y) in SmallLu::new(a8).solve(b8).iter().zip(want) {
+            assert!((x - y).abs() < 1e-12 * y.abs().max(1.0), "{x} vs {y}");
+        }
+        let singular = SmallLu::new([[1.0, 2.0], [2.0, 4.0]]);
+        assert!(singular.solve([1.0, 1.0]).iter().any(|x| !x.is_finite()));
+    }
 
     #[test]
     fn the_dense_solve_solves() {
