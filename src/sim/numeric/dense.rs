@@ -11,6 +11,16 @@ pub struct Singular {
 /// row-major n × n (overwritten): for the small systems of a step, solved without
 /// allocating. `Err(Singular)` for a zero or non-finite pivot.
 pub fn solve_dense(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), Singular> {
+    // A car's eight wheels are the common size: there the elimination is compiled for n = 8
+    // (its loops unrolled, the bounds known), the same operations in the same order.
+    match n {
+        8 => eliminate(a, b, 8),
+        _ => eliminate(a, b, n),
+    }
+}
+
+#[inline(always)]
+fn eliminate(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), Singular> {
     let (a, b) = (&mut a[..n * n], &mut b[..n]);
     for col in 0..n {
         let pivot = pivot_row(a, n, col);
@@ -47,6 +57,7 @@ pub fn solve_dense(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), Singula
 
 /// The row from `col` on with the largest |a[row][col]|, the last of equals (as
 /// `Iterator::max_by` picks); a NaN ranks above every number, as `total_cmp` ranks it.
+#[inline(always)]
 fn pivot_row(a: &[f64], n: usize, col: usize) -> usize {
     let mut best = col;
     for i in col + 1..n {

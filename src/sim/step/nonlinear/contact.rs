@@ -170,7 +170,10 @@ impl SeriesContact {
         for _ in 0..NODE_ITERATIONS {
             let f = kappa * t * t + self.c_h * t * t * t - rhs;
             let next = t - f / (2.0 * kappa * t + 3.0 * self.c_h * t * t);
-            let done = (t - next).abs() <= 1e-15 * t;
+            // Newton's error after a step Δ is about g''/(2g')·Δ² ≤ Δ²/t here (g = κt² + C_H·t³),
+            // so a step under 1e-8·t leaves t within 1e-16 of it: one iteration fewer than
+            // waiting for a step of that size.
+            let done = (t - next).abs() <= 1e-8 * t;
             t = next.max(0.5 * t);
             if done {
                 break;

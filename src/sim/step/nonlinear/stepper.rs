@@ -16,6 +16,7 @@
 use nalgebra::{DMatrix, DVector};
 
 mod pieces;
+mod within;
 
 use super::contact::Spacing;
 use super::laws::ElementLaw;
@@ -30,6 +31,7 @@ use crate::sim::step::kernel::StepKernel;
 use crate::sim::step::rails::RailSamples;
 use crate::sim::step::record::Record;
 use pieces::{Spare, rails_at};
+use within::{engaged_share, lift_within};
 
 /// What an element is, for what a run reports of it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -108,6 +110,25 @@ const MAX_UNKNOWNS: usize = 24;
 /// Newton iterations before a step is declared unsolvable, and rounds of its active set.
 const MAX_NEWTON: usize = 60;
 const MAX_ROUNDS: usize = 8;
+
+/// The unknowns a step holds and Newton's room for them, kept by a run: zeroing a Jacobian
+/// of [`MAX_UNKNOWNS`]² at every solve was 8 % of a Hertz study's instructions.
+pub(super) struct Held {
+    /// The held unknowns [w̄; v] of the last step.
+    pub(super) g: Vec<f64>,
+    jacobian: Vec<f64>,
+    step: Vec<f64>,
+}
+
+impl Held {
+    fn new(m: usize) -> Held {
+        Held {
+            g: vec![0.0; m],
+            jacobian: vec![0.0; m * m],
+            step: vec![0.0; m],
+        }
+    }
+}
 
 /// The whole car's step with the nonlinear elements held implicitly.
 #[derive(Debug)]
@@ -199,7 +220,7 @@ impl NonlinearStepper {
         z: &mut [f64],
         (s, ratio): (&[f64], f64),
         nodes: &mut [[f64; 2]],
-        g: &mut [f64],
+        held: &mut Held,
     ) -> Result<(), SimError> {
         let spacing = Spacing { h: self.dt, ratio };
         let ns = self.kernel.ns;
@@ -218,10 +239,13 @@ impl NonlinearStepper {
         // Each series contact's compression at its last solve, where its node's Newton
         // starts the next (a few iterations fewer than from the step's start).
         let mut near = [0.0; MAX_UNKNOWNS];
-        self.solve((s, nodes, spacing), &y_free[..m], g, &mut near)?;
-        for (c, &gc) in g.iter().enumerate() {
+        self.solve((s, nodes, spacing), &y_free[..m], held, &mut near)?;
+        for (c, &gc) in held.g.iter().enumerate() {
             if gc != 0.0 {
-                for (xi, &h) in x.iter_mut().zip(self.gamma_h.column(c).iter()) {
+                // A column of Γ_H as its slice (contiguous, column-major): nalgebra's column
+                // iterator steps by a stride and was most of this function's time.
+                let column = &self.gamma_h.as_slice()[c * ns..(c + 1) * ns];
+                for (xi, &h) in x.iter_mut().zip(column) {
                     *xi += h * gc;
                 }
             }
@@ -243,14 +267,14 @@ impl NonlinearStepper {
         &self,
         at: (&[f64], &[[f64; 2]], Spacing),
         y_free: &[f64],
-        g: &mut [f64],
+        held: &mut Held,
         near: &mut [f64; MAX_UNKNOWNS],
     ) -> Result<(), SimError> {
         let s = at.0;
-        let (m, ne) = (g.len(), self.elements.len());
+        let (m, ne) = (held.g.len(), self.elements.len());
         let mut active = [false; MAX_UNKNOWNS];
         let mut sign = [0.0; MAX_UNKNOWNS];
-        g.fill(0.0);
+        held.g.fill(0.0);
         let mut y = [0.0; MAX_UNKNOWNS];
         y[..m].copy_from_slice(y_free);
         for _ in 0..MAX_ROUNDS {
@@ -264,9 +288,9 @@ impl NonlinearStepper {
                 for r in ne..m {
                     if !active[r] && y[r].abs() > l.i_max {
                         (active[r], sign[r], changed) = (true, y[r].signum(), true);
-                    } else if active[r] && g[r] * sign[r] > 0.0 {
+                    } else if active[r] && held.g[r] * sign[r] > 0.0 {
                         // The correction would push the current outwards: within the limit.
-                        (active[r], g[r], changed) = (false, 0.0, true);
+                        (active[r], held.g[r], changed) = (false, 0.0, true);
                     }
                 }
             }
@@ -274,8 +298,8 @@ impl NonlinearStepper {
                 return Ok(());
             }
             let limit = self.limit.map_or(0.0, |l| l.i_max);
-            self.newton(at, y_free, (&active[..m], &sign[..m], limit), (g, near))?;
-            self.predict(y_free, g, &mut y[..m]);
+            self.newton(at, y_free, (&active[..m], &sign[..m], limit), (held, near))?;
+            self.predict(y_free, &held.g, &mut y[..m]);
         }
         Ok(())
     }
@@ -296,8 +320,9 @@ impl NonlinearStepper {
         (s, nodes, spacing): (&[f64], &[[f64; 2]], Spacing),
         y_free: &[f64],
         (active, sign, i_max): (&[bool], &[f64], f64),
-        (g, near): (&mut [f64], &mut [f64; MAX_UNKNOWNS]),
+        (held, near): (&mut Held, &mut [f64; MAX_UNKNOWNS]),
     ) -> Result<(), SimError> {
+        let Held { g, jacobian, step } = held;
         let (m, ne) = (g.len(), self.elements.len());
         let mut index = [0; MAX_UNKNOWNS];
         let mut n = 0;
@@ -309,11 +334,9 @@ impl NonlinearStepper {
         for (a, &r) in index.iter().enumerate() {
             v[a] = g[r];
         }
-        let (mut jacobian, mut step) = ([0.0; MAX_UNKNOWNS * MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
-        let work = NewtonWork {
-            jacobian: &mut jacobian,
-            step: &mut step,
-        };
+        // Newton writes all of J and the residual it reads (n × n, n), so the room is reused as
+        // the last step left it.
+        let work = NewtonWork { jacobian, step };
         let mut y = [0.0; MAX_UNKNOWNS];
         let linearize = |v: &[f64], jac: &mut [f64], residual: &mut [f64]| {
             for (a, &r) in index.iter().enumerate() {
@@ -443,7 +466,7 @@ impl Stepper for NonlinearStepper {
         z[..ns].copy_from_slice(start);
         let (mut s, mut forces, mut rates) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
         let mut nodes = self.start_nodes(start, rails);
-        let mut g = vec![0.0; self.unknowns()];
+        let mut held = Held::new(self.unknowns());
         let mut spare = Spare::new(self, &z, &nodes);
         let inputs = rails.inputs();
         record
@@ -474,7 +497,7 @@ impl Stepper for NonlinearStepper {
             if last {
                 return;
             }
-            match self.advance((&mut z, &mut nodes), &s, &mut g, &mut spare) {
+            match self.advance((&mut z, &mut nodes), &s, &mut held, &mut spare) {
                 Ok(limiter) if window.index(k).is_some() => record.elements.limiter(&limiter),
                 Ok(_) => {}
                 Err(e) => failed = Some(e),
@@ -555,65 +578,4 @@ impl ElementRecord {
             }
         }
     }
-}
-
-/// The share of an interval on whose ends an element's engagement is `a` and `b` that it is
-/// engaged (engagement ≥ 0), the engagement linear in between.
-fn engaged_share(a: f64, b: f64) -> f64 {
-    match (a >= 0.0, b >= 0.0) {
-        (true, true) => 1.0,
-        (false, false) => 0.0,
-        (true, false) => a / (a - b),
-        (false, true) => b / (b - a),
-    }
-}
-
-/// Sub-intervals of an interval in which a wheel's lift is searched for its zeros.
-const LIFT_PIECES: usize = 16;
-
-/// The share of an interval of `h` that a wheel is off the rail and the lifts that start in
-/// it, from its lift −δ and the lift's rate at both ends, (m, ṁ): the lift is the cubic
-/// Hermite interpolant of both (of fourth order, where a straight line between the samples
-/// misplaces the crossings of a curved lift by up to a step and misses lifts shorter than
-/// one), its zeros found by bisection in each of [`LIFT_PIECES`] pieces that changes sign.
-fn lift_within((m0, r0): (f64, f64), (m1, r1): (f64, f64), h: f64) -> (f64, usize) {
-    let (d0, d1) = (h * r0, h * r1);
-    let at = |t: f64| {
-        let (t2, t3) = (t * t, t * t * t);
-        (2.0 * t3 - 3.0 * t2 + 1.0) * m0
-            + (t3 - 2.0 * t2 + t) * d0
-            + (-2.0 * t3 + 3.0 * t2) * m1
-            + (t3 - t2) * d1
-    };
-    let (mut share, mut lifts) = (0.0, 0);
-    let mut start = if m0 >= 0.0 { Some(0.0) } else { None };
-    let width = 1.0 / LIFT_PIECES as f64;
-    for k in 0..LIFT_PIECES {
-        let (lo, hi) = (k as f64 * width, (k + 1) as f64 * width);
-        let (a, b) = (at(lo), if k + 1 == LIFT_PIECES { m1 } else { at(hi) });
-        if (a >= 0.0) == (b >= 0.0) {
-            continue;
-        }
-        let (mut x, mut y) = (lo, hi);
-        for _ in 0..40 {
-            let mid = 0.5 * (x + y);
-            if (at(mid) >= 0.0) == (a >= 0.0) {
-                x = mid;
-            } else {
-                y = mid;
-            }
-        }
-        let zero = 0.5 * (x + y);
-        match start.take() {
-            Some(from) => share += zero - from,
-            None => {
-                start = Some(zero);
-                lifts += 1;
-            }
-        }
-    }
-    if let Some(from) = start {
-        share += 1.0 - from;
-    }
-    (share, lifts)
 }

@@ -9,7 +9,7 @@
 
 use nalgebra::DVector;
 
-use super::{CurrentLimit, Element, MAX_UNKNOWNS, NonlinearStepper};
+use super::{CurrentLimit, Element, Held, MAX_UNKNOWNS, NonlinearStepper};
 use crate::sim::car::model::N_RAIL;
 use crate::sim::car::model::StateSpace;
 use crate::sim::error::SimError;
@@ -74,24 +74,24 @@ impl NonlinearStepper {
         &self,
         (z, nodes): (&mut [f64], &mut [[f64; 2]]),
         s: &[f64],
-        g: &mut [f64],
+        held: &mut Held,
         spare: &mut Spare,
     ) -> Result<[f64; 4], SimError> {
         let Some(fine) = self.fine.as_deref() else {
-            return self.whole((z, nodes), s, g);
+            return self.whole((z, nodes), s, held);
         };
         spare.z.copy_from_slice(z);
         spare.nodes.copy_from_slice(nodes);
         let start = self.off_at(s, nodes);
         if !spare.turned && !start.contains(&true) {
-            let limiter = self.whole((z, nodes), s, g)?;
+            let limiter = self.whole((z, nodes), s, held)?;
             if !self.off_at_end(z, nodes, spare).contains(&true) {
                 return Ok(limiter);
             }
             z.copy_from_slice(&spare.z);
             nodes.copy_from_slice(&spare.nodes);
         }
-        let limiter = fine.pieces((z, nodes), g, &mut spare.s)?;
+        let limiter = fine.pieces((z, nodes), held, &mut spare.s)?;
         spare.turned = start != self.off_at_end(z, nodes, spare);
         Ok(limiter)
     }
@@ -101,11 +101,11 @@ impl NonlinearStepper {
         &self,
         (z, nodes): (&mut [f64], &mut [[f64; 2]]),
         s: &[f64],
-        g: &mut [f64],
+        held: &mut Held,
     ) -> Result<[f64; 4], SimError> {
         let before = self.currents(z);
-        self.step(z, (s, 1.0), nodes, g)?;
-        Ok(self.limiter_over(before, z, g))
+        self.step(z, (s, 1.0), nodes, held)?;
+        Ok(self.limiter_over(before, z, &held.g))
     }
 
     /// The wheels off the rail with the elements at `s`, their nodes at `nodes`.
@@ -134,7 +134,7 @@ impl NonlinearStepper {
     fn pieces(
         &self,
         (z, nodes): (&mut [f64], &mut [[f64; 2]]),
-        g: &mut [f64],
+        held: &mut Held,
         s: &mut [f64],
     ) -> Result<[f64; 4], SimError> {
         let ns = self.kernel.ns;
@@ -155,8 +155,11 @@ impl NonlinearStepper {
             }
             let before = self.currents(z);
             let ratio = if j == 0 { 1.0 / REFINE as f64 } else { 1.0 };
-            self.step(z, (s, ratio), nodes, g)?;
-            for (sum, e) in limiter.iter_mut().zip(self.limiter_over(before, z, g)) {
+            self.step(z, (s, ratio), nodes, held)?;
+            for (sum, e) in limiter
+                .iter_mut()
+                .zip(self.limiter_over(before, z, &held.g))
+            {
                 *sum += e;
             }
         }
