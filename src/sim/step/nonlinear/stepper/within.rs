@@ -1,5 +1,5 @@
 //! What a record learns of an element between two samples: the share of the interval it is
-//! engaged and, for a wheel, the lifts that start in it (docs/nonlinear.md §3).
+//! engaged and, for a wheel, the lifts that start in it (docs/nonlinear.md §2).
 
 /// The share of an interval on whose ends an element's engagement is `a` and `b` that it is
 /// engaged (engagement ≥ 0), the engagement linear in between.
