@@ -15,9 +15,10 @@
 
 use nalgebra::{DMatrix, SMatrix, SVector, Vector4};
 
+use super::powers::step_matrix;
 use crate::sim::car::model::StateSpace;
 use crate::sim::error::SimError;
-use crate::sim::numeric::dense::SmallLu;
+use crate::sim::numeric::dense::{SmallLu, dots_side_by_side};
 use crate::sim::step::contract::N_INPUT;
 use crate::sim::step::discretization::Discretization;
 use crate::sim::step::halves::MirrorSplit;
@@ -93,15 +94,9 @@ impl Reference {
 /// M of the step over z = [x; η; δ; v; g]: the car at A_ref, the rails a line and v a line
 /// (v̇ = g, ġ = 0) on the rows of the currents.
 pub fn line_matrix(ss: &StateSpace, first_current: usize) -> DMatrix<f64> {
-    let (ns, nr) = (ss.n_states(), ss.b_eta.ncols());
-    let (v, n) = (ns + 2 * nr, ns + 2 * nr + 8);
-    let mut m = DMatrix::zeros(n, n);
-    m.view_mut((0, 0), (ns, ns)).copy_from(&ss.a);
-    m.view_mut((0, ns), (ns, nr)).copy_from(&ss.b_eta);
-    m.view_mut((0, ns + nr), (ns, nr)).copy_from(&ss.b_deta);
-    for r in 0..nr {
-        m[(ns + r, ns + nr + r)] = 1.0;
-    }
+    let rails = step_matrix(ss);
+    let v = rails.nrows();
+    let mut m = rails.resize(v + 8, v + 8, 0.0);
     for j in 0..4 {
         m[(first_current + j, v + j)] = 1.0;
         m[(v + j, v + 4 + j)] = 1.0;
@@ -173,10 +168,8 @@ impl Collocation {
             _ => gamma_v[(first_current + r - 4, c)],
         });
         Ok(Collocation {
-            node: (0..v)
-                .flat_map(|c| (0..4).map(move |r| (r, c)))
-                .map(|rc| node[rc])
-                .collect(),
+            // Column-major, the 4 × v block is the four coefficients of each entry in turn.
+            node: node.columns(0, v).iter().copied().collect(),
             base,
             through,
             gamma_v,
@@ -185,27 +178,10 @@ impl Collocation {
         })
     }
 
-    /// The four currents at the node from [x_k; u_k] alone (the line 0): one pass over z,
-    /// the four sums side by side in two chains (the even entries and the odd), so that a sum
-    /// does not wait on the one before it (one chain of a dot product a current was most of
-    /// the solve).
+    /// The four currents at the node from [x_k; u_k] alone (the line 0), in two chains of
+    /// multiply-adds (one chain of a dot product a current was most of the solve).
     fn currents_at_node(&self, z: &[f64]) -> [f64; 4] {
-        let known = self.node.len() / 4;
-        let mut acc = [[0.0; 4]; 2];
-        let pairs = self.node.chunks_exact(8).zip(z[..known].chunks_exact(2));
-        for (column, pair) in pairs {
-            for j in 0..4 {
-                acc[0][j] += column[j] * pair[0];
-                acc[1][j] += column[4 + j] * pair[1];
-            }
-        }
-        if known % 2 == 1 {
-            let (column, last) = (&self.node[4 * (known - 1)..], z[known - 1]);
-            for j in 0..4 {
-                acc[0][j] += column[j] * last;
-            }
-        }
-        std::array::from_fn(|j| acc[0][j] + acc[1][j])
+        dots_side_by_side(&self.node, z)
     }
 
     /// The line of v for the step from z_k = [x_k; u_k] (its first ns + [`N_INPUT`] values)

@@ -15,7 +15,7 @@
 
 use nalgebra::DMatrix;
 
-use crate::sim::car::model::{Model, N_DOF};
+use crate::sim::car::model::{Model, N_DOF, StateSpace};
 use crate::sim::car::vehicle::Absorber;
 use crate::sim::error::SimError;
 use crate::sim::step::contract::Window;
@@ -87,6 +87,19 @@ impl<'a> Readings<'a> {
             ..self
         }
     }
+}
+
+/// M of ż = M·z over a step, z = [x; η; δ]: the rails a line (η̇ = δ, δ̇ = 0).
+pub fn step_matrix(ss: &StateSpace) -> DMatrix<f64> {
+    let (ns, nr) = (ss.n_states(), ss.b_eta.ncols());
+    let mut m = DMatrix::zeros(ns + 2 * nr, ns + 2 * nr);
+    m.view_mut((0, 0), (ns, ns)).copy_from(&ss.a);
+    m.view_mut((0, ns), (ns, nr)).copy_from(&ss.b_eta);
+    m.view_mut((0, ns + nr), (ns, nr)).copy_from(&ss.b_deta);
+    for r in 0..nr {
+        m[(ns + r, ns + nr + r)] = 1.0;
+    }
+    m
 }
 
 /// Q of ∫a·b: the symmetric part of e_a·bᵀ, b a sparse row over z of n values.

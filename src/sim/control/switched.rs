@@ -12,12 +12,14 @@ use super::between::{HALF, Inside, PER_STEP, WHOLE, between_instants};
 use super::clock::{Controller, ControllerState, Instant, Since};
 use super::law::Sensed;
 use super::powers::{
-    self, FIRST_CURRENT, FORMS, Machine, OuterSums, PowerForms, Readings, RecordIntegrals, currents,
+    self, FIRST_CURRENT, FORMS, Machine, OuterSums, PowerForms, Readings, RecordIntegrals,
+    currents, step_matrix,
 };
 use crate::sim::cancel::Cancel;
-use crate::sim::car::model::{Model, N_RAIL, StateSpace};
+use crate::sim::car::model::{Model, N_RAIL};
 use crate::sim::car::vehicle::Absorber;
 use crate::sim::error::SimError;
+use crate::sim::numeric::dense::dots_side_by_side;
 use crate::sim::step::contract::{Keeps, N_INPUT, State, Stepper, Window};
 use crate::sim::step::discretization::Discretization;
 use crate::sim::step::kernel::StepKernel;
@@ -136,41 +138,6 @@ fn transposed(m: &[f64], rows: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The eight sensor readings of z from their columns (n × 8, row-major): one pass over z,
-/// the eight sums side by side in vector registers, two chains (the even entries of z and
-/// the odd) so that a sum does not wait on the one before it.
-#[inline]
-fn eight_readings(columns: &[f64], z: &[f64]) -> [f64; 8] {
-    let mut acc = [[0.0; 8]; 2];
-    let mut pairs = columns.chunks_exact(16).zip(z.chunks_exact(2));
-    for (column, pair) in &mut pairs {
-        for r in 0..8 {
-            acc[0][r] += column[r] * pair[0];
-            acc[1][r] += column[8 + r] * pair[1];
-        }
-    }
-    if z.len() % 2 == 1 {
-        let (column, last) = (&columns[8 * (z.len() - 1)..], z[z.len() - 1]);
-        for r in 0..8 {
-            acc[0][r] += column[r] * last;
-        }
-    }
-    std::array::from_fn(|r| acc[0][r] + acc[1][r])
-}
-
-/// M of ż = M·z over a step, z = [x; η; δ]: the rails a line (η̇ = δ, δ̇ = 0).
-fn step_matrix(ss: &StateSpace) -> DMatrix<f64> {
-    let (ns, nr) = (ss.n_states(), ss.b_eta.ncols());
-    let mut m = DMatrix::zeros(ns + 2 * nr, ns + 2 * nr);
-    m.view_mut((0, 0), (ns, ns)).copy_from(&ss.a);
-    m.view_mut((0, ns), (ns, nr)).copy_from(&ss.b_eta);
-    m.view_mut((0, ns + nr), (ns, nr)).copy_from(&ss.b_deta);
-    for r in 0..nr {
-        m[(ns + r, ns + nr + r)] = 1.0;
-    }
-    m
-}
-
 /// What a run adds up for the record's powers: per combination the outer products of its
 /// whole steps and of its half steps in the record, and the half steps at the span's ends.
 struct Tally {
@@ -263,7 +230,7 @@ impl SwitchedStepper {
             return Stepped::Whole;
         }
         let combo = &self.combos[*c];
-        let sensed = eight_readings(&combo.mid_sensors, z);
+        let sensed: [f64; 8] = dots_side_by_side(&combo.mid_sensors, z);
         let reading: [Sensed; 4] = std::array::from_fn(|j| Sensed {
             v_body: sensed[2 * j],
             v_bogie: sensed[2 * j + 1],

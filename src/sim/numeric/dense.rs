@@ -59,10 +59,15 @@ fn eliminate(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), Singular> {
 /// `Iterator::max_by` picks); a NaN ranks above every number, as `total_cmp` ranks it.
 #[inline(always)]
 fn pivot_row(a: &[f64], n: usize, col: usize) -> usize {
-    let mut best = col;
-    for i in col + 1..n {
-        let (x, y) = (a[i * n + col].abs(), a[best * n + col].abs());
-        if x.total_cmp(&y).is_ge() {
+    largest_from(col, n, |i| a[i * n + col])
+}
+
+/// The index in `from..n` of the largest |entry(i)|, by [`pivot_row`]'s rule.
+#[inline(always)]
+fn largest_from(from: usize, n: usize, entry: impl Fn(usize) -> f64) -> usize {
+    let mut best = from;
+    for i in from + 1..n {
+        if entry(i).abs().total_cmp(&entry(best).abs()).is_ge() {
             best = i;
         }
     }
@@ -89,12 +94,7 @@ impl<const N: usize> SmallLu<N> {
         let mut inverse = [0.0; N];
         let mut swaps = [0; N];
         for k in 0..N {
-            let mut pivot = k;
-            for i in k + 1..N {
-                if a[i][k].abs().total_cmp(&a[pivot][k].abs()).is_ge() {
-                    pivot = i;
-                }
-            }
+            let pivot = largest_from(k, N, |i| a[i][k]);
             a.swap(k, pivot);
             swaps[k] = pivot;
             inverse[k] = 1.0 / a[k][k];
@@ -132,9 +132,54 @@ impl<const N: usize> SmallLu<N> {
     }
 }
 
+/// The K dot products of `z` with K columns laid out side by side (entry i of each at
+/// `columns[K·i..K·(i + 1)]`, over the first `columns.len() / K` entries of z): one pass over
+/// z, the K sums in vector registers in two chains (z's even entries and its odd) so that a
+/// sum does not wait on the one before it.
+#[inline]
+pub fn dots_side_by_side<const K: usize>(columns: &[f64], z: &[f64]) -> [f64; K] {
+    let known = columns.len() / K;
+    let mut acc = [[0.0; K]; 2];
+    for (column, pair) in columns.chunks_exact(2 * K).zip(z[..known].chunks_exact(2)) {
+        for r in 0..K {
+            acc[0][r] += column[r] * pair[0];
+            acc[1][r] += column[K + r] * pair[1];
+        }
+    }
+    if known % 2 == 1 {
+        let (column, last) = (&columns[K * (known - 1)..], z[known - 1]);
+        for r in 0..K {
+            acc[0][r] += column[r] * last;
+        }
+    }
+    std::array::from_fn(|r| acc[0][r] + acc[1][r])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Side by side, the sums are each column's dot product with z, for an odd and an even
+    /// number of entries, and z's entries past the columns' are not read.
+    #[test]
+    fn side_by_side_dots_are_the_dot_products() {
+        for n in [5, 6] {
+            let column =
+                |r: usize| -> Vec<f64> { (0..n).map(|i| ((i * 3 + r) as f64).sin()).collect() };
+            let columns: Vec<f64> = (0..n)
+                .flat_map(|i| (0..3).map(move |r| ((i * 3 + r) as f64).sin()))
+                .collect();
+            let z: Vec<f64> = (0..n + 2).map(|i| 1.0 + i as f64 * 0.25).collect();
+            let dots: [f64; 3] = dots_side_by_side(&columns, &z);
+            for (r, dot) in dots.iter().enumerate() {
+                let want: f64 = column(r).iter().zip(&z).map(|(a, b)| a * b).sum();
+                assert!(
+                    (dot - want).abs() < 1e-14 * want.abs().max(1.0),
+                    "{n}, {r}: {dot} vs {want}"
+                );
+            }
+        }
+    }
 
     /// The factors solve what the in-place solve does, to rounding, for a matrix whose first
     /// pivot must be swapped (a zero on its diagonal), for two right-hand sides; a singular

@@ -88,25 +88,22 @@ fn scan_for_lifts((m0, d0): (f64, f64), (m1, d1): (f64, f64)) -> (f64, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::track::GaussianNoise;
 
     /// Where the lift's cubic keeps its sign the quick answer is the scan's, and it answers
     /// (so it is used) for a wheel on the rail or off it with a margin; near a crossing it
-    /// leaves the scan to answer. The cases come from a fixed sequence around the bound's
-    /// edge: lifts of either sign, steps from nil to several times the lift.
+    /// leaves the scan to answer. The cases are drawn by the track's seeded normal noise:
+    /// lifts of either sign, steps from far below the lift to several times it.
     #[test]
     fn the_one_sided_answer_is_the_scans() {
         let mut answered = [0; 2];
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut noise = GaussianNoise::new(29, 0);
+        let mut next = || noise.next();
         for _ in 0..200_000 {
-            let m = [7e-5 * next(), 7e-5 * next()];
-            let scale = 10f64.powf(-6.0 + 3.0 * next().abs());
-            let d = [scale * next() / 1e-4, scale * next() / 1e-4].map(|x| x * 1e-5);
+            let m = [3.5e-5 * next(), 3.5e-5 * next()];
+            // Steps from 10⁻⁷ to 10⁻⁴ m, below and beyond the lifts' size.
+            let scale = 10f64.powf(-7.0 + next().abs().min(3.0));
+            let d = [scale * next(), scale * next()];
             let scan = scan_for_lifts((m[0], d[0]), (m[1], d[1]));
             if let Some(quick) = one_sided((m[0], d[0]), (m[1], d[1])) {
                 answered[quick.0 as usize] += 1;
