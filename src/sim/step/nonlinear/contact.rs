@@ -59,10 +59,26 @@ pub struct SeriesContact {
     pub c3: f64,
 }
 
-/// Where a node's Newton starts: the last solve's compression `near` of the same step where
-/// there was one on the rail, else the compression at the step's start.
+/// Where a node's Newton starts, as the root t = √δ it iterates on: the last solve's root
+/// `near` of the same step where there was one on the rail, else the step's start `delta_a`'s
+/// (0 off the rail: the cold start).
 fn start(near: f64, delta_a: f64) -> f64 {
-    if near > 0.0 { near } else { delta_a }
+    if near > 0.0 { near } else { root_of(delta_a) }
+}
+
+/// √δ on the rail, 0 off it.
+fn root_of(delta: f64) -> f64 {
+    if delta > 0.0 { delta.sqrt() } else { 0.0 }
+}
+
+/// A node's step solved: the node y_b, the compression δ_b with its derivative in the wheel's
+/// b, and √δ_b (0 off the rail), which the mean force and the next solve's start use as it is.
+#[derive(Clone, Copy, Debug)]
+struct NodeSolution {
+    y: f64,
+    delta: f64,
+    d_delta: f64,
+    root: f64,
 }
 
 /// Newton iterations of the node's scalar equation (it converges in a handful).
@@ -85,10 +101,17 @@ impl SeriesContact {
 
     /// The contact force F(δ) and its stiffness dF/dδ (both 0 off the rail).
     pub fn force_of(&self, delta: f64) -> (f64, f64) {
+        self.force_at(delta, root_of(delta))
+    }
+
+    /// [`Self::force_of`] with `root` = √δ already known: the node's Newton iterates on it,
+    /// and √ of its square in binary floating point is the root to the bit (below the smallest
+    /// normal square, where that fails, it is taken again), so the same numbers without a
+    /// square root each (seven a held force, five of them this).
+    fn force_at(&self, delta: f64, root: f64) -> (f64, f64) {
         if delta <= 0.0 {
             return (0.0, 0.0);
         }
-        let root = delta.sqrt();
         (self.c_h * delta * root, 1.5 * self.c_h * root)
     }
 
@@ -106,13 +129,13 @@ impl SeriesContact {
     /// increasing in δ, one root. Off the rail (the right side ≤ 0) δ_b ≤ 0 and the node
     /// relaxes freely. Newton starts from `near`, a compression close to the root, where it is
     /// positive (a few iterations fewer than from the cold bounds, and no cube root).
-    pub fn node_step(
-        &self,
-        b: f64,
-        [y_a, y_p]: [f64; 2],
-        step: Spacing,
-        near: f64,
-    ) -> (f64, f64, f64) {
+    pub fn node_step(&self, b: f64, node: [f64; 2], step: Spacing, near: f64) -> (f64, f64, f64) {
+        let n = self.node_solve(b, node, step, root_of(near));
+        (n.y, n.delta, n.d_delta)
+    }
+
+    /// [`Self::node_step`] started from the root `near` = √δ (0: the cold start), with √δ_b.
+    fn node_solve(&self, b: f64, [y_a, y_p]: [f64; 2], step: Spacing, near: f64) -> NodeSolution {
         let (h, w) = (step.h, step.ratio);
         let kappa = (1.0 + 2.0 * w) / (1.0 + w) * self.c_t / h + self.k_t;
         // Written so that ω = 1 is the constant step's arithmetic to the bit.
@@ -126,11 +149,15 @@ impl SeriesContact {
     /// own relaxation, exact: y_b = P/k_t + (y_a − P/k_t)·e^{−h·k_t/c_t}, and the step's
     /// otherwise (an exact relaxation that would reach the wheel keeps the step's too, so
     /// the force the step held, nil, stays the node's).
-    /// Newton starts from `near` where it is positive (the last solve's compression), else
+    /// Newton starts from `near` where it is positive (the root √δ of the last solve), else
     /// from the step's start.
     pub fn node_after(&self, (a, b): (f64, f64), node: [f64; 2], step: Spacing, near: f64) -> f64 {
         let delta_a = self.delta(a, node[0]);
-        let (y_b, delta_b, _) = self.node_step(b, node, step, start(near, delta_a));
+        let NodeSolution {
+            y: y_b,
+            delta: delta_b,
+            ..
+        } = self.node_solve(b, node, step, start(near, delta_a));
         let h = step.h;
         if self.c_t <= 0.0 || delta_a > 0.0 || delta_b > 0.0 {
             return y_b;
@@ -146,16 +173,23 @@ impl SeriesContact {
 
     /// The node at rest under the wheel at `s`: k_t·y = P − F(δ) (a run's start).
     pub fn rest(&self, s: f64) -> f64 {
-        self.node_with(s, 0.0, self.k_t, 0.0).0
+        self.node_with(s, 0.0, self.k_t, 0.0).y
     }
 
-    /// The root of κ·(y − base) = P − F(δ0 − b + y): (y, δ, dδ/db), Newton started from
-    /// the compression `near` where it is positive.
-    fn node_with(&self, b: f64, base: f64, kappa: f64, near: f64) -> (f64, f64, f64) {
+    /// The root of κ·(y − base) = P − F(δ0 − b + y), Newton started from the root `near` =
+    /// √δ where it is positive.
+    fn node_with(&self, b: f64, base: f64, kappa: f64, near: f64) -> NodeSolution {
         let rhs = self.load - kappa * (b - self.delta0 - base);
         if rhs <= 0.0 {
             let y = base + self.load / kappa;
-            return (y, self.delta(b, y), -1.0);
+            let delta = self.delta(b, y);
+            let root = root_of(delta);
+            return NodeSolution {
+                y,
+                delta,
+                d_delta: -1.0,
+                root,
+            };
         }
         // In t = √δ: κ·t² + C_H·t³ = rhs, convex and increasing; Newton from above (each
         // term alone reaching rhs bounds the root) decreases monotonically onto it, and from
@@ -163,7 +197,7 @@ impl SeriesContact {
         // capped by the first bound, which the cold start takes the smaller of with the second.
         let upper = (rhs / kappa).sqrt();
         let mut t = if near > 0.0 {
-            near.sqrt().min(upper)
+            near.min(upper)
         } else {
             upper.min((rhs / self.c_h).cbrt())
         };
@@ -180,8 +214,18 @@ impl SeriesContact {
             }
         }
         let delta = t * t;
-        let stiffness = self.force_of(delta).1;
-        (b - self.delta0 + delta, delta, -kappa / (kappa + stiffness))
+        let root = if delta >= f64::MIN_POSITIVE {
+            t
+        } else {
+            root_of(delta)
+        };
+        let stiffness = self.force_at(delta, root).1;
+        NodeSolution {
+            y: b - self.delta0 + delta,
+            delta,
+            d_delta: -kappa / (kappa + stiffness),
+            root,
+        }
     }
 
     /// The deviation held over a step of `h` from `a` to `b`, the node at `node` = [y_a, y_p]:
@@ -189,9 +233,9 @@ impl SeriesContact {
     /// the step (exact for the linear spring and the damper: −k3·(a+b)/2 − c3·(b − a)/h), with
     /// its derivative in b.
     ///
-    /// Its node's Newton starts from `near` where it is positive (a solve of the same step just
-    /// before, at a b close by), else from the step's start; `near` ← the compression at b (0
-    /// off the rail), for the next.
+    /// Its node's Newton starts from `near` where it is positive (the root √δ of a solve of the
+    /// same step just before, at a b close by), else from the step's start; `near` ← the root
+    /// √δ at b (0 off the rail), for the next.
     pub fn held(
         &self,
         (a, b): (f64, f64),
@@ -199,12 +243,14 @@ impl SeriesContact {
         near: &mut f64,
     ) -> (f64, f64) {
         let delta_a = self.delta(a, node[0]);
-        let (_, delta_b, d_delta) = self.node_step(b, node, step, start(*near, delta_a));
-        *near = delta_b.max(0.0);
+        let root_a = root_of(delta_a);
+        let start = if *near > 0.0 { *near } else { root_a };
+        let n = self.node_solve(b, node, step, start);
+        *near = n.root;
         let h = step.h;
-        let (mean, slope) = self.mean_force(delta_a, delta_b);
+        let (mean, slope) = self.mean_force_at((delta_a, root_a), (n.delta, n.root));
         let held = mean - self.load + 0.5 * self.k3 * (a + b) + self.c3 * (b - a) / h;
-        (held, slope * d_delta + 0.5 * self.k3 + self.c3 / h)
+        (held, slope * n.d_delta + 0.5 * self.k3 + self.c3 / h)
     }
 
     /// The contact force held over a step from the compression `da` to `db`, and its
@@ -215,8 +261,13 @@ impl SeriesContact {
     /// V = Q + ½k_t·y² − P·y: the step conserves the car's energy. Both means are of second
     /// order, so F̄ is too.
     pub fn mean_force(&self, da: f64, db: f64) -> (f64, f64) {
-        let ((fa, _), (fb, kb)) = (self.force_of(da), self.force_of(db));
-        let (q_mean, k_bar) = self.secants(da, db);
+        self.mean_force_at((da, root_of(da)), (db, root_of(db)))
+    }
+
+    /// [`Self::mean_force`] with the roots √δ of both ends known (0 off the rail).
+    fn mean_force_at(&self, (da, ra): (f64, f64), (db, rb): (f64, f64)) -> (f64, f64) {
+        let ((fa, _), (fb, kb)) = (self.force_at(da, ra), self.force_at(db, rb));
+        let (q_mean, k_bar) = self.secants((da, ra), (db, rb));
         let trapezoid = 0.5 * (fa + fb);
         let r = k_bar / (k_bar + self.k_t);
         let mean = q_mean + r * (trapezoid - q_mean);
@@ -235,11 +286,10 @@ impl SeriesContact {
 
     /// (Q(db) − Q(da))/(db − da) and (F(db) − F(da))/(db − da), written in t = √δ without
     /// the difference of nearly equal numbers when both are on the rail.
-    fn secants(&self, da: f64, db: f64) -> (f64, f64) {
+    fn secants(&self, (da, a): (f64, f64), (db, b): (f64, f64)) -> (f64, f64) {
         let c = self.c_h;
         match (da > 0.0, db > 0.0) {
             (true, true) => {
-                let (a, b) = (da.sqrt(), db.sqrt());
                 let q = a.powi(4) + a.powi(3) * b + a * a * b * b + a * b.powi(3) + b.powi(4);
                 (0.4 * c * q / (a + b), c * (a * a + a * b + b * b) / (a + b))
             }
@@ -337,6 +387,24 @@ mod tests {
             let residual = (c.c_t * rate + c.k_t * y_b - c.load + f) / c.load;
             assert!(residual.abs() < 1e-11, "{b} {y_a}: {residual}");
         }
+    }
+
+    /// What [`SeriesContact::force_at`] relies on: √ of a root's square, rounded, is the root
+    /// to the bit, over the roots a compression has (10⁻⁷ to 1 m^½) and beyond. A mistake in
+    /// it (a root taken as t·(1 + ε)) fails here.
+    #[test]
+    fn the_root_of_a_rounded_square_is_the_root() {
+        let mut t: f64 = 1e-12;
+        let mut checked = 0;
+        while t < 1e3 {
+            for k in 0..997u64 {
+                let r = f64::from_bits(t.to_bits() + k * 7919);
+                assert_eq!((r * r).sqrt(), r, "{r:e}");
+                checked += 1;
+            }
+            t *= 1.013;
+        }
+        assert!(checked > 1_000_000, "{checked}");
     }
 
     /// The node's root does not depend on where its Newton starts: from far below, just

@@ -199,8 +199,8 @@ impl ElementLaw {
     /// The deviation held over a step of `h` from a to b, the node at `node` (at k and k−1; the
     /// discrete gradient of the potential, and for a linear contact the support's damping
     /// taken away for the share of the step off the rail), with its derivative in b. A series
-    /// contact's node is solved from `near` (the compression of the step's last solve, 0 for
-    /// none), which it sets to the new one's.
+    /// contact's node is solved from `near` (the root √δ of the compression of the step's last
+    /// solve, 0 for none), which it sets to the new one's.
     pub fn held(
         &self,
         a: f64,

@@ -236,8 +236,8 @@ impl NonlinearStepper {
             let ne = self.elements.len();
             y_free[ne..m].copy_from_slice(&x[l.first_current..l.first_current + 4]);
         }
-        // Each series contact's compression at its last solve, where its node's Newton
-        // starts the next (a few iterations fewer than from the step's start).
+        // Each series contact's √ of its compression at its last solve, where its node's
+        // Newton starts the next (a few iterations fewer than from the step's start).
         let mut near = [0.0; MAX_UNKNOWNS];
         self.solve((s, nodes, spacing), &y_free[..m], held, &mut near)?;
         for (c, &gc) in held.g.iter().enumerate() {
