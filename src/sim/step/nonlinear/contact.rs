@@ -28,16 +28,38 @@
 /// The spacing of a node's step: its length h and its ratio ω = h/h_prev to the step before,
 /// for the BDF2 of variable step (a step refined into pieces starts its first piece at
 /// ω = 1/N from the steps of the record's spacing).
+///
+/// It carries what every solve of a step shares, computed once a step rather than at each of
+/// the step's 32 solves of its wheels' nodes: 1/h and the BDF2's coefficients of ω.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spacing {
     pub h: f64,
     pub ratio: f64,
+    /// 1/h.
+    inv_h: f64,
+    /// The variable-step BDF2's α = (1 + 2ω)/(1 + ω), 2β = 2·(1 + ω) and 2γ = 2ω²/(1 + ω).
+    alpha: f64,
+    two_beta: f64,
+    two_gamma: f64,
 }
 
 impl Spacing {
+    /// A step of `h` after one of h/`ratio`.
+    pub fn new(h: f64, ratio: f64) -> Spacing {
+        let w = ratio;
+        Spacing {
+            h,
+            ratio,
+            inv_h: 1.0 / h,
+            alpha: (1.0 + 2.0 * w) / (1.0 + w),
+            two_beta: 2.0 * (1.0 + w),
+            two_gamma: 2.0 * w * w / (1.0 + w),
+        }
+    }
+
     /// Steps of `h` after steps of `h`.
     pub fn uniform(h: f64) -> Spacing {
-        Spacing { h, ratio: 1.0 }
+        Spacing::new(h, 1.0)
     }
 }
 
@@ -136,12 +158,11 @@ impl SeriesContact {
 
     /// [`Self::node_step`] started from the root `near` = √δ (0: the cold start), with √δ_b.
     fn node_solve(&self, b: f64, [y_a, y_p]: [f64; 2], step: Spacing, near: f64) -> NodeSolution {
-        let (h, w) = (step.h, step.ratio);
-        let kappa = (1.0 + 2.0 * w) / (1.0 + w) * self.c_t / h + self.k_t;
-        // Written so that ω = 1 is the constant step's arithmetic to the bit.
-        let base =
-            0.5 * self.c_t / h * (2.0 * (1.0 + w) * y_a - 2.0 * w * w / (1.0 + w) * y_p) / kappa;
-        self.node_with(b, base, kappa, near)
+        let damping = self.c_t * step.inv_h;
+        let kappa = step.alpha * damping + self.k_t;
+        let inv_kappa = 1.0 / kappa;
+        let base = 0.5 * damping * (step.two_beta * y_a - step.two_gamma * y_p) * inv_kappa;
+        self.node_with(b, base, (kappa, inv_kappa), near)
     }
 
     /// The node at the end of a step the wheel spends off the rail, from `a` to `b`: where
@@ -173,15 +194,21 @@ impl SeriesContact {
 
     /// The node at rest under the wheel at `s`: k_t·y = P − F(δ) (a run's start).
     pub fn rest(&self, s: f64) -> f64 {
-        self.node_with(s, 0.0, self.k_t, 0.0).y
+        self.node_with(s, 0.0, (self.k_t, 1.0 / self.k_t), 0.0).y
     }
 
-    /// The root of κ·(y − base) = P − F(δ0 − b + y), Newton started from the root `near` =
-    /// √δ where it is positive.
-    fn node_with(&self, b: f64, base: f64, kappa: f64, near: f64) -> NodeSolution {
+    /// The root of κ·(y − base) = P − F(δ0 − b + y) (with 1/κ), Newton started from the root
+    /// `near` = √δ where it is positive.
+    fn node_with(
+        &self,
+        b: f64,
+        base: f64,
+        (kappa, inv_kappa): (f64, f64),
+        near: f64,
+    ) -> NodeSolution {
         let rhs = self.load - kappa * (b - self.delta0 - base);
         if rhs <= 0.0 {
-            let y = base + self.load / kappa;
+            let y = base + self.load * inv_kappa;
             let delta = self.delta(b, y);
             let root = root_of(delta);
             return NodeSolution {
@@ -195,7 +222,7 @@ impl SeriesContact {
         // term alone reaching rhs bounds the root) decreases monotonically onto it, and from
         // below its first step lands above the root (convexity). A start near the root is
         // capped by the first bound, which the cold start takes the smaller of with the second.
-        let upper = (rhs / kappa).sqrt();
+        let upper = (rhs * inv_kappa).sqrt();
         let mut t = if near > 0.0 {
             near.min(upper)
         } else {
@@ -247,10 +274,10 @@ impl SeriesContact {
         let start = if *near > 0.0 { *near } else { root_a };
         let n = self.node_solve(b, node, step, start);
         *near = n.root;
-        let h = step.h;
         let (mean, slope) = self.mean_force_at((delta_a, root_a), (n.delta, n.root));
-        let held = mean - self.load + 0.5 * self.k3 * (a + b) + self.c3 * (b - a) / h;
-        (held, slope * n.d_delta + 0.5 * self.k3 + self.c3 / h)
+        let damping = self.c3 * step.inv_h;
+        let held = mean - self.load + 0.5 * self.k3 * (a + b) + damping * (b - a);
+        (held, slope * n.d_delta + 0.5 * self.k3 + damping)
     }
 
     /// The contact force held over a step from the compression `da` to `db`, and its
@@ -269,15 +296,19 @@ impl SeriesContact {
         let ((fa, _), (fb, kb)) = (self.force_at(da, ra), self.force_at(db, rb));
         let (q_mean, k_bar) = self.secants((da, ra), (db, rb));
         let trapezoid = 0.5 * (fa + fb);
-        let r = k_bar / (k_bar + self.k_t);
+        // One division for each of the three denominators (the divisions were most of the
+        // function's time).
+        let inv_series = 1.0 / (k_bar + self.k_t);
+        let r = k_bar * inv_series;
         let mean = q_mean + r * (trapezoid - q_mean);
         let gap = db - da;
         if gap.abs() <= 1e-6 * (da.abs() + db.abs()) {
             return (mean, 0.5 * kb);
         }
-        let d_q = (fb - q_mean) / gap;
-        let d_k = (kb - k_bar) / gap;
-        let d_r = self.k_t / (k_bar + self.k_t).powi(2) * d_k;
+        let inv_gap = 1.0 / gap;
+        let d_q = (fb - q_mean) * inv_gap;
+        let d_k = (kb - k_bar) * inv_gap;
+        let d_r = self.k_t * inv_series * inv_series * d_k;
         (
             mean,
             d_q + d_r * (trapezoid - q_mean) + r * (0.5 * kb - d_q),
@@ -291,7 +322,8 @@ impl SeriesContact {
         match (da > 0.0, db > 0.0) {
             (true, true) => {
                 let q = a.powi(4) + a.powi(3) * b + a * a * b * b + a * b.powi(3) + b.powi(4);
-                (0.4 * c * q / (a + b), c * (a * a + a * b + b * b) / (a + b))
+                let inv = 1.0 / (a + b);
+                (0.4 * c * q * inv, c * (a * a + a * b + b * b) * inv)
             }
             (false, false) => (0.0, 0.0),
             _ => {
@@ -379,7 +411,7 @@ mod tests {
         let (h, w) = (2.5e-4, 0.25);
         let (tb, ta, tp) = (0.0, -h, -h - h / w);
         for (b, y_a, y_p) in [(2e-4, 1e-4, 0.2e-4), (-1e-3, 0.0, 1e-5), (3e-3, 5e-4, 4e-4)] {
-            let (y_b, delta, _) = c.node_step(b, [y_a, y_p], Spacing { h, ratio: w }, 0.0);
+            let (y_b, delta, _) = c.node_step(b, [y_a, y_p], Spacing::new(h, w), 0.0);
             let rate = y_b * (1.0 / (tb - ta) + 1.0 / (tb - tp))
                 + y_a * (tb - tp) / ((ta - tb) * (ta - tp))
                 + y_p * (tb - ta) / ((tp - tb) * (tp - ta));

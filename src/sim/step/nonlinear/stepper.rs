@@ -222,7 +222,7 @@ impl NonlinearStepper {
         nodes: &mut [[f64; 2]],
         held: &mut Held,
     ) -> Result<(), SimError> {
-        let spacing = Spacing { h: self.dt, ratio };
+        let spacing = Spacing::new(self.dt, ratio);
         let ns = self.kernel.ns;
         let eta_next = rails_at(&z[ns..], self.dt);
         self.kernel.step(z);
