@@ -222,11 +222,16 @@ impl SeriesContact {
         // term alone reaching rhs bounds the root) decreases monotonically onto it, and from
         // below its first step lands above the root (convexity). A start near the root is
         // capped by the first bound, which the cold start takes the smaller of with the second.
-        let upper = (rhs * inv_kappa).sqrt();
-        let mut t = if near > 0.0 {
-            near.min(upper)
+        // The bound's square root is taken only where it is the start: a warm start below it
+        // (nearly every solve) is told by its square, off the chain of dependent operations
+        // that a Newton iteration waits on.
+        let upper_squared = rhs * inv_kappa;
+        let mut t = if near > 0.0 && near * near <= upper_squared {
+            near
+        } else if near > 0.0 {
+            upper_squared.sqrt()
         } else {
-            upper.min((rhs / self.c_h).cbrt())
+            upper_squared.sqrt().min((rhs / self.c_h).cbrt())
         };
         for _ in 0..NODE_ITERATIONS {
             let f = kappa * t * t + self.c_h * t * t * t - rhs;
