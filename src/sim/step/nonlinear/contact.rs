@@ -126,10 +126,10 @@ impl SeriesContact {
         self.force_at(delta, root_of(delta))
     }
 
-    /// [`Self::force_of`] with `root` = √δ already known: the node's Newton iterates on it,
-    /// and √ of its square in binary floating point is the root to the bit (below the smallest
-    /// normal square, where that fails, it is taken again), so the same numbers without a
-    /// square root each (seven a held force, five of them this).
+    /// [`Self::force_of`] with `root` = √δ already known. The node's Newton iterates on the
+    /// root, and in binary floating point √ of a root's rounded square is the root to the bit,
+    /// so handing it on gives the same numbers without taking the root again (a held force
+    /// took seven square roots, five of them here).
     fn force_at(&self, delta: f64, root: f64) -> (f64, f64) {
         if delta <= 0.0 {
             return (0.0, 0.0);
@@ -246,6 +246,8 @@ impl SeriesContact {
             }
         }
         let delta = t * t;
+        // √(t²) = t holds where t² is a normal number; below it (a wheel a hair's breadth on
+        // the rail) the root is taken from δ, as the force would take it.
         let root = if delta >= f64::MIN_POSITIVE {
             t
         } else {
@@ -426,9 +428,10 @@ mod tests {
         }
     }
 
-    /// What [`SeriesContact::force_at`] relies on: √ of a root's square, rounded, is the root
-    /// to the bit, over the roots a compression has (10⁻⁷ to 1 m^½) and beyond. A mistake in
-    /// it (a root taken as t·(1 + ε)) fails here.
+    /// What [`SeriesContact::force_at`] relies on, checked on the arithmetic the tests run
+    /// on: √ of a root's rounded square is the root to the bit, over the roots a compression
+    /// has (10⁻⁷ to 1 m^½) and far beyond. That handing the root on changed no result was
+    /// checked on whole studies, byte for byte (docs/performance.md).
     #[test]
     fn the_root_of_a_rounded_square_is_the_root() {
         let mut t: f64 = 1e-12;
