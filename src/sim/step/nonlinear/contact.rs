@@ -218,21 +218,7 @@ impl SeriesContact {
                 root,
             };
         }
-        // In t = √δ: κ·t² + C_H·t³ = rhs, convex and increasing; Newton from above (each
-        // term alone reaching rhs bounds the root) decreases monotonically onto it, and from
-        // below its first step lands above the root (convexity). A start near the root is
-        // capped by the first bound, which the cold start takes the smaller of with the second.
-        // The bound's square root is taken only where it is the start: a warm start below it
-        // (nearly every solve) is told by its square, off the chain of dependent operations
-        // that a Newton iteration waits on.
-        let upper_squared = rhs * inv_kappa;
-        let mut t = if near > 0.0 && near * near <= upper_squared {
-            near
-        } else if near > 0.0 {
-            upper_squared.sqrt()
-        } else {
-            upper_squared.sqrt().min((rhs / self.c_h).cbrt())
-        };
+        let mut t = self.node_start(near, rhs, inv_kappa);
         for _ in 0..NODE_ITERATIONS {
             let f = kappa * t * t + self.c_h * t * t * t - rhs;
             let next = t - f / (2.0 * kappa * t + 3.0 * self.c_h * t * t);
@@ -259,6 +245,25 @@ impl SeriesContact {
             delta,
             d_delta: -kappa / (kappa + stiffness),
             root,
+        }
+    }
+
+    /// Where the Newton of [`Self::node_with`] starts, in t = √δ, for the right side `rhs` > 0.
+    ///
+    /// κ·t² + C_H·t³ = rhs is convex and increasing in t; Newton from above (each term alone
+    /// reaching rhs bounds the root) decreases monotonically onto it, and from below its first
+    /// step lands above the root (convexity). A start `near` the root is capped by the first
+    /// bound, which the cold start takes the smaller of with the second. The bound's square
+    /// root is taken only where it is the start: a warm start below it (nearly every solve) is
+    /// told by its square, off the chain of dependent operations a Newton iteration waits on.
+    fn node_start(&self, near: f64, rhs: f64, inv_kappa: f64) -> f64 {
+        let upper_squared = rhs * inv_kappa;
+        if near > 0.0 && near * near <= upper_squared {
+            near
+        } else if near > 0.0 {
+            upper_squared.sqrt()
+        } else {
+            upper_squared.sqrt().min((rhs / self.c_h).cbrt())
         }
     }
 
