@@ -10,8 +10,8 @@ use crate::sim::error::SimError;
 
 /// The recurrence x_{k+1} = Φ·x_k + Γ·u_k, the one inherently sequential part of a run.
 ///
-/// [Φ, Γ] is stored column-major with its rows padded to a multiple of 4 (`stride`), so that
-/// `x_{k+1} += column_j·z_j` (z = [x_k; u_k]) runs over whole SIMD vectors. On processors with
+/// [Φ, Γ] is stored column-major with its rows padded to a multiple of 4 or 8 (`stride`), so
+/// that `x_{k+1} += column_j·z_j` (z = [x_k; u_k]) runs over whole SIMD vectors. On processors with
 /// AVX2 and FMA a kernel that keeps the whole new state in vector registers is chosen at run
 /// time (the binary itself stays portable); elsewhere a plain loop the compiler vectorizes.
 #[derive(Debug)]
@@ -48,13 +48,34 @@ pub fn has_avx512() -> bool {
     })
 }
 
+/// The rows of a column of [Φ, Γ]: `ns` padded to whole 4-row vectors, or to whole 8-row
+/// vectors where the 8-row kernel runs and that pads at most 4 rows (the `spring` car's even
+/// half: 20 rows as three 8-row vectors instead of five 4-row ones). The padding rows are
+/// zeros, so each row's chain of multiply-adds and its bits are the same either way.
+fn stride_for(ns: usize, n_in: usize) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    let wide = has_avx512();
+    #[cfg(not(target_arch = "x86_64"))]
+    let wide = false;
+    let eight = ns.div_ceil(8) * 8;
+    if wide && eight - ns <= 4 && eight <= ns + n_in {
+        eight
+    } else {
+        ns.div_ceil(4) * 4
+    }
+}
+
 /// Rows the step kernel holds on the stack (38 states for `electromechanical`, 34 for `spring`).
 const MAX_STRIDE: usize = 64;
 
 impl StepKernel {
     pub fn new(phi: &DMatrix<f64>, gamma: &DMatrix<f64>) -> Self {
+        StepKernel::with_stride(phi, gamma, stride_for(phi.nrows(), gamma.ncols()))
+    }
+
+    /// The kernel with columns of `stride` rows.
+    fn with_stride(phi: &DMatrix<f64>, gamma: &DMatrix<f64>, stride: usize) -> Self {
         let (ns, n_in) = (phi.nrows(), gamma.ncols());
-        let stride = ns.div_ceil(4) * 4;
         assert!(stride <= MAX_STRIDE, "{ns} states: at most {MAX_STRIDE}");
         assert!(n_in <= MAX_INPUT && stride <= ns + n_in, "{n_in} inputs");
         let len = stride * (ns + n_in);
@@ -245,13 +266,19 @@ mod tests {
     /// A kernel of `ns` states and `n_in` inputs (a contraction, so that 200 steps stay
     /// bounded) and a state with inputs to start from.
     fn kernel_and_start(ns: usize, n_in: usize) -> (StepKernel, usize, Vec<f64>) {
+        let (phi, gamma, start) = matrices_and_start(ns, n_in);
+        (StepKernel::new(&phi, &gamma), ns, start)
+    }
+
+    /// The Φ, Γ and start of [`kernel_and_start`].
+    fn matrices_and_start(ns: usize, n_in: usize) -> (DMatrix<f64>, DMatrix<f64>, Vec<f64>) {
         let entry = |i: usize, j: usize| (((i * 31 + j * 17) % 23) as f64 - 11.0) / 11.0;
         let phi = DMatrix::from_fn(ns, ns, |i, j| 0.9 * entry(i, j) / ns as f64);
         let gamma = DMatrix::from_fn(ns, n_in, |i, j| entry(i + 5, j) * 1e-2);
         let start = (0..ns + n_in)
             .map(|k| ((k * 7919) % 13) as f64 * 1e-3 - 6e-3)
             .collect();
-        (StepKernel::new(&phi, &gamma), ns, start)
+        (phi, gamma, start)
     }
 
     /// The sizes the runs step: the electromechanical car's halves (22, 16) and whole (38),
@@ -318,6 +345,37 @@ mod tests {
             let (a, b) = stepped_apart(&setup, wide, narrow);
             assert_eq!(a, b, "{ns} states");
         }
+    }
+
+    /// The spring car's even half, 20 rows, is padded to 24 for the 8-row kernel (what a run
+    /// on an AVX-512 processor gets): the same bits as its 20 rows by the 4-row kernel.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn a_half_padded_for_the_avx512_step_keeps_the_bits_of_the_avx2_step() {
+        use std::arch::is_x86_feature_detected as has;
+        if !(has!("avx512f") && has!("avx2") && has!("fma") && has_avx512()) {
+            eprintln!("no AVX-512F here: the 8-row kernel is not run on this machine");
+            return;
+        }
+        let (phi, gamma, start) = matrices_and_start(20, 8);
+        let (wide, narrow, ns) = (
+            StepKernel::new(&phi, &gamma),
+            StepKernel::with_stride(&phi, &gamma, 20),
+            20,
+        );
+        assert_eq!(wide.stride, 24);
+        let (mut a, mut b) = (start.clone(), start.clone());
+        for _ in 0..200 {
+            a[ns..].copy_from_slice(&start[ns..]);
+            b[ns..].copy_from_slice(&start[ns..]);
+            // SAFETY: the features were detected above; the strides are 24 = 8·3 and 20 = 4·5.
+            unsafe {
+                wide.step_avx512::<3>(&mut a);
+                narrow.step_avx::<5>(&mut b);
+            }
+        }
+        assert!(a[..ns].iter().any(|v| v.abs() > 1e-6), "the state vanished");
+        assert_eq!(a[..ns], b[..ns], "the spring car's even half");
     }
 
     /// The portable path, which runs on processors without AVX2/FMA, gives the state the
