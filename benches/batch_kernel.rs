@@ -139,8 +139,7 @@ fn step_both<const R: usize, const K: usize>(
 /// Whether AVX-512F is here (the library's kernel then uses its own 8-row kernel too).
 fn wide() -> bool {
     #[cfg(target_arch = "x86_64")]
-    return std::arch::is_x86_feature_detected!("avx512f")
-        && metrodyn::sim::step::kernel::has_avx512();
+    return metrodyn::sim::step::kernel::has_avx512();
     #[cfg(not(target_arch = "x86_64"))]
     false
 }

@@ -11,9 +11,10 @@ use crate::sim::error::SimError;
 /// The recurrence x_{k+1} = Φ·x_k + Γ·u_k, the one inherently sequential part of a run.
 ///
 /// [Φ, Γ] is stored column-major with its rows padded to a multiple of 4 or 8 (`stride`), so
-/// that `x_{k+1} += column_j·z_j` (z = [x_k; u_k]) runs over whole SIMD vectors. On processors with
-/// AVX2 and FMA a kernel that keeps the whole new state in vector registers is chosen at run
-/// time (the binary itself stays portable); elsewhere a plain loop the compiler vectorizes.
+/// that `x_{k+1} += column_j·z_j` (z = [x_k; u_k]) runs over whole SIMD vectors. On
+/// processors with AVX2 and FMA a kernel that keeps the whole new state in vector registers
+/// is chosen at run time (the binary itself stays portable); elsewhere a plain loop the
+/// compiler vectorizes.
 #[derive(Debug)]
 pub struct StepKernel {
     pub ns: usize,

@@ -23,7 +23,7 @@
 //! the wheel force at 45 Hz and 1 ms); with c_t = 0 it is the node's balance at every step's
 //! end (an algebraic node: the undamped car's series spring). A run starts with the node at
 //! rest under the wheel (y_p = y_a). The wheel is held F̄ = F_Q + r·(F_T − F_Q) over the step
-//! ([`SeriesContact::mean_force`]).
+//! (`SeriesContact::mean_force_at`).
 
 /// The spacing of a node's step: its length h and its ratio ω = h/h_prev to the step before,
 /// for the BDF2 of variable step (a step refined into pieces starts its first piece at
@@ -34,7 +34,6 @@
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spacing {
     pub h: f64,
-    pub ratio: f64,
     /// 1/h.
     inv_h: f64,
     /// The variable-step BDF2's α = (1 + 2ω)/(1 + ω), 2β = 2·(1 + ω) and 2γ = 2ω²/(1 + ω).
@@ -49,7 +48,6 @@ impl Spacing {
         let w = ratio;
         Spacing {
             h,
-            ratio,
             inv_h: 1.0 / h,
             alpha: (1.0 + 2.0 * w) / (1.0 + w),
             two_beta: 2.0 * (1.0 + w),
@@ -143,20 +141,15 @@ impl SeriesContact {
     }
 
     /// The node at the step's end from `node` = [y_a, y_p] (at k and k−1), the wheel at `b`:
-    /// (y_b, δ_b, dδ_b/db).
+    /// y_b, δ_b, dδ_b/db and √δ_b.
     ///
     /// The step reads κ·(y_b − ŷ) = P − F(δ_b), κ = α·c_t/h + k_t, ŷ = c_t·(β·y_a − γ·y_p)/(hκ),
     /// with the variable-step BDF2's α = (1 + 2ω)/(1 + ω), β = 1 + ω, γ = ω²/(1 + ω) (3/2, 2
     /// and 1/2 at ω = 1); with y_b = b − δ0 + δ_b: κ·δ + C_H·δ^{3/2} = P − κ·(b − δ0 − ŷ),
     /// increasing in δ, one root. Off the rail (the right side ≤ 0) δ_b ≤ 0 and the node
-    /// relaxes freely. Newton starts from `near`, a compression close to the root, where it is
-    /// positive (a few iterations fewer than from the cold bounds, and no cube root).
-    pub fn node_step(&self, b: f64, node: [f64; 2], step: Spacing, near: f64) -> (f64, f64, f64) {
-        let n = self.node_solve(b, node, step, root_of(near));
-        (n.y, n.delta, n.d_delta)
-    }
-
-    /// [`Self::node_step`] started from the root `near` = √δ (0: the cold start), with √δ_b.
+    /// relaxes freely. Newton starts from `near`, the root √δ of a compression close to the
+    /// root, where it is positive (a few iterations fewer than from the cold bounds, and no
+    /// cube root); 0 is the cold start.
     fn node_solve(&self, b: f64, [y_a, y_p]: [f64; 2], step: Spacing, near: f64) -> NodeSolution {
         let damping = self.c_t * step.inv_h;
         let kappa = step.alpha * damping + self.k_t;
@@ -166,7 +159,7 @@ impl SeriesContact {
     }
 
     /// The node at the end of a step the wheel spends off the rail, from `a` to `b`: where
-    /// the contact force is nil at both ends (by the step of [`Self::node_step`]), the node's
+    /// the contact force is nil at both ends (by the step of [`Self::node_solve`]), the node's
     /// own relaxation, exact: y_b = P/k_t + (y_a − P/k_t)·e^{−h·k_t/c_t}, and the step's
     /// otherwise (an exact relaxation that would reach the wheel keeps the step's too, so
     /// the force the step held, nil, stays the node's).
@@ -268,7 +261,7 @@ impl SeriesContact {
     }
 
     /// The deviation held over a step of `h` from `a` to `b`, the node at `node` = [y_a, y_p]:
-    /// the mean contact force ([`Self::mean_force`]) less the linear support's mean force over
+    /// the mean contact force ([`Self::mean_force_at`]) less the linear support's mean force over
     /// the step (exact for the linear spring and the damper: −k3·(a+b)/2 − c3·(b − a)/h), with
     /// its derivative in b.
     ///
@@ -298,12 +291,8 @@ impl SeriesContact {
     /// r = k̄/(k̄ + k_t) with k̄ = (F(db) − F(da))/(db − da). On an undamped track (the node's
     /// balance at both ends, ΔF = −k_t·Δy) this is −ΔV/Δs of the series spring's energy
     /// V = Q + ½k_t·y² − P·y: the step conserves the car's energy. Both means are of second
-    /// order, so F̄ is too.
-    pub fn mean_force(&self, da: f64, db: f64) -> (f64, f64) {
-        self.mean_force_at((da, root_of(da)), (db, root_of(db)))
-    }
-
-    /// [`Self::mean_force`] with the roots √δ of both ends known (0 off the rail).
+    /// order, so F̄ is too. The roots √δ of both ends (0 off the rail) come with them, as the
+    /// node's solve has them.
     fn mean_force_at(&self, (da, ra): (f64, f64), (db, rb): (f64, f64)) -> (f64, f64) {
         let ((fa, _), (fb, kb)) = (self.force_at(da, ra), self.force_at(db, rb));
         let (q_mean, k_bar) = self.secants((da, ra), (db, rb));
@@ -374,6 +363,23 @@ impl SeriesContact {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The node's step from the compression `near` (0: the cold start): (y_b, δ_b, dδ_b/db).
+    fn node_step(
+        c: &SeriesContact,
+        b: f64,
+        node: [f64; 2],
+        step: Spacing,
+        near: f64,
+    ) -> (f64, f64, f64) {
+        let n = c.node_solve(b, node, step, root_of(near));
+        (n.y, n.delta, n.d_delta)
+    }
+
+    /// The mean force between two compressions.
+    fn mean_force(c: &SeriesContact, da: f64, db: f64) -> (f64, f64) {
+        c.mean_force_at((da, root_of(da)), (db, root_of(db)))
+    }
     use crate::sim::car::nonlinear::track_in_series;
 
     fn contact(c_t: f64) -> SeriesContact {
@@ -398,7 +404,7 @@ mod tests {
             (-2e-4, -1e-4),
         ] {
             let (da, db) = (c.delta(a, c.rest(a)), c.delta(b, c.rest(b)));
-            let (mean, slope) = c.mean_force(da, db);
+            let (mean, slope) = mean_force(&c, da, db);
             // V counts the static load's P·s: the force it gives is F̄ − P.
             let want = c.load - (energy(b) - energy(a)) / (b - a);
             assert!(
@@ -406,7 +412,7 @@ mod tests {
                 "[{a}, {b}]: {mean} vs {want}"
             );
             let d = 1e-12;
-            let fd = (c.mean_force(da, db + d).0 - c.mean_force(da, db - d).0) / (2.0 * d);
+            let fd = (mean_force(&c, da, db + d).0 - mean_force(&c, da, db - d).0) / (2.0 * d);
             assert!(
                 (slope - fd).abs() <= 1e-5 * fd.abs() + 1.0,
                 "{slope} vs {fd}"
@@ -423,7 +429,7 @@ mod tests {
         let (h, w) = (2.5e-4, 0.25);
         let (tb, ta, tp) = (0.0, -h, -h - h / w);
         for (b, y_a, y_p) in [(2e-4, 1e-4, 0.2e-4), (-1e-3, 0.0, 1e-5), (3e-3, 5e-4, 4e-4)] {
-            let (y_b, delta, _) = c.node_step(b, [y_a, y_p], Spacing::new(h, w), 0.0);
+            let (y_b, delta, _) = node_step(&c, b, [y_a, y_p], Spacing::new(h, w), 0.0);
             let rate = y_b * (1.0 / (tb - ta) + 1.0 / (tb - tp))
                 + y_a * (tb - tp) / ((ta - tb) * (ta - tp))
                 + y_p * (tb - ta) / ((tp - tb) * (tp - ta));
@@ -461,10 +467,10 @@ mod tests {
             let step = Spacing::uniform(1e-3);
             for b in [-2e-3, -1e-4, 0.0, 0.5 * c.delta0, 0.95 * c.delta0] {
                 let node = [1e-5, 0.0];
-                let (_, cold, _) = c.node_step(b, node, step, 0.0);
+                let (_, cold, _) = node_step(&c, b, node, step, 0.0);
                 assert!(cold > 0.0, "b {b}: the wheel is on the rail");
                 for factor in [1e-6, 0.01, 0.5, 0.999, 1.001, 2.0, 100.0] {
-                    let (_, warm, _) = c.node_step(b, node, step, factor * cold);
+                    let (_, warm, _) = node_step(&c, b, node, step, factor * cold);
                     assert!(
                         (warm - cold).abs() <= 4.0 * f64::EPSILON * cold,
                         "c_t {c_t}, b {b}, start {factor}·δ: {warm} vs {cold}"
@@ -481,7 +487,7 @@ mod tests {
         for c_t in [0.0, 1e9] {
             let c = contact(c_t);
             assert!((c.static_stiffness() - c.k3).abs() < 1e-9 * c.k3);
-            let (y, delta, _) = c.node_step(0.0, [0.0; 2], Spacing::uniform(1e-3), 0.0);
+            let (y, delta, _) = node_step(&c, 0.0, [0.0; 2], Spacing::uniform(1e-3), 0.0);
             assert!(
                 y.abs() < 1e-15 && (delta - c.delta0).abs() < 1e-15,
                 "{y} {delta}"
@@ -490,7 +496,7 @@ mod tests {
             let h = 1e-3;
             for (b, y_a) in [(2e-4, 1e-4), (-1e-3, 0.0), (3e-3, 5e-4), (1.1e-3, 1.0e-3)] {
                 let node = [y_a, 0.5 * y_a];
-                let (y_b, delta, _) = c.node_step(b, node, Spacing::uniform(h), 0.0);
+                let (y_b, delta, _) = node_step(&c, b, node, Spacing::uniform(h), 0.0);
                 let f = c.force_of(delta).0;
                 let rate = (3.0 * y_b - 4.0 * node[0] + node[1]) / (2.0 * h);
                 let residual = (c.c_t * rate + c.k_t * y_b - c.load + f) / c.load;
